@@ -1,0 +1,88 @@
+cmake_minimum_required(VERSION 3.18)
+project(imaginav CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(IMAGINAV_WERROR "Treat warnings as errors" OFF)
+add_compile_options(-Wall -Wextra)
+if(IMAGINAV_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(CGAL REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# Git revision, refreshed on every build, rewritten only when it changes.
+set(VERSION_CPP ${CMAKE_BINARY_DIR}/generated/version.cpp)
+add_custom_target(imaginav_version_file
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${VERSION_CPP}
+          -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${VERSION_CPP})
+
+# One target per lib/ module; dependencies follow DESIGN.md (no cycles).
+add_library(imaginav_core
+  lib/core/error.cpp lib/core/io.cpp lib/core/options.cpp lib/core/yaml_reader.cpp
+  lib/core/cli.cpp ${VERSION_CPP})
+add_dependencies(imaginav_core imaginav_version_file)
+target_include_directories(imaginav_core PUBLIC ${CMAKE_SOURCE_DIR}/lib)
+target_link_libraries(imaginav_core PUBLIC Eigen3::Eigen yaml-cpp opencv_core opencv_imgcodecs
+                      CLI11::CLI11)
+
+add_library(imaginav_world lib/world/shape.cpp lib/world/map.cpp lib/world/raster.cpp
+                           lib/world/render.cpp)
+target_link_libraries(imaginav_world PUBLIC imaginav_core opencv_imgproc PRIVATE CGAL::CGAL)
+
+add_library(imaginav_sensing lib/sensing/semantic_laser.cpp lib/sensing/egocentric.cpp
+                             lib/sensing/scene.cpp)
+target_link_libraries(imaginav_sensing PUBLIC imaginav_world opencv_imgproc)
+
+# Tools: build/bin/imaginav-<stage>.
+function(imaginav_tool stage)
+  add_executable(imaginav-${stage} bin/${stage}.cpp)
+  target_link_libraries(imaginav-${stage} PRIVATE ${ARGN})
+  target_include_directories(imaginav-${stage} PRIVATE ${CMAKE_SOURCE_DIR})
+endfunction()
+imaginav_tool(scan imaginav_sensing)
+imaginav_tool(render imaginav_world)
+
+# Tests: one GoogleTest binary per module, discovered by ctest.
+enable_testing()
+include(GoogleTest)
+function(imaginav_test module)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${module}/*.cpp)
+  add_executable(test_${module} ${srcs})
+  target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest_main)
+  target_compile_definitions(test_${module} PRIVATE
+    IMAGINAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}" IMAGINAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  gtest_discover_tests(test_${module} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                       DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+endfunction()
+imaginav_test(core imaginav_core)
+imaginav_test(world imaginav_world)
+imaginav_test(sensing imaginav_sensing)
+imaginav_test(tools imaginav_core)
+add_dependencies(test_tools imaginav-scan imaginav-render)
+
+# Benchmarks: `make bench` runs every bench_<module> and writes results/bench/<module>.json.
+function(imaginav_bench module)
+  add_executable(bench_${module} tests/bench/${module}.cpp)
+  target_link_libraries(bench_${module} PRIVATE ${ARGN} benchmark::benchmark)
+  target_compile_definitions(bench_${module} PRIVATE IMAGINAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endfunction()
+imaginav_bench(sensing imaginav_sensing)

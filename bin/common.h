@@ -1,0 +1,28 @@
+// Flags shared by several tools.
+#pragma once
+
+#include <cstdio>
+
+#include "core/cli.h"
+#include "sensing/semantic_laser.h"
+#include "world/map.h"
+
+namespace imaginav::tools {
+
+inline void AddLaserFlags(CLI::App& app, sensing::LaserOptions& o) {
+  app.add_option("--beams", o.beams, "number of beams");
+  app.add_option("--angle-min", o.angle_min, "first beam relative to the heading [rad]");
+  app.add_option("--fov", o.fov, "angular range [rad]");
+  app.add_option("--range-min", o.range_min, "minimum range [m]");
+  app.add_option("--range-max", o.range_max, "maximum range [m]");
+  app.add_option("--noise", o.noise_sigma, "Gaussian range noise sigma [m]");
+}
+
+// Loads a map and prints its warnings (e.g. reversed clockwise polygons) to stderr.
+inline world::Map LoadMap(const std::string& path) {
+  world::Map m = world::Map::Load(path);
+  for (const auto& w : m.warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  return m;
+}
+
+}  // namespace imaginav::tools

@@ -1,0 +1,33 @@
+// imaginav-render: a whole map as map_server PGM + YAML and as a coloured PNG.
+#include "bin/common.h"
+#include "core/io.h"
+#include "core/options.h"
+#include "world/raster.h"
+#include "world/render.h"
+
+using namespace imaginav;
+
+int main(int argc, char** argv) {
+  CLI::App app("Writes map.pgm + map.yaml (map_server: walls and legs occupied) and map.png\n"
+               "(walls, legs, tops by class, paths).",
+               "imaginav-render");
+  std::string map_path, out_dir;
+  double resolution = 0.05, ppm = 40.0;
+  app.add_option("--map", map_path, "map file (YAML)")->required();
+  app.add_option("--out", out_dir, "output folder")->required();
+  app.add_option("--resolution", resolution, "map_server resolution [m/cell]");
+  app.add_option("--pixels-per-meter", ppm, "scale of map.png");
+
+  return RunTool(app, argc, argv, [&] {
+    RequireRange("command line", "--resolution", resolution, 0.005, 1.0);
+    RequireRange("command line", "--pixels-per-meter", ppm, 1.0, 400.0);
+    CheckOutputDir(out_dir);
+    const world::Map map = tools::LoadMap(map_path);
+    OutputSet out(out_dir);
+    AddMapServer(out, "map", world::OccupancyMap(map, resolution));
+    out.Add("map.png", EncodePng(world::RenderMap(map, world::View{map.extent(), ppm}, true)));
+    out.Add("run.yaml", RunMetadataYaml(app));
+    out.Commit();
+    std::fprintf(stderr, "imaginav-render: wrote %s\n", out_dir.c_str());
+  });
+}

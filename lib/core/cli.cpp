@@ -1,0 +1,153 @@
+#include "core/cli.h"
+
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace imaginav {
+namespace {
+
+// CLI11 config reader for YAML files: top-level keys are option names (without dashes),
+// scalars or lists of scalars.
+class YamlConfig : public CLI::Config {
+ public:
+  std::string to_config(const CLI::App* app, bool, bool, std::string) const override {
+    return RunMetadataYaml(*app);
+  }
+
+  std::vector<CLI::ConfigItem> from_config(std::istream& input) const override {
+    std::stringstream ss;
+    ss << input.rdbuf();
+    YAML::Node root;
+    try {
+      root = YAML::Load(ss.str());
+    } catch (const YAML::Exception& e) {
+      throw CLI::ConfigError("malformed YAML in --config file: " + std::string(e.what()));
+    }
+    std::vector<CLI::ConfigItem> items;
+    if (root.IsNull()) return items;
+    if (!root.IsMap()) throw CLI::ConfigError("--config file: expected a mapping of options");
+    for (const auto& kv : root) {
+      CLI::ConfigItem item;
+      item.name = kv.first.as<std::string>();
+      const YAML::Node& v = kv.second;
+      if (v.IsScalar()) {
+        item.inputs = {v.Scalar()};
+      } else if (v.IsSequence()) {
+        for (const auto& e : v) {
+          if (!e.IsScalar())
+            throw CLI::ConfigError("--config file: option '" + item.name + "' must be scalars");
+          item.inputs.push_back(e.Scalar());
+        }
+      } else {
+        throw CLI::ConfigError("--config file: option '" + item.name + "' must be a scalar or list");
+      }
+      items.push_back(std::move(item));
+    }
+    return items;
+  }
+};
+
+double Now() {
+  using namespace std::chrono;
+  return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& body) {
+  const std::string name = app.get_name();
+  app.config_formatter(std::make_shared<YamlConfig>());
+  app.set_config("--config", "", "read options from a YAML file (flags given too override it)");
+  for (CLI::Option* opt : app.get_options()) opt->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
+    return 2;
+  }
+  try {
+    body();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: internal error: %s\n", name.c_str(), e.what());
+    return 1;
+  }
+  return 0;
+}
+
+Pose2 ParsePose(const std::string& text, const std::string& field) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string part;
+  while (std::getline(ss, part, ',')) {
+    char* end = nullptr;
+    const double d = std::strtod(part.c_str(), &end);
+    if (part.empty() || end == part.c_str() || *end != '\0')
+      throw ValidationError("command line", field, text, "expected x,y,theta (numbers)");
+    if (!std::isfinite(d)) throw ValidationError("command line", field, text, "must be finite");
+    v.push_back(d);
+  }
+  if (v.size() != 3) throw ValidationError("command line", field, text, "expected x,y,theta");
+  return {v[0], v[1], v[2]};
+}
+
+std::string RunMetadataYaml(const CLI::App& app) {
+  YAML::Emitter e;
+  e << YAML::BeginMap << YAML::Key << "tool" << YAML::Value << app.get_name();
+  e << YAML::Key << "revision" << YAML::Value << GitRevision();
+  e << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
+  for (const CLI::Option* opt : app.get_options()) {
+    const std::string& lname = opt->get_lnames().empty() ? std::string() : opt->get_lnames()[0];
+    if (lname.empty() || lname == "help" || lname == "config") continue;
+    std::vector<std::string> vals = opt->count() ? opt->results() : std::vector<std::string>{};
+    if (vals.empty() && !opt->get_default_str().empty()) vals = {opt->get_default_str()};
+    e << YAML::Key << lname << YAML::Value;
+    if (opt->get_expected_max() > 1 || vals.size() > 1) {
+      e << YAML::Flow << YAML::BeginSeq;
+      for (auto& v : vals) e << v;
+      e << YAML::EndSeq;
+    } else if (vals.empty()) {
+      e << YAML::Null;
+    } else {
+      e << vals[0];
+    }
+  }
+  e << YAML::EndMap << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+Progress::Progress(std::string label, long long total)
+    : label_(std::move(label)), total_(total), start_(Now()), tty_(isatty(2)) {}
+
+void Progress::Update(long long done) {
+  const double now = Now();
+  if (last_ >= 0.0 && now - last_ < (tty_ ? 0.5 : 5.0) && done < total_) return;
+  last_ = now;
+  const double el = now - start_;
+  const double rate = el > 0 ? done / el : 0.0;
+  const double eta = rate > 0 ? (total_ - done) / rate : 0.0;
+  std::fprintf(stderr, "%s%s: %lld/%lld (%.1f%%) %.1f/s ETA %.0fs%s", tty_ ? "\r" : "",
+               label_.c_str(), done, total_, total_ ? 100.0 * done / total_ : 100.0, rate, eta,
+               tty_ ? "   " : "\n");
+}
+
+void Progress::Finish() {
+  last_ = -1.0;
+  Update(total_);
+  if (tty_) std::fprintf(stderr, "\n");
+}
+
+}  // namespace imaginav

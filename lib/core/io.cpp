@@ -1,0 +1,285 @@
+#include "core/io.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <yaml-cpp/yaml.h>
+
+namespace imaginav {
+namespace fs = std::filesystem;
+
+std::string ReadFile(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw IoError(path, "", "", "is a folder, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path, "", "", std::string("cannot open: ") + std::strerror(errno));
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw IoError(path, "", "", "read failed");
+  return s.str();
+}
+
+namespace {
+
+std::string TempName(const std::string& path) {
+  static std::mt19937_64 rng(std::random_device{}());
+  const fs::path p(path);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, ".tmp%d.%08llx", static_cast<int>(getpid()),
+                static_cast<unsigned long long>(rng() & 0xffffffffULL));
+  return (p.parent_path() / ("." + p.filename().string() + buf)).string();
+}
+
+void WriteRaw(const std::string& path, const std::string& data) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw IoError(path, "", "", std::string("cannot create: ") + std::strerror(errno));
+  size_t off = 0;
+  while (off < data.size()) {
+    const ssize_t n = ::write(fd, data.data() + off, data.size() - off);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      ::unlink(path.c_str());
+      throw IoError(path, "", "", std::string("write failed: ") + std::strerror(err));
+    }
+    off += static_cast<size_t>(n);
+  }
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(path.c_str());
+    throw IoError(path, "", "", std::string("close failed: ") + std::strerror(err));
+  }
+}
+
+}  // namespace
+
+void WriteFileAtomic(const std::string& path, const std::string& data) {
+  const std::string tmp = TempName(path);
+  WriteRaw(tmp, data);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw IoError(path, "", "", std::string("rename failed: ") + std::strerror(err));
+  }
+}
+
+void OutputSet::Add(const std::string& name, std::string data) { files_[name] = std::move(data); }
+void OutputSet::Add(const std::string& name, const Bytes& data) {
+  files_[name] = std::string(data.begin(), data.end());
+}
+
+void CheckOutputDir(const std::string& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) throw IoError(dir, "--out", "", "exists and is not a folder");
+    if (::access(dir.c_str(), W_OK | X_OK) != 0)
+      throw IoError(dir, "--out", "", std::string("not writable: ") + std::strerror(errno));
+    return;
+  }
+  // Walk up to the nearest existing ancestor and check that it is writable.
+  fs::path p = fs::absolute(dir, ec).parent_path();
+  while (!p.empty() && !fs::exists(p, ec)) p = p.parent_path();
+  if (p.empty() || !fs::is_directory(p, ec) || ::access(p.c_str(), W_OK | X_OK) != 0)
+    throw IoError(dir, "--out", "", "cannot create folder (parent not writable)");
+}
+
+void OutputSet::Commit() const {
+  CheckOutputDir(dir_);
+  std::error_code ec;
+  std::vector<fs::path> created;
+  for (fs::path p = fs::absolute(dir_, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path())
+    created.push_back(p);
+  fs::create_directories(dir_, ec);
+  if (ec) throw IoError(dir_, "--out", "", "cannot create folder: " + ec.message());
+  std::vector<std::pair<std::string, std::string>> temps;
+  auto cleanup = [&] {
+    for (auto& t : temps) ::unlink(t.first.c_str());
+    for (auto& c : created) fs::remove(c, ec);  // only removes folders left empty
+  };
+  try {
+    for (const auto& [name, data] : files_) {
+      const std::string final_path = (fs::path(dir_) / name).string();
+      const std::string tmp = TempName(final_path);
+      WriteRaw(tmp, data);
+      temps.emplace_back(tmp, final_path);
+    }
+  } catch (...) {
+    cleanup();
+    throw;
+  }
+  for (auto& [tmp, final_path] : temps) {
+    if (std::rename(tmp.c_str(), final_path.c_str()) != 0) {
+      const int err = errno;
+      cleanup();
+      throw IoError(final_path, "", "", std::string("rename failed: ") + std::strerror(err));
+    }
+  }
+}
+
+cv::Mat GridToImage(const Grid8& grid) {
+  cv::Mat img(grid.height(), grid.width(), CV_8UC1);
+  for (int iy = 0; iy < grid.height(); ++iy) {
+    const unsigned char* src = grid.data().data() + static_cast<size_t>(iy) * grid.width();
+    std::memcpy(img.ptr(grid.height() - 1 - iy), src, grid.width());
+  }
+  return img;
+}
+
+Grid8 ImageToGrid(const cv::Mat& image, double resolution, const Point2& origin) {
+  IMAGINAV_CHECK(image.type() == CV_8UC1, "expected an 8-bit single-channel image");
+  Grid8 grid(image.cols, image.rows, resolution, origin);
+  for (int iy = 0; iy < grid.height(); ++iy)
+    std::memcpy(grid.data().data() + static_cast<size_t>(iy) * grid.width(),
+                image.ptr(grid.height() - 1 - iy), grid.width());
+  return grid;
+}
+
+Bytes EncodePgm(const Grid8& grid, bool scale_mask) {
+  cv::Mat img = GridToImage(grid);
+  if (scale_mask) img = (img > 0);  // 0 / 255
+  Bytes buf;
+  IMAGINAV_CHECK(cv::imencode(".pgm", img, buf, {cv::IMWRITE_PXM_BINARY, 1}), "PGM encoding");
+  return buf;
+}
+
+Bytes EncodePng(const cv::Mat& image) {
+  Bytes buf;
+  IMAGINAV_CHECK(cv::imencode(".png", image, buf), "PNG encoding");
+  return buf;
+}
+
+cv::Mat DecodeImageFile(const std::string& path) {
+  const std::string data = ReadFile(path);
+  const cv::Mat raw(1, static_cast<int>(data.size()), CV_8UC1, const_cast<char*>(data.data()));
+  cv::Mat img = data.empty() ? cv::Mat() : cv::imdecode(raw, cv::IMREAD_GRAYSCALE);
+  if (img.empty()) throw ParseError(path, "", "", "not a readable PGM/PNG image");
+  return img;
+}
+
+namespace {
+
+std::string MapServerYaml(const MapServerInfo& info) {
+  std::ostringstream s;
+  s << "image: " << info.image << "\n"
+    << "resolution: " << FormatDouble(info.resolution) << "\n"
+    << "origin: [" << FormatDouble(info.origin.x()) << ", " << FormatDouble(info.origin.y())
+    << ", 0.0]\n"
+    << "negate: " << info.negate << "\n"
+    << "occupied_thresh: " << FormatDouble(info.occupied_thresh) << "\n"
+    << "free_thresh: " << FormatDouble(info.free_thresh) << "\n";
+  return s.str();
+}
+
+}  // namespace
+
+void AddMapServerRaw(OutputSet& out, const std::string& stem, const Grid8& pixels) {
+  MapServerInfo info;
+  info.image = stem + ".pgm";
+  info.resolution = pixels.resolution();
+  info.origin = pixels.origin();
+  out.Add(stem + ".pgm", EncodePgm(pixels));
+  out.Add(stem + ".yaml", MapServerYaml(info));
+}
+
+void AddMapServer(OutputSet& out, const std::string& stem, const Grid8& occupancy) {
+  Grid8 pix(occupancy.width(), occupancy.height(), occupancy.resolution(), occupancy.origin());
+  for (size_t i = 0; i < pix.size(); ++i) {
+    const unsigned char v = occupancy.data()[i];
+    pix.data()[i] = v == kOccUnknown ? 205 : (v >= 65 ? 0 : 254);
+  }
+  AddMapServerRaw(out, stem, pix);
+}
+
+Grid8 ReadMapServer(const std::string& yaml_path, MapServerInfo* info_out) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(ReadFile(yaml_path));
+  } catch (const YAML::Exception& e) {
+    throw ParseError(yaml_path, "", "", std::string("malformed YAML: ") + e.what());
+  }
+  MapServerInfo info;
+  auto field = [&](const char* name) {
+    if (!root.IsMap() || !root[name]) throw ValidationError(yaml_path, name, "", "missing");
+    return root[name];
+  };
+  try {
+    info.image = field("image").as<std::string>();
+    info.resolution = field("resolution").as<double>();
+    const YAML::Node o = field("origin");
+    if (!o.IsSequence() || o.size() < 2)
+      throw ValidationError(yaml_path, "origin", "", "expected [x, y, yaw]");
+    info.origin = {o[0].as<double>(), o[1].as<double>()};
+    if (root["occupied_thresh"]) info.occupied_thresh = root["occupied_thresh"].as<double>();
+    if (root["free_thresh"]) info.free_thresh = root["free_thresh"].as<double>();
+    if (root["negate"]) info.negate = root["negate"].as<int>();
+  } catch (const YAML::Exception& e) {
+    throw ValidationError(yaml_path, "", "", std::string("bad value: ") + e.what());
+  }
+  if (!(info.resolution > 0.0) || !std::isfinite(info.resolution))
+    throw ValidationError(yaml_path, "resolution", FormatValue(info.resolution), "must be > 0");
+  const fs::path img_path = fs::path(yaml_path).parent_path() / info.image;
+  const cv::Mat img = DecodeImageFile(img_path.string());
+  Grid8 pix = ImageToGrid(img, info.resolution, info.origin);
+  Grid8 occ(pix.width(), pix.height(), pix.resolution(), pix.origin());
+  for (size_t i = 0; i < pix.size(); ++i) {
+    const double v = info.negate ? pix.data()[i] : 255 - pix.data()[i];
+    const double p = v / 255.0;
+    occ.data()[i] = p > info.occupied_thresh ? kOccOccupied
+                    : p < info.free_thresh   ? kOccFree
+                                             : kOccUnknown;
+  }
+  if (info_out) *info_out = info;
+  return occ;
+}
+
+std::string FormatDouble(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  // Prefer the shortest representation that round-trips.
+  for (int prec = 1; prec < 17; ++prec) {
+    char shorter[40];
+    std::snprintf(shorter, sizeof shorter, "%.*g", prec, v);
+    if (std::strtod(shorter, nullptr) == v) return shorter;
+  }
+  return buf;
+}
+
+CsvWriter::CsvWriter(const std::vector<std::string>& header) : columns_(header.size()) {
+  for (size_t i = 0; i < header.size(); ++i) text_ += (i ? "," : "") + header[i];
+  text_ += "\n";
+}
+
+CsvWriter& CsvWriter::Col(const std::string& s) {
+  IMAGINAV_CHECK(in_row_ < columns_, "too many CSV columns");
+  const bool quote = s.find_first_of(",\"\n") != std::string::npos;
+  std::string cell = s;
+  if (quote) {
+    cell = "\"";
+    for (char c : s) cell += c == '"' ? std::string("\"\"") : std::string(1, c);
+    cell += "\"";
+  }
+  text_ += (in_row_++ ? "," : "") + cell;
+  return *this;
+}
+CsvWriter& CsvWriter::Col(double v) { return Col(FormatDouble(v)); }
+CsvWriter& CsvWriter::Col(long long v) { return Col(std::to_string(v)); }
+void CsvWriter::EndRow() {
+  IMAGINAV_CHECK(in_row_ == columns_, "CSV row has the wrong number of columns");
+  text_ += "\n";
+  in_row_ = 0;
+}
+
+}  // namespace imaginav

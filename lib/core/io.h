@@ -1,0 +1,98 @@
+// File I/O shared by every module: whole-file reads, atomic writes, output sets that appear all
+// at once or not at all, PGM/PNG encoding of grids, and ROS map_server maps (PGM + YAML).
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/grid2d.h"
+
+namespace imaginav {
+
+using Bytes = std::vector<unsigned char>;
+
+// Reads a whole file; throws IoError naming the file when it is missing or unreadable.
+std::string ReadFile(const std::string& path);
+
+// Writes data to a temporary name beside path, then renames it into place, so that a reader
+// never sees a partial file. Throws IoError.
+void WriteFileAtomic(const std::string& path, const std::string& data);
+
+// A set of files for one output folder, built in memory and committed together: every file is
+// first written under a temporary name, then all are renamed. If anything fails, the temporaries
+// are removed and no file of the set is left behind.
+class OutputSet {
+ public:
+  explicit OutputSet(std::string dir) : dir_(std::move(dir)) {}
+  void Add(const std::string& name, std::string data);
+  void Add(const std::string& name, const Bytes& data);
+  bool Has(const std::string& name) const { return files_.count(name) > 0; }
+  // Creates the folder when needed and writes every file. Throws IoError naming the folder.
+  void Commit() const;
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::string dir_;
+  std::map<std::string, std::string> files_;
+};
+
+// Throws IoError unless dir exists (or can be created) and is writable. Creates nothing that
+// stays behind when the folder already exists.
+void CheckOutputDir(const std::string& dir);
+
+// Grid <-> image. Row 0 of the image is the top of the grid (largest y).
+cv::Mat GridToImage(const Grid8& grid);
+Grid8 ImageToGrid(const cv::Mat& image, double resolution, const Point2& origin);
+
+// Encodes an 8-bit grid as binary PGM (P5). A mask (0/1) is scaled to 0/255 with `scale_mask`.
+Bytes EncodePgm(const Grid8& grid, bool scale_mask = false);
+Bytes EncodePng(const cv::Mat& image);
+// Decodes a PGM/PNG file to a single-channel 8-bit image; throws ParseError naming the file.
+cv::Mat DecodeImageFile(const std::string& path);
+
+// Occupancy values as in ROS nav_msgs/OccupancyGrid.
+constexpr unsigned char kOccFree = 0;
+constexpr unsigned char kOccOccupied = 100;
+constexpr unsigned char kOccUnknown = 255;
+
+// map_server trinary conventions (negate 0): occupied -> 0 (black), free -> 254, unknown -> 205.
+struct MapServerInfo {
+  std::string image;
+  double resolution = 0.05;
+  Point2 origin{0.0, 0.0};
+  double occupied_thresh = 0.65;
+  double free_thresh = 0.196;
+  int negate = 0;
+};
+
+// Adds <stem>.pgm and <stem>.yaml to the set; `occupancy` holds kOcc* values.
+void AddMapServer(OutputSet& out, const std::string& stem, const Grid8& occupancy);
+// Adds <stem>.pgm (raw 8-bit pixels, e.g. costs 0..255) and its map_server YAML.
+void AddMapServerRaw(OutputSet& out, const std::string& stem, const Grid8& pixels);
+// Reads a map_server YAML + image into kOcc* values using its thresholds. Throws InputError.
+Grid8 ReadMapServer(const std::string& yaml_path, MapServerInfo* info = nullptr);
+
+// CSV row builder: doubles are written with 17 significant digits, so the same numbers give
+// byte-identical files and values round-trip.
+class CsvWriter {
+ public:
+  explicit CsvWriter(const std::vector<std::string>& header);
+  CsvWriter& Col(const std::string& s);
+  CsvWriter& Col(double v);
+  CsvWriter& Col(long long v);
+  CsvWriter& Col(int v) { return Col(static_cast<long long>(v)); }
+  void EndRow();
+  const std::string& str() const { return text_; }
+
+ private:
+  std::string text_;
+  size_t columns_ = 0;
+  size_t in_row_ = 0;
+};
+
+std::string FormatDouble(double v);
+
+}  // namespace imaginav

@@ -1,0 +1,111 @@
+#include "core/yaml_reader.h"
+
+#include <cmath>
+
+#include "core/io.h"
+
+namespace imaginav {
+
+YAML::Node LoadYamlFile(const std::string& path) {
+  const std::string text = ReadFile(path);
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ParseError(path, "", "",
+                     "malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+}
+
+std::string YamlReader::Where() const {
+  std::string w = path_.empty() ? "(document)" : path_;
+  if (node_.IsDefined() && node_.Mark().line >= 0)
+    w += " (line " + std::to_string(node_.Mark().line + 1) + ")";
+  return w;
+}
+
+std::string YamlReader::ValueText() const {
+  if (!node_.IsDefined() || node_.IsNull()) return "null";
+  if (node_.IsScalar()) return "'" + node_.Scalar() + "'";
+  YAML::Emitter e;
+  e << YAML::Flow << node_;
+  std::string s = e.c_str();
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+void YamlReader::Fail(const std::string& reason) const {
+  throw ValidationError(file_, Where(), ValueText(), reason);
+}
+void YamlReader::FailValue(const std::string& value, const std::string& reason) const {
+  throw ValidationError(file_, Where(), value, reason);
+}
+
+bool YamlReader::Has(const std::string& key) const {
+  return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
+}
+
+YamlReader YamlReader::operator[](const std::string& key) const {
+  const std::string sub = path_.empty() ? key : path_ + "." + key;
+  if (!node_.IsMap()) Fail("expected a mapping with key '" + key + "'");
+  const YAML::Node child = node_[key];
+  if (!child.IsDefined() || child.IsNull())
+    throw ValidationError(file_, sub, "", "missing required field (in " + Where() + ")");
+  return YamlReader(file_, child, sub);
+}
+
+YamlReader YamlReader::operator[](size_t i) const {
+  return YamlReader(file_, node_[i], path_ + "[" + std::to_string(i) + "]");
+}
+
+size_t YamlReader::size() const {
+  RequireSequence();
+  return node_.size();
+}
+
+YamlReader YamlReader::RequireMap() const {
+  if (!node_.IsMap()) Fail("expected a mapping");
+  return *this;
+}
+YamlReader YamlReader::RequireSequence() const {
+  if (!node_.IsSequence()) Fail("expected a list");
+  return *this;
+}
+
+double YamlReader::AsDouble() const {
+  if (!node_.IsScalar()) Fail("expected a number");
+  double v;
+  try {
+    v = node_.as<double>();
+  } catch (const YAML::Exception&) {
+    Fail("expected a number");
+  }
+  if (!std::isfinite(v)) Fail("must be finite");
+  return v;
+}
+
+long long YamlReader::AsInt() const {
+  if (!node_.IsScalar()) Fail("expected an integer");
+  try {
+    return node_.as<long long>();
+  } catch (const YAML::Exception&) {
+    Fail("expected an integer");
+  }
+}
+
+std::string YamlReader::AsString() const {
+  if (!node_.IsScalar()) Fail("expected a string");
+  return node_.Scalar();
+}
+
+std::vector<double> YamlReader::AsDoubles(int n) const {
+  if (!node_.IsSequence())
+    Fail(n > 0 ? "expected a list of " + std::to_string(n) + " numbers" : "expected a list");
+  if (n >= 0 && static_cast<int>(node_.size()) != n)
+    Fail("expected " + std::to_string(n) + " numbers, got " + std::to_string(node_.size()));
+  if (n < 0 && node_.size() == 0) Fail("expected a non-empty list");
+  std::vector<double> out;
+  for (size_t i = 0; i < node_.size(); ++i) out.push_back((*this)[i].AsDouble());
+  return out;
+}
+
+}  // namespace imaginav

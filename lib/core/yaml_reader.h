@@ -1,0 +1,50 @@
+// Checked access to a parsed YAML document: every failure throws an InputError that names the
+// file, the path of the entry (e.g. "objects[3].pose") with its line, and the offending value.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/error.h"
+
+namespace imaginav {
+
+// Parses a YAML file; throws IoError (unreadable) or ParseError (malformed), naming the file.
+YAML::Node LoadYamlFile(const std::string& path);
+
+class YamlReader {
+ public:
+  YamlReader(std::string file, YAML::Node node, std::string path = "")
+      : file_(std::move(file)), node_(std::move(node)), path_(std::move(path)) {}
+
+  const YAML::Node& node() const { return node_; }
+  const std::string& file() const { return file_; }
+  // "objects[3].pose (line 12)"
+  std::string Where() const;
+
+  bool Has(const std::string& key) const;
+  YamlReader operator[](const std::string& key) const;  // required key
+  YamlReader operator[](size_t i) const;
+  size_t size() const;  // requires a sequence
+
+  YamlReader RequireMap() const;
+  YamlReader RequireSequence() const;
+  double AsDouble() const;  // finite
+  long long AsInt() const;
+  std::string AsString() const;
+  // A sequence of exactly n finite numbers (n < 0: any length >= 1).
+  std::vector<double> AsDoubles(int n) const;
+
+  [[noreturn]] void Fail(const std::string& reason) const;
+  [[noreturn]] void FailValue(const std::string& value, const std::string& reason) const;
+  std::string ValueText() const;
+
+ private:
+  std::string file_;
+  YAML::Node node_;
+  std::string path_;
+};
+
+}  // namespace imaginav

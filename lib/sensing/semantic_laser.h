@@ -1,0 +1,110 @@
+// The semantic laser: a planar range finder at the robot pose that reports, per beam, the range
+// and what it hit (a wall, or an object with its index, class and type id). Only legs and walls
+// are visible; tops (table tops, chair seats and backs) are not, as for a laser mounted 0.2 m high.
+//
+// Intersections are exact: rays against polygon edges (segment parameter test) and against
+// circles (quadratic), no marching. Acceleration: all visible edges and circles are binned into a
+// uniform grid; a ray walks the grid cells it crosses in order (Amanatides & Woo, "A fast voxel
+// traversal algorithm", 1987) and stops at the first cell whose exit lies beyond the nearest hit
+// found so far. Primitives are binned by their padded bounding boxes, so every hit inside a
+// visited cell is tested, and the walk gives the same nearest hit as testing every edge
+// (CastBruteForce, kept as the reference).
+//
+// Beam i has angle angle_min + i * increment relative to the heading; increment = fov / beams
+// for a full circle (no duplicate beam at 2 pi), fov / (beams - 1) otherwise. A beam with no
+// return within range_max has range +Inf; a return nearer than range_min has range -Inf (ROS
+// REP 117) and keeps what it hit. Noise is Gaussian on the range of returns, seeded by the caller.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "world/map.h"
+
+namespace imaginav::sensing {
+
+struct LaserOptions {
+  int beams = 360;             // number of beams [1, 100000]
+  double angle_min = 0.0;      // angle of the first beam relative to the heading [rad], [-2pi, 2pi]
+  double fov = 2.0 * M_PI;     // angular range covered [rad], (0, 2pi]
+  double range_min = 0.12;     // shorter returns are reported as -Inf [m], [0, range_max)
+  double range_max = 3.5;      // longest return [m], (0, 1000]
+  double noise_sigma = 0.01;   // Gaussian range noise std. dev. [m], [0, 1]
+
+  double Increment() const;
+  void Validate() const;  // throws ValidationError naming the field
+};
+
+enum class HitKind : std::uint8_t { kNone, kWall, kObject };
+
+struct Beam {
+  double angle = 0.0;  // relative to the robot heading [rad]
+  double range = 0.0;  // [m]; +Inf: no return; -Inf: closer than range_min
+  HitKind kind = HitKind::kNone;
+  int index = -1;      // wall index or object index; -1 for no return
+  int type_id = 0;     // object type id; 0 for walls and no return
+  world::ObjectClass cls = world::ObjectClass::kTable;  // valid for kObject only
+
+  bool valid() const { return std::isfinite(range); }
+  // Short label used in CSV files: none, wall, table, chair.
+  std::string HitName() const;
+};
+
+struct Scan {
+  Pose2 pose;
+  LaserOptions options;
+  std::vector<Beam> beams;
+};
+
+// Nearest intersection of one ray with the visible geometry.
+struct RayHit {
+  double t = HUGE_VAL;  // distance along the unit direction [m]; HUGE_VAL: none
+  int primitive = -1;
+  HitKind kind = HitKind::kNone;
+  int index = -1;
+};
+
+class SemanticLaser {
+ public:
+  // `cell_size` is the bin size of the acceleration grid [m].
+  explicit SemanticLaser(const world::Map& map, LaserOptions options = {}, double cell_size = 0.25);
+
+  const LaserOptions& options() const { return options_; }
+  const world::Map& map() const { return *map_; }
+
+  // Casts every beam. `rng` null: no noise.
+  Scan Cast(const Pose2& pose, std::mt19937_64* rng) const;
+  Scan CastBruteForce(const Pose2& pose, std::mt19937_64* rng) const;
+
+  // One ray from `origin` along the unit vector `dir`, up to `t_max`.
+  RayHit Ray(const Point2& origin, const Point2& dir, double t_max) const;
+  RayHit RayBruteForce(const Point2& origin, const Point2& dir, double t_max) const;
+
+  size_t primitive_count() const { return prims_.size(); }
+
+ private:
+  struct Prim {
+    double ax, ay;  // segment start or circle centre
+    double ex, ey;  // segment direction (end - start); unused for circles
+    double r2;      // circle radius squared; < 0 for segments
+    int owner;      // object index >= 0, or -(wall index + 1)
+  };
+  void Add(const Prim& p, const Box2& bounds);
+  template <bool kBrute>
+  Scan CastImpl(const Pose2& pose, std::mt19937_64* rng) const;
+  RayHit MakeHit(double t, int prim) const;
+
+  const world::Map* map_;
+  LaserOptions options_;
+  std::vector<Prim> prims_;
+  std::vector<Box2> prim_bounds_;
+  // Uniform grid in CSR form: cell c holds items_[start_[c] .. start_[c + 1]).
+  double gx0_ = 0, gy0_ = 0, cell_ = 0.25, inv_cell_ = 4.0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::uint32_t> start_;
+  std::vector<std::uint32_t> items_;
+};
+
+}  // namespace imaginav::sensing

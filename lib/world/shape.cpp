@@ -1,0 +1,97 @@
+#include "world/shape.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_2_algorithms.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace imaginav::world {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using CPoint = K::Point_2;
+
+std::vector<CPoint> ToCgal(const std::vector<Point2>& v) {
+  std::vector<CPoint> out;
+  out.reserve(v.size());
+  for (const auto& p : v) out.emplace_back(p.x(), p.y());
+  return out;
+}
+
+}  // namespace
+
+Shape Shape::Circle(const Point2& c, double r) {
+  Shape s;
+  s.kind = Kind::kCircle;
+  s.center = c;
+  s.radius = r;
+  return s;
+}
+
+Shape Shape::Box(double xmin, double ymin, double xmax, double ymax) {
+  return Polygon({{xmin, ymin}, {xmax, ymin}, {xmax, ymax}, {xmin, ymax}});
+}
+
+Shape Shape::Polygon(std::vector<Point2> vertices) {
+  Shape s;
+  s.kind = Kind::kPolygon;
+  s.vertices = std::move(vertices);
+  return s;
+}
+
+Box2 Shape::Bounds() const {
+  if (kind == Kind::kCircle)
+    return {center - Point2::Constant(radius), center + Point2::Constant(radius)};
+  Box2 b = Box2::Empty();
+  for (const auto& p : vertices) b.Extend(p);
+  return b;
+}
+
+double Shape::Area() const {
+  return kind == Kind::kCircle ? M_PI * radius * radius : SignedArea(vertices);
+}
+
+bool Shape::Contains(const Point2& p) const {
+  if (kind == Kind::kCircle) return (p - center).squaredNorm() <= radius * radius;
+  if (!Bounds().Contains(p)) return false;
+  const auto poly = ToCgal(vertices);
+  return CGAL::bounded_side_2(poly.begin(), poly.end(), CPoint(p.x(), p.y()), K()) !=
+         CGAL::ON_UNBOUNDED_SIDE;
+}
+
+double Shape::Distance(const Point2& p) const {
+  if (kind == Kind::kCircle) return std::max(0.0, (p - center).norm() - radius);
+  if (Contains(p)) return 0.0;
+  const CPoint q(p.x(), p.y());
+  double best = HUGE_VAL;
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    const Point2& a = vertices[i];
+    const Point2& b = vertices[(i + 1) % vertices.size()];
+    const K::Segment_2 seg(CPoint(a.x(), a.y()), CPoint(b.x(), b.y()));
+    best = std::min(best, CGAL::to_double(CGAL::squared_distance(q, seg)));
+  }
+  return std::sqrt(best);
+}
+
+Shape Shape::Transformed(const Pose2& pose) const {
+  Shape s = *this;
+  if (kind == Kind::kCircle) {
+    s.center = pose.Transform(center);
+  } else {
+    for (auto& v : s.vertices) v = pose.Transform(v);
+  }
+  return s;
+}
+
+bool IsSimplePolygon(const std::vector<Point2>& v) {
+  const auto poly = ToCgal(v);
+  return CGAL::is_simple_2(poly.begin(), poly.end(), K());
+}
+
+double SignedArea(const std::vector<Point2>& v) {
+  const auto poly = ToCgal(v);
+  return CGAL::to_double(CGAL::polygon_area_2(poly.begin(), poly.end(), K()));
+}
+
+}  // namespace imaginav::world
