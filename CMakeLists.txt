@@ -68,6 +68,7 @@ function(imaginav_test module)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${module}/*.cpp)
   add_executable(test_${module} ${srcs})
   target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest_main)
+  target_include_directories(test_${module} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   target_compile_definitions(test_${module} PRIVATE
     IMAGINAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}" IMAGINAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
   gtest_discover_tests(test_${module} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}

@@ -12,6 +12,11 @@
 
 namespace imaginav {
 
+// Cell lookups add this fraction of a cell before flooring, so that a coordinate that is a
+// multiple of the resolution up to rounding (0.7 / 0.05 = 13.999999999999998) lands in the
+// cell it names, the same way in every grid and window.
+constexpr double kCellSnap = 1e-9;
+
 template <typename T>
 class Grid2D {
  public:
@@ -39,8 +44,8 @@ class Grid2D {
 
   // The cell containing p (may be out of bounds).
   Eigen::Vector2i WorldToCell(const Point2& p) const {
-    return {static_cast<int>(std::floor((p.x() - origin_.x()) / resolution_)),
-            static_cast<int>(std::floor((p.y() - origin_.y()) / resolution_))};
+    return {static_cast<int>(std::floor((p.x() - origin_.x()) / resolution_ + kCellSnap)),
+            static_cast<int>(std::floor((p.y() - origin_.y()) / resolution_ + kCellSnap))};
   }
   Point2 CellCenter(int ix, int iy) const {
     return {origin_.x() + (ix + 0.5) * resolution_, origin_.y() + (iy + 0.5) * resolution_};

@@ -9,7 +9,8 @@
 namespace imaginav::sensing {
 
 Point2 WindowOrigin(const Point2& robot, int size, double res) {
-  const double kx = std::floor(robot.x() / res), ky = std::floor(robot.y() / res);
+  const double kx = std::floor(robot.x() / res + kCellSnap);
+  const double ky = std::floor(robot.y() / res + kCellSnap);
   return {(kx - size / 2) * res, (ky - size / 2) * res};
 }
 
@@ -22,7 +23,8 @@ namespace {
 // Marks kFree in every cell the segment from `s` along unit `d` for length `len` (all in cell
 // units of the grid) crosses, stopping at the grid border (Amanatides & Woo traversal).
 void TraverseFree(Grid8& g, double sx, double sy, double dx, double dy, double len) {
-  int ix = static_cast<int>(std::floor(sx)), iy = static_cast<int>(std::floor(sy));
+  int ix = static_cast<int>(std::floor(sx + kCellSnap));
+  int iy = static_cast<int>(std::floor(sy + kCellSnap));
   const int stx = dx > 0 ? 1 : -1, sty = dy > 0 ? 1 : -1;
   const double tdx = dx != 0 ? 1.0 / std::abs(dx) : HUGE_VAL;
   const double tdy = dy != 0 ? 1.0 / std::abs(dy) : HUGE_VAL;

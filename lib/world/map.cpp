@@ -39,9 +39,16 @@ Shape ParseShape(const YamlReader& r, std::vector<std::string>* warnings) {
       const auto xy = v[i].AsDoubles(2);
       pts.emplace_back(xy[0], xy[1]);
     }
-    const double area = SignedArea(pts);
-    if (std::abs(area) < 1e-12) v.Fail("zero-area polygon");
+    // All points on one line: zero area (a crossed polygon may also sum to zero area, but it
+    // is reported as not simple).
+    bool collinear = true;
+    for (size_t i = 2; i < pts.size() && collinear; ++i) {
+      const Point2 a = pts[1] - pts[0], b = pts[i] - pts[0];
+      collinear = std::abs(a.x() * b.y() - a.y() * b.x()) < 1e-12;
+    }
+    if (collinear) v.Fail("zero-area polygon");
     if (!IsSimplePolygon(pts)) v.Fail("polygon is not simple (edges cross or touch)");
+    const double area = SignedArea(pts);
     if (area < 0.0) {
       std::reverse(pts.begin(), pts.end());
       if (warnings)

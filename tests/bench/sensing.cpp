@@ -1,1 +1,2 @@
-int main(){}
+#include <benchmark/benchmark.h>
+BENCHMARK_MAIN();

@@ -1,0 +1,155 @@
+#include "core/io.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+
+#include "core/cli.h"
+#include "core/options.h"
+#include "test_util.h"
+
+namespace imaginav {
+namespace {
+
+using testing::TempDir;
+
+TEST(Grid2D, IndexAndWorldConversions) {
+  Grid8 g(4, 3, 0.5, Point2(-1.0, 2.0), 7);
+  EXPECT_EQ(g.size(), 12u);
+  EXPECT_EQ(g.at(3, 2), 7);
+  EXPECT_EQ(g.WorldToCell({-1.0, 2.0}), Eigen::Vector2i(0, 0));
+  EXPECT_EQ(g.WorldToCell({0.74, 3.26}), Eigen::Vector2i(3, 2));
+  EXPECT_EQ(g.WorldToCell({-1.01, 2.0}), Eigen::Vector2i(-1, 0));
+  EXPECT_TRUE(g.CellCenter(1, 1).isApprox(Point2(-0.25, 2.75)));
+  EXPECT_FALSE(g.InBounds(4, 0));
+}
+
+TEST(Pgm, RowZeroIsTopOfGrid) {
+  Grid8 g(3, 2, 0.05, Point2(0, 0), 0);
+  g.at(0, 1) = 9;  // top-left in the image
+  const cv::Mat img = GridToImage(g);
+  EXPECT_EQ(img.at<unsigned char>(0, 0), 9);
+  EXPECT_EQ(img.at<unsigned char>(1, 0), 0);
+  const Grid8 back = ImageToGrid(img, 0.05, Point2(0, 0));
+  EXPECT_EQ(back.data(), g.data());
+}
+
+TEST(MapServer, RoundTripKeepsOccupancyResolutionAndOrigin) {
+  TempDir tmp;
+  Grid8 occ(7, 5, 0.05, Point2(-6.0, -6.0), kOccFree);
+  occ.at(1, 1) = kOccOccupied;
+  occ.at(6, 4) = kOccOccupied;
+  occ.at(2, 3) = kOccUnknown;
+  OutputSet out(tmp.path());
+  AddMapServer(out, "m", occ);
+  out.Commit();
+  MapServerInfo info;
+  const Grid8 back = ReadMapServer(tmp.File("m.yaml"), &info);
+  EXPECT_TRUE(back.SameGeometry(occ));
+  EXPECT_EQ(back.data(), occ.data());
+  EXPECT_EQ(info.image, "m.pgm");
+  EXPECT_DOUBLE_EQ(info.occupied_thresh, 0.65);
+  EXPECT_DOUBLE_EQ(info.free_thresh, 0.196);
+  EXPECT_EQ(info.negate, 0);
+}
+
+TEST(MapServer, MissingFieldIsNamed) {
+  TempDir tmp;
+  const std::string y = tmp.Write("m.yaml", "image: m.pgm\norigin: [0, 0, 0]\n");
+  try {
+    ReadMapServer(y);
+    FAIL();
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(e.field(), "resolution");
+    EXPECT_NE(std::string(e.what()).find(y), std::string::npos);
+  }
+}
+
+TEST(OutputSet, CommitWritesAllFilesAndNoTemporaries) {
+  TempDir tmp;
+  OutputSet out(tmp.File("a/b"));
+  out.Add("x.txt", std::string("hello"));
+  out.Add("y.txt", std::string("world"));
+  out.Commit();
+  EXPECT_EQ(ReadFile(tmp.File("a/b/x.txt")), "hello");
+  EXPECT_EQ(ReadFile(tmp.File("a/b/y.txt")), "world");
+  int n = 0;
+  for (auto& e : std::filesystem::directory_iterator(tmp.File("a/b"))) {
+    (void)e;
+    ++n;
+  }
+  EXPECT_EQ(n, 2);
+}
+
+TEST(OutputSet, UnwritableFolderFailsWithoutCreatingAnything) {
+  if (geteuid() == 0) GTEST_SKIP() << "root ignores permissions; the tools test covers a file path";
+  TempDir tmp;
+  const std::string ro = tmp.File("ro");
+  std::filesystem::create_directories(ro);
+  chmod(ro.c_str(), 0555);
+  OutputSet out(ro + "/sub");
+  out.Add("x", std::string("1"));
+  EXPECT_THROW(out.Commit(), IoError);
+  EXPECT_FALSE(std::filesystem::exists(ro + "/sub"));
+}
+
+TEST(OutputSet, OutputPathThatIsAFileFails) {
+  TempDir tmp;
+  const std::string f = tmp.Write("file", "x");
+  OutputSet out(f + "/sub");
+  out.Add("x", std::string("1"));
+  EXPECT_THROW(out.Commit(), IoError);
+  EXPECT_THROW(CheckOutputDir(f), IoError);
+}
+
+TEST(ReadFile, MissingFileNamesIt) {
+  try {
+    ReadFile("/nonexistent/imaginav.yaml");
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.file(), "/nonexistent/imaginav.yaml");
+  }
+}
+
+TEST(Csv, DoublesRoundTripAndRowsAreChecked) {
+  CsvWriter w({"a", "b", "c"});
+  w.Col(0.1).Col(1e300).Col("x,y").EndRow();
+  w.Col(HUGE_VAL).Col(3).Col("q").EndRow();
+  EXPECT_EQ(w.str(), "a,b,c\n0.1,1e+300,\"x,y\"\ninf,3,q\n");
+  EXPECT_EQ(std::strtod(FormatDouble(0.1 + 0.2).c_str(), nullptr), 0.1 + 0.2);
+}
+
+TEST(ParsePose, AcceptsThreeNumbersAndRejectsTheRest) {
+  const Pose2 p = ParsePose("3.8,6.2,1.5708", "--pose");
+  EXPECT_DOUBLE_EQ(p.x, 3.8);
+  EXPECT_DOUBLE_EQ(p.theta, 1.5708);
+  EXPECT_THROW(ParsePose("1,2", "--pose"), ValidationError);
+  EXPECT_THROW(ParsePose("1,2,x", "--pose"), ValidationError);
+  EXPECT_THROW(ParsePose("1,nan,0", "--pose"), ValidationError);
+  EXPECT_THROW(ParsePose("1,2,3,4", "--pose"), ValidationError);
+}
+
+TEST(Options, ValidationNamesFieldAndValue) {
+  try {
+    RequireRange("laser options", "range_max", -1.0, 0.0, 10.0);
+    FAIL();
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(e.field(), "range_max");
+    EXPECT_EQ(e.value(), "-1");
+    EXPECT_EQ(std::string(e.what()), "laser options: range_max = -1: must be in [0, 10]");
+  }
+  EXPECT_THROW(RequireFinite("o", "f", NAN), ValidationError);
+  EXPECT_THROW(RequirePositive("o", "f", 0.0), ValidationError);
+  EXPECT_NO_THROW(RequireNonNegative("o", "f", 0.0));
+}
+
+TEST(Geometry, TransformAndNormalize) {
+  const Pose2 p{1.0, 2.0, M_PI / 2};
+  EXPECT_TRUE(p.Transform({1.0, 0.0}).isApprox(Point2(1.0, 3.0)));
+  EXPECT_NEAR(NormalizeAngle(3 * M_PI), M_PI, 1e-12);
+  EXPECT_NEAR(NormalizeAngle(-M_PI / 2 - 2 * M_PI), -M_PI / 2, 1e-12);
+}
+
+}  // namespace
+}  // namespace imaginav

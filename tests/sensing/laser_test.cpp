@@ -1,0 +1,177 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/error.h"
+#include "sensing/semantic_laser.h"
+#include "test_util.h"
+
+namespace imaginav::sensing {
+namespace {
+
+using world::Map;
+
+// A pose inside bounds whose robot disk touches no leg or wall.
+Pose2 RandomFreePose(const Map& m, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> ux(m.bounds().min.x(), m.bounds().max.x());
+  std::uniform_real_distribution<double> uy(m.bounds().min.y(), m.bounds().max.y());
+  std::uniform_real_distribution<double> ua(-M_PI, M_PI);
+  for (;;) {
+    const Pose2 p{ux(rng), uy(rng), ua(rng)};
+    if (m.ObstacleDistance(p.position()) > 0.105) return p;
+  }
+}
+
+// Poses near objects, where most beams return, plus uniform ones.
+Pose2 RandomPoseNearObject(const Map& m, std::mt19937_64& rng) {
+  std::uniform_int_distribution<size_t> uo(0, m.objects().size() - 1);
+  std::uniform_real_distribution<double> u(-2.0, 2.0), ua(-M_PI, M_PI);
+  for (;;) {
+    const Point2 c = m.objects()[uo(rng)].pose.position();
+    const Pose2 p{c.x() + u(rng), c.y() + u(rng), ua(rng)};
+    if (m.bounds().Contains(p.position()) && m.ObstacleDistance(p.position()) > 0.105) return p;
+  }
+}
+
+TEST(SemanticLaser, AcceleratedEqualsBruteForceOn10000Poses) {
+  std::mt19937_64 rng(42);
+  int poses = 0, hits = 0;
+  for (const char* file : testing::kAllMaps) {
+    const Map m = Map::Load(testing::SourcePath(file));
+    const SemanticLaser laser(m);
+    for (int i = 0; i < 1250; ++i, ++poses) {
+      const Pose2 p = i % 4 ? RandomPoseNearObject(m, rng) : RandomFreePose(m, rng);
+      std::mt19937_64 ra(i), rb(i);
+      const Scan a = laser.Cast(p, &ra), b = laser.CastBruteForce(p, &rb);
+      ASSERT_EQ(a.beams.size(), b.beams.size());
+      for (size_t k = 0; k < a.beams.size(); ++k) {
+        const Beam &x = a.beams[k], &y = b.beams[k];
+        ASSERT_EQ(x.kind, y.kind) << file << " pose " << i << " beam " << k;
+        ASSERT_EQ(x.index, y.index) << file << " pose " << i << " beam " << k;
+        ASSERT_EQ(x.type_id, y.type_id);
+        if (std::isfinite(x.range)) {
+          ASSERT_NEAR(x.range, y.range, 1e-9);
+          ++hits;
+        } else {
+          ASSERT_EQ(x.range, y.range);
+        }
+      }
+    }
+  }
+  EXPECT_EQ(poses, 10000);
+  EXPECT_GT(hits, 100000);  // the comparison exercised many returns
+}
+
+// One table2 (legs r = 0.15 at (+-0.7, +-0.7), round top r = 1.4) in an open room.
+Map OneTable(const Pose2& pose) {
+  const world::Catalog cat = world::Catalog::Load(testing::SourcePath("maps/objects.yaml"));
+  return Map::FromParts("one", {{-10, -10}, {10, 10}}, {}, cat, {{"table2", pose}});
+}
+
+TEST(SemanticLaser, BeamAtKnownLegHitsAtAnalyticRange) {
+  const Map m = OneTable({0, 0, 0});
+  LaserOptions o;
+  o.noise_sigma = 0.0;
+  o.beams = 1;
+  const SemanticLaser laser(m, o);
+  // From (3, 0.7) heading -x, the beam runs along y = 0.7 through leg centre (0.7, 0.7).
+  const Scan s = laser.Cast({3.0, 0.7, M_PI}, nullptr);
+  ASSERT_EQ(s.beams[0].kind, HitKind::kObject);
+  EXPECT_EQ(s.beams[0].index, 0);
+  EXPECT_EQ(s.beams[0].type_id, 2);
+  EXPECT_EQ(s.beams[0].cls, world::ObjectClass::kTable);
+  EXPECT_NEAR(s.beams[0].range, 3.0 - 0.7 - 0.15, 1e-12);
+  // Off-centre by d: range = dx - sqrt(r^2 - d^2).
+  const double d = 0.1;
+  const Scan s2 = laser.Cast({3.0, 0.7 + d, M_PI}, nullptr);
+  EXPECT_NEAR(s2.beams[0].range, 3.0 - 0.7 - std::sqrt(0.15 * 0.15 - d * d), 1e-12);
+  // A box wall at a known distance.
+  const Map w = Map::FromParts("w", {{-10, -10}, {10, 10}}, {world::Shape::Box(2, -1, 3, 1)},
+                               m.catalog(), {});
+  const SemanticLaser lw(w, o);
+  const Scan s3 = lw.Cast({0.5, 0.2, 0.0}, nullptr);
+  EXPECT_EQ(s3.beams[0].kind, HitKind::kWall);
+  EXPECT_NEAR(s3.beams[0].range, 1.5, 1e-12);
+}
+
+TEST(SemanticLaser, TopsAreInvisibleAndNoReturnIsInfinite) {
+  const Map m = OneTable({0, 0, 0});
+  LaserOptions o;
+  o.noise_sigma = 0.0;
+  o.beams = 1;
+  o.range_max = 8.0;
+  const SemanticLaser laser(m, o);
+  // Along y = 0 the beam crosses the round top (r = 1.4) between the legs: no return at all.
+  const Scan s = laser.Cast({3.0, 0.0, M_PI}, nullptr);
+  EXPECT_EQ(s.beams[0].kind, HitKind::kNone);
+  EXPECT_EQ(s.beams[0].range, HUGE_VAL);
+  EXPECT_EQ(s.beams[0].index, -1);
+  // Under the table the robot still sees the legs around it.
+  LaserOptions full;
+  full.noise_sigma = 0.0;
+  const SemanticLaser l360(m, full);
+  int legs_hit = 0;
+  for (const auto& b : l360.Cast({0, 0, 0}, nullptr).beams) legs_hit += b.kind == HitKind::kObject;
+  EXPECT_GT(legs_hit, 20);
+}
+
+TEST(SemanticLaser, RangeLimitsAndNoise) {
+  const Map m = OneTable({0, 0, 0});
+  LaserOptions o;
+  o.beams = 1;
+  o.noise_sigma = 0.0;
+  const SemanticLaser laser(m, o);
+  // Leg beyond range_max (3.5 m): no return.
+  EXPECT_EQ(laser.Cast({4.5, 0.7, M_PI}, nullptr).beams[0].range, HUGE_VAL);
+  // Closer than range_min (0.12 m): -Inf, still labelled.
+  const Beam near = laser.Cast({0.9, 0.7, M_PI}, nullptr).beams[0];
+  EXPECT_EQ(near.range, -HUGE_VAL);
+  EXPECT_EQ(near.kind, HitKind::kObject);
+  // Noise: seeded, zero-mean with the configured sigma.
+  o.noise_sigma = 0.01;
+  const SemanticLaser noisy(m, o);
+  std::mt19937_64 r1(5), r2(5);
+  double sum = 0, sum2 = 0;
+  const int n = 4000;
+  for (int i = 0; i < n; ++i) {
+    const double a = noisy.Cast({3.0, 0.7, M_PI}, &r1).beams[0].range;
+    const double b = noisy.Cast({3.0, 0.7, M_PI}, &r2).beams[0].range;
+    ASSERT_EQ(a, b);
+    sum += a - 2.15;
+    sum2 += (a - 2.15) * (a - 2.15);
+  }
+  EXPECT_NEAR(sum / n, 0.0, 0.001);
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.01, 0.001);
+}
+
+TEST(SemanticLaser, BeamAnglesFollowOptions) {
+  const Map m = OneTable({0, 0, 0});
+  LaserOptions o;
+  const SemanticLaser full(m, o);
+  const Scan s = full.Cast({5, 5, 0.3}, nullptr);
+  ASSERT_EQ(s.beams.size(), 360u);
+  EXPECT_DOUBLE_EQ(s.beams[0].angle, 0.0);
+  EXPECT_NEAR(s.beams[359].angle, 2 * M_PI * 359 / 360, 1e-12);
+  o.beams = 5;
+  o.fov = M_PI;
+  o.angle_min = -M_PI / 2;
+  const SemanticLaser half(m, o);
+  const Scan h = half.Cast({5, 5, 0}, nullptr);
+  EXPECT_NEAR(h.beams[4].angle, M_PI / 2, 1e-12);
+}
+
+TEST(SemanticLaser, OptionsAreValidated) {
+  const Map m = OneTable({0, 0, 0});
+  LaserOptions o;
+  o.range_min = 4.0;
+  EXPECT_THROW(SemanticLaser laser(m, o), ValidationError);
+  o = {};
+  o.beams = 0;
+  EXPECT_THROW(SemanticLaser laser(m, o), ValidationError);
+  o = {};
+  o.noise_sigma = NAN;
+  EXPECT_THROW(SemanticLaser laser(m, o), ValidationError);
+}
+
+}  // namespace
+}  // namespace imaginav::sensing

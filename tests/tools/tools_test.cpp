@@ -1,0 +1,140 @@
+// End-to-end checks of the command-line tools: outputs, and the bad-input contract (exit 2,
+// exactly one error line naming the file/field, nothing written).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/io.h"
+#include "test_util.h"
+
+namespace imaginav {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::SourcePath;
+using testing::TempDir;
+
+struct ToolRun {
+  int status;
+  std::string err;
+};
+
+ToolRun RunTool(const std::string& tool, const std::string& args, const TempDir& tmp) {
+  const std::string err_file = tmp.File("stderr.txt");
+  const std::string cmd = "cd " + std::string(IMAGINAV_SOURCE_DIR) + " && " +
+                          std::string(IMAGINAV_BIN_DIR) + "/imaginav-" + tool + " " + args +
+                          " > /dev/null 2> " + err_file;
+  const int raw = std::system(cmd.c_str());
+  ToolRun r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ReadFile(err_file)};
+  fs::remove(err_file);
+  return r;
+}
+
+int Lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+void ExpectBadInput(const std::string& tool, const std::string& args, const TempDir& tmp,
+                    const std::string& out, const std::vector<std::string>& fragments) {
+  const ToolRun r = RunTool(tool, args, tmp);
+  EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  for (const auto& f : fragments) EXPECT_NE(r.err.find(f), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out) && !fs::is_empty(out)) << "output written for: " << args;
+}
+
+TEST(ScanTool, WritesEveryFileForTheTableGroupPose) {
+  TempDir tmp;
+  const std::string out = tmp.File("out");
+  const ToolRun r = RunTool("scan", "--map maps/test/scenario6.yaml --pose 3.8,6.2,1.5708 --out " + out,
+                        tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<std::string> files = {"scan.csv", "scene.png", "run.yaml",  "gt60.pgm",
+                                    "gt60ext.pgm", "gt100.pgm", "gt100ext.pgm"};
+  for (const char* ch : {"unknown", "free", "wall", "chair", "table"})
+    for (const char* s : {"60", "100"}) files.push_back(std::string("input") + s + "_" + ch + ".pgm");
+  for (const auto& f : files) EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  const std::string csv = ReadFile(out + "/scan.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "beam,angle_rad,range_m,hit,class,type_id,object");
+  EXPECT_EQ(Lines(csv), 361);
+  EXPECT_NE(csv.find(",object,table,4,"), std::string::npos);  // the table4 group's legs
+  EXPECT_NE(csv.find(",object,chair,9,"), std::string::npos);  // the chair3 legs
+  // Same seed, same bytes.
+  const std::string out2 = tmp.File("out2");
+  ASSERT_EQ(RunTool("scan", "--map maps/test/scenario6.yaml --pose 3.8,6.2,1.5708 --out " + out2,
+                    tmp).status, 0);
+  EXPECT_EQ(ReadFile(out2 + "/scan.csv"), csv);
+  EXPECT_EQ(ReadFile(out2 + "/gt100ext.pgm"), ReadFile(out + "/gt100ext.pgm"));
+}
+
+TEST(ScanTool, OptionsFromYamlAndFlags) {
+  TempDir tmp;
+  const std::string cfg = tmp.Write("scan.yaml", "beams: 90\nnoise: 0.0\nseed: 3\n");
+  const std::string out = tmp.File("out");
+  const ToolRun r = RunTool("scan", "--config " + cfg +
+                                    " --beams 45 --map maps/test/scenario6.yaml"
+                                    " --pose 3.8,6.2,1.5708 --out " + out, tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(Lines(ReadFile(out + "/scan.csv")), 46);  // the flag wins over the file
+  const std::string meta = ReadFile(out + "/run.yaml");
+  EXPECT_NE(meta.find("beams: 45"), std::string::npos) << meta;
+  EXPECT_NE(meta.find("noise: 0"), std::string::npos) << meta;
+  EXPECT_NE(meta.find("revision:"), std::string::npos);
+}
+
+TEST(ScanTool, BadInput) {
+  TempDir tmp;
+  const std::string out = tmp.File("out");
+  const std::string pose = " --pose 3.8,6.2,1.5708 --out " + out;
+  ExpectBadInput("scan", "--map maps/test/nope.yaml" + pose, tmp, out, {"nope.yaml"});
+  const std::string bad = tmp.Write("bad.yaml", "name: x\nbounds: [0, 0\n");
+  ExpectBadInput("scan", "--map " + bad + pose, tmp, out, {"bad.yaml", "malformed YAML"});
+  const std::string unknown = tmp.Write(
+      "m/unknown.yaml", "catalog: " + SourcePath("maps/objects.yaml") +
+                            "\nbounds: [0, 0, 10, 10]\nobjects:\n  - {type: sofa, pose: [5, 5, 0]}\n");
+  ExpectBadInput("scan", "--map " + unknown + pose, tmp, out,
+                 {"unknown.yaml", "objects[0].type", "sofa"});
+  ExpectBadInput("scan", "--map maps/test/scenario6.yaml --pose 40,6.2,0 --out " + out, tmp, out,
+                 {"scenario6.yaml", "--pose", "outside the map"});
+  ExpectBadInput("scan", "--map maps/test/scenario6.yaml --pose 2.4,8.2,0 --out " + out, tmp, out,
+                 {"--pose", "overlaps a leg of object 0 (table4)"});
+  ExpectBadInput("scan", "--map maps/test/scenario6.yaml --pose 1,2 --out " + out, tmp, out,
+                 {"--pose", "x,y,theta"});
+  ExpectBadInput("scan", "--map maps/test/scenario6.yaml --range-max -1" + pose, tmp, out,
+                 {"range_max", "-1"});
+  ExpectBadInput("scan", "--map maps/test/scenario6.yaml --beams ten" + pose, tmp, out,
+                 {"--beams"});
+  const std::string file = tmp.Write("afile", "x");
+  ExpectBadInput("scan", "--map maps/test/scenario6.yaml --pose 3.8,6.2,0 --out " + file + "/sub",
+                 tmp, file + "/sub", {"afile/sub", "--out"});
+}
+
+TEST(RenderTool, WritesMapServerPairAndPng) {
+  TempDir tmp;
+  const std::string out = tmp.File("r");
+  const ToolRun r = RunTool("render", "--map maps/train/scenario4.yaml --out " + out, tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  MapServerInfo info;
+  const Grid8 occ = ReadMapServer(out + "/map.yaml", &info);
+  EXPECT_DOUBLE_EQ(info.resolution, 0.05);
+  EXPECT_DOUBLE_EQ(info.origin.x(), -6.0);
+  EXPECT_EQ(occ.width(), 666);
+  EXPECT_EQ(occ.height(), 521);
+  EXPECT_TRUE(fs::exists(out + "/map.png"));
+  ExpectBadInput("render", "--map maps/train/scenario4.yaml --resolution 0 --out " + tmp.File("r2"),
+                 tmp, tmp.File("r2"), {"--resolution", "0"});
+}
+
+TEST(Tools, HelpExitsZero) {
+  TempDir tmp;
+  EXPECT_EQ(RunTool("scan", "--help", tmp).status, 0);
+  EXPECT_EQ(RunTool("render", "--help", tmp).status, 0);
+}
+
+}  // namespace
+}  // namespace imaginav
