@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 #include "core/options.h"
 
 namespace imaginav::sensing {
@@ -39,6 +41,12 @@ std::string Beam::HitName() const {
 
 namespace {
 
+// floor() for values well inside the int range, without a libm call on baseline x86-64.
+inline int FloorInt(double v) {
+  const int i = static_cast<int>(v);
+  return i - (v < i);
+}
+
 // Smallest t > 0 where origin + t * dir meets the primitive; HUGE_VAL when it does not.
 template <typename P>
 inline double Intersect(const P& p, double ox, double oy, double dx, double dy) {
@@ -68,6 +76,11 @@ SemanticLaser::SemanticLaser(const Map& map, LaserOptions options, double cell_s
     : map_(&map), options_(options), cell_(cell_size), inv_cell_(1.0 / cell_size) {
   options_.Validate();
   RequirePositive("laser options", "cell_size", cell_size);
+  for (int i = 0; i < options_.beams; ++i) {
+    beam_angle_.push_back(options_.angle_min + i * options_.Increment());
+    beam_cos_.push_back(std::cos(beam_angle_.back()));
+    beam_sin_.push_back(std::sin(beam_angle_.back()));
+  }
   auto add_shape = [&](const Shape& s, int owner) {
     if (s.kind == Shape::Kind::kCircle) {
       Add({s.center.x(), s.center.y(), 0.0, 0.0, s.radius * s.radius, owner}, s.Bounds());
@@ -112,6 +125,22 @@ SemanticLaser::SemanticLaser(const Map& map, LaserOptions options, double cell_s
   for (size_t c = 0; c < bins.size(); ++c) start_[c + 1] = start_[c] + bins[c].size();
   items_.reserve(start_.back());
   for (const auto& b : bins) items_.insert(items_.end(), b.begin(), b.end());
+
+  // Chessboard distance (in cells) from every cell to the nearest non-empty one, capped: a ray
+  // in a cell with distance k skips the empty square of radius k - 1 around it.
+  cv::Mat empty(ny_, nx_, CV_8UC1);
+  for (int y = 0; y < ny_; ++y)
+    for (int x = 0; x < nx_; ++x) {
+      const size_t c = static_cast<size_t>(y) * nx_ + x;
+      empty.at<unsigned char>(y, x) = start_[c + 1] > start_[c] ? 0 : 255;
+    }
+  cv::Mat dist;
+  cv::distanceTransform(empty, dist, cv::DIST_C, 3, CV_32F);
+  skip_.resize(static_cast<size_t>(nx_) * ny_);
+  for (int y = 0; y < ny_; ++y)
+    for (int x = 0; x < nx_; ++x)
+      skip_[static_cast<size_t>(y) * nx_ + x] =
+          static_cast<std::uint8_t>(std::min(255.0f, dist.at<float>(y, x)));
 }
 
 void SemanticLaser::Add(const Prim& p, const Box2& bounds) {
@@ -146,51 +175,72 @@ RayHit SemanticLaser::RayBruteForce(const Point2& origin, const Point2& dir, dou
 
 RayHit SemanticLaser::Ray(const Point2& origin, const Point2& dir, double t_max) const {
   const double ox = origin.x(), oy = origin.y(), dx = dir.x(), dy = dir.y();
-  // Clip the ray to the grid box (slabs).
+  // Clip the ray to the grid box (slabs); the usual origin, inside the grid, needs no clipping.
   double t0 = 0.0, t1 = t_max;
-  const double lo[2] = {gx0_, gy0_};
-  const double hi[2] = {gx0_ + nx_ * cell_, gy0_ + ny_ * cell_};
-  const double o[2] = {ox, oy}, d[2] = {dx, dy};
-  for (int a = 0; a < 2; ++a) {
-    if (d[a] == 0.0) {
-      if (o[a] < lo[a] || o[a] > hi[a]) return {};
-      continue;
+  if (!(ox > gx0_ && oy > gy0_ && ox < gx0_ + nx_ * cell_ && oy < gy0_ + ny_ * cell_)) {
+    const double lo[2] = {gx0_, gy0_};
+    const double hi[2] = {gx0_ + nx_ * cell_, gy0_ + ny_ * cell_};
+    const double o[2] = {ox, oy}, d[2] = {dx, dy};
+    for (int a = 0; a < 2; ++a) {
+      if (d[a] == 0.0) {
+        if (o[a] < lo[a] || o[a] > hi[a]) return {};
+        continue;
+      }
+      double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
     }
-    double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
+    if (t0 > t1) return {};
   }
-  if (t0 > t1) return {};
-  const double px = ox + t0 * dx, py = oy + t0 * dy;
-  int ix = std::clamp(static_cast<int>(std::floor((px - gx0_) * inv_cell_)), 0, nx_ - 1);
-  int iy = std::clamp(static_cast<int>(std::floor((py - gy0_) * inv_cell_)), 0, ny_ - 1);
   const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
-  const double tdx = dx != 0.0 ? cell_ / std::abs(dx) : HUGE_VAL;
-  const double tdy = dy != 0.0 ? cell_ / std::abs(dy) : HUGE_VAL;
-  double tx = dx != 0.0 ? (gx0_ + (ix + (sx > 0)) * cell_ - ox) / dx : HUGE_VAL;
-  double ty = dy != 0.0 ? (gy0_ + (iy + (sy > 0)) * cell_ - oy) / dy : HUGE_VAL;
+  const double inv_dx = dx != 0.0 ? 1.0 / dx : 0.0, inv_dy = dy != 0.0 ? 1.0 / dy : 0.0;
+  // Ray parameter where the ray leaves the cell column/row range ending at index `i` (the far
+  // side in the direction of travel): x boundary gx0 + (i + (sx > 0)) * cell.
+  auto exit_x = [&](int i) {
+    return dx != 0.0 ? (gx0_ + (i + (sx > 0)) * cell_ - ox) * inv_dx : HUGE_VAL;
+  };
+  auto exit_y = [&](int i) {
+    return dy != 0.0 ? (gy0_ + (i + (sy > 0)) * cell_ - oy) * inv_dy : HUGE_VAL;
+  };
+  auto locate = [&](double t, int* ix, int* iy) {
+    *ix = std::clamp(FloorInt((ox + t * dx - gx0_) * inv_cell_), 0, nx_ - 1);
+    *iy = std::clamp(FloorInt((oy + t * dy - gy0_) * inv_cell_), 0, ny_ - 1);
+  };
+  int ix, iy;
+  locate(t0, &ix, &iy);
   double best = HUGE_VAL;
   int best_i = -1;
   for (;;) {
     const size_t c = static_cast<size_t>(iy) * nx_ + ix;
-    for (std::uint32_t k = start_[c], e = start_[c + 1]; k < e; ++k) {
-      const std::uint32_t i = items_[k];
+    const int k = skip_[c];
+    if (k >= 2) {
+      // Every cell within chessboard distance k - 1 is empty: leave that square at once.
+      const double t = std::min(exit_x(ix + sx * (k - 1)), exit_y(iy + sy * (k - 1))) + 1e-9;
+      if (t > t1) break;
+      const int px = FloorInt((ox + t * dx - gx0_) * inv_cell_);
+      const int py = FloorInt((oy + t * dy - gy0_) * inv_cell_);
+      if (px < 0 || px >= nx_ || py < 0 || py >= ny_) break;
+      ix = px;
+      iy = py;
+      continue;
+    }
+    for (std::uint32_t q = start_[c], e = start_[c + 1]; q < e; ++q) {
+      const std::uint32_t i = items_[q];
       const double t = Intersect(prims_[i], ox, oy, dx, dy);
       if (t < best || (t == best && static_cast<int>(i) < best_i)) {
         best = t;
         best_i = static_cast<int>(i);
       }
     }
+    const double tx = exit_x(ix), ty = exit_y(iy);
     const double exit = std::min(tx, ty);
     if (best <= exit || exit > t1) break;
     if (tx < ty) {
       ix += sx;
-      tx += tdx;
       if (ix < 0 || ix >= nx_) break;
     } else {
       iy += sy;
-      ty += tdy;
       if (iy < 0 || iy >= ny_) break;
     }
   }
@@ -204,15 +254,15 @@ Scan SemanticLaser::CastImpl(const Pose2& pose, std::mt19937_64* rng) const {
   scan.pose = pose;
   scan.options = options_;
   scan.beams.resize(options_.beams);
-  const double inc = options_.Increment();
   const Point2 origin = pose.position();
+  const double ct = std::cos(pose.theta), st = std::sin(pose.theta);
   std::normal_distribution<double> noise(0.0, options_.noise_sigma);
   const bool noisy = rng != nullptr && options_.noise_sigma > 0.0;
   for (int i = 0; i < options_.beams; ++i) {
     Beam& b = scan.beams[i];
-    b.angle = options_.angle_min + i * inc;
-    const double a = pose.theta + b.angle;
-    const Point2 dir(std::cos(a), std::sin(a));
+    b.angle = beam_angle_[i];
+    // Beam direction = heading rotation applied to the beam's unit vector in the robot frame.
+    const Point2 dir(ct * beam_cos_[i] - st * beam_sin_[i], st * beam_cos_[i] + ct * beam_sin_[i]);
     const RayHit h = kBrute ? RayBruteForce(origin, dir, options_.range_max)
                             : Ray(origin, dir, options_.range_max);
     b.kind = h.kind;

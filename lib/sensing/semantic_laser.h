@@ -8,7 +8,9 @@
 // traversal algorithm", 1987) and stops at the first cell whose exit lies beyond the nearest hit
 // found so far. Primitives are binned by their padded bounding boxes, so every hit inside a
 // visited cell is tested, and the walk gives the same nearest hit as testing every edge
-// (CastBruteForce, kept as the reference).
+// (CastBruteForce, kept as the reference). Empty space is skipped: each cell stores its chessboard
+// distance k to the nearest non-empty cell (OpenCV distance transform), and a ray in such a cell
+// jumps out of the empty (2k - 1)-cell square around it in one step.
 //
 // Beam i has angle angle_min + i * increment relative to the heading; increment = fov / beams
 // for a full circle (no duplicate beam at 2 pi), fov / (beams - 1) otherwise. A beam with no
@@ -69,7 +71,7 @@ struct RayHit {
 class SemanticLaser {
  public:
   // `cell_size` is the bin size of the acceleration grid [m].
-  explicit SemanticLaser(const world::Map& map, LaserOptions options = {}, double cell_size = 0.25);
+  explicit SemanticLaser(const world::Map& map, LaserOptions options = {}, double cell_size = 0.5);
 
   const LaserOptions& options() const { return options_; }
   const world::Map& map() const { return *map_; }
@@ -98,6 +100,7 @@ class SemanticLaser {
 
   const world::Map* map_;
   LaserOptions options_;
+  std::vector<double> beam_angle_, beam_cos_, beam_sin_;  // per beam, robot frame
   std::vector<Prim> prims_;
   std::vector<Box2> prim_bounds_;
   // Uniform grid in CSR form: cell c holds items_[start_[c] .. start_[c + 1]).
@@ -105,6 +108,7 @@ class SemanticLaser {
   int nx_ = 0, ny_ = 0;
   std::vector<std::uint32_t> start_;
   std::vector<std::uint32_t> items_;
+  std::vector<std::uint8_t> skip_;  // chessboard distance to the nearest non-empty cell
 };
 
 }  // namespace imaginav::sensing
