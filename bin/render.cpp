@@ -1,16 +1,18 @@
 // imaginav-render: a whole map as map_server PGM + YAML and as a coloured PNG.
+#include "world/render.h"
+
 #include "bin/common.h"
 #include "core/io.h"
 #include "core/options.h"
 #include "world/raster.h"
-#include "world/render.h"
 
 using namespace imaginav;
 
 int main(int argc, char** argv) {
-  CLI::App app("Writes map.pgm + map.yaml (map_server: walls and legs occupied) and map.png\n"
-               "(walls, legs, tops by class, paths).",
-               "imaginav-render");
+  CLI::App app(
+      "Writes map.pgm + map.yaml (map_server: walls and legs occupied) and map.png\n"
+      "(walls, legs, tops by class, paths).",
+      "imaginav-render");
   std::string map_path, out_dir;
   double resolution = 0.05, ppm = 40.0;
   app.add_option("--map", map_path, "map file (YAML)")->required();

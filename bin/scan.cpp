@@ -9,9 +9,10 @@
 using namespace imaginav;
 
 int main(int argc, char** argv) {
-  CLI::App app("Casts one semantic laser scan and writes scan.csv, the egocentric 60x60 and\n"
-               "100x100 inputs (one PGM per channel), the four ground truths and scene.png.",
-               "imaginav-scan");
+  CLI::App app(
+      "Casts one semantic laser scan and writes scan.csv, the egocentric 60x60 and\n"
+      "100x100 inputs (one PGM per channel), the four ground truths and scene.png.",
+      "imaginav-scan");
   std::string map_path, pose_text, out_dir;
   unsigned long long seed = 1;
   double robot_radius = 0.105;

@@ -39,9 +39,9 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-inline const char* kAllMaps[] = {
-    "maps/train/scenario1.yaml", "maps/train/scenario2.yaml", "maps/train/scenario3.yaml",
-    "maps/train/scenario4.yaml", "maps/train/scenario5.yaml", "maps/test/scenario6.yaml",
-    "maps/test/scenario7.yaml",  "maps/test/scenario8.yaml"};
+inline const char* kAllMaps[] = {"maps/train/scenario1.yaml", "maps/train/scenario2.yaml",
+                                 "maps/train/scenario3.yaml", "maps/train/scenario4.yaml",
+                                 "maps/train/scenario5.yaml", "maps/test/scenario6.yaml",
+                                 "maps/test/scenario7.yaml",  "maps/test/scenario8.yaml"};
 
 }  // namespace imaginav::testing

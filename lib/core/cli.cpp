@@ -46,7 +46,8 @@ class YamlConfig : public CLI::Config {
           item.inputs.push_back(e.Scalar());
         }
       } else {
-        throw CLI::ConfigError("--config file: option '" + item.name + "' must be a scalar or list");
+        throw CLI::ConfigError("--config file: option '" + item.name +
+                               "' must be a scalar or list");
       }
       items.push_back(std::move(item));
     }

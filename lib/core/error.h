@@ -46,7 +46,7 @@ std::string FormatValue(double v);
 }  // namespace imaginav
 
 // Invariant check that stays on in release builds: a failure is a bug, not bad input.
-#define IMAGINAV_CHECK(cond, msg)                                       \
-  do {                                                                  \
+#define IMAGINAV_CHECK(cond, msg)                                         \
+  do {                                                                    \
     if (!(cond)) ::imaginav::CheckFailed(#cond, __FILE__, __LINE__, msg); \
   } while (0)

@@ -43,9 +43,7 @@ struct Box2 {
     min = min.cwiseMin(p);
     max = max.cwiseMax(p);
   }
-  static Box2 Empty() {
-    return {Point2::Constant(HUGE_VAL), Point2::Constant(-HUGE_VAL)};
-  }
+  static Box2 Empty() { return {Point2::Constant(HUGE_VAL), Point2::Constant(-HUGE_VAL)}; }
 };
 
 }  // namespace imaginav

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cerrno>
 #include <cmath>
@@ -9,11 +10,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <sstream>
-
-#include <opencv2/imgcodecs.hpp>
-#include <yaml-cpp/yaml.h>
 
 namespace imaginav {
 namespace fs = std::filesystem;

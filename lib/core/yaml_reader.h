@@ -2,10 +2,10 @@
 // file, the path of the entry (e.g. "objects[3].pose") with its line, and the offending value.
 #pragma once
 
+#include <yaml-cpp/yaml.h>
+
 #include <string>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
 

@@ -65,9 +65,9 @@ Grid8 ObservationGrid(const Scan& scan, int size) {
     const Point2 hit = scan.pose.position() + b.range * Point2(std::cos(a), std::sin(a));
     const Eigen::Vector2i c = g.WorldToCell(hit);
     if (!g.InBounds(c.x(), c.y())) continue;
-    const Label l = b.kind == HitKind::kWall                ? kWall
+    const Label l = b.kind == HitKind::kWall              ? kWall
                     : b.cls == world::ObjectClass::kChair ? kChair
-                                                            : kTable;
+                                                          : kTable;
     unsigned char& cell = g.at(c.x(), c.y());
     if (cell < kWall || l > cell) cell = l;
   }

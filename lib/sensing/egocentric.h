@@ -38,7 +38,7 @@ constexpr const char* kChannelNames[kNumChannels] = {"unknown", "free", "wall", 
 constexpr double kEgoResolution = 0.05;  // [m]
 constexpr int kObservedSize = 60;        // the laser-observed window [cells]
 constexpr int kLargeSize = 100;
-constexpr int kExtendPixels = 5;         // extended ground truth dilation [cells]
+constexpr int kExtendPixels = 5;  // extended ground truth dilation [cells]
 
 // Origin of the N x N window around `robot` (see the geometry note above).
 Point2 WindowOrigin(const Point2& robot, int size, double resolution = kEgoResolution);

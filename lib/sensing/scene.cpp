@@ -29,9 +29,9 @@ cv::Mat RenderScene(const world::Map& map, const Scan& scan, double half_size,
     if (!b.valid() || b.kind == HitKind::kNone) continue;
     const double a = scan.pose.theta + b.angle;
     const cv::Point2d p = view.ToPixel(c + b.range * Point2(std::cos(a), std::sin(a)));
-    const cv::Scalar col = b.kind == HitKind::kWall                ? world::kWallHitColor
+    const cv::Scalar col = b.kind == HitKind::kWall              ? world::kWallHitColor
                            : b.cls == world::ObjectClass::kChair ? world::kChairHitColor
-                                                                   : world::kTableHitColor;
+                                                                 : world::kTableHitColor;
     cv::circle(img, p, 3, col, -1, cv::LINE_AA);
   }
   // The observed 60 x 60 window and the robot.

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <opencv2/imgproc.hpp>
 
 #include "core/options.h"
@@ -32,9 +31,12 @@ void LaserOptions::Validate() const {
 
 std::string Beam::HitName() const {
   switch (kind) {
-    case HitKind::kNone: return "none";
-    case HitKind::kWall: return "wall";
-    case HitKind::kObject: return world::ClassName(cls);
+    case HitKind::kNone:
+      return "none";
+    case HitKind::kWall:
+      return "wall";
+    case HitKind::kObject:
+      return world::ClassName(cls);
   }
   return "none";
 }
@@ -115,9 +117,11 @@ SemanticLaser::SemanticLaser(const Map& map, LaserOptions options, double cell_s
   for (size_t i = 0; i < prims_.size(); ++i) {
     const Box2& b = prim_bounds_[i];
     const int x0 = std::max(0, static_cast<int>(std::floor((b.min.x() - pad - gx0_) * inv_cell_)));
-    const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((b.max.x() + pad - gx0_) * inv_cell_)));
+    const int x1 =
+        std::min(nx_ - 1, static_cast<int>(std::floor((b.max.x() + pad - gx0_) * inv_cell_)));
     const int y0 = std::max(0, static_cast<int>(std::floor((b.min.y() - pad - gy0_) * inv_cell_)));
-    const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((b.max.y() + pad - gy0_) * inv_cell_)));
+    const int y1 =
+        std::min(ny_ - 1, static_cast<int>(std::floor((b.max.y() + pad - gy0_) * inv_cell_)));
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) bins[static_cast<size_t>(y) * nx_ + x].push_back(i);
   }
@@ -248,13 +252,12 @@ RayHit SemanticLaser::Ray(const Point2& origin, const Point2& dir, double t_max)
   return MakeHit(best, best_i);
 }
 
-template <bool kBrute>
-Scan SemanticLaser::CastImpl(const Pose2& pose, std::mt19937_64* rng) const {
+template <typename HitFn>
+Scan SemanticLaser::CastImpl(const Pose2& pose, std::mt19937_64* rng, const HitFn& hit_fn) const {
   Scan scan;
   scan.pose = pose;
   scan.options = options_;
   scan.beams.resize(options_.beams);
-  const Point2 origin = pose.position();
   const double ct = std::cos(pose.theta), st = std::sin(pose.theta);
   std::normal_distribution<double> noise(0.0, options_.noise_sigma);
   const bool noisy = rng != nullptr && options_.noise_sigma > 0.0;
@@ -263,8 +266,7 @@ Scan SemanticLaser::CastImpl(const Pose2& pose, std::mt19937_64* rng) const {
     b.angle = beam_angle_[i];
     // Beam direction = heading rotation applied to the beam's unit vector in the robot frame.
     const Point2 dir(ct * beam_cos_[i] - st * beam_sin_[i], st * beam_cos_[i] + ct * beam_sin_[i]);
-    const RayHit h = kBrute ? RayBruteForce(origin, dir, options_.range_max)
-                            : Ray(origin, dir, options_.range_max);
+    const RayHit h = hit_fn(i, dir);
     b.kind = h.kind;
     b.index = h.index;
     if (h.kind == HitKind::kNone) {
@@ -287,11 +289,143 @@ Scan SemanticLaser::CastImpl(const Pose2& pose, std::mt19937_64* rng) const {
   return scan;
 }
 
+namespace {
+
+// Per-thread scratch of the bucketed scan, reused across scans.
+struct BucketScratch {
+  std::vector<std::uint32_t> gathered;
+  std::vector<std::uint8_t> seen;
+  std::vector<std::int32_t> span_lo, span_hi;  // beam index range per gathered primitive
+  std::vector<std::uint32_t> start, items, pos;
+};
+
+}  // namespace
+
 Scan SemanticLaser::Cast(const Pose2& pose, std::mt19937_64* rng) const {
-  return CastImpl<false>(pose, rng);
+  const Point2 o = pose.position();
+  const bool full_circle = options_.fov >= 2.0 * M_PI - 1e-12 && options_.beams > 1;
+  if (!full_circle) {
+    return CastImpl(pose, rng,
+                    [&](int, const Point2& dir) { return Ray(o, dir, options_.range_max); });
+  }
+  // Bucketed scan: gather the primitives binned near the robot, keep those within range_max,
+  // and list each under every beam its angular extent (padded by one beam) can reach. A beam
+  // then tests only its own list, in primitive order, so results equal the brute force.
+  thread_local BucketScratch s;
+  const double R = options_.range_max;
+  const int beams = options_.beams;
+  const double inc = options_.Increment();
+  s.gathered.clear();
+  s.seen.assign(prims_.size(), 0);
+  const int x0 = std::max(0, FloorInt((o.x() - R - gx0_) * inv_cell_));
+  const int x1 = std::min(nx_ - 1, FloorInt((o.x() + R - gx0_) * inv_cell_));
+  const int y0 = std::max(0, FloorInt((o.y() - R - gy0_) * inv_cell_));
+  const int y1 = std::min(ny_ - 1, FloorInt((o.y() + R - gy0_) * inv_cell_));
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      const size_t c = static_cast<size_t>(y) * nx_ + x;
+      for (std::uint32_t q = start_[c]; q < start_[c + 1]; ++q) {
+        const std::uint32_t i = items_[q];
+        if (!s.seen[i]) {
+          s.seen[i] = 1;
+          s.gathered.push_back(i);
+        }
+      }
+    }
+  std::sort(s.gathered.begin(), s.gathered.end());
+  s.span_lo.clear();
+  s.span_hi.clear();
+  const double base = pose.theta + options_.angle_min;
+  size_t kept = 0;
+  for (const std::uint32_t i : s.gathered) {
+    const Prim& p = prims_[i];
+    double lo, width;
+    if (p.r2 >= 0.0) {
+      const double cx = p.ax - o.x(), cy = p.ay - o.y();
+      const double d = std::sqrt(cx * cx + cy * cy), r = std::sqrt(p.r2);
+      if (d - r > R) continue;
+      if (d <= r) {
+        lo = 0.0;
+        width = 2.0 * M_PI;
+      } else {
+        const double half = std::asin(r / d);
+        lo = std::atan2(cy, cx) - half;
+        width = 2.0 * half;
+      }
+    } else {
+      const double ax = p.ax - o.x(), ay = p.ay - o.y();
+      const double len2 = p.ex * p.ex + p.ey * p.ey;
+      const double u = std::clamp(-(ax * p.ex + ay * p.ey) / len2, 0.0, 1.0);
+      const double qx = ax + u * p.ex, qy = ay + u * p.ey;
+      if (qx * qx + qy * qy > R * R) continue;
+      const double fa = std::atan2(ay, ax), fb = std::atan2(ay + p.ey, ax + p.ex);
+      double diff = fb - fa;  // the shorter arc from a to b, in [-pi, pi]
+      if (diff > M_PI) diff -= 2.0 * M_PI;
+      if (diff < -M_PI) diff += 2.0 * M_PI;
+      if (std::abs(std::abs(diff) - M_PI) < 1e-9) {
+        lo = 0.0;
+        width = 2.0 * M_PI;  // origin on the segment's line between its ends
+      } else {
+        lo = diff >= 0.0 ? fa : fb;
+        width = std::abs(diff);
+      }
+    }
+    s.gathered[kept++] = i;
+    if (width >= 2.0 * M_PI - 2.0 * inc) {
+      s.span_lo.push_back(0);
+      s.span_hi.push_back(beams - 1);
+      continue;
+    }
+    double rel = std::fmod(lo - base, 2.0 * M_PI);
+    if (rel < 0.0) rel += 2.0 * M_PI;
+    const int i0 = FloorInt(rel / inc) - 1;
+    const int i1 = FloorInt((rel + width) / inc) + 2;
+    s.span_lo.push_back(i0);
+    s.span_hi.push_back(i1);
+  }
+  s.gathered.resize(kept);
+  // Beam lists in CSR form; spans may wrap around the circle (indices taken modulo beams).
+  s.start.assign(beams + 1, 0);
+  auto for_each_beam = [&](size_t k, auto&& fn) {
+    const int lo = s.span_lo[k], hi = s.span_hi[k];
+    if (hi - lo + 1 >= beams) {
+      for (int b = 0; b < beams; ++b) fn(b);
+      return;
+    }
+    int b = lo < 0 ? lo + beams : (lo >= beams ? lo - beams : lo);
+    for (int n = hi - lo + 1; n > 0; --n) {
+      fn(b);
+      if (++b == beams) b = 0;
+    }
+  };
+  for (size_t k = 0; k < kept; ++k) for_each_beam(k, [&](int b) { ++s.start[b + 1]; });
+  for (int b = 0; b < beams; ++b) s.start[b + 1] += s.start[b];
+  s.items.resize(s.start[beams]);
+  s.pos.assign(s.start.begin(), s.start.end() - 1);
+  for (size_t k = 0; k < kept; ++k) {
+    const std::uint32_t prim = s.gathered[k];
+    for_each_beam(k, [&](int b) { s.items[s.pos[b]++] = prim; });
+  }
+  return CastImpl(pose, rng, [&](int b, const Point2& dir) {
+    double best = HUGE_VAL;
+    int best_i = -1;
+    for (std::uint32_t q = s.start[b]; q < s.start[b + 1]; ++q) {
+      const std::uint32_t i = s.items[q];
+      const double t = Intersect(prims_[i], o.x(), o.y(), dir.x(), dir.y());
+      if (t < best) {  // lists are in primitive order: the first of equal t wins, as in brute force
+        best = t;
+        best_i = static_cast<int>(i);
+      }
+    }
+    if (best > R) best_i = -1;
+    return MakeHit(best, best_i);
+  });
 }
+
 Scan SemanticLaser::CastBruteForce(const Pose2& pose, std::mt19937_64* rng) const {
-  return CastImpl<true>(pose, rng);
+  const Point2 o = pose.position();
+  return CastImpl(
+      pose, rng, [&](int, const Point2& dir) { return RayBruteForce(o, dir, options_.range_max); });
 }
 
 }  // namespace imaginav::sensing

@@ -3,14 +3,18 @@
 // are visible; tops (table tops, chair seats and backs) are not, as for a laser mounted 0.2 m high.
 //
 // Intersections are exact: rays against polygon edges (segment parameter test) and against
-// circles (quadratic), no marching. Acceleration: all visible edges and circles are binned into a
-// uniform grid; a ray walks the grid cells it crosses in order (Amanatides & Woo, "A fast voxel
-// traversal algorithm", 1987) and stops at the first cell whose exit lies beyond the nearest hit
-// found so far. Primitives are binned by their padded bounding boxes, so every hit inside a
-// visited cell is tested, and the walk gives the same nearest hit as testing every edge
-// (CastBruteForce, kept as the reference). Empty space is skipped: each cell stores its chessboard
-// distance k to the nearest non-empty cell (OpenCV distance transform), and a ray in such a cell
-// jumps out of the empty (2k - 1)-cell square around it in one step.
+// circles (quadratic), no marching. All visible edges and circles are binned into a uniform grid
+// by their padded bounding boxes. Two accelerated paths use it, both giving the same nearest hit
+// as testing every primitive (CastBruteForce, kept as the reference):
+//  - full-circle scans (the default) bucket by angle: the primitives binned within range_max of
+//    the robot are kept if their distance is within range_max, and each is listed under every
+//    beam its angular extent (padded by one beam) can reach; a beam tests only its list, in
+//    primitive order, so ties resolve as in the brute force;
+//  - single rays and partial fields of view walk the grid cells along the ray (Amanatides & Woo,
+//    "A fast voxel traversal algorithm", 1987) and stop at the first cell whose exit lies beyond
+//    the nearest hit found so far; each cell stores its chessboard distance k to the nearest
+//    non-empty cell (OpenCV distance transform), and a ray jumps out of the empty square of
+//    radius k - 1 around it in one step.
 //
 // Beam i has angle angle_min + i * increment relative to the heading; increment = fov / beams
 // for a full circle (no duplicate beam at 2 pi), fov / (beams - 1) otherwise. A beam with no
@@ -28,12 +32,12 @@
 namespace imaginav::sensing {
 
 struct LaserOptions {
-  int beams = 360;             // number of beams [1, 100000]
-  double angle_min = 0.0;      // angle of the first beam relative to the heading [rad], [-2pi, 2pi]
-  double fov = 2.0 * M_PI;     // angular range covered [rad], (0, 2pi]
-  double range_min = 0.12;     // shorter returns are reported as -Inf [m], [0, range_max)
-  double range_max = 3.5;      // longest return [m], (0, 1000]
-  double noise_sigma = 0.01;   // Gaussian range noise std. dev. [m], [0, 1]
+  int beams = 360;            // number of beams [1, 100000]
+  double angle_min = 0.0;     // angle of the first beam relative to the heading [rad], [-2pi, 2pi]
+  double fov = 2.0 * M_PI;    // angular range covered [rad], (0, 2pi]
+  double range_min = 0.12;    // shorter returns are reported as -Inf [m], [0, range_max)
+  double range_max = 3.5;     // longest return [m], (0, 1000]
+  double noise_sigma = 0.01;  // Gaussian range noise std. dev. [m], [0, 1]
 
   double Increment() const;
   void Validate() const;  // throws ValidationError naming the field
@@ -45,8 +49,8 @@ struct Beam {
   double angle = 0.0;  // relative to the robot heading [rad]
   double range = 0.0;  // [m]; +Inf: no return; -Inf: closer than range_min
   HitKind kind = HitKind::kNone;
-  int index = -1;      // wall index or object index; -1 for no return
-  int type_id = 0;     // object type id; 0 for walls and no return
+  int index = -1;   // wall index or object index; -1 for no return
+  int type_id = 0;  // object type id; 0 for walls and no return
   world::ObjectClass cls = world::ObjectClass::kTable;  // valid for kObject only
 
   bool valid() const { return std::isfinite(range); }
@@ -94,8 +98,8 @@ class SemanticLaser {
     int owner;      // object index >= 0, or -(wall index + 1)
   };
   void Add(const Prim& p, const Box2& bounds);
-  template <bool kBrute>
-  Scan CastImpl(const Pose2& pose, std::mt19937_64* rng) const;
+  template <typename HitFn>
+  Scan CastImpl(const Pose2& pose, std::mt19937_64* rng, const HitFn& hit_fn) const;
   RayHit MakeHit(double t, int prim) const;
 
   const world::Map* map_;

@@ -17,8 +17,9 @@ namespace {
 // Parses one shape entry {box: [...]} | {circle: [...]} | {polygon: [[x, y], ...]}.
 Shape ParseShape(const YamlReader& r, std::vector<std::string>* warnings) {
   if (!r.node().IsMap() || r.node().size() != 1)
-    r.Fail("expected one of {box: [xmin, ymin, xmax, ymax]}, {circle: [cx, cy, r]}, "
-           "{polygon: [[x, y], ...]}");
+    r.Fail(
+        "expected one of {box: [xmin, ymin, xmax, ymax]}, {circle: [cx, cy, r]}, "
+        "{polygon: [[x, y], ...]}");
   const std::string kind = r.node().begin()->first.as<std::string>();
   const YamlReader v = r[kind];
   if (kind == "box") {
@@ -226,8 +227,7 @@ Map Map::Load(const std::string& path) {
   m.catalog_ = Catalog::Load(cat_path, &m.warnings_);
 
   const auto b = root["bounds"].AsDoubles(4);
-  if (!(b[2] > b[0] && b[3] > b[1]))
-    root["bounds"].Fail("bounds need xmax > xmin and ymax > ymin");
+  if (!(b[2] > b[0] && b[3] > b[1])) root["bounds"].Fail("bounds need xmax > xmin and ymax > ymin");
   m.bounds_ = {{b[0], b[1]}, {b[2], b[3]}};
 
   if (root.Has("walls")) m.walls_ = ParseShapes(root["walls"], &m.warnings_);
@@ -262,8 +262,7 @@ Map Map::Load(const std::string& path) {
       if (goals.size() == 0) goals.Fail("a path needs at least one goal");
       for (size_t g = 0; g < goals.size(); ++g) p.goals.push_back(ParsePoint(goals[g]));
       auto check = [&](const Point2& pt, const YamlReader& where) {
-        if (!m.bounds_.Contains(pt))
-          where.FailValue(PointText(pt), "path point is outside bounds");
+        if (!m.bounds_.Contains(pt)) where.FailValue(PointText(pt), "path point is outside bounds");
         const std::string blocker = m.Blocker(pt);
         if (!blocker.empty()) where.FailValue(PointText(pt), "path point lies inside " + blocker);
       };

@@ -91,7 +91,8 @@ class Map {
 
   // Builds a map programmatically (tests, generated maps); validates like Load.
   static Map FromParts(std::string name, Box2 bounds, std::vector<Shape> walls,
-                       const Catalog& catalog, const std::vector<std::pair<std::string, Pose2>>& objects,
+                       const Catalog& catalog,
+                       const std::vector<std::pair<std::string, Pose2>>& objects,
                        std::vector<MapPath> paths = {});
 
  private:

@@ -60,8 +60,8 @@ cv::Mat RenderMap(const Map& map, const View& view, bool paths) {
     for (const auto& g : p.goals) {
       cv::line(img, Fixed(view.ToPixel(prev)), Fixed(view.ToPixel(g)), kPathColor, 1, cv::LINE_AA,
                kShift);
-      cv::circle(img, Fixed(view.ToPixel(g)), static_cast<int>(0.15 * ppm * kScale), kPathColor,
-                 -1, cv::LINE_AA, kShift);
+      cv::circle(img, Fixed(view.ToPixel(g)), static_cast<int>(0.15 * ppm * kScale), kPathColor, -1,
+                 cv::LINE_AA, kShift);
       prev = g;
     }
     const cv::Point2d s = view.ToPixel(p.start.position());

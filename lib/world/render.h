@@ -9,7 +9,7 @@
 namespace imaginav::world {
 
 struct View {
-  Box2 box;                     // map-frame region shown
+  Box2 box;  // map-frame region shown
   double pixels_per_meter = 40;
 
   int width() const;

@@ -16,9 +16,9 @@ namespace imaginav::world {
 struct Shape {
   enum class Kind { kCircle, kPolygon };
   Kind kind = Kind::kPolygon;
-  Point2 center{0.0, 0.0};        // circle centre [m]
-  double radius = 0.0;            // circle radius [m]
-  std::vector<Point2> vertices;   // polygon: simple, counter-clockwise, no repeated last vertex
+  Point2 center{0.0, 0.0};       // circle centre [m]
+  double radius = 0.0;           // circle radius [m]
+  std::vector<Point2> vertices;  // polygon: simple, counter-clockwise, no repeated last vertex
 
   static Shape Circle(const Point2& c, double r);
   static Shape Box(double xmin, double ymin, double xmax, double ymax);

@@ -41,29 +41,34 @@ const std::vector<Pose2>& Poses() {
   return poses;
 }
 
-template <bool kBrute>
+enum class Caster { kBucketed, kBruteForce, kGridWalk };
+
+template <Caster kCaster>
 void ScanBench(benchmark::State& state) {
   LaserOptions o;
-  if (getenv("NONOISE")) o.noise_sigma = 0;
-  double cell = getenv("CELL") ? atof(getenv("CELL")) : 0.5;
-  const SemanticLaser laser(Scenario4(), o, cell);
+  if (kCaster == Caster::kGridWalk) o.fov = 2.0 * M_PI - 1e-6;  // not a full circle: per-beam walk
+  const SemanticLaser laser(Scenario4(), o);
   const auto& poses = Poses();
   std::mt19937_64 rng(1);
-  size_t i = 0, hits = 0;
+  size_t i = 0;
   for (auto _ : state) {
-    const Scan s = kBrute ? laser.CastBruteForce(poses[i++ % poses.size()], &rng)
-                          : laser.Cast(poses[i++ % poses.size()], &rng);
-    hits += s.beams[0].kind != HitKind::kNone;
+    const Pose2& p = poses[i++ % poses.size()];
+    const Scan s =
+        kCaster == Caster::kBruteForce ? laser.CastBruteForce(p, &rng) : laser.Cast(p, &rng);
     benchmark::DoNotOptimize(s.beams.data());
   }
   state.SetItemsProcessed(state.iterations() * laser.options().beams);
   state.counters["primitives"] = static_cast<double>(laser.primitive_count());
 }
 
-void BM_SemanticScan(benchmark::State& state) { ScanBench<false>(state); }
-void BM_SemanticScanBruteForce(benchmark::State& state) { ScanBench<true>(state); }
+// The full-circle scan (angular buckets), the reference that tests every edge, and the grid walk
+// used for single rays and partial fields of view.
+void BM_SemanticScan(benchmark::State& state) { ScanBench<Caster::kBucketed>(state); }
+void BM_SemanticScanBruteForce(benchmark::State& state) { ScanBench<Caster::kBruteForce>(state); }
+void BM_SemanticScanGridWalk(benchmark::State& state) { ScanBench<Caster::kGridWalk>(state); }
 BENCHMARK(BM_SemanticScan);
 BENCHMARK(BM_SemanticScanBruteForce);
+BENCHMARK(BM_SemanticScanGridWalk);
 
 // Scan plus the 60x60 observation and the four ground-truth windows: one dataset sample.
 void BM_EgocentricSample(benchmark::State& state) {

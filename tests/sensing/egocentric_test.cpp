@@ -124,7 +124,8 @@ TEST(Observation, FreeAlongBeamsHitsLabelledUnknownBehind) {
   for (int iy = 0; iy < 100; ++iy)
     for (int ix = 0; ix < 100; ++ix) {
       const bool inner = ix >= 20 && ix < 80 && iy >= 20 && iy < 80;
-      ASSERT_EQ(big.at(ix, iy), inner ? obs.at(ix - 20, iy - 20) : static_cast<unsigned char>(kUnknown));
+      ASSERT_EQ(big.at(ix, iy),
+                inner ? obs.at(ix - 20, iy - 20) : static_cast<unsigned char>(kUnknown));
     }
   const Grid8 hits = ObjectHits(obs);
   int nh = 0;

@@ -62,6 +62,38 @@ TEST(SemanticLaser, AcceleratedEqualsBruteForceOn10000Poses) {
   EXPECT_GT(hits, 100000);  // the comparison exercised many returns
 }
 
+TEST(SemanticLaser, GridWalkEqualsBruteForceForSingleRaysAndPartialFov) {
+  std::mt19937_64 rng(9);
+  LaserOptions partial;
+  partial.fov = 1.5 * M_PI;
+  partial.angle_min = -0.75 * M_PI;
+  partial.beams = 271;
+  std::uniform_real_distribution<double> ua(-M_PI, M_PI), ur(0.5, 12.0);
+  for (const char* file : testing::kAllMaps) {
+    const Map m = Map::Load(testing::SourcePath(file));
+    const SemanticLaser laser(m, partial);
+    for (int i = 0; i < 100; ++i) {
+      const Pose2 p = RandomPoseNearObject(m, rng);
+      const Scan a = laser.Cast(p, nullptr), b = laser.CastBruteForce(p, nullptr);
+      for (size_t k = 0; k < a.beams.size(); ++k) {
+        ASSERT_EQ(a.beams[k].index, b.beams[k].index) << file << " " << i << " " << k;
+        ASSERT_EQ(a.beams[k].range, b.beams[k].range);
+      }
+      // Long single rays, also from outside the room.
+      for (int r = 0; r < 20; ++r) {
+        const double ang = ua(rng), tmax = ur(rng);
+        const Point2 d(std::cos(ang), std::sin(ang));
+        const Point2 o = r % 5 ? p.position() : Point2(-8.0, 3.0);
+        const RayHit x = laser.Ray(o, d, tmax), y = laser.RayBruteForce(o, d, tmax);
+        ASSERT_EQ(x.primitive, y.primitive);
+        if (x.primitive >= 0) {
+          ASSERT_EQ(x.t, y.t);
+        }
+      }
+    }
+  }
+}
+
 // One table2 (legs r = 0.15 at (+-0.7, +-0.7), round top r = 1.4) in an open room.
 Map OneTable(const Pose2& pose) {
   const world::Catalog cat = world::Catalog::Load(testing::SourcePath("maps/objects.yaml"));

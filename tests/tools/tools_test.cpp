@@ -51,13 +51,14 @@ void ExpectBadInput(const std::string& tool, const std::string& args, const Temp
 TEST(ScanTool, WritesEveryFileForTheTableGroupPose) {
   TempDir tmp;
   const std::string out = tmp.File("out");
-  const ToolRun r = RunTool("scan", "--map maps/test/scenario6.yaml --pose 3.8,6.2,1.5708 --out " + out,
-                        tmp);
+  const ToolRun r =
+      RunTool("scan", "--map maps/test/scenario6.yaml --pose 3.8,6.2,1.5708 --out " + out, tmp);
   ASSERT_EQ(r.status, 0) << r.err;
-  std::vector<std::string> files = {"scan.csv", "scene.png", "run.yaml",  "gt60.pgm",
+  std::vector<std::string> files = {"scan.csv",    "scene.png", "run.yaml",    "gt60.pgm",
                                     "gt60ext.pgm", "gt100.pgm", "gt100ext.pgm"};
   for (const char* ch : {"unknown", "free", "wall", "chair", "table"})
-    for (const char* s : {"60", "100"}) files.push_back(std::string("input") + s + "_" + ch + ".pgm");
+    for (const char* s : {"60", "100"})
+      files.push_back(std::string("input") + s + "_" + ch + ".pgm");
   for (const auto& f : files) EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
   const std::string csv = ReadFile(out + "/scan.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "beam,angle_rad,range_m,hit,class,type_id,object");
@@ -66,8 +67,10 @@ TEST(ScanTool, WritesEveryFileForTheTableGroupPose) {
   EXPECT_NE(csv.find(",object,chair,9,"), std::string::npos);  // the chair3 legs
   // Same seed, same bytes.
   const std::string out2 = tmp.File("out2");
-  ASSERT_EQ(RunTool("scan", "--map maps/test/scenario6.yaml --pose 3.8,6.2,1.5708 --out " + out2,
-                    tmp).status, 0);
+  ASSERT_EQ(
+      RunTool("scan", "--map maps/test/scenario6.yaml --pose 3.8,6.2,1.5708 --out " + out2, tmp)
+          .status,
+      0);
   EXPECT_EQ(ReadFile(out2 + "/scan.csv"), csv);
   EXPECT_EQ(ReadFile(out2 + "/gt100ext.pgm"), ReadFile(out + "/gt100ext.pgm"));
 }
@@ -76,9 +79,12 @@ TEST(ScanTool, OptionsFromYamlAndFlags) {
   TempDir tmp;
   const std::string cfg = tmp.Write("scan.yaml", "beams: 90\nnoise: 0.0\nseed: 3\n");
   const std::string out = tmp.File("out");
-  const ToolRun r = RunTool("scan", "--config " + cfg +
-                                    " --beams 45 --map maps/test/scenario6.yaml"
-                                    " --pose 3.8,6.2,1.5708 --out " + out, tmp);
+  const ToolRun r = RunTool("scan",
+                            "--config " + cfg +
+                                " --beams 45 --map maps/test/scenario6.yaml"
+                                " --pose 3.8,6.2,1.5708 --out " +
+                                out,
+                            tmp);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(Lines(ReadFile(out + "/scan.csv")), 46);  // the flag wins over the file
   const std::string meta = ReadFile(out + "/run.yaml");
@@ -94,9 +100,10 @@ TEST(ScanTool, BadInput) {
   ExpectBadInput("scan", "--map maps/test/nope.yaml" + pose, tmp, out, {"nope.yaml"});
   const std::string bad = tmp.Write("bad.yaml", "name: x\nbounds: [0, 0\n");
   ExpectBadInput("scan", "--map " + bad + pose, tmp, out, {"bad.yaml", "malformed YAML"});
-  const std::string unknown = tmp.Write(
-      "m/unknown.yaml", "catalog: " + SourcePath("maps/objects.yaml") +
-                            "\nbounds: [0, 0, 10, 10]\nobjects:\n  - {type: sofa, pose: [5, 5, 0]}\n");
+  const std::string unknown =
+      tmp.Write("m/unknown.yaml",
+                "catalog: " + SourcePath("maps/objects.yaml") +
+                    "\nbounds: [0, 0, 10, 10]\nobjects:\n  - {type: sofa, pose: [5, 5, 0]}\n");
   ExpectBadInput("scan", "--map " + unknown + pose, tmp, out,
                  {"unknown.yaml", "objects[0].type", "sofa"});
   ExpectBadInput("scan", "--map maps/test/scenario6.yaml --pose 40,6.2,0 --out " + out, tmp, out,

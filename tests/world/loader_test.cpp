@@ -18,11 +18,14 @@ struct Expected {
 };
 
 // Counts from shared/scenarios/SOURCES.md.
-const Expected kShipped[] = {
-    {"maps/train/scenario1.yaml", 26, 4, 22, 93, 4},  {"maps/train/scenario2.yaml", 44, 7, 37, 170, 4},
-    {"maps/train/scenario3.yaml", 35, 13, 22, 140, 4}, {"maps/train/scenario4.yaml", 47, 12, 35, 176, 3},
-    {"maps/train/scenario5.yaml", 31, 8, 23, 113, 3},  {"maps/test/scenario6.yaml", 31, 5, 26, 118, 7},
-    {"maps/test/scenario7.yaml", 21, 4, 17, 84, 7},    {"maps/test/scenario8.yaml", 14, 3, 11, 54, 7}};
+const Expected kShipped[] = {{"maps/train/scenario1.yaml", 26, 4, 22, 93, 4},
+                             {"maps/train/scenario2.yaml", 44, 7, 37, 170, 4},
+                             {"maps/train/scenario3.yaml", 35, 13, 22, 140, 4},
+                             {"maps/train/scenario4.yaml", 47, 12, 35, 176, 3},
+                             {"maps/train/scenario5.yaml", 31, 8, 23, 113, 3},
+                             {"maps/test/scenario6.yaml", 31, 5, 26, 118, 7},
+                             {"maps/test/scenario7.yaml", 21, 4, 17, 84, 7},
+                             {"maps/test/scenario8.yaml", 14, 3, 11, 54, 7}};
 
 TEST(Loader, EveryShippedMapLoadsWithItsObjectsAndPaths) {
   for (const auto& e : kShipped) {
@@ -81,9 +84,9 @@ class LoaderErrors : public ::testing::Test {
 
   std::string Write() {
     tmp_.Write("objects.yaml", catalog_);
-    return tmp_.Write("m/map.yaml", "name: t\nrole: test\ncatalog: ../objects.yaml\nbounds: " +
-                                         bounds_ + "\nwalls:\n" + walls_ + "objects:\n" +
-                                         objects_ + "paths:\n" + paths_);
+    return tmp_.Write("m/map.yaml",
+                      "name: t\nrole: test\ncatalog: ../objects.yaml\nbounds: " + bounds_ +
+                          "\nwalls:\n" + walls_ + "objects:\n" + objects_ + "paths:\n" + paths_);
   }
   // Loads and expects a ValidationError whose text holds every fragment.
   void ExpectError(const std::vector<std::string>& fragments) {

@@ -1,10 +1,11 @@
+#include "world/raster.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "test_util.h"
 #include "core/io.h"
-#include "world/raster.h"
+#include "test_util.h"
 
 namespace imaginav::world {
 namespace {
@@ -38,15 +39,12 @@ TEST(Raster, AreasOfBoxesAndCirclesWithinOneCellPerimeter) {
       s = Shape::Box(-w / 2, -h / 2, w / 2, h / 2).Transformed({pos(rng), pos(rng), ang(rng)});
     }
     RasteriseShape(s, g);
-    const double perimeter =
-        s.kind == Shape::Kind::kCircle
-            ? 2 * M_PI * s.radius
-            : [&] {
-                double p = 0;
-                for (size_t k = 0; k < s.vertices.size(); ++k)
-                  p += (s.vertices[(k + 1) % s.vertices.size()] - s.vertices[k]).norm();
-                return p;
-              }();
+    const double perimeter = s.kind == Shape::Kind::kCircle ? 2 * M_PI * s.radius : [&] {
+      double p = 0;
+      for (size_t k = 0; k < s.vertices.size(); ++k)
+        p += (s.vertices[(k + 1) % s.vertices.size()] - s.vertices[k]).norm();
+      return p;
+    }();
     EXPECT_NEAR(Count(g) * res * res, s.Area(), perimeter * res) << "shape " << i;
   }
 }
