@@ -25,6 +25,7 @@ find_package(CGAL REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(Torch REQUIRED)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -52,6 +53,12 @@ add_library(imaginav_sensing lib/sensing/semantic_laser.cpp lib/sensing/egocentr
                              lib/sensing/scene.cpp)
 target_link_libraries(imaginav_sensing PUBLIC imaginav_world opencv_imgproc)
 
+# libtorch is private to this module (network.cpp is its only torch translation unit).
+add_library(imaginav_imagination lib/imagination/dataset_format.cpp lib/imagination/dataset.cpp
+                                 lib/imagination/model_info.cpp lib/imagination/imaginer.cpp
+                                 lib/imagination/network.cpp)
+target_link_libraries(imaginav_imagination PUBLIC imaginav_sensing PRIVATE ${TORCH_LIBRARIES})
+
 # Tools: build/bin/imaginav-<stage>.
 function(imaginav_tool stage)
   add_executable(imaginav-${stage} bin/${stage}.cpp)
@@ -60,6 +67,8 @@ function(imaginav_tool stage)
 endfunction()
 imaginav_tool(scan imaginav_sensing)
 imaginav_tool(render imaginav_world)
+imaginav_tool(dataset imaginav_imagination)
+imaginav_tool(train imaginav_imagination)
 
 # Tests: one GoogleTest binary per module, discovered by ctest.
 enable_testing()

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/cli.h"
+#include "core/options.h"
 #include "sensing/semantic_laser.h"
 #include "world/map.h"
 

@@ -1,0 +1,76 @@
+// imaginav-dataset: samples poses near objects, casts noisy semantic scans, and writes the
+// egocentric inputs with their four ground truths to one binary dataset file.
+#include <filesystem>
+
+#include "bin/common.h"
+#include "core/io.h"
+#include "imagination/dataset.h"
+
+using namespace imaginav;
+
+int main(int argc, char** argv) {
+  CLI::App app("Generates a dataset file (DIR/dataset.bin) of semantic-scan inputs and ground\n"
+               "truths from poses sampled near the objects of the given maps.",
+               "imaginav-dataset");
+  std::vector<std::string> map_paths;
+  std::string out_dir;
+  int dump = 0;
+  imagination::DatasetOptions o;
+  app.add_option("--maps", map_paths, "map files (YAML)")->required();
+  app.add_option("--out", out_dir, "output folder")->required();
+  app.add_option("--samples", o.samples, "number of samples");
+  app.add_option("--seed", o.seed, "seed");
+  app.add_option("--jobs", o.jobs, "worker threads");
+  app.add_option("--max-object-distance", o.max_object_distance,
+                 "distance of a pose to its object's footprint [m]");
+  app.add_option("--robot-radius", o.robot_radius, "clearance to legs, walls and tops [m]");
+  app.add_option("--dump-pgm", dump, "write the first K samples as PGM for inspection");
+  tools::AddLaserFlags(app, o.laser);
+
+  return RunTool(app, argc, argv, [&] {
+    o.Validate();
+    RequireIntRange("command line", "--dump-pgm", dump, 0, 10000);
+    CheckOutputDir(out_dir);
+    std::vector<world::Map> maps;
+    for (const auto& p : map_paths) maps.push_back(tools::LoadMap(p));
+    std::vector<const world::Map*> ptrs;
+    imagination::DatasetHeader header;
+    header.seed = o.seed;
+    for (const auto& m : maps) {
+      ptrs.push_back(&m);
+      header.maps.push_back(m.name());
+    }
+    Progress progress("imaginav-dataset", o.samples);
+    const auto samples = imagination::GenerateDataset(
+        ptrs, o, [&](long long done) { progress.Update(done); });
+    progress.Finish();
+    header.sample_count = static_cast<std::uint32_t>(samples.size());
+
+    OutputSet out(out_dir);
+    for (int i = 0; i < std::min<int>(dump, samples.size()); ++i) {
+      const auto& s = samples[i];
+      const Point2 robot(s.x, s.y);
+      auto grid = [&](const std::vector<std::uint8_t>& cells, int size) {
+        Grid8 g(size, size, 0.05, Point2(0, 0));
+        g.data() = cells;
+        return g;
+      };
+      char stem[32];
+      std::snprintf(stem, sizeof stem, "sample%05d_", i);
+      Grid8 labels = grid(s.labels, imagination::kIn);
+      for (auto& v : labels.data()) v = static_cast<unsigned char>(v * 60);  // labels 0..4 -> 0..240
+      out.Add(std::string(stem) + "input60.pgm", EncodePgm(labels));
+      out.Add(std::string(stem) + "gt60.pgm", EncodePgm(grid(s.gt60, 60), true));
+      out.Add(std::string(stem) + "gt60ext.pgm", EncodePgm(grid(s.gt60ext, 60), true));
+      out.Add(std::string(stem) + "gt100.pgm", EncodePgm(grid(s.gt100, 100), true));
+      out.Add(std::string(stem) + "gt100ext.pgm", EncodePgm(grid(s.gt100ext, 100), true));
+    }
+    out.Add("run.yaml", RunMetadataYaml(app));
+    out.Commit();
+    // The dataset itself is written atomically on its own (it is large).
+    imagination::WriteDataset((std::filesystem::path(out_dir) / "dataset.bin").string(), header,
+                              samples);
+    std::fprintf(stderr, "imaginav-dataset: wrote %s/dataset.bin (%zu samples)\n", out_dir.c_str(),
+                 samples.size());
+  });
+}

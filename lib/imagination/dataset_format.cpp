@@ -1,0 +1,184 @@
+#include "imagination/dataset_format.h"
+
+#include <cstring>
+
+#include "core/error.h"
+#include "core/io.h"
+
+namespace imaginav::imagination {
+namespace {
+
+constexpr size_t kPacked60 = kIn * kIn / 8;
+constexpr size_t kPacked100 = kBig * kBig / 8;
+static_assert(kIn * kIn % 8 == 0 && kBig * kBig % 8 == 0, "bit packing needs whole bytes");
+
+std::uint64_t Fnv1a(const char* p, size_t n, std::uint64_t h = 1469598103934665603ULL) {
+  for (size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(p[i]);
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+template <typename T>
+void Put(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+void PutPacked(std::string& out, const std::vector<std::uint8_t>& cells, size_t n) {
+  IMAGINAV_CHECK(cells.size() == n, "ground truth has the wrong size");
+  std::string bytes(n / 8, '\0');
+  for (size_t i = 0; i < n; ++i)
+    if (cells[i]) bytes[i / 8] = static_cast<char>(bytes[i / 8] | (1 << (i % 8)));
+  out += bytes;
+}
+
+std::vector<std::uint8_t> Unpack(const char* p, size_t n) {
+  std::vector<std::uint8_t> out(n);
+  for (size_t i = 0; i < n; ++i) out[i] = (static_cast<unsigned char>(p[i / 8]) >> (i % 8)) & 1;
+  return out;
+}
+
+constexpr size_t kFixedHeader = 8 + 4 * 5 + 8 * 3;
+
+}  // namespace
+
+size_t DatasetRecordBytes() {
+  return sizeof(std::int32_t) + 3 * sizeof(double) + kIn * kIn + 2 * kPacked60 + 2 * kPacked100;
+}
+
+std::vector<std::uint8_t> DatasetSample::Input100() const {
+  std::vector<std::uint8_t> out(kBig * kBig, 0);
+  const int off = (kBig - kIn) / 2;
+  for (int iy = 0; iy < kIn; ++iy)
+    for (int ix = 0; ix < kIn; ++ix) out[(iy + off) * kBig + ix + off] = labels[iy * kIn + ix];
+  return out;
+}
+
+const std::vector<std::uint8_t>& DatasetSample::Truth(int size, bool extended) const {
+  IMAGINAV_CHECK(size == kIn || size == kBig, "window size must be 60 or 100");
+  if (size == kIn) return extended ? gt60ext : gt60;
+  return extended ? gt100ext : gt100;
+}
+
+void WriteDataset(const std::string& path, const DatasetHeader& header,
+                  const std::vector<DatasetSample>& samples) {
+  std::string records;
+  records.reserve(samples.size() * DatasetRecordBytes());
+  for (const auto& s : samples) {
+    Put(records, s.map);
+    Put(records, s.x);
+    Put(records, s.y);
+    Put(records, s.theta);
+    IMAGINAV_CHECK(s.labels.size() == kIn * kIn, "labels have the wrong size");
+    records.append(reinterpret_cast<const char*>(s.labels.data()), s.labels.size());
+    PutPacked(records, s.gt60, kIn * kIn);
+    PutPacked(records, s.gt60ext, kIn * kIn);
+    PutPacked(records, s.gt100, kBig * kBig);
+    PutPacked(records, s.gt100ext, kBig * kBig);
+  }
+  std::string out(kDatasetMagic, 8);
+  Put(out, kDatasetVersion);
+  Put(out, static_cast<std::uint32_t>(kIn));
+  Put(out, static_cast<std::uint32_t>(kBig));
+  Put(out, static_cast<std::uint32_t>(samples.size()));
+  Put(out, static_cast<std::uint32_t>(header.maps.size()));
+  Put(out, header.seed);
+  Put(out, static_cast<std::uint64_t>(DatasetRecordBytes()));
+  Put(out, Fnv1a(records.data(), records.size()));
+  for (const auto& m : header.maps) {
+    Put(out, static_cast<std::uint32_t>(m.size()));
+    out += m;
+  }
+  const std::uint64_t first = out.size() + samples.size() * sizeof(std::uint64_t);
+  for (size_t i = 0; i < samples.size(); ++i)
+    Put(out, static_cast<std::uint64_t>(first + i * DatasetRecordBytes()));
+  out += records;
+  WriteFileAtomic(path, out);
+}
+
+DatasetReader::DatasetReader(const std::string& path) : path_(path), data_(ReadFile(path)) {
+  size_t pos = 0;
+  auto need = [&](size_t n, const char* what) {
+    if (data_.size() - pos < n || pos > data_.size())
+      throw ParseError(path_, what, "", "file is truncated (" + std::to_string(data_.size()) +
+                                            " bytes)");
+  };
+  auto get32 = [&](const char* what) {
+    need(4, what);
+    std::uint32_t v;
+    std::memcpy(&v, data_.data() + pos, 4);
+    pos += 4;
+    return v;
+  };
+  auto get64 = [&](const char* what) {
+    need(8, what);
+    std::uint64_t v;
+    std::memcpy(&v, data_.data() + pos, 8);
+    pos += 8;
+    return v;
+  };
+  if (data_.size() < 8 || std::memcmp(data_.data(), kDatasetMagic, 8) != 0)
+    throw ParseError(path_, "magic", "", "not an imaginav dataset (wrong magic)");
+  pos = 8;
+  header_.version = get32("version");
+  if (header_.version != kDatasetVersion)
+    throw ParseError(path_, "version", std::to_string(header_.version),
+                     "unsupported dataset version (expected " + std::to_string(kDatasetVersion) +
+                         ")");
+  const std::uint32_t in = get32("input_size"), big = get32("large_size");
+  if (in != kIn || big != kBig)
+    throw ParseError(path_, "input_size", std::to_string(in) + "/" + std::to_string(big),
+                     "expected window sizes 60/100");
+  header_.sample_count = get32("sample_count");
+  const std::uint32_t maps = get32("map_count");
+  header_.seed = get64("seed");
+  const std::uint64_t record = get64("record_bytes");
+  const std::uint64_t checksum = get64("checksum");
+  if (record != DatasetRecordBytes())
+    throw ParseError(path_, "record_bytes", std::to_string(record), "unexpected record size");
+  if (header_.sample_count == 0) throw ParseError(path_, "sample_count", "0", "empty dataset");
+  if (maps > 100000) throw ParseError(path_, "map_count", std::to_string(maps), "implausible");
+  for (std::uint32_t m = 0; m < maps; ++m) {
+    const std::uint32_t len = get32("map names");
+    need(len, "map names");
+    header_.maps.emplace_back(data_.data() + pos, len);
+    pos += len;
+  }
+  need(static_cast<size_t>(header_.sample_count) * 8, "index");
+  offsets_.resize(header_.sample_count);
+  for (auto& o : offsets_) o = get64("index");
+  const std::uint64_t expected_end = pos + static_cast<std::uint64_t>(header_.sample_count) * record;
+  if (data_.size() < expected_end)
+    throw ParseError(path_, "records", "", "file is truncated (" + std::to_string(data_.size()) +
+                                               " of " + std::to_string(expected_end) + " bytes)");
+  if (data_.size() > expected_end) throw ParseError(path_, "records", "", "trailing bytes");
+  for (size_t i = 0; i < offsets_.size(); ++i)
+    if (offsets_[i] != pos + i * record)
+      throw ParseError(path_, "index", std::to_string(i), "index entry points outside the records");
+  if (Fnv1a(data_.data() + pos, expected_end - pos) != checksum)
+    throw ParseError(path_, "checksum", "", "records are corrupted (checksum mismatch)");
+}
+
+DatasetSample DatasetReader::Get(size_t i) const {
+  IMAGINAV_CHECK(i < offsets_.size(), "sample index out of range");
+  const char* p = data_.data() + offsets_[i];
+  DatasetSample s;
+  std::memcpy(&s.map, p, 4);
+  std::memcpy(&s.x, p + 4, 8);
+  std::memcpy(&s.y, p + 12, 8);
+  std::memcpy(&s.theta, p + 20, 8);
+  p += 28;
+  s.labels.assign(p, p + kIn * kIn);
+  p += kIn * kIn;
+  s.gt60 = Unpack(p, kIn * kIn);
+  p += kPacked60;
+  s.gt60ext = Unpack(p, kIn * kIn);
+  p += kPacked60;
+  s.gt100 = Unpack(p, kBig * kBig);
+  p += kPacked100;
+  s.gt100ext = Unpack(p, kBig * kBig);
+  return s;
+}
+
+}  // namespace imaginav::imagination

@@ -1,0 +1,76 @@
+// The imaginav dataset file: one compact binary file per dataset, readable with the standard
+// library alone (no OpenCV, no CGAL), so that training runs wherever libtorch runs.
+//
+// Layout (little-endian):
+//   header   char magic[8] = "IMGNVDS\0"; u32 version = 1; u32 input_size = 60;
+//            u32 large_size = 100; u32 sample_count; u32 map_count; u64 seed;
+//            u64 record_bytes; u64 checksum (FNV-1a 64 over all record bytes);
+//            then map_count map names, each u32 length + bytes
+//   index    sample_count x u64: the file offset of each record
+//   records  per sample:
+//            i32 map (index into the names); f64 x, y, theta (robot pose, map frame)
+//            u8 labels[60 * 60]          observation labels (sensing/egocentric.h Label),
+//                                        row-major from the bottom row (iy = 0)
+//            u8 gt60[450], gt60ext[450]  ground truths 60 x 60, bit-packed (bit i % 8 of byte
+//                                        i / 8 is cell i, row-major from the bottom row)
+//            u8 gt100[1250], gt100ext[1250]  ground truths 100 x 100, bit-packed alike
+// The 100 x 100 input is not stored: it is the 60 x 60 observation embedded in unknown cells
+// (Input100 rebuilds it).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace imaginav::imagination {
+
+constexpr char kDatasetMagic[8] = {'I', 'M', 'G', 'N', 'V', 'D', 'S', '\0'};
+constexpr std::uint32_t kDatasetVersion = 1;
+constexpr int kIn = 60;    // observed window [cells]
+constexpr int kBig = 100;  // large window [cells]
+
+struct DatasetSample {
+  std::int32_t map = 0;
+  double x = 0.0, y = 0.0, theta = 0.0;
+  std::vector<std::uint8_t> labels;  // kIn * kIn
+  std::vector<std::uint8_t> gt60, gt60ext, gt100, gt100ext;  // 0/1 per cell, unpacked
+
+  // The 100 x 100 input labels (observation in the centre, unknown = 0 around it).
+  std::vector<std::uint8_t> Input100() const;
+  // Ground truth for a model's window size (60 or 100) and truth kind.
+  const std::vector<std::uint8_t>& Truth(int size, bool extended) const;
+};
+
+struct DatasetHeader {
+  std::uint32_t version = kDatasetVersion;
+  std::uint32_t sample_count = 0;
+  std::uint64_t seed = 0;
+  std::vector<std::string> maps;
+};
+
+// Writes a dataset file atomically. Throws IoError.
+void WriteDataset(const std::string& path, const DatasetHeader& header,
+                  const std::vector<DatasetSample>& samples);
+
+// Reads and checks a dataset file (magic, version, sizes, index, checksum). Throws ParseError
+// naming the file and what is wrong (wrong magic, unsupported version, truncated, corrupted,
+// empty) or IoError.
+class DatasetReader {
+ public:
+  explicit DatasetReader(const std::string& path);
+  const DatasetHeader& header() const { return header_; }
+  size_t size() const { return header_.sample_count; }
+  DatasetSample Get(size_t i) const;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  DatasetHeader header_;
+  std::string data_;
+  std::vector<std::uint64_t> offsets_;
+};
+
+size_t DatasetRecordBytes();
+
+}  // namespace imaginav::imagination

@@ -1,0 +1,82 @@
+#include "imagination/imaginer.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/options.h"
+#include "sensing/egocentric.h"
+
+namespace imaginav::imagination {
+
+void ImaginerOptions::Validate() const {
+  const std::string o = "imaginer options";
+  RequireIntRange(o, "threads", threads, 1, 64);
+  if (!std::isnan(threshold)) RequireRange(o, "threshold", threshold, 1e-9, 1.0 - 1e-9);
+  RequireIntRange(o, "mask_kernel", mask_kernel, 1, 1001);
+  if (mask_kernel % 2 == 0)
+    throw ValidationError(o, "mask_kernel", std::to_string(mask_kernel), "must be odd");
+  RequirePositive(o, "mask_sigma", mask_sigma);
+}
+
+GridF GaussianHitMask(const Grid8& hits, int kernel, double sigma) {
+  cv::Mat src(hits.height(), hits.width(), CV_32F);
+  for (int iy = 0; iy < hits.height(); ++iy)
+    for (int ix = 0; ix < hits.width(); ++ix) src.at<float>(iy, ix) = hits.at(ix, iy) ? 1.f : 0.f;
+  cv::Mat blurred;
+  cv::GaussianBlur(src, blurred, cv::Size(kernel, kernel), sigma, sigma, cv::BORDER_CONSTANT);
+  double peak = 0.0;
+  cv::minMaxLoc(blurred, nullptr, &peak);
+  GridF mask(hits.width(), hits.height(), hits.resolution(), hits.origin(), 0.f);
+  if (peak <= 0.0) return mask;
+  for (int iy = 0; iy < hits.height(); ++iy)
+    for (int ix = 0; ix < hits.width(); ++ix)
+      mask.at(ix, iy) = static_cast<float>(blurred.at<float>(iy, ix) / peak);
+  return mask;
+}
+
+Imaginer::Imaginer(const std::string& model_path, ImaginerOptions options)
+    : path_(model_path),
+      info_(ModelInfo::Load(ModelInfo::PathFor(model_path))),
+      options_(options),
+      threshold_(std::isnan(options.threshold) ? info_.threshold : options.threshold),
+      net_(Network::Load(model_path)) {
+  options_.Validate();
+  if (net_.in_channels() != sensing::kNumChannels || net_.base() != info_.base)
+    throw ValidationError(ModelInfo::PathFor(model_path), "base", std::to_string(info_.base),
+                          "metadata does not match the network in " + model_path);
+  net_.PrepareInference(options_.threads, options_.fold_batch_norm);
+}
+
+Imagination Imaginer::PostProcess(const Grid8& labels, GridF raw) const {
+  Imagination out;
+  out.mask = GaussianHitMask(sensing::ObjectHits(labels), options_.mask_kernel, options_.mask_sigma);
+  out.raw = std::move(raw);
+  out.result = out.raw;
+  out.occupied = Grid8(labels.width(), labels.height(), labels.resolution(), labels.origin(), 0);
+  for (size_t i = 0; i < out.result.size(); ++i) {
+    out.result.data()[i] *= out.mask.data()[i];
+    out.occupied.data()[i] = out.result.data()[i] > threshold_;
+  }
+  return out;
+}
+
+Imagination Imaginer::Run(const Grid8& labels) const {
+  const int size = info_.size;
+  Grid8 input;
+  if (labels.width() == size && labels.height() == size) {
+    input = labels;
+  } else if (size == sensing::kLargeSize && labels.width() == sensing::kObservedSize &&
+             labels.height() == sensing::kObservedSize) {
+    input = sensing::EmbedObservation(labels, size);
+  } else {
+    throw ValidationError(ModelInfo::PathFor(path_), "size", std::to_string(size),
+                          "model expects a " + std::to_string(size) + "x" + std::to_string(size) +
+                              " input, got " + std::to_string(labels.width()) + "x" +
+                              std::to_string(labels.height()));
+  }
+  const std::vector<float> x = sensing::OneHot(input);
+  GridF raw(size, size, input.resolution(), input.origin(), 0.f);
+  raw.data() = net_.Predict(x.data(), 1, size);
+  return PostProcess(input, std::move(raw));
+}
+
+}  // namespace imaginav::imagination

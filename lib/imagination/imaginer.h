@@ -1,0 +1,56 @@
+// Imaginer: runs a trained U-Net on an egocentric observation and post-processes it as the
+// paper does: mask = 31 x 31 Gaussian (sigma 5 px) convolved over the observed object hits
+// (OpenCV), normalised to peak 1; result = mask x probability; occupied where result > theta
+// (theta from the model metadata unless overridden).
+#pragma once
+
+#include <cmath>
+#include <string>
+
+#include "core/grid2d.h"
+#include "imagination/model_info.h"
+#include "imagination/network.h"
+
+namespace imaginav::imagination {
+
+struct ImaginerOptions {
+  int threads = 1;             // intra-op threads [1, 64]
+  double threshold = NAN;      // NaN: the model's; else (0, 1)
+  bool fold_batch_norm = true;
+  int mask_kernel = 31;        // Gaussian kernel size [px], odd
+  double mask_sigma = 5.0;     // [px], > 0
+  void Validate() const;
+};
+
+struct Imagination {
+  GridF raw;       // network probability per cell
+  GridF mask;      // Gaussian mask, peak 1 (all 0 without object hits)
+  GridF result;    // mask x raw
+  Grid8 occupied;  // result > threshold (0/1)
+};
+
+// The Gaussian mask of the paper's post-processing over a 0/1 hit grid.
+GridF GaussianHitMask(const Grid8& hits, int kernel = 31, double sigma = 5.0);
+
+class Imaginer {
+ public:
+  // Loads NAME.pt and NAME.yaml; throws InputError for missing, corrupted or mismatching files.
+  explicit Imaginer(const std::string& model_path, ImaginerOptions options = {});
+  const ModelInfo& info() const { return info_; }
+  double threshold() const { return threshold_; }
+  // `labels`: the observation labels (sensing::Label) of the model's window size; a 100 model
+  // also accepts the 60 x 60 observation and embeds it. Throws ValidationError on a size the
+  // model was not trained for.
+  Imagination Run(const Grid8& labels) const;
+  // Post-processing alone, on a given probability grid (shared with baselines and tests).
+  Imagination PostProcess(const Grid8& labels, GridF raw) const;
+
+ private:
+  std::string path_;
+  ModelInfo info_;
+  ImaginerOptions options_;
+  double threshold_;
+  Network net_;
+};
+
+}  // namespace imaginav::imagination

@@ -1,0 +1,84 @@
+#include "imagination/model_info.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+
+#include "core/error.h"
+#include "core/yaml_reader.h"
+#include "sensing/egocentric.h"
+
+namespace imaginav::imagination {
+
+std::string ModelInfo::PathFor(const std::string& model_path) {
+  std::filesystem::path p(model_path);
+  p.replace_extension(".yaml");
+  return p.string();
+}
+
+std::string ModelInfo::ToYaml() const {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << name;
+  e << YAML::Key << "size" << YAML::Value << size;
+  e << YAML::Key << "truth" << YAML::Value << (extended ? "ext" : "normal");
+  e << YAML::Key << "channels" << YAML::Value << YAML::Flow << channels;
+  e << YAML::Key << "base" << YAML::Value << base;
+  e << YAML::Key << "threshold" << YAML::Value << threshold;
+  e << YAML::Key << "dataset" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "file" << YAML::Value << dataset;
+  e << YAML::Key << "maps" << YAML::Value << YAML::Flow << maps;
+  e << YAML::Key << "samples" << YAML::Value << samples;
+  e << YAML::Key << "seed" << YAML::Value << seed << YAML::EndMap;
+  e << YAML::Key << "epochs" << YAML::Value << epochs;
+  e << YAML::Key << "init" << YAML::Value << init;
+  e << YAML::Key << "validation" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "loss" << YAML::Value << val_loss;
+  e << YAML::Key << "iou_raw" << YAML::Value << val_iou;
+  e << YAML::Key << "iou" << YAML::Value << val_iou_post << YAML::EndMap;
+  e << YAML::Key << "train_seconds" << YAML::Value << train_seconds;
+  e << YAML::Key << "revision" << YAML::Value << revision;
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+ModelInfo ModelInfo::Load(const std::string& path) {
+  const YamlReader r(path, LoadYamlFile(path));
+  r.RequireMap();
+  ModelInfo m;
+  m.name = r["name"].AsString();
+  m.size = static_cast<int>(r["size"].AsInt());
+  if (m.size != 60 && m.size != 100) r["size"].Fail("must be 60 or 100");
+  const std::string truth = r["truth"].AsString();
+  if (truth != "normal" && truth != "ext") r["truth"].Fail("must be normal or ext");
+  m.extended = truth == "ext";
+  const YamlReader ch = r["channels"].RequireSequence();
+  m.channels.clear();
+  for (size_t i = 0; i < ch.size(); ++i) m.channels.push_back(ch[i].AsString());
+  std::vector<std::string> ours(sensing::kChannelNames, sensing::kChannelNames + sensing::kNumChannels);
+  if (m.channels != ours) ch.Fail("channel encoding differs from this build's (unknown, free, wall, chair, table)");
+  m.base = static_cast<int>(r["base"].AsInt());
+  m.threshold = r["threshold"].AsDouble();
+  if (!(m.threshold > 0.0 && m.threshold < 1.0)) r["threshold"].Fail("must be in (0, 1)");
+  if (r.Has("dataset")) {
+    const YamlReader d = r["dataset"];
+    if (d.Has("file")) m.dataset = d["file"].AsString();
+    if (d.Has("samples")) m.samples = d["samples"].AsInt();
+    if (d.Has("seed")) m.seed = static_cast<unsigned long long>(d["seed"].AsInt());
+    if (d.Has("maps"))
+      for (size_t i = 0; i < d["maps"].size(); ++i) m.maps.push_back(d["maps"][i].AsString());
+  }
+  if (r.Has("epochs")) m.epochs = static_cast<int>(r["epochs"].AsInt());
+  if (r.Has("init")) m.init = r["init"].AsString();
+  if (r.Has("validation")) {
+    const YamlReader v = r["validation"];
+    if (v.Has("loss")) m.val_loss = v["loss"].AsDouble();
+    if (v.Has("iou_raw")) m.val_iou = v["iou_raw"].AsDouble();
+    if (v.Has("iou")) m.val_iou_post = v["iou"].AsDouble();
+  }
+  if (r.Has("train_seconds")) m.train_seconds = r["train_seconds"].AsDouble();
+  if (r.Has("revision")) m.revision = r["revision"].AsString();
+  return m;
+}
+
+}  // namespace imaginav::imagination

@@ -1,0 +1,457 @@
+// The only translation unit that includes libtorch: the U-Net module, batch-norm folding,
+// fp16 weight files, the W_alpha loss and the training loop.
+#include "imagination/network.h"
+
+#include <torch/torch.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+#include <random>
+
+#include "core/error.h"
+#include "core/options.h"
+#include "imagination/dataset_format.h"
+#include "imagination/train.h"
+
+namespace imaginav::imagination {
+namespace {
+
+namespace nn = torch::nn;
+
+// (3x3 conv, batch norm, ReLU) x 2. After Fold(), the batch norms are folded into the
+// convolution weights and biases: w' = w * g / sqrt(v + eps), b' = beta - mu * g / sqrt(v + eps).
+struct DoubleConvImpl : nn::Module {
+  DoubleConvImpl(int in, int out)
+      : c1(nn::Conv2dOptions(in, out, 3).padding(1).bias(false)),
+        b1(out),
+        c2(nn::Conv2dOptions(out, out, 3).padding(1).bias(false)),
+        b2(out) {
+    register_module("c1", c1);
+    register_module("b1", b1);
+    register_module("c2", c2);
+    register_module("b2", b2);
+  }
+  torch::Tensor forward(torch::Tensor x) {
+    if (folded) {
+      x = torch::relu(torch::conv2d(x, w1, f1, 1, 1));
+      return torch::relu(torch::conv2d(x, w2, f2, 1, 1));
+    }
+    x = torch::relu(b1(c1(x)));
+    return torch::relu(b2(c2(x)));
+  }
+  static void FoldOne(const nn::Conv2d& c, const nn::BatchNorm2d& b, torch::Tensor* w,
+                      torch::Tensor* bias) {
+    const auto scale = b->weight / torch::sqrt(b->running_var + b->options.eps());
+    *w = (c->weight * scale.view({-1, 1, 1, 1})).contiguous();
+    *bias = (b->bias - b->running_mean * scale).contiguous();
+  }
+  void Fold() {
+    torch::NoGradGuard ng;
+    FoldOne(c1, b1, &w1, &f1);
+    FoldOne(c2, b2, &w2, &f2);
+    folded = true;
+  }
+  nn::Conv2d c1;
+  nn::BatchNorm2d b1;
+  nn::Conv2d c2;
+  nn::BatchNorm2d b2;
+  bool folded = false;
+  torch::Tensor w1, f1, w2, f2;
+};
+TORCH_MODULE(DoubleConv);
+
+struct UNetImpl : nn::Module {
+  UNetImpl(int in, int base)
+      : inc(in, base),
+        d1(base, 2 * base),
+        d2(2 * base, 4 * base),
+        d3(4 * base, 8 * base),
+        d4(8 * base, 8 * base),
+        u1(16 * base, 4 * base),
+        u2(8 * base, 2 * base),
+        u3(4 * base, base),
+        u4(2 * base, base),
+        outc(nn::Conv2dOptions(base, 1, 1)) {
+    register_module("inc", inc);
+    register_module("d1", d1);
+    register_module("d2", d2);
+    register_module("d3", d3);
+    register_module("d4", d4);
+    register_module("u1", u1);
+    register_module("u2", u2);
+    register_module("u3", u3);
+    register_module("u4", u4);
+    register_module("outc", outc);
+  }
+  // Bilinear x2, pad to the skip's size, concatenate [skip, up].
+  static torch::Tensor Up(const torch::Tensor& x, const torch::Tensor& skip) {
+    auto up = torch::upsample_bilinear2d(x, {x.size(2) * 2, x.size(3) * 2}, true);
+    const int64_t dy = skip.size(2) - up.size(2), dx = skip.size(3) - up.size(3);
+    if (dy || dx) up = torch::constant_pad_nd(up, {dx / 2, dx - dx / 2, dy / 2, dy - dy / 2});
+    return torch::cat({skip, up}, 1);
+  }
+  torch::Tensor forward(torch::Tensor x) {  // logits
+    auto x1 = inc(x);
+    auto x2 = d1(torch::max_pool2d(x1, 2));
+    auto x3 = d2(torch::max_pool2d(x2, 2));
+    auto x4 = d3(torch::max_pool2d(x3, 2));
+    auto x5 = d4(torch::max_pool2d(x4, 2));
+    auto y = u1(Up(x5, x4));
+    y = u2(Up(y, x3));
+    y = u3(Up(y, x2));
+    y = u4(Up(y, x1));
+    return outc(y);
+  }
+  void Fold() {
+    for (auto* m : {&inc, &d1, &d2, &d3, &d4, &u1, &u2, &u3, &u4}) (*m)->Fold();
+  }
+  DoubleConv inc, d1, d2, d3, d4, u1, u2, u3, u4;
+  nn::Conv2d outc;
+};
+TORCH_MODULE(UNet);
+
+}  // namespace
+
+struct Network::Impl {
+  Impl(int in, int base) : in_channels(in), base(base), net(in, base) {}
+  int in_channels, base;
+  UNet net;
+  bool inference = false;
+};
+
+Network::Network(int in_channels, int base, unsigned long long seed) {
+  torch::manual_seed(seed);
+  impl_ = std::make_unique<Impl>(in_channels, base);
+}
+Network::Network(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Network::~Network() = default;
+Network::Network(Network&&) noexcept = default;
+Network& Network::operator=(Network&&) noexcept = default;
+
+int Network::in_channels() const { return impl_->in_channels; }
+int Network::base() const { return impl_->base; }
+
+size_t Network::ParameterCount() const {
+  size_t n = 0;
+  for (const auto& p : impl_->net->parameters()) n += p.numel();
+  return n;
+}
+
+namespace {
+
+// Every tensor that defines the network: parameters and batch-norm buffers, by name.
+std::vector<std::pair<std::string, torch::Tensor>> NamedState(UNet& net) {
+  std::vector<std::pair<std::string, torch::Tensor>> out;
+  for (const auto& p : net->named_parameters()) out.emplace_back(p.key(), p.value());
+  for (const auto& b : net->named_buffers()) out.emplace_back(b.key(), b.value());
+  return out;
+}
+
+std::string TempBeside(const std::string& path) {
+  const std::filesystem::path p(path);
+  return (p.parent_path() / ("." + p.filename().string() + ".tmp" + std::to_string(getpid())))
+      .string();
+}
+
+}  // namespace
+
+void Network::Save(const std::string& path, bool half) const {
+  torch::serialize::OutputArchive ar;
+  ar.write("meta.in_channels", torch::tensor(static_cast<int64_t>(impl_->in_channels)));
+  ar.write("meta.base", torch::tensor(static_cast<int64_t>(impl_->base)));
+  for (auto& [name, t] : NamedState(impl_->net)) {
+    const bool to_half = half && t.is_floating_point();
+    ar.write(name, to_half ? t.detach().to(torch::kHalf) : t.detach());
+  }
+  const std::string tmp = TempBeside(path);
+  try {
+    ar.save_to(tmp);
+  } catch (const c10::Error& e) {
+    std::filesystem::remove(tmp);
+    throw IoError(path, "", "", "cannot write model file");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp);
+    throw IoError(path, "", "", "cannot write model file: " + ec.message());
+  }
+}
+
+Network Network::Load(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path, "", "", "model file not found");
+  torch::serialize::InputArchive ar;
+  try {
+    ar.load_from(path);
+  } catch (const c10::Error&) {
+    throw ParseError(path, "", "", "not a readable model file (truncated or corrupted)");
+  }
+  auto read_int = [&](const char* key) {
+    torch::Tensor t;
+    try {
+      ar.read(key, t);
+    } catch (const c10::Error&) {
+      throw ParseError(path, key, "", "missing in the model file");
+    }
+    return static_cast<int>(t.item<int64_t>());
+  };
+  const int in = read_int("meta.in_channels"), base = read_int("meta.base");
+  if (in < 1 || in > 64 || base < 1 || base > 512)
+    throw ParseError(path, "meta", std::to_string(in) + "/" + std::to_string(base),
+                     "implausible network shape");
+  auto impl = std::make_unique<Impl>(in, base);
+  torch::NoGradGuard ng;
+  for (auto& [name, t] : NamedState(impl->net)) {
+    torch::Tensor v;
+    try {
+      ar.read(name, v);
+    } catch (const c10::Error&) {
+      throw ParseError(path, name, "", "tensor missing in the model file");
+    }
+    if (v.sizes() != t.sizes())
+      throw ParseError(path, name, "", "tensor has the wrong shape for this network");
+    t.copy_(v.to(t.dtype()));
+    if (t.is_floating_point() && !torch::isfinite(t).all().item<bool>())
+      throw ParseError(path, name, "", "tensor holds non-finite values");
+  }
+  return Network(std::move(impl));
+}
+
+void Network::CopyFrom(const Network& other) {
+  torch::NoGradGuard ng;
+  auto dst = NamedState(impl_->net);
+  auto src = NamedState(other.impl_->net);
+  IMAGINAV_CHECK(dst.size() == src.size(), "networks differ");
+  for (size_t i = 0; i < dst.size(); ++i) dst[i].second.copy_(src[i].second);
+}
+
+void Network::PrepareInference(int threads, bool fold) {
+  torch::set_num_threads(threads);
+  impl_->net->eval();
+  if (fold) impl_->net->Fold();
+  impl_->inference = true;
+}
+
+std::vector<float> Network::Predict(const float* input, int n, int size) const {
+  c10::InferenceMode guard;
+  auto x = torch::from_blob(const_cast<float*>(input), {n, impl_->in_channels, size, size});
+  auto y = torch::sigmoid(impl_->net->forward(x)).contiguous();
+  return std::vector<float>(y.data_ptr<float>(), y.data_ptr<float>() + y.numel());
+}
+
+std::vector<float> Network::PredictEager(const float* input, int n, int size) const {
+  auto x = torch::from_blob(const_cast<float*>(input), {n, impl_->in_channels, size, size}).clone();
+  auto y = torch::sigmoid(impl_->net->forward(x)).contiguous();
+  return std::vector<float>(y.data_ptr<float>(), y.data_ptr<float>() + y.numel());
+}
+
+namespace {
+
+// x: n x 1 x h x w logits; gt and hits n x 1 x h x w in {0, 1}.
+torch::Tensor WAlphaLoss(const torch::Tensor& logits, const torch::Tensor& gt,
+                         const torch::Tensor& hits, int pool) {
+  const auto d = torch::max_pool2d(hits, pool, 1, pool / 2);
+  const double all = static_cast<double>(gt.numel());
+  const double pos_gt = gt.sum().item<double>(), pos_d = (d > 0).sum().item<double>();
+  const double alpha = pos_gt > 0 ? std::min(all / pos_gt, 30.0) : 30.0;
+  const double gamma = pos_d > 0 ? std::min(all / pos_d, 10.0) : 10.0;
+  const auto w = 1.0 + (alpha - 1.0) * (gt > 0).to(torch::kFloat) +
+                 (gamma - 1.0) * (d > 0).to(torch::kFloat);
+  return torch::binary_cross_entropy_with_logits(logits, gt, w);
+}
+
+}  // namespace
+
+double WeightedBceLoss(const std::vector<float>& logits, const std::vector<float>& truth,
+                       const std::vector<float>& hits, int n, int h, int w, int pool) {
+  auto t = [&](const std::vector<float>& v) {
+    return torch::from_blob(const_cast<float*>(v.data()), {n, 1, h, w}).clone();
+  };
+  return WAlphaLoss(t(logits), t(truth), t(hits), pool).item<double>();
+}
+
+void TrainOptions::Validate() const {
+  const std::string o = "train options";
+  if (size != 60 && size != 100)
+    throw ValidationError(o, "size", std::to_string(size), "must be 60 or 100");
+  RequireIntRange(o, "epochs", epochs, 1, 10000);
+  RequireIntRange(o, "batch", batch, 1, 1024);
+  RequireRange(o, "lr", lr, 1e-9, 1.0);
+  RequireRange(o, "lr_min", lr_min, 0.0, lr);
+  RequireRange(o, "val_fraction", val_fraction, 1e-6, 0.5);
+  RequireIntRange(o, "max_samples", max_samples, 0, 100000000);
+  RequireIntRange(o, "threads", threads, 1, 64);
+  if (resume && checkpoint.empty())
+    throw ValidationError(o, "resume", "true", "needs a checkpoint file");
+}
+
+namespace {
+
+struct Tensors {
+  torch::Tensor labels;  // n x S x S, uint8
+  torch::Tensor truth;   // n x 1 x S x S, float
+};
+
+Tensors LoadTensors(const DatasetReader& data, int size, bool extended, size_t begin, size_t end) {
+  const int64_t n = static_cast<int64_t>(end - begin);
+  Tensors t{torch::empty({n, size, size}, torch::kUInt8), torch::empty({n, 1, size, size})};
+  auto* lab = t.labels.data_ptr<uint8_t>();
+  auto* gt = t.truth.data_ptr<float>();
+  const size_t cells = static_cast<size_t>(size) * size;
+  for (size_t i = begin; i < end; ++i) {
+    const DatasetSample s = data.Get(i);
+    const auto in = size == kIn ? s.labels : s.Input100();
+    const auto& truth = s.Truth(size, extended);
+    std::copy(in.begin(), in.end(), lab + (i - begin) * cells);
+    for (size_t c = 0; c < cells; ++c) gt[(i - begin) * cells + c] = truth[c];
+  }
+  return t;
+}
+
+// One-hot input (n x 5 x S x S) and observed object hits (labels chair = 3, table = 4).
+torch::Tensor OneHot(const torch::Tensor& labels, int channels) {
+  return torch::one_hot(labels.to(torch::kLong), channels).permute({0, 3, 1, 2}).to(torch::kFloat).contiguous();
+}
+torch::Tensor Hits(const torch::Tensor& labels) {
+  return (labels >= 3).to(torch::kFloat).unsqueeze(1);
+}
+
+// The k-th of the 8 symmetries of the square (k in 0..7) on the last two dimensions.
+torch::Tensor Symmetry(const torch::Tensor& t, int k) {
+  auto r = torch::rot90(t, k % 4, {-2, -1});
+  return k >= 4 ? torch::flip(r, {-1}) : r;
+}
+
+}  // namespace
+
+TrainResult Train(const TrainOptions& o, const std::function<void(long long, long long)>& on_step,
+                  const std::function<void(const EpochLog&)>& on_epoch) {
+  o.Validate();
+  torch::set_num_threads(o.threads);
+  const DatasetReader data(o.data);
+  size_t total = data.size();
+  if (o.max_samples > 0) total = std::min(total, static_cast<size_t>(o.max_samples));
+  const size_t n_val = std::max<size_t>(1, static_cast<size_t>(std::lround(total * o.val_fraction)));
+  if (total < n_val + 1)
+    throw ValidationError(o.data, "sample_count", std::to_string(total),
+                          "too few samples for a training and a validation split");
+  const size_t n_train = total - n_val;
+  const Tensors train = LoadTensors(data, o.size, o.extended, 0, n_train);
+  const Tensors val = LoadTensors(data, o.size, o.extended, n_train, total);
+
+  Network net(5, 32, o.seed);
+  if (!o.init.empty()) net.CopyFrom(Network::Load(o.init));
+  UNet& model = net.impl().net;
+  torch::optim::Adam opt(model->parameters(), torch::optim::AdamOptions(o.lr));
+
+  TrainResult result{std::move(net), {}, static_cast<int>(n_train), static_cast<int>(n_val)};
+  int first_epoch = 1;
+  if (o.resume && std::filesystem::exists(o.checkpoint)) {
+    torch::serialize::InputArchive ar;
+    try {
+      ar.load_from(o.checkpoint);
+      torch::Tensor ep, logs;
+      ar.read("epoch", ep);
+      ar.read("log", logs);
+      torch::serialize::InputArchive ma, oa;
+      ar.read("model", ma);
+      ar.read("optimizer", oa);
+      model->load(ma);
+      opt.load(oa);
+      first_epoch = static_cast<int>(ep.item<int64_t>()) + 1;
+      auto l = logs.accessor<double, 2>();
+      for (int64_t i = 0; i < logs.size(0); ++i)
+        result.log.push_back({static_cast<int>(l[i][0]), l[i][1], l[i][2], l[i][3], l[i][4], l[i][5]});
+    } catch (const c10::Error&) {
+      throw ParseError(o.checkpoint, "", "", "not a readable checkpoint (delete it to restart)");
+    }
+  }
+
+  const int64_t steps_per_epoch = (static_cast<int64_t>(n_train) + o.batch - 1) / o.batch;
+  const int64_t total_steps = steps_per_epoch * o.epochs;
+  for (int epoch = first_epoch; epoch <= o.epochs; ++epoch) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::mt19937_64 rng(o.seed * 1000003ULL + epoch);
+    torch::manual_seed(o.seed * 7919ULL + epoch);
+    std::vector<int64_t> order(n_train);
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    model->train();
+    double loss_sum = 0.0;
+    for (int64_t s = 0; s < steps_per_epoch; ++s) {
+      const int64_t step = (epoch - 1) * steps_per_epoch + s;
+      const double lr =
+          o.lr_min + 0.5 * (o.lr - o.lr_min) * (1.0 + std::cos(M_PI * step / total_steps));
+      for (auto& g : opt.param_groups())
+        static_cast<torch::optim::AdamOptions&>(g.options()).lr(lr);
+      const int64_t b0 = s * o.batch, b1 = std::min<int64_t>(b0 + o.batch, n_train);
+      const auto idx = torch::tensor(std::vector<int64_t>(order.begin() + b0, order.begin() + b1));
+      const int k = static_cast<int>(rng() % 8);
+      const auto labels = Symmetry(train.labels.index_select(0, idx), k).contiguous();
+      const auto gt = Symmetry(train.truth.index_select(0, idx), k).contiguous();
+      opt.zero_grad();
+      const auto logits = model->forward(OneHot(labels, 5));
+      const auto loss = WAlphaLoss(logits, gt, Hits(labels), 31);
+      loss.backward();
+      opt.step();
+      loss_sum += loss.item<double>();
+      if (on_step) on_step(step + 1, total_steps);
+    }
+    // Validation: loss and IoU of (p > 0.5) against the ground truth, pooled over the split.
+    model->eval();
+    double val_loss = 0.0, inter = 0.0, uni = 0.0;
+    {
+      torch::NoGradGuard ng;
+      const int64_t nv = val.labels.size(0);
+      int64_t batches = 0;
+      for (int64_t b0 = 0; b0 < nv; b0 += 64, ++batches) {
+        const int64_t b1 = std::min<int64_t>(b0 + 64, nv);
+        const auto labels = val.labels.slice(0, b0, b1);
+        const auto gt = val.truth.slice(0, b0, b1);
+        const auto logits = model->forward(OneHot(labels, 5));
+        val_loss += WAlphaLoss(logits, gt, Hits(labels), 31).item<double>();
+        const auto pred = logits > 0;
+        const auto truth = gt > 0.5;
+        inter += (pred & truth).sum().item<double>();
+        uni += (pred | truth).sum().item<double>();
+      }
+      val_loss /= std::max<int64_t>(1, batches);
+    }
+    EpochLog log;
+    log.epoch = epoch;
+    log.lr = opt.param_groups()[0].options().get_lr();
+    log.train_loss = loss_sum / steps_per_epoch;
+    log.val_loss = val_loss;
+    log.val_iou = uni > 0 ? inter / uni : 1.0;
+    log.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    result.log.push_back(log);
+    if (!o.checkpoint.empty()) {
+      torch::serialize::OutputArchive ar, ma, oa;
+      model->save(ma);
+      opt.save(oa);
+      ar.write("epoch", torch::tensor(static_cast<int64_t>(epoch)));
+      auto logs = torch::empty({static_cast<int64_t>(result.log.size()), 6}, torch::kDouble);
+      for (size_t i = 0; i < result.log.size(); ++i) {
+        const auto& l = result.log[i];
+        const double row[6] = {static_cast<double>(l.epoch), l.lr, l.train_loss, l.val_loss, l.val_iou, l.seconds};
+        for (int c = 0; c < 6; ++c) logs[i][c] = row[c];
+      }
+      ar.write("log", logs);
+      ar.write("model", ma);
+      ar.write("optimizer", oa);
+      const std::string tmp = TempBeside(o.checkpoint);
+      ar.save_to(tmp);
+      std::filesystem::rename(tmp, o.checkpoint);
+    }
+    if (on_epoch) on_epoch(log);
+  }
+  model->eval();
+  return result;
+}
+
+}  // namespace imaginav::imagination

@@ -1,0 +1,62 @@
+// The imagination U-Net (REFERENCE.md, "Imagination unit"): base 32 channels, 4 down-samplings
+// (max-pool 2x2), bilinear up-sampling x2 with padding to the skip size and concatenation,
+// double_conv = (3x3 conv, padding 1, batch norm, ReLU) x 2, a 1x1 conv to one channel and a
+// sigmoid. About 3.35 M parameters. Fully convolutional: the same weights run on 60 x 60 and
+// 100 x 100 windows. Input: the one-hot channels of sensing/egocentric.h (channels-first).
+//
+// This header is free of torch: libtorch stays inside lib/imagination/*.cpp. Tensors cross the
+// boundary as plain float arrays, batch-major: input n x C x S x S, output n x S x S.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace imaginav::imagination {
+
+class Network {
+ public:
+  explicit Network(int in_channels = 5, int base = 32, unsigned long long seed = 1);
+  ~Network();
+  Network(Network&&) noexcept;
+  Network& operator=(Network&&) noexcept;
+
+  // Loads weights written by Save. Throws ParseError naming the file when it is missing,
+  // truncated, corrupted or holds a different network.
+  static Network Load(const std::string& path);
+  // Writes the weights atomically; fp16 on disk when `half` (about 6.7 MB).
+  void Save(const std::string& path, bool half = true) const;
+  // Copies every weight from another network of the same shape (fine-tuning starts).
+  void CopyFrom(const Network& other);
+
+  int in_channels() const;
+  int base() const;
+  size_t ParameterCount() const;
+
+  // Inference setup: eval mode, batch norm folded into the convolutions (unless `fold` is off),
+  // intra-op threads. Predict then runs without autograd.
+  void PrepareInference(int threads, bool fold = true);
+  // Probabilities (sigmoid) for n inputs of size x size.
+  std::vector<float> Predict(const float* input, int n, int size) const;
+  // The same network in plain eager mode: unfolded, autograd on (a baseline for benchmarks).
+  std::vector<float> PredictEager(const float* input, int n, int size) const;
+
+  struct Impl;
+  Impl& impl() { return *impl_; }
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  explicit Network(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Weighted binary cross-entropy with W_alpha (REFERENCE.md): per pixel
+//   w = 1 + (alpha - 1) [GT > 0] + (gamma - 1) [D > 0],
+//   alpha = min(N_all / N_pos(GT), 30), gamma = min(N_all / N_pos(D), 10) over the batch,
+//   D = the observed object hits dilated by a pool x pool max-pool;
+// loss = mean over pixels of w * BCE(sigmoid(logit), GT). Arrays are n x h x w.
+double WeightedBceLoss(const std::vector<float>& logits, const std::vector<float>& truth,
+                       const std::vector<float>& hits, int n, int h, int w, int pool = 31);
+
+}  // namespace imaginav::imagination
