@@ -56,6 +56,7 @@ target_link_libraries(imaginav_sensing PUBLIC imaginav_world opencv_imgproc)
 # libtorch is private to this module (network.cpp is its only torch translation unit).
 add_library(imaginav_imagination lib/imagination/dataset_format.cpp lib/imagination/dataset.cpp
                                  lib/imagination/model_info.cpp lib/imagination/imaginer.cpp
+                                 lib/imagination/metrics.cpp lib/imagination/figure.cpp
                                  lib/imagination/network.cpp)
 target_link_libraries(imaginav_imagination PUBLIC imaginav_sensing PRIVATE ${TORCH_LIBRARIES})
 
@@ -69,6 +70,8 @@ imaginav_tool(scan imaginav_sensing)
 imaginav_tool(render imaginav_world)
 imaginav_tool(dataset imaginav_imagination)
 imaginav_tool(train imaginav_imagination)
+imaginav_tool(imagine imaginav_imagination)
+imaginav_tool(eval imaginav_imagination)
 
 # Tests: one GoogleTest binary per module, discovered by ctest.
 enable_testing()
@@ -86,6 +89,7 @@ endfunction()
 imaginav_test(core imaginav_core)
 imaginav_test(world imaginav_world)
 imaginav_test(sensing imaginav_sensing)
+imaginav_test(imagination imaginav_imagination)
 imaginav_test(tools imaginav_core)
 add_dependencies(test_tools imaginav-scan imaginav-render)
 

@@ -1,0 +1,28 @@
+// Figures of imaginations: one row of labelled panels, as in the paper's Fig. 7 (ground truth,
+// laser scan, semantic scan, mask, raw imagination, result).
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/grid2d.h"
+
+namespace imaginav::imagination {
+
+// Grey panels (row 0 = top of the grid): 0/1 grids as black on white, probabilities as grey.
+cv::Mat MaskPanel(const Grid8& mask);
+cv::Mat ProbabilityPanel(const GridF& p);
+// Semantic labels coloured: unknown grey, free white, wall green, chair red, table blue.
+cv::Mat LabelPanel(const Grid8& labels);
+// Object and wall returns only, as the plain laser scan shows them (black on white).
+cv::Mat ScanPanel(const Grid8& labels);
+
+// Scales every panel by `scale` (nearest), titles it, and lays the panels out in one row.
+cv::Mat FigureRow(const std::vector<std::pair<std::string, cv::Mat>>& panels, int scale = 4);
+// Stacks rows of possibly different widths (padded white).
+cv::Mat StackRows(const std::vector<cv::Mat>& rows);
+
+}  // namespace imaginav::imagination

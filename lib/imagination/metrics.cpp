@@ -1,0 +1,35 @@
+#include "imagination/metrics.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+#include "sensing/egocentric.h"
+
+namespace imaginav::imagination {
+
+void Confusion::Add(const std::vector<std::uint8_t>& predicted,
+                    const std::vector<std::uint8_t>& truth) {
+  IMAGINAV_CHECK(predicted.size() == truth.size(), "prediction and truth differ in size");
+  for (size_t i = 0; i < truth.size(); ++i) {
+    const bool p = predicted[i] != 0, t = truth[i] != 0;
+    tp += p && t;
+    fp += p && !t;
+    fn += !p && t;
+    tn += !p && !t;
+  }
+}
+
+std::vector<std::uint8_t> DilatedHits(const std::vector<std::uint8_t>& labels, int size,
+                                      int radius) {
+  cv::Mat hits(size, size, CV_8UC1);
+  for (int i = 0; i < size * size; ++i)
+    hits.data[i] = labels[i] == sensing::kChair || labels[i] == sensing::kTable;
+  if (radius > 0) {
+    const cv::Mat disk =
+        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
+    cv::dilate(hits, hits, disk);
+  }
+  return std::vector<std::uint8_t>(hits.data, hits.data + size * size);
+}
+
+}  // namespace imaginav::imagination

@@ -1,0 +1,232 @@
+#include "imagination/network.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include "core/error.h"
+#include "core/io.h"
+#include "imagination/dataset.h"
+#include "imagination/imaginer.h"
+#include "imagination/train.h"
+#include "sensing/egocentric.h"
+#include "test_util.h"
+
+namespace imaginav::imagination {
+namespace {
+
+using testing::TempDir;
+
+std::vector<float> RandomOneHot(int n, int size, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::vector<float> x(static_cast<size_t>(n) * 5 * size * size, 0.f);
+  const size_t cells = static_cast<size_t>(size) * size;
+  for (int b = 0; b < n; ++b)
+    for (size_t c = 0; c < cells; ++c) x[(b * 5 + rng() % 5) * cells + c] = 1.f;
+  return x;
+}
+
+double MaxDiff(const std::vector<float>& a, const std::vector<float>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double d = 0;
+  for (size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(double(a[i]) - b[i]));
+  return d;
+}
+
+TEST(Network, OutputShapeFor60And100AndParameterCount) {
+  Network net;
+  net.PrepareInference(1, false);
+  EXPECT_NEAR(static_cast<double>(net.ParameterCount()), 3.35e6, 0.02e6);
+  for (int size : {60, 100}) {
+    const auto x = RandomOneHot(2, size, 1);
+    const auto y = net.Predict(x.data(), 2, size);
+    ASSERT_EQ(y.size(), 2u * size * size);
+    for (float v : y) ASSERT_TRUE(v >= 0.f && v <= 1.f);
+  }
+}
+
+TEST(Network, SaveLoadRerunGivesIdenticalOutput) {
+  TempDir tmp;
+  Network net(5, 32, 3);
+  net.PrepareInference(1, false);
+  const auto x = RandomOneHot(1, 60, 2);
+  const auto y = net.Predict(x.data(), 1, 60);
+  net.Save(tmp.File("full.pt"), false);
+  net.Save(tmp.File("half.pt"), true);
+  Network full = Network::Load(tmp.File("full.pt"));
+  full.PrepareInference(1, false);
+  EXPECT_EQ(full.Predict(x.data(), 1, 60), y);
+  Network half = Network::Load(tmp.File("half.pt"));
+  half.PrepareInference(1, false);
+  EXPECT_LT(MaxDiff(half.Predict(x.data(), 1, 60), y), 1e-3);
+}
+
+TEST(Network, BadModelFiles) {
+  TempDir tmp;
+  EXPECT_THROW(Network::Load(tmp.File("missing.pt")), IoError);
+  Network(5, 32, 1).Save(tmp.File("m.pt"));
+  const std::string bytes = ReadFile(tmp.File("m.pt"));
+  std::ofstream(tmp.File("trunc.pt"), std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  EXPECT_THROW(Network::Load(tmp.File("trunc.pt")), ParseError);
+  std::ofstream(tmp.File("junk.pt"), std::ios::binary) << "not a model";
+  EXPECT_THROW(Network::Load(tmp.File("junk.pt")), ParseError);
+  Network(5, 16, 1).Save(tmp.File("small.pt"));  // loads as what it is
+  EXPECT_EQ(Network::Load(tmp.File("small.pt")).base(), 16);
+}
+
+// Hand computation: BCE(x, t) = log(1 + e^x) - t x, weighted and averaged over the 16 pixels.
+TEST(Loss, WAlphaOnHandMadeBatch) {
+  std::vector<float> logits(16), truth(16, 0.f), hits(16, 0.f);
+  for (int i = 0; i < 16; ++i) logits[i] = 0.25f * (i - 8);
+  truth[5] = truth[6] = 1.f;  // 2 positives: alpha = 16 / 2 = 8
+  hits[0] = 1.f;              // a corner hit
+  auto expected = [&](double gamma, const std::vector<int>& d) {
+    double sum = 0;
+    for (int i = 0; i < 16; ++i) {
+      const double x = logits[i], t = truth[i];
+      const double w = 1 + (8 - 1) * t + (gamma - 1) * d[i];
+      sum += w * (std::log1p(std::exp(x)) - t * x);
+    }
+    return sum / 16;
+  };
+  // 31 x 31 pool: D covers all 16 pixels, gamma = 16 / 16 = 1.
+  EXPECT_NEAR(WeightedBceLoss(logits, truth, hits, 1, 4, 4, 31),
+              expected(1.0, std::vector<int>(16, 1)), 1e-6);
+  // 3 x 3 pool: D = the 2 x 2 corner block, gamma = 16 / 4 = 4.
+  std::vector<int> d(16, 0);
+  d[0] = d[1] = d[4] = d[5] = 1;
+  EXPECT_NEAR(WeightedBceLoss(logits, truth, hits, 1, 4, 4, 3), expected(4.0, d), 1e-6);
+  // Caps: one positive pixel and one hit in 1024 give alpha = min(1024, 30) and, with a 3 x 3
+  // pool around the hit at (10, 10), gamma = min(1024 / 9, 10) = 10; logits 0: BCE = ln 2.
+  std::vector<float> l2(1024, 0.f), t2(1024, 0.f), h2(1024, 0.f);
+  t2[0] = 1.f;
+  h2[10 * 32 + 10] = 1.f;
+  const double w_sum = 1024 * 1.0 + 29.0 + 9 * 9.0;
+  EXPECT_NEAR(WeightedBceLoss(l2, t2, h2, 1, 32, 32, 3), w_sum / 1024 * std::log(2.0), 1e-5);
+}
+
+// A tiny dataset file for the training and Imaginer tests.
+std::string TinyDataset(const TempDir& tmp, int samples) {
+  const world::Map m = world::Map::Load(testing::SourcePath("maps/train/scenario3.yaml"));
+  DatasetOptions o;
+  o.samples = samples;
+  o.seed = 11;
+  DatasetHeader h;
+  h.maps = {m.name()};
+  const std::string path = tmp.File("tiny.bin");
+  WriteDataset(path, h, GenerateDataset({&m}, o));
+  return path;
+}
+
+TEST(Training, ThirtyStepsLowerTheLossAndFoldingKeepsOutputs) {
+  TempDir tmp;
+  TrainOptions o;
+  o.data = TinyDataset(tmp, 9);
+  o.size = 60;
+  o.epochs = 30;
+  o.batch = 8;
+  o.val_fraction = 0.1;  // 1 validation sample, 8 training samples: one step per epoch
+  o.lr = 2e-3;
+  TrainResult r = Train(o);
+  ASSERT_EQ(r.log.size(), 30u);
+  EXPECT_EQ(r.train_samples, 8);
+  const double first = r.log[0].train_loss, last = r.log.back().train_loss;
+  EXPECT_LT(last, 0.7 * first) << first << " -> " << last;
+
+  // The trained batch norms hold real statistics: folding must not change the outputs.
+  r.network.Save(tmp.File("t.pt"), false);
+  Network a = Network::Load(tmp.File("t.pt")), b = Network::Load(tmp.File("t.pt"));
+  a.PrepareInference(1, false);
+  b.PrepareInference(1, true);
+  for (int size : {60, 100}) {
+    const auto x = RandomOneHot(2, size, 4);
+    EXPECT_LT(MaxDiff(a.Predict(x.data(), 2, size), b.Predict(x.data(), 2, size)), 1e-4);
+    EXPECT_LT(MaxDiff(a.PredictEager(x.data(), 2, size), b.Predict(x.data(), 2, size)), 1e-4);
+  }
+}
+
+TEST(PostProcessing, GaussianMaskEqualsOpenCvReference) {
+  Grid8 hits(40, 30, 0.05, Point2(0, 0), 0);
+  hits.at(3, 4) = hits.at(20, 15) = hits.at(21, 15) = hits.at(39, 29) = 1;
+  const GridF mask = GaussianHitMask(hits, 31, 5.0);
+  // Reference: the separable 31-tap Gaussian applied by direct summation, zero outside.
+  std::vector<double> k(31);
+  double ks = 0;
+  for (int i = 0; i < 31; ++i) ks += k[i] = std::exp(-(i - 15) * (i - 15) / (2.0 * 25.0));
+  for (auto& v : k) v /= ks;
+  std::vector<double> ref(hits.size(), 0.0);
+  double peak = 0;
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x) {
+      double s = 0;
+      for (int dy = -15; dy <= 15; ++dy)
+        for (int dx = -15; dx <= 15; ++dx)
+          if (hits.InBounds(x + dx, y + dy) && hits.at(x + dx, y + dy)) s += k[dx + 15] * k[dy + 15];
+      ref[y * 40 + x] = s;
+      peak = std::max(peak, s);
+    }
+  float max_mask = 0;
+  for (size_t i = 0; i < ref.size(); ++i) {
+    ASSERT_NEAR(mask.data()[i], ref[i] / peak, 1e-5) << i;
+    max_mask = std::max(max_mask, mask.data()[i]);
+  }
+  EXPECT_FLOAT_EQ(max_mask, 1.0f);
+  EXPECT_EQ(GaussianHitMask(Grid8(10, 10, 0.05, Point2(0, 0), 0)).data(),
+            std::vector<float>(100, 0.f));
+}
+
+// A model file with metadata for Imaginer tests.
+std::string WriteModel(const TempDir& tmp, int size, double threshold, int base = 32) {
+  const std::string path = tmp.File("m" + std::to_string(size) + ".pt");
+  Network(5, base, 1).Save(path);
+  ModelInfo info;
+  info.name = "m";
+  info.size = size;
+  info.threshold = threshold;
+  WriteFileAtomic(ModelInfo::PathFor(path), info.ToYaml());
+  return path;
+}
+
+TEST(PostProcessing, ThresholdingAtTheta) {
+  TempDir tmp;
+  const Imaginer im(WriteModel(tmp, 60, 0.3));
+  EXPECT_DOUBLE_EQ(im.threshold(), 0.3);
+  Grid8 labels(60, 60, 0.05, Point2(0, 0), sensing::kFree);
+  labels.at(30, 30) = sensing::kTable;
+  GridF raw(60, 60, 0.05, Point2(0, 0), 0.f);
+  for (size_t i = 0; i < raw.size(); ++i) raw.data()[i] = static_cast<float>(i % 100) / 100.f;
+  const Imagination out = im.PostProcess(labels, raw);
+  int occupied = 0;
+  for (size_t i = 0; i < raw.size(); ++i) {
+    ASSERT_FLOAT_EQ(out.result.data()[i], raw.data()[i] * out.mask.data()[i]);
+    ASSERT_EQ(out.occupied.data()[i], static_cast<double>(out.result.data()[i]) > 0.3);
+    occupied += out.occupied.data()[i];
+  }
+  EXPECT_GT(occupied, 0);
+  ImaginerOptions o;
+  o.threshold = 0.9;
+  EXPECT_DOUBLE_EQ(Imaginer(WriteModel(tmp, 60, 0.3), o).threshold(), 0.9);
+}
+
+TEST(Imaginer, ChecksMetadataAgainstInputAndNetwork) {
+  TempDir tmp;
+  const Imaginer im60(WriteModel(tmp, 60, 0.2));
+  EXPECT_THROW(im60.Run(Grid8(100, 100, 0.05, Point2(0, 0), 0)), ValidationError);
+  EXPECT_EQ(im60.Run(Grid8(60, 60, 0.05, Point2(0, 0), 0)).occupied.width(), 60);
+  const Imaginer im100(WriteModel(tmp, 100, 0.2));
+  EXPECT_EQ(im100.Run(Grid8(60, 60, 0.05, Point2(0, 0), 0)).raw.width(), 100);  // embedded
+  // Metadata that claims another network.
+  const std::string p = WriteModel(tmp, 60, 0.2, 16);
+  ModelInfo info = ModelInfo::Load(ModelInfo::PathFor(p));
+  info.base = 32;
+  WriteFileAtomic(ModelInfo::PathFor(p), info.ToYaml());
+  EXPECT_THROW(Imaginer bad(p), ValidationError);
+  // Missing metadata.
+  std::filesystem::remove(ModelInfo::PathFor(p));
+  EXPECT_THROW(Imaginer missing(p), IoError);
+}
+
+}  // namespace
+}  // namespace imaginav::imagination
