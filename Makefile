@@ -2,9 +2,9 @@
 BUILD   ?= build
 JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
-BENCH_MODULES = sensing
+BENCH_MODULES = sensing imagination
 
-.PHONY: all deps configure build test bench experiment format format-check clean
+.PHONY: all deps configure build test bench experiment models eval format format-check clean
 
 all: build
 
@@ -29,6 +29,30 @@ bench: build
 	  $(BUILD)/bin/bench_$$m --benchmark_out=results/bench/$$m.json.tmp --benchmark_out_format=json \
 	    && mv results/bench/$$m.json.tmp results/bench/$$m.json || exit 1; \
 	done
+
+BIN = $(BUILD)/bin
+TRAIN_MAPS = $(wildcard maps/train/*.yaml)
+TEST_MAPS = $(wildcard maps/test/*.yaml)
+TRAIN_THREADS ?= 1
+# The 60x60 models train from scratch on 10,000 samples; the 100x100 models are fine-tuned from
+# them (the network is fully convolutional) on a subset, which costs far less than from scratch.
+# The two models of each size train side by side, one thread each.
+models: build
+	$(BIN)/imaginav-dataset --maps $(TRAIN_MAPS) --out data/train --samples 10000 --seed 1 --jobs $(JOBS)
+	rm -f models/*.ckpt
+	$(BIN)/imaginav-train --data data/train --size 60 --truth normal --out models/unet60.pt \
+	  --epochs 5 --seed 1 --threads $(TRAIN_THREADS) & pid=$$!; \
+	$(BIN)/imaginav-train --data data/train --size 60 --truth ext --out models/unet60ext.pt \
+	  --epochs 5 --seed 2 --threads $(TRAIN_THREADS); st=$$?; wait $$pid && test $$st -eq 0
+	$(BIN)/imaginav-train --data data/train --size 100 --truth normal --out models/unet100.pt \
+	  --init models/unet60.pt --epochs 2 --max-samples 3000 --lr 5e-4 --seed 3 --threads $(TRAIN_THREADS) & pid=$$!; \
+	$(BIN)/imaginav-train --data data/train --size 100 --truth ext --out models/unet100ext.pt \
+	  --init models/unet60ext.pt --epochs 2 --max-samples 3000 --lr 5e-4 --seed 4 --threads $(TRAIN_THREADS); st=$$?; wait $$pid && test $$st -eq 0
+
+# Table II and beyond from the shipped models: results/imagination/table_imagination.csv.
+eval: build
+	$(BIN)/imaginav-eval --models models/unet60.pt models/unet60ext.pt models/unet100.pt \
+	  models/unet100ext.pt --maps $(TEST_MAPS) --samples 200 --seed 7 --out results/imagination
 
 experiment: build
 	@echo "make experiment: the experiment runner lands with a later issue (experiments)." >&2

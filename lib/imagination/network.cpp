@@ -46,7 +46,7 @@ struct DoubleConvImpl : nn::Module {
   static void FoldOne(const nn::Conv2d& c, const nn::BatchNorm2d& b, torch::Tensor* w,
                       torch::Tensor* bias) {
     const auto scale = b->weight / torch::sqrt(b->running_var + b->options.eps());
-    *w = (c->weight * scale.view({-1, 1, 1, 1})).contiguous();
+    *w = (c->weight * scale.view({-1, 1, 1, 1})).contiguous(torch::MemoryFormat::ChannelsLast);
     *bias = (b->bias - b->running_mean * scale).contiguous();
   }
   void Fold() {
@@ -121,6 +121,7 @@ struct Network::Impl {
   int in_channels, base;
   UNet net;
   bool inference = false;
+  bool channels_last = false;
 };
 
 Network::Network(int in_channels, int base, unsigned long long seed) {
@@ -235,11 +236,19 @@ void Network::PrepareInference(int threads, bool fold) {
   impl_->net->eval();
   if (fold) impl_->net->Fold();
   impl_->inference = true;
+  // Channels-last activations let the convolutions run on oneDNN's NHWC kernels.
+  impl_->channels_last = fold;
+  if (impl_->channels_last) {
+    torch::NoGradGuard ng;
+    auto& w = impl_->net->outc->weight;
+    w.set_data(w.contiguous(torch::MemoryFormat::ChannelsLast));
+  }
 }
 
 std::vector<float> Network::Predict(const float* input, int n, int size) const {
   c10::InferenceMode guard;
   auto x = torch::from_blob(const_cast<float*>(input), {n, impl_->in_channels, size, size});
+  if (impl_->channels_last) x = x.contiguous(torch::MemoryFormat::ChannelsLast);
   auto y = torch::sigmoid(impl_->net->forward(x)).contiguous();
   return std::vector<float>(y.data_ptr<float>(), y.data_ptr<float>() + y.numel());
 }
