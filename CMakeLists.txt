@@ -26,6 +26,7 @@ find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Torch REQUIRED)
+find_package(octomap REQUIRED)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -60,6 +61,13 @@ add_library(imaginav_imagination lib/imagination/dataset_format.cpp lib/imaginat
                                  lib/imagination/network.cpp)
 target_link_libraries(imaginav_imagination PUBLIC imaginav_sensing PRIVATE ${TORCH_LIBRARIES})
 
+add_library(imaginav_mapping lib/mapping/fused_map.cpp lib/mapping/costmap.cpp)
+target_link_libraries(imaginav_mapping PUBLIC imaginav_core opencv_imgproc PRIVATE ${OCTOMAP_LIBRARIES})
+target_include_directories(imaginav_mapping PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+
+add_library(imaginav_planning lib/planning/astar.cpp)
+target_link_libraries(imaginav_planning PUBLIC imaginav_mapping)
+
 # Tools: build/bin/imaginav-<stage>.
 function(imaginav_tool stage)
   add_executable(imaginav-${stage} bin/${stage}.cpp)
@@ -90,6 +98,8 @@ imaginav_test(core imaginav_core)
 imaginav_test(world imaginav_world)
 imaginav_test(sensing imaginav_sensing)
 imaginav_test(imagination imaginav_imagination)
+imaginav_test(mapping imaginav_mapping)
+imaginav_test(planning imaginav_planning)
 imaginav_test(tools imaginav_core)
 add_dependencies(test_tools imaginav-scan imaginav-render)
 

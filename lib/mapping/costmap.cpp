@@ -1,0 +1,57 @@
+#include "mapping/costmap.h"
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "core/options.h"
+
+namespace imaginav::mapping {
+
+void CostmapOptions::Validate() const {
+  const std::string o = "costmap options";
+  RequireNonNegative(o, "inscribed_radius", inscribed_radius);
+  RequireNonNegative(o, "inflation_radius", inflation_radius);
+  if (inflation_radius < inscribed_radius)
+    throw ValidationError(o, "inflation_radius", FormatValue(inflation_radius),
+                          "must be >= inscribed_radius");
+  RequirePositive(o, "cost_scaling", cost_scaling);
+}
+
+unsigned char InflatedCost(double d, const CostmapOptions& o) {
+  if (d <= 0.0) return kLethalCost;
+  if (d <= o.inscribed_radius) return kInscribedCost;
+  if (d > o.inflation_radius) return kFreeCost;
+  return static_cast<unsigned char>(
+      std::lround(252.0 * std::exp(-o.cost_scaling * (d - o.inscribed_radius))));
+}
+
+GridF DistanceField(const Grid8& lethal) {
+  cv::Mat free_mask(lethal.height(), lethal.width(), CV_8UC1);
+  for (int iy = 0; iy < lethal.height(); ++iy)
+    for (int ix = 0; ix < lethal.width(); ++ix)
+      free_mask.at<unsigned char>(iy, ix) = lethal.at(ix, iy) ? 0 : 255;
+  cv::Mat dist;
+  cv::distanceTransform(free_mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  GridF out(lethal.width(), lethal.height(), lethal.resolution(), lethal.origin(), 0.f);
+  const float res = static_cast<float>(lethal.resolution());
+  for (int iy = 0; iy < lethal.height(); ++iy)
+    for (int ix = 0; ix < lethal.width(); ++ix) out.at(ix, iy) = dist.at<float>(iy, ix) * res;
+  return out;
+}
+
+Grid8 Inflate(const Grid8& lethal, const CostmapOptions& o) {
+  o.Validate();
+  const GridF dist = DistanceField(lethal);
+  Grid8 cost(lethal.width(), lethal.height(), lethal.resolution(), lethal.origin(), kFreeCost);
+  for (size_t i = 0; i < cost.size(); ++i) cost.data()[i] = InflatedCost(dist.data()[i], o);
+  return cost;
+}
+
+Grid8 WindowAround(const Point2& center, double size_m, double resolution) {
+  const int n = static_cast<int>(std::lround(size_m / resolution));
+  const double kx = std::floor(center.x() / resolution + kCellSnap);
+  const double ky = std::floor(center.y() / resolution + kCellSnap);
+  return Grid8(n, n, resolution, Point2((kx - n / 2) * resolution, (ky - n / 2) * resolution), 0);
+}
+
+}  // namespace imaginav::mapping
