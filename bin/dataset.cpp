@@ -1,17 +1,19 @@
 // imaginav-dataset: samples poses near objects, casts noisy semantic scans, and writes the
 // egocentric inputs with their four ground truths to one binary dataset file.
+#include "imagination/dataset.h"
+
 #include <filesystem>
 
 #include "bin/common.h"
 #include "core/io.h"
-#include "imagination/dataset.h"
 
 using namespace imaginav;
 
 int main(int argc, char** argv) {
-  CLI::App app("Generates a dataset file (DIR/dataset.bin) of semantic-scan inputs and ground\n"
-               "truths from poses sampled near the objects of the given maps.",
-               "imaginav-dataset");
+  CLI::App app(
+      "Generates a dataset file (DIR/dataset.bin) of semantic-scan inputs and ground\n"
+      "truths from poses sampled near the objects of the given maps.",
+      "imaginav-dataset");
   std::vector<std::string> map_paths;
   std::string out_dir;
   int dump = 0;
@@ -41,8 +43,8 @@ int main(int argc, char** argv) {
       header.maps.push_back(m.name());
     }
     Progress progress("imaginav-dataset", o.samples);
-    const auto samples = imagination::GenerateDataset(
-        ptrs, o, [&](long long done) { progress.Update(done); });
+    const auto samples =
+        imagination::GenerateDataset(ptrs, o, [&](long long done) { progress.Update(done); });
     progress.Finish();
     header.sample_count = static_cast<std::uint32_t>(samples.size());
 
@@ -58,7 +60,8 @@ int main(int argc, char** argv) {
       char stem[32];
       std::snprintf(stem, sizeof stem, "sample%05d_", i);
       Grid8 labels = grid(s.labels, imagination::kIn);
-      for (auto& v : labels.data()) v = static_cast<unsigned char>(v * 60);  // labels 0..4 -> 0..240
+      for (auto& v : labels.data())
+        v = static_cast<unsigned char>(v * 60);  // labels 0..4 -> 0..240
       out.Add(std::string(stem) + "input60.pgm", EncodePgm(labels));
       out.Add(std::string(stem) + "gt60.pgm", EncodePgm(grid(s.gt60, 60), true));
       out.Add(std::string(stem) + "gt60ext.pgm", EncodePgm(grid(s.gt60ext, 60), true));

@@ -42,9 +42,10 @@ std::vector<std::uint8_t> Input(const DatasetSample& s, int size) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app("Evaluates imagination models and baselines on seeded poses from the test maps;\n"
-               "writes table_imagination.csv and examples.png.",
-               "imaginav-eval");
+  CLI::App app(
+      "Evaluates imagination models and baselines on seeded poses from the test maps;\n"
+      "writes table_imagination.csv and examples.png.",
+      "imaginav-eval");
   std::vector<std::string> models, map_paths;
   std::string out_dir;
   int samples = 200, examples = 4, max_radius = 12;
@@ -84,7 +85,8 @@ int main(int argc, char** argv) {
 
     std::vector<Column> cols;
     for (const auto& im : imaginers)
-      cols.push_back({im.info().name, im.info().size, im.info().extended, im.threshold(), -1, {}, {}});
+      cols.push_back(
+          {im.info().name, im.info().size, im.info().extended, im.threshold(), -1, {}, {}});
     Progress progress("imaginav-eval", static_cast<long long>(set.size()));
     std::vector<cv::Mat> rows;
     for (size_t i = 0; i < set.size(); ++i) {
@@ -149,33 +151,53 @@ int main(int argc, char** argv) {
         csv.Col(ours(c));
         if (kPaper.count(c.name)) {
           const double v = paper(kPaper.at(c.name));
-          if (std::isnan(v)) csv.Col(""); else csv.Col(v);
+          if (std::isnan(v))
+            csv.Col("");
+          else
+            csv.Col(v);
         }
       }
       csv.EndRow();
     };
     auto none = [](const PaperRow&) { return NAN; };
-    row("imagination_pixels", [](const Column& c) { return c.normal.Predicted(); },
+    row(
+        "imagination_pixels", [](const Column& c) { return c.normal.Predicted(); },
         [](const PaperRow& p) { return p.pixels; });
-    row("in_object_pixels", [](const Column& c) { return c.normal.tp; },
+    row(
+        "in_object_pixels", [](const Column& c) { return c.normal.tp; },
         [](const PaperRow& p) { return p.in_object; });
-    row("out_of_object_pixels", [](const Column& c) { return c.normal.fp; },
+    row(
+        "out_of_object_pixels", [](const Column& c) { return c.normal.fp; },
         [](const PaperRow& p) { return p.out_object; });
-    row("in_object_share", [](const Column& c) { return c.normal.Precision(); },
+    row(
+        "in_object_share", [](const Column& c) { return c.normal.Precision(); },
         [](const PaperRow& p) { return p.in_object / p.pixels; });
-    row("iou_own", [](const Column& c) { return c.own.IoU(); }, none);
-    row("precision_own", [](const Column& c) { return c.own.Precision(); }, none);
-    row("recall_own", [](const Column& c) { return c.own.Recall(); }, none);
-    row("f1_own", [](const Column& c) { return c.own.F1(); }, none);
-    row("iou_normal", [](const Column& c) { return c.normal.IoU(); }, none);
-    row("precision_normal", [](const Column& c) { return c.normal.Precision(); }, none);
-    row("recall_normal", [](const Column& c) { return c.normal.Recall(); }, none);
-    row("f1_normal", [](const Column& c) { return c.normal.F1(); }, none);
-    row("window", [](const Column& c) { return static_cast<double>(c.size); }, none);
-    row("truth_extended", [](const Column& c) { return c.extended ? 1.0 : 0.0; }, none);
-    row("threshold", [](const Column& c) { return c.threshold; }, none);
-    row("dilate_radius_px", [](const Column& c) { return static_cast<double>(c.radius); }, none);
-    row("samples", [&](const Column&) { return static_cast<double>(set.size()); }, none);
+    row(
+        "iou_own", [](const Column& c) { return c.own.IoU(); }, none);
+    row(
+        "precision_own", [](const Column& c) { return c.own.Precision(); }, none);
+    row(
+        "recall_own", [](const Column& c) { return c.own.Recall(); }, none);
+    row(
+        "f1_own", [](const Column& c) { return c.own.F1(); }, none);
+    row(
+        "iou_normal", [](const Column& c) { return c.normal.IoU(); }, none);
+    row(
+        "precision_normal", [](const Column& c) { return c.normal.Precision(); }, none);
+    row(
+        "recall_normal", [](const Column& c) { return c.normal.Recall(); }, none);
+    row(
+        "f1_normal", [](const Column& c) { return c.normal.F1(); }, none);
+    row(
+        "window", [](const Column& c) { return static_cast<double>(c.size); }, none);
+    row(
+        "truth_extended", [](const Column& c) { return c.extended ? 1.0 : 0.0; }, none);
+    row(
+        "threshold", [](const Column& c) { return c.threshold; }, none);
+    row(
+        "dilate_radius_px", [](const Column& c) { return static_cast<double>(c.radius); }, none);
+    row(
+        "samples", [&](const Column&) { return static_cast<double>(set.size()); }, none);
 
     OutputSet out(out_dir);
     out.Add("table_imagination.csv", csv.str());

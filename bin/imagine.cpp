@@ -14,16 +14,18 @@ namespace {
 Bytes ProbabilityPgm(const GridF& p) {
   Grid8 q(p.width(), p.height(), p.resolution(), p.origin(), 0);
   for (size_t i = 0; i < q.size(); ++i)
-    q.data()[i] = static_cast<unsigned char>(std::lround(255.0 * std::clamp(p.data()[i], 0.f, 1.f)));
+    q.data()[i] =
+        static_cast<unsigned char>(std::lround(255.0 * std::clamp(p.data()[i], 0.f, 1.f)));
   return EncodePgm(q);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app("Runs a trained U-Net at one pose and writes raw.pgm, mask.pgm, result.pgm\n"
-               "(probabilities x 255), gt.pgm (255 = object) and figure.png.",
-               "imaginav-imagine");
+  CLI::App app(
+      "Runs a trained U-Net at one pose and writes raw.pgm, mask.pgm, result.pgm\n"
+      "(probabilities x 255), gt.pgm (255 = object) and figure.png.",
+      "imaginav-imagine");
   std::string model, map_path, pose_text, out_dir;
   unsigned long long seed = 1;
   ImaginerOptions io;
@@ -58,14 +60,13 @@ int main(int argc, char** argv) {
     out.Add("mask.pgm", ProbabilityPgm(im.mask));
     out.Add("result.pgm", ProbabilityPgm(im.result));
     out.Add("gt.pgm", EncodePgm(gt, true));
-    out.Add("figure.png",
-            EncodePng(FigureRow({{"ground truth", MaskPanel(gt)},
-                                 {"laser scan", ScanPanel(obs)},
-                                 {"semantic scan", LabelPanel(obs)},
-                                 {"mask", ProbabilityPanel(im.mask)},
-                                 {"raw imagination", ProbabilityPanel(im.raw)},
-                                 {"result", MaskPanel(im.occupied)}},
-                                size == 60 ? 4 : 3)));
+    out.Add("figure.png", EncodePng(FigureRow({{"ground truth", MaskPanel(gt)},
+                                               {"laser scan", ScanPanel(obs)},
+                                               {"semantic scan", LabelPanel(obs)},
+                                               {"mask", ProbabilityPanel(im.mask)},
+                                               {"raw imagination", ProbabilityPanel(im.raw)},
+                                               {"result", MaskPanel(im.occupied)}},
+                                              size == 60 ? 4 : 3)));
     out.Add("run.yaml", RunMetadataYaml(app));
     out.Commit();
     std::fprintf(stderr, "imaginav-imagine: wrote %s\n", out_dir.c_str());

@@ -1,13 +1,14 @@
 // imaginav-train: trains one imagination U-Net on a dataset file and writes NAME.pt (fp16),
 // NAME.yaml (metadata) and NAME.train.csv (loss and validation IoU per epoch). A checkpoint
 // (NAME.ckpt) is written after every epoch; --resume continues from it.
+#include "imagination/train.h"
+
 #include <filesystem>
 
 #include "bin/common.h"
 #include "core/io.h"
 #include "imagination/dataset_format.h"
 #include "imagination/imaginer.h"
-#include "imagination/train.h"
 
 using namespace imaginav;
 using namespace imaginav::imagination;
@@ -17,7 +18,13 @@ namespace {
 std::string LogCsv(const std::vector<EpochLog>& log) {
   CsvWriter csv({"epoch", "lr", "train_loss", "val_loss", "val_iou", "seconds"});
   for (const auto& l : log)
-    csv.Col(l.epoch).Col(l.lr).Col(l.train_loss).Col(l.val_loss).Col(l.val_iou).Col(l.seconds).EndRow();
+    csv.Col(l.epoch)
+        .Col(l.lr)
+        .Col(l.train_loss)
+        .Col(l.val_loss)
+        .Col(l.val_iou)
+        .Col(l.seconds)
+        .EndRow();
   return csv.str();
 }
 
@@ -50,13 +57,15 @@ std::vector<double> CalibrationIoU(const std::string& model, const DatasetReader
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app("Trains an imagination U-Net (weighted BCE with W_alpha, Adam, 8-fold symmetry\n"
-               "augmentation) and writes the model, its metadata and a CSV log.",
-               "imaginav-train");
+  CLI::App app(
+      "Trains an imagination U-Net (weighted BCE with W_alpha, Adam, 8-fold symmetry\n"
+      "augmentation) and writes the model, its metadata and a CSV log.",
+      "imaginav-train");
   TrainOptions o;
   std::string truth = "normal", out;
   bool calibrate = true;
-  app.add_option("--data", o.data, "dataset file (dataset.bin) or the folder holding it")->required();
+  app.add_option("--data", o.data, "dataset file (dataset.bin) or the folder holding it")
+      ->required();
   app.add_option("--size", o.size, "window size: 60 or 100")->required();
   app.add_option("--truth", truth, "ground truth: normal or ext")->required();
   app.add_option("--out", out, "model file models/NAME.pt")->required();
@@ -76,9 +85,11 @@ int main(int argc, char** argv) {
     if (truth != "normal" && truth != "ext")
       throw ValidationError("command line", "--truth", truth, "must be normal or ext");
     o.extended = truth == "ext";
-    if (std::filesystem::is_directory(o.data)) o.data = (std::filesystem::path(o.data) / "dataset.bin").string();
+    if (std::filesystem::is_directory(o.data))
+      o.data = (std::filesystem::path(o.data) / "dataset.bin").string();
     const std::filesystem::path outp(out);
-    if (outp.extension() != ".pt") throw ValidationError("command line", "--out", out, "must end in .pt");
+    if (outp.extension() != ".pt")
+      throw ValidationError("command line", "--out", out, "must end in .pt");
     const std::string out_dir = outp.parent_path().empty() ? "." : outp.parent_path().string();
     CheckOutputDir(out_dir);
     std::filesystem::create_directories(out_dir);
@@ -99,7 +110,8 @@ int main(int argc, char** argv) {
           progress.Update(done);
         },
         [&](const EpochLog& l) {
-          std::fprintf(stderr, "\nepoch %d: lr %.2e train_loss %.4f val_loss %.4f val_iou %.4f (%.0f s)\n",
+          std::fprintf(stderr,
+                       "\nepoch %d: lr %.2e train_loss %.4f val_loss %.4f val_iou %.4f (%.0f s)\n",
                        l.epoch, l.lr, l.train_loss, l.val_loss, l.val_iou, l.seconds);
         });
     double seconds = 0;
@@ -124,8 +136,9 @@ int main(int argc, char** argv) {
     r.network.Save(tmp_model, true);
     WriteFileAtomic(ModelInfo::PathFor(tmp_model), info.ToYaml());
     if (calibrate) {
-      const std::vector<double> th = {0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55,
-                                      0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9};
+      const std::vector<double> th = {0.02, 0.03, 0.05, 0.07, 0.1,  0.15, 0.2,
+                                      0.25, 0.3,  0.35, 0.4,  0.45, 0.5,  0.55,
+                                      0.6,  0.65, 0.7,  0.75, 0.8,  0.85, 0.9};
       const auto iou = CalibrationIoU(tmp_model, data, o.size, o.extended, r.train_samples,
                                       r.train_samples + r.val_samples, th, o.threads);
       size_t best = 0;

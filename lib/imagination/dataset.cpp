@@ -71,8 +71,7 @@ std::vector<DatasetSample> GenerateDataset(const std::vector<const world::Map*>&
   lasers.reserve(maps.size());
   for (size_t m = 0; m < maps.size(); ++m) {
     lasers.emplace_back(*maps[m], options.laser);
-    for (const auto& o : maps[m]->objects())
-      objects.push_back({static_cast<int>(m), o.index});
+    for (const auto& o : maps[m]->objects()) objects.push_back({static_cast<int>(m), o.index});
   }
   if (objects.empty()) throw ValidationError("dataset", "--maps", "", "the maps hold no objects");
   std::vector<DatasetSample> out(options.samples);

@@ -101,8 +101,8 @@ DatasetReader::DatasetReader(const std::string& path) : path_(path), data_(ReadF
   size_t pos = 0;
   auto need = [&](size_t n, const char* what) {
     if (data_.size() - pos < n || pos > data_.size())
-      throw ParseError(path_, what, "", "file is truncated (" + std::to_string(data_.size()) +
-                                            " bytes)");
+      throw ParseError(path_, what, "",
+                       "file is truncated (" + std::to_string(data_.size()) + " bytes)");
   };
   auto get32 = [&](const char* what) {
     need(4, what);
@@ -123,9 +123,9 @@ DatasetReader::DatasetReader(const std::string& path) : path_(path), data_(ReadF
   pos = 8;
   header_.version = get32("version");
   if (header_.version != kDatasetVersion)
-    throw ParseError(path_, "version", std::to_string(header_.version),
-                     "unsupported dataset version (expected " + std::to_string(kDatasetVersion) +
-                         ")");
+    throw ParseError(
+        path_, "version", std::to_string(header_.version),
+        "unsupported dataset version (expected " + std::to_string(kDatasetVersion) + ")");
   const std::uint32_t in = get32("input_size"), big = get32("large_size");
   if (in != kIn || big != kBig)
     throw ParseError(path_, "input_size", std::to_string(in) + "/" + std::to_string(big),
@@ -148,10 +148,12 @@ DatasetReader::DatasetReader(const std::string& path) : path_(path), data_(ReadF
   need(static_cast<size_t>(header_.sample_count) * 8, "index");
   offsets_.resize(header_.sample_count);
   for (auto& o : offsets_) o = get64("index");
-  const std::uint64_t expected_end = pos + static_cast<std::uint64_t>(header_.sample_count) * record;
+  const std::uint64_t expected_end =
+      pos + static_cast<std::uint64_t>(header_.sample_count) * record;
   if (data_.size() < expected_end)
-    throw ParseError(path_, "records", "", "file is truncated (" + std::to_string(data_.size()) +
-                                               " of " + std::to_string(expected_end) + " bytes)");
+    throw ParseError(path_, "records", "",
+                     "file is truncated (" + std::to_string(data_.size()) + " of " +
+                         std::to_string(expected_end) + " bytes)");
   if (data_.size() > expected_end) throw ParseError(path_, "records", "", "trailing bytes");
   for (size_t i = 0; i < offsets_.size(); ++i)
     if (offsets_[i] != pos + i * record)

@@ -33,7 +33,7 @@ constexpr int kBig = 100;  // large window [cells]
 struct DatasetSample {
   std::int32_t map = 0;
   double x = 0.0, y = 0.0, theta = 0.0;
-  std::vector<std::uint8_t> labels;  // kIn * kIn
+  std::vector<std::uint8_t> labels;                          // kIn * kIn
   std::vector<std::uint8_t> gt60, gt60ext, gt100, gt100ext;  // 0/1 per cell, unpacked
 
   // The 100 x 100 input labels (observation in the centre, unknown = 0 around it).

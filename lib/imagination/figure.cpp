@@ -1,10 +1,10 @@
 #include "imagination/figure.h"
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 
 #include "core/io.h"
 #include "sensing/egocentric.h"
-#include <algorithm>
 
 namespace imaginav::imagination {
 
@@ -27,8 +27,8 @@ cv::Mat ProbabilityPanel(const GridF& p) {
 cv::Mat LabelPanel(const Grid8& labels) {
   const cv::Mat g = GridToImage(labels);
   cv::Mat out(g.rows, g.cols, CV_8UC3);
-  const cv::Vec3b colors[sensing::kNumChannels] = {{170, 170, 170}, {255, 255, 255}, {90, 160, 0},
-                                                   {0, 60, 220}, {200, 90, 0}};
+  const cv::Vec3b colors[sensing::kNumChannels] = {
+      {170, 170, 170}, {255, 255, 255}, {90, 160, 0}, {0, 60, 220}, {200, 90, 0}};
   for (int r = 0; r < g.rows; ++r)
     for (int c = 0; c < g.cols; ++c) out.at<cv::Vec3b>(r, c) = colors[g.at<unsigned char>(r, c)];
   return out;

@@ -2,11 +2,10 @@
 // laser scan, semantic scan, mask, raw imagination, result).
 #pragma once
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "core/grid2d.h"
 

@@ -48,7 +48,8 @@ Imaginer::Imaginer(const std::string& model_path, ImaginerOptions options)
 
 Imagination Imaginer::PostProcess(const Grid8& labels, GridF raw) const {
   Imagination out;
-  out.mask = GaussianHitMask(sensing::ObjectHits(labels), options_.mask_kernel, options_.mask_sigma);
+  out.mask =
+      GaussianHitMask(sensing::ObjectHits(labels), options_.mask_kernel, options_.mask_sigma);
   out.raw = std::move(raw);
   out.result = out.raw;
   out.occupied = Grid8(labels.width(), labels.height(), labels.resolution(), labels.origin(), 0);

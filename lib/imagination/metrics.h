@@ -22,6 +22,7 @@ struct Confusion {
 
 // The observed object hits of a label window (0/1) dilated by a disk of `radius` cells
 // (radius 0: the hits themselves): the geometric baselines `dilate` and `none`.
-std::vector<std::uint8_t> DilatedHits(const std::vector<std::uint8_t>& labels, int size, int radius);
+std::vector<std::uint8_t> DilatedHits(const std::vector<std::uint8_t>& labels, int size,
+                                      int radius);
 
 }  // namespace imaginav::imagination

@@ -55,8 +55,10 @@ ModelInfo ModelInfo::Load(const std::string& path) {
   const YamlReader ch = r["channels"].RequireSequence();
   m.channels.clear();
   for (size_t i = 0; i < ch.size(); ++i) m.channels.push_back(ch[i].AsString());
-  std::vector<std::string> ours(sensing::kChannelNames, sensing::kChannelNames + sensing::kNumChannels);
-  if (m.channels != ours) ch.Fail("channel encoding differs from this build's (unknown, free, wall, chair, table)");
+  std::vector<std::string> ours(sensing::kChannelNames,
+                                sensing::kChannelNames + sensing::kNumChannels);
+  if (m.channels != ours)
+    ch.Fail("channel encoding differs from this build's (unknown, free, wall, chair, table)");
   m.base = static_cast<int>(r["base"].AsInt());
   m.threshold = r["threshold"].AsDouble();
   if (!(m.threshold > 0.0 && m.threshold < 1.0)) r["threshold"].Fail("must be in (0, 1)");

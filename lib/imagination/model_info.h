@@ -9,17 +9,17 @@ namespace imaginav::imagination {
 
 struct ModelInfo {
   std::string name;
-  int size = 60;                 // input window [cells]: 60 or 100
-  bool extended = false;         // trained on the extended ground truth
+  int size = 60;          // input window [cells]: 60 or 100
+  bool extended = false;  // trained on the extended ground truth
   std::vector<std::string> channels = {"unknown", "free", "wall", "chair", "table"};
   int base = 32;
-  double threshold = 0.2;        // occupied where mask x probability > threshold
-  std::string dataset;           // dataset file it was trained on
-  std::vector<std::string> maps; // maps of that dataset
-  long long samples = 0;         // samples in the dataset
-  unsigned long long seed = 0;   // dataset seed
+  double threshold = 0.2;         // occupied where mask x probability > threshold
+  std::string dataset;            // dataset file it was trained on
+  std::vector<std::string> maps;  // maps of that dataset
+  long long samples = 0;          // samples in the dataset
+  unsigned long long seed = 0;    // dataset seed
   int epochs = 0;
-  std::string init;              // weights it was fine-tuned from ("" = from scratch)
+  std::string init;  // weights it was fine-tuned from ("" = from scratch)
   double val_loss = 0, val_iou = 0, val_iou_post = 0;  // last epoch; iou_post at `threshold`
   double train_seconds = 0;
   std::string revision;

@@ -185,7 +185,8 @@ void Network::Save(const std::string& path, bool half) const {
 
 Network Network::Load(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path, "", "", "model file not found");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw IoError(path, "", "", "model file not found");
   torch::serialize::InputArchive ar;
   try {
     ar.load_from(path);
@@ -269,8 +270,8 @@ torch::Tensor WAlphaLoss(const torch::Tensor& logits, const torch::Tensor& gt,
   const double pos_gt = gt.sum().item<double>(), pos_d = (d > 0).sum().item<double>();
   const double alpha = pos_gt > 0 ? std::min(all / pos_gt, 30.0) : 30.0;
   const double gamma = pos_d > 0 ? std::min(all / pos_d, 10.0) : 10.0;
-  const auto w = 1.0 + (alpha - 1.0) * (gt > 0).to(torch::kFloat) +
-                 (gamma - 1.0) * (d > 0).to(torch::kFloat);
+  const auto w =
+      1.0 + (alpha - 1.0) * (gt > 0).to(torch::kFloat) + (gamma - 1.0) * (d > 0).to(torch::kFloat);
   return torch::binary_cross_entropy_with_logits(logits, gt, w);
 }
 
@@ -324,7 +325,10 @@ Tensors LoadTensors(const DatasetReader& data, int size, bool extended, size_t b
 
 // One-hot input (n x 5 x S x S) and observed object hits (labels chair = 3, table = 4).
 torch::Tensor OneHot(const torch::Tensor& labels, int channels) {
-  return torch::one_hot(labels.to(torch::kLong), channels).permute({0, 3, 1, 2}).to(torch::kFloat).contiguous();
+  return torch::one_hot(labels.to(torch::kLong), channels)
+      .permute({0, 3, 1, 2})
+      .to(torch::kFloat)
+      .contiguous();
 }
 torch::Tensor Hits(const torch::Tensor& labels) {
   return (labels >= 3).to(torch::kFloat).unsqueeze(1);
@@ -345,7 +349,8 @@ TrainResult Train(const TrainOptions& o, const std::function<void(long long, lon
   const DatasetReader data(o.data);
   size_t total = data.size();
   if (o.max_samples > 0) total = std::min(total, static_cast<size_t>(o.max_samples));
-  const size_t n_val = std::max<size_t>(1, static_cast<size_t>(std::lround(total * o.val_fraction)));
+  const size_t n_val =
+      std::max<size_t>(1, static_cast<size_t>(std::lround(total * o.val_fraction)));
   if (total < n_val + 1)
     throw ValidationError(o.data, "sample_count", std::to_string(total),
                           "too few samples for a training and a validation split");
@@ -375,7 +380,8 @@ TrainResult Train(const TrainOptions& o, const std::function<void(long long, lon
       first_epoch = static_cast<int>(ep.item<int64_t>()) + 1;
       auto l = logs.accessor<double, 2>();
       for (int64_t i = 0; i < logs.size(0); ++i)
-        result.log.push_back({static_cast<int>(l[i][0]), l[i][1], l[i][2], l[i][3], l[i][4], l[i][5]});
+        result.log.push_back(
+            {static_cast<int>(l[i][0]), l[i][1], l[i][2], l[i][3], l[i][4], l[i][5]});
     } catch (const c10::Error&) {
       throw ParseError(o.checkpoint, "", "", "not a readable checkpoint (delete it to restart)");
     }
@@ -447,7 +453,8 @@ TrainResult Train(const TrainOptions& o, const std::function<void(long long, lon
       auto logs = torch::empty({static_cast<int64_t>(result.log.size()), 6}, torch::kDouble);
       for (size_t i = 0; i < result.log.size(); ++i) {
         const auto& l = result.log[i];
-        const double row[6] = {static_cast<double>(l.epoch), l.lr, l.train_loss, l.val_loss, l.val_iou, l.seconds};
+        const double row[6] = {
+            static_cast<double>(l.epoch), l.lr, l.train_loss, l.val_loss, l.val_iou, l.seconds};
         for (int c = 0; c < 6; ++c) logs[i][c] = row[c];
       }
       ar.write("log", logs);

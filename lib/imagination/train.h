@@ -14,20 +14,20 @@
 namespace imaginav::imagination {
 
 struct TrainOptions {
-  std::string data;                 // dataset file
-  int size = 60;                    // window: 60 or 100
-  bool extended = false;            // train on the extended ground truth
-  int epochs = 8;                   // [1, 10000]
-  int batch = 16;                   // [1, 1024]
-  double lr = 1e-3;                 // initial Adam learning rate, (0, 1]
-  double lr_min = 2e-5;             // end of the cosine schedule, [0, lr]
-  double val_fraction = 0.1;        // last share of samples held out, (0, 0.5]
-  int max_samples = 0;              // use at most this many samples (0: all)
+  std::string data;           // dataset file
+  int size = 60;              // window: 60 or 100
+  bool extended = false;      // train on the extended ground truth
+  int epochs = 8;             // [1, 10000]
+  int batch = 16;             // [1, 1024]
+  double lr = 1e-3;           // initial Adam learning rate, (0, 1]
+  double lr_min = 2e-5;       // end of the cosine schedule, [0, lr]
+  double val_fraction = 0.1;  // last share of samples held out, (0, 0.5]
+  int max_samples = 0;        // use at most this many samples (0: all)
   unsigned long long seed = 1;
-  int threads = 1;                  // intra-op threads [1, 64]
-  std::string init;                 // optional weights to start from (fine-tuning)
-  std::string checkpoint;           // checkpoint file (written every epoch)
-  bool resume = false;              // continue from `checkpoint`
+  int threads = 1;         // intra-op threads [1, 64]
+  std::string init;        // optional weights to start from (fine-tuning)
+  std::string checkpoint;  // checkpoint file (written every epoch)
+  bool resume = false;     // continue from `checkpoint`
 
   void Validate() const;
 };

@@ -58,8 +58,8 @@ void FusedMap::InsertScan(const Point2& origin, const std::vector<Point2>& hits,
   const double z = impl_->z_laser;
   octomap::Pointcloud cloud;
   cloud.reserve(hits.size() + clear_ends.size());
-  for (const auto& h : hits) cloud.push_back(static_cast<float>(h.x()), static_cast<float>(h.y()),
-                                             static_cast<float>(z));
+  for (const auto& h : hits)
+    cloud.push_back(static_cast<float>(h.x()), static_cast<float>(h.y()), static_cast<float>(z));
   // Beams without return: their end points lie beyond maxrange, so insertPointCloud only clears.
   const double beyond = options_.max_range + 2.0 * options_.resolution;
   for (const auto& e : clear_ends) {
@@ -67,11 +67,13 @@ void FusedMap::InsertScan(const Point2& origin, const std::vector<Point2>& hits,
     const double n = d.norm();
     if (n <= 0) continue;
     const Point2 far = origin + d * (beyond / n);
-    cloud.push_back(static_cast<float>(far.x()), static_cast<float>(far.y()), static_cast<float>(z));
+    cloud.push_back(static_cast<float>(far.x()), static_cast<float>(far.y()),
+                    static_cast<float>(z));
   }
   impl_->tree.insertPointCloud(
-      cloud, octomap::point3d(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
-                              static_cast<float>(z)),
+      cloud,
+      octomap::point3d(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
+                       static_cast<float>(z)),
       options_.max_range + options_.resolution);
 }
 
@@ -79,7 +81,8 @@ void FusedMap::InsertImagination(const Grid8& occupied, const GridF& mask) {
   IMAGINAV_CHECK(occupied.width() == mask.width() && occupied.height() == mask.height(),
                  "imagination and mask differ in size");
   const double hit = Logit(options_.imagination_hit), miss = Logit(options_.imagination_miss);
-  const double lo = Logit(options_.imagination_clamp_min), hi = Logit(options_.imagination_clamp_max);
+  const double lo = Logit(options_.imagination_clamp_min),
+               hi = Logit(options_.imagination_clamp_max);
   auto& tree = impl_->tree;
   const double z = impl_->z_imagination;
   for (int iy = 0; iy < occupied.height(); ++iy)

@@ -20,15 +20,15 @@
 namespace imaginav::mapping {
 
 struct FusedMapOptions {
-  double resolution = 0.05;           // voxel size [m], (0, 1]
-  double laser_height = 0.2;          // height of the laser [m], [0, 10]
-  double laser_hit = 0.7;             // P(occupied | return), (0.5, 1)
-  double laser_miss = 0.4;            // P(occupied | crossed), (0, 0.5)
-  double laser_clamp_min = 0.1192;    // clamping of the laser slice, (0, 0.5)
-  double laser_clamp_max = 0.971;     // (0.5, 1)
-  double max_range = 3.5;             // beams without return clear up to here [m], > 0
-  double imagination_hit = 0.7;       // P(occupied | imagined occupied), (0.5, 1)
-  double imagination_miss = 0.4;      // P(occupied | imagined free inside the mask), (0, 0.5)
+  double resolution = 0.05;             // voxel size [m], (0, 1]
+  double laser_height = 0.2;            // height of the laser [m], [0, 10]
+  double laser_hit = 0.7;               // P(occupied | return), (0.5, 1)
+  double laser_miss = 0.4;              // P(occupied | crossed), (0, 0.5)
+  double laser_clamp_min = 0.1192;      // clamping of the laser slice, (0, 0.5)
+  double laser_clamp_max = 0.971;       // (0.5, 1)
+  double max_range = 3.5;               // beams without return clear up to here [m], > 0
+  double imagination_hit = 0.7;         // P(occupied | imagined occupied), (0.5, 1)
+  double imagination_miss = 0.4;        // P(occupied | imagined free inside the mask), (0, 0.5)
   double imagination_clamp_min = 0.12;  // (0, 0.5)
   double imagination_clamp_max = 0.97;  // (0.5, 1)
   double imagination_mask_min = 0.05;   // free cells count only where mask > this, [0, 1)

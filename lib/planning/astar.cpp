@@ -14,11 +14,16 @@ void AStarOptions::Validate() const {
 
 const char* StatusName(PlanStatus s) {
   switch (s) {
-    case PlanStatus::kOk: return "ok";
-    case PlanStatus::kStartBlocked: return "start_blocked";
-    case PlanStatus::kGoalBlocked: return "goal_blocked";
-    case PlanStatus::kOutOfMap: return "out_of_map";
-    case PlanStatus::kNoPath: return "no_path";
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kStartBlocked:
+      return "start_blocked";
+    case PlanStatus::kGoalBlocked:
+      return "goal_blocked";
+    case PlanStatus::kOutOfMap:
+      return "out_of_map";
+    case PlanStatus::kNoPath:
+      return "no_path";
   }
   return "no_path";
 }

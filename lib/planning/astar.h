@@ -23,9 +23,9 @@ const char* StatusName(PlanStatus s);
 
 struct Plan {
   PlanStatus status = PlanStatus::kNoPath;
-  std::vector<Point2> path;          // cell centres from start to goal (world frame)
+  std::vector<Point2> path;  // cell centres from start to goal (world frame)
   std::vector<Eigen::Vector2i> cells;
-  double cost = 0.0;                 // accumulated step cost
+  double cost = 0.0;  // accumulated step cost
   size_t expanded = 0;
 };
 
@@ -33,6 +33,7 @@ Plan PlanPath(const Grid8& costmap, const Point2& start, const Point2& goal,
               const AStarOptions& options = {});
 
 // Accumulated cost of a cell path under the same step model (used to check optimality).
-double PathCost(const Grid8& costmap, const std::vector<Eigen::Vector2i>& cells, double cost_weight);
+double PathCost(const Grid8& costmap, const std::vector<Eigen::Vector2i>& cells,
+                double cost_weight);
 
 }  // namespace imaginav::planning

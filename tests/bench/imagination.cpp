@@ -15,8 +15,9 @@ namespace imaginav::imagination {
 namespace {
 
 std::string ModelFile(int size) {
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("imaginav_bench_m" + std::to_string(size) + ".pt")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("imaginav_bench_m" + std::to_string(size) + ".pt"))
+          .string();
   Network(5, 32, 1).Save(path);
   ModelInfo info;
   info.name = "bench";
@@ -28,7 +29,8 @@ std::string ModelFile(int size) {
 Grid8 Labels(int size) {
   std::mt19937 rng(3);
   Grid8 g(size, size, 0.05, Point2(0, 0), sensing::kFree);
-  for (auto& v : g.data()) v = rng() % 50 == 0 ? sensing::kTable : (rng() % 3 ? sensing::kFree : sensing::kUnknown);
+  for (auto& v : g.data())
+    v = rng() % 50 == 0 ? sensing::kTable : (rng() % 3 ? sensing::kFree : sensing::kUnknown);
   return g;
 }
 

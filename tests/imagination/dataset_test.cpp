@@ -24,7 +24,8 @@ std::vector<DatasetSample> Generate(int samples, int jobs, unsigned long long se
 
 bool Same(const DatasetSample& a, const DatasetSample& b) {
   return a.map == b.map && a.x == b.x && a.y == b.y && a.theta == b.theta && a.labels == b.labels &&
-         a.gt60 == b.gt60 && a.gt60ext == b.gt60ext && a.gt100 == b.gt100 && a.gt100ext == b.gt100ext;
+         a.gt60 == b.gt60 && a.gt60ext == b.gt60ext && a.gt100 == b.gt100 &&
+         a.gt100ext == b.gt100ext;
 }
 
 TEST(Dataset, DeterministicWhateverTheJobs) {

@@ -163,7 +163,8 @@ TEST(PostProcessing, GaussianMaskEqualsOpenCvReference) {
       double s = 0;
       for (int dy = -15; dy <= 15; ++dy)
         for (int dx = -15; dx <= 15; ++dx)
-          if (hits.InBounds(x + dx, y + dy) && hits.at(x + dx, y + dy)) s += k[dx + 15] * k[dy + 15];
+          if (hits.InBounds(x + dx, y + dy) && hits.at(x + dx, y + dy))
+            s += k[dx + 15] * k[dy + 15];
       ref[y * 40 + x] = s;
       peak = std::max(peak, s);
     }

@@ -23,7 +23,7 @@ TEST(FusedMap, LaserHitsAndMissesFollowOctomapLogOdds) {
   EXPECT_NEAR(m.LogOdds(Slice::kLaser, hit), 2 * Logit(0.7), 1e-5);
   EXPECT_NEAR(m.LogOdds(Slice::kLaser, crossed), 2 * Logit(0.4), 1e-5);
   for (int i = 0; i < 20; ++i) m.InsertScan(origin, {hit}, {});
-  EXPECT_NEAR(m.LogOdds(Slice::kLaser, hit), Logit(0.971), 1e-4);      // clamped
+  EXPECT_NEAR(m.LogOdds(Slice::kLaser, hit), Logit(0.971), 1e-4);       // clamped
   EXPECT_NEAR(m.LogOdds(Slice::kLaser, crossed), Logit(0.1192), 1e-4);  // clamped
   EXPECT_FALSE(m.Known(Slice::kLaser, {5.0, 5.0}));
   EXPECT_DOUBLE_EQ(m.Probability(Slice::kLaser, {5.0, 5.0}), 0.5);
@@ -59,8 +59,8 @@ TEST(FusedMap, ImaginationUpdatesAndClampsOnItsOwnSlice) {
   m2.InsertImagination(occ, mask);
   m2.InsertImagination(occ, mask);
   for (int i = 0; i < 3; ++i) m2.InsertImagination(free_now, near_mask);
-  EXPECT_NEAR(m2.LogOdds(Slice::kImagination, occ.CellCenter(0, 0)), 2 * Logit(0.7) + 3 * Logit(0.4),
-              1e-6);
+  EXPECT_NEAR(m2.LogOdds(Slice::kImagination, occ.CellCenter(0, 0)),
+              2 * Logit(0.7) + 3 * Logit(0.4), 1e-6);
 }
 
 TEST(FusedMap, LaserMissThroughImaginedCellLeavesImaginationUnchanged) {
@@ -103,7 +103,8 @@ TEST(Costmap, InflationEqualsFormulaAtKnownDistances) {
   const Grid8 cost = Inflate(lethal, o);
   EXPECT_EQ(cost.at(20, 20), kLethalCost);
   EXPECT_EQ(cost.at(22, 20), kInscribedCost);  // 0.10 m
-  for (const auto& [dx, dy] : std::vector<std::pair<int, int>>{{3, 0}, {3, 4}, {5, 0}, {4, 4}, {6, 2}}) {
+  for (const auto& [dx, dy] :
+       std::vector<std::pair<int, int>>{{3, 0}, {3, 4}, {5, 0}, {4, 4}, {6, 2}}) {
     const double d = 0.05 * std::hypot(dx, dy);
     const int expected = static_cast<int>(std::lround(252.0 * std::exp(-8.0 * (d - 0.105))));
     EXPECT_EQ(cost.at(20 + dx, 20 + dy), expected) << dx << "," << dy;

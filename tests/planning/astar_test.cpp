@@ -36,7 +36,8 @@ TEST(AStar, CostEqualsDijkstraOn200RandomGrids) {
     ASSERT_NEAR(pa.cost, pd.cost, 1e-9) << i;
     ASSERT_NEAR(PathCost(g, pa.cells, a.cost_weight), pa.cost, 1e-9);
     EXPECT_LE(pa.expanded, pd.expanded);
-    for (const auto& c : pa.cells) ASSERT_LT(g.at(c.x(), c.y()) == 255 ? 0 : g.at(c.x(), c.y()), 253);
+    for (const auto& c : pa.cells)
+      ASSERT_LT(g.at(c.x(), c.y()) == 255 ? 0 : g.at(c.x(), c.y()), 253);
   }
   EXPECT_GT(solved, 100);
 }
