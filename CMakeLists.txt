@@ -68,6 +68,9 @@ target_include_directories(imaginav_mapping PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 add_library(imaginav_planning lib/planning/astar.cpp)
 target_link_libraries(imaginav_planning PUBLIC imaginav_mapping)
 
+add_library(imaginav_sim lib/sim/robot.cpp)
+target_link_libraries(imaginav_sim PUBLIC imaginav_world imaginav_planning)
+
 # Tools: build/bin/imaginav-<stage>.
 function(imaginav_tool stage)
   add_executable(imaginav-${stage} bin/${stage}.cpp)
@@ -100,6 +103,7 @@ imaginav_test(sensing imaginav_sensing)
 imaginav_test(imagination imaginav_imagination)
 imaginav_test(mapping imaginav_mapping)
 imaginav_test(planning imaginav_planning)
+imaginav_test(sim imaginav_sim)
 imaginav_test(tools imaginav_core)
 add_dependencies(test_tools imaginav-scan imaginav-render)
 
