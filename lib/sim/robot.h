@@ -10,11 +10,11 @@
 namespace imaginav::sim {
 
 struct RobotLimits {
-  double v_max = 0.22;      // [m/s], > 0
-  double w_max = 2.84;      // [rad/s], > 0
-  double a_max = 2.5;       // linear acceleration [m/s^2], > 0
-  double alpha_max = 3.2;   // angular acceleration [rad/s^2], > 0
-  double radius = 0.105;    // footprint radius [m], > 0
+  double v_max = 0.22;     // [m/s], > 0
+  double w_max = 2.84;     // [rad/s], > 0
+  double a_max = 2.5;      // linear acceleration [m/s^2], > 0
+  double alpha_max = 3.2;  // angular acceleration [rad/s^2], > 0
+  double radius = 0.105;   // footprint radius [m], > 0
   bool allow_reverse = false;
   void Validate() const;
 };

@@ -47,17 +47,17 @@ TEST(Robot, LimitsSaturateVelocityAndAcceleration) {
 TEST(Robot, CollisionAndUnderObjectAgainstHandPlacedShapes) {
   const world::Catalog cat = world::Catalog::Load(testing::SourcePath("maps/objects.yaml"));
   // table3 at (0, 0): legs r = 0.15 at (+-0.4, +-0.4), square top 1.6 m; a wall box at x >= 2.
-  const world::Map m = world::Map::FromParts("hand", {{-5, -5}, {5, 5}},
-                                             {world::Shape::Box(2.0, -5, 3.0, 5)}, cat,
-                                             {{"table3", {0, 0, 0}}});
+  const world::Map m =
+      world::Map::FromParts("hand", {{-5, -5}, {5, 5}}, {world::Shape::Box(2.0, -5, 3.0, 5)}, cat,
+                            {{"table3", {0, 0, 0}}});
   const double r = 0.105;
-  EXPECT_TRUE(Collides(m, {0.4 + 0.15 + 0.1, 0.4}, r));    // 0.1 m from the leg surface
+  EXPECT_TRUE(Collides(m, {0.4 + 0.15 + 0.1, 0.4}, r));  // 0.1 m from the leg surface
   EXPECT_FALSE(Collides(m, {0.4 + 0.15 + 0.11, 0.4}, r));
-  EXPECT_TRUE(Collides(m, {1.9, 0.0}, r));                 // 0.1 m from the wall
+  EXPECT_TRUE(Collides(m, {1.9, 0.0}, r));  // 0.1 m from the wall
   EXPECT_FALSE(Collides(m, {1.89, 0.0}, r));
-  EXPECT_TRUE(UnderObject(m, {0.0, 0.0}, r));              // between the legs, under the top
+  EXPECT_TRUE(UnderObject(m, {0.0, 0.0}, r));  // between the legs, under the top
   EXPECT_FALSE(Collides(m, {0.0, 0.0}, r));
-  EXPECT_TRUE(UnderObject(m, {0.8 + 0.1, 0.0}, r));        // disk overlaps the top's edge
+  EXPECT_TRUE(UnderObject(m, {0.8 + 0.1, 0.0}, r));  // disk overlaps the top's edge
   EXPECT_FALSE(UnderObject(m, {0.8 + 0.11, 0.0}, r));
 }
 

@@ -1,0 +1,226 @@
+#include "planning/elastic_band.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/options.h"
+#include "planning/band_terms.h"
+
+namespace imaginav::planning {
+
+using namespace band_terms;
+
+void ElasticBandOptions::Validate() const {
+  const std::string o = "elastic band options";
+  RequirePositive(o, "dt_ref", dt_ref);
+  RequireRange(o, "dt_hysteresis", dt_hysteresis, 0.0, dt_ref * 0.999);
+  RequireIntRange(o, "min_poses", min_poses, 3, 200);
+  RequireIntRange(o, "max_poses", max_poses, min_poses, 500);
+  RequirePositive(o, "v_max", v_max);
+  RequirePositive(o, "w_max", w_max);
+  RequirePositive(o, "a_max", a_max);
+  RequirePositive(o, "alpha_max", alpha_max);
+  RequireNonNegative(o, "min_obstacle_dist", min_obstacle_dist);
+  RequireRange(o, "inflation_dist", inflation_dist, min_obstacle_dist, 100.0);
+  for (const auto& [name, v] : std::vector<std::pair<const char*, double>>{
+           {"w_velocity", w_velocity}, {"w_angular_velocity", w_angular_velocity},
+           {"w_acceleration", w_acceleration}, {"w_angular_acceleration", w_angular_acceleration},
+           {"w_nonholonomic", w_nonholonomic}, {"w_forward", w_forward}, {"w_obstacle", w_obstacle},
+           {"w_inflation", w_inflation}, {"w_path", w_path}, {"w_time", w_time}})
+    RequireNonNegative(o, name, v);
+  RequireIntRange(o, "outer_iterations", outer_iterations, 1, 50);
+  RequireIntRange(o, "inner_iterations", inner_iterations, 1, 100);
+  RequireIntRange(o, "feasibility_poses", feasibility_poses, 1, 100);
+  RequireNonNegative(o, "robot_radius", robot_radius);
+}
+
+struct ElasticBand::Field {
+  std::vector<double> data;
+  int rows = 0, cols = 0;
+  double ox = 0, oy = 0, res = 0.05;
+  std::unique_ptr<ceres::Grid2D<double, 1>> grid;
+  std::unique_ptr<Obstacle::Interp> interp;
+};
+
+ElasticBand::ElasticBand(ElasticBandOptions options) : options_(options) { options_.Validate(); }
+ElasticBand::~ElasticBand() = default;
+
+void ElasticBand::SetDistanceField(const GridF& distance) {
+  auto f = std::make_unique<Field>();
+  f->rows = distance.height();
+  f->cols = distance.width();
+  f->ox = distance.origin().x();
+  f->oy = distance.origin().y();
+  f->res = distance.resolution();
+  f->data.assign(distance.data().begin(), distance.data().end());
+  f->grid = std::make_unique<ceres::Grid2D<double, 1>>(f->data.data(), 0, f->rows, 0, f->cols);
+  f->interp = std::make_unique<Obstacle::Interp>(*f->grid);
+  field_ = std::move(f);
+}
+
+double ElasticBand::Distance(const Point2& p) const {
+  if (!field_) return HUGE_VAL;
+  double d;
+  field_->interp->Evaluate((p.y() - field_->oy) / field_->res - 0.5,
+                           (p.x() - field_->ox) / field_->res - 0.5, &d);
+  return d;
+}
+
+namespace {
+
+// Inserts poses where a step is too long and merges where it is too short.
+void Resize(BandState& b, const ElasticBandOptions& o) {
+  bool changed = true;
+  for (int guard = 0; changed && guard < 100; ++guard) {
+    changed = false;
+    for (size_t i = 0; i < b.dts.size(); ++i) {
+      if (b.dts[i] > o.dt_ref + o.dt_hysteresis && static_cast<int>(b.poses.size()) < o.max_poses) {
+        const Pose2& a = b.poses[i];
+        const Pose2& c = b.poses[i + 1];
+        const Pose2 mid{(a.x + c.x) / 2, (a.y + c.y) / 2,
+                        NormalizeAngle(a.theta + NormalizeAngle(c.theta - a.theta) / 2)};
+        b.poses.insert(b.poses.begin() + i + 1, mid);
+        b.dts[i] /= 2;
+        b.dts.insert(b.dts.begin() + i, b.dts[i]);
+        changed = true;
+        break;
+      }
+      if (b.dts[i] < o.dt_ref - o.dt_hysteresis && static_cast<int>(b.poses.size()) > o.min_poses &&
+          i + 1 < b.dts.size()) {
+        b.dts[i] += b.dts[i + 1];
+        b.dts.erase(b.dts.begin() + i + 1);
+        b.poses.erase(b.poses.begin() + i + 1);
+        changed = true;
+        break;
+      }
+    }
+  }
+}
+
+BandState StraightBand(const Pose2& start, const Pose2& goal, const ElasticBandOptions& o) {
+  const double dist = std::hypot(goal.x - start.x, goal.y - start.y);
+  const int n = std::clamp(static_cast<int>(std::ceil(dist / (o.v_max * o.dt_ref))) + 1,
+                           o.min_poses, o.max_poses);
+  BandState b;
+  const double heading = dist > 1e-6 ? std::atan2(goal.y - start.y, goal.x - start.x) : start.theta;
+  for (int i = 0; i < n; ++i) {
+    const double s = static_cast<double>(i) / (n - 1);
+    double th = heading;
+    if (i == 0) th = start.theta;
+    if (i == n - 1) th = goal.theta;
+    b.poses.push_back({start.x + s * (goal.x - start.x), start.y + s * (goal.y - start.y), th});
+  }
+  b.dts.assign(n - 1, std::max(dist / (o.v_max * (n - 1)), 0.05));
+  return b;
+}
+
+}  // namespace
+
+BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
+                                 const std::vector<Point2>& path, bool reset) {
+  const ElasticBandOptions& o = options_;
+  BandState& b = state_;
+  const bool warm = !reset && b.poses.size() >= 3 &&
+                    std::hypot(b.poses.back().x - goal.x, b.poses.back().y - goal.y) < 1.0 &&
+                    std::hypot(b.poses.front().x - start.x, b.poses.front().y - start.y) < 0.5;
+  if (!warm) {
+    b = StraightBand(start, goal, o);
+  } else {
+    // Drop the poses the robot has passed, then pin both ends.
+    size_t nearest = 0;
+    double best = HUGE_VAL;
+    for (size_t i = 0; i + 1 < b.poses.size(); ++i) {
+      const double d = std::hypot(b.poses[i].x - start.x, b.poses[i].y - start.y);
+      if (d < best) {
+        best = d;
+        nearest = i;
+      }
+    }
+    const size_t drop = std::min(nearest, b.poses.size() - static_cast<size_t>(o.min_poses));
+    b.poses.erase(b.poses.begin(), b.poses.begin() + drop);
+    b.dts.erase(b.dts.begin(), b.dts.begin() + drop);
+    b.poses.front() = start;
+    b.poses.back() = goal;
+  }
+  double w_obs = o.w_obstacle;
+  BandResult result;
+  for (int outer = 0; outer < o.outer_iterations; ++outer) {
+    Resize(b, o);
+    ceres::Problem::Options po;
+    po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    const size_t n = b.poses.size();
+    std::vector<std::array<double, 3>> x(n);
+    for (size_t i = 0; i < n; ++i) x[i] = {b.poses[i].x, b.poses[i].y, b.poses[i].theta};
+    std::vector<double> dt = b.dts;
+    for (size_t i = 0; i + 1 < n; ++i) {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Velocity, 2, 3, 3, 1>(
+                                   new Velocity{o.v_max, o.w_max, o.w_velocity, o.w_angular_velocity}),
+                               nullptr, x[i].data(), x[i + 1].data(), &dt[i]);
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Kinematics, 2, 3, 3>(
+                                   new Kinematics{o.w_nonholonomic, o.w_forward}),
+                               nullptr, x[i].data(), x[i + 1].data());
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<TimeStep, 1, 1>(new TimeStep{o.w_time}), nullptr, &dt[i]);
+      problem.SetParameterLowerBound(&dt[i], 0, 0.01);
+    }
+    for (size_t i = 0; i + 2 < n; ++i)
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Acceleration, 2, 3, 3, 3, 1, 1>(
+                                   new Acceleration{o.a_max, o.alpha_max, o.w_acceleration,
+                                                    o.w_angular_acceleration}),
+                               nullptr, x[i].data(), x[i + 1].data(), x[i + 2].data(), &dt[i],
+                               &dt[i + 1]);
+    for (size_t i = 1; i + 1 < n; ++i) {
+      if (field_)
+        problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<Obstacle, 2, 3>(new Obstacle{
+                field_->interp.get(), field_->ox, field_->oy, field_->res, o.min_obstacle_dist,
+                o.inflation_dist, w_obs, o.w_inflation}),
+            nullptr, x[i].data());
+      if (!path.empty() && o.w_path > 0) {
+        const Point2 p(x[i][0], x[i][1]);
+        size_t k = 0;
+        double best = HUGE_VAL;
+        for (size_t j = 0; j < path.size(); ++j) {
+          const double d = (path[j] - p).squaredNorm();
+          if (d < best) {
+            best = d;
+            k = j;
+          }
+        }
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PathPoint, 2, 3>(
+                                     new PathPoint{path[k].x(), path[k].y(), o.w_path}),
+                                 nullptr, x[i].data());
+      }
+    }
+    problem.SetParameterBlockConstant(x.front().data());
+    problem.SetParameterBlockConstant(x.back().data());
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    so.max_num_iterations = o.inner_iterations;
+    so.num_threads = 1;
+    so.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    result.final_cost = summary.final_cost;
+    for (size_t i = 0; i < n; ++i) b.poses[i] = {x[i][0], x[i][1], NormalizeAngle(x[i][2])};
+    b.dts = dt;
+    w_obs *= 2.0;
+  }
+  // Feasibility: the first poses keep the robot disk off obstacles.
+  result.feasible = true;
+  if (field_)
+    for (int i = 1; i < std::min<int>(o.feasibility_poses + 1, b.poses.size()); ++i)
+      if (Distance(b.poses[i].position()) < o.robot_radius) result.feasible = false;
+  // Command from the first segment, saturated to the limits.
+  const Pose2& a = b.poses[0];
+  const Pose2& c = b.poses[1];
+  const double dx = c.x - a.x, dy = c.y - a.y;
+  const double dir = dx * std::cos(a.theta) + dy * std::sin(a.theta);
+  result.v = std::clamp((dir >= 0 ? 1.0 : -1.0) * std::hypot(dx, dy) / b.dts[0], -o.v_max, o.v_max);
+  result.w = std::clamp(NormalizeAngle(c.theta - a.theta) / b.dts[0], -o.w_max, o.w_max);
+  result.band = b;
+  return result;
+}
+
+}  // namespace imaginav::planning

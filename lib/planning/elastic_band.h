@@ -1,0 +1,85 @@
+// Timed elastic band (Roesmann et al., "Trajectory modification considering dynamic constraints
+// of autonomous robots", 2012) optimised with Ceres. Variables: poses (x, y, theta) and the time
+// steps dT between them; the first pose is fixed at the robot, the last at a look-ahead point on
+// the global path. Every penalty is a one-sided hinge (squared by the least-squares solver)
+// times its weight:
+//   velocity      |d| / dT <= v_max, |dtheta| / dT <= w_max
+//   acceleration  |v2 - v1| / ((dT1 + dT2) / 2) <= a_max (and the angular analogue)
+//   kinematics    non-holonomic: (cos th_i + cos th_j) dy - (sin th_i + sin th_j) dx = 0;
+//                 forward drive: (dx, dy) . (cos th_i, sin th_i) >= 0
+//   obstacles     dist(pose) >= min_obstacle_dist, and a weak term up to inflation_dist; the
+//                 distance comes from the local costmap's distance field through
+//                 ceres::BiCubicInterpolator, so it is differentiable
+//   path          each pose is pulled toward its nearest point on the global path (via points)
+//   time          sum of dT (time optimality)
+// Outer iterations resize the band toward dt_ref (+- dt_hysteresis), reassign path points and
+// double the obstacle weight; each runs a few Levenberg-Marquardt iterations. The band is
+// warm-started from the previous cycle.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "core/grid2d.h"
+
+namespace imaginav::planning {
+
+struct ElasticBandOptions {
+  double dt_ref = 0.3;               // [s], > 0
+  double dt_hysteresis = 0.1;        // [s], [0, dt_ref)
+  int min_poses = 3;                 // [3, 200]
+  int max_poses = 60;                // [min_poses, 500]
+  double v_max = 0.22;               // [m/s], > 0
+  double w_max = 2.84;               // [rad/s], > 0
+  double a_max = 2.5;                // [m/s^2], > 0
+  double alpha_max = 3.2;            // [rad/s^2], > 0
+  double min_obstacle_dist = 0.2;    // [m], >= 0
+  double inflation_dist = 0.35;      // [m], >= min_obstacle_dist
+  double w_velocity = 20.0, w_angular_velocity = 10.0;
+  double w_acceleration = 1.0, w_angular_acceleration = 1.0;
+  double w_nonholonomic = 1000.0, w_forward = 1.0;
+  double w_obstacle = 50.0, w_inflation = 0.1;
+  double w_path = 1.0, w_time = 1.0;
+  int outer_iterations = 4;          // [1, 50]
+  int inner_iterations = 5;          // [1, 100]
+  int feasibility_poses = 5;         // poses checked against the costmap, [1, 100]
+  double robot_radius = 0.105;       // for the feasibility check [m]
+  void Validate() const;
+};
+
+struct BandState {
+  std::vector<Pose2> poses;
+  std::vector<double> dts;  // poses.size() - 1
+};
+
+struct BandResult {
+  bool feasible = false;
+  double v = 0.0, w = 0.0;  // command from the first segment, saturated
+  BandState band;
+  double final_cost = 0.0;
+};
+
+class ElasticBand {
+ public:
+  explicit ElasticBand(ElasticBandOptions options = {});
+  ~ElasticBand();
+  const ElasticBandOptions& options() const { return options_; }
+
+  // Distance [m] from each cell to the nearest obstacle of the local costmap.
+  void SetDistanceField(const GridF& distance);
+  // Optimises from `start` toward `goal`, following `path` (world points). Warm-started from the
+  // previous call unless `reset` or the goal moved far.
+  BandResult Optimize(const Pose2& start, const Pose2& goal, const std::vector<Point2>& path,
+                      bool reset = false);
+  void Reset() { state_ = {}; }
+  // Distance field value at p (bicubic), for tests.
+  double Distance(const Point2& p) const;
+
+ private:
+  struct Field;
+  ElasticBandOptions options_;
+  std::unique_ptr<Field> field_;
+  BandState state_;
+};
+
+}  // namespace imaginav::planning
