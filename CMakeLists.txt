@@ -69,8 +69,8 @@ target_include_directories(imaginav_mapping PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 add_library(imaginav_planning lib/planning/astar.cpp lib/planning/elastic_band.cpp)
 target_link_libraries(imaginav_planning PUBLIC imaginav_mapping PRIVATE Ceres::ceres)
 
-add_library(imaginav_sim lib/sim/robot.cpp)
-target_link_libraries(imaginav_sim PUBLIC imaginav_world imaginav_planning)
+add_library(imaginav_sim lib/sim/robot.cpp lib/sim/episode.cpp)
+target_link_libraries(imaginav_sim PUBLIC imaginav_imagination imaginav_planning)
 
 # Tools: build/bin/imaginav-<stage>.
 function(imaginav_tool stage)
@@ -84,6 +84,7 @@ imaginav_tool(dataset imaginav_imagination)
 imaginav_tool(train imaginav_imagination)
 imaginav_tool(imagine imaginav_imagination)
 imaginav_tool(eval imaginav_imagination)
+imaginav_tool(navigate imaginav_sim)
 
 # Tests: one GoogleTest binary per module, discovered by ctest.
 enable_testing()

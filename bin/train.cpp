@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
       "imaginav-train");
   TrainOptions o;
   std::string truth = "normal", out;
-  bool calibrate = true;
+  bool calibrate = true, calibrate_only = false;
   app.add_option("--data", o.data, "dataset file (dataset.bin) or the folder holding it")
       ->required();
   app.add_option("--size", o.size, "window size: 60 or 100")->required();
@@ -80,6 +80,8 @@ int main(int argc, char** argv) {
   app.add_option("--init", o.init, "start from these weights (fine-tuning)");
   app.add_flag("--resume", o.resume, "continue from the checkpoint NAME.ckpt");
   app.add_option("--calibrate", calibrate, "pick the threshold on the validation split");
+  app.add_flag("--calibrate-only", calibrate_only,
+               "no training: recalibrate the threshold of the existing --out model");
 
   return RunTool(app, argc, argv, [&] {
     if (truth != "normal" && truth != "ext")
@@ -101,8 +103,31 @@ int main(int argc, char** argv) {
     const std::string name = outp.stem().string();
     const std::string log_path = (outp.parent_path() / (name + ".train.csv")).string();
 
+    const std::vector<double> th = {0.005, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.25,
+                                    0.3,   0.35, 0.4,  0.45, 0.5,  0.6,  0.7, 0.8,  0.9};
+    const Split split = TrainValSplit(data.size(), o);
+    // Picks the threshold with the best pooled validation IoU after post-processing.
+    auto calibrate_into = [&](const std::string& model, ModelInfo& info) {
+      const auto iou = CalibrationIoU(model, data, o.size, o.extended, split.train,
+                                      split.train + split.val, th, o.threads);
+      size_t best = 0;
+      for (size_t k = 0; k < th.size(); ++k) {
+        std::fprintf(stderr, "threshold %.3f: validation IoU %.4f\n", th[k], iou[k]);
+        if (iou[k] > iou[best]) best = k;
+      }
+      info.threshold = th[best];
+      info.val_iou_post = iou[best];
+    };
+    if (calibrate_only) {
+      ModelInfo info = ModelInfo::Load(ModelInfo::PathFor(out));
+      calibrate_into(out, info);
+      WriteFileAtomic(ModelInfo::PathFor(out), info.ToYaml());
+      std::fprintf(stderr, "imaginav-train: recalibrated %s (threshold %.3f, validation IoU %.4f)\n",
+                   out.c_str(), info.threshold, info.val_iou_post);
+      return;
+    }
+
     Progress progress("imaginav-train " + name, 1);
-    std::vector<EpochLog> log;
     TrainResult r = Train(
         o,
         [&](long long done, long long total) {
@@ -135,20 +160,7 @@ int main(int argc, char** argv) {
     const std::string tmp_model = (outp.parent_path() / ("." + name + ".new.pt")).string();
     r.network.Save(tmp_model, true);
     WriteFileAtomic(ModelInfo::PathFor(tmp_model), info.ToYaml());
-    if (calibrate) {
-      const std::vector<double> th = {0.02, 0.03, 0.05, 0.07, 0.1,  0.15, 0.2,
-                                      0.25, 0.3,  0.35, 0.4,  0.45, 0.5,  0.55,
-                                      0.6,  0.65, 0.7,  0.75, 0.8,  0.85, 0.9};
-      const auto iou = CalibrationIoU(tmp_model, data, o.size, o.extended, r.train_samples,
-                                      r.train_samples + r.val_samples, th, o.threads);
-      size_t best = 0;
-      for (size_t k = 0; k < th.size(); ++k) {
-        std::fprintf(stderr, "threshold %.2f: validation IoU %.4f\n", th[k], iou[k]);
-        if (iou[k] > iou[best]) best = k;
-      }
-      info.threshold = th[best];
-      info.val_iou_post = iou[best];
-    }
+    if (calibrate) calibrate_into(tmp_model, info);
     WriteFileAtomic(log_path, LogCsv(r.log));
     WriteFileAtomic(ModelInfo::PathFor(out), info.ToYaml());
     std::filesystem::rename(tmp_model, out);

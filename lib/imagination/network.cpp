@@ -342,19 +342,23 @@ torch::Tensor Symmetry(const torch::Tensor& t, int k) {
 
 }  // namespace
 
+Split TrainValSplit(size_t available, const TrainOptions& o) {
+  size_t total = available;
+  if (o.max_samples > 0) total = std::min(total, static_cast<size_t>(o.max_samples));
+  const size_t n_val = std::max<size_t>(1, static_cast<size_t>(std::lround(total * o.val_fraction)));
+  if (total < n_val + 1)
+    throw ValidationError(o.data, "sample_count", std::to_string(total),
+                          "too few samples for a training and a validation split");
+  return {total - n_val, n_val};
+}
+
 TrainResult Train(const TrainOptions& o, const std::function<void(long long, long long)>& on_step,
                   const std::function<void(const EpochLog&)>& on_epoch) {
   o.Validate();
   torch::set_num_threads(o.threads);
   const DatasetReader data(o.data);
-  size_t total = data.size();
-  if (o.max_samples > 0) total = std::min(total, static_cast<size_t>(o.max_samples));
-  const size_t n_val =
-      std::max<size_t>(1, static_cast<size_t>(std::lround(total * o.val_fraction)));
-  if (total < n_val + 1)
-    throw ValidationError(o.data, "sample_count", std::to_string(total),
-                          "too few samples for a training and a validation split");
-  const size_t n_train = total - n_val;
+  const Split split = TrainValSplit(data.size(), o);
+  const size_t n_train = split.train, total = split.train + split.val;
   const Tensors train = LoadTensors(data, o.size, o.extended, 0, n_train);
   const Tensors val = LoadTensors(data, o.size, o.extended, n_train, total);
 

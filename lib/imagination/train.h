@@ -43,6 +43,13 @@ struct TrainResult {
   int train_samples = 0, val_samples = 0;
 };
 
+// The training and validation sample counts Train uses for a dataset of `available` samples:
+// the first `train` samples train, the next `val` validate.
+struct Split {
+  size_t train = 0, val = 0;
+};
+Split TrainValSplit(size_t available, const TrainOptions& options);
+
 // `on_step(done, total)` reports progress; `on_epoch` is called after each epoch (after the
 // checkpoint is written).
 TrainResult Train(const TrainOptions& options,

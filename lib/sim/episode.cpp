@@ -1,0 +1,248 @@
+#include "sim/episode.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/options.h"
+#include "sensing/egocentric.h"
+#include "world/raster.h"
+
+namespace imaginav::sim {
+
+void EpisodeOptions::Validate() const {
+  const std::string o = "episode options";
+  RequireRange(o, "scan_rate", scan_rate, 1e-3, 100.0);
+  RequireRange(o, "control_rate", control_rate, 1e-3, 100.0);
+  RequireIntRange(o, "substeps", substeps, 1, 100);
+  RequirePositive(o, "timeout", timeout);
+  RequirePositive(o, "goal_tolerance", goal_tolerance);
+  RequirePositive(o, "replan_period", replan_period);
+  RequirePositive(o, "no_path_timeout", no_path_timeout);
+  RequireRange(o, "local_size", local_size, 1.0, 20.0);
+  RequirePositive(o, "lookahead", lookahead);
+  RequireNonNegative(o, "dilate_radius", dilate_radius);
+  laser.Validate();
+  robot.Validate();
+  fused.Validate();
+  costmap.Validate();
+  astar.Validate();
+  band.Validate();
+}
+
+namespace {
+
+// Occupied cells of `src` copied into `dst` where the geometries share the lattice.
+void OrInto(Grid8& dst, const Grid8& src) {
+  for (int iy = 0; iy < dst.height(); ++iy)
+    for (int ix = 0; ix < dst.width(); ++ix) {
+      const Eigen::Vector2i c = src.WorldToCell(dst.CellCenter(ix, iy));
+      if (src.InBounds(c.x(), c.y()) && src.at(c.x(), c.y())) dst.at(ix, iy) = 1;
+    }
+}
+
+// The point `ahead` metres along the path from its point nearest to `p`, and the direction there.
+Pose2 LookAhead(const std::vector<Point2>& path, const Point2& p, double ahead) {
+  size_t k = 0;
+  double best = HUGE_VAL;
+  for (size_t i = 0; i < path.size(); ++i) {
+    const double d = (path[i] - p).squaredNorm();
+    if (d < best) {
+      best = d;
+      k = i;
+    }
+  }
+  double run = 0.0;
+  size_t j = k;
+  while (j + 1 < path.size() && run < ahead) {
+    run += (path[j + 1] - path[j]).norm();
+    ++j;
+  }
+  const Point2 a = path[j > 0 ? j - 1 : 0], b = path[j];
+  const double th = (b - a).norm() > 1e-9 ? std::atan2(b.y() - a.y(), b.x() - a.x()) : 0.0;
+  return {b.x(), b.y(), th};
+}
+
+}  // namespace
+
+EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, const Agent& agent,
+                         const EpisodeOptions& o) {
+  o.Validate();
+  EpisodeResult res;
+  const sensing::SemanticLaser laser(map, o.laser);
+  std::mt19937_64 rng(o.seed);
+  mapping::FusedMap fused(o.fused);
+  planning::ElasticBand band(o.band);
+  DiffDrive robot(mpath.start, o.robot);
+  const double res_m = o.fused.resolution;
+
+  // The static part of the global costmap: the walls, known in advance.
+  Grid8 walls = world::MapGrid(map, res_m);
+  world::RasteriseLayer(map, world::Layer::kWalls, walls, 1);
+
+  const double dt = 1.0 / o.control_rate;
+  const int scan_every = std::max(1, static_cast<int>(std::lround(o.control_rate / o.scan_rate)));
+  size_t goal = 0;
+  planning::Plan plan;
+  double last_plan = -HUGE_VAL, no_path_since = -1.0;
+  Grid8 global = walls;
+  std::vector<double> compute_ms;
+  res.min_clearance = map.ObstacleDistance(robot.pose().position()) - o.robot.radius;
+  int recovering = 0;
+  long cycle = 0;
+  for (double t = 0.0; t < o.timeout; t += dt, ++cycle) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Pose2 pose = robot.pose();
+    res.trajectory.push_back(pose);
+    const Point2 goal_p = mpath.goals[goal];
+    if ((pose.position() - goal_p).norm() < o.goal_tolerance) {
+      ++res.goals_reached;
+      if (++goal == mpath.goals.size()) {
+        res.success = true;
+        res.reason = "goal_reached";
+        res.duration = t;
+        break;
+      }
+      band.Reset();
+      last_plan = -HUGE_VAL;
+      continue;
+    }
+    // Sensing, imagination and fusion.
+    if (cycle % scan_every == 0) {
+      const sensing::Scan scan = laser.Cast(pose, &rng);
+      std::vector<Point2> hits, clear;
+      for (const auto& b : scan.beams) {
+        const double a = pose.theta + b.angle;
+        const Point2 d(std::cos(a), std::sin(a));
+        if (b.valid()) hits.push_back(pose.position() + b.range * d);
+        else if (b.range > 0) clear.push_back(pose.position() + o.laser.range_max * d);
+      }
+      fused.InsertScan(pose.position(), hits, clear);
+      if (agent.name != "none") {
+        const Grid8 obs = sensing::ObservationGrid(scan, sensing::kObservedSize);
+        Grid8 occupied;
+        GridF mask;
+        if (agent.model) {
+          const imagination::Imagination im = agent.model->Run(obs);
+          occupied = im.occupied;
+          mask = im.mask;
+        } else if (agent.name == "oracle") {
+          occupied = sensing::GroundTruth(map, pose.position(), sensing::kObservedSize, false);
+          mask = GridF(obs.width(), obs.height(), obs.resolution(), obs.origin(), 1.f);
+        } else {  // dilate
+          const int r = static_cast<int>(std::lround(o.dilate_radius / res_m));
+          const Grid8 hits_grid = sensing::ObjectHits(obs);
+          occupied = hits_grid;
+          occupied.Fill(0);
+          for (int iy = 0; iy < obs.height(); ++iy)
+            for (int ix = 0; ix < obs.width(); ++ix)
+              if (hits_grid.at(ix, iy))
+                for (int dy = -r; dy <= r; ++dy)
+                  for (int dx = -r; dx <= r; ++dx)
+                    if (dx * dx + dy * dy <= r * r && occupied.InBounds(ix + dx, iy + dy))
+                      occupied.at(ix + dx, iy + dy) = 1;
+          mask = imagination::GaussianHitMask(hits_grid);
+        }
+        fused.InsertImagination(occupied, mask);
+      }
+    }
+    // Global plan: periodically, and when the local map found the path blocked.
+    if (t - last_plan >= o.replan_period || plan.status != planning::PlanStatus::kOk) {
+      Grid8 lethal = walls;
+      Grid8 occ = walls;
+      fused.Rasterize(occ, true, true);
+      for (size_t i = 0; i < lethal.size(); ++i) lethal.data()[i] |= occ.data()[i];
+      global = mapping::Inflate(lethal, o.costmap);
+      const Eigen::Vector2i rc = global.WorldToCell(pose.position());
+      // The robot's own cell is never blocked for planning (it may sit near an obstacle).
+      if (global.InBounds(rc.x(), rc.y())) global.at(rc.x(), rc.y()) = 0;
+      plan = planning::PlanPath(global, pose.position(), goal_p, o.astar);
+      last_plan = t;
+      ++res.replans;
+      if (plan.status != planning::PlanStatus::kOk) {
+        if (no_path_since < 0) no_path_since = t;
+        if (t - no_path_since > o.no_path_timeout) {
+          res.reason = "no_path";
+          res.duration = t;
+          break;
+        }
+      } else {
+        no_path_since = -1.0;
+      }
+    }
+    double v = 0.0, w = 0.0;
+    if (plan.status == planning::PlanStatus::kOk) {
+      // Local costmap: walls and fused occupancy in the rolling window -> distance field.
+      Grid8 local = mapping::WindowAround(pose.position(), o.local_size, res_m);
+      fused.Rasterize(local, true, true);
+      OrInto(local, walls);
+      const GridF dist = mapping::DistanceField(local);
+      band.SetDistanceField(dist);
+      for (const Point2& p : plan.path) {
+        const Eigen::Vector2i c = dist.WorldToCell(p);
+        if (dist.InBounds(c.x(), c.y()) && dist.at(c.x(), c.y()) < o.costmap.inscribed_radius) {
+          last_plan = -HUGE_VAL;  // blocked: replan next cycle
+          break;
+        }
+      }
+      const Pose2 target = LookAhead(plan.path, pose.position(), o.lookahead);
+      const planning::BandResult br = band.Optimize(pose, target, plan.path);
+      if (br.feasible && recovering == 0) {
+        v = br.v;
+        w = br.w;
+      } else {
+        // Recovery: rotate toward the path, then replan.
+        if (recovering == 0) {
+          ++res.recoveries;
+          recovering = static_cast<int>(o.control_rate);  // one second
+          last_plan = -HUGE_VAL;
+          band.Reset();
+        }
+        --recovering;
+        const double err = NormalizeAngle(std::atan2(target.y - pose.y, target.x - pose.x) - pose.theta);
+        w = std::clamp(2.0 * err, -o.robot.w_max, o.robot.w_max);
+        v = std::abs(err) < 0.3 && br.feasible ? 0.05 : 0.0;
+      }
+    }
+    compute_ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    // Move, checking contacts at every substep.
+    bool hit = false;
+    for (int s = 0; s < o.substeps; ++s) {
+      const Point2 before = robot.pose().position();
+      robot.Step(v, w, dt / o.substeps);
+      const Point2 now = robot.pose().position();
+      res.path_length += (now - before).norm();
+      const double clearance = map.ObstacleDistance(now) - o.robot.radius;
+      res.min_clearance = std::min(res.min_clearance, clearance);
+      if (UnderObject(map, now, o.robot.radius)) res.time_under_objects += dt / o.substeps;
+      if (clearance < 0.0) {
+        hit = true;
+        break;
+      }
+    }
+    if (hit) {
+      ++res.collisions;
+      res.reason = "collision";
+      res.duration = t + dt;
+      break;
+    }
+  }
+  if (res.reason.empty()) {
+    res.reason = "timeout";
+    res.duration = o.timeout;
+  }
+  res.average_velocity = res.duration > 0 ? res.path_length / res.duration : 0.0;
+  res.share_under_objects = res.duration > 0 ? res.time_under_objects / res.duration : 0.0;
+  if (!compute_ms.empty()) {
+    double sum = 0;
+    for (double c : compute_ms) sum += c;
+    res.compute_mean_ms = sum / compute_ms.size();
+    std::vector<double> sorted = compute_ms;
+    std::sort(sorted.begin(), sorted.end());
+    res.compute_p95_ms = sorted[std::min(sorted.size() - 1, static_cast<size_t>(0.95 * sorted.size()))];
+  }
+  return res;
+}
+
+}  // namespace imaginav::sim

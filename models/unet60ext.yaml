@@ -1,0 +1,19 @@
+name: unet60ext
+size: 60
+truth: ext
+channels: [unknown, free, wall, chair, table]
+base: 32
+threshold: 0.02
+dataset:
+  file: data/train/dataset.bin
+  maps: [scenario1, scenario2, scenario3, scenario4, scenario5]
+  samples: 10000
+  seed: 1
+epochs: 5
+init: ""
+validation:
+  loss: 0.3081203568726778
+  iou_raw: 0.86043459788950838
+  iou: 0.78128540765122456
+train_seconds: 1821.548322007
+revision: 3fa9d6c03a14-dirty
