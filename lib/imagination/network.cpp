@@ -367,7 +367,7 @@ TrainResult Train(const TrainOptions& o, const std::function<void(long long, lon
   UNet& model = net.impl().net;
   torch::optim::Adam opt(model->parameters(), torch::optim::AdamOptions(o.lr));
 
-  TrainResult result{std::move(net), {}, static_cast<int>(n_train), static_cast<int>(n_val)};
+  TrainResult result{std::move(net), {}, static_cast<int>(n_train), static_cast<int>(split.val)};
   int first_epoch = 1;
   if (o.resume && std::filesystem::exists(o.checkpoint)) {
     torch::serialize::InputArchive ar;
