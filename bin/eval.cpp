@@ -24,6 +24,7 @@ struct Column {
   double threshold = NAN;
   int radius = -1;
   Confusion own, normal;
+  Confusion raw_own;  // models only: raw probability > 0.5, without the mask
 };
 
 // The paper's Table II (pixels over its three evaluation scenarios).
@@ -98,6 +99,9 @@ int main(int argc, char** argv) {
         const Imagination im = imaginers[k].Run(labels);
         c.own.Add(im.occupied.data(), s.Truth(c.size, c.extended));
         c.normal.Add(im.occupied.data(), s.Truth(c.size, false));
+        std::vector<std::uint8_t> raw(im.raw.size());
+        for (size_t p = 0; p < raw.size(); ++p) raw[p] = im.raw.data()[p] > 0.5f;
+        c.raw_own.Add(raw, s.Truth(c.size, c.extended));
         if (static_cast<int>(i) % std::max<size_t>(1, set.size() / std::max(1, examples)) == 0 &&
             static_cast<int>(rows.size()) < examples * static_cast<int>(imaginers.size())) {
           Grid8 gt(c.size, c.size, 0.05, Point2(0, 0));
@@ -119,7 +123,8 @@ int main(int argc, char** argv) {
       for (bool ext : {false, true}) {
         Column best;
         for (int r = 1; r <= max_radius; ++r) {
-          Column c{"dilate" + std::to_string(size) + (ext ? "ext" : ""), size, ext, NAN, r, {}, {}};
+          Column c{
+              "dilate" + std::to_string(size) + (ext ? "ext" : ""), size, ext, NAN, r, {}, {}, {}};
           for (const auto& s : set) {
             const auto pred = DilatedHits(Input(s, size), size, r);
             c.own.Add(pred, s.Truth(size, ext));
@@ -130,7 +135,7 @@ int main(int argc, char** argv) {
         cols.push_back(best);
       }
     for (int size : {60, 100}) {
-      Column c{"none" + std::to_string(size), size, false, NAN, 0, {}, {}};
+      Column c{"none" + std::to_string(size), size, false, NAN, 0, {}, {}, {}};
       for (const auto& s : set) {
         const auto pred = DilatedHits(Input(s, size), size, 0);
         c.own.Add(pred, s.Truth(size, false));
@@ -148,7 +153,11 @@ int main(int argc, char** argv) {
     auto row = [&](const std::string& metric, auto ours, auto paper) {
       csv.Col(metric);
       for (const auto& c : cols) {
-        csv.Col(ours(c));
+        const double v_ours = ours(c);
+        if (std::isnan(v_ours))
+          csv.Col("");
+        else
+          csv.Col(v_ours);
         if (kPaper.count(c.name)) {
           const double v = paper(kPaper.at(c.name));
           if (std::isnan(v))
@@ -180,6 +189,12 @@ int main(int argc, char** argv) {
         "recall_own", [](const Column& c) { return c.own.Recall(); }, none);
     row(
         "f1_own", [](const Column& c) { return c.own.F1(); }, none);
+    row(
+        "iou_own_raw_unmasked",
+        [](const Column& c) {
+          return c.raw_own.tp + c.raw_own.fp + c.raw_own.fn > 0 ? c.raw_own.IoU() : NAN;
+        },
+        none);
     row(
         "iou_normal", [](const Column& c) { return c.normal.IoU(); }, none);
     row(

@@ -11,9 +11,10 @@
 using namespace imaginav;
 
 int main(int argc, char** argv) {
-  CLI::App app("Runs navigation episodes (scan, imagination, OctoMap fusion, A*, Ceres elastic\n"
-               "band, diff-drive robot) and writes episodes.csv and <path>.png.",
-               "imaginav-navigate");
+  CLI::App app(
+      "Runs navigation episodes (scan, imagination, OctoMap fusion, A*, Ceres elastic\n"
+      "band, diff-drive robot) and writes episodes.csv and <path>.png.",
+      "imaginav-navigate");
   std::string map_path, path_name = "all", agent_name = "none", models = "models", out_dir;
   sim::EpisodeOptions o;
   app.add_option("--map", map_path, "map file (YAML)")->required();
@@ -44,8 +45,9 @@ int main(int argc, char** argv) {
     sim::Agent agent{agent_name, nullptr};
     if (agent_name != "none" && agent_name != "dilate" && agent_name != "oracle") {
       if (agent_name.rfind("unet", 0) != 0)
-        throw ValidationError("command line", "--agent", agent_name,
-                              "unknown agent (none, dilate, oracle, unet60, unet60ext, unet100, unet100ext)");
+        throw ValidationError(
+            "command line", "--agent", agent_name,
+            "unknown agent (none, dilate, oracle, unet60, unet60ext, unet100, unet100ext)");
       const std::string file = (std::filesystem::path(models) / (agent_name + ".pt")).string();
       model = std::make_unique<imagination::Imaginer>(file);
       agent.model = model.get();

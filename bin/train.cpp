@@ -122,7 +122,8 @@ int main(int argc, char** argv) {
       ModelInfo info = ModelInfo::Load(ModelInfo::PathFor(out));
       calibrate_into(out, info);
       WriteFileAtomic(ModelInfo::PathFor(out), info.ToYaml());
-      std::fprintf(stderr, "imaginav-train: recalibrated %s (threshold %.3f, validation IoU %.4f)\n",
+      std::fprintf(stderr,
+                   "imaginav-train: recalibrated %s (threshold %.3f, validation IoU %.4f)\n",
                    out.c_str(), info.threshold, info.val_iou_post);
       return;
     }

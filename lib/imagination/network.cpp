@@ -345,7 +345,8 @@ torch::Tensor Symmetry(const torch::Tensor& t, int k) {
 Split TrainValSplit(size_t available, const TrainOptions& o) {
   size_t total = available;
   if (o.max_samples > 0) total = std::min(total, static_cast<size_t>(o.max_samples));
-  const size_t n_val = std::max<size_t>(1, static_cast<size_t>(std::lround(total * o.val_fraction)));
+  const size_t n_val =
+      std::max<size_t>(1, static_cast<size_t>(std::lround(total * o.val_fraction)));
   if (total < n_val + 1)
     throw ValidationError(o.data, "sample_count", std::to_string(total),
                           "too few samples for a training and a validation split");

@@ -23,10 +23,16 @@ void ElasticBandOptions::Validate() const {
   RequireNonNegative(o, "min_obstacle_dist", min_obstacle_dist);
   RequireRange(o, "inflation_dist", inflation_dist, min_obstacle_dist, 100.0);
   for (const auto& [name, v] : std::vector<std::pair<const char*, double>>{
-           {"w_velocity", w_velocity}, {"w_angular_velocity", w_angular_velocity},
-           {"w_acceleration", w_acceleration}, {"w_angular_acceleration", w_angular_acceleration},
-           {"w_nonholonomic", w_nonholonomic}, {"w_forward", w_forward}, {"w_obstacle", w_obstacle},
-           {"w_inflation", w_inflation}, {"w_path", w_path}, {"w_time", w_time}})
+           {"w_velocity", w_velocity},
+           {"w_angular_velocity", w_angular_velocity},
+           {"w_acceleration", w_acceleration},
+           {"w_angular_acceleration", w_angular_acceleration},
+           {"w_nonholonomic", w_nonholonomic},
+           {"w_forward", w_forward},
+           {"w_obstacle", w_obstacle},
+           {"w_inflation", w_inflation},
+           {"w_path", w_path},
+           {"w_time", w_time}})
     RequireNonNegative(o, name, v);
   RequireIntRange(o, "outer_iterations", outer_iterations, 1, 50);
   RequireIntRange(o, "inner_iterations", inner_iterations, 1, 100);
@@ -85,7 +91,7 @@ void Resize(BandState& b, const ElasticBandOptions& o) {
         changed = true;
         break;
       }
-      if (b.dts[i] < o.dt_ref - o.dt_hysteresis && static_cast<int>(b.poses.size()) > o.min_poses &&
+      if (b.dts[i]<o.dt_ref - o.dt_hysteresis&& static_cast<int>(b.poses.size())> o.min_poses &&
           i + 1 < b.dts.size()) {
         b.dts[i] += b.dts[i + 1];
         b.dts.erase(b.dts.begin() + i + 1);
@@ -154,8 +160,8 @@ BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
     for (size_t i = 0; i < n; ++i) x[i] = {b.poses[i].x, b.poses[i].y, b.poses[i].theta};
     std::vector<double> dt = b.dts;
     for (size_t i = 0; i + 1 < n; ++i) {
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Velocity, 2, 3, 3, 1>(
-                                   new Velocity{o.v_max, o.w_max, o.w_velocity, o.w_angular_velocity}),
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Velocity, 2, 3, 3, 1>(new Velocity{
+                                   o.v_max, o.w_max, o.w_velocity, o.w_angular_velocity}),
                                nullptr, x[i].data(), x[i + 1].data(), &dt[i]);
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Kinematics, 2, 3, 3>(
                                    new Kinematics{o.w_nonholonomic, o.w_forward}),
@@ -165,18 +171,16 @@ BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
       problem.SetParameterLowerBound(&dt[i], 0, 0.01);
     }
     for (size_t i = 0; i + 2 < n; ++i)
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Acceleration, 2, 3, 3, 3, 1, 1>(
-                                   new Acceleration{o.a_max, o.alpha_max, o.w_acceleration,
-                                                    o.w_angular_acceleration}),
-                               nullptr, x[i].data(), x[i + 1].data(), x[i + 2].data(), &dt[i],
-                               &dt[i + 1]);
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<Acceleration, 2, 3, 3, 3, 1, 1>(
+              new Acceleration{o.a_max, o.alpha_max, o.w_acceleration, o.w_angular_acceleration}),
+          nullptr, x[i].data(), x[i + 1].data(), x[i + 2].data(), &dt[i], &dt[i + 1]);
     for (size_t i = 1; i + 1 < n; ++i) {
       if (field_)
-        problem.AddResidualBlock(
-            new ceres::AutoDiffCostFunction<Obstacle, 2, 3>(new Obstacle{
-                field_->interp.get(), field_->ox, field_->oy, field_->res, o.min_obstacle_dist,
-                o.inflation_dist, w_obs, o.w_inflation}),
-            nullptr, x[i].data());
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Obstacle, 2, 3>(new Obstacle{
+                                     field_->interp.get(), field_->ox, field_->oy, field_->res,
+                                     o.min_obstacle_dist, o.inflation_dist, w_obs, o.w_inflation}),
+                                 nullptr, x[i].data());
       if (!path.empty() && o.w_path > 0) {
         const Point2 p(x[i][0], x[i][1]);
         size_t k = 0;

@@ -114,8 +114,10 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
       for (const auto& b : scan.beams) {
         const double a = pose.theta + b.angle;
         const Point2 d(std::cos(a), std::sin(a));
-        if (b.valid()) hits.push_back(pose.position() + b.range * d);
-        else if (b.range > 0) clear.push_back(pose.position() + o.laser.range_max * d);
+        if (b.valid())
+          hits.push_back(pose.position() + b.range * d);
+        else if (b.range > 0)
+          clear.push_back(pose.position() + o.laser.range_max * d);
       }
       fused.InsertScan(pose.position(), hits, clear);
       if (agent.name != "none") {
@@ -199,7 +201,8 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
           band.Reset();
         }
         --recovering;
-        const double err = NormalizeAngle(std::atan2(target.y - pose.y, target.x - pose.x) - pose.theta);
+        const double err =
+            NormalizeAngle(std::atan2(target.y - pose.y, target.x - pose.x) - pose.theta);
         w = std::clamp(2.0 * err, -o.robot.w_max, o.robot.w_max);
         v = std::abs(err) < 0.3 && br.feasible ? 0.05 : 0.0;
       }
@@ -240,7 +243,8 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
     res.compute_mean_ms = sum / compute_ms.size();
     std::vector<double> sorted = compute_ms;
     std::sort(sorted.begin(), sorted.end());
-    res.compute_p95_ms = sorted[std::min(sorted.size() - 1, static_cast<size_t>(0.95 * sorted.size()))];
+    res.compute_p95_ms =
+        sorted[std::min(sorted.size() - 1, static_cast<size_t>(0.95 * sorted.size()))];
   }
   return res;
 }

@@ -51,15 +51,15 @@ struct Agent {
 
 struct EpisodeResult {
   bool success = false;
-  std::string reason;           // goal_reached | collision | timeout | no_path
+  std::string reason;  // goal_reached | collision | timeout | no_path
   int goals_reached = 0;
-  double path_length = 0.0;     // [m]
-  double duration = 0.0;        // simulated [s]
+  double path_length = 0.0;  // [m]
+  double duration = 0.0;     // simulated [s]
   double average_velocity = 0.0;
   double time_under_objects = 0.0;  // [s]
   double share_under_objects = 0.0;
   int collisions = 0;
-  double min_clearance = 0.0;   // robot disk to legs and walls [m]
+  double min_clearance = 0.0;                          // robot disk to legs and walls [m]
   double compute_mean_ms = 0.0, compute_p95_ms = 0.0;  // wall time per control cycle
   int replans = 0, recoveries = 0;
   std::vector<Pose2> trajectory;  // one pose per control cycle

@@ -14,7 +14,8 @@ using namespace band_terms;
 
 // Compares the Jacobians of an autodiff cost function with central numeric differences.
 template <typename Functor, int kRes, int... kBlocks>
-void ExpectJacobiansMatch(Functor* f_auto, Functor* f_num, std::vector<std::vector<double>> params) {
+void ExpectJacobiansMatch(Functor* f_auto, Functor* f_num,
+                          std::vector<std::vector<double>> params) {
   ceres::AutoDiffCostFunction<Functor, kRes, kBlocks...> a(f_auto);
   ceres::NumericDiffCostFunction<Functor, ceres::CENTRAL, kRes, kBlocks...> n(f_num);
   std::vector<const double*> ptrs;
@@ -36,23 +37,27 @@ void ExpectJacobiansMatch(Functor* f_auto, Functor* f_num, std::vector<std::vect
   for (int r = 0; r < kRes; ++r) EXPECT_NEAR(ra[r], rn[r], 1e-12);
   for (size_t b = 0; b < ja.size(); ++b)
     for (size_t k = 0; k < ja[b].size(); ++k)
-      EXPECT_NEAR(ja[b][k], jn[b][k], 1e-5 * (1 + std::abs(ja[b][k]))) << "block " << b << " entry " << k;
+      EXPECT_NEAR(ja[b][k], jn[b][k], 1e-5 * (1 + std::abs(ja[b][k])))
+          << "block " << b << " entry " << k;
 }
 
 TEST(ElasticBandTerms, AutodiffJacobiansMatchNumericDifferentiation) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
   for (int t = 0; t < 20; ++t) {
-    std::vector<double> a = {u(rng), u(rng), u(rng)}, b = {a[0] + 0.3 + 0.1 * u(rng), a[1] + 0.1 * u(rng), a[2] + 0.8 * u(rng)};
+    std::vector<double> a = {u(rng), u(rng), u(rng)},
+                        b = {a[0] + 0.3 + 0.1 * u(rng), a[1] + 0.1 * u(rng), a[2] + 0.8 * u(rng)};
     std::vector<double> c = {b[0] + 0.2, b[1] + 0.1 * u(rng), b[2] + 0.5 * u(rng)};
     std::vector<double> dt1 = {0.2 + 0.1 * std::abs(u(rng))}, dt2 = {0.3 + 0.1 * std::abs(u(rng))};
-    ExpectJacobiansMatch<Velocity, 2, 3, 3, 1>(new Velocity{0.22, 0.5, 2, 1}, new Velocity{0.22, 0.5, 2, 1}, {a, b, dt1});
-    ExpectJacobiansMatch<Acceleration, 2, 3, 3, 3, 1, 1>(new Acceleration{0.1, 0.5, 1, 1},
-                                                         new Acceleration{0.1, 0.5, 1, 1},
-                                                         {a, b, c, dt1, dt2});
-    ExpectJacobiansMatch<Kinematics, 2, 3, 3>(new Kinematics{1000, 1}, new Kinematics{1000, 1}, {a, b});
+    ExpectJacobiansMatch<Velocity, 2, 3, 3, 1>(new Velocity{0.22, 0.5, 2, 1},
+                                               new Velocity{0.22, 0.5, 2, 1}, {a, b, dt1});
+    ExpectJacobiansMatch<Acceleration, 2, 3, 3, 3, 1, 1>(
+        new Acceleration{0.1, 0.5, 1, 1}, new Acceleration{0.1, 0.5, 1, 1}, {a, b, c, dt1, dt2});
+    ExpectJacobiansMatch<Kinematics, 2, 3, 3>(new Kinematics{1000, 1}, new Kinematics{1000, 1},
+                                              {a, b});
     ExpectJacobiansMatch<TimeStep, 1, 1>(new TimeStep{1}, new TimeStep{1}, {dt1});
-    ExpectJacobiansMatch<PathPoint, 2, 3>(new PathPoint{0.3, -0.2, 1}, new PathPoint{0.3, -0.2, 1}, {a});
+    ExpectJacobiansMatch<PathPoint, 2, 3>(new PathPoint{0.3, -0.2, 1}, new PathPoint{0.3, -0.2, 1},
+                                          {a});
   }
   // The obstacle term through the bicubic distance field.
   Grid8 lethal(60, 60, 0.05, Point2(-1.5, -1.5), 0);
@@ -63,8 +68,9 @@ TEST(ElasticBandTerms, AutodiffJacobiansMatchNumericDifferentiation) {
   const Obstacle::Interp interp(grid);
   for (int t = 0; t < 20; ++t) {
     std::vector<double> p = {0.3 * u(rng), 0.3 * u(rng), 0.0};
-    ExpectJacobiansMatch<Obstacle, 2, 3>(new Obstacle{&interp, -1.5, -1.5, 0.05, 0.2, 0.35, 50, 0.1},
-                                         new Obstacle{&interp, -1.5, -1.5, 0.05, 0.2, 0.35, 50, 0.1}, {p});
+    ExpectJacobiansMatch<Obstacle, 2, 3>(
+        new Obstacle{&interp, -1.5, -1.5, 0.05, 0.2, 0.35, 50, 0.1},
+        new Obstacle{&interp, -1.5, -1.5, 0.05, 0.2, 0.35, 50, 0.1}, {p});
   }
 }
 
@@ -106,7 +112,8 @@ TEST(ElasticBand, KeepsMinObstacleDistanceAndVelocityLimits) {
   for (size_t i = 1; i + 1 < r.band.poses.size(); ++i)
     EXPECT_GE((r.band.poses[i].position() - obstacle).norm(), o.min_obstacle_dist - 0.02) << i;
   for (size_t i = 0; i + 1 < r.band.poses.size(); ++i) {
-    const double v = (r.band.poses[i + 1].position() - r.band.poses[i].position()).norm() / r.band.dts[i];
+    const double v =
+        (r.band.poses[i + 1].position() - r.band.poses[i].position()).norm() / r.band.dts[i];
     EXPECT_LE(v, o.v_max * 1.05) << i;
   }
   EXPECT_TRUE(r.feasible);
