@@ -25,19 +25,19 @@
 namespace imaginav::planning {
 
 struct ElasticBandOptions {
-  double dt_ref = 0.3;             // [s], > 0
-  double dt_hysteresis = 0.1;      // [s], [0, dt_ref)
-  int min_poses = 3;               // [3, 200]
-  int max_poses = 60;              // [min_poses, 500]
-  double v_max = 0.22;             // [m/s], > 0
-  double w_max = 2.84;             // [rad/s], > 0
-  double a_max = 2.5;              // [m/s^2], > 0
-  double alpha_max = 3.2;          // [rad/s^2], > 0
-  double min_obstacle_dist = 0.2;  // [m], >= 0
-  double inflation_dist = 0.35;    // [m], >= min_obstacle_dist
-  double w_velocity = 20.0, w_angular_velocity = 10.0;
+  double dt_ref = 0.3;              // [s], > 0
+  double dt_hysteresis = 0.1;       // [s], [0, dt_ref)
+  int min_poses = 3;                // [3, 200]
+  int max_poses = 60;               // [min_poses, 500]
+  double v_max = 0.22;              // [m/s], > 0
+  double w_max = 2.84;              // [rad/s], > 0
+  double a_max = 2.5;               // [m/s^2], > 0
+  double alpha_max = 3.2;           // [rad/s^2], > 0
+  double min_obstacle_dist = 0.15;  // [m], >= 0
+  double inflation_dist = 0.35;     // [m], >= min_obstacle_dist
+  double w_velocity = 50.0, w_angular_velocity = 10.0;
   double w_acceleration = 1.0, w_angular_acceleration = 1.0;
-  double w_nonholonomic = 1000.0, w_forward = 1.0;
+  double w_nonholonomic = 1000.0, w_forward = 100.0;  // forward: the robot cannot reverse
   double w_obstacle = 50.0, w_inflation = 0.1;
   double w_path = 1.0, w_time = 1.0;
   int outer_iterations = 4;     // [1, 50]

@@ -80,6 +80,13 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
   Grid8 walls = world::MapGrid(map, res_m);
   world::RasteriseLayer(map, world::Layer::kWalls, walls, 1);
 
+  // A* must not route through gaps the elastic band refuses: plan with an inscribed radius of at
+  // least the band's minimum obstacle distance.
+  mapping::CostmapOptions plan_costmap = o.costmap;
+  plan_costmap.inscribed_radius = std::max(plan_costmap.inscribed_radius, o.band.min_obstacle_dist);
+  plan_costmap.inflation_radius =
+      std::max(plan_costmap.inflation_radius, plan_costmap.inscribed_radius);
+
   const double dt = 1.0 / o.control_rate;
   const int scan_every = std::max(1, static_cast<int>(std::lround(o.control_rate / o.scan_rate)));
   size_t goal = 0;
@@ -154,7 +161,7 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
       Grid8 occ = walls;
       fused.Rasterize(occ, true, true);
       for (size_t i = 0; i < lethal.size(); ++i) lethal.data()[i] |= occ.data()[i];
-      global = mapping::Inflate(lethal, o.costmap);
+      global = mapping::Inflate(lethal, plan_costmap);
       const Eigen::Vector2i rc = global.WorldToCell(pose.position());
       // The robot's own cell is never blocked for planning (it may sit near an obstacle).
       if (global.InBounds(rc.x(), rc.y())) global.at(rc.x(), rc.y()) = 0;
@@ -189,7 +196,9 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
       }
       const Pose2 target = LookAhead(plan.path, pose.position(), o.lookahead);
       const planning::BandResult br = band.Optimize(pose, target, plan.path);
-      if (br.feasible && recovering == 0) {
+      // A band that would reverse a robot that cannot is treated as infeasible.
+      const bool usable = br.feasible && (br.v >= 0.0 || o.robot.allow_reverse);
+      if (usable && recovering == 0) {
         v = br.v;
         w = br.w;
       } else {

@@ -104,7 +104,7 @@ TEST(ElasticBand, StraightFreeCorridorGivesStraightBandAtMaxVelocity) {
 TEST(ElasticBand, KeepsMinObstacleDistanceAndVelocityLimits) {
   ElasticBandOptions o;
   ElasticBand band(o);
-  const Point2 obstacle(1.0, 0.0);
+  const Point2 obstacle(1.025, 0.025);  // the centre of the lethal cell the field measures from
   band.SetDistanceField(FieldWith({obstacle}));
   std::vector<Point2> path = {{0, 0}, {2.0, 0}};
   BandResult r;
