@@ -107,7 +107,8 @@ imaginav_test(mapping imaginav_mapping)
 imaginav_test(planning imaginav_planning Ceres::ceres)
 imaginav_test(sim imaginav_sim)
 imaginav_test(tools imaginav_core)
-add_dependencies(test_tools imaginav-scan imaginav-render)
+add_dependencies(test_tools imaginav-scan imaginav-render imaginav-dataset imaginav-train
+                 imaginav-imagine imaginav-eval imaginav-navigate)
 
 # Benchmarks: `make bench` runs every bench_<module> and writes results/bench/<module>.json.
 function(imaginav_bench module)

@@ -137,10 +137,23 @@ TEST(RenderTool, WritesMapServerPairAndPng) {
                  tmp, tmp.File("r2"), {"--resolution", "0"});
 }
 
+TEST(NavigateTool, BadInput) {
+  TempDir tmp;
+  const std::string out = tmp.File("nav");
+  const std::string base = "--map maps/test/scenario8.yaml --out " + out;
+  ExpectBadInput("navigate", base + " --agent teleport", tmp, out, {"--agent", "teleport"});
+  ExpectBadInput("navigate", base + " --agent unet60 --models " + tmp.File("none"), tmp, out,
+                 {"unet60.yaml"});
+  ExpectBadInput("navigate", base + " --path p9", tmp, out, {"scenario8.yaml", "--path", "p9"});
+  ExpectBadInput("navigate", base + " --timeout -5", tmp, out, {"timeout", "-5"});
+}
+
 TEST(Tools, HelpExitsZero) {
   TempDir tmp;
   EXPECT_EQ(RunTool("scan", "--help", tmp).status, 0);
   EXPECT_EQ(RunTool("render", "--help", tmp).status, 0);
+  for (const char* t : {"dataset", "train", "imagine", "eval", "navigate"})
+    EXPECT_EQ(RunTool(t, "--help", tmp).status, 0) << t;
 }
 
 }  // namespace
