@@ -2,7 +2,7 @@
 BUILD   ?= build
 JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
-BENCH_MODULES = sensing imagination
+BENCH_MODULES = sensing imagination navigation
 
 .PHONY: all deps configure build test bench experiment models eval format format-check clean
 

@@ -11,8 +11,9 @@ namespace {
 // straight line between start and goal.
 world::Map TableRoom() {
   const world::Catalog cat = world::Catalog::Load(testing::SourcePath("maps/objects.yaml"));
-  std::vector<world::Shape> walls = {world::Shape::Box(-1, -1, 8, 0), world::Shape::Box(-1, 4, 8, 5),
-                                     world::Shape::Box(-1, 0, 0, 4), world::Shape::Box(7, 0, 8, 4)};
+  std::vector<world::Shape> walls = {world::Shape::Box(-1, -1, 8, 0),
+                                     world::Shape::Box(-1, 4, 8, 5), world::Shape::Box(-1, 0, 0, 4),
+                                     world::Shape::Box(7, 0, 8, 4)};
   world::MapPath path{"p1", {1.0, 2.0, 0.0}, {{6.0, 2.0}}};
   return world::Map::FromParts("table_room", {{0, 0}, {7, 4}}, walls, cat,
                                {{"table5", {3.5, 2.0, 0.0}}}, {path});
@@ -41,8 +42,9 @@ TEST(Episode, NoneDrivesUnderTheTableOracleGoesAround) {
 TEST(Episode, UnreachableGoalEndsWithNoPath) {
   const world::Catalog cat = world::Catalog::Load(testing::SourcePath("maps/objects.yaml"));
   // A wall splits the room; the goal lies behind it.
-  std::vector<world::Shape> walls = {world::Shape::Box(-1, -1, 8, 0), world::Shape::Box(-1, 4, 8, 5),
-                                     world::Shape::Box(-1, 0, 0, 4), world::Shape::Box(7, 0, 8, 4),
+  std::vector<world::Shape> walls = {world::Shape::Box(-1, -1, 8, 0),
+                                     world::Shape::Box(-1, 4, 8, 5), world::Shape::Box(-1, 0, 0, 4),
+                                     world::Shape::Box(7, 0, 8, 4),
                                      world::Shape::Box(3.4, 0, 3.6, 4)};
   world::MapPath path{"p1", {1.0, 2.0, 0.0}, {{6.0, 2.0}}};
   const world::Map m = world::Map::FromParts("split", {{0, 0}, {7, 4}}, walls, cat, {}, {path});

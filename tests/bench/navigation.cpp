@@ -1,0 +1,85 @@
+// Navigation costs on one core: fusing a scan and a 60x60 imagination into the FusedMap, A*
+// across scenario6's global costmap, one warm-started elastic-band optimisation on a local
+// costmap recorded from scenario6.
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "mapping/costmap.h"
+#include "mapping/fused_map.h"
+#include "planning/astar.h"
+#include "planning/elastic_band.h"
+#include "sensing/egocentric.h"
+#include "sensing/semantic_laser.h"
+#include "world/raster.h"
+
+namespace imaginav {
+namespace {
+
+const world::Map& Scenario6() {
+  static const world::Map m = world::Map::Load(IMAGINAV_SOURCE_DIR "/maps/test/scenario6.yaml");
+  return m;
+}
+
+void BM_FuseScan(benchmark::State& state) {
+  const world::Map& m = Scenario6();
+  const sensing::SemanticLaser laser(m);
+  std::mt19937_64 rng(1);
+  const Pose2 pose{3.8, 7.6, 1.57};
+  const sensing::Scan scan = laser.Cast(pose, &rng);
+  std::vector<Point2> hits, clear;
+  for (const auto& b : scan.beams) {
+    const Point2 d(std::cos(pose.theta + b.angle), std::sin(pose.theta + b.angle));
+    if (b.valid()) hits.push_back(pose.position() + b.range * d);
+    else if (b.range > 0) clear.push_back(pose.position() + 3.5 * d);
+  }
+  const Grid8 occ = sensing::GroundTruth(m, pose.position(), 60, false);
+  const GridF mask(60, 60, 0.05, occ.origin(), 1.f);
+  mapping::FusedMap fused;
+  for (auto _ : state) {
+    fused.InsertScan(pose.position(), hits, clear);
+    fused.InsertImagination(occ, mask);
+  }
+  state.counters["nodes"] = static_cast<double>(fused.NodeCount());
+}
+BENCHMARK(BM_FuseScan)->Unit(benchmark::kMillisecond);
+
+void BM_AStarFullMap(benchmark::State& state) {
+  const world::Map& m = Scenario6();
+  Grid8 lethal = world::MapGrid(m, 0.05);
+  world::RasteriseLayer(m, world::Layer::kWalls, lethal, 1);
+  world::RasteriseLayer(m, world::Layer::kLegs, lethal, 1);
+  const Grid8 cost = mapping::Inflate(lethal, {});
+  const Point2 a(-4.0, -4.0), b(25.5, 18.0);  // a diagonal across the room
+  size_t expanded = 0;
+  for (auto _ : state) {
+    const planning::Plan p = planning::PlanPath(cost, a, b);
+    expanded = p.expanded;
+    benchmark::DoNotOptimize(p.cost);
+  }
+  state.counters["expanded"] = static_cast<double>(expanded);
+}
+BENCHMARK(BM_AStarFullMap)->Unit(benchmark::kMillisecond);
+
+void BM_ElasticBandCycle(benchmark::State& state) {
+  const world::Map& m = Scenario6();
+  const Pose2 start{3.0, 6.4, 0.0};
+  Grid8 local = mapping::WindowAround(start.position(), 5.0, 0.05);
+  world::RasteriseLayer(m, world::Layer::kLegs, local, 1);
+  planning::ElasticBand band;
+  band.SetDistanceField(mapping::DistanceField(local));
+  std::vector<Point2> path;
+  for (int i = 0; i <= 40; ++i) path.emplace_back(3.0 + 0.05 * i, 6.4 + 0.01 * i);
+  const Pose2 goal{5.0, 6.8, 0.2};
+  band.Optimize(start, goal, path);
+  for (auto _ : state) {
+    const planning::BandResult r = band.Optimize(start, goal, path);  // warm-started
+    benchmark::DoNotOptimize(r.v);
+  }
+}
+BENCHMARK(BM_ElasticBandCycle)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace imaginav
+
+BENCHMARK_MAIN();
