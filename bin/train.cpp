@@ -28,12 +28,16 @@ std::string LogCsv(const std::vector<EpochLog>& log) {
   return csv.str();
 }
 
-// Pooled IoU of the post-processed imagination on the validation split, for each threshold.
+// Pooled IoU of the post-processed imagination on the validation split, for each threshold,
+// with the Gaussian mask of the given sigma (kernel 6 sigma + 1).
 std::vector<double> CalibrationIoU(const std::string& model, const DatasetReader& data, int size,
                                    bool extended, size_t begin, size_t end,
-                                   const std::vector<double>& thresholds, int threads) {
+                                   const std::vector<double>& thresholds, double sigma,
+                                   int threads) {
   ImaginerOptions io;
   io.threads = threads;
+  io.mask_sigma = sigma;
+  io.mask_kernel = 2 * static_cast<int>(std::lround(3 * sigma)) + 1;
   const Imaginer imaginer(model, io);
   std::vector<double> inter(thresholds.size(), 0), uni(thresholds.size(), 0);
   for (size_t i = begin; i < end; ++i) {
@@ -106,25 +110,33 @@ int main(int argc, char** argv) {
     const std::vector<double> th = {0.005, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.25,
                                     0.3,   0.35, 0.4,  0.45, 0.5,  0.6,  0.7, 0.8,  0.9};
     const Split split = TrainValSplit(data.size(), o);
-    // Picks the threshold with the best pooled validation IoU after post-processing.
+    // Picks the mask sigma and threshold with the best pooled validation IoU after
+    // post-processing (sigma 5 px with a 31 px kernel is the paper's).
     auto calibrate_into = [&](const std::string& model, ModelInfo& info) {
-      const auto iou = CalibrationIoU(model, data, o.size, o.extended, split.train,
-                                      split.train + split.val, th, o.threads);
-      size_t best = 0;
-      for (size_t k = 0; k < th.size(); ++k) {
-        std::fprintf(stderr, "threshold %.3f: validation IoU %.4f\n", th[k], iou[k]);
-        if (iou[k] > iou[best]) best = k;
+      double best_iou = -1;
+      for (const double sigma : {5.0, 10.0, 20.0, 40.0}) {
+        const auto iou = CalibrationIoU(model, data, o.size, o.extended, split.train,
+                                        split.train + split.val, th, sigma, o.threads);
+        for (size_t k = 0; k < th.size(); ++k) {
+          std::fprintf(stderr, "sigma %.0f px, threshold %.3f: validation IoU %.4f\n", sigma, th[k],
+                       iou[k]);
+          if (iou[k] > best_iou) {
+            best_iou = iou[k];
+            info.threshold = th[k];
+            info.mask_sigma = sigma;
+            info.mask_kernel = sigma == 5.0 ? 31 : 2 * static_cast<int>(std::lround(3 * sigma)) + 1;
+          }
+        }
       }
-      info.threshold = th[best];
-      info.val_iou_post = iou[best];
+      info.val_iou_post = best_iou;
     };
     if (calibrate_only) {
       ModelInfo info = ModelInfo::Load(ModelInfo::PathFor(out));
       calibrate_into(out, info);
       WriteFileAtomic(ModelInfo::PathFor(out), info.ToYaml());
       std::fprintf(stderr,
-                   "imaginav-train: recalibrated %s (threshold %.3f, validation IoU %.4f)\n",
-                   out.c_str(), info.threshold, info.val_iou_post);
+                   "imaginav-train: recalibrated %s (sigma %.0f px, threshold %.3f, IoU %.4f)\n",
+                   out.c_str(), info.mask_sigma, info.threshold, info.val_iou_post);
       return;
     }
 

@@ -3,7 +3,9 @@ size: 60
 truth: ext
 channels: [unknown, free, wall, chair, table]
 base: 32
-threshold: 0.02
+threshold: 0.5
+mask_sigma: 40
+mask_kernel: 241
 dataset:
   file: data/train/dataset.bin
   maps: [scenario1, scenario2, scenario3, scenario4, scenario5]
@@ -14,6 +16,6 @@ init: ""
 validation:
   loss: 0.3081203568726778
   iou_raw: 0.86043459788950838
-  iou: 0.78128540765122456
+  iou: 0.86485103369936267
 train_seconds: 1821.548322007
 revision: 3fa9d6c03a14-dirty

@@ -11,10 +11,10 @@ void ImaginerOptions::Validate() const {
   const std::string o = "imaginer options";
   RequireIntRange(o, "threads", threads, 1, 64);
   if (!std::isnan(threshold)) RequireRange(o, "threshold", threshold, 1e-9, 1.0 - 1e-9);
-  RequireIntRange(o, "mask_kernel", mask_kernel, 1, 1001);
-  if (mask_kernel % 2 == 0)
+  RequireIntRange(o, "mask_kernel", mask_kernel, 0, 2001);
+  if (mask_kernel != 0 && mask_kernel % 2 == 0)
     throw ValidationError(o, "mask_kernel", std::to_string(mask_kernel), "must be odd");
-  RequirePositive(o, "mask_sigma", mask_sigma);
+  if (!std::isnan(mask_sigma)) RequireRange(o, "mask_sigma", mask_sigma, 1e-6, 1000.0);
 }
 
 GridF GaussianHitMask(const Grid8& hits, int kernel, double sigma) {
@@ -40,6 +40,8 @@ Imaginer::Imaginer(const std::string& model_path, ImaginerOptions options)
       threshold_(std::isnan(options.threshold) ? info_.threshold : options.threshold),
       net_(Network::Load(model_path)) {
   options_.Validate();
+  if (options_.mask_kernel == 0) options_.mask_kernel = info_.mask_kernel;
+  if (std::isnan(options_.mask_sigma)) options_.mask_sigma = info_.mask_sigma;
   if (net_.in_channels() != sensing::kNumChannels || net_.base() != info_.base)
     throw ValidationError(ModelInfo::PathFor(model_path), "base", std::to_string(info_.base),
                           "metadata does not match the network in " + model_path);

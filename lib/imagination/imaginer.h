@@ -1,7 +1,10 @@
 // Imaginer: runs a trained U-Net on an egocentric observation and post-processes it as the
 // paper does: mask = 31 x 31 Gaussian (sigma 5 px) convolved over the observed object hits
-// (OpenCV), normalised to peak 1; result = mask x probability; occupied where result > theta
-// (theta from the model metadata unless overridden).
+// (OpenCV), normalised to peak 1; result = mask x probability; occupied where result > theta.
+// theta, sigma and the kernel come from the model metadata unless overridden: imaginav-train
+// calibrates them on the validation split (the paper's sigma of 5 px removes most of each table
+// top, which reaches up to 1.4 m from the legs, and all of the 100 x 100 window's unobserved
+// border; a calibrated wider mask keeps the paper's scheme and what the network imagines).
 #pragma once
 
 #include <cmath>

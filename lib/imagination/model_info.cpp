@@ -25,6 +25,8 @@ std::string ModelInfo::ToYaml() const {
   e << YAML::Key << "channels" << YAML::Value << YAML::Flow << channels;
   e << YAML::Key << "base" << YAML::Value << base;
   e << YAML::Key << "threshold" << YAML::Value << threshold;
+  e << YAML::Key << "mask_sigma" << YAML::Value << mask_sigma;
+  e << YAML::Key << "mask_kernel" << YAML::Value << mask_kernel;
   e << YAML::Key << "dataset" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "file" << YAML::Value << dataset;
   e << YAML::Key << "maps" << YAML::Value << YAML::Flow << maps;
@@ -62,6 +64,16 @@ ModelInfo ModelInfo::Load(const std::string& path) {
   m.base = static_cast<int>(r["base"].AsInt());
   m.threshold = r["threshold"].AsDouble();
   if (!(m.threshold > 0.0 && m.threshold < 1.0)) r["threshold"].Fail("must be in (0, 1)");
+  if (r.Has("mask_sigma")) {
+    m.mask_sigma = r["mask_sigma"].AsDouble();
+    if (!(m.mask_sigma > 0.0 && m.mask_sigma <= 1000.0))
+      r["mask_sigma"].Fail("must be in (0, 1000]");
+  }
+  if (r.Has("mask_kernel")) {
+    m.mask_kernel = static_cast<int>(r["mask_kernel"].AsInt());
+    if (m.mask_kernel < 1 || m.mask_kernel > 2001 || m.mask_kernel % 2 == 0)
+      r["mask_kernel"].Fail("must be odd and in [1, 2001]");
+  }
   if (r.Has("dataset")) {
     const YamlReader d = r["dataset"];
     if (d.Has("file")) m.dataset = d["file"].AsString();

@@ -30,8 +30,10 @@ void BM_FuseScan(benchmark::State& state) {
   std::vector<Point2> hits, clear;
   for (const auto& b : scan.beams) {
     const Point2 d(std::cos(pose.theta + b.angle), std::sin(pose.theta + b.angle));
-    if (b.valid()) hits.push_back(pose.position() + b.range * d);
-    else if (b.range > 0) clear.push_back(pose.position() + 3.5 * d);
+    if (b.valid())
+      hits.push_back(pose.position() + b.range * d);
+    else if (b.range > 0)
+      clear.push_back(pose.position() + 3.5 * d);
   }
   const Grid8 occ = sensing::GroundTruth(m, pose.position(), 60, false);
   const GridF mask(60, 60, 0.05, occ.origin(), 1.f);
