@@ -3,7 +3,9 @@ size: 100
 truth: ext
 channels: [unknown, free, wall, chair, table]
 base: 32
-threshold: 0.02
+threshold: 0.29999999999999999
+mask_sigma: 40
+mask_kernel: 241
 dataset:
   file: data/train/dataset.bin
   maps: [scenario1, scenario2, scenario3, scenario4, scenario5]
@@ -14,6 +16,6 @@ init: models/unet60ext.pt
 validation:
   loss: 0.58109210729599003
   iou_raw: 0.71762600438894786
-  iou: 0.39000392835954911
+  iou: 0.72788805404431567
 train_seconds: 1478.0713762559999
 revision: 81401f200188-dirty
