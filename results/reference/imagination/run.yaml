@@ -1,0 +1,11 @@
+tool: imaginav-eval
+revision: 225e0d3bc57f
+options:
+  models: [models/unet60.pt, models/unet60ext.pt, models/unet100.pt, models/unet100ext.pt]
+  maps: [maps/test/scenario6.yaml, maps/test/scenario7.yaml, maps/test/scenario8.yaml]
+  samples: 200
+  seed: 7
+  out: results/imagination
+  examples: 4
+  max-radius: 12
+  threads: 1
