@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
     std::vector<Column> cols;
     for (const auto& im : imaginers)
       cols.push_back(
-          {im.info().name, im.info().size, im.info().extended, im.threshold(), -1, {}, {}});
+          {im.info().name, im.info().size, im.info().extended, im.threshold(), -1, {}, {}, {}});
     Progress progress("imaginav-eval", static_cast<long long>(set.size()));
     std::vector<cv::Mat> rows;
     for (size_t i = 0; i < set.size(); ++i) {

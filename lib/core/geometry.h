@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <vector>
 
 namespace imaginav {
 
@@ -25,6 +26,20 @@ struct Pose2 {
 inline double NormalizeAngle(double a) {
   a = std::remainder(a, 2.0 * M_PI);
   return a <= -M_PI ? a + 2.0 * M_PI : a;
+}
+
+// Index of the point of `points` nearest to p (the first of equals); 0 for an empty list.
+inline size_t NearestIndex(const std::vector<Point2>& points, const Point2& p) {
+  size_t k = 0;
+  double best = HUGE_VAL;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const double d = (points[i] - p).squaredNorm();
+    if (d < best) {
+      best = d;
+      k = i;
+    }
+  }
+  return k;
 }
 
 // Axis-aligned box [min, max] in the plane.

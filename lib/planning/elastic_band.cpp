@@ -182,16 +182,7 @@ BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
                                      o.min_obstacle_dist, o.inflation_dist, w_obs, o.w_inflation}),
                                  nullptr, x[i].data());
       if (!path.empty() && o.w_path > 0) {
-        const Point2 p(x[i][0], x[i][1]);
-        size_t k = 0;
-        double best = HUGE_VAL;
-        for (size_t j = 0; j < path.size(); ++j) {
-          const double d = (path[j] - p).squaredNorm();
-          if (d < best) {
-            best = d;
-            k = j;
-          }
-        }
+        const size_t k = NearestIndex(path, Point2(x[i][0], x[i][1]));
         problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PathPoint, 2, 3>(
                                      new PathPoint{path[k].x(), path[k].y(), o.w_path}),
                                  nullptr, x[i].data());

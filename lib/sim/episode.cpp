@@ -43,17 +43,8 @@ void OrInto(Grid8& dst, const Grid8& src) {
 
 // The point `ahead` metres along the path from its point nearest to `p`, and the direction there.
 Pose2 LookAhead(const std::vector<Point2>& path, const Point2& p, double ahead) {
-  size_t k = 0;
-  double best = HUGE_VAL;
-  for (size_t i = 0; i < path.size(); ++i) {
-    const double d = (path[i] - p).squaredNorm();
-    if (d < best) {
-      best = d;
-      k = i;
-    }
-  }
   double run = 0.0;
-  size_t j = k;
+  size_t j = NearestIndex(path, p);
   while (j + 1 < path.size() && run < ahead) {
     run += (path[j + 1] - path[j]).norm();
     ++j;
