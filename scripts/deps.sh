@@ -16,7 +16,7 @@ if ((${#missing[@]} == 0)); then
   echo "deps: all ${#PACKAGES[@]} packages installed"
   exit 0
 fi
-cmd="apt-get install -y --no-install-recommends ${missing[*]}"
+cmd="apt-get install -y ${missing[*]}"
 if [[ $(id -u) -ne 0 ]]; then
   echo "deps: missing packages: ${missing[*]}" >&2
   echo "deps: run as root:  apt-get update && $cmd" >&2
