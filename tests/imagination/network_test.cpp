@@ -147,6 +147,32 @@ TEST(Training, ThirtyStepsLowerTheLossAndFoldingKeepsOutputs) {
   }
 }
 
+TEST(Training, ResumeFromCheckpointEqualsAnUninterruptedRun) {
+  TempDir tmp;
+  TrainOptions o;
+  o.data = TinyDataset(tmp, 9);
+  o.batch = 8;
+  o.epochs = 3;
+  o.checkpoint = tmp.File("full.ckpt");
+  TrainResult full = Train(o);
+  o.checkpoint = tmp.File("part.ckpt");
+  struct Killed {};
+  // Killed after epoch 2: its checkpoint is written before the epoch callback runs.
+  EXPECT_THROW(Train(o, {},
+                     [](const EpochLog& l) {
+                       if (l.epoch == 2) throw Killed{};
+                     }),
+               Killed);
+  o.resume = true;
+  TrainResult resumed = Train(o);
+  ASSERT_EQ(resumed.log.size(), 3u);
+  EXPECT_EQ(resumed.log[2].train_loss, full.log[2].train_loss);
+  full.network.PrepareInference(1, false);
+  resumed.network.PrepareInference(1, false);
+  const auto x = RandomOneHot(1, 60, 8);
+  EXPECT_EQ(full.network.Predict(x.data(), 1, 60), resumed.network.Predict(x.data(), 1, 60));
+}
+
 TEST(PostProcessing, GaussianMaskEqualsOpenCvReference) {
   Grid8 hits(40, 30, 0.05, Point2(0, 0), 0);
   hits.at(3, 4) = hits.at(20, 15) = hits.at(21, 15) = hits.at(39, 29) = 1;
