@@ -41,10 +41,10 @@ add_custom_target(imaginav_version_file
 # One target per lib/ module; dependencies follow DESIGN.md (no cycles).
 add_library(imaginav_core
   lib/core/error.cpp lib/core/io.cpp lib/core/options.cpp lib/core/yaml_reader.cpp
-  lib/core/cli.cpp ${VERSION_CPP})
+  lib/core/cli.cpp lib/core/distance.cpp ${VERSION_CPP})
 add_dependencies(imaginav_core imaginav_version_file)
 target_include_directories(imaginav_core PUBLIC ${CMAKE_SOURCE_DIR}/lib)
-target_link_libraries(imaginav_core PUBLIC Eigen3::Eigen yaml-cpp opencv_core opencv_imgcodecs
+target_link_libraries(imaginav_core PUBLIC Eigen3::Eigen yaml-cpp opencv_core opencv_imgcodecs opencv_imgproc
                       CLI11::CLI11)
 
 add_library(imaginav_world lib/world/shape.cpp lib/world/map.cpp lib/world/raster.cpp

@@ -25,9 +25,12 @@ std::vector<std::uint8_t> DilatedHits(const std::vector<std::uint8_t>& labels, i
   for (int i = 0; i < size * size; ++i)
     hits.data[i] = labels[i] == sensing::kChair || labels[i] == sensing::kTable;
   if (radius > 0) {
-    const cv::Mat disk =
-        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
-    cv::dilate(hits, hits, disk);
+    // The exact disk: every cell whose centre lies within `radius` cells of a hit.
+    cv::Mat disk(2 * radius + 1, 2 * radius + 1, CV_8UC1);
+    for (int y = -radius; y <= radius; ++y)
+      for (int x = -radius; x <= radius; ++x)
+        disk.at<unsigned char>(y + radius, x + radius) = x * x + y * y <= radius * radius;
+    cv::dilate(hits, hits, disk, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
   }
   return std::vector<std::uint8_t>(hits.data, hits.data + size * size);
 }

@@ -1,8 +1,8 @@
 #include "mapping/costmap.h"
 
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 
+#include "core/distance.h"
 #include "core/options.h"
 
 namespace imaginav::mapping {
@@ -26,16 +26,9 @@ unsigned char InflatedCost(double d, const CostmapOptions& o) {
 }
 
 GridF DistanceField(const Grid8& lethal) {
-  cv::Mat free_mask(lethal.height(), lethal.width(), CV_8UC1);
-  for (int iy = 0; iy < lethal.height(); ++iy)
-    for (int ix = 0; ix < lethal.width(); ++ix)
-      free_mask.at<unsigned char>(iy, ix) = lethal.at(ix, iy) ? 0 : 255;
-  cv::Mat dist;
-  cv::distanceTransform(free_mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  GridF out(lethal.width(), lethal.height(), lethal.resolution(), lethal.origin(), 0.f);
+  GridF out = DistanceToSetCells(lethal);
   const float res = static_cast<float>(lethal.resolution());
-  for (int iy = 0; iy < lethal.height(); ++iy)
-    for (int ix = 0; ix < lethal.width(); ++ix) out.at(ix, iy) = dist.at<float>(iy, ix) * res;
+  for (auto& v : out.data()) v *= res;
   return out;
 }
 

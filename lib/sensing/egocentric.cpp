@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 
+#include "core/distance.h"
 #include "world/raster.h"
 
 namespace imaginav::sensing {
@@ -104,16 +104,10 @@ Grid8 GroundTruth(const world::Map& map, const Point2& robot, int size, bool ext
                inner.origin() - Point2::Constant(pad * inner.resolution()), 0);
   world::RasteriseLayer(map, world::Layer::kFootprints, padded, 1);
   // Distance of every cell to the nearest footprint cell (exact Euclidean, in cells).
-  cv::Mat free_mask(padded.height(), padded.width(), CV_8UC1);
-  for (int iy = 0; iy < padded.height(); ++iy)
-    for (int ix = 0; ix < padded.width(); ++ix)
-      free_mask.at<unsigned char>(iy, ix) = padded.at(ix, iy) ? 0 : 255;
-  cv::Mat dist;
-  cv::distanceTransform(free_mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  const GridF dist = DistanceToSetCells(padded);
   Grid8 g = inner;
   for (int iy = 0; iy < size; ++iy)
-    for (int ix = 0; ix < size; ++ix)
-      g.at(ix, iy) = dist.at<float>(iy + pad, ix + pad) <= pad + 1e-4f;
+    for (int ix = 0; ix < size; ++ix) g.at(ix, iy) = dist.at(ix + pad, iy + pad) <= pad + 1e-4f;
   return g;
 }
 

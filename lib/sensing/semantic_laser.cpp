@@ -41,6 +41,19 @@ std::string Beam::HitName() const {
   return "none";
 }
 
+void ScanPoints(const Scan& scan, std::vector<Point2>* hits, std::vector<Point2>* clear) {
+  hits->clear();
+  clear->clear();
+  for (const Beam& b : scan.beams) {
+    const double a = scan.pose.theta + b.angle;
+    const Point2 d(std::cos(a), std::sin(a));
+    if (b.valid())
+      hits->push_back(scan.pose.position() + b.range * d);
+    else if (b.range > 0)
+      clear->push_back(scan.pose.position() + scan.options.range_max * d);
+  }
+}
+
 namespace {
 
 // floor() for values well inside the int range, without a libm call on baseline x86-64.

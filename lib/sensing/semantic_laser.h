@@ -64,6 +64,10 @@ struct Scan {
   std::vector<Beam> beams;
 };
 
+// The map-frame end points of a scan: returns go to `hits`, beams without return end at
+// range_max in `clear`; returns nearer than range_min are left out.
+void ScanPoints(const Scan& scan, std::vector<Point2>* hits, std::vector<Point2>* clear);
+
 // Nearest intersection of one ray with the visible geometry.
 struct RayHit {
   double t = HUGE_VAL;  // distance along the unit direction [m]; HUGE_VAL: none

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/options.h"
+#include "imagination/metrics.h"
 #include "sensing/egocentric.h"
 #include "world/raster.h"
 
@@ -109,14 +110,7 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
     if (cycle % scan_every == 0) {
       const sensing::Scan scan = laser.Cast(pose, &rng);
       std::vector<Point2> hits, clear;
-      for (const auto& b : scan.beams) {
-        const double a = pose.theta + b.angle;
-        const Point2 d(std::cos(a), std::sin(a));
-        if (b.valid())
-          hits.push_back(pose.position() + b.range * d);
-        else if (b.range > 0)
-          clear.push_back(pose.position() + o.laser.range_max * d);
-      }
+      sensing::ScanPoints(scan, &hits, &clear);
       fused.InsertScan(pose.position(), hits, clear);
       if (agent.name != "none") {
         const Grid8 obs = sensing::ObservationGrid(scan, sensing::kObservedSize);
@@ -132,15 +126,8 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
         } else {  // dilate
           const int r = static_cast<int>(std::lround(o.dilate_radius / res_m));
           const Grid8 hits_grid = sensing::ObjectHits(obs);
-          occupied = hits_grid;
-          occupied.Fill(0);
-          for (int iy = 0; iy < obs.height(); ++iy)
-            for (int ix = 0; ix < obs.width(); ++ix)
-              if (hits_grid.at(ix, iy))
-                for (int dy = -r; dy <= r; ++dy)
-                  for (int dx = -r; dx <= r; ++dx)
-                    if (dx * dx + dy * dy <= r * r && occupied.InBounds(ix + dx, iy + dy))
-                      occupied.at(ix + dx, iy + dy) = 1;
+          occupied = obs;
+          occupied.data() = imagination::DilatedHits(obs.data(), obs.width(), r);
           mask = imagination::GaussianHitMask(hits_grid);
         }
         fused.InsertImagination(occupied, mask);

@@ -28,13 +28,7 @@ void BM_FuseScan(benchmark::State& state) {
   const Pose2 pose{3.8, 7.6, 1.57};
   const sensing::Scan scan = laser.Cast(pose, &rng);
   std::vector<Point2> hits, clear;
-  for (const auto& b : scan.beams) {
-    const Point2 d(std::cos(pose.theta + b.angle), std::sin(pose.theta + b.angle));
-    if (b.valid())
-      hits.push_back(pose.position() + b.range * d);
-    else if (b.range > 0)
-      clear.push_back(pose.position() + 3.5 * d);
-  }
+  sensing::ScanPoints(scan, &hits, &clear);
   const Grid8 occ = sensing::GroundTruth(m, pose.position(), 60, false);
   const GridF mask(60, 60, 0.05, occ.origin(), 1.f);
   mapping::FusedMap fused;
