@@ -4,6 +4,7 @@
 #include "imagination/train.h"
 
 #include <filesystem>
+#include <optional>
 
 #include "bin/common.h"
 #include "core/io.h"
@@ -140,12 +141,12 @@ int main(int argc, char** argv) {
       return;
     }
 
-    Progress progress("imaginav-train " + name, 1);
+    std::optional<Progress> progress;  // created at the first step, when the total is known
     TrainResult r = Train(
         o,
         [&](long long done, long long total) {
-          progress = done == 1 ? Progress("imaginav-train " + name, total) : progress;
-          progress.Update(done);
+          if (!progress) progress.emplace("imaginav-train " + name, total);
+          progress->Update(done);
         },
         [&](const EpochLog& l) {
           std::fprintf(stderr,

@@ -1,5 +1,5 @@
 tool: imaginav-eval
-revision: 225e0d3bc57f
+revision: 456f633c0764
 options:
   models: [models/unet60.pt, models/unet60ext.pt, models/unet100.pt, models/unet100ext.pt]
   maps: [maps/test/scenario6.yaml, maps/test/scenario7.yaml, maps/test/scenario8.yaml]
