@@ -56,7 +56,7 @@ add_library(imaginav_sensing lib/sensing/semantic_laser.cpp lib/sensing/egocentr
 target_link_libraries(imaginav_sensing PUBLIC imaginav_world opencv_imgproc)
 
 # libtorch is private to this module (network.cpp is its only torch translation unit).
-add_library(imaginav_imagination lib/imagination/dataset_format.cpp lib/imagination/dataset.cpp
+add_library(imaginav_imagination lib/imagination/dataset_format.cpp lib/imagination/evaluation.cpp lib/imagination/dataset.cpp
                                  lib/imagination/model_info.cpp lib/imagination/imaginer.cpp
                                  lib/imagination/metrics.cpp lib/imagination/figure.cpp
                                  lib/imagination/network.cpp)
@@ -69,7 +69,8 @@ target_include_directories(imaginav_mapping PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 add_library(imaginav_planning lib/planning/astar.cpp lib/planning/elastic_band.cpp)
 target_link_libraries(imaginav_planning PUBLIC imaginav_mapping PRIVATE Ceres::ceres)
 
-add_library(imaginav_sim lib/sim/robot.cpp lib/sim/episode.cpp)
+add_library(imaginav_sim lib/sim/robot.cpp lib/sim/episode.cpp lib/sim/episode_config.cpp
+            lib/sim/figure.cpp)
 target_link_libraries(imaginav_sim PUBLIC imaginav_imagination imaginav_planning)
 
 # Tools: build/bin/imaginav-<stage>.
@@ -85,6 +86,7 @@ imaginav_tool(train imaginav_imagination)
 imaginav_tool(imagine imaginav_imagination)
 imaginav_tool(eval imaginav_imagination)
 imaginav_tool(navigate imaginav_sim)
+imaginav_tool(plan imaginav_sim)
 
 # Tests: one GoogleTest binary per module, discovered by ctest.
 enable_testing()

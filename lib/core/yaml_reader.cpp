@@ -1,5 +1,6 @@
 #include "core/yaml_reader.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/io.h"
@@ -38,6 +39,36 @@ void YamlReader::Fail(const std::string& reason) const {
 }
 void YamlReader::FailValue(const std::string& value, const std::string& reason) const {
   throw ValidationError(file_, Where(), value, reason);
+}
+
+bool YamlReader::AsBool() const {
+  if (!node_.IsScalar()) Fail("expected true or false");
+  const std::string v = node_.Scalar();
+  if (v == "true" || v == "True" || v == "yes" || v == "1") return true;
+  if (v == "false" || v == "False" || v == "no" || v == "0") return false;
+  Fail("expected true or false");
+}
+
+std::vector<std::string> YamlReader::Keys() const {
+  RequireMap();
+  std::vector<std::string> keys;
+  for (const auto& kv : node_) keys.push_back(kv.first.as<std::string>());
+  return keys;
+}
+
+void YamlReader::RequireKnownKeys(const std::vector<std::string>& allowed) const {
+  RequireMap();
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    const std::string where = path_.empty() ? key : path_ + "." + key;
+    const int line = kv.first.Mark().line;
+    throw ValidationError(file_,
+                          where + (line >= 0 ? " (line " + std::to_string(line + 1) + ")" : ""),
+                          key, "unknown key (expected one of: " + list + ")");
+  }
 }
 
 bool YamlReader::Has(const std::string& key) const {

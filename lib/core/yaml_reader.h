@@ -36,6 +36,11 @@ class YamlReader {
   std::string AsString() const;
   // A sequence of exactly n finite numbers (n < 0: any length >= 1).
   std::vector<double> AsDoubles(int n) const;
+  bool AsBool() const;
+  // The keys of a mapping, in document order.
+  std::vector<std::string> Keys() const;
+  // Fails naming the first key of this mapping that is not in `allowed`.
+  void RequireKnownKeys(const std::vector<std::string>& allowed) const;
 
   [[noreturn]] void Fail(const std::string& reason) const;
   [[noreturn]] void FailValue(const std::string& value, const std::string& reason) const;

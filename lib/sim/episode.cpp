@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 
 #include "core/options.h"
 #include "imagination/metrics.h"
@@ -20,15 +21,71 @@ void EpisodeOptions::Validate() const {
   RequirePositive(o, "goal_tolerance", goal_tolerance);
   RequirePositive(o, "replan_period", replan_period);
   RequirePositive(o, "no_path_timeout", no_path_timeout);
+  RequirePositive(o, "progress_timeout", progress_timeout);
   RequireRange(o, "local_size", local_size, 1.0, 20.0);
   RequirePositive(o, "lookahead", lookahead);
   RequireNonNegative(o, "dilate_radius", dilate_radius);
+  RequireRange(o, "safety_horizon", safety_horizon, 0.0, 10.0);
+  RequireRange(o, "safety_margin", safety_margin, 0.0, 1.0);
   laser.Validate();
   robot.Validate();
   fused.Validate();
   costmap.Validate();
   astar.Validate();
   band.Validate();
+}
+
+bool IsBuiltinAgent(const std::string& name) {
+  return name == "none" || name == "dilate" || name == "oracle";
+}
+
+bool IsModelAgent(const std::string& name) {
+  return name == "unet60" || name == "unet60ext" || name == "unet100" || name == "unet100ext";
+}
+
+LoadedAgent LoadAgent(const std::string& name, const std::string& models_dir,
+                      const std::string& source, const std::string& field) {
+  LoadedAgent a;
+  a.agent.name = name;
+  if (IsBuiltinAgent(name)) return a;
+  if (!IsModelAgent(name))
+    throw ValidationError(
+        source, field, name,
+        "unknown agent (none, dilate, oracle, unet60, unet60ext, unet100, unet100ext)");
+  const std::string file = (std::filesystem::path(models_dir) / (name + ".pt")).string();
+  if (!std::filesystem::exists(file))
+    throw IoError(source, field, name, "model file " + file + " not found");
+  a.model = std::make_unique<imagination::Imaginer>(file);
+  a.agent.model = a.model.get();
+  return a;
+}
+
+const std::vector<std::string>& EpisodeColumns() {
+  static const std::vector<std::string> columns = {"map",
+                                                   "path",
+                                                   "agent",
+                                                   "seed",
+                                                   "success",
+                                                   "reason",
+                                                   "path_length_m",
+                                                   "duration_s",
+                                                   "avg_velocity_mps",
+                                                   "under_object_s",
+                                                   "under_object_share",
+                                                   "collisions",
+                                                   "min_clearance_m",
+                                                   "cycle_ms_mean",
+                                                   "cycle_ms_p95"};
+  return columns;
+}
+
+void AddEpisodeRow(CsvWriter& csv, const std::string& map, const std::string& path,
+                   const std::string& agent, unsigned long long seed, const EpisodeResult& r) {
+  csv.Col(map).Col(path).Col(agent).Col(static_cast<long long>(seed));
+  csv.Col(r.success ? 1 : 0).Col(r.reason).Col(r.path_length).Col(r.duration);
+  csv.Col(r.average_velocity).Col(r.time_under_objects).Col(r.share_under_objects);
+  csv.Col(r.collisions).Col(r.min_clearance).Col(r.compute_mean_ms).Col(r.compute_p95_ms);
+  csv.EndRow();
 }
 
 namespace {
@@ -87,16 +144,23 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
   Grid8 global = walls;
   std::vector<double> compute_ms;
   res.min_clearance = map.ObstacleDistance(robot.pose().position()) - o.robot.radius;
-  int recovering = 0;
-  long cycle = 0;
-  for (double t = 0.0; t < o.timeout; t += dt, ++cycle) {
+  int recovering = 0, stalled = 0;
+  double best_goal_dist = HUGE_VAL, progress_at = 0.0;
+  bool soft_imagination = false;  // the plan in use treats imagination as costly, not lethal
+  auto sample = [&](double t, const Pose2& p, double v, double w) {
+    res.trajectory.push_back({t, p, v, w, UnderObject(map, p.position(), o.robot.radius),
+                              map.ObstacleDistance(p.position()) - o.robot.radius});
+  };
+  // Simulated time is cycle * dt, so durations do not accumulate rounding.
+  for (long cycle = 0; cycle * dt < o.timeout; ++cycle) {
+    const double t = cycle * dt;
     const auto t0 = std::chrono::steady_clock::now();
     const Pose2 pose = robot.pose();
-    res.trajectory.push_back(pose);
     const Point2 goal_p = mpath.goals[goal];
     if ((pose.position() - goal_p).norm() < o.goal_tolerance) {
       ++res.goals_reached;
       if (++goal == mpath.goals.size()) {
+        sample(t, pose, 0.0, 0.0);
         res.success = true;
         res.reason = "goal_reached";
         res.duration = t;
@@ -104,7 +168,18 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
       }
       band.Reset();
       last_plan = -HUGE_VAL;
+      best_goal_dist = HUGE_VAL;
       continue;
+    }
+    const double goal_dist = (pose.position() - goal_p).norm();
+    if (goal_dist < best_goal_dist - 0.1) {
+      best_goal_dist = goal_dist;
+      progress_at = t;
+    } else if (t - progress_at > o.progress_timeout) {
+      sample(t, pose, 0.0, 0.0);
+      res.reason = "stuck";
+      res.duration = t;
+      break;
     }
     // Sensing, imagination and fusion.
     if (cycle % scan_every == 0) {
@@ -144,6 +219,29 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
       // The robot's own cell is never blocked for planning (it may sit near an obstacle).
       if (global.InBounds(rc.x(), rc.y())) global.at(rc.x(), rc.y()) = 0;
       plan = planning::PlanPath(global, pose.position(), goal_p, o.astar);
+      soft_imagination = false;
+      if (plan.status != planning::PlanStatus::kOk &&
+          plan.status != planning::PlanStatus::kOutOfMap && agent.name != "none") {
+        // No way around the imagination: plan on the laser's evidence, with imagined cells at the
+        // highest non-blocking cost, so the robot crosses as little imagination as it must.
+        Grid8 laser_occ = walls;
+        fused.Rasterize(laser_occ, true, false);
+        for (size_t i = 0; i < lethal.size(); ++i)
+          laser_occ.data()[i] = walls.data()[i] | laser_occ.data()[i];
+        Grid8 soft = mapping::Inflate(laser_occ, plan_costmap);
+        Grid8 imag = walls;
+        fused.Rasterize(imag, false, true);
+        for (size_t i = 0; i < soft.size(); ++i)
+          if (imag.data()[i] && soft.data()[i] < 252) soft.data()[i] = 252;
+        if (soft.InBounds(rc.x(), rc.y())) soft.at(rc.x(), rc.y()) = 0;
+        planning::Plan fallback = planning::PlanPath(soft, pose.position(), goal_p, o.astar);
+        if (fallback.status == planning::PlanStatus::kOk) {
+          plan = std::move(fallback);
+          global = std::move(soft);
+          soft_imagination = true;
+          ++res.fallback_plans;
+        }
+      }
       last_plan = t;
       ++res.replans;
       if (plan.status != planning::PlanStatus::kOk) {
@@ -161,7 +259,7 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
     if (plan.status == planning::PlanStatus::kOk) {
       // Local costmap: walls and fused occupancy in the rolling window -> distance field.
       Grid8 local = mapping::WindowAround(pose.position(), o.local_size, res_m);
-      fused.Rasterize(local, true, true);
+      fused.Rasterize(local, true, !soft_imagination);
       OrInto(local, walls);
       const GridF dist = mapping::DistanceField(local);
       band.SetDistanceField(dist);
@@ -193,7 +291,32 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
         w = std::clamp(2.0 * err, -o.robot.w_max, o.robot.w_max);
         v = std::abs(err) < 0.3 && br.feasible ? 0.05 : 0.0;
       }
+      // Safety: never drive toward a perceived obstacle closer than the margin; turning in place
+      // cannot collide. A robot held here for a second recovers as above.
+      if (v > 0.0 && o.safety_horizon > 0.0) {
+        const double now_d = band.Distance(pose.position());
+        const double limit = o.robot.radius + o.safety_margin;
+        Pose2 q = pose;
+        const int steps = std::max(1, static_cast<int>(std::ceil(o.safety_horizon / 0.05)));
+        for (int k = 0; k < steps; ++k) {
+          q = IntegrateArc(q, v, w, o.safety_horizon / steps);
+          const double d = band.Distance(q.position());
+          if (d < limit && d < now_d) {
+            v = 0.0;
+            break;
+          }
+        }
+        if (v == 0.0 && ++stalled >= static_cast<int>(o.control_rate) && recovering == 0) {
+          ++res.recoveries;
+          recovering = static_cast<int>(o.control_rate);
+          last_plan = -HUGE_VAL;
+          band.Reset();
+          stalled = 0;
+        }
+        if (v > 0.0) stalled = 0;
+      }
     }
+    sample(t, pose, v, w);
     compute_ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     // Move, checking contacts at every substep.
@@ -218,6 +341,10 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
       break;
     }
   }
+  res.global_costmap = global;
+  res.global_path = plan.path;
+  res.imagination = walls;
+  fused.Rasterize(res.imagination, false, true);
   if (res.reason.empty()) {
     res.reason = "timeout";
     res.duration = o.timeout;

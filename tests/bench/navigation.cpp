@@ -1,6 +1,6 @@
 // Navigation costs on one core: fusing a scan and a 60x60 imagination into the FusedMap, A*
 // across scenario6's global costmap, one warm-started elastic-band optimisation on a local
-// costmap recorded from scenario6.
+// costmap recorded from scenario6, and whole control cycles of an episode.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -11,6 +11,7 @@
 #include "planning/elastic_band.h"
 #include "sensing/egocentric.h"
 #include "sensing/semantic_laser.h"
+#include "sim/episode.h"
 #include "world/raster.h"
 
 namespace imaginav {
@@ -74,6 +75,26 @@ void BM_ElasticBandCycle(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ElasticBandCycle)->Unit(benchmark::kMillisecond);
+
+// Everything in a control cycle except the network: scans at 5 Hz with fusion, global replans,
+// the local costmap and distance field, the elastic band and the robot step. One iteration is the
+// first 20 simulated seconds (200 cycles) of scenario6 p1; cycle_ms is the mean per cycle.
+void BM_ControlCycle(benchmark::State& state, const std::string& agent_name) {
+  const world::Map& m = Scenario6();
+  const world::MapPath& path = *m.FindPath("p1");
+  sim::EpisodeOptions o;
+  o.timeout = 20.0;
+  const sim::Agent agent{agent_name, nullptr};
+  double cycles = 0, ms = 0;
+  for (auto _ : state) {
+    const sim::EpisodeResult r = sim::RunEpisode(m, path, agent, o);
+    cycles += static_cast<double>(r.trajectory.size());
+    ms += r.compute_mean_ms * static_cast<double>(r.trajectory.size());
+  }
+  state.counters["cycle_ms"] = ms / cycles;
+}
+BENCHMARK_CAPTURE(BM_ControlCycle, none, std::string("none"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ControlCycle, oracle, std::string("oracle"))->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace imaginav

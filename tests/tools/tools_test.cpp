@@ -140,19 +140,80 @@ TEST(RenderTool, WritesMapServerPairAndPng) {
 TEST(NavigateTool, BadInput) {
   TempDir tmp;
   const std::string out = tmp.File("nav");
-  const std::string base = "--map maps/test/scenario8.yaml --out " + out;
+  const std::string base = "--map maps/test/scenario8.yaml --path p1 --out " + out;
   ExpectBadInput("navigate", base + " --agent teleport", tmp, out, {"--agent", "teleport"});
   ExpectBadInput("navigate", base + " --agent unet60 --models " + tmp.File("none"), tmp, out,
-                 {"unet60.yaml"});
-  ExpectBadInput("navigate", base + " --path p9", tmp, out, {"scenario8.yaml", "--path", "p9"});
+                 {"--agent", "unet60.pt"});
+  ExpectBadInput("navigate", "--map maps/test/scenario8.yaml --path p9 --out " + out, tmp, out,
+                 {"scenario8.yaml", "--path", "p9"});
   ExpectBadInput("navigate", base + " --timeout -5", tmp, out, {"timeout", "-5"});
+  ExpectBadInput("navigate", base + " --band-v-max nan", tmp, out, {"v_max"});
+  ExpectBadInput("navigate", base + " --safety-margin 5", tmp, out, {"safety_margin", "5"});
+}
+
+TEST(NavigateTool, WritesTheEpisodeFiles) {
+  TempDir tmp;
+  const std::string out = tmp.File("nav");
+  const ToolRun r = RunTool("navigate",
+                            "--map maps/test/scenario8.yaml --path p1 --agent oracle --timeout 8 "
+                            "--seed 3 --out " +
+                                out,
+                            tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"episode.csv", "trajectory.csv", "trajectory.png", "costmap.pgm",
+                        "costmap.yaml", "run.yaml"})
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  std::istringstream episode(ReadFile(out + "/episode.csv"));
+  std::string header, row, extra;
+  std::getline(episode, header);
+  std::getline(episode, row);
+  EXPECT_FALSE(std::getline(episode, extra));
+  EXPECT_EQ(header,
+            "map,path,agent,seed,success,reason,path_length_m,duration_s,avg_velocity_mps,"
+            "under_object_s,under_object_share,collisions,min_clearance_m,cycle_ms_mean,"
+            "cycle_ms_p95");
+  EXPECT_EQ(row.rfind("scenario8,p1,oracle,3,0,timeout,", 0), 0u) << row;
+  // 8 s at 10 Hz: one trajectory row per control cycle.
+  std::istringstream traj(ReadFile(out + "/trajectory.csv"));
+  std::string line;
+  std::getline(traj, line);
+  EXPECT_EQ(line, "t,x,y,theta,v,omega,under_object,clearance");
+  int rows = 0;
+  while (std::getline(traj, line)) ++rows;
+  EXPECT_EQ(rows, 80);
+  MapServerInfo info;
+  const Grid8 cost = ReadMapServer(out + "/costmap.yaml", &info);
+  EXPECT_DOUBLE_EQ(info.resolution, 0.05);
+  EXPECT_GT(cost.width(), 0);
+}
+
+TEST(PlanTool, PlansAndRejectsBlockedOrUnreachableQueries) {
+  TempDir tmp;
+  const std::string out = tmp.File("plan");
+  const ToolRun r =
+      RunTool("plan", "--map maps/test/scenario6.yaml --start 1,1 --goal 8,8 --out " + out, tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out + "/path.png"));
+  std::istringstream csv(ReadFile(out + "/path.csv"));
+  std::string line, last;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "x,y,s");
+  while (std::getline(csv, line)) last = line;
+  const double length = std::stod(last.substr(last.rfind(',') + 1));
+  EXPECT_GE(length, std::hypot(7.0, 7.0) - 0.1);
+  const std::string out2 = tmp.File("plan2");
+  const std::string map = "--map maps/test/scenario6.yaml --out " + out2;
+  ExpectBadInput("plan", map + " --start 1,1 --goal 80,80", tmp, out2, {"outside"});
+  ExpectBadInput("plan", map + " --start 1,x --goal 8,8", tmp, out2, {"--start", "1,x"});
+  ExpectBadInput("plan", map + " --start 1,1 --goal 8,8 --cost-weight -1", tmp, out2,
+                 {"cost_weight"});
 }
 
 TEST(Tools, HelpExitsZero) {
   TempDir tmp;
   EXPECT_EQ(RunTool("scan", "--help", tmp).status, 0);
   EXPECT_EQ(RunTool("render", "--help", tmp).status, 0);
-  for (const char* t : {"dataset", "train", "imagine", "eval", "navigate"})
+  for (const char* t : {"dataset", "train", "imagine", "eval", "navigate", "plan"})
     EXPECT_EQ(RunTool(t, "--help", tmp).status, 0) << t;
 }
 

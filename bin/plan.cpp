@@ -1,0 +1,88 @@
+// imaginav-plan: A* on a map's static obstacles (walls and legs, inflated like the global
+// costmap) from a start to a goal. Writes path.csv and path.png; a start or goal that is blocked
+// and an unreachable goal are input errors (exit 2).
+#include <opencv2/imgproc.hpp>
+
+#include "bin/common.h"
+#include "core/io.h"
+#include "mapping/costmap.h"
+#include "planning/astar.h"
+#include "world/raster.h"
+#include "world/render.h"
+
+using namespace imaginav;
+
+namespace {
+Point2 ParsePoint(const std::string& text, const std::string& field) {
+  double x, y;
+  char tail;
+  if (std::sscanf(text.c_str(), "%lf,%lf%c", &x, &y, &tail) != 2 || !std::isfinite(x) ||
+      !std::isfinite(y))
+    throw ValidationError("command line", field, text, "expected x,y (two finite numbers)");
+  return {x, y};
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("Plans an 8-connected, cost-aware A* path on a map's walls and legs.",
+               "imaginav-plan");
+  std::string map_path, start_text, goal_text, out_dir;
+  double resolution = 0.05;
+  mapping::CostmapOptions costmap;
+  costmap.inscribed_radius = 0.15;  // the robot radius plus the elastic band's margin
+  planning::AStarOptions astar;
+  app.add_option("--map", map_path, "map file (YAML)")->required();
+  app.add_option("--start", start_text, "start x,y [m]")->required();
+  app.add_option("--goal", goal_text, "goal x,y [m]")->required();
+  app.add_option("--out", out_dir, "output folder")->required();
+  app.add_option("--resolution", resolution, "costmap cell size [m]");
+  app.add_option("--inscribed-radius", costmap.inscribed_radius, "blocked within [m]");
+  app.add_option("--inflation-radius", costmap.inflation_radius, "inflation radius [m]");
+  app.add_option("--cost-scaling", costmap.cost_scaling, "inflation decay k [1/m]");
+  app.add_option("--cost-weight", astar.cost_weight, "A* cost weight w");
+  app.add_flag("--smooth", astar.smooth, "shortcut the path where it stays as cheap");
+
+  return RunTool(app, argc, argv, [&] {
+    const Point2 start = ParsePoint(start_text, "--start"), goal = ParsePoint(goal_text, "--goal");
+    RequireRange("command line", "--resolution", resolution, 0.005, 1.0);
+    costmap.inflation_radius = std::max(costmap.inflation_radius, costmap.inscribed_radius);
+    costmap.Validate();
+    astar.Validate();
+    CheckOutputDir(out_dir);
+    const world::Map map = tools::LoadMap(map_path);
+    Grid8 lethal = world::MapGrid(map, resolution);
+    world::RasteriseLayer(map, world::Layer::kWalls, lethal, 1);
+    world::RasteriseLayer(map, world::Layer::kLegs, lethal, 1);
+    const Grid8 cost = mapping::Inflate(lethal, costmap);
+    const planning::Plan plan = planning::PlanPath(cost, start, goal, astar);
+    if (plan.status == planning::PlanStatus::kStartBlocked)
+      throw ValidationError(map_path, "--start", start_text, "start is blocked by an obstacle");
+    if (plan.status == planning::PlanStatus::kGoalBlocked)
+      throw ValidationError(map_path, "--goal", goal_text, "goal is blocked by an obstacle");
+    if (plan.status == planning::PlanStatus::kOutOfMap)
+      throw ValidationError(map_path, "--start/--goal", start_text + " " + goal_text,
+                            "outside the map");
+    if (plan.status != planning::PlanStatus::kOk)
+      throw ValidationError(map_path, "--goal", goal_text, "unreachable from the start");
+    double length = 0.0;
+    CsvWriter csv({"x", "y", "s"});
+    for (size_t i = 0; i < plan.path.size(); ++i) {
+      if (i > 0) length += (plan.path[i] - plan.path[i - 1]).norm();
+      csv.Col(plan.path[i].x()).Col(plan.path[i].y()).Col(length).EndRow();
+    }
+    std::fprintf(stderr, "path: %zu points, %.2f m, cost %.2f, %zu cells expanded\n",
+                 plan.path.size(), length, plan.cost, plan.expanded);
+    const world::View view{map.extent(), 40.0};
+    cv::Mat img = world::RenderMap(map, view, false);
+    for (size_t i = 1; i < plan.path.size(); ++i)
+      cv::line(img, view.ToPixel(plan.path[i - 1]), view.ToPixel(plan.path[i]), {200, 60, 0}, 2,
+               cv::LINE_AA);
+    cv::circle(img, view.ToPixel(start), 6, world::kPathColor, -1);
+    cv::circle(img, view.ToPixel(goal), 6, {0, 0, 230}, -1);
+    OutputSet out(out_dir);
+    out.Add("path.csv", csv.str());
+    out.Add("path.png", EncodePng(img));
+    out.Add("run.yaml", RunMetadataYaml(app));
+    out.Commit();
+  });
+}

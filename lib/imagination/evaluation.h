@@ -1,0 +1,36 @@
+// Evaluation of imagination models and baselines on a seeded set of poses from evaluation maps
+// (the paper's Table II and more): per model the imagination pixels, in-object and
+// out-of-object pixels against the normal ground truth, the in-object share, and IoU /
+// precision / recall / F1 against its own and the normal truth; `dilate` at its best radius and
+// `none` (hits only) as baselines for each window and truth.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "core/cli.h"
+#include "imagination/imaginer.h"
+#include "world/map.h"
+
+namespace imaginav::imagination {
+
+struct EvaluationOptions {
+  int samples = 200;             // poses per map, [1, 100000]
+  unsigned long long seed = 7;   // map m uses seed * 1000 + m
+  int examples = 4;              // example rows of the examples figure, [0, 100]
+  int max_radius = 12;           // largest dilation radius tried by `dilate` [px], [1, 50]
+  void Validate() const;
+};
+
+struct Evaluation {
+  std::string table_csv;     // table_imagination.csv
+  cv::Mat examples;          // rows of truth, scan, mask, raw, result (empty when examples = 0)
+  std::vector<cv::Mat> per_map;  // per map: one window per model, imagination over the truth
+};
+
+Evaluation Evaluate(const std::vector<const world::Map*>& maps,
+                    const std::vector<const Imaginer*>& models, const EvaluationOptions& options,
+                    Progress* progress = nullptr);
+
+}  // namespace imaginav::imagination

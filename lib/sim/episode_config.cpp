@@ -1,0 +1,113 @@
+#include "sim/episode_config.h"
+
+#include <algorithm>
+#include <map>
+
+#include "core/io.h"
+
+namespace imaginav::sim {
+
+std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o) {
+  auto r = [](std::string n, double& v, std::string h) {
+    return EpisodeField{std::move(n), &v, nullptr, std::move(h)};
+  };
+  auto i = [](std::string n, int& v, std::string h) {
+    return EpisodeField{std::move(n), nullptr, &v, std::move(h)};
+  };
+  return {
+      r("scan_rate", o.scan_rate, "scans per second"),
+      r("control_rate", o.control_rate, "control cycles per second"),
+      i("substeps", o.substeps, "integration steps per control cycle"),
+      r("timeout", o.timeout, "simulated seconds per episode"),
+      r("goal_tolerance", o.goal_tolerance, "goal reached within [m]"),
+      r("replan_period", o.replan_period, "global replanning period [s]"),
+      r("no_path_timeout", o.no_path_timeout, "give up after this long without a path [s]"),
+      r("progress_timeout", o.progress_timeout, "give up without progress for this long [s]"),
+      r("local_size", o.local_size, "local costmap side [m]"),
+      r("lookahead", o.lookahead, "elastic band goal distance along the path [m]"),
+      r("dilate_radius", o.dilate_radius, "radius of the dilate agent [m]"),
+      r("safety_horizon", o.safety_horizon, "command safety check horizon [s]"),
+      r("safety_margin", o.safety_margin, "command safety margin [m]"),
+      i("laser.beams", o.laser.beams, "laser beams"),
+      r("laser.range_max", o.laser.range_max, "laser maximum range [m]"),
+      r("laser.noise_sigma", o.laser.noise_sigma, "laser range noise [m]"),
+      r("robot.v_max", o.robot.v_max, "robot maximum speed [m/s]"),
+      r("robot.w_max", o.robot.w_max, "robot maximum turn rate [rad/s]"),
+      r("robot.radius", o.robot.radius, "robot radius [m]"),
+      r("fused.imagination_hit", o.fused.imagination_hit, "P(occ | imagined occupied)"),
+      r("fused.imagination_miss", o.fused.imagination_miss, "P(occ | imagined free)"),
+      r("costmap.inscribed_radius", o.costmap.inscribed_radius, "inscribed radius [m]"),
+      r("costmap.inflation_radius", o.costmap.inflation_radius, "inflation radius [m]"),
+      r("costmap.cost_scaling", o.costmap.cost_scaling, "inflation decay k [1/m]"),
+      r("astar.cost_weight", o.astar.cost_weight, "A* cost weight w"),
+      r("band.v_max", o.band.v_max, "elastic band maximum speed [m/s]"),
+      r("band.min_obstacle_dist", o.band.min_obstacle_dist, "band obstacle distance [m]"),
+      r("band.inflation_dist", o.band.inflation_dist, "band inflation distance [m]"),
+      i("band.outer_iterations", o.band.outer_iterations, "band outer iterations"),
+      i("band.inner_iterations", o.band.inner_iterations, "band solver iterations"),
+  };
+}
+
+namespace {
+
+void Apply(const YamlReader& node, const std::string& prefix, std::vector<EpisodeField>& fields) {
+  std::vector<std::string> allowed;
+  std::map<std::string, bool> groups;
+  for (const auto& f : fields) {
+    if (f.name.rfind(prefix, 0) != 0) continue;
+    const std::string rest = f.name.substr(prefix.size());
+    const size_t dot = rest.find('.');
+    const std::string key = dot == std::string::npos ? rest : rest.substr(0, dot);
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) allowed.push_back(key);
+    groups[key] = dot != std::string::npos;
+  }
+  node.RequireKnownKeys(allowed);
+  for (const std::string& key : node.Keys()) {
+    const YamlReader v = node[key];
+    if (groups[key]) {
+      Apply(v.RequireMap(), prefix + key + ".", fields);
+      continue;
+    }
+    for (auto& f : fields)
+      if (f.name == prefix + key) {
+        if (f.real) *f.real = v.AsDouble();
+        if (f.integer) {
+          const long long x = v.AsInt();
+          if (x < -1000000000LL || x > 1000000000LL) v.Fail("integer out of range");
+          *f.integer = static_cast<int>(x);
+        }
+      }
+  }
+}
+
+}  // namespace
+
+void ApplyEpisodeYaml(const YamlReader& node, EpisodeOptions& o) {
+  std::vector<EpisodeField> fields = EpisodeFields(o);
+  Apply(node.RequireMap(), "", fields);
+}
+
+void AddEpisodeFlags(CLI::App& app, EpisodeOptions& o) {
+  for (auto& f : EpisodeFields(o)) {
+    std::string flag = "--" + f.name;
+    std::replace(flag.begin() + 2, flag.end(), '_', '-');
+    std::replace(flag.begin() + 2, flag.end(), '.', '-');
+    if (f.real) app.add_option(flag, *f.real, f.help)->group("Episode options");
+    if (f.integer) app.add_option(flag, *f.integer, f.help)->group("Episode options");
+  }
+}
+
+std::string EpisodeOptionsText(const EpisodeOptions& o) {
+  EpisodeOptions copy = o;
+  std::vector<EpisodeField> fields = EpisodeFields(copy);
+  std::sort(fields.begin(), fields.end(),
+            [](const EpisodeField& a, const EpisodeField& b) { return a.name < b.name; });
+  std::string text;
+  for (const auto& f : fields)
+    text += f.name + ": " +
+            (f.real ? FormatDouble(*f.real) : std::to_string(static_cast<long long>(*f.integer))) +
+            "\n";
+  return text;
+}
+
+}  // namespace imaginav::sim

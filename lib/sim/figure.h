@@ -1,0 +1,32 @@
+// Episode figures: trajectories over the map (tops shaded, legs), coloured where the robot was
+// under an object, with the imagination slice and the global path.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "sim/episode.h"
+#include "world/render.h"
+
+namespace imaginav::sim {
+
+// Colour of an agent's trajectory in multi-agent figures (fixed per agent name).
+cv::Scalar AgentColor(const std::string& agent);
+
+// Draws a trajectory in `color`; stretches under an object are drawn thicker in red.
+void DrawTrajectory(cv::Mat& img, const world::View& view,
+                    const std::vector<TrajectorySample>& trajectory, const cv::Scalar& color);
+
+// Blends occupied cells of `cells` (0/1, any lattice) into the image in `color`.
+void DrawCells(cv::Mat& img, const world::View& view, const Grid8& cells, const cv::Scalar& color,
+               double alpha);
+
+// One episode: the map, the imagination slice at the end, the last global path, the goals and
+// the trajectory (blue, red under objects).
+cv::Mat EpisodeFigure(const world::Map& map, const world::MapPath& path, const EpisodeResult& r);
+
+// Draws a legend of (label, colour) rows in the top-left corner.
+void DrawLegend(cv::Mat& img, const std::vector<std::pair<std::string, cv::Scalar>>& rows);
+
+}  // namespace imaginav::sim
