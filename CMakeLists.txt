@@ -73,6 +73,10 @@ add_library(imaginav_sim lib/sim/robot.cpp lib/sim/episode.cpp lib/sim/episode_c
             lib/sim/figure.cpp)
 target_link_libraries(imaginav_sim PUBLIC imaginav_imagination imaginav_planning)
 
+add_library(imaginav_experiment lib/experiment/config.cpp lib/experiment/runner.cpp
+            lib/experiment/compare.cpp)
+target_link_libraries(imaginav_experiment PUBLIC imaginav_sim)
+
 # Tools: build/bin/imaginav-<stage>.
 function(imaginav_tool stage)
   add_executable(imaginav-${stage} bin/${stage}.cpp)
@@ -87,6 +91,8 @@ imaginav_tool(imagine imaginav_imagination)
 imaginav_tool(eval imaginav_imagination)
 imaginav_tool(navigate imaginav_sim)
 imaginav_tool(plan imaginav_sim)
+imaginav_tool(experiment imaginav_experiment)
+imaginav_tool(compare imaginav_experiment)
 
 # Tests: one GoogleTest binary per module, discovered by ctest.
 enable_testing()
@@ -108,9 +114,12 @@ imaginav_test(imagination imaginav_imagination)
 imaginav_test(mapping imaginav_mapping)
 imaginav_test(planning imaginav_planning Ceres::ceres)
 imaginav_test(sim imaginav_sim)
+imaginav_test(experiment imaginav_experiment)
+add_dependencies(test_experiment imaginav-experiment imaginav-compare)
 imaginav_test(tools imaginav_core)
 add_dependencies(test_tools imaginav-scan imaginav-render imaginav-dataset imaginav-train
-                 imaginav-imagine imaginav-eval imaginav-navigate)
+                 imaginav-imagine imaginav-eval imaginav-navigate imaginav-plan
+                 imaginav-experiment imaginav-compare)
 
 # Benchmarks: `make bench` runs every bench_<module> and writes results/bench/<module>.json.
 function(imaginav_bench module)

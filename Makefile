@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: all deps configure build test bench experiment models eval format format-check clean
+.PHONY: all deps configure build test bench experiment quick compare reference models eval format format-check clean
 
 all: build
 
@@ -54,9 +54,26 @@ eval: build
 	$(BIN)/imaginav-eval --models models/unet60.pt models/unet60ext.pt models/unet100.pt \
 	  models/unet100ext.pt --maps $(TEST_MAPS) --samples 200 --seed 7 --out results/imagination
 
+# The paper's experiment with the shipped models: results/paper/ (resumes where a killed run
+# stopped). `make quick`: one map, two paths, two agents. `make compare A=DIR B=DIR`.
+EXPERIMENT_JOBS ?= $(JOBS)
 experiment: build
-	@echo "make experiment: the experiment runner lands with a later issue (experiments)." >&2
-	@exit 1
+	$(BIN)/imaginav-experiment -e experiments/paper.yaml --out results/paper --jobs $(EXPERIMENT_JOBS)
+
+quick: build
+	$(BIN)/imaginav-experiment -e experiments/quick.yaml --out results/quick --jobs $(EXPERIMENT_JOBS)
+
+compare: build
+	@test -n "$(A)" -a -n "$(B)" || { echo "usage: make compare A=DIR B=DIR [TOL=FILE]" >&2; exit 2; }
+	$(BIN)/imaginav-compare $(A) $(B) $(if $(TOL),--tol $(TOL))
+
+# Refreshes the committed references from fresh runs (after a change of behaviour).
+reference: experiment quick
+	rm -rf results/reference/paper results/reference/quick
+	mkdir -p results/reference
+	cp -r results/paper results/reference/paper
+	cp -r results/quick results/reference/quick
+	rm -rf results/reference/paper/episodes results/reference/quick/episodes
 
 FORMAT_FILES = $(shell git ls-files '*.cpp' '*.h')
 format-check: deps

@@ -45,20 +45,10 @@ int main(int argc, char** argv) {
 
     CsvWriter episode(sim::EpisodeColumns());
     sim::AddEpisodeRow(episode, map.name(), path->name, agent_name, o.seed, r);
-    CsvWriter traj({"t", "x", "y", "theta", "v", "omega", "under_object", "clearance"});
-    for (const auto& s : r.trajectory)
-      traj.Col(s.t)
-          .Col(s.pose.x)
-          .Col(s.pose.y)
-          .Col(s.pose.theta)
-          .Col(s.v)
-          .Col(s.w)
-          .Col(s.under_object ? 1 : 0)
-          .Col(s.clearance)
-          .EndRow();
+
     OutputSet out(out_dir);
     out.Add("episode.csv", episode.str());
-    out.Add("trajectory.csv", traj.str());
+    out.Add("trajectory.csv", sim::TrajectoryCsv(r));
     out.Add("trajectory.png", EncodePng(sim::EpisodeFigure(map, *path, r)));
     AddMapServerRaw(out, "costmap", r.global_costmap);
     out.Add("run.yaml", RunMetadataYaml(app));

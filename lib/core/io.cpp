@@ -18,6 +18,21 @@
 namespace imaginav {
 namespace fs = std::filesystem;
 
+std::uint64_t Fnv1a64(const char* p, size_t n, std::uint64_t h) {
+  for (size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(p[i]);
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+std::string HashHex(const std::string& data) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx",
+                static_cast<unsigned long long>(Fnv1a64(data.data(), data.size())));
+  return buf;
+}
+
 std::string ReadFile(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw IoError(path, "", "", "is a folder, not a file");
@@ -275,6 +290,63 @@ void CsvWriter::EndRow() {
   IMAGINAV_CHECK(in_row_ == columns_, "CSV row has the wrong number of columns");
   text_ += "\n";
   in_row_ = 0;
+}
+
+int CsvTable::Column(const std::string& name) const {
+  for (size_t i = 0; i < header.size(); ++i)
+    if (header[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+CsvTable ParseCsv(const std::string& text, const std::string& source) {
+  CsvTable t;
+  std::vector<std::string> row;
+  std::string cell;
+  bool quoted = false, any = false;
+  int line = 1;
+  auto end_row = [&] {
+    row.push_back(cell);
+    cell.clear();
+    if (t.header.empty() && t.rows.empty() && row.size() >= 1 && !any) {
+      t.header = row;
+    } else {
+      if (row.size() != t.header.size())
+        throw ParseError(source, "line " + std::to_string(line), std::to_string(row.size()),
+                         "row has " + std::to_string(row.size()) + " cells, header " +
+                             std::to_string(t.header.size()));
+      t.rows.push_back(row);
+    }
+    any = true;
+    row.clear();
+  };
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        if (c == '\n') ++line;
+        cell += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      row.push_back(cell);
+      cell.clear();
+    } else if (c == '\n') {
+      end_row();
+      ++line;
+    } else if (c != '\r') {
+      cell += c;
+    }
+  }
+  if (quoted) throw ParseError(source, "line " + std::to_string(line), "", "unterminated quote");
+  if (!cell.empty() || !row.empty()) end_row();
+  if (t.header.empty()) throw ParseError(source, "", "", "empty CSV file (no header)");
+  return t;
 }
 
 }  // namespace imaginav

@@ -13,6 +13,10 @@ namespace imaginav {
 
 using Bytes = std::vector<unsigned char>;
 
+// FNV-1a 64-bit hash of bytes (checksums, configuration hashes), and as 16 hex digits.
+std::uint64_t Fnv1a64(const char* p, size_t n, std::uint64_t h = 1469598103934665603ULL);
+std::string HashHex(const std::string& data);
+
 // Reads a whole file; throws IoError naming the file when it is missing or unreadable.
 std::string ReadFile(const std::string& path);
 
@@ -93,5 +97,14 @@ class CsvWriter {
 };
 
 std::string FormatDouble(double v);
+
+// A parsed CSV file (RFC 4180 quoting): the header and the rows, every row as long as the header.
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int Column(const std::string& name) const;  // -1 when absent
+};
+// Throws ParseError naming `source` and the line for a malformed table.
+CsvTable ParseCsv(const std::string& text, const std::string& source);
 
 }  // namespace imaginav

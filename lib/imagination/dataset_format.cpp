@@ -12,14 +12,6 @@ constexpr size_t kPacked60 = kIn * kIn / 8;
 constexpr size_t kPacked100 = kBig * kBig / 8;
 static_assert(kIn * kIn % 8 == 0 && kBig * kBig % 8 == 0, "bit packing needs whole bytes");
 
-std::uint64_t Fnv1a(const char* p, size_t n, std::uint64_t h = 1469598103934665603ULL) {
-  for (size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(p[i]);
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
-
 template <typename T>
 void Put(std::string& out, const T& v) {
   out.append(reinterpret_cast<const char*>(&v), sizeof(T));
@@ -85,7 +77,7 @@ void WriteDataset(const std::string& path, const DatasetHeader& header,
   Put(out, static_cast<std::uint32_t>(header.maps.size()));
   Put(out, header.seed);
   Put(out, static_cast<std::uint64_t>(DatasetRecordBytes()));
-  Put(out, Fnv1a(records.data(), records.size()));
+  Put(out, Fnv1a64(records.data(), records.size()));
   for (const auto& m : header.maps) {
     Put(out, static_cast<std::uint32_t>(m.size()));
     out += m;
@@ -158,7 +150,7 @@ DatasetReader::DatasetReader(const std::string& path) : path_(path), data_(ReadF
   for (size_t i = 0; i < offsets_.size(); ++i)
     if (offsets_[i] != pos + i * record)
       throw ParseError(path_, "index", std::to_string(i), "index entry points outside the records");
-  if (Fnv1a(data_.data() + pos, expected_end - pos) != checksum)
+  if (Fnv1a64(data_.data() + pos, expected_end - pos) != checksum)
     throw ParseError(path_, "checksum", "", "records are corrupted (checksum mismatch)");
 }
 

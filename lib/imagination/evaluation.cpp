@@ -52,9 +52,12 @@ cv::Mat OverlayPanel(const std::vector<std::uint8_t>& truth, const Grid8& imagin
     for (int ix = 0; ix < n; ++ix) {
       const bool t = truth[static_cast<size_t>(iy) * n + ix] != 0, p = imagined.at(ix, iy) != 0;
       cv::Vec3b c(255, 255, 255);
-      if (t && p) c = {160, 40, 140};
-      else if (t) c = {240, 200, 150};
-      else if (p) c = {40, 40, 230};
+      if (t && p)
+        c = {160, 40, 140};
+      else if (t)
+        c = {240, 200, 150};
+      else if (p)
+        c = {40, 40, 230};
       img.at<cv::Vec3b>(n - 1 - iy, ix) = c;
     }
   return img;
@@ -70,152 +73,152 @@ Evaluation Evaluate(const std::vector<const world::Map*>& maps,
   const unsigned long long seed = opt.seed;
   Evaluation result;
   std::vector<std::vector<std::pair<std::string, cv::Mat>>> per_map(maps.size());
-    // The evaluation set: `samples` poses per map, each map with its own seed.
-    std::vector<DatasetSample> set;
-    for (size_t m = 0; m < maps.size(); ++m) {
-      DatasetOptions o;
-      o.samples = samples;
-      o.seed = seed * 1000 + m;
-      auto part = GenerateDataset({maps[m]}, o);
-      for (auto& s : part) s.map = static_cast<int>(m);
-      set.insert(set.end(), part.begin(), part.end());
-    }
+  // The evaluation set: `samples` poses per map, each map with its own seed.
+  std::vector<DatasetSample> set;
+  for (size_t m = 0; m < maps.size(); ++m) {
+    DatasetOptions o;
+    o.samples = samples;
+    o.seed = seed * 1000 + m;
+    auto part = GenerateDataset({maps[m]}, o);
+    for (auto& s : part) s.map = static_cast<int>(m);
+    set.insert(set.end(), part.begin(), part.end());
+  }
 
-    std::vector<Column> cols;
-    for (const Imaginer* imp : models) {
-      const Imaginer& im = *imp;
-      cols.push_back(
-          {im.info().name, im.info().size, im.info().extended, im.threshold(), -1, {}, {}, {}});
-    }
-    std::vector<cv::Mat> rows;
-    for (size_t i = 0; i < set.size(); ++i) {
-      const DatasetSample& s = set[i];
-      for (size_t k = 0; k < models.size(); ++k) {
-        Column& c = cols[k];
-        Grid8 labels(c.size, c.size, 0.05, Point2(0, 0));
-        labels.data() = Input(s, c.size);
-        const Imagination im = models[k]->Run(labels);
-        // Fig. 6: the first pose of each map, one window per model.
-        if (i == 0 || set[i - 1].map != s.map) {
-          const auto truth = s.Truth(c.size, c.extended);
-          per_map[static_cast<size_t>(s.map)].emplace_back(c.name, OverlayPanel(truth, im.occupied));
-        }
-        c.own.Add(im.occupied.data(), s.Truth(c.size, c.extended));
-        c.normal.Add(im.occupied.data(), s.Truth(c.size, false));
-        std::vector<std::uint8_t> raw(im.raw.size());
-        for (size_t p = 0; p < raw.size(); ++p) raw[p] = im.raw.data()[p] > 0.5f;
-        c.raw_own.Add(raw, s.Truth(c.size, c.extended));
-        if (static_cast<int>(i) % std::max<size_t>(1, set.size() / std::max(1, examples)) == 0 &&
-            static_cast<int>(rows.size()) < examples * static_cast<int>(models.size())) {
-          Grid8 gt(c.size, c.size, 0.05, Point2(0, 0));
-          gt.data() = s.Truth(c.size, c.extended);
-          rows.push_back(FigureRow({{c.name + " truth", MaskPanel(gt)},
-                                    {"semantic scan", LabelPanel(labels)},
-                                    {"mask", ProbabilityPanel(im.mask)},
-                                    {"raw", ProbabilityPanel(im.raw)},
-                                    {"result", MaskPanel(im.occupied)}},
-                                   c.size == 60 ? 3 : 2));
-        }
+  std::vector<Column> cols;
+  for (const Imaginer* imp : models) {
+    const Imaginer& im = *imp;
+    cols.push_back(
+        {im.info().name, im.info().size, im.info().extended, im.threshold(), -1, {}, {}, {}});
+  }
+  std::vector<cv::Mat> rows;
+  for (size_t i = 0; i < set.size(); ++i) {
+    const DatasetSample& s = set[i];
+    for (size_t k = 0; k < models.size(); ++k) {
+      Column& c = cols[k];
+      Grid8 labels(c.size, c.size, 0.05, Point2(0, 0));
+      labels.data() = Input(s, c.size);
+      const Imagination im = models[k]->Run(labels);
+      // Fig. 6: the first pose of each map, one window per model.
+      if (i == 0 || set[i - 1].map != s.map) {
+        const auto truth = s.Truth(c.size, c.extended);
+        per_map[static_cast<size_t>(s.map)].emplace_back(c.name, OverlayPanel(truth, im.occupied));
       }
-      if (progress) progress->Update(static_cast<long long>(i + 1));
+      c.own.Add(im.occupied.data(), s.Truth(c.size, c.extended));
+      c.normal.Add(im.occupied.data(), s.Truth(c.size, false));
+      std::vector<std::uint8_t> raw(im.raw.size());
+      for (size_t p = 0; p < raw.size(); ++p) raw[p] = im.raw.data()[p] > 0.5f;
+      c.raw_own.Add(raw, s.Truth(c.size, c.extended));
+      if (static_cast<int>(i) % std::max<size_t>(1, set.size() / std::max(1, examples)) == 0 &&
+          static_cast<int>(rows.size()) < examples * static_cast<int>(models.size())) {
+        Grid8 gt(c.size, c.size, 0.05, Point2(0, 0));
+        gt.data() = s.Truth(c.size, c.extended);
+        rows.push_back(FigureRow({{c.name + " truth", MaskPanel(gt)},
+                                  {"semantic scan", LabelPanel(labels)},
+                                  {"mask", ProbabilityPanel(im.mask)},
+                                  {"raw", ProbabilityPanel(im.raw)},
+                                  {"result", MaskPanel(im.occupied)}},
+                                 c.size == 60 ? 3 : 2));
+      }
     }
-    if (progress) progress->Finish();
+    if (progress) progress->Update(static_cast<long long>(i + 1));
+  }
+  if (progress) progress->Finish();
 
-    // Baselines for each window and truth: `dilate` at its best radius, `none` (hits only).
-    for (int size : {60, 100})
-      for (bool ext : {false, true}) {
-        Column best;
-        for (int r = 1; r <= max_radius; ++r) {
-          Column c{
-              "dilate" + std::to_string(size) + (ext ? "ext" : ""), size, ext, NAN, r, {}, {}, {}};
-          for (const auto& s : set) {
-            const auto pred = DilatedHits(Input(s, size), size, r);
-            c.own.Add(pred, s.Truth(size, ext));
-            c.normal.Add(pred, s.Truth(size, false));
-          }
-          if (best.radius < 0 || c.own.IoU() > best.own.IoU()) best = c;
+  // Baselines for each window and truth: `dilate` at its best radius, `none` (hits only).
+  for (int size : {60, 100})
+    for (bool ext : {false, true}) {
+      Column best;
+      for (int r = 1; r <= max_radius; ++r) {
+        Column c{
+            "dilate" + std::to_string(size) + (ext ? "ext" : ""), size, ext, NAN, r, {}, {}, {}};
+        for (const auto& s : set) {
+          const auto pred = DilatedHits(Input(s, size), size, r);
+          c.own.Add(pred, s.Truth(size, ext));
+          c.normal.Add(pred, s.Truth(size, false));
         }
-        cols.push_back(best);
+        if (best.radius < 0 || c.own.IoU() > best.own.IoU()) best = c;
       }
-    for (int size : {60, 100}) {
-      Column c{"none" + std::to_string(size), size, false, NAN, 0, {}, {}, {}};
-      for (const auto& s : set) {
-        const auto pred = DilatedHits(Input(s, size), size, 0);
-        c.own.Add(pred, s.Truth(size, false));
-        c.normal.Add(pred, s.Truth(size, false));
-      }
-      cols.push_back(c);
+      cols.push_back(best);
     }
+  for (int size : {60, 100}) {
+    Column c{"none" + std::to_string(size), size, false, NAN, 0, {}, {}, {}};
+    for (const auto& s : set) {
+      const auto pred = DilatedHits(Input(s, size), size, 0);
+      c.own.Add(pred, s.Truth(size, false));
+      c.normal.Add(pred, s.Truth(size, false));
+    }
+    cols.push_back(c);
+  }
 
-    std::vector<std::string> header = {"metric"};
+  std::vector<std::string> header = {"metric"};
+  for (const auto& c : cols) {
+    header.push_back(c.name);
+    if (kPaper.count(c.name)) header.push_back(c.name + "_paper");
+  }
+  CsvWriter csv(header);
+  auto row = [&](const std::string& metric, auto ours, auto paper) {
+    csv.Col(metric);
     for (const auto& c : cols) {
-      header.push_back(c.name);
-      if (kPaper.count(c.name)) header.push_back(c.name + "_paper");
-    }
-    CsvWriter csv(header);
-    auto row = [&](const std::string& metric, auto ours, auto paper) {
-      csv.Col(metric);
-      for (const auto& c : cols) {
-        const double v_ours = ours(c);
-        if (std::isnan(v_ours))
+      const double v_ours = ours(c);
+      if (std::isnan(v_ours))
+        csv.Col("");
+      else
+        csv.Col(v_ours);
+      if (kPaper.count(c.name)) {
+        const double v = paper(kPaper.at(c.name));
+        if (std::isnan(v))
           csv.Col("");
         else
-          csv.Col(v_ours);
-        if (kPaper.count(c.name)) {
-          const double v = paper(kPaper.at(c.name));
-          if (std::isnan(v))
-            csv.Col("");
-          else
-            csv.Col(v);
-        }
+          csv.Col(v);
       }
-      csv.EndRow();
-    };
-    auto none = [](const PaperRow&) { return NAN; };
-    row(
-        "imagination_pixels", [](const Column& c) { return c.normal.Predicted(); },
-        [](const PaperRow& p) { return p.pixels; });
-    row(
-        "in_object_pixels", [](const Column& c) { return c.normal.tp; },
-        [](const PaperRow& p) { return p.in_object; });
-    row(
-        "out_of_object_pixels", [](const Column& c) { return c.normal.fp; },
-        [](const PaperRow& p) { return p.out_object; });
-    row(
-        "in_object_share", [](const Column& c) { return c.normal.Precision(); },
-        [](const PaperRow& p) { return p.in_object / p.pixels; });
-    row(
-        "iou_own", [](const Column& c) { return c.own.IoU(); }, none);
-    row(
-        "precision_own", [](const Column& c) { return c.own.Precision(); }, none);
-    row(
-        "recall_own", [](const Column& c) { return c.own.Recall(); }, none);
-    row(
-        "f1_own", [](const Column& c) { return c.own.F1(); }, none);
-    row(
-        "iou_own_raw_unmasked",
-        [](const Column& c) {
-          return c.raw_own.tp + c.raw_own.fp + c.raw_own.fn > 0 ? c.raw_own.IoU() : NAN;
-        },
-        none);
-    row(
-        "iou_normal", [](const Column& c) { return c.normal.IoU(); }, none);
-    row(
-        "precision_normal", [](const Column& c) { return c.normal.Precision(); }, none);
-    row(
-        "recall_normal", [](const Column& c) { return c.normal.Recall(); }, none);
-    row(
-        "f1_normal", [](const Column& c) { return c.normal.F1(); }, none);
-    row(
-        "window", [](const Column& c) { return static_cast<double>(c.size); }, none);
-    row(
-        "truth_extended", [](const Column& c) { return c.extended ? 1.0 : 0.0; }, none);
-    row(
-        "threshold", [](const Column& c) { return c.threshold; }, none);
-    row(
-        "dilate_radius_px", [](const Column& c) { return static_cast<double>(c.radius); }, none);
-    row(
-        "samples", [&](const Column&) { return static_cast<double>(set.size()); }, none);
+    }
+    csv.EndRow();
+  };
+  auto none = [](const PaperRow&) { return NAN; };
+  row(
+      "imagination_pixels", [](const Column& c) { return c.normal.Predicted(); },
+      [](const PaperRow& p) { return p.pixels; });
+  row(
+      "in_object_pixels", [](const Column& c) { return c.normal.tp; },
+      [](const PaperRow& p) { return p.in_object; });
+  row(
+      "out_of_object_pixels", [](const Column& c) { return c.normal.fp; },
+      [](const PaperRow& p) { return p.out_object; });
+  row(
+      "in_object_share", [](const Column& c) { return c.normal.Precision(); },
+      [](const PaperRow& p) { return p.in_object / p.pixels; });
+  row(
+      "iou_own", [](const Column& c) { return c.own.IoU(); }, none);
+  row(
+      "precision_own", [](const Column& c) { return c.own.Precision(); }, none);
+  row(
+      "recall_own", [](const Column& c) { return c.own.Recall(); }, none);
+  row(
+      "f1_own", [](const Column& c) { return c.own.F1(); }, none);
+  row(
+      "iou_own_raw_unmasked",
+      [](const Column& c) {
+        return c.raw_own.tp + c.raw_own.fp + c.raw_own.fn > 0 ? c.raw_own.IoU() : NAN;
+      },
+      none);
+  row(
+      "iou_normal", [](const Column& c) { return c.normal.IoU(); }, none);
+  row(
+      "precision_normal", [](const Column& c) { return c.normal.Precision(); }, none);
+  row(
+      "recall_normal", [](const Column& c) { return c.normal.Recall(); }, none);
+  row(
+      "f1_normal", [](const Column& c) { return c.normal.F1(); }, none);
+  row(
+      "window", [](const Column& c) { return static_cast<double>(c.size); }, none);
+  row(
+      "truth_extended", [](const Column& c) { return c.extended ? 1.0 : 0.0; }, none);
+  row(
+      "threshold", [](const Column& c) { return c.threshold; }, none);
+  row(
+      "dilate_radius_px", [](const Column& c) { return static_cast<double>(c.radius); }, none);
+  row(
+      "samples", [&](const Column&) { return static_cast<double>(set.size()); }, none);
 
   result.table_csv = csv.str();
   if (!rows.empty()) result.examples = StackRows(rows);

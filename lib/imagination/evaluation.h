@@ -16,16 +16,16 @@
 namespace imaginav::imagination {
 
 struct EvaluationOptions {
-  int samples = 200;             // poses per map, [1, 100000]
-  unsigned long long seed = 7;   // map m uses seed * 1000 + m
-  int examples = 4;              // example rows of the examples figure, [0, 100]
-  int max_radius = 12;           // largest dilation radius tried by `dilate` [px], [1, 50]
+  int samples = 200;            // poses per map, [1, 100000]
+  unsigned long long seed = 7;  // map m uses seed * 1000 + m
+  int examples = 4;             // example rows of the examples figure, [0, 100]
+  int max_radius = 12;          // largest dilation radius tried by `dilate` [px], [1, 50]
   void Validate() const;
 };
 
 struct Evaluation {
-  std::string table_csv;     // table_imagination.csv
-  cv::Mat examples;          // rows of truth, scan, mask, raw, result (empty when examples = 0)
+  std::string table_csv;         // table_imagination.csv
+  cv::Mat examples;              // rows of truth, scan, mask, raw, result (empty when examples = 0)
   std::vector<cv::Mat> per_map;  // per map: one window per model, imagination over the truth
 };
 

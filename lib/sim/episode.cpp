@@ -88,6 +88,21 @@ void AddEpisodeRow(CsvWriter& csv, const std::string& map, const std::string& pa
   csv.EndRow();
 }
 
+std::string TrajectoryCsv(const EpisodeResult& r) {
+  CsvWriter traj({"t", "x", "y", "theta", "v", "omega", "under_object", "clearance"});
+  for (const auto& s : r.trajectory)
+    traj.Col(s.t)
+        .Col(s.pose.x)
+        .Col(s.pose.y)
+        .Col(s.pose.theta)
+        .Col(s.v)
+        .Col(s.w)
+        .Col(s.under_object ? 1 : 0)
+        .Col(s.clearance)
+        .EndRow();
+  return traj.str();
+}
+
 namespace {
 
 // Occupied cells of `src` copied into `dst` where the geometries share the lattice.

@@ -102,6 +102,8 @@ struct EpisodeResult {
 const std::vector<std::string>& EpisodeColumns();
 void AddEpisodeRow(CsvWriter& csv, const std::string& map, const std::string& path,
                    const std::string& agent, unsigned long long seed, const EpisodeResult& r);
+// trajectory.csv: t, x, y, theta, v, omega, under_object, clearance; one row per control cycle.
+std::string TrajectoryCsv(const EpisodeResult& r);
 
 EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& path, const Agent& agent,
                          const EpisodeOptions& options);

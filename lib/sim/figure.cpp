@@ -37,8 +37,8 @@ void DrawCells(cv::Mat& img, const world::View& view, const Grid8& cells, const 
     for (int ix = 0; ix < cells.width(); ++ix) {
       if (!cells.at(ix, iy)) continue;
       const Point2 c = cells.CellCenter(ix, iy);
-      cv::rectangle(layer, view.ToPixel(c + Point2(-h, -h)), view.ToPixel(c + Point2(h, h)),
-                    color, cv::FILLED);
+      cv::rectangle(layer, view.ToPixel(c + Point2(-h, -h)), view.ToPixel(c + Point2(h, h)), color,
+                    cv::FILLED);
     }
   cv::addWeighted(layer, alpha, img, 1.0 - alpha, 0.0, img);
 }
@@ -63,8 +63,7 @@ void DrawLegend(cv::Mat& img, const std::vector<std::pair<std::string, cv::Scala
   int y = 8;
   for (const auto& [label, color] : rows) {
     cv::rectangle(img, {8, y}, {26, y + 12}, color, cv::FILLED);
-    cv::putText(img, label, {32, y + 11}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1,
-                cv::LINE_AA);
+    cv::putText(img, label, {32, y + 11}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
     y += 18;
   }
 }

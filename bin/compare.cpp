@@ -1,0 +1,32 @@
+// imaginav-compare: compares two result folders (CSV cell by cell with tolerances, PGM pixel by
+// pixel); prints a short report; exit 0 when they agree, 1 when anything differs beyond
+// tolerance, 2 on bad input.
+#include <cstdio>
+
+#include "core/cli.h"
+#include "experiment/compare.h"
+
+using namespace imaginav;
+
+int main(int argc, char** argv) {
+  CLI::App app(
+      "Compares two result folders: CSV tables cell by cell (numeric tolerance per column,\n"
+      "counts exact, wall-clock cycle times ignored by default) and PGM images pixel by\n"
+      "pixel. Exit status 1 when anything differs beyond tolerance.",
+      "imaginav-compare");
+  std::string a, b, tol;
+  app.add_option("A", a, "first result folder")->required();
+  app.add_option("B", b, "second result folder")->required();
+  app.add_option("--tol", tol, "tolerance file (YAML: numbers, columns, pixel_share)");
+  int status = 0;
+  const int rc = RunTool(app, argc, argv, [&] {
+    experiment::CompareOptions o = experiment::CompareOptions::Defaults();
+    if (!tol.empty()) o.LoadFile(tol);
+    const experiment::CompareReport r = experiment::CompareFolders(a, b, o);
+    for (const auto& l : r.lines) std::printf("%s\n", l.c_str());
+    std::printf("%d files compared, %d differences beyond tolerance\n", r.files_compared,
+                r.differences);
+    status = r.differences > 0 ? 1 : 0;
+  });
+  return rc != 0 ? rc : status;
+}

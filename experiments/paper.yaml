@@ -1,0 +1,9 @@
+# The paper's navigation experiment: the three test maps, all seven paths each, every agent.
+name: paper
+maps: [../maps/test/scenario6.yaml, ../maps/test/scenario7.yaml, ../maps/test/scenario8.yaml]  # relative to this file
+paths: all                 # or {scenario6: [p1, p3], ...}
+agents: [none, unet60, unet60ext, unet100, unet100ext, dilate, oracle]
+models: ../models          # where unet* agents find NAME.pt / NAME.yaml
+seeds: [1]                 # one episode per (map, path, agent, seed)
+episode: {}                # optional overrides of the episode options (scan rate, timeout, ...)
+evaluation: {samples: 200, seed: 7}  # the imagination table's evaluation set

@@ -1,0 +1,9 @@
+# A quick check of the whole pipeline: one map, two paths on which `none` drives under tables.
+name: quick
+maps: [../maps/test/scenario8.yaml]
+paths: {scenario8: [p4, p6]}
+agents: [none, unet60ext]
+models: ../models
+seeds: [1]
+episode: {}
+evaluation: {samples: 40, seed: 7, examples: 1}

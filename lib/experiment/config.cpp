@@ -1,0 +1,158 @@
+#include "experiment/config.h"
+
+#include <filesystem>
+
+#include "core/io.h"
+#include "core/yaml_reader.h"
+#include "sim/episode_config.h"
+
+namespace imaginav::experiment {
+
+namespace fs = std::filesystem;
+
+std::string EpisodeSpec::Key(const std::vector<world::Map>& maps) const {
+  return maps[map].name() + "__" + path + "__" + agent + "__" + std::to_string(seed);
+}
+
+ExperimentConfig ExperimentConfig::Load(const std::string& file) {
+  ExperimentConfig c;
+  c.file = file;
+  const YamlReader root(file, LoadYamlFile(file));
+  root.RequireKnownKeys({"name", "maps", "paths", "agents", "models", "seeds", "episode",
+                         "evaluation"});
+  const fs::path dir = fs::path(file).parent_path();
+  auto resolve = [&](const std::string& p) { return (dir / p).lexically_normal().string(); };
+  c.name = root.Has("name") ? root["name"].AsString() : fs::path(file).stem().string();
+
+  const YamlReader maps = root["maps"].RequireSequence();
+  if (maps.size() == 0) maps.Fail("no maps listed");
+  for (size_t i = 0; i < maps.size(); ++i) {
+    const std::string p = resolve(maps[i].AsString());
+    if (!fs::exists(p))
+      maps[i].FailValue("'" + maps[i].AsString() + "'", "map file not found (resolved to " + p + ")");
+    c.map_files.push_back(p);
+    c.maps.push_back(world::Map::Load(p));
+    for (size_t j = 0; j + 1 < c.maps.size(); ++j)
+      if (c.maps[j].name() == c.maps.back().name())
+        maps[i].Fail("map '" + c.maps.back().name() + "' listed twice");
+  }
+
+  const YamlReader paths = root["paths"];
+  c.paths.resize(c.maps.size());
+  if (paths.node().IsScalar()) {
+    if (paths.AsString() != "all") paths.Fail("expected 'all' or a mapping {map: [paths]}");
+    for (size_t m = 0; m < c.maps.size(); ++m)
+      for (const auto& p : c.maps[m].paths()) c.paths[m].push_back(p.name);
+  } else {
+    std::vector<std::string> names;
+    for (const auto& m : c.maps) names.push_back(m.name());
+    paths.RequireKnownKeys(names);
+    for (size_t m = 0; m < c.maps.size(); ++m) {
+      if (!paths.Has(c.maps[m].name())) continue;
+      const YamlReader list = paths[c.maps[m].name()].RequireSequence();
+      for (size_t i = 0; i < list.size(); ++i) {
+        const std::string p = list[i].AsString();
+        if (!c.maps[m].FindPath(p)) list[i].Fail("no such path in map " + c.maps[m].name());
+        c.paths[m].push_back(p);
+      }
+    }
+  }
+  size_t selected = 0;
+  for (const auto& p : c.paths) selected += p.size();
+  if (selected == 0) paths.Fail("the selection holds no path");
+
+  const YamlReader agents = root["agents"].RequireSequence();
+  if (agents.size() == 0) agents.Fail("no agents listed");
+  c.models = root.Has("models") ? resolve(root["models"].AsString()) : resolve("../models");
+  for (size_t i = 0; i < agents.size(); ++i) {
+    const std::string a = agents[i].AsString();
+    if (!sim::IsBuiltinAgent(a) && !sim::IsModelAgent(a))
+      agents[i].Fail("unknown agent (none, dilate, oracle, unet60, unet60ext, unet100, unet100ext)");
+    if (sim::IsModelAgent(a)) {
+      for (const char* ext : {".pt", ".yaml"}) {
+        const std::string f = (fs::path(c.models) / (a + ext)).string();
+        if (!fs::exists(f)) agents[i].Fail("model file " + f + " not found (see 'models')");
+      }
+    }
+    for (const auto& prev : c.agents)
+      if (prev == a) agents[i].Fail("agent listed twice");
+    c.agents.push_back(a);
+  }
+
+  if (root.Has("seeds")) {
+    const YamlReader seeds = root["seeds"].RequireSequence();
+    if (seeds.size() == 0) seeds.Fail("no seeds listed");
+    for (size_t i = 0; i < seeds.size(); ++i) {
+      const long long s = seeds[i].AsInt();
+      if (s < 0) seeds[i].Fail("seeds are non-negative integers");
+      c.seeds.push_back(static_cast<unsigned long long>(s));
+    }
+  } else {
+    c.seeds = {1};
+  }
+
+  if (root.Has("episode")) sim::ApplyEpisodeYaml(root["episode"], c.episode);
+  try {
+    c.episode.Validate();
+  } catch (const InputError& e) {
+    throw ValidationError(file, "episode." + e.field(), e.value(), e.what());
+  }
+  if (root.Has("evaluation")) {
+    const YamlReader ev = root["evaluation"];
+    ev.RequireKnownKeys({"samples", "seed", "examples"});
+    if (ev.Has("samples")) c.evaluation.samples = static_cast<int>(ev["samples"].AsInt());
+    if (ev.Has("seed")) c.evaluation.seed = static_cast<unsigned long long>(ev["seed"].AsInt());
+    if (ev.Has("examples")) c.evaluation.examples = static_cast<int>(ev["examples"].AsInt());
+    try {
+      c.evaluation.Validate();
+    } catch (const InputError& e) {
+      throw ValidationError(file, "evaluation." + e.field(), e.value(), e.what());
+    }
+  }
+  return c;
+}
+
+std::vector<EpisodeSpec> ExperimentConfig::Episodes() const {
+  std::vector<EpisodeSpec> out;
+  for (size_t m = 0; m < maps.size(); ++m)
+    for (const auto& p : paths[m])
+      for (const auto& a : agents)
+        for (unsigned long long s : seeds) out.push_back({m, p, a, s});
+  return out;
+}
+
+std::string ExperimentConfig::ResolvedText() const {
+  std::string t = "name: " + name + "\nmaps:\n";
+  for (size_t m = 0; m < maps.size(); ++m) {
+    t += "  - file: " + map_files[m] + "\n    paths: [";
+    for (size_t i = 0; i < paths[m].size(); ++i) t += (i ? ", " : "") + paths[m][i];
+    t += "]\n";
+  }
+  t += "agents: [";
+  for (size_t i = 0; i < agents.size(); ++i) t += (i ? ", " : "") + agents[i];
+  t += "]\nmodels: " + models + "\nseeds: [";
+  for (size_t i = 0; i < seeds.size(); ++i) t += (i ? ", " : "") + std::to_string(seeds[i]);
+  t += "]\nevaluation: {samples: " + std::to_string(evaluation.samples) +
+       ", seed: " + std::to_string(evaluation.seed) + "}\nepisode:\n";
+  const std::string opts = sim::EpisodeOptionsText(episode);
+  size_t start = 0;
+  while (start < opts.size()) {
+    const size_t end = opts.find('\n', start);
+    t += "  " + opts.substr(start, end - start + 1);
+    start = end + 1;
+  }
+  return t;
+}
+
+std::string ExperimentConfig::EpisodeHash(const EpisodeSpec& e) const {
+  std::string text = ReadFile(map_files[e.map]);
+  text += "\npath: " + e.path + "\nagent: " + e.agent + "\nseed: " + std::to_string(e.seed) +
+          "\n" + sim::EpisodeOptionsText(episode);
+  if (sim::IsModelAgent(e.agent)) {
+    text += ReadFile((fs::path(models) / (e.agent + ".pt")).string());
+    text += ReadFile((fs::path(models) / (e.agent + ".yaml")).string());
+  }
+  return HashHex(text);
+}
+
+}  // namespace imaginav::experiment

@@ -1,0 +1,55 @@
+// An experiment file (experiments/*.yaml): which maps, paths, agents and seeds to run, where the
+// models are, and overrides of the episode options. Relative paths are relative to the file.
+//
+//     name: paper
+//     maps: [../maps/test/scenario6.yaml, ...]
+//     paths: all                 # or {scenario6: [p1, p3], ...}
+//     agents: [none, unet60, unet60ext, unet100, unet100ext, dilate, oracle]
+//     models: ../models          # NAME.pt / NAME.yaml of the unet* agents
+//     seeds: [1]                 # one episode per (map, path, agent, seed)
+//     episode: {}                # overrides, e.g. {timeout: 300, band: {v_max: 0.2}}
+//     evaluation: {samples: 200, seed: 7}   # imagination table (optional)
+//
+// Unknown keys, missing maps or models, unknown agents or paths and an empty selection are
+// ValidationErrors naming the file and the entry.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "imagination/evaluation.h"
+#include "sim/episode.h"
+#include "world/map.h"
+
+namespace imaginav::experiment {
+
+struct EpisodeSpec {
+  size_t map = 0;  // index into ExperimentConfig::maps
+  std::string path, agent;
+  unsigned long long seed = 1;
+  // <map>__<path>__<agent>__<seed>, the stem of the episode's files.
+  std::string Key(const std::vector<world::Map>& maps) const;
+};
+
+struct ExperimentConfig {
+  std::string file, name;
+  std::vector<std::string> map_files;  // resolved
+  std::vector<world::Map> maps;
+  std::vector<std::vector<std::string>> paths;  // per map, the selected path names
+  std::vector<std::string> agents;
+  std::string models;  // resolved folder
+  std::vector<unsigned long long> seeds;
+  sim::EpisodeOptions episode;
+  imagination::EvaluationOptions evaluation;
+
+  static ExperimentConfig Load(const std::string& file);
+  // Every (map, path, agent, seed), in the order maps, paths, agents, seeds.
+  std::vector<EpisodeSpec> Episodes() const;
+  // A canonical text of everything that determines the results (for summary.md and run.yaml).
+  std::string ResolvedText() const;
+  // The hash of what determines one episode: the map file's bytes, the path, the agent (with its
+  // model's bytes), the seed and the resolved episode options.
+  std::string EpisodeHash(const EpisodeSpec& e) const;
+};
+
+}  // namespace imaginav::experiment

@@ -1,0 +1,47 @@
+tool: imaginav-experiment
+revision: dca613bc47d2-dirty
+options:
+  experiment: experiments/quick.yaml
+  out: /tmp/q
+  jobs: 0
+  max-episodes: -1
+resolved: |
+  name: quick
+  maps:
+    - file: maps/test/scenario8.yaml
+      paths: [p4, p6]
+  agents: [none, unet60ext]
+  models: models
+  seeds: [1]
+  evaluation: {samples: 40, seed: 7}
+  episode:
+    astar.cost_weight: 2
+    band.inflation_dist: 0.35
+    band.inner_iterations: 5
+    band.min_obstacle_dist: 0.15
+    band.outer_iterations: 4
+    band.v_max: 0.22
+    control_rate: 10
+    costmap.cost_scaling: 8
+    costmap.inflation_radius: 0.35
+    costmap.inscribed_radius: 0.105
+    dilate_radius: 0.25
+    fused.imagination_hit: 0.7
+    fused.imagination_miss: 0.4
+    goal_tolerance: 0.2
+    laser.beams: 360
+    laser.noise_sigma: 0.01
+    laser.range_max: 3.5
+    local_size: 5
+    lookahead: 2
+    no_path_timeout: 20
+    progress_timeout: 60
+    replan_period: 1
+    robot.radius: 0.105
+    robot.v_max: 0.22
+    robot.w_max: 2.84
+    safety_horizon: 0.5
+    safety_margin: 0.02
+    scan_rate: 5
+    substeps: 5
+    timeout: 600

@@ -1,0 +1,190 @@
+// The experiment runner: config parsing and its errors, comparisons with tolerances, and the
+// quick experiment's resume, determinism and reference.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/io.h"
+#include "experiment/compare.h"
+#include "experiment/config.h"
+#include "experiment/runner.h"
+#include "test_util.h"
+
+namespace imaginav::experiment {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::SourcePath;
+using testing::TempDir;
+
+// An experiment file in a temporary folder, with paths relative to the source tree.
+std::string WriteConfig(const TempDir& tmp, const std::string& body) {
+  const std::string root = SourcePath("");
+  std::string text = body;
+  for (size_t p; (p = text.find("@")) != std::string::npos;) text.replace(p, 1, root);
+  return tmp.Write("exp.yaml", text);
+}
+
+const char* kGood =
+    "name: t\nmaps: [@/maps/test/scenario8.yaml]\npaths: {scenario8: [p4, p6]}\n"
+    "agents: [none, unet60ext]\nmodels: @/models\nseeds: [1, 2]\n";
+
+TEST(ExperimentConfig, LoadsTheQuickExperiment) {
+  const ExperimentConfig c = ExperimentConfig::Load(SourcePath("experiments/quick.yaml"));
+  EXPECT_EQ(c.name, "quick");
+  ASSERT_EQ(c.maps.size(), 1u);
+  EXPECT_EQ(c.paths[0], (std::vector<std::string>{"p4", "p6"}));
+  EXPECT_EQ(c.agents, (std::vector<std::string>{"none", "unet60ext"}));
+  EXPECT_EQ(c.Episodes().size(), 4u);
+  EXPECT_EQ(c.Episodes()[1].Key(c.maps), "scenario8__p4__unet60ext__1");
+}
+
+TEST(ExperimentConfig, PaperSelectsEveryPathAndAgent) {
+  const ExperimentConfig c = ExperimentConfig::Load(SourcePath("experiments/paper.yaml"));
+  EXPECT_EQ(c.Episodes().size(), 3u * 7u * 7u);
+}
+
+TEST(ExperimentConfig, EpisodeOverridesAndHashes) {
+  TempDir tmp;
+  const ExperimentConfig a = ExperimentConfig::Load(WriteConfig(tmp, kGood));
+  const ExperimentConfig b = ExperimentConfig::Load(
+      WriteConfig(tmp, std::string(kGood) + "episode: {timeout: 90, band: {v_max: 0.2}}\n"));
+  EXPECT_DOUBLE_EQ(b.episode.timeout, 90.0);
+  EXPECT_DOUBLE_EQ(b.episode.band.v_max, 0.2);
+  EXPECT_EQ(a.Episodes().size(), 8u);
+  EXPECT_NE(a.EpisodeHash(a.Episodes()[0]), b.EpisodeHash(b.Episodes()[0]));
+  EXPECT_NE(a.EpisodeHash(a.Episodes()[0]), a.EpisodeHash(a.Episodes()[1]));
+  EXPECT_EQ(a.EpisodeHash(a.Episodes()[0]), a.EpisodeHash(a.Episodes()[0]));
+}
+
+void ExpectConfigError(const std::string& body, const std::vector<std::string>& fragments) {
+  TempDir tmp;
+  const std::string file = WriteConfig(tmp, body);
+  try {
+    ExperimentConfig::Load(file);
+    ADD_FAILURE() << "accepted: " << body;
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("exp.yaml"), std::string::npos) << what;
+    for (const auto& f : fragments) EXPECT_NE(what.find(f), std::string::npos) << what;
+  }
+}
+
+TEST(ExperimentConfig, Errors) {
+  const std::string maps = "maps: [@/maps/test/scenario8.yaml]\n";
+  const std::string rest = "agents: [none]\nmodels: @/models\n";
+  ExpectConfigError(maps + "paths: all\n" + rest + "colour: red\n", {"colour", "unknown key"});
+  ExpectConfigError("maps: [@/maps/test/nowhere.yaml]\npaths: all\n" + rest,
+                    {"maps[0]", "not found"});
+  ExpectConfigError(maps + "paths: all\nagents: [teleport]\n", {"agents[0]", "teleport"});
+  ExpectConfigError(maps + "paths: all\nagents: [unet60]\nmodels: /nonexistent\n",
+                    {"agents[0]", "unet60.pt"});
+  ExpectConfigError(maps + "paths: {scenario8: []}\n" + rest, {"paths", "no path"});
+  ExpectConfigError(maps + "paths: {scenario8: [p42]}\n" + rest, {"paths.scenario8[0]", "p42"});
+  ExpectConfigError(maps + "paths: {scenario9: [p1]}\n" + rest, {"scenario9", "unknown key"});
+  ExpectConfigError(maps + "paths: some\n" + rest, {"paths", "some"});
+  ExpectConfigError(maps + "paths: all\n" + rest + "episode: {timeout: -1}\n",
+                    {"timeout", "-1"});
+  ExpectConfigError(maps + "paths: all\n" + rest + "episode: {band: {speed: 1}}\n",
+                    {"episode.band.speed", "unknown key"});
+  ExpectConfigError(maps + "paths: all\n" + rest + "seeds: []\n", {"seeds", "no seeds"});
+  ExpectConfigError(maps + "paths: all\n", {"agents"});
+}
+
+TEST(Compare, TolerancesOnTablesAndImages) {
+  TempDir tmp;
+  const std::string a = tmp.File("a"), b = tmp.File("b");
+  fs::create_directories(a);
+  fs::create_directories(b);
+  WriteFileAtomic(a + "/t.csv", "name,count,length,cycle_ms_p95\nx,3,1.0000000000,5.0\n");
+  WriteFileAtomic(b + "/t.csv", "name,count,length,cycle_ms_p95\nx,3,1.0000000001,9.0\n");
+  cv::Mat img(10, 10, CV_8UC1, cv::Scalar(7));
+  cv::imwrite(a + "/m.pgm", img);
+  cv::imwrite(b + "/m.pgm", img);
+  CompareOptions o = CompareOptions::Defaults();
+  CompareReport r = CompareFolders(a, b, o);
+  EXPECT_EQ(r.differences, 0);  // 1e-10 relative is within 1e-9; cycle time is ignored
+  EXPECT_EQ(r.files_compared, 2);
+
+  WriteFileAtomic(b + "/t.csv", "name,count,length,cycle_ms_p95\nx,4,1.001,5.0\n");
+  r = CompareFolders(a, b, o);
+  EXPECT_EQ(r.differences, 2);  // the count differs exactly, the length beyond 1e-9
+  o.columns["length"] = {0.01, 0, false};
+  o.columns["count"] = {1, 0, false};
+  EXPECT_EQ(CompareFolders(a, b, o).differences, 0);
+
+  img.at<unsigned char>(2, 3) = 0;
+  cv::imwrite(b + "/m.pgm", img);
+  r = CompareFolders(a, b, o);
+  EXPECT_EQ(r.differences, 1);
+  EXPECT_NE(r.lines.back().find("1 pixels differ"), std::string::npos) << r.lines.back();
+  o.pixel_share = 0.01;  // 1 of 100
+  EXPECT_EQ(CompareFolders(a, b, o).differences, 0);
+
+  WriteFileAtomic(a + "/only.csv", "a\n1\n");
+  EXPECT_EQ(CompareFolders(a, b, o).differences, 1);
+
+  const std::string tol = tmp.Write("tol.yaml", "columns: {count: {abs: -1}}\n");
+  CompareOptions bad;
+  EXPECT_THROW(bad.LoadFile(tol), InputError);
+  const std::string tol2 = tmp.Write("tol2.yaml", "pixels: 3\n");
+  EXPECT_THROW(bad.LoadFile(tol2), InputError);
+}
+
+// The cells of episodes.csv without the wall-clock columns.
+std::string Deterministic(const std::string& csv) {
+  const CsvTable t = ParseCsv(csv, "episodes.csv");
+  std::string out;
+  for (const auto& row : t.rows) {
+    for (size_t j = 0; j < row.size(); ++j)
+      if (t.header[j].rfind("cycle_ms", 0) != 0) out += row[j] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+TEST(Experiment, QuickResumesAfterACutAndEqualsAFullRunAndTheReference) {
+  TempDir tmp;
+  const ExperimentConfig c = ExperimentConfig::Load(SourcePath("experiments/quick.yaml"));
+  RunOptions ro;
+  ro.jobs = 2;
+  ro.progress = false;
+  // A run cut short after one episode leaves that episode and no results.
+  const std::string cut = tmp.File("cut");
+  ro.max_episodes = 1;
+  RunReport r = RunExperiment(c, cut, ro);
+  EXPECT_FALSE(r.complete);
+  EXPECT_EQ(r.ran, 1u);
+  EXPECT_FALSE(fs::exists(cut + "/episodes.csv"));
+  // The rerun runs the other three, nothing twice.
+  ro.max_episodes = -1;
+  r = RunExperiment(c, cut, ro);
+  EXPECT_TRUE(r.complete);
+  EXPECT_EQ(r.skipped, 1u);
+  EXPECT_EQ(r.ran, 3u);
+  // An uninterrupted run gives the same episodes and tables.
+  const std::string full = tmp.File("full");
+  r = RunExperiment(c, full, ro);
+  EXPECT_EQ(r.ran, 4u);
+  for (const char* f : {"episodes.csv", "table_navigation.csv", "table_imagination.csv",
+                        "trajectories_scenario8.png", "imagination_scenario8.png", "summary.md"})
+    EXPECT_TRUE(fs::exists(full + "/" + f)) << f;
+  EXPECT_EQ(Deterministic(ReadFile(cut + "/episodes.csv")),
+            Deterministic(ReadFile(full + "/episodes.csv")));
+  EXPECT_EQ(ReadFile(cut + "/table_imagination.csv"), ReadFile(full + "/table_imagination.csv"));
+  EXPECT_EQ(CompareFolders(cut, full, CompareOptions::Defaults()).differences, 0);
+  // A rerun of a complete folder runs nothing.
+  r = RunExperiment(c, full, ro);
+  EXPECT_EQ(r.ran, 0u);
+  EXPECT_EQ(r.skipped, 4u);
+  // The committed quick reference (`make quick-reference`).
+  const CompareReport ref =
+      CompareFolders(SourcePath("results/reference/quick"), full, CompareOptions::Defaults());
+  std::string lines;
+  for (const auto& l : ref.lines) lines += l + "\n";
+  EXPECT_EQ(ref.differences, 0) << lines;
+}
+
+}  // namespace
+}  // namespace imaginav::experiment
