@@ -18,6 +18,14 @@ if(IMAGINAV_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# AddressSanitizer + UndefinedBehaviorSanitizer for every target (`make test-asan`, build-asan/).
+option(IMAGINAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(IMAGINAV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -28,6 +36,11 @@ find_package(benchmark REQUIRED)
 find_package(Torch REQUIRED)
 find_package(octomap REQUIRED)
 find_package(Ceres REQUIRED)
+# Torch resolves sgemm_ (its transposed convolutions) from the first BLAS in load order. Ceres
+# brings in ATLAS' libf77blas; linking the system libblas.so.3 first (OpenBLAS, which
+# `make deps` installs, through Debian's alternatives) makes inference about 1.5x faster.
+find_library(IMAGINAV_BLAS NAMES blas REQUIRED)
+set(IMAGINAV_BLAS_FIRST -Wl,--push-state,--no-as-needed ${IMAGINAV_BLAS} -Wl,--pop-state)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -80,7 +93,7 @@ target_link_libraries(imaginav_experiment PUBLIC imaginav_sim)
 # Tools: build/bin/imaginav-<stage>.
 function(imaginav_tool stage)
   add_executable(imaginav-${stage} bin/${stage}.cpp)
-  target_link_libraries(imaginav-${stage} PRIVATE ${ARGN})
+  target_link_libraries(imaginav-${stage} PRIVATE ${IMAGINAV_BLAS_FIRST} ${ARGN})
   target_include_directories(imaginav-${stage} PRIVATE ${CMAKE_SOURCE_DIR})
 endfunction()
 imaginav_tool(scan imaginav_sensing)
@@ -100,7 +113,7 @@ include(GoogleTest)
 function(imaginav_test module)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${module}/*.cpp)
   add_executable(test_${module} ${srcs})
-  target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest_main)
+  target_link_libraries(test_${module} PRIVATE ${IMAGINAV_BLAS_FIRST} ${ARGN} GTest::gtest_main)
   target_include_directories(test_${module} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   target_compile_definitions(test_${module} PRIVATE
     IMAGINAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}" IMAGINAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
@@ -116,6 +129,10 @@ imaginav_test(planning imaginav_planning Ceres::ceres)
 imaginav_test(sim imaginav_sim)
 imaginav_test(experiment imaginav_experiment)
 add_dependencies(test_experiment imaginav-experiment imaginav-compare)
+imaginav_test(cli imaginav_core)
+add_dependencies(test_cli imaginav-scan imaginav-render imaginav-dataset imaginav-train
+                 imaginav-imagine imaginav-eval imaginav-navigate imaginav-plan
+                 imaginav-experiment imaginav-compare)
 imaginav_test(tools imaginav_core)
 add_dependencies(test_tools imaginav-scan imaginav-render imaginav-dataset imaginav-train
                  imaginav-imagine imaginav-eval imaginav-navigate imaginav-plan
@@ -124,7 +141,7 @@ add_dependencies(test_tools imaginav-scan imaginav-render imaginav-dataset imagi
 # Benchmarks: `make bench` runs every bench_<module> and writes results/bench/<module>.json.
 function(imaginav_bench module)
   add_executable(bench_${module} tests/bench/${module}.cpp)
-  target_link_libraries(bench_${module} PRIVATE ${ARGN} benchmark::benchmark)
+  target_link_libraries(bench_${module} PRIVATE ${IMAGINAV_BLAS_FIRST} ${ARGN} benchmark::benchmark)
   target_compile_definitions(bench_${module} PRIVATE IMAGINAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endfunction()
 imaginav_bench(sensing imaginav_sensing)

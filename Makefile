@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: all deps configure build test bench experiment quick compare reference models eval format format-check clean
+.PHONY: all deps configure build test test-asan bench experiment quick compare reference models eval format format-check clean
 
 all: build
 
@@ -21,6 +21,17 @@ build: configure
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+
+# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer, in build-asan/.
+# ASAN_OPTIONS keep leak checking on; third-party leaks at exit are listed in the suppressions.
+ASAN_BUILD = build-asan
+test-asan: deps
+	@test -f $(ASAN_BUILD)/CMakeCache.txt || cmake -S . -B $(ASAN_BUILD) \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIMAGINAV_SANITIZE=ON $(CMAKE_FLAGS)
+	cmake --build $(ASAN_BUILD) -j$(JOBS)
+	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --output-on-failure -j$(JOBS) $(ASAN_CTEST_FLAGS)
 
 bench: build
 	@mkdir -p results/bench

@@ -1,10 +1,11 @@
 // imaginav-compare: compares two result folders (CSV cell by cell with tolerances, PGM pixel by
 // pixel); prints a short report; exit 0 when they agree, 1 when anything differs beyond
 // tolerance, 2 on bad input.
+#include "experiment/compare.h"
+
 #include <cstdio>
 
 #include "core/cli.h"
-#include "experiment/compare.h"
 
 using namespace imaginav;
 

@@ -32,19 +32,21 @@ int main(int argc, char** argv) {
     const experiment::RunReport r = experiment::RunExperiment(config, out_dir, ro);
     if (r.complete) {
       OutputSet meta(out_dir);
-      meta.Add("run.yaml", RunMetadataYaml(app) + "resolved: |\n" + [&] {
-        std::string t, line;
-        for (char c : config.ResolvedText()) {
-          line += c;
-          if (c == '\n') {
-            t += "  " + line;
-            line.clear();
-          }
-        }
-        return t;
-      }());
+      meta.Add(
+          "run.yaml", RunMetadataYaml(app) + "resolved: |\n" + [&] {
+            std::string t, line;
+            for (char c : config.ResolvedText()) {
+              line += c;
+              if (c == '\n') {
+                t += "  " + line;
+                line.clear();
+              }
+            }
+            return t;
+          }());
       meta.Commit();
-      std::fprintf(stderr, "imaginav-experiment: %zu episodes (%zu run, %zu reused) in %.1f s -> %s\n",
+      std::fprintf(stderr,
+                   "imaginav-experiment: %zu episodes (%zu run, %zu reused) in %.1f s -> %s\n",
                    r.total, r.ran, r.skipped, r.wall_s, out_dir.c_str());
     } else {
       std::fprintf(stderr, "imaginav-experiment: stopped after %zu episodes; %zu of %zu done\n",

@@ -73,6 +73,14 @@ int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& b
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::ConfigError& e) {
+    // Name the --config file: the formatter only sees its text.
+    std::string file;
+    for (int i = 1; i + 1 < argc; ++i)
+      if (std::string(argv[i]) == "--config") file = argv[i + 1];
+    std::fprintf(stderr, "%s: error: %s%s\n", name.c_str(),
+                 file.empty() ? "" : (file + ": ").c_str(), e.what());
+    return 2;
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
     return 2;

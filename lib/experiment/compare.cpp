@@ -130,16 +130,15 @@ void CompareOptions::LoadFile(const std::string& file) {
   if (root.Has("numbers")) numbers = ReadTolerance(root["numbers"], numbers);
   if (root.Has("columns"))
     for (const auto& key : root["columns"].Keys())
-      columns[key] = ReadTolerance(root["columns"][key], columns.count(key) ? columns[key]
-                                                                             : Tolerance{});
+      columns[key] =
+          ReadTolerance(root["columns"][key], columns.count(key) ? columns[key] : Tolerance{});
   if (root.Has("pixel_share")) {
     pixel_share = root["pixel_share"].AsDouble();
     if (pixel_share < 0 || pixel_share > 1) root["pixel_share"].Fail("expected a share in [0, 1]");
   }
 }
 
-CompareReport CompareFolders(const std::string& a, const std::string& b,
-                             const CompareOptions& o) {
+CompareReport CompareFolders(const std::string& a, const std::string& b, const CompareOptions& o) {
   for (const auto& d : {a, b})
     if (!fs::is_directory(d)) throw IoError(d, "", "", "not a result folder");
   CompareReport r;

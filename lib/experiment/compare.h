@@ -18,7 +18,7 @@ struct Tolerance {
 };
 
 struct CompareOptions {
-  Tolerance numbers{1e-9, 1e-9, false};  // default for non-integer numbers
+  Tolerance numbers{1e-9, 1e-9, false};      // default for non-integer numbers
   std::map<std::string, Tolerance> columns;  // by column name (or metric row name)
   double pixel_share = 0.0;                  // allowed share of differing pixels
   // Defaults: cycle_ms_mean and cycle_ms_p95 (wall-clock, machine dependent) are ignored, as are
@@ -33,7 +33,7 @@ struct CompareOptions {
 
 struct CompareReport {
   int files_compared = 0;
-  int differences = 0;          // cells, images or files beyond tolerance
+  int differences = 0;             // cells, images or files beyond tolerance
   std::vector<std::string> lines;  // a human-readable report, one line per finding
 };
 

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "core/cli.h"
 #include "core/io.h"
 #include "core/yaml_reader.h"
 #include "sim/episode_config.h"
@@ -18,8 +19,8 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
   ExperimentConfig c;
   c.file = file;
   const YamlReader root(file, LoadYamlFile(file));
-  root.RequireKnownKeys({"name", "maps", "paths", "agents", "models", "seeds", "episode",
-                         "evaluation"});
+  root.RequireKnownKeys(
+      {"name", "maps", "paths", "agents", "models", "seeds", "episode", "evaluation"});
   const fs::path dir = fs::path(file).parent_path();
   auto resolve = [&](const std::string& p) { return (dir / p).lexically_normal().string(); };
   c.name = root.Has("name") ? root["name"].AsString() : fs::path(file).stem().string();
@@ -29,7 +30,8 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
   for (size_t i = 0; i < maps.size(); ++i) {
     const std::string p = resolve(maps[i].AsString());
     if (!fs::exists(p))
-      maps[i].FailValue("'" + maps[i].AsString() + "'", "map file not found (resolved to " + p + ")");
+      maps[i].FailValue("'" + maps[i].AsString() + "'",
+                        "map file not found (resolved to " + p + ")");
     c.map_files.push_back(p);
     c.maps.push_back(world::Map::Load(p));
     for (size_t j = 0; j + 1 < c.maps.size(); ++j)
@@ -67,7 +69,8 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
   for (size_t i = 0; i < agents.size(); ++i) {
     const std::string a = agents[i].AsString();
     if (!sim::IsBuiltinAgent(a) && !sim::IsModelAgent(a))
-      agents[i].Fail("unknown agent (none, dilate, oracle, unet60, unet60ext, unet100, unet100ext)");
+      agents[i].Fail(
+          "unknown agent (none, dilate, oracle, unet60, unet60ext, unet100, unet100ext)");
     if (sim::IsModelAgent(a)) {
       for (const char* ext : {".pt", ".yaml"}) {
         const std::string f = (fs::path(c.models) / (a + ext)).string();
@@ -145,9 +148,10 @@ std::string ExperimentConfig::ResolvedText() const {
 }
 
 std::string ExperimentConfig::EpisodeHash(const EpisodeSpec& e) const {
-  std::string text = ReadFile(map_files[e.map]);
-  text += "\npath: " + e.path + "\nagent: " + e.agent + "\nseed: " + std::to_string(e.seed) +
-          "\n" + sim::EpisodeOptionsText(episode);
+  // The code's revision too: results from other code are never reused.
+  std::string text = std::string(GitRevision()) + "\n" + ReadFile(map_files[e.map]);
+  text += "\npath: " + e.path + "\nagent: " + e.agent + "\nseed: " + std::to_string(e.seed) + "\n" +
+          sim::EpisodeOptionsText(episode);
   if (sim::IsModelAgent(e.agent)) {
     text += ReadFile((fs::path(models) / (e.agent + ".pt")).string());
     text += ReadFile((fs::path(models) / (e.agent + ".yaml")).string());

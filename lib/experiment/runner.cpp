@@ -24,8 +24,10 @@ namespace fs = std::filesystem;
 
 const PaperNavigation* PaperValues(const std::string& agent) {
   static const std::map<std::string, PaperNavigation> kPaper = {
-      {"unet60", {36.15, 245.33, 0.15}},     {"unet60ext", {29.29, 113.76, 0.26}},
-      {"unet100", {32.64, 245.4, 0.13}},     {"unet100ext", {27.97, 181.55, 0.15}},
+      {"unet60", {36.15, 245.33, 0.15}},
+      {"unet60ext", {29.29, 113.76, 0.26}},
+      {"unet100", {32.64, 245.4, 0.13}},
+      {"unet100ext", {27.97, 181.55, 0.15}},
       {"none", {21.5, 84.38, 0.25}}};
   const auto it = kPaper.find(agent);
   return it == kPaper.end() ? nullptr : &it->second;
@@ -36,8 +38,7 @@ namespace {
 const char* kHashColumn = "config_hash";
 
 double Seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 // An episode is done when its row file exists, parses and holds the expected hash, and its
@@ -151,13 +152,14 @@ RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_d
         const EpisodeSpec& e = specs[i];
         auto it = agents.find(e.agent);
         if (it == agents.end())
-          it = agents.emplace(e.agent, sim::LoadAgent(e.agent, config.models, config.file,
-                                                      "agents"))
-                   .first;
+          it =
+              agents.emplace(e.agent, sim::LoadAgent(e.agent, config.models, config.file, "agents"))
+                  .first;
         sim::EpisodeOptions o = config.episode;
         o.seed = e.seed;
         const world::Map& map = config.maps[e.map];
-        const sim::EpisodeResult r = sim::RunEpisode(map, *map.FindPath(e.path), it->second.agent, o);
+        const sim::EpisodeResult r =
+            sim::RunEpisode(map, *map.FindPath(e.path), it->second.agent, o);
         // One row: the episode columns, then the hash.
         CsvWriter plain(sim::EpisodeColumns());
         sim::AddEpisodeRow(plain, map.name(), e.path, e.agent, e.seed, r);
@@ -180,7 +182,8 @@ RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_d
     }
   };
   std::vector<std::thread> threads;
-  const int n_threads = std::max(1, std::min<int>(jobs, static_cast<int>(to_run) + (evaluate ? 1 : 0)));
+  const int n_threads =
+      std::max(1, std::min<int>(jobs, static_cast<int>(to_run) + (evaluate ? 1 : 0)));
   for (int t = 0; t < n_threads; ++t) threads.emplace_back(worker, t);
   for (auto& t : threads) t.join();
   if (error) std::rethrow_exception(error);
@@ -280,8 +283,8 @@ RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_d
       {"collisions", [](const Agg& a) { return a.collisions; }, nullptr},
       {"under_object_share", [](const Agg& a) { return a.under / a.n; }, nullptr},
       {"min_clearance_m", [](const Agg& a) { return a.clearance; }, nullptr},
-      {"length_vs_none_mean", [](const Agg& a) { return a.n_ratio ? a.ratio_len / a.n_ratio : NAN; },
-       nullptr},
+      {"length_vs_none_mean",
+       [](const Agg& a) { return a.n_ratio ? a.ratio_len / a.n_ratio : NAN; }, nullptr},
       {"length_vs_none_max", [](const Agg& a) { return a.n_ratio ? a.max_len : NAN; }, nullptr},
       {"velocity_vs_none_mean",
        [](const Agg& a) { return a.n_ratio ? a.ratio_vel / a.n_ratio : NAN; }, nullptr},
@@ -293,10 +296,16 @@ RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_d
     table.Col(m.name);
     for (const auto& a : config.agents) {
       const double v = m.ours(agg[a]);
-      if (std::isnan(v)) table.Col(""); else table.Col(v);
+      if (std::isnan(v))
+        table.Col("");
+      else
+        table.Col(v);
     }
     for (const auto& a : paper_agents) {
-      if (m.paper) table.Col(m.paper(*PaperValues(a))); else table.Col("");
+      if (m.paper)
+        table.Col(m.paper(*PaperValues(a)));
+      else
+        table.Col("");
     }
     table.EndRow();
   }
@@ -323,8 +332,7 @@ RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_d
   if (evaluate)
     for (size_t i = 0; i < config.maps.size() && i < evaluation.per_map.size(); ++i)
       if (!evaluation.per_map[i].empty())
-        out.Add("imagination_" + config.maps[i].name() + ".png",
-                EncodePng(evaluation.per_map[i]));
+        out.Add("imagination_" + config.maps[i].name() + ".png", EncodePng(evaluation.per_map[i]));
 
   // summary.md
   report.wall_s = Seconds() - t_start;
@@ -339,7 +347,8 @@ RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_d
   for (const auto& m : metrics) {
     md += "|" + m.name + "|";
     for (const auto& a : config.agents) md += Fmt(m.ours(agg[a]), 3) + "|";
-    for (const auto& a : paper_agents) md += (m.paper ? Fmt(m.paper(*PaperValues(a)), 2) : "") + "|";
+    for (const auto& a : paper_agents)
+      md += (m.paper ? Fmt(m.paper(*PaperValues(a)), 2) : "") + "|";
     md += "\n";
   }
   md += "\n";
@@ -362,9 +371,10 @@ RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_d
   }
   if (evaluate) {
     const CsvTable t = ParseCsv(evaluation.table_csv, "table_imagination.csv");
-    md += "Imagination (the paper's Table II and more; `_paper` columns are the paper's pixel "
-          "counts over its three scenarios, ours are over " +
-          std::to_string(config.evaluation.samples) + " seeded poses per map):\n\n|";
+    md +=
+        "Imagination (the paper's Table II and more; `_paper` columns are the paper's pixel "
+        "counts over its three scenarios, ours are over " +
+        std::to_string(config.evaluation.samples) + " seeded poses per map):\n\n|";
     for (const auto& h : t.header) md += h + "|";
     md += "\n|";
     for (size_t i = 0; i < t.header.size(); ++i) md += "---|";
@@ -374,10 +384,11 @@ RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_d
       for (size_t i = 1; i < r.size(); ++i) md += (r[i].empty() ? "" : Fmt(Num(r[i]), 3)) + "|";
       md += "\n";
     }
-    md += "\nWhat the numbers show: `in_object_share` is the share of imagined pixels that lie "
-          "inside an object (the paper's in-object / imagination pixels); `iou_own` compares "
-          "each model with the truth it was trained on; the `dilate` columns are the baseline "
-          "at its best radius and `none` is the laser's hits alone.\n\n";
+    md +=
+        "\nWhat the numbers show: `in_object_share` is the share of imagined pixels that lie "
+        "inside an object (the paper's in-object / imagination pixels); `iou_own` compares "
+        "each model with the truth it was trained on; the `dilate` columns are the baseline "
+        "at its best radius and `none` is the laser's hits alone.\n\n";
   }
   md += "Configuration (resolved):\n\n```yaml\n" + config.ResolvedText() + "```\n\n";
   md += "Git revision: " + std::string(GitRevision()) + "  \nMachine: " + Machine() +

@@ -18,7 +18,7 @@
 namespace imaginav::experiment {
 
 struct RunOptions {
-  int jobs = 0;               // parallel episodes; 0: the number of cores
+  int jobs = 0;                 // parallel episodes; 0: the number of cores
   long long max_episodes = -1;  // stop after running this many (tests: a run cut short)
   bool progress = true;
 };

@@ -40,7 +40,7 @@ struct ElasticBandOptions {
   double w_nonholonomic = 1000.0, w_forward = 100.0;  // forward: the robot cannot reverse
   double w_obstacle = 50.0, w_inflation = 0.1;
   double w_path = 1.0, w_time = 1.0;
-  int outer_iterations = 4;     // [1, 50]
+  int outer_iterations = 2;     // [1, 50]; warm-started, two suffice at 10 Hz
   int inner_iterations = 5;     // [1, 100]
   int feasibility_poses = 5;    // poses checked against the costmap, [1, 100]
   double robot_radius = 0.105;  // for the feasibility check [m]

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 
 #include "core/options.h"
@@ -160,6 +161,8 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
   std::vector<double> compute_ms;
   res.min_clearance = map.ObstacleDistance(robot.pose().position()) - o.robot.radius;
   int recovering = 0, stalled = 0;
+  std::deque<std::vector<Point2>> recent_hits;  // returns within 1 m, the last 10 scans
+  std::vector<Point2> last_hits;                // their union
   double best_goal_dist = HUGE_VAL, progress_at = 0.0;
   bool soft_imagination = false;  // the plan in use treats imagination as costly, not lethal
   auto sample = [&](double t, const Pose2& p, double v, double w) {
@@ -168,7 +171,7 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
   };
   // Simulated time is cycle * dt, so durations do not accumulate rounding.
   for (long cycle = 0; cycle * dt < o.timeout; ++cycle) {
-    const double t = cycle * dt;
+    const double t = static_cast<double>(cycle) / o.control_rate;
     const auto t0 = std::chrono::steady_clock::now();
     const Pose2 pose = robot.pose();
     const Point2 goal_p = mpath.goals[goal];
@@ -202,6 +205,15 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
       std::vector<Point2> hits, clear;
       sensing::ScanPoints(scan, &hits, &clear);
       fused.InsertScan(pose.position(), hits, clear);
+      // Returns of the last scans near the robot: the laser cannot see closer than range_min,
+      // so an obstacle the robot is about to touch was seen by an earlier scan.
+      recent_hits.push_back({});
+      for (const Point2& h : hits)
+        if ((h - pose.position()).norm() < 1.0) recent_hits.back().push_back(h);
+      if (recent_hits.size() > 10) recent_hits.pop_front();
+      last_hits.clear();
+      for (const auto& scan_hits : recent_hits)
+        last_hits.insert(last_hits.end(), scan_hits.begin(), scan_hits.end());
       if (agent.name != "none") {
         const Grid8 obs = sensing::ObservationGrid(scan, sensing::kObservedSize);
         Grid8 occupied;
@@ -304,18 +316,24 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
         const double err =
             NormalizeAngle(std::atan2(target.y - pose.y, target.x - pose.x) - pose.theta);
         w = std::clamp(2.0 * err, -o.robot.w_max, o.robot.w_max);
-        v = std::abs(err) < 0.3 && br.feasible ? 0.05 : 0.0;
+        v = 0.0;  // turning in place only: creeping on would touch what the band avoids
       }
-      // Safety: never drive toward a perceived obstacle closer than the margin; turning in place
-      // cannot collide. A robot held here for a second recovers as above.
-      if (v > 0.0 && o.safety_horizon > 0.0) {
-        const double now_d = band.Distance(pose.position());
+      // Safety: never drive toward a recent scan return closer than the margin (exact points,
+      // not cells); turning in place cannot collide. A robot held here for a second
+      // recovers as above.
+      if (v > 0.0 && o.safety_horizon > 0.0 && !last_hits.empty()) {
+        auto nearest = [&](const Point2& p) {
+          double best = HUGE_VAL;
+          for (const Point2& h : last_hits) best = std::min(best, (h - p).squaredNorm());
+          return std::sqrt(best);
+        };
+        const double now_d = nearest(pose.position());
         const double limit = o.robot.radius + o.safety_margin;
         Pose2 q = pose;
         const int steps = std::max(1, static_cast<int>(std::ceil(o.safety_horizon / 0.05)));
-        for (int k = 0; k < steps; ++k) {
+        for (int k = 0; k < steps && now_d < limit + 0.5; ++k) {
           q = IntegrateArc(q, v, w, o.safety_horizon / steps);
-          const double d = band.Distance(q.position());
+          const double d = nearest(q.position());
           if (d < limit && d < now_d) {
             v = 0.0;
             break;

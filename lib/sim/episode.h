@@ -38,9 +38,9 @@ struct EpisodeOptions {
   double lookahead = 2.0;          // band goal distance along the global path [m], > 0
   double dilate_radius = 0.25;     // `dilate` agent: radius around object returns [m], >= 0
   // A command is cut to rotation only when driving it for `safety_horizon` would bring the disk
-  // closer than `safety_margin` to a perceived obstacle (and closer than it is now).
-  double safety_horizon = 0.5;  // [s], >= 0
-  double safety_margin = 0.02;  // [m], >= 0
+  // closer than `safety_margin` to a return of the last 10 scans (and closer than it is now).
+  double safety_horizon = 0.2;  // [s], [0, 10]; 0 turns the check off
+  double safety_margin = 0.01;  // [m], [0, 1]
   unsigned long long seed = 1;  // laser noise
   sensing::LaserOptions laser;
   RobotLimits robot;

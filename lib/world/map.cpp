@@ -112,7 +112,7 @@ Catalog Catalog::Load(const std::string& path, std::vector<std::string>* warning
   for (const auto& kv : root.node()) {
     const std::string name = kv.first.as<std::string>();
     const YamlReader t = root[name];
-    t.RequireMap();
+    t.RequireKnownKeys({"class", "id", "top", "legs"});
     ObjectType type;
     type.name = name;
     type.id = static_cast<int>(t["id"].AsInt());
@@ -212,7 +212,7 @@ Map Map::Load(const std::string& path) {
   Map m;
   m.file_ = path;
   const YamlReader root(path, LoadYamlFile(path));
-  root.RequireMap();
+  root.RequireKnownKeys({"name", "role", "catalog", "bounds", "walls", "objects", "paths"});
   m.name_ = root.Has("name") ? root["name"].AsString() : fs::path(path).stem().string();
   m.role_ = root.Has("role") ? root["role"].AsString() : "";
   if (!m.role_.empty() && m.role_ != "train" && m.role_ != "test")
@@ -236,6 +236,7 @@ Map Map::Load(const std::string& path) {
     const YamlReader objs = root["objects"].RequireSequence();
     for (size_t i = 0; i < objs.size(); ++i) {
       const YamlReader o = objs[i].RequireMap();
+      o.RequireKnownKeys({"type", "pose"});
       const YamlReader type_entry = o["type"];
       const std::string type = type_entry.AsString();
       const auto it = m.catalog_.types.find(type);
@@ -254,6 +255,7 @@ Map Map::Load(const std::string& path) {
     const YamlReader paths = root["paths"].RequireSequence();
     for (size_t i = 0; i < paths.size(); ++i) {
       const YamlReader pr = paths[i].RequireMap();
+      pr.RequireKnownKeys({"name", "start", "goals"});
       MapPath p;
       p.name = pr["name"].AsString();
       if (m.FindPath(p.name)) pr["name"].Fail("duplicate path name");

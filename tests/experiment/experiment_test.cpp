@@ -84,8 +84,7 @@ TEST(ExperimentConfig, Errors) {
   ExpectConfigError(maps + "paths: {scenario8: [p42]}\n" + rest, {"paths.scenario8[0]", "p42"});
   ExpectConfigError(maps + "paths: {scenario9: [p1]}\n" + rest, {"scenario9", "unknown key"});
   ExpectConfigError(maps + "paths: some\n" + rest, {"paths", "some"});
-  ExpectConfigError(maps + "paths: all\n" + rest + "episode: {timeout: -1}\n",
-                    {"timeout", "-1"});
+  ExpectConfigError(maps + "paths: all\n" + rest + "episode: {timeout: -1}\n", {"timeout", "-1"});
   ExpectConfigError(maps + "paths: all\n" + rest + "episode: {band: {speed: 1}}\n",
                     {"episode.band.speed", "unknown key"});
   ExpectConfigError(maps + "paths: all\n" + rest + "seeds: []\n", {"seeds", "no seeds"});

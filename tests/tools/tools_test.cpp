@@ -7,46 +7,19 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_util.h"
 #include "core/io.h"
-#include "test_util.h"
 
 namespace imaginav {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::ExpectBadInput;
+using testing::Lines;
+using testing::RunTool;
 using testing::SourcePath;
 using testing::TempDir;
-
-struct ToolRun {
-  int status;
-  std::string err;
-};
-
-ToolRun RunTool(const std::string& tool, const std::string& args, const TempDir& tmp) {
-  const std::string err_file = tmp.File("stderr.txt");
-  const std::string cmd = "cd " + std::string(IMAGINAV_SOURCE_DIR) + " && " +
-                          std::string(IMAGINAV_BIN_DIR) + "/imaginav-" + tool + " " + args +
-                          " > /dev/null 2> " + err_file;
-  const int raw = std::system(cmd.c_str());
-  ToolRun r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ReadFile(err_file)};
-  fs::remove(err_file);
-  return r;
-}
-
-int Lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
-
-void ExpectBadInput(const std::string& tool, const std::string& args, const TempDir& tmp,
-                    const std::string& out, const std::vector<std::string>& fragments) {
-  const ToolRun r = RunTool(tool, args, tmp);
-  EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
-  for (const auto& f : fragments) EXPECT_NE(r.err.find(f), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out) && !fs::is_empty(out)) << "output written for: " << args;
-}
+using testing::ToolRun;
 
 TEST(ScanTool, WritesEveryFileForTheTableGroupPose) {
   TempDir tmp;

@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: dca613bc47d2-dirty
+revision: 2c9b985fc6da-dirty
 options:
   experiment: experiments/quick.yaml
   out: /tmp/q
@@ -19,7 +19,7 @@ resolved: |
     band.inflation_dist: 0.35
     band.inner_iterations: 5
     band.min_obstacle_dist: 0.15
-    band.outer_iterations: 4
+    band.outer_iterations: 2
     band.v_max: 0.22
     control_rate: 10
     costmap.cost_scaling: 8
@@ -40,8 +40,8 @@ resolved: |
     robot.radius: 0.105
     robot.v_max: 0.22
     robot.w_max: 2.84
-    safety_horizon: 0.5
-    safety_margin: 0.02
+    safety_horizon: 0.2
+    safety_margin: 0.01
     scan_rate: 5
     substeps: 5
     timeout: 600
