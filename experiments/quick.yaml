@@ -1,7 +1,7 @@
 # A quick check of the whole pipeline: one map, two paths on which `none` drives under tables.
 name: quick
 maps: [../maps/test/scenario8.yaml]
-paths: {scenario8: [p4, p6]}
+paths: {scenario8: [p2, p6]}
 agents: [none, unet60ext]
 models: ../models
 seeds: [1]

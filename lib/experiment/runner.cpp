@@ -93,6 +93,14 @@ RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_d
   fs::create_directories(ep_dir, ec);
   if (ec) throw IoError(ep_dir, "", "", "cannot create folder: " + ec.message());
 
+  // Temporaries of a killed run (hidden ".<name>.tmp<pid>.<hex>" files) are garbage now.
+  for (const std::string& d : {out_dir, ep_dir})
+    for (const auto& e : fs::directory_iterator(d, ec)) {
+      const std::string n = e.path().filename().string();
+      if (n.size() > 1 && n[0] == '.' && n.find(".tmp") != std::string::npos)
+        fs::remove(e.path(), ec);
+    }
+
   const std::vector<EpisodeSpec> specs = config.Episodes();
   report.total = specs.size();
   std::vector<std::string> keys, hashes;

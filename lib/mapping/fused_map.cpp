@@ -44,6 +44,25 @@ struct FusedMap::Impl {
   double Z(Slice s) const { return s == Slice::kLaser ? z_laser : z_imagination; }
   octomap::OcTree tree;
   double z_laser, z_imagination;
+
+  // The dense mirror of both slices' leaf log-odds over `mirror` (cells on the voxel lattice),
+  // updated with every node the map changes; `outside` records a change beyond it.
+  bool mirrored = false, outside = false;
+  double res = 0.05;
+  long mx0 = 0, my0 = 0;  // lattice index of the mirror's first cell
+  int mw = 0, mh = 0;
+  std::vector<float> mirror[2];
+  long Lattice(double v) const { return static_cast<long>(std::floor(v / res + 1e-9)); }
+  void Mirror(Slice s, const octomap::OcTreeKey& key, float log_odds) {
+    if (!mirrored) return;
+    const octomap::point3d c = tree.keyToCoord(key);
+    const long ix = Lattice(c.x()) - mx0, iy = Lattice(c.y()) - my0;
+    if (ix < 0 || iy < 0 || ix >= mw || iy >= mh) {
+      outside = true;
+      return;
+    }
+    mirror[s == Slice::kLaser ? 0 : 1][static_cast<size_t>(iy) * mw + ix] = log_odds;
+  }
 };
 
 FusedMap::FusedMap(FusedMapOptions options) : options_(options) {
@@ -70,11 +89,32 @@ void FusedMap::InsertScan(const Point2& origin, const std::vector<Point2>& hits,
     cloud.push_back(static_cast<float>(far.x()), static_cast<float>(far.y()),
                     static_cast<float>(z));
   }
-  impl_->tree.insertPointCloud(
-      cloud,
-      octomap::point3d(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
-                       static_cast<float>(z)),
-      options_.max_range + options_.resolution);
+  // As OcTree::insertPointCloud does (free cells first, then the occupied ones, which
+  // computeUpdate keeps out of the free set), with each changed node also mirrored.
+  auto& tree = impl_->tree;
+  octomap::KeySet free_cells, occupied_cells;
+  tree.computeUpdate(cloud,
+                     octomap::point3d(static_cast<float>(origin.x()),
+                                      static_cast<float>(origin.y()), static_cast<float>(z)),
+                     free_cells, occupied_cells, options_.max_range + options_.resolution);
+  for (const auto& key : free_cells)
+    impl_->Mirror(Slice::kLaser, key, tree.updateNode(key, false)->getLogOdds());
+  for (const auto& key : occupied_cells)
+    impl_->Mirror(Slice::kLaser, key, tree.updateNode(key, true)->getLogOdds());
+}
+
+void FusedMap::SetExtent(const Box2& box) {
+  IMAGINAV_CHECK(impl_->tree.size() == 0, "SetExtent before the first insertion");
+  Impl& m = *impl_;
+  m.res = options_.resolution;
+  m.mx0 = m.Lattice(box.min.x());
+  m.my0 = m.Lattice(box.min.y());
+  m.mw = static_cast<int>(m.Lattice(box.max.x()) - m.mx0 + 1);
+  m.mh = static_cast<int>(m.Lattice(box.max.y()) - m.my0 + 1);
+  IMAGINAV_CHECK(m.mw > 0 && m.mh > 0 && static_cast<double>(m.mw) * m.mh < 1e9,
+                 "bad extent for the fused map mirror");
+  for (auto& v : m.mirror) v.assign(static_cast<size_t>(m.mw) * m.mh, 0.f);
+  m.mirrored = true;
 }
 
 void FusedMap::InsertImagination(const Grid8& occupied, const GridF& mask) {
@@ -94,7 +134,9 @@ void FusedMap::InsertImagination(const Grid8& occupied, const GridF& mask) {
       if (!tree.coordToKeyChecked(octomap::point3d(c.x(), c.y(), z), key)) continue;
       const octomap::OcTreeNode* node = tree.search(key);
       const double old = node ? node->getLogOdds() : 0.0;
-      tree.setNodeValue(key, static_cast<float>(std::clamp(old + (occ ? hit : miss), lo, hi)));
+      const float value = static_cast<float>(std::clamp(old + (occ ? hit : miss), lo, hi));
+      tree.setNodeValue(key, value);
+      impl_->Mirror(Slice::kImagination, key, value);
     }
 }
 
@@ -114,6 +156,22 @@ double FusedMap::Probability(Slice slice, const Point2& p) const {
 void FusedMap::Rasterize(Grid8& grid, bool laser, bool imagination) const {
   grid.Fill(0);
   const auto& tree = impl_->tree;
+  const Impl& m = *impl_;
+  if (m.mirrored && !m.outside && std::abs(grid.resolution() - m.res) < 1e-12) {
+    // From the mirror: a cell is the voxel containing its centre.
+    const double thr = Logit(options_.occupancy_threshold);
+    for (int iy = 0; iy < grid.height(); ++iy)
+      for (int ix = 0; ix < grid.width(); ++ix) {
+        const Point2 c = grid.CellCenter(ix, iy);
+        const long mx = m.Lattice(c.x()) - m.mx0, my = m.Lattice(c.y()) - m.my0;
+        if (mx < 0 || my < 0 || mx >= m.mw || my >= m.mh) continue;
+        const size_t k = static_cast<size_t>(my) * m.mw + mx;
+        if ((laser && static_cast<double>(m.mirror[0][k]) > thr) ||
+            (imagination && static_cast<double>(m.mirror[1][k]) > thr))
+          grid.at(ix, iy) = 1;
+      }
+    return;
+  }
   const Box2 box = grid.Extent();
   const double thr = Logit(options_.occupancy_threshold);
   for (const Slice s : {Slice::kLaser, Slice::kImagination}) {

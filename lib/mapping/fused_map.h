@@ -60,6 +60,9 @@ class FusedMap {
   // Occupancy over a grid's geometry: 1 where the laser slice, the imagination slice (when
   // `imagination`) or either is occupied; unknown cells are 0. Painted from the tree's leaves.
   void Rasterize(Grid8& grid, bool laser, bool imagination) const;
+  // Keeps a dense copy of both slices over `box` (set before the first insertion), so that
+  // Rasterize reads cells instead of walking the tree; results are the same either way.
+  void SetExtent(const Box2& box);
 
   size_t NodeCount() const;
 

@@ -16,6 +16,7 @@ namespace imaginav::sim {
 void EpisodeOptions::Validate() const {
   const std::string o = "episode options";
   RequireRange(o, "scan_rate", scan_rate, 1e-3, 100.0);
+  RequireRange(o, "imagination_rate", imagination_rate, 1e-3, scan_rate);
   RequireRange(o, "control_rate", control_rate, 1e-3, 100.0);
   RequireIntRange(o, "substeps", substeps, 1, 100);
   RequirePositive(o, "timeout", timeout);
@@ -23,6 +24,9 @@ void EpisodeOptions::Validate() const {
   RequirePositive(o, "replan_period", replan_period);
   RequirePositive(o, "no_path_timeout", no_path_timeout);
   RequirePositive(o, "progress_timeout", progress_timeout);
+  RequirePositive(o, "stall_timeout", stall_timeout);
+  RequireRange(o, "avoid_radius", avoid_radius, 0.05, 2.0);
+  RequireIntRange(o, "max_avoids", max_avoids, 0, 100);
   RequireRange(o, "local_size", local_size, 1.0, 20.0);
   RequirePositive(o, "lookahead", lookahead);
   RequireNonNegative(o, "dilate_radius", dilate_radius);
@@ -137,6 +141,14 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
   const sensing::SemanticLaser laser(map, o.laser);
   std::mt19937_64 rng(o.seed);
   mapping::FusedMap fused(o.fused);
+  {
+    // The mirror covers everything a scan or an imagination window can reach.
+    Box2 reach = map.extent();
+    const double grow = std::max(o.laser.range_max, 0.05 * sensing::kObservedSize) + 0.5;
+    reach.min -= Point2::Constant(grow);
+    reach.max += Point2::Constant(grow);
+    fused.SetExtent(reach);
+  }
   planning::ElasticBand band(o.band);
   DiffDrive robot(mpath.start, o.robot);
   const double res_m = o.fused.resolution;
@@ -154,6 +166,9 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
 
   const double dt = 1.0 / o.control_rate;
   const int scan_every = std::max(1, static_cast<int>(std::lround(o.control_rate / o.scan_rate)));
+  const long imagine_every =
+      std::max(1L, static_cast<long>(std::lround(o.scan_rate / o.imagination_rate)));
+  long scans = 0;
   size_t goal = 0;
   planning::Plan plan;
   double last_plan = -HUGE_VAL, no_path_since = -1.0;
@@ -164,6 +179,10 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
   std::deque<std::vector<Point2>> recent_hits;  // returns within 1 m, the last 10 scans
   std::vector<Point2> last_hits;                // their union
   double best_goal_dist = HUGE_VAL, progress_at = 0.0;
+  // Places the planner must avoid: gaps ahead of a robot that stalled there.
+  Grid8 avoid = walls;
+  avoid.Fill(0);
+  int avoids = 0;
   bool soft_imagination = false;  // the plan in use treats imagination as costly, not lethal
   auto sample = [&](double t, const Pose2& p, double v, double w) {
     res.trajectory.push_back({t, p, v, w, UnderObject(map, p.position(), o.robot.radius),
@@ -187,12 +206,29 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
       band.Reset();
       last_plan = -HUGE_VAL;
       best_goal_dist = HUGE_VAL;
+      avoids = 0;
       continue;
     }
     const double goal_dist = (pose.position() - goal_p).norm();
     if (goal_dist < best_goal_dist - 0.1) {
       best_goal_dist = goal_dist;
       progress_at = t;
+    } else if (t - progress_at > o.stall_timeout && avoids < o.max_avoids &&
+               plan.status == planning::PlanStatus::kOk) {
+      // Stalled: the way ahead is too tight for the band. Plan around the gap ahead of the robot.
+      const Point2 ahead = LookAhead(plan.path, pose.position(), o.avoid_radius + 0.25).position();
+      const int r = static_cast<int>(std::ceil(o.avoid_radius / res_m));
+      const Eigen::Vector2i c = avoid.WorldToCell(ahead);
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx)
+          if (avoid.InBounds(c.x() + dx, c.y() + dy) &&
+              (avoid.CellCenter(c.x() + dx, c.y() + dy) - ahead).norm() <= o.avoid_radius)
+            avoid.at(c.x() + dx, c.y() + dy) = 1;
+      ++avoids;
+      ++res.avoided;
+      progress_at = t;
+      last_plan = -HUGE_VAL;
+      band.Reset();
     } else if (t - progress_at > o.progress_timeout) {
       sample(t, pose, 0.0, 0.0);
       res.reason = "stuck";
@@ -214,7 +250,7 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
       last_hits.clear();
       for (const auto& scan_hits : recent_hits)
         last_hits.insert(last_hits.end(), scan_hits.begin(), scan_hits.end());
-      if (agent.name != "none") {
+      if (agent.name != "none" && scans++ % imagine_every == 0) {
         const Grid8 obs = sensing::ObservationGrid(scan, sensing::kObservedSize);
         Grid8 occupied;
         GridF mask;
@@ -241,11 +277,20 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
       Grid8 occ = walls;
       fused.Rasterize(occ, true, true);
       for (size_t i = 0; i < lethal.size(); ++i) lethal.data()[i] |= occ.data()[i];
-      global = mapping::Inflate(lethal, plan_costmap);
-      const Eigen::Vector2i rc = global.WorldToCell(pose.position());
-      // The robot's own cell is never blocked for planning (it may sit near an obstacle).
-      if (global.InBounds(rc.x(), rc.y())) global.at(rc.x(), rc.y()) = 0;
-      plan = planning::PlanPath(global, pose.position(), goal_p, o.astar);
+      const Eigen::Vector2i rc = walls.WorldToCell(pose.position());
+      auto plan_on = [&](const Grid8& blocked) {
+        global = mapping::Inflate(blocked, plan_costmap);
+        // The robot's own cell is never blocked for planning (it may sit near an obstacle).
+        if (global.InBounds(rc.x(), rc.y())) global.at(rc.x(), rc.y()) = 0;
+        return planning::PlanPath(global, pose.position(), goal_p, o.astar);
+      };
+      if (avoids > 0) {
+        Grid8 with_avoid = lethal;
+        for (size_t i = 0; i < lethal.size(); ++i) with_avoid.data()[i] |= avoid.data()[i];
+        plan = plan_on(with_avoid);
+        if (plan.status != planning::PlanStatus::kOk) avoid.Fill(0);  // the only way is there
+      }
+      if (avoids == 0 || plan.status != planning::PlanStatus::kOk) plan = plan_on(lethal);
       soft_imagination = false;
       if (plan.status != planning::PlanStatus::kOk &&
           plan.status != planning::PlanStatus::kOutOfMap && agent.name != "none") {

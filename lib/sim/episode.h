@@ -26,7 +26,10 @@
 namespace imaginav::sim {
 
 struct EpisodeOptions {
-  double scan_rate = 5.0;          // [Hz], (0, 100]
+  double scan_rate = 5.0;  // [Hz], (0, 100]
+  // The agent imagines on every k-th scan, k = round(scan_rate / imagination_rate): between two
+  // imaginations the robot moves at most 9 cm, and the fused map keeps what it imagined.
+  double imagination_rate = 2.5;   // [Hz], (0, scan_rate]
   double control_rate = 10.0;      // [Hz], (0, 100]
   int substeps = 5;                // integration steps per control cycle [1, 100]
   double timeout = 600.0;          // simulated [s], > 0
@@ -34,9 +37,15 @@ struct EpisodeOptions {
   double replan_period = 1.0;      // [s], > 0
   double no_path_timeout = 20.0;   // [s], > 0
   double progress_timeout = 60.0;  // ends as `stuck` when the goal got no 0.1 m closer [s], > 0
-  double local_size = 5.0;         // rolling window side [m], [1, 20]
-  double lookahead = 2.0;          // band goal distance along the global path [m], > 0
-  double dilate_radius = 0.25;     // `dilate` agent: radius around object returns [m], >= 0
+  // A robot without progress for `stall_timeout` marks a disk of `avoid_radius` on its path
+  // ahead as blocked for the global planner (at most `max_avoids` times per goal), so that A*
+  // routes around a gap the elastic band cannot pass.
+  double stall_timeout = 15.0;  // [s], > 0
+  double avoid_radius = 0.3;    // [m], [0.05, 2]
+  int max_avoids = 4;           // [0, 100]
+  double local_size = 5.0;      // rolling window side [m], [1, 20]
+  double lookahead = 2.0;       // band goal distance along the global path [m], > 0
+  double dilate_radius = 0.25;  // `dilate` agent: radius around object returns [m], >= 0
   // A command is cut to rotation only when driving it for `safety_horizon` would bring the disk
   // closer than `safety_margin` to a return of the last 10 scans (and closer than it is now).
   double safety_horizon = 0.2;  // [s], [0, 10]; 0 turns the check off
@@ -90,7 +99,7 @@ struct EpisodeResult {
   int collisions = 0;
   double min_clearance = 0.0;                          // robot disk to legs and walls [m]
   double compute_mean_ms = 0.0, compute_p95_ms = 0.0;  // wall time per control cycle
-  int replans = 0, recoveries = 0;
+  int replans = 0, recoveries = 0, avoided = 0;
   int fallback_plans = 0;  // plans that had to treat imagination as costly instead of lethal
   std::vector<TrajectorySample> trajectory;  // one sample per control cycle
   Grid8 global_costmap;                      // the last global costmap (ROS cost values)

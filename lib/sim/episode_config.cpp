@@ -16,6 +16,7 @@ std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o) {
   };
   return {
       r("scan_rate", o.scan_rate, "scans per second"),
+      r("imagination_rate", o.imagination_rate, "imaginations per second"),
       r("control_rate", o.control_rate, "control cycles per second"),
       i("substeps", o.substeps, "integration steps per control cycle"),
       r("timeout", o.timeout, "simulated seconds per episode"),
@@ -23,6 +24,9 @@ std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o) {
       r("replan_period", o.replan_period, "global replanning period [s]"),
       r("no_path_timeout", o.no_path_timeout, "give up after this long without a path [s]"),
       r("progress_timeout", o.progress_timeout, "give up without progress for this long [s]"),
+      r("stall_timeout", o.stall_timeout, "avoid the gap ahead after no progress for [s]"),
+      r("avoid_radius", o.avoid_radius, "radius of an avoided gap [m]"),
+      i("max_avoids", o.max_avoids, "avoided gaps per goal"),
       r("local_size", o.local_size, "local costmap side [m]"),
       r("lookahead", o.lookahead, "elastic band goal distance along the path [m]"),
       r("dilate_radius", o.dilate_radius, "radius of the dilate agent [m]"),

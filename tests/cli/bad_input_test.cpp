@@ -46,25 +46,23 @@ Files MakeFiles(const TempDir& tmp) {
   f.garbage = tmp.Write("garbage.yaml", bytes);
   f.malformed = tmp.Write("malformed.yaml", "name: [tiny\nbounds: {0, 0\n");
   f.unknown_key = tmp.Write("unknown_key.yaml", TinyMap("colour: red\n"));
-  f.wrong_type = tmp.Write("wrong_type.yaml",
-                           TinyMap("", "objects: [{type: table4, pose: three}]\n"));
-  f.non_finite = tmp.Write("non_finite.yaml",
-                           TinyMap("", "objects: [{type: table4, pose: [3, .nan, 0]}]\n"));
-  f.unknown_type = tmp.Write("unknown_type.yaml",
-                             TinyMap("", "objects: [{type: sofa9, pose: [3, 3, 0]}]\n"));
-  f.non_simple = tmp.Write(
-      "non_simple.yaml",
-      TinyMap("", "objects: []\n") + "  # bow tie wall\n");
+  f.wrong_type =
+      tmp.Write("wrong_type.yaml", TinyMap("", "objects: [{type: table4, pose: three}]\n"));
+  f.non_finite =
+      tmp.Write("non_finite.yaml", TinyMap("", "objects: [{type: table4, pose: [3, .nan, 0]}]\n"));
+  f.unknown_type =
+      tmp.Write("unknown_type.yaml", TinyMap("", "objects: [{type: sofa9, pose: [3, 3, 0]}]\n"));
+  f.non_simple = tmp.Write("non_simple.yaml", TinyMap("", "objects: []\n") + "  # bow tie wall\n");
   {
     std::string m = TinyMap("", "objects: []\n");
     m.replace(m.find("walls: ["), 8, "walls: [{polygon: [[1, 1], [2, 2], [2, 1], [1, 2]]}, ");
     f.non_simple = tmp.Write("non_simple.yaml", m);
   }
-  f.outside = tmp.Write("outside.yaml",
-                        TinyMap("", "objects: [{type: table4, pose: [5.9, 3, 0]}]\n"));
-  f.start_inside = tmp.Write(
-      "start_inside.yaml",
-      TinyMap("", "", "paths: [{name: p1, start: [3, 3, 0], goals: [[5.5, 5.5]]}]\n"));
+  f.outside =
+      tmp.Write("outside.yaml", TinyMap("", "objects: [{type: table4, pose: [5.9, 3, 0]}]\n"));
+  f.start_inside =
+      tmp.Write("start_inside.yaml",
+                TinyMap("", "", "paths: [{name: p1, start: [3, 3, 0], goals: [[5.5, 5.5]]}]\n"));
   f.good = tmp.Write("good.yaml", TinyMap());
   // The goal sits in a closed box of walls: reachable by nobody.
   {
@@ -77,8 +75,8 @@ Files MakeFiles(const TempDir& tmp) {
 }
 
 struct Case {
-  std::string name;      // map file case
-  std::string file;      // the file given
+  std::string name;  // map file case
+  std::string file;  // the file given
   std::vector<std::string> fragments;
 };
 
@@ -104,8 +102,7 @@ TEST(BadInputMatrix, MapFiles) {
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     ExpectBadInput("render", "--map " + c.file + " --out " + out, tmp, out, c.fragments);
-    ExpectBadInput("scan", "--map " + c.file + " --pose 1,1,0 --out " + out, tmp, out,
-                   c.fragments);
+    ExpectBadInput("scan", "--map " + c.file + " --pose 1,1,0 --out " + out, tmp, out, c.fragments);
     ExpectBadInput("navigate", "--map " + c.file + " --path p1 --out " + out, tmp, out,
                    c.fragments);
     ExpectBadInput("plan", "--map " + c.file + " --start 1,1 --goal 5,5 --out " + out, tmp, out,
@@ -125,8 +122,7 @@ TEST(BadInputMatrix, OptionsAndOutputs) {
   // Non-finite and out-of-range options, named by their field.
   ExpectBadInput("scan", map + " --pose 1,nan,0 --out " + out, tmp, out, {"--pose"});
   ExpectBadInput("scan", map + " --pose 1,1,0 --noise -1 --out " + out, tmp, out, {"noise"});
-  ExpectBadInput("navigate", map + " --path p1 --timeout inf --out " + out, tmp, out,
-                 {"timeout"});
+  ExpectBadInput("navigate", map + " --path p1 --timeout inf --out " + out, tmp, out, {"timeout"});
   ExpectBadInput("navigate", map + " --path p1 --scan-rate 0 --out " + out, tmp, out,
                  {"scan_rate"});
   ExpectBadInput("navigate", map + " --path p2 --out " + out, tmp, out, {"--path", "p2"});
@@ -141,8 +137,8 @@ TEST(BadInputMatrix, OptionsAndOutputs) {
   ExpectBadInput("render", map + " --out " + file + "/out", tmp, file + "/out", {"a_file"});
   ExpectBadInput("navigate", map + " --path p1 --out " + file + "/out", tmp, file + "/out",
                  {"a_file"});
-  ExpectBadInput("plan", map + " --start 1,1 --goal 5,5 --out " + file + "/out", tmp,
-                 file + "/out", {"a_file"});
+  ExpectBadInput("plan", map + " --start 1,1 --goal 5,5 --out " + file + "/out", tmp, file + "/out",
+                 {"a_file"});
   // Malformed --config files.
   ExpectBadInput("render", map + " --config " + f.malformed + " --out " + out, tmp, out,
                  {"malformed.yaml"});
@@ -168,11 +164,13 @@ TEST(BadInputMatrix, ModelsAndDatasets) {
   for (const char* name : {"unet60", "unet60ext"}) {
     SCOPED_TRACE(name);
     const std::string model = models + "/" + name + ".pt";
-    ExpectBadInput("imagine", "--model " + model + " --map " + f.good + " --pose 1,1,0 --out " + out,
-                   tmp, out, {model});
-    ExpectBadInput("navigate", "--map " + f.good + " --path p1 --agent " + name + " --models " +
-                                   models + " --out " + out,
-                   tmp, out, {model});
+    ExpectBadInput("imagine",
+                   "--model " + model + " --map " + f.good + " --pose 1,1,0 --out " + out, tmp, out,
+                   {model});
+    ExpectBadInput(
+        "navigate",
+        "--map " + f.good + " --path p1 --agent " + name + " --models " + models + " --out " + out,
+        tmp, out, {model});
     ExpectBadInput("eval", "--models " + model + " --maps " + f.good + " --samples 2 --out " + out,
                    tmp, out, {model});
   }

@@ -34,10 +34,10 @@ TEST(ExperimentConfig, LoadsTheQuickExperiment) {
   const ExperimentConfig c = ExperimentConfig::Load(SourcePath("experiments/quick.yaml"));
   EXPECT_EQ(c.name, "quick");
   ASSERT_EQ(c.maps.size(), 1u);
-  EXPECT_EQ(c.paths[0], (std::vector<std::string>{"p4", "p6"}));
+  EXPECT_EQ(c.paths[0], (std::vector<std::string>{"p2", "p6"}));
   EXPECT_EQ(c.agents, (std::vector<std::string>{"none", "unet60ext"}));
   EXPECT_EQ(c.Episodes().size(), 4u);
-  EXPECT_EQ(c.Episodes()[1].Key(c.maps), "scenario8__p4__unet60ext__1");
+  EXPECT_EQ(c.Episodes()[1].Key(c.maps), "scenario8__p2__unet60ext__1");
 }
 
 TEST(ExperimentConfig, PaperSelectsEveryPathAndAgent) {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "core/io.h"
 #include "mapping/costmap.h"
@@ -82,6 +83,42 @@ TEST(FusedMap, LaserMissThroughImaginedCellLeavesImaginationUnchanged) {
   EXPECT_EQ(laser_only.at(c.x(), c.y()), 0);
   const auto h = fused.WorldToCell({2.025, 0.025});
   EXPECT_EQ(laser_only.at(h.x(), h.y()), 1);
+}
+
+// The dense mirror gives the same rasters as walking the tree, inside and across its extent.
+TEST(FusedMap, MirrorRasterEqualsTheTree) {
+  FusedMap plain, mirrored;
+  mirrored.SetExtent({{-3.0, -3.0}, {3.0, 3.0}});
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int k = 0; k < 20; ++k) {
+    const Point2 origin(u(rng), u(rng));
+    std::vector<Point2> hits, clear;
+    for (int i = 0; i < 30; ++i) hits.emplace_back(u(rng), u(rng));
+    for (int i = 0; i < 10; ++i) clear.emplace_back(origin + Point2(u(rng), u(rng)));
+    plain.InsertScan(origin, hits, clear);
+    mirrored.InsertScan(origin, hits, clear);
+    Grid8 occ(20, 20, 0.05, Point2(-0.5 + 0.05 * (k % 3), -0.5));
+    GridF mask(20, 20, 0.05, occ.origin(), 0.f);
+    for (size_t i = 0; i < occ.size(); ++i) {
+      occ.data()[i] = (rng() % 3) == 0;
+      mask.data()[i] = static_cast<float>((rng() % 100) / 100.0);
+    }
+    plain.InsertImagination(occ, mask);
+    mirrored.InsertImagination(occ, mask);
+  }
+  for (const bool laser : {true, false})
+    for (const bool imagination : {true, false}) {
+      Grid8 a(90, 90, 0.05, Point2(-2.25, -2.25)), b = a;
+      plain.Rasterize(a, laser, imagination);
+      mirrored.Rasterize(b, laser, imagination);
+      EXPECT_EQ(a.data(), b.data()) << laser << imagination;
+    }
+  // A window reaching beyond the mirror.
+  Grid8 a(200, 200, 0.05, Point2(-5.0, -5.0)), b = a;
+  plain.Rasterize(a, true, true);
+  mirrored.Rasterize(b, true, true);
+  EXPECT_EQ(a.data(), b.data());
 }
 
 TEST(FusedMap, OptionsAreValidated) {

@@ -122,6 +122,7 @@ TEST(NavigateTool, BadInput) {
   ExpectBadInput("navigate", base + " --timeout -5", tmp, out, {"timeout", "-5"});
   ExpectBadInput("navigate", base + " --band-v-max nan", tmp, out, {"v_max"});
   ExpectBadInput("navigate", base + " --safety-margin 5", tmp, out, {"safety_margin", "5"});
+  ExpectBadInput("navigate", base + " --imagination-rate 10", tmp, out, {"imagination_rate", "10"});
 }
 
 TEST(NavigateTool, WritesTheEpisodeFiles) {

@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: 2c9b985fc6da-dirty
+revision: 29b686a35253-dirty
 options:
   experiment: experiments/quick.yaml
   out: /tmp/q
@@ -9,13 +9,14 @@ resolved: |
   name: quick
   maps:
     - file: maps/test/scenario8.yaml
-      paths: [p4, p6]
+      paths: [p2, p6]
   agents: [none, unet60ext]
   models: models
   seeds: [1]
   evaluation: {samples: 40, seed: 7}
   episode:
     astar.cost_weight: 2
+    avoid_radius: 0.3
     band.inflation_dist: 0.35
     band.inner_iterations: 5
     band.min_obstacle_dist: 0.15
@@ -29,11 +30,13 @@ resolved: |
     fused.imagination_hit: 0.7
     fused.imagination_miss: 0.4
     goal_tolerance: 0.2
+    imagination_rate: 2.5
     laser.beams: 360
     laser.noise_sigma: 0.01
     laser.range_max: 3.5
     local_size: 5
     lookahead: 2
+    max_avoids: 4
     no_path_timeout: 20
     progress_timeout: 60
     replan_period: 1
@@ -43,5 +46,6 @@ resolved: |
     safety_horizon: 0.2
     safety_margin: 0.01
     scan_rate: 5
+    stall_timeout: 15
     substeps: 5
     timeout: 600
