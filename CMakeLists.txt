@@ -18,6 +18,13 @@ if(IMAGINAV_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# libFuzzer instrumentation for every target (`make fuzz`, build-fuzz/, clang only).
+option(IMAGINAV_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(IMAGINAV_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # AddressSanitizer + UndefinedBehaviorSanitizer for every target (`make test-asan`, build-asan/).
 option(IMAGINAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(IMAGINAV_SANITIZE)
@@ -137,6 +144,24 @@ imaginav_test(tools imaginav_core)
 add_dependencies(test_tools imaginav-scan imaginav-render imaginav-dataset imaginav-train
                  imaginav-imagine imaginav-eval imaginav-navigate imaginav-plan
                  imaginav-experiment imaginav-compare)
+
+# Fuzz targets (tests/fuzz/): with IMAGINAV_FUZZ (clang) libFuzzer binaries for `make fuzz`;
+# otherwise each harness is linked with a replay driver and ctest feeds it the regression inputs
+# of past findings (tests/fuzz/regressions/<target>/).
+foreach(target map experiment dataset model_info)
+  if(IMAGINAV_FUZZ)
+    add_executable(fuzz_${target} tests/fuzz/${target}_fuzz.cpp)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(fuzz_${target} tests/fuzz/${target}_fuzz.cpp tests/fuzz/replay_main.cpp)
+    add_test(NAME fuzz_replay_${target}
+             COMMAND fuzz_${target} ${CMAKE_SOURCE_DIR}/tests/fuzz/regressions/${target})
+    set_tests_properties(fuzz_replay_${target} PROPERTIES LABELS fuzz)
+  endif()
+  target_link_libraries(fuzz_${target} PRIVATE ${IMAGINAV_BLAS_FIRST} imaginav_experiment)
+  target_include_directories(fuzz_${target} PRIVATE ${CMAKE_SOURCE_DIR})
+  target_compile_definitions(fuzz_${target} PRIVATE IMAGINAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endforeach()
 
 # Benchmarks: `make bench` runs every bench_<module> and writes results/bench/<module>.json.
 function(imaginav_bench module)

@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: all deps configure build test test-asan bench experiment quick compare reference models eval format format-check clean
+.PHONY: all deps configure build test test-asan fuzz bench experiment quick compare reference models eval format format-check clean
 
 all: build
 
@@ -32,6 +32,20 @@ test-asan: deps
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --output-on-failure -j$(JOBS) $(ASAN_CTEST_FLAGS)
+
+# libFuzzer targets (clang, ASan + UBSan) in build-fuzz/: the map and catalog loader, the
+# experiment file loader, the dataset reader and the model metadata reader, each for FUZZ_RUNS
+# executions or FUZZ_SECONDS, whichever comes first.
+FUZZ_BUILD = build-fuzz
+FUZZ_RUNS ?= 1000000
+FUZZ_SECONDS ?= 600
+fuzz: deps
+	@test -f $(FUZZ_BUILD)/CMakeCache.txt || CXX=clang++ cmake -S . -B $(FUZZ_BUILD) \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIMAGINAV_FUZZ=ON
+	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target fuzz_map fuzz_experiment fuzz_dataset \
+	  fuzz_model_info imaginav-dataset
+	ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
+	  scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_RUNS) $(FUZZ_SECONDS)
 
 bench: build
 	@mkdir -p results/bench

@@ -1,5 +1,6 @@
 #include "imagination/evaluation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <opencv2/imgproc.hpp>
@@ -9,6 +10,7 @@
 #include "imagination/dataset.h"
 #include "imagination/figure.h"
 #include "imagination/metrics.h"
+#include "sensing/egocentric.h"
 
 namespace imaginav::imagination {
 
@@ -84,6 +86,20 @@ Evaluation Evaluate(const std::vector<const world::Map*>& maps,
     set.insert(set.end(), part.begin(), part.end());
   }
 
+  // Fig. 6: per map, the pose whose 60x60 scan returns from the most object cells (legs).
+  std::vector<size_t> example(maps.size(), 0);
+  std::vector<long> example_cells(maps.size(), -1);
+  for (size_t i = 0; i < set.size(); ++i) {
+    const auto& labels = set[i].labels;
+    const long n = std::count_if(labels.begin(), labels.end(), [](std::uint8_t l) {
+      return l == sensing::kChair || l == sensing::kTable;
+    });
+    const size_t m = static_cast<size_t>(set[i].map);
+    if (n > example_cells[m]) {
+      example_cells[m] = n;
+      example[m] = i;
+    }
+  }
   std::vector<Column> cols;
   for (const Imaginer* imp : models) {
     const Imaginer& im = *imp;
@@ -98,10 +114,14 @@ Evaluation Evaluate(const std::vector<const world::Map*>& maps,
       Grid8 labels(c.size, c.size, 0.05, Point2(0, 0));
       labels.data() = Input(s, c.size);
       const Imagination im = models[k]->Run(labels);
-      // Fig. 6: the first pose of each map, one window per model.
-      if (i == 0 || set[i - 1].map != s.map) {
-        const auto truth = s.Truth(c.size, c.extended);
-        per_map[static_cast<size_t>(s.map)].emplace_back(c.name, OverlayPanel(truth, im.occupied));
+      if (i == example[static_cast<size_t>(s.map)]) {
+        auto& panels = per_map[static_cast<size_t>(s.map)];
+        if (panels.empty()) {
+          Grid8 scan(kBig, kBig, 0.05, Point2(0, 0));
+          scan.data() = s.Input100();
+          panels.emplace_back("semantic scan", LabelPanel(scan));
+        }
+        panels.emplace_back(c.name, OverlayPanel(s.Truth(c.size, c.extended), im.occupied));
       }
       c.own.Add(im.occupied.data(), s.Truth(c.size, c.extended));
       c.normal.Add(im.occupied.data(), s.Truth(c.size, false));

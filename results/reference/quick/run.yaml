@@ -1,8 +1,8 @@
 tool: imaginav-experiment
-revision: 29b686a35253-dirty
+revision: 7bde25f30829-dirty
 options:
   experiment: experiments/quick.yaml
-  out: /tmp/q
+  out: /tmp/q2
   jobs: 0
   max-episodes: -1
 resolved: |

@@ -1,0 +1,55 @@
+tool: imaginav-experiment
+revision: 7bde25f30829
+options:
+  experiment: experiments/paper.yaml
+  out: results/paper
+  jobs: 2
+  max-episodes: -1
+resolved: |
+  name: paper
+  maps:
+    - file: maps/test/scenario6.yaml
+      paths: [p1, p2, p3, p4, p5, p6, p7]
+    - file: maps/test/scenario7.yaml
+      paths: [p1, p2, p3, p4, p5, p6, p7]
+    - file: maps/test/scenario8.yaml
+      paths: [p1, p2, p3, p4, p5, p6, p7]
+  agents: [none, unet60, unet60ext, unet100, unet100ext, dilate, oracle]
+  models: models
+  seeds: [1]
+  evaluation: {samples: 200, seed: 7}
+  episode:
+    astar.cost_weight: 2
+    avoid_radius: 0.3
+    band.inflation_dist: 0.35
+    band.inner_iterations: 5
+    band.min_obstacle_dist: 0.15
+    band.outer_iterations: 2
+    band.v_max: 0.22
+    control_rate: 10
+    costmap.cost_scaling: 8
+    costmap.inflation_radius: 0.35
+    costmap.inscribed_radius: 0.105
+    dilate_radius: 0.25
+    fused.imagination_hit: 0.7
+    fused.imagination_miss: 0.4
+    goal_tolerance: 0.2
+    imagination_rate: 2.5
+    laser.beams: 360
+    laser.noise_sigma: 0.01
+    laser.range_max: 3.5
+    local_size: 5
+    lookahead: 2
+    max_avoids: 4
+    no_path_timeout: 20
+    progress_timeout: 60
+    replan_period: 1
+    robot.radius: 0.105
+    robot.v_max: 0.22
+    robot.w_max: 2.84
+    safety_horizon: 0.2
+    safety_margin: 0.01
+    scan_rate: 5
+    stall_timeout: 15
+    substeps: 5
+    timeout: 600

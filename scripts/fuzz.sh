@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Runs every libFuzzer target of a fuzz build: usage scripts/fuzz.sh BUILD RUNS SECONDS.
+# The seed corpus is made from the shipped files; findings land in BUILD/artifacts/<target>/ and
+# belong in tests/fuzz/regressions/<target>/ once fixed. Prints executions per target.
+set -euo pipefail
+build=$1 runs=$2 seconds=$3
+cd "$(dirname "$0")/.."
+corpus=$build/corpus
+rm -rf "$corpus" && mkdir -p "$corpus"/{map,experiment,dataset,model_info}
+for m in maps/train/*.yaml maps/test/*.yaml; do
+  { printf '\0'; cat "$m"; } > "$corpus/map/$(basename "$m")"
+done
+{ printf '\1'; cat maps/objects.yaml; } > "$corpus/map/objects.yaml"
+cp experiments/*.yaml "$corpus/experiment/"
+cp models/*.yaml "$corpus/model_info/"
+"$build/bin/imaginav-dataset" --maps maps/test/scenario8.yaml --samples 2 --seed 1 \
+  --out "$build/corpus-dataset" 2>/dev/null
+cp "$build/corpus-dataset/dataset.bin" "$corpus/dataset/two.bin"
+status=0
+for t in map experiment dataset model_info; do
+  mkdir -p "$build/artifacts/$t"
+  echo "== fuzz_$t"
+  if ! "$build/bin/fuzz_$t" -runs="$runs" -max_total_time="$seconds" -rss_limit_mb=4096 \
+      -artifact_prefix="$build/artifacts/$t/" "$corpus/$t" tests/fuzz/regressions/$t \
+      2> "$build/fuzz_$t.log"; then
+    status=1
+    echo "fuzz_$t: FINDING, see $build/fuzz_$t.log and $build/artifacts/$t/"
+  fi
+  grep -E "^Done [0-9]+ runs" "$build/fuzz_$t.log" || tail -3 "$build/fuzz_$t.log"
+done
+exit $status
