@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: all deps configure build test test-asan fuzz bench experiment quick compare reference models eval format format-check clean
+.PHONY: all deps configure build test test-asan fuzz tidy bench experiment quick compare reference models eval format format-check clean
 
 all: build
 
@@ -99,6 +99,13 @@ reference: experiment quick
 	cp -r results/paper results/reference/paper
 	cp -r results/quick results/reference/quick
 	rm -rf results/reference/paper/episodes results/reference/quick/episodes
+
+# clang-tidy (.clang-tidy: bugprone, performance, a few modernize checks) over the project's
+# sources, from build/compile_commands.json. The libtorch translation unit is left out: its
+# headers alone take minutes to analyse.
+TIDY_FILES = $(filter-out lib/imagination/network.cpp,$(shell git ls-files 'lib/*.cpp' 'bin/*.cpp'))
+tidy: configure
+	run-clang-tidy -quiet -p $(BUILD) -j $(JOBS) $(addprefix $(CURDIR)/,$(TIDY_FILES))
 
 FORMAT_FILES = $(shell git ls-files '*.cpp' '*.h')
 format-check: deps

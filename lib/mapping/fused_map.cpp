@@ -53,6 +53,14 @@ struct FusedMap::Impl {
   int mw = 0, mh = 0;
   std::vector<float> mirror[2];
   long Lattice(double v) const { return static_cast<long>(std::floor(v / res + 1e-9)); }
+  // The mirrored value of a voxel, or nullptr outside the mirror.
+  const float* MirrorCell(Slice s, const octomap::OcTreeKey& key) const {
+    if (!mirrored) return nullptr;
+    const octomap::point3d c = tree.keyToCoord(key);
+    const long ix = Lattice(c.x()) - mx0, iy = Lattice(c.y()) - my0;
+    if (ix < 0 || iy < 0 || ix >= mw || iy >= mh) return nullptr;
+    return &mirror[s == Slice::kLaser ? 0 : 1][static_cast<size_t>(iy) * mw + ix];
+  }
   void Mirror(Slice s, const octomap::OcTreeKey& key, float log_odds) {
     if (!mirrored) return;
     const octomap::point3d c = tree.keyToCoord(key);
@@ -132,9 +140,18 @@ void FusedMap::InsertImagination(const Grid8& occupied, const GridF& mask) {
       const Point2 c = occupied.CellCenter(ix, iy);
       octomap::OcTreeKey key;
       if (!tree.coordToKeyChecked(octomap::point3d(c.x(), c.y(), z), key)) continue;
-      const octomap::OcTreeNode* node = tree.search(key);
-      const double old = node ? node->getLogOdds() : 0.0;
+      // The mirror holds the leaf's value (0 when unknown); a cell already clamped stays as it
+      // is, so the tree is not touched for it.
+      const float* mirrored = impl_->MirrorCell(Slice::kImagination, key);
+      double old;
+      if (mirrored) {
+        old = *mirrored;
+      } else {
+        const octomap::OcTreeNode* node = tree.search(key);
+        old = node ? node->getLogOdds() : 0.0;
+      }
       const float value = static_cast<float>(std::clamp(old + (occ ? hit : miss), lo, hi));
+      if (mirrored && value == *mirrored) continue;
       tree.setNodeValue(key, value);
       impl_->Mirror(Slice::kImagination, key, value);
     }

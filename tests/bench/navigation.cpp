@@ -33,6 +33,7 @@ void BM_FuseScan(benchmark::State& state) {
   const Grid8 occ = sensing::GroundTruth(m, pose.position(), 60, false);
   const GridF mask(60, 60, 0.05, occ.origin(), 1.f);
   mapping::FusedMap fused;
+  fused.SetExtent(m.extent());  // as in an episode
   for (auto _ : state) {
     fused.InsertScan(pose.position(), hits, clear);
     fused.InsertImagination(occ, mask);

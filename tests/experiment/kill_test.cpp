@@ -47,8 +47,9 @@ void ExpectCompleteFiles(const std::string& out) {
       EXPECT_EQ(text.back(), '\n') << e.path();
       EXPECT_NO_THROW(ParseCsv(text, e.path().string())) << e.path();
       if (e.path().parent_path().filename() == "episodes" &&
-          name.find(".trajectory.") == std::string::npos)
+          name.find(".trajectory.") == std::string::npos) {
         EXPECT_EQ(ParseCsv(text, name).rows.size(), 1u) << e.path();
+      }
     }
   }
 }

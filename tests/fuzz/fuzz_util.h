@@ -35,8 +35,8 @@ inline const std::string& Root() {
 
 inline std::string WriteInput(const std::string& rel, const uint8_t* data, size_t size) {
   const std::string path = Root() + "/" + rel;
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(data),
-                                              static_cast<std::streamsize>(size));
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;
 }
 
