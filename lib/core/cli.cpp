@@ -35,7 +35,8 @@ class YamlConfig : public CLI::Config {
     if (!root.IsMap()) throw CLI::ConfigError("--config file: expected a mapping of options");
     for (const auto& kv : root) {
       CLI::ConfigItem item;
-      item.name = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) throw CLI::ConfigError("--config file: option names must be plain");
+      item.name = kv.first.Scalar();
       const YAML::Node& v = kv.second;
       if (v.IsScalar()) {
         item.inputs = {v.Scalar()};

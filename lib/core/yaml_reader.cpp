@@ -49,17 +49,22 @@ bool YamlReader::AsBool() const {
   Fail("expected true or false");
 }
 
+std::string YamlReader::KeyText(const YAML::Node& key) const {
+  if (!key.IsScalar()) Fail("mapping keys must be plain names");
+  return key.Scalar();
+}
+
 std::vector<std::string> YamlReader::Keys() const {
   RequireMap();
   std::vector<std::string> keys;
-  for (const auto& kv : node_) keys.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_) keys.push_back(KeyText(kv.first));
   return keys;
 }
 
 void YamlReader::RequireKnownKeys(const std::vector<std::string>& allowed) const {
   RequireMap();
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = KeyText(kv.first);
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     std::string list;
     for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;

@@ -37,6 +37,8 @@ class YamlReader {
   // A sequence of exactly n finite numbers (n < 0: any length >= 1).
   std::vector<double> AsDoubles(int n) const;
   bool AsBool() const;
+  // The text of a mapping key of this node; fails unless the key is a scalar.
+  std::string KeyText(const YAML::Node& key) const;
   // The keys of a mapping, in document order.
   std::vector<std::string> Keys() const;
   // Fails naming the first key of this mapping that is not in `allowed`.

@@ -365,7 +365,7 @@ RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_d
     std::string p;
     for (const auto& a : config.agents) {
       const Agg& g = agg[a];
-      p += "`" + a + "` reached " + Fmt(100.0 * g.success / g.n, 0) + " % of its goals' paths, " +
+      p += "`" + a + "` completed " + Fmt(100.0 * g.success / g.n, 0) + " % of its paths, " +
            "spent " + Fmt(100.0 * g.under / g.n, 1) + " % of its time under objects";
       if (none && a != "none" && g.n_ratio)
         p += ", drove " + Fmt(g.ratio_len / g.n_ratio, 2) + "x the distance of `none` (at most " +

@@ -20,7 +20,7 @@ Shape ParseShape(const YamlReader& r, std::vector<std::string>* warnings) {
     r.Fail(
         "expected one of {box: [xmin, ymin, xmax, ymax]}, {circle: [cx, cy, r]}, "
         "{polygon: [[x, y], ...]}");
-  const std::string kind = r.node().begin()->first.as<std::string>();
+  const std::string kind = r.KeyText(r.node().begin()->first);
   const YamlReader v = r[kind];
   if (kind == "box") {
     const auto b = v.AsDoubles(4);
@@ -110,7 +110,7 @@ Catalog Catalog::Load(const std::string& path, std::vector<std::string>* warning
   root.RequireMap();
   std::map<int, std::string> ids;
   for (const auto& kv : root.node()) {
-    const std::string name = kv.first.as<std::string>();
+    const std::string name = root.KeyText(kv.first);
     const YamlReader t = root[name];
     t.RequireKnownKeys({"class", "id", "top", "legs"});
     ObjectType type;
