@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
                  r.duration, r.path_length, 100.0 * r.share_under_objects);
 
     CsvWriter episode(sim::EpisodeColumns());
-    sim::AddEpisodeRow(episode, map.name(), path->name, agent_name, o.seed, r);
+    sim::AddEpisodeCells(episode, map.name(), path->name, agent_name, o.seed, r);
+    episode.EndRow();
 
     OutputSet out(out_dir);
     out.Add("episode.csv", episode.str());

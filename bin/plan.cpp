@@ -12,17 +12,6 @@
 
 using namespace imaginav;
 
-namespace {
-Point2 ParsePoint(const std::string& text, const std::string& field) {
-  double x, y;
-  char tail;
-  if (std::sscanf(text.c_str(), "%lf,%lf%c", &x, &y, &tail) != 2 || !std::isfinite(x) ||
-      !std::isfinite(y))
-    throw ValidationError("command line", field, text, "expected x,y (two finite numbers)");
-  return {x, y};
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app("Plans an 8-connected, cost-aware A* path on a map's walls and legs.",
                "imaginav-plan");

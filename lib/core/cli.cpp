@@ -98,7 +98,11 @@ int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& b
   return 0;
 }
 
-Pose2 ParsePose(const std::string& text, const std::string& field) {
+namespace {
+
+// "a,b,..." -> exactly n finite numbers; throws ValidationError naming `field` and `form`.
+std::vector<double> ParseNumbers(const std::string& text, const std::string& field, size_t n,
+                                 const std::string& form) {
   std::vector<double> v;
   std::stringstream ss(text);
   std::string part;
@@ -106,12 +110,24 @@ Pose2 ParsePose(const std::string& text, const std::string& field) {
     char* end = nullptr;
     const double d = std::strtod(part.c_str(), &end);
     if (part.empty() || end == part.c_str() || *end != '\0')
-      throw ValidationError("command line", field, text, "expected x,y,theta (numbers)");
+      throw ValidationError("command line", field, text, "expected " + form + " (numbers)");
     if (!std::isfinite(d)) throw ValidationError("command line", field, text, "must be finite");
     v.push_back(d);
   }
-  if (v.size() != 3) throw ValidationError("command line", field, text, "expected x,y,theta");
+  if (v.size() != n) throw ValidationError("command line", field, text, "expected " + form);
+  return v;
+}
+
+}  // namespace
+
+Pose2 ParsePose(const std::string& text, const std::string& field) {
+  const std::vector<double> v = ParseNumbers(text, field, 3, "x,y,theta");
   return {v[0], v[1], v[2]};
+}
+
+Point2 ParsePoint(const std::string& text, const std::string& field) {
+  const std::vector<double> v = ParseNumbers(text, field, 2, "x,y");
+  return {v[0], v[1]};
 }
 
 std::string RunMetadataYaml(const CLI::App& app) {

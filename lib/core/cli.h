@@ -17,6 +17,8 @@ int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& b
 
 // "x,y,theta" -> Pose2; throws ValidationError naming `field`.
 Pose2 ParsePose(const std::string& text, const std::string& field);
+// "x,y" -> Point2; throws ValidationError naming `field`.
+Point2 ParsePoint(const std::string& text, const std::string& field);
 
 // YAML text describing the run: the tool, the git revision and every resolved option.
 std::string RunMetadataYaml(const CLI::App& app);

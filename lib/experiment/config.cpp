@@ -34,6 +34,7 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
                         "map file not found (resolved to " + p + ")");
     c.map_files.push_back(p);
     c.maps.push_back(world::Map::Load(p));
+    c.map_hashes.push_back(HashHex(ReadFile(p)));
     for (size_t j = 0; j + 1 < c.maps.size(); ++j)
       if (c.maps[j].name() == c.maps.back().name())
         maps[i].Fail("map '" + c.maps.back().name() + "' listed twice");
@@ -80,6 +81,9 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
     for (const auto& prev : c.agents)
       if (prev == a) agents[i].Fail("agent listed twice");
     c.agents.push_back(a);
+    if (sim::IsModelAgent(a))
+      c.model_hashes[a] = HashHex(ReadFile((fs::path(c.models) / (a + ".pt")).string()) +
+                                  ReadFile((fs::path(c.models) / (a + ".yaml")).string()));
   }
 
   if (root.Has("seeds")) {
@@ -149,14 +153,10 @@ std::string ExperimentConfig::ResolvedText() const {
 
 std::string ExperimentConfig::EpisodeHash(const EpisodeSpec& e) const {
   // The code's revision too: results from other code are never reused.
-  std::string text = std::string(GitRevision()) + "\n" + ReadFile(map_files[e.map]);
-  text += "\npath: " + e.path + "\nagent: " + e.agent + "\nseed: " + std::to_string(e.seed) + "\n" +
-          sim::EpisodeOptionsText(episode);
-  if (sim::IsModelAgent(e.agent)) {
-    text += ReadFile((fs::path(models) / (e.agent + ".pt")).string());
-    text += ReadFile((fs::path(models) / (e.agent + ".yaml")).string());
-  }
-  return HashHex(text);
+  const auto model = model_hashes.find(e.agent);
+  return HashHex(std::string(GitRevision()) + "\nmap: " + map_hashes[e.map] + "\npath: " + e.path +
+                 "\nagent: " + e.agent + " " + (model == model_hashes.end() ? "" : model->second) +
+                 "\nseed: " + std::to_string(e.seed) + "\n" + sim::EpisodeOptionsText(episode));
 }
 
 }  // namespace imaginav::experiment

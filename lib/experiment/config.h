@@ -14,6 +14,7 @@
 // ValidationErrors naming the file and the entry.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,9 @@ struct ExperimentConfig {
   std::vector<unsigned long long> seeds;
   sim::EpisodeOptions episode;
   imagination::EvaluationOptions evaluation;
+  // Content hashes, read once at load: per map file, and per model agent (.pt and .yaml).
+  std::vector<std::string> map_hashes;
+  std::map<std::string, std::string> model_hashes;
 
   static ExperimentConfig Load(const std::string& file);
   // Every (map, path, agent, seed), in the order maps, paths, agents, seeds.

@@ -169,16 +169,14 @@ RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_d
         const sim::EpisodeResult r =
             sim::RunEpisode(map, *map.FindPath(e.path), it->second.agent, o);
         // One row: the episode columns, then the hash.
-        CsvWriter plain(sim::EpisodeColumns());
-        sim::AddEpisodeRow(plain, map.name(), e.path, e.agent, e.seed, r);
-        std::string text = plain.str();
-        const size_t nl = text.find('\n');
-        std::string line = text.substr(nl + 1);
-        line.pop_back();  // the newline
-        std::string header_line = text.substr(0, nl) + "," + kHashColumn + "\n";
+        std::vector<std::string> header = sim::EpisodeColumns();
+        header.emplace_back(kHashColumn);
+        CsvWriter row(header);
+        sim::AddEpisodeCells(row, map.name(), e.path, e.agent, e.seed, r);
+        row.Col(hashes[i]).EndRow();
         const std::string base = (fs::path(ep_dir) / keys[i]).string();
         WriteFileAtomic(base + ".trajectory.csv", sim::TrajectoryCsv(r));
-        WriteFileAtomic(base + ".csv", header_line + line + "," + hashes[i] + "\n");
+        WriteFileAtomic(base + ".csv", row.str());
         std::lock_guard<std::mutex> lock(mu);
         ++done;
         if (options.progress) progress.Update(static_cast<long long>(done));

@@ -53,23 +53,23 @@ struct FusedMap::Impl {
   int mw = 0, mh = 0;
   std::vector<float> mirror[2];
   long Lattice(double v) const { return static_cast<long>(std::floor(v / res + 1e-9)); }
-  // The mirrored value of a voxel, or nullptr outside the mirror.
-  const float* MirrorCell(Slice s, const octomap::OcTreeKey& key) const {
+  // Index into the mirror of the cell containing (x, y), or -1 outside it.
+  long CellIndex(double x, double y) const {
+    const long ix = Lattice(x) - mx0, iy = Lattice(y) - my0;
+    return ix < 0 || iy < 0 || ix >= mw || iy >= mh ? -1 : iy * mw + ix;
+  }
+  // The mirrored value of a voxel, or nullptr without a mirror or outside it.
+  float* MirrorCell(Slice s, const octomap::OcTreeKey& key) {
     if (!mirrored) return nullptr;
     const octomap::point3d c = tree.keyToCoord(key);
-    const long ix = Lattice(c.x()) - mx0, iy = Lattice(c.y()) - my0;
-    if (ix < 0 || iy < 0 || ix >= mw || iy >= mh) return nullptr;
-    return &mirror[s == Slice::kLaser ? 0 : 1][static_cast<size_t>(iy) * mw + ix];
+    const long k = CellIndex(c.x(), c.y());
+    return k < 0 ? nullptr : &mirror[s == Slice::kLaser ? 0 : 1][static_cast<size_t>(k)];
   }
   void Mirror(Slice s, const octomap::OcTreeKey& key, float log_odds) {
-    if (!mirrored) return;
-    const octomap::point3d c = tree.keyToCoord(key);
-    const long ix = Lattice(c.x()) - mx0, iy = Lattice(c.y()) - my0;
-    if (ix < 0 || iy < 0 || ix >= mw || iy >= mh) {
+    if (float* cell = MirrorCell(s, key))
+      *cell = log_odds;
+    else if (mirrored)
       outside = true;
-      return;
-    }
-    mirror[s == Slice::kLaser ? 0 : 1][static_cast<size_t>(iy) * mw + ix] = log_odds;
   }
 };
 
@@ -142,7 +142,7 @@ void FusedMap::InsertImagination(const Grid8& occupied, const GridF& mask) {
       if (!tree.coordToKeyChecked(octomap::point3d(c.x(), c.y(), z), key)) continue;
       // The mirror holds the leaf's value (0 when unknown); a cell already clamped stays as it
       // is, so the tree is not touched for it.
-      const float* mirrored = impl_->MirrorCell(Slice::kImagination, key);
+      float* mirrored = impl_->MirrorCell(Slice::kImagination, key);
       double old;
       if (mirrored) {
         old = *mirrored;
@@ -153,7 +153,10 @@ void FusedMap::InsertImagination(const Grid8& occupied, const GridF& mask) {
       const float value = static_cast<float>(std::clamp(old + (occ ? hit : miss), lo, hi));
       if (mirrored && value == *mirrored) continue;
       tree.setNodeValue(key, value);
-      impl_->Mirror(Slice::kImagination, key, value);
+      if (mirrored)
+        *mirrored = value;
+      else
+        impl_->Mirror(Slice::kImagination, key, value);
     }
 }
 
@@ -180,9 +183,9 @@ void FusedMap::Rasterize(Grid8& grid, bool laser, bool imagination) const {
     for (int iy = 0; iy < grid.height(); ++iy)
       for (int ix = 0; ix < grid.width(); ++ix) {
         const Point2 c = grid.CellCenter(ix, iy);
-        const long mx = m.Lattice(c.x()) - m.mx0, my = m.Lattice(c.y()) - m.my0;
-        if (mx < 0 || my < 0 || mx >= m.mw || my >= m.mh) continue;
-        const size_t k = static_cast<size_t>(my) * m.mw + mx;
+        const long cell = m.CellIndex(c.x(), c.y());
+        if (cell < 0) continue;
+        const size_t k = static_cast<size_t>(cell);
         if ((laser && static_cast<double>(m.mirror[0][k]) > thr) ||
             (imagination && static_cast<double>(m.mirror[1][k]) > thr))
           grid.at(ix, iy) = 1;

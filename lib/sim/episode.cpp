@@ -84,13 +84,12 @@ const std::vector<std::string>& EpisodeColumns() {
   return columns;
 }
 
-void AddEpisodeRow(CsvWriter& csv, const std::string& map, const std::string& path,
-                   const std::string& agent, unsigned long long seed, const EpisodeResult& r) {
+void AddEpisodeCells(CsvWriter& csv, const std::string& map, const std::string& path,
+                     const std::string& agent, unsigned long long seed, const EpisodeResult& r) {
   csv.Col(map).Col(path).Col(agent).Col(static_cast<long long>(seed));
   csv.Col(r.success ? 1 : 0).Col(r.reason).Col(r.path_length).Col(r.duration);
   csv.Col(r.average_velocity).Col(r.time_under_objects).Col(r.share_under_objects);
   csv.Col(r.collisions).Col(r.min_clearance).Col(r.compute_mean_ms).Col(r.compute_p95_ms);
-  csv.EndRow();
 }
 
 std::string TrajectoryCsv(const EpisodeResult& r) {
@@ -184,9 +183,18 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
   avoid.Fill(0);
   int avoids = 0;
   bool soft_imagination = false;  // the plan in use treats imagination as costly, not lethal
-  auto sample = [&](double t, const Pose2& p, double v, double w) {
-    res.trajectory.push_back({t, p, v, w, UnderObject(map, p.position(), o.robot.radius),
-                              map.ObstacleDistance(p.position()) - o.robot.radius});
+  // Contacts of the robot where it stands, updated as it moves.
+  double clearance = res.min_clearance;
+  bool under = UnderObject(map, robot.pose().position(), o.robot.radius);
+  auto sample = [&](double t, double v, double w) {
+    res.trajectory.push_back({t, robot.pose(), v, w, under, clearance});
+  };
+  // Walls and the fused laser slice, with the imagination slice when asked.
+  auto obstacles = [&](bool imagination) {
+    Grid8 g = walls;
+    fused.Rasterize(g, true, imagination);
+    for (size_t i = 0; i < g.size(); ++i) g.data()[i] |= walls.data()[i];
+    return g;
   };
   // Simulated time is cycle * dt, so durations do not accumulate rounding.
   for (long cycle = 0; cycle * dt < o.timeout; ++cycle) {
@@ -197,7 +205,7 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
     if ((pose.position() - goal_p).norm() < o.goal_tolerance) {
       ++res.goals_reached;
       if (++goal == mpath.goals.size()) {
-        sample(t, pose, 0.0, 0.0);
+        sample(t, 0.0, 0.0);
         res.success = true;
         res.reason = "goal_reached";
         res.duration = t;
@@ -230,7 +238,7 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
       last_plan = -HUGE_VAL;
       band.Reset();
     } else if (t - progress_at > o.progress_timeout) {
-      sample(t, pose, 0.0, 0.0);
+      sample(t, 0.0, 0.0);
       res.reason = "stuck";
       res.duration = t;
       break;
@@ -273,16 +281,16 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
     }
     // Global plan: periodically, and when the local map found the path blocked.
     if (t - last_plan >= o.replan_period || plan.status != planning::PlanStatus::kOk) {
-      Grid8 lethal = walls;
-      Grid8 occ = walls;
-      fused.Rasterize(occ, true, true);
-      for (size_t i = 0; i < lethal.size(); ++i) lethal.data()[i] |= occ.data()[i];
+      const Grid8 lethal = obstacles(true);
       const Eigen::Vector2i rc = walls.WorldToCell(pose.position());
+      auto plan_through = [&](Grid8& costs) {
+        // The robot's own cell is never blocked for planning (it may sit near an obstacle).
+        if (costs.InBounds(rc.x(), rc.y())) costs.at(rc.x(), rc.y()) = 0;
+        return planning::PlanPath(costs, pose.position(), goal_p, o.astar);
+      };
       auto plan_on = [&](const Grid8& blocked) {
         global = mapping::Inflate(blocked, plan_costmap);
-        // The robot's own cell is never blocked for planning (it may sit near an obstacle).
-        if (global.InBounds(rc.x(), rc.y())) global.at(rc.x(), rc.y()) = 0;
-        return planning::PlanPath(global, pose.position(), goal_p, o.astar);
+        return plan_through(global);
       };
       if (avoids > 0) {
         Grid8 with_avoid = lethal;
@@ -296,17 +304,12 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
           plan.status != planning::PlanStatus::kOutOfMap && agent.name != "none") {
         // No way around the imagination: plan on the laser's evidence, with imagined cells at the
         // highest non-blocking cost, so the robot crosses as little imagination as it must.
-        Grid8 laser_occ = walls;
-        fused.Rasterize(laser_occ, true, false);
-        for (size_t i = 0; i < lethal.size(); ++i)
-          laser_occ.data()[i] = walls.data()[i] | laser_occ.data()[i];
-        Grid8 soft = mapping::Inflate(laser_occ, plan_costmap);
+        Grid8 soft = mapping::Inflate(obstacles(false), plan_costmap);
         Grid8 imag = walls;
         fused.Rasterize(imag, false, true);
         for (size_t i = 0; i < soft.size(); ++i)
           if (imag.data()[i] && soft.data()[i] < 252) soft.data()[i] = 252;
-        if (soft.InBounds(rc.x(), rc.y())) soft.at(rc.x(), rc.y()) = 0;
-        planning::Plan fallback = planning::PlanPath(soft, pose.position(), goal_p, o.astar);
+        planning::Plan fallback = plan_through(soft);
         if (fallback.status == planning::PlanStatus::kOk) {
           plan = std::move(fallback);
           global = std::move(soft);
@@ -394,7 +397,7 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
         if (v > 0.0) stalled = 0;
       }
     }
-    sample(t, pose, v, w);
+    sample(t, v, w);
     compute_ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     // Move, checking contacts at every substep.
@@ -404,9 +407,10 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
       robot.Step(v, w, dt / o.substeps);
       const Point2 now = robot.pose().position();
       res.path_length += (now - before).norm();
-      const double clearance = map.ObstacleDistance(now) - o.robot.radius;
+      clearance = map.ObstacleDistance(now) - o.robot.radius;
+      under = UnderObject(map, now, o.robot.radius);
       res.min_clearance = std::min(res.min_clearance, clearance);
-      if (UnderObject(map, now, o.robot.radius)) res.time_under_objects += dt / o.substeps;
+      if (under) res.time_under_objects += dt / o.substeps;
       if (clearance < 0.0) {
         hit = true;
         break;

@@ -107,10 +107,11 @@ struct EpisodeResult {
   std::vector<Point2> global_path;           // the last global plan
 };
 
-// episode.csv: the columns, and one row for a result.
+// episode.csv: the columns, and a result's cells in that order (the caller ends the row, so it
+// may append cells of its own).
 const std::vector<std::string>& EpisodeColumns();
-void AddEpisodeRow(CsvWriter& csv, const std::string& map, const std::string& path,
-                   const std::string& agent, unsigned long long seed, const EpisodeResult& r);
+void AddEpisodeCells(CsvWriter& csv, const std::string& map, const std::string& path,
+                     const std::string& agent, unsigned long long seed, const EpisodeResult& r);
 // trajectory.csv: t, x, y, theta, v, omega, under_object, clearance; one row per control cycle.
 std::string TrajectoryCsv(const EpisodeResult& r);
 

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/io.h"
+#include "episodes_util.h"
 #include "experiment/compare.h"
 #include "experiment/config.h"
 #include "experiment/runner.h"
@@ -131,18 +132,6 @@ TEST(Compare, TolerancesOnTablesAndImages) {
   EXPECT_THROW(bad.LoadFile(tol2), InputError);
 }
 
-// The cells of episodes.csv without the wall-clock columns.
-std::string Deterministic(const std::string& csv) {
-  const CsvTable t = ParseCsv(csv, "episodes.csv");
-  std::string out;
-  for (const auto& row : t.rows) {
-    for (size_t j = 0; j < row.size(); ++j)
-      if (t.header[j].rfind("cycle_ms", 0) != 0) out += row[j] + ",";
-    out += "\n";
-  }
-  return out;
-}
-
 TEST(Experiment, QuickResumesAfterACutAndEqualsAFullRunAndTheReference) {
   TempDir tmp;
   const ExperimentConfig c = ExperimentConfig::Load(SourcePath("experiments/quick.yaml"));
@@ -169,8 +158,8 @@ TEST(Experiment, QuickResumesAfterACutAndEqualsAFullRunAndTheReference) {
   for (const char* f : {"episodes.csv", "table_navigation.csv", "table_imagination.csv",
                         "trajectories_scenario8.png", "imagination_scenario8.png", "summary.md"})
     EXPECT_TRUE(fs::exists(full + "/" + f)) << f;
-  EXPECT_EQ(Deterministic(ReadFile(cut + "/episodes.csv")),
-            Deterministic(ReadFile(full + "/episodes.csv")));
+  EXPECT_EQ(testing::WithoutWallClock(ReadFile(cut + "/episodes.csv")),
+            testing::WithoutWallClock(ReadFile(full + "/episodes.csv")));
   EXPECT_EQ(ReadFile(cut + "/table_imagination.csv"), ReadFile(full + "/table_imagination.csv"));
   EXPECT_EQ(CompareFolders(cut, full, CompareOptions::Defaults()).differences, 0);
   // A rerun of a complete folder runs nothing.

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "core/io.h"
+#include "episodes_util.h"
 #include "test_util.h"
 
 namespace imaginav {
@@ -54,17 +55,6 @@ void ExpectCompleteFiles(const std::string& out) {
   }
 }
 
-std::string WithoutTimes(const std::string& csv) {
-  const CsvTable t = ParseCsv(csv, "episodes.csv");
-  std::string out;
-  for (const auto& row : t.rows) {
-    for (size_t j = 0; j < row.size(); ++j)
-      if (t.header[j].rfind("cycle_ms", 0) != 0) out += row[j] + ",";
-    out += "\n";
-  }
-  return out;
-}
-
 TEST(ExperimentKill, FiveKillsThenResumeEqualsAnUninterruptedRun) {
   TempDir tmp;
   const std::string out = tmp.File("out");
@@ -86,8 +76,9 @@ TEST(ExperimentKill, FiveKillsThenResumeEqualsAnUninterruptedRun) {
   ExpectCompleteFiles(out);
   for (const auto& e : fs::recursive_directory_iterator(out))
     EXPECT_NE(e.path().filename().string()[0], '.') << "temporary left: " << e.path();
-  EXPECT_EQ(WithoutTimes(ReadFile(out + "/episodes.csv")),
-            WithoutTimes(ReadFile(SourcePath("results/reference/quick/episodes.csv"))));
+  EXPECT_EQ(
+      testing::WithoutWallClock(ReadFile(out + "/episodes.csv")),
+      testing::WithoutWallClock(ReadFile(SourcePath("results/reference/quick/episodes.csv"))));
 }
 
 }  // namespace
