@@ -101,11 +101,15 @@ reference: experiment quick
 	rm -rf results/reference/paper/episodes results/reference/quick/episodes
 
 # clang-tidy (.clang-tidy: bugprone, performance, a few modernize checks) over the project's
-# sources, from build/compile_commands.json. The libtorch translation unit is left out: its
-# headers alone take minutes to analyse.
-TIDY_FILES = $(filter-out lib/imagination/network.cpp,$(shell git ls-files 'lib/*.cpp' 'bin/*.cpp'))
+# library and tool sources, from build/compile_commands.json; any finding fails. The headers the
+# sources include are checked through them. Only the findings are printed.
+TIDY_FILES = $(shell git ls-files 'lib/*.cpp' 'bin/*.cpp')
 tidy: configure
-	run-clang-tidy -quiet -p $(BUILD) -j $(JOBS) $(addprefix $(CURDIR)/,$(TIDY_FILES))
+	@run-clang-tidy -quiet -p $(BUILD) -j $(JOBS) $(addprefix $(CURDIR)/,$(TIDY_FILES)) \
+	  > $(BUILD)/tidy.log 2>&1; status=$$?; \
+	  grep -E -A3 '(warning|error): ' $(BUILD)/tidy.log | grep -v 'warnings generated'; \
+	  if [ $$status -ne 0 ]; then echo "tidy: findings, see $(BUILD)/tidy.log"; exit 1; fi; \
+	  echo "tidy: $(words $(TIDY_FILES)) files clean"
 
 FORMAT_FILES = $(shell git ls-files '*.cpp' '*.h')
 format-check: deps

@@ -34,8 +34,10 @@ int main(int argc, char** argv) {
     RequireIntRange("command line", "--dump-pgm", dump, 0, 10000);
     CheckOutputDir(out_dir);
     std::vector<world::Map> maps;
+    maps.reserve(map_paths.size());
     for (const auto& p : map_paths) maps.push_back(tools::LoadMap(p));
     std::vector<const world::Map*> ptrs;
+    ptrs.reserve(maps.size());
     imagination::DatasetHeader header;
     header.seed = o.seed;
     for (const auto& m : maps) {

@@ -34,15 +34,19 @@ int main(int argc, char** argv) {
     RequireIntRange("command line", "--max-radius", max_radius, 1, 50);
     CheckOutputDir(out_dir);
     std::vector<world::Map> maps;
+    maps.reserve(map_paths.size());
     for (const auto& p : map_paths) maps.push_back(tools::LoadMap(p));
     ImaginerOptions io;
     io.threads = threads;
     std::vector<Imaginer> imaginers;
+    imaginers.reserve(models.size());
     for (const auto& m : models) imaginers.emplace_back(m, io);
 
     std::vector<const world::Map*> map_ptrs;
+    map_ptrs.reserve(maps.size());
     for (const auto& m : maps) map_ptrs.push_back(&m);
     std::vector<const Imaginer*> model_ptrs;
+    model_ptrs.reserve(imaginers.size());
     for (const auto& m : imaginers) model_ptrs.push_back(&m);
     EvaluationOptions eo;
     eo.samples = samples;

@@ -21,7 +21,7 @@ template <typename T>
 class Grid2D {
  public:
   Grid2D() = default;
-  Grid2D(int width, int height, double resolution, Point2 origin, T fill = T{})
+  Grid2D(int width, int height, double resolution, const Point2& origin, T fill = T{})
       : width_(width), height_(height), resolution_(resolution), origin_(origin) {
     IMAGINAV_CHECK(width >= 0 && height >= 0, "negative grid size");
     IMAGINAV_CHECK(resolution > 0.0, "resolution must be positive");

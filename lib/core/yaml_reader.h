@@ -16,8 +16,8 @@ YAML::Node LoadYamlFile(const std::string& path);
 
 class YamlReader {
  public:
-  YamlReader(std::string file, YAML::Node node, std::string path = "")
-      : file_(std::move(file)), node_(std::move(node)), path_(std::move(path)) {}
+  YamlReader(std::string file, const YAML::Node& node, std::string path = "")
+      : file_(std::move(file)), node_(node), path_(std::move(path)) {}
 
   const YAML::Node& node() const { return node_; }
   const std::string& file() const { return file_; }

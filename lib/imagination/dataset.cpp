@@ -99,6 +99,7 @@ std::vector<DatasetSample> GenerateDataset(const std::vector<const world::Map*>&
     }
   };
   std::vector<std::thread> threads;
+  threads.reserve(static_cast<size_t>(options.jobs));
   for (int j = 0; j < options.jobs; ++j) threads.emplace_back(worker);
   while (done < options.samples && next < options.samples) {
     if (progress) progress(done);

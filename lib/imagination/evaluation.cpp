@@ -140,7 +140,7 @@ Evaluation Evaluate(const std::vector<const world::Map*>& maps,
                                  c.size == 60 ? 3 : 2));
       }
     }
-    if (progress) progress->Update(static_cast<long long>(i + 1));
+    if (progress) progress->Update(static_cast<long long>(i) + 1);
   }
   if (progress) progress->Finish();
 

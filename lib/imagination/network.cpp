@@ -94,7 +94,7 @@ struct UNetImpl : nn::Module {
     if (dy || dx) up = torch::constant_pad_nd(up, {dx / 2, dx - dx / 2, dy / 2, dy - dy / 2});
     return torch::cat({skip, up}, 1);
   }
-  torch::Tensor forward(torch::Tensor x) {  // logits
+  torch::Tensor forward(const torch::Tensor& x) {  // logits
     auto x1 = inc(x);
     auto x2 = d1(torch::max_pool2d(x1, 2));
     auto x3 = d2(torch::max_pool2d(x2, 2));

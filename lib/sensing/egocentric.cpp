@@ -11,7 +11,8 @@ namespace imaginav::sensing {
 Point2 WindowOrigin(const Point2& robot, int size, double res) {
   const double kx = std::floor(robot.x() / res + kCellSnap);
   const double ky = std::floor(robot.y() / res + kCellSnap);
-  return {(kx - size / 2) * res, (ky - size / 2) * res};
+  const int half = size / 2;  // the robot is in cell n/2: the upper middle one when n is even
+  return {(kx - half) * res, (ky - half) * res};
 }
 
 Grid8 MakeWindow(const Point2& robot, int size, unsigned char fill) {

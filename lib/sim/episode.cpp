@@ -126,7 +126,8 @@ Pose2 LookAhead(const std::vector<Point2>& path, const Point2& p, double ahead) 
     run += (path[j + 1] - path[j]).norm();
     ++j;
   }
-  const Point2 a = path[j > 0 ? j - 1 : 0], b = path[j];
+  const Point2& a = path[j > 0 ? j - 1 : 0];
+  const Point2& b = path[j];
   const double th = (b - a).norm() > 1e-9 ? std::atan2(b.y() - a.y(), b.x() - a.x()) : 0.0;
   return {b.x(), b.y(), th};
 }
@@ -251,7 +252,7 @@ EpisodeResult RunEpisode(const world::Map& map, const world::MapPath& mpath, con
       fused.InsertScan(pose.position(), hits, clear);
       // Returns of the last scans near the robot: the laser cannot see closer than range_min,
       // so an obstacle the robot is about to touch was seen by an earlier scan.
-      recent_hits.push_back({});
+      recent_hits.emplace_back();
       for (const Point2& h : hits)
         if ((h - pose.position()).norm() < 1.0) recent_hits.back().push_back(h);
       if (recent_hits.size() > 10) recent_hits.pop_front();

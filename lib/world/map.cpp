@@ -276,7 +276,8 @@ Map Map::Load(const std::string& path) {
   return m;
 }
 
-Map Map::FromParts(std::string name, Box2 bounds, std::vector<Shape> walls, const Catalog& catalog,
+Map Map::FromParts(std::string name, const Box2& bounds, std::vector<Shape> walls,
+                   const Catalog& catalog,
                    const std::vector<std::pair<std::string, Pose2>>& objects,
                    std::vector<MapPath> paths) {
   Map m;

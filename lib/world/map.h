@@ -90,7 +90,7 @@ class Map {
   void CheckRobotPose(const Pose2& pose, double radius, const std::string& field) const;
 
   // Builds a map programmatically (tests, generated maps); validates like Load.
-  static Map FromParts(std::string name, Box2 bounds, std::vector<Shape> walls,
+  static Map FromParts(std::string name, const Box2& bounds, std::vector<Shape> walls,
                        const Catalog& catalog,
                        const std::vector<std::pair<std::string, Pose2>>& objects,
                        std::vector<MapPath> paths = {});
