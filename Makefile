@@ -107,7 +107,8 @@ TIDY_FILES = $(shell git ls-files 'lib/*.cpp' 'bin/*.cpp')
 tidy: configure
 	@run-clang-tidy -quiet -p $(BUILD) -j $(JOBS) $(addprefix $(CURDIR)/,$(TIDY_FILES)) \
 	  > $(BUILD)/tidy.log 2>&1; status=$$?; \
-	  grep -E -A3 '(warning|error): ' $(BUILD)/tidy.log | grep -v 'warnings generated'; \
+	  sed 's/\x1b\[[0-9;]*m//g' $(BUILD)/tidy.log | grep -E -A3 '(warning|error): ' \
+	    | grep -v 'warnings generated'; \
 	  if [ $$status -ne 0 ]; then echo "tidy: findings, see $(BUILD)/tidy.log"; exit 1; fi; \
 	  echo "tidy: $(words $(TIDY_FILES)) files clean"
 

@@ -187,9 +187,10 @@ RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_d
       failed = true;
     }
   };
-  std::vector<std::thread> threads;
   const int n_threads =
       std::max(1, std::min<int>(jobs, static_cast<int>(to_run) + (evaluate ? 1 : 0)));
+  std::vector<std::thread> threads;
+  threads.reserve(static_cast<size_t>(n_threads));
   for (int t = 0; t < n_threads; ++t) threads.emplace_back(worker, t);
   for (auto& t : threads) t.join();
   if (error) std::rethrow_exception(error);
