@@ -102,13 +102,15 @@ reference: experiment quick
 
 # clang-tidy (.clang-tidy: bugprone, performance, a few modernize checks) over the project's
 # library and tool sources, from build/compile_commands.json; any finding fails. The headers the
-# sources include are checked through them. Only the findings are printed.
+# sources include are checked through them. Compiler warnings are errors here whatever the build's
+# flags, so a local run finds what CI's -Werror build finds. Only the findings are printed.
 TIDY_FILES = $(shell git ls-files 'lib/*.cpp' 'bin/*.cpp')
 tidy: configure
-	@run-clang-tidy -quiet -p $(BUILD) -j $(JOBS) $(addprefix $(CURDIR)/,$(TIDY_FILES)) \
+	@run-clang-tidy -quiet -p $(BUILD) -j $(JOBS) -extra-arg=-Werror \
+	  $(addprefix $(CURDIR)/,$(TIDY_FILES)) \
 	  > $(BUILD)/tidy.log 2>&1; status=$$?; \
 	  sed 's/\x1b\[[0-9;]*m//g' $(BUILD)/tidy.log | grep -E -A3 '(warning|error): ' \
-	    | grep -v 'warnings generated'; \
+	    | grep -v -E 'warnings( and [0-9]+ errors?)? generated'; \
 	  if [ $$status -ne 0 ]; then echo "tidy: findings, see $(BUILD)/tidy.log"; exit 1; fi; \
 	  echo "tidy: $(words $(TIDY_FILES)) files clean"
 

@@ -31,8 +31,6 @@ std::vector<std::uint8_t> Unpack(const char* p, size_t n) {
   return out;
 }
 
-constexpr size_t kFixedHeader = 8 + 4 * 5 + 8 * 3;
-
 }  // namespace
 
 size_t DatasetRecordBytes() {
