@@ -45,7 +45,8 @@ find_package(octomap REQUIRED)
 find_package(Ceres REQUIRED)
 # Torch resolves sgemm_ (its transposed convolutions) from the first BLAS in load order. Ceres
 # brings in ATLAS' libf77blas; linking the system libblas.so.3 first (OpenBLAS, which
-# `make deps` installs, through Debian's alternatives) makes inference about 1.5x faster.
+# `make deps` installs, through Debian's alternatives) makes inference about 1.5x faster. Its
+# threaded build is the safe one when several threads infer at once (see network.cpp).
 find_library(IMAGINAV_BLAS NAMES blas REQUIRED)
 set(IMAGINAV_BLAS_FIRST -Wl,--push-state,--no-as-needed ${IMAGINAV_BLAS} -Wl,--pop-state)
 

@@ -4,7 +4,7 @@
 set -euo pipefail
 PACKAGES=(build-essential cmake pkg-config ccache
   libeigen3-dev libcgal-dev liboctomap-dev libdynamicedt3d-dev libceres-dev libopencv-dev
-  libtorch-dev libopenblas0-serial libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
+  libtorch-dev libopenblas0-pthread libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
   clang clang-format clang-tidy)
 missing=()
 for p in "${PACKAGES[@]}"; do

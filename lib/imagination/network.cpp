@@ -2,6 +2,7 @@
 // fp16 weight files, the W_alpha loss and the training loop.
 #include "imagination/network.h"
 
+#include <dlfcn.h>
 #include <torch/torch.h>
 #include <unistd.h>
 
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
 #include <numeric>
 #include <random>
 
@@ -114,10 +116,42 @@ struct UNetImpl : nn::Module {
 };
 TORCH_MODULE(UNet);
 
+// The BLAS behind torch's convolutions is whichever libblas.so.3 the system provides. Torch
+// runs its own intra-op threads, and an experiment infers in several threads at once, so the
+// BLAS must compute each call on the calling thread and be safe to call concurrently.
+// OpenBLAS' threaded builds are, once their own thread count is 1. Its serial build shares
+// unlocked buffers between callers: two concurrent inferences then corrupt each other's
+// products (seen as whole patches of wrong probabilities), so with it inference is serialised.
+// Reference BLAS and ATLAS need nothing.
+struct BlasPolicy {
+  bool serialise = false;
+};
+
+const BlasPolicy& Blas() {
+  static const BlasPolicy policy = [] {
+    BlasPolicy p;
+    using SetThreads = void (*)(int);
+    using GetParallel = int (*)();
+    if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+      set(1);
+    if (auto get = reinterpret_cast<GetParallel>(dlsym(RTLD_DEFAULT, "openblas_get_parallel")))
+      p.serialise = get() == 0;  // 0: the serial build
+    return p;
+  }();
+  return policy;
+}
+
+std::mutex serial_blas_mutex;
+
+std::unique_lock<std::mutex> BlasLock() {
+  return Blas().serialise ? std::unique_lock<std::mutex>(serial_blas_mutex)
+                          : std::unique_lock<std::mutex>();
+}
+
 }  // namespace
 
 struct Network::Impl {
-  Impl(int in, int base) : in_channels(in), base(base), net(in, base) {}
+  Impl(int in, int base) : in_channels(in), base(base), net(in, base) { Blas(); }
   int in_channels, base;
   UNet net;
   bool inference = false;
@@ -248,6 +282,7 @@ void Network::PrepareInference(int threads, bool fold) {
 
 std::vector<float> Network::Predict(const float* input, int n, int size) const {
   c10::InferenceMode guard;
+  const auto blas = BlasLock();
   auto x = torch::from_blob(const_cast<float*>(input), {n, impl_->in_channels, size, size});
   if (impl_->channels_last) x = x.contiguous(torch::MemoryFormat::ChannelsLast);
   auto y = torch::sigmoid(impl_->net->forward(x)).contiguous();
@@ -255,6 +290,7 @@ std::vector<float> Network::Predict(const float* input, int n, int size) const {
 }
 
 std::vector<float> Network::PredictEager(const float* input, int n, int size) const {
+  const auto blas = BlasLock();
   auto x = torch::from_blob(const_cast<float*>(input), {n, impl_->in_channels, size, size}).clone();
   auto y = torch::sigmoid(impl_->net->forward(x)).contiguous();
   return std::vector<float>(y.data_ptr<float>(), y.data_ptr<float>() + y.numel());

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <fstream>
 #include <random>
+#include <thread>
+#include <vector>
 
 #include "core/error.h"
 #include "core/io.h"
@@ -61,6 +63,30 @@ TEST(Network, SaveLoadRerunGivesIdenticalOutput) {
   Network half = Network::Load(tmp.File("half.pt"));
   half.PrepareInference(1, false);
   EXPECT_LT(MaxDiff(half.Predict(x.data(), 1, 60), y), 1e-3);
+}
+
+// Experiments infer in several threads at once, each with its own network. A BLAS that shares
+// buffers between callers (OpenBLAS' serial build) corrupted about 1 in 500 such inferences;
+// every concurrent result must equal the serial one bit for bit.
+TEST(Network, ConcurrentInferenceEqualsSerialInference) {
+  std::vector<Network> nets;
+  std::vector<std::vector<float>> inputs, expected;
+  for (int k = 0; k < 2; ++k) {
+    nets.emplace_back(5, 32, 10 + k);
+    nets.back().PrepareInference(1, k == 1);  // one eager, one folded channels-last network
+    inputs.push_back(RandomOneHot(1, 60, 20 + k));
+    expected.push_back(nets.back().Predict(inputs.back().data(), 1, 60));
+  }
+  int wrong[2] = {0, 0};
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 2; ++k)
+    threads.emplace_back([&, k] {
+      for (int i = 0; i < 400; ++i)
+        if (nets[k].Predict(inputs[k].data(), 1, 60) != expected[k]) ++wrong[k];
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(wrong[0], 0);
+  EXPECT_EQ(wrong[1], 0);
 }
 
 TEST(Network, BadModelFiles) {
