@@ -66,7 +66,7 @@ TEST(Network, SaveLoadRerunGivesIdenticalOutput) {
 }
 
 // Experiments infer in several threads at once, each with its own network. A BLAS that shares
-// buffers between callers (OpenBLAS' serial build) corrupted about 1 in 500 such inferences;
+// buffers between callers (OpenBLAS' serial build) corrupted about 1 in 600 such inferences;
 // every concurrent result must equal the serial one bit for bit.
 TEST(Network, ConcurrentInferenceEqualsSerialInference) {
   std::vector<Network> nets;
