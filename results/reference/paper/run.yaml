@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: 7bde25f30829
+revision: 5724e91d9a5f
 options:
   experiment: experiments/paper.yaml
   out: results/paper
