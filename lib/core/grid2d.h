@@ -17,6 +17,15 @@ namespace imaginav {
 // cell it names, the same way in every grid and window.
 constexpr double kCellSnap = 1e-9;
 
+// The origin of a cells x cells window on the world's cell lattice whose cell cells/2 (the upper
+// middle one when cells is even) holds `center`: robot-centred windows of every module.
+inline Point2 CenteredWindowOrigin(const Point2& center, int cells, double resolution) {
+  const double kx = std::floor(center.x() / resolution + kCellSnap);
+  const double ky = std::floor(center.y() / resolution + kCellSnap);
+  const int half = cells / 2;
+  return {(kx - half) * resolution, (ky - half) * resolution};
+}
+
 template <typename T>
 class Grid2D {
  public:

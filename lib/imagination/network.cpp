@@ -123,35 +123,30 @@ TORCH_MODULE(UNet);
 // unlocked buffers between callers: two concurrent inferences then corrupt each other's
 // products (seen as whole patches of wrong probabilities), so with it inference is serialised.
 // Reference BLAS and ATLAS need nothing.
-struct BlasPolicy {
-  bool serialise = false;
-};
-
-const BlasPolicy& Blas() {
-  static const BlasPolicy policy = [] {
-    BlasPolicy p;
+// Sets OpenBLAS to one thread once; true when the BLAS must be serialised (the serial build).
+bool SetUpBlas() {
+  static const bool serialise = [] {
     using SetThreads = void (*)(int);
     using GetParallel = int (*)();
     if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
       set(1);
-    if (auto get = reinterpret_cast<GetParallel>(dlsym(RTLD_DEFAULT, "openblas_get_parallel")))
-      p.serialise = get() == 0;  // 0: the serial build
-    return p;
+    auto get = reinterpret_cast<GetParallel>(dlsym(RTLD_DEFAULT, "openblas_get_parallel"));
+    return get != nullptr && get() == 0;  // 0: the serial build
   }();
-  return policy;
+  return serialise;
 }
 
 std::mutex serial_blas_mutex;
 
 std::unique_lock<std::mutex> BlasLock() {
-  return Blas().serialise ? std::unique_lock<std::mutex>(serial_blas_mutex)
-                          : std::unique_lock<std::mutex>();
+  return SetUpBlas() ? std::unique_lock<std::mutex>(serial_blas_mutex)
+                     : std::unique_lock<std::mutex>();
 }
 
 }  // namespace
 
 struct Network::Impl {
-  Impl(int in, int base) : in_channels(in), base(base), net(in, base) { Blas(); }
+  Impl(int in, int base) : in_channels(in), base(base), net(in, base) { SetUpBlas(); }
   int in_channels, base;
   UNet net;
   bool inference = false;

@@ -42,10 +42,7 @@ Grid8 Inflate(const Grid8& lethal, const CostmapOptions& o) {
 
 Grid8 WindowAround(const Point2& center, double size_m, double resolution) {
   const int n = static_cast<int>(std::lround(size_m / resolution));
-  const double kx = std::floor(center.x() / resolution + kCellSnap);
-  const double ky = std::floor(center.y() / resolution + kCellSnap);
-  const int half = n / 2;  // the robot is in cell n/2: the upper middle one when n is even
-  return Grid8(n, n, resolution, Point2((kx - half) * resolution, (ky - half) * resolution), 0);
+  return Grid8(n, n, resolution, CenteredWindowOrigin(center, n, resolution), 0);
 }
 
 }  // namespace imaginav::mapping

@@ -9,10 +9,7 @@
 namespace imaginav::sensing {
 
 Point2 WindowOrigin(const Point2& robot, int size, double res) {
-  const double kx = std::floor(robot.x() / res + kCellSnap);
-  const double ky = std::floor(robot.y() / res + kCellSnap);
-  const int half = size / 2;  // the robot is in cell n/2: the upper middle one when n is even
-  return {(kx - half) * res, (ky - half) * res};
+  return CenteredWindowOrigin(robot, size, res);
 }
 
 Grid8 MakeWindow(const Point2& robot, int size, unsigned char fill) {
