@@ -62,11 +62,10 @@ add_custom_target(imaginav_version_file
 # One target per lib/ module; dependencies follow DESIGN.md (no cycles).
 add_library(imaginav_core
   lib/core/error.cpp lib/core/io.cpp lib/core/options.cpp lib/core/yaml_reader.cpp
-  lib/core/cli.cpp lib/core/distance.cpp ${VERSION_CPP})
+  lib/core/progress.cpp lib/core/paper.cpp lib/core/distance.cpp ${VERSION_CPP})
 add_dependencies(imaginav_core imaginav_version_file)
 target_include_directories(imaginav_core PUBLIC ${CMAKE_SOURCE_DIR}/lib)
-target_link_libraries(imaginav_core PUBLIC Eigen3::Eigen yaml-cpp opencv_core opencv_imgcodecs opencv_imgproc
-                      CLI11::CLI11)
+target_link_libraries(imaginav_core PUBLIC Eigen3::Eigen yaml-cpp opencv_core opencv_imgcodecs opencv_imgproc)
 
 add_library(imaginav_world lib/world/shape.cpp lib/world/map.cpp lib/world/raster.cpp
                            lib/world/render.cpp)
@@ -80,28 +79,34 @@ target_link_libraries(imaginav_sensing PUBLIC imaginav_world opencv_imgproc)
 add_library(imaginav_imagination lib/imagination/dataset_format.cpp lib/imagination/evaluation.cpp lib/imagination/dataset.cpp
                                  lib/imagination/model_info.cpp lib/imagination/imaginer.cpp
                                  lib/imagination/metrics.cpp lib/imagination/figure.cpp
-                                 lib/imagination/network.cpp)
+                                 lib/imagination/network.cpp lib/imagination/agent.cpp)
 target_link_libraries(imaginav_imagination PUBLIC imaginav_sensing PRIVATE ${TORCH_LIBRARIES})
 
-add_library(imaginav_mapping lib/mapping/fused_map.cpp lib/mapping/costmap.cpp)
+add_library(imaginav_mapping lib/mapping/fused_map.cpp lib/mapping/costmap.cpp
+                             lib/mapping/layered_costmap.cpp)
 target_link_libraries(imaginav_mapping PUBLIC imaginav_core opencv_imgproc PRIVATE ${OCTOMAP_LIBRARIES})
 target_include_directories(imaginav_mapping PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 
 add_library(imaginav_planning lib/planning/astar.cpp lib/planning/elastic_band.cpp)
 target_link_libraries(imaginav_planning PUBLIC imaginav_mapping PRIVATE Ceres::ceres)
 
-add_library(imaginav_sim lib/sim/robot.cpp lib/sim/episode.cpp lib/sim/episode_config.cpp
+add_library(imaginav_sim lib/sim/robot.cpp lib/sim/supervisor.cpp lib/sim/metrics.cpp
+            lib/sim/episode_options.cpp lib/sim/episode.cpp lib/sim/episode_config.cpp
             lib/sim/figure.cpp)
 target_link_libraries(imaginav_sim PUBLIC imaginav_imagination imaginav_planning)
 
-add_library(imaginav_experiment lib/experiment/config.cpp lib/experiment/runner.cpp
+add_library(imaginav_experiment lib/experiment/config.cpp lib/experiment/schedule.cpp
+            lib/experiment/report.cpp lib/experiment/runner.cpp
             lib/experiment/compare.cpp)
 target_link_libraries(imaginav_experiment PUBLIC imaginav_sim)
 
-# Tools: build/bin/imaginav-<stage>.
+# Tools: build/bin/imaginav-<stage>. Only the tools' shared frame (bin/tool.cpp) sees CLI11.
+add_library(imaginav_tool STATIC bin/tool.cpp)
+target_link_libraries(imaginav_tool PUBLIC imaginav_core CLI11::CLI11)
+target_include_directories(imaginav_tool PUBLIC ${CMAKE_SOURCE_DIR})
 function(imaginav_tool stage)
   add_executable(imaginav-${stage} bin/${stage}.cpp)
-  target_link_libraries(imaginav-${stage} PRIVATE ${IMAGINAV_BLAS_FIRST} ${ARGN})
+  target_link_libraries(imaginav-${stage} PRIVATE ${IMAGINAV_BLAS_FIRST} ${ARGN} imaginav_tool)
   target_include_directories(imaginav-${stage} PRIVATE ${CMAKE_SOURCE_DIR})
 endfunction()
 imaginav_tool(scan imaginav_sensing)

@@ -3,8 +3,9 @@
 
 #include <cstdio>
 
-#include "core/cli.h"
+#include "bin/tool.h"
 #include "core/options.h"
+#include "core/robot.h"
 #include "sensing/semantic_laser.h"
 #include "world/map.h"
 

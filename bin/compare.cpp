@@ -5,7 +5,7 @@
 
 #include <cstdio>
 
-#include "core/cli.h"
+#include "bin/tool.h"
 
 using namespace imaginav;
 

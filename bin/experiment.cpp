@@ -2,7 +2,7 @@
 // seed) episode, J at a time, resumable; then the tables, figures and summary.md.
 #include <thread>
 
-#include "core/cli.h"
+#include "bin/tool.h"
 #include "core/io.h"
 #include "core/options.h"
 #include "experiment/runner.h"

@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
     const Pose2 pose = ParsePose(pose_text, "--pose");
     CheckOutputDir(out_dir);
     const world::Map map = tools::LoadMap(map_path);
-    map.CheckRobotPose(pose, 0.105, "--pose");
+    map.CheckRobotPose(pose, RobotDescription{}.radius, "--pose");
     const Imaginer imaginer(model, io);
     const sensing::SemanticLaser sensor(map, laser);
     std::mt19937_64 rng(seed);

@@ -1,9 +1,9 @@
 // imaginav-navigate: one navigation episode of a map path with one agent. Writes episode.csv
 // (one row), trajectory.csv, trajectory.png and the final global costmap (map_server PGM + YAML).
 #include "bin/common.h"
+#include "bin/episode_flags.h"
 #include "core/io.h"
 #include "sim/episode.h"
-#include "sim/episode_config.h"
 #include "sim/figure.h"
 
 using namespace imaginav;
@@ -13,18 +13,18 @@ int main(int argc, char** argv) {
       "Runs one navigation episode (scan, imagination, OctoMap fusion, A*, Ceres elastic\n"
       "band, diff-drive robot) and writes episode.csv, trajectory.csv, trajectory.png and\n"
       "costmap.pgm/.yaml (the final global costmap). An episode that fails is a row with its\n"
-      "reason (collision, timeout, no_path), not an error.",
+      "reason (collision, timeout, no_path, stuck), not an error.",
       "imaginav-navigate");
   std::string map_path, path_name, agent_name = "none", models = "models", out_dir;
   sim::EpisodeOptions o;
   app.add_option("--map", map_path, "map file (YAML)")->required();
   app.add_option("--path", path_name, "path name in the map (p1, ...)")->required();
   app.add_option("--agent", agent_name,
-                 "none, dilate, oracle, unet60, unet60ext, unet100, unet100ext");
+                 "none, dilate, oracle, or the name of any model NAME.pt in --models");
   app.add_option("--models", models, "folder of NAME.pt / NAME.yaml for model agents");
   app.add_option("--out", out_dir, "output folder")->required();
   app.add_option("--seed", o.seed, "laser noise seed");
-  sim::AddEpisodeFlags(app, o);
+  tools::AddEpisodeFlags(app, o);
 
   return RunTool(app, argc, argv, [&] {
     o.Validate();
@@ -37,11 +37,13 @@ int main(int argc, char** argv) {
       throw ValidationError(map_path, "--path", path_name,
                             "no such path in the map (it has: " + names + ")");
     }
-    const sim::LoadedAgent agent = sim::LoadAgent(agent_name, models, "command line", "--agent");
-    const sim::EpisodeResult r = sim::RunEpisode(map, *path, agent.agent, o);
+    const auto agent =
+        imagination::MakeAgent(agent_name, o.agent, models, "command line", "--agent");
+    const sim::EpisodeResult r = sim::RunEpisode(map, *path, *agent, o);
     std::fprintf(stderr, "%s %s %s: %s after %.1f s, %.2f m, under objects %.1f%%\n",
-                 map.name().c_str(), path->name.c_str(), agent_name.c_str(), r.reason.c_str(),
-                 r.duration, r.path_length, 100.0 * r.share_under_objects);
+                 map.name().c_str(), path->name.c_str(), agent_name.c_str(),
+                 sim::EndReasonName(r.reason), r.duration, r.path_length,
+                 100.0 * r.share_under_objects);
 
     CsvWriter episode(sim::EpisodeColumns());
     sim::AddEpisodeCells(episode, map.name(), path->name, agent_name, o.seed, r);
@@ -49,7 +51,7 @@ int main(int argc, char** argv) {
 
     OutputSet out(out_dir);
     out.Add("episode.csv", episode.str());
-    out.Add("trajectory.csv", sim::TrajectoryCsv(r));
+    out.Add("trajectory.csv", sim::TrajectoryCsv(r.trajectory));
     out.Add("trajectory.png", EncodePng(sim::EpisodeFigure(map, *path, r)));
     AddMapServerRaw(out, "costmap", r.global_costmap);
     out.Add("run.yaml", RunMetadataYaml(app));

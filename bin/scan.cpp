@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
       "imaginav-scan");
   std::string map_path, pose_text, out_dir;
   unsigned long long seed = 1;
-  double robot_radius = 0.105;
+  double robot_radius = RobotDescription{}.radius;
   sensing::LaserOptions laser;
   app.add_option("--map", map_path, "map file (YAML)")->required();
   app.add_option("--pose", pose_text, "robot pose x,y,theta [m, m, rad]")->required();

@@ -22,7 +22,8 @@ InputError::InputError(std::string file, std::string field, std::string value,
     : std::runtime_error(Compose(file, field, value, reason)),
       file_(std::move(file)),
       field_(std::move(field)),
-      value_(std::move(value)) {}
+      value_(std::move(value)),
+      reason_(reason) {}
 
 std::string FormatValue(double v) {
   if (std::isnan(v)) return "nan";

@@ -18,9 +18,10 @@ class InputError : public std::runtime_error {
   const std::string& file() const { return file_; }
   const std::string& field() const { return field_; }
   const std::string& value() const { return value_; }
+  const std::string& reason() const { return reason_; }
 
  private:
-  std::string file_, field_, value_;
+  std::string file_, field_, value_, reason_;
 };
 
 // A file that cannot be read, written or created.

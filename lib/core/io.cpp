@@ -1,9 +1,11 @@
 #include "core/io.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -53,6 +55,23 @@ std::string TempName(const std::string& path) {
   std::snprintf(buf, sizeof buf, ".tmp%d.%08llx", static_cast<int>(getpid()),
                 static_cast<unsigned long long>(rng() & 0xffffffffULL));
   return (p.parent_path() / ("." + p.filename().string() + buf)).string();
+}
+
+// The writer's pid of a temporary's file name, or -1 when the name is not a temporary's.
+long TemporaryPid(const std::string& n) {
+  if (n.size() < 16 || n[0] != '.') return -1;
+  const size_t dot = n.rfind('.');
+  if (dot == std::string::npos || n.size() - dot != 9) return -1;
+  for (size_t i = dot + 1; i < n.size(); ++i)
+    if (!std::isxdigit(static_cast<unsigned char>(n[i]))) return -1;
+  const size_t tmp = n.rfind(".tmp", dot);
+  if (tmp == std::string::npos || tmp == 0 || tmp + 4 >= dot) return -1;
+  long pid = 0;
+  for (size_t i = tmp + 4; i < dot; ++i) {
+    if (!std::isdigit(static_cast<unsigned char>(n[i])) || pid > 100000000L) return -1;
+    pid = pid * 10 + (n[i] - '0');
+  }
+  return pid;
 }
 
 void WriteRaw(const std::string& path, const std::string& data) {
@@ -347,6 +366,21 @@ CsvTable ParseCsv(const std::string& text, const std::string& source) {
   if (!cell.empty() || !row.empty()) end_row();
   if (t.header.empty()) throw ParseError(source, "", "", "empty CSV file (no header)");
   return t;
+}
+
+bool IsStaleTemporary(const std::string& filename) {
+  const long pid = TemporaryPid(filename);
+  if (pid <= 0) return false;
+  if (pid == static_cast<long>(getpid())) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
+
+void RemoveStaleTemporaries(const std::string& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (!e.is_regular_file(ec)) continue;
+    if (IsStaleTemporary(e.path().filename().string())) fs::remove(e.path(), ec);
+  }
 }
 
 }  // namespace imaginav

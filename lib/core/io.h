@@ -24,6 +24,12 @@ std::string ReadFile(const std::string& path);
 // never sees a partial file. Throws IoError.
 void WriteFileAtomic(const std::string& path, const std::string& data);
 
+// Temporaries are hidden siblings named ".<name>.tmp<pid>.<8 hex digits>". A stale one is a
+// temporary whose writing process (on this host) is gone; RemoveStaleTemporaries deletes exactly
+// those in `dir` (not recursive) and leaves every other file, a live process's included.
+bool IsStaleTemporary(const std::string& filename);
+void RemoveStaleTemporaries(const std::string& dir);
+
 // A set of files for one output folder, built in memory and committed together: every file is
 // first written under a temporary name, then all are renamed. If anything fails, the temporaries
 // are removed and no file of the set is left behind.

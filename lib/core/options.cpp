@@ -1,6 +1,10 @@
 #include "core/options.h"
 
 #include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "core/robot.h"
 
 namespace imaginav {
 
@@ -31,6 +35,51 @@ void RequireIntRange(const std::string& owner, const std::string& field, long lo
   if (v < lo || v > hi)
     throw ValidationError(owner, field, std::to_string(v),
                           "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
+namespace {
+
+// "a,b,..." -> exactly n finite numbers; throws ValidationError naming `field` and `form`.
+std::vector<double> ParseNumbers(const std::string& text, const std::string& field, size_t n,
+                                 const std::string& form) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string part;
+  while (std::getline(ss, part, ',')) {
+    char* end = nullptr;
+    const double d = std::strtod(part.c_str(), &end);
+    if (part.empty() || end == part.c_str() || *end != '\0')
+      throw ValidationError("command line", field, text, "expected " + form + " (numbers)");
+    if (!std::isfinite(d)) throw ValidationError("command line", field, text, "must be finite");
+    v.push_back(d);
+  }
+  if (v.size() != n) throw ValidationError("command line", field, text, "expected " + form);
+  return v;
+}
+
+}  // namespace
+
+Pose2 ParsePose(const std::string& text, const std::string& field) {
+  const std::vector<double> v = ParseNumbers(text, field, 3, "x,y,theta");
+  return {v[0], v[1], v[2]};
+}
+
+Point2 ParsePoint(const std::string& text, const std::string& field) {
+  const std::vector<double> v = ParseNumbers(text, field, 2, "x,y");
+  return {v[0], v[1]};
+}
+
+}  // namespace imaginav
+
+namespace imaginav {
+
+void RobotDescription::Validate() const {
+  const std::string o = "robot";
+  RequirePositive(o, "v_max", v_max);
+  RequirePositive(o, "w_max", w_max);
+  RequirePositive(o, "a_max", a_max);
+  RequirePositive(o, "alpha_max", alpha_max);
+  RequirePositive(o, "radius", radius);
 }
 
 }  // namespace imaginav

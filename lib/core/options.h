@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/geometry.h"
 
 namespace imaginav {
 
@@ -15,5 +16,10 @@ void RequireRange(const std::string& owner, const std::string& field, double v, 
                   double hi);
 void RequireIntRange(const std::string& owner, const std::string& field, long long v, long long lo,
                      long long hi);
+
+// "x,y,theta" -> Pose2; throws ValidationError naming `field`.
+Pose2 ParsePose(const std::string& text, const std::string& field);
+// "x,y" -> Point2; throws ValidationError naming `field`.
+Point2 ParsePoint(const std::string& text, const std::string& field);
 
 }  // namespace imaginav

@@ -2,9 +2,10 @@
 
 #include <filesystem>
 
-#include "core/cli.h"
 #include "core/io.h"
+#include "core/version.h"
 #include "core/yaml_reader.h"
+#include "imagination/agent.h"
 #include "sim/episode_config.h"
 
 namespace imaginav::experiment {
@@ -69,21 +70,20 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
   c.models = root.Has("models") ? resolve(root["models"].AsString()) : resolve("../models");
   for (size_t i = 0; i < agents.size(); ++i) {
     const std::string a = agents[i].AsString();
-    if (!sim::IsBuiltinAgent(a) && !sim::IsModelAgent(a))
-      agents[i].Fail(
-          "unknown agent (none, dilate, oracle, unet60, unet60ext, unet100, unet100ext)");
-    if (sim::IsModelAgent(a)) {
-      for (const char* ext : {".pt", ".yaml"}) {
-        const std::string f = (fs::path(c.models) / (a + ext)).string();
-        if (!fs::exists(f)) agents[i].Fail("model file " + f + " not found (see 'models')");
+    std::string model;
+    if (!imagination::IsBuiltinAgent(a)) {
+      try {
+        model = imagination::ModelAgentFile(a, c.models, file, "agents");
+      } catch (const InputError& e) {
+        agents[i].Fail(e.reason() + " (see 'models')");
       }
     }
     for (const auto& prev : c.agents)
       if (prev == a) agents[i].Fail("agent listed twice");
     c.agents.push_back(a);
-    if (sim::IsModelAgent(a))
-      c.model_hashes[a] = HashHex(ReadFile((fs::path(c.models) / (a + ".pt")).string()) +
-                                  ReadFile((fs::path(c.models) / (a + ".yaml")).string()));
+    if (!model.empty())
+      c.model_hashes[a] =
+          HashHex(ReadFile(model) + ReadFile(fs::path(model).replace_extension(".yaml").string()));
   }
 
   if (root.Has("seeds")) {

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "imagination/evaluation.h"
-#include "sim/episode.h"
+#include "sim/episode_options.h"
 #include "world/map.h"
 
 namespace imaginav::experiment {

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/robot.h"
 #include "imagination/dataset_format.h"
 #include "sensing/semantic_laser.h"
 #include "world/map.h"
@@ -22,8 +23,8 @@ struct DatasetOptions {
   unsigned long long seed = 1;       // master seed
   int jobs = 1;                      // worker threads [1, 256]
   double max_object_distance = 2.0;  // pose distance to the chosen object's footprint [m], > 0
-  double robot_radius = 0.105;       // clearance to legs, walls and tops [m], >= 0
-  sensing::LaserOptions laser;       // the sensor (noise included)
+  double robot_radius = RobotDescription{}.radius;  // clearance to legs, walls and tops [m], >= 0
+  sensing::LaserOptions laser;                      // the sensor (noise included)
 
   void Validate() const;
 };

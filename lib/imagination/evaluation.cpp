@@ -7,6 +7,7 @@
 
 #include "core/io.h"
 #include "core/options.h"
+#include "core/paper.h"
 #include "imagination/dataset.h"
 #include "imagination/figure.h"
 #include "imagination/metrics.h"
@@ -32,15 +33,6 @@ struct Column {
   Confusion own, normal;
   Confusion raw_own;  // models only: raw probability > 0.5, without the mask
 };
-
-// The paper's Table II (pixels over its three evaluation scenarios).
-struct PaperRow {
-  double pixels, in_object, out_object;
-};
-const std::map<std::string, PaperRow> kPaper = {{"unet60", {32570, 23616, 8954}},
-                                                {"unet60ext", {36529, 24322, 12207}},
-                                                {"unet100", {32391, 21737, 10654}},
-                                                {"unet100ext", {37754, 26110, 11644}}};
 
 std::vector<std::uint8_t> Input(const DatasetSample& s, int size) {
   return size == kIn ? s.labels : s.Input100();
@@ -173,10 +165,10 @@ Evaluation Evaluate(const std::vector<const world::Map*>& maps,
   std::vector<std::string> header = {"metric"};
   for (const auto& c : cols) {
     header.push_back(c.name);
-    if (kPaper.count(c.name)) header.push_back(c.name + "_paper");
+    if (paper::TableII(c.name)) header.push_back(c.name + "_paper");
   }
   CsvWriter csv(header);
-  auto row = [&](const std::string& metric, auto ours, auto paper) {
+  auto row = [&](const std::string& metric, auto ours, auto paper_value) {
     csv.Col(metric);
     for (const auto& c : cols) {
       const double v_ours = ours(c);
@@ -184,8 +176,8 @@ Evaluation Evaluate(const std::vector<const world::Map*>& maps,
         csv.Col("");
       else
         csv.Col(v_ours);
-      if (kPaper.count(c.name)) {
-        const double v = paper(kPaper.at(c.name));
+      if (const paper::Imagination* p = paper::TableII(c.name)) {
+        const double v = paper_value(*p);
         if (std::isnan(v))
           csv.Col("");
         else
@@ -194,19 +186,19 @@ Evaluation Evaluate(const std::vector<const world::Map*>& maps,
     }
     csv.EndRow();
   };
-  auto none = [](const PaperRow&) { return NAN; };
+  auto none = [](const paper::Imagination&) { return NAN; };
   row(
       "imagination_pixels", [](const Column& c) { return c.normal.Predicted(); },
-      [](const PaperRow& p) { return p.pixels; });
+      [](const paper::Imagination& p) { return p.pixels; });
   row(
       "in_object_pixels", [](const Column& c) { return c.normal.tp; },
-      [](const PaperRow& p) { return p.in_object; });
+      [](const paper::Imagination& p) { return p.in_object; });
   row(
       "out_of_object_pixels", [](const Column& c) { return c.normal.fp; },
-      [](const PaperRow& p) { return p.out_object; });
+      [](const paper::Imagination& p) { return p.out_object; });
   row(
       "in_object_share", [](const Column& c) { return c.normal.Precision(); },
-      [](const PaperRow& p) { return p.in_object / p.pixels; });
+      [](const paper::Imagination& p) { return p.in_object / p.pixels; });
   row(
       "iou_own", [](const Column& c) { return c.own.IoU(); }, none);
   row(

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/cli.h"
+#include "core/progress.h"
 #include "imagination/imaginer.h"
 #include "world/map.h"
 

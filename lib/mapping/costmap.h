@@ -6,18 +6,20 @@
 #pragma once
 
 #include "core/grid2d.h"
+#include "core/robot.h"
 
 namespace imaginav::mapping {
 
 constexpr unsigned char kFreeCost = 0;
+constexpr unsigned char kMaxNonLethalCost = 252;  // the highest cost A* still crosses
 constexpr unsigned char kInscribedCost = 253;
 constexpr unsigned char kLethalCost = 254;
 constexpr unsigned char kUnknownCost = 255;
 
 struct CostmapOptions {
-  double inscribed_radius = 0.105;  // robot radius [m], >= 0
-  double inflation_radius = 0.35;   // [m], >= inscribed_radius
-  double cost_scaling = 8.0;        // k [1/m], > 0
+  double inscribed_radius = RobotDescription{}.radius;  // the robot radius [m], >= 0
+  double inflation_radius = 0.35;                       // [m], >= inscribed_radius
+  double cost_scaling = 8.0;                            // k [1/m], > 0
   void Validate() const;
 };
 

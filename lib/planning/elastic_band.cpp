@@ -218,4 +218,10 @@ BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
   return result;
 }
 
+VelocityCommand ElasticBand::Compute(const Pose2& pose, const Pose2& target,
+                                     const std::vector<Point2>& path) {
+  const BandResult r = Optimize(pose, target, path);
+  return {r.v, r.w, r.feasible};
+}
+
 }  // namespace imaginav::planning

@@ -21,29 +21,32 @@
 #include <vector>
 
 #include "core/grid2d.h"
+#include "core/robot.h"
+#include "planning/local_planner.h"
 
 namespace imaginav::planning {
 
 struct ElasticBandOptions {
-  double dt_ref = 0.3;              // [s], > 0
-  double dt_hysteresis = 0.1;       // [s], [0, dt_ref)
-  int min_poses = 3;                // [3, 200]
-  int max_poses = 60;               // [min_poses, 500]
-  double v_max = 0.22;              // [m/s], > 0
-  double w_max = 2.84;              // [rad/s], > 0
-  double a_max = 2.5;               // [m/s^2], > 0
-  double alpha_max = 3.2;           // [rad/s^2], > 0
-  double min_obstacle_dist = 0.15;  // [m], >= 0
-  double inflation_dist = 0.35;     // [m], >= min_obstacle_dist
+  double dt_ref = 0.3;         // [s], > 0
+  double dt_hysteresis = 0.1;  // [s], [0, dt_ref)
+  int min_poses = 3;           // [3, 200]
+  int max_poses = 60;          // [min_poses, 500]
+  // The robot's limits (an episode sets them from its RobotDescription), > 0.
+  double v_max = RobotDescription{}.v_max;          // [m/s]
+  double w_max = RobotDescription{}.w_max;          // [rad/s]
+  double a_max = RobotDescription{}.a_max;          // [m/s^2]
+  double alpha_max = RobotDescription{}.alpha_max;  // [rad/s^2]
+  double min_obstacle_dist = 0.15;                  // [m], >= 0
+  double inflation_dist = 0.35;                     // [m], >= min_obstacle_dist
   double w_velocity = 50.0, w_angular_velocity = 10.0;
   double w_acceleration = 1.0, w_angular_acceleration = 1.0;
   double w_nonholonomic = 1000.0, w_forward = 100.0;  // forward: the robot cannot reverse
   double w_obstacle = 50.0, w_inflation = 0.1;
   double w_path = 1.0, w_time = 1.0;
-  int outer_iterations = 2;     // [1, 50]; warm-started, two suffice at 10 Hz
-  int inner_iterations = 5;     // [1, 100]
-  int feasibility_poses = 5;    // poses checked against the costmap, [1, 100]
-  double robot_radius = 0.105;  // for the feasibility check [m]
+  int outer_iterations = 2;                         // [1, 50]; warm-started, two suffice at 10 Hz
+  int inner_iterations = 5;                         // [1, 100]
+  int feasibility_poses = 5;                        // poses checked against the costmap, [1, 100]
+  double robot_radius = RobotDescription{}.radius;  // for the feasibility check [m]
   void Validate() const;
 };
 
@@ -59,10 +62,10 @@ struct BandResult {
   double final_cost = 0.0;
 };
 
-class ElasticBand {
+class ElasticBand : public LocalPlanner {
  public:
   explicit ElasticBand(ElasticBandOptions options = {});
-  ~ElasticBand();
+  ~ElasticBand() override;
   const ElasticBandOptions& options() const { return options_; }
 
   // Distance [m] from each cell to the nearest obstacle of the local costmap.
@@ -71,7 +74,12 @@ class ElasticBand {
   // previous call unless `reset` or the goal moved far.
   BandResult Optimize(const Pose2& start, const Pose2& goal, const std::vector<Point2>& path,
                       bool reset = false);
-  void Reset() { state_ = {}; }
+
+  // LocalPlanner: the distance field, Optimize's first segment as the command, and a reset.
+  void SetCostmap(const GridF& distance) override { SetDistanceField(distance); }
+  VelocityCommand Compute(const Pose2& pose, const Pose2& target,
+                          const std::vector<Point2>& path) override;
+  void Reset() override { state_ = {}; }
   // Distance field value at p (bicubic), for tests.
   double Distance(const Point2& p) const;
 

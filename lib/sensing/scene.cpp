@@ -3,6 +3,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "core/robot.h"
 #include "sensing/egocentric.h"
 #include "world/render.h"
 
@@ -39,7 +40,7 @@ cv::Mat RenderScene(const world::Map& map, const Scan& scan, double half_size,
   const double side = kObservedSize * kEgoResolution;
   cv::rectangle(img, view.ToPixel(o60), view.ToPixel(o60 + Point2(side, side)),
                 cv::Scalar(120, 120, 120), 1);
-  const int rr = static_cast<int>(0.105 * pixels_per_meter);
+  const int rr = static_cast<int>(RobotDescription{}.radius * pixels_per_meter);
   cv::circle(img, robot, rr, cv::Scalar(0, 140, 255), 2, cv::LINE_AA);
   const Point2 head = c + 0.2 * Point2(std::cos(scan.pose.theta), std::sin(scan.pose.theta));
   cv::line(img, robot, view.ToPixel(head), cv::Scalar(0, 140, 255), 2, cv::LINE_AA);

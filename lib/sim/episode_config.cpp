@@ -23,28 +23,33 @@ std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o) {
       r("goal_tolerance", o.goal_tolerance, "goal reached within [m]"),
       r("replan_period", o.replan_period, "global replanning period [s]"),
       r("no_path_timeout", o.no_path_timeout, "give up after this long without a path [s]"),
-      r("progress_timeout", o.progress_timeout, "give up without progress for this long [s]"),
-      r("stall_timeout", o.stall_timeout, "avoid the gap ahead after no progress for [s]"),
-      r("avoid_radius", o.avoid_radius, "radius of an avoided gap [m]"),
-      i("max_avoids", o.max_avoids, "avoided gaps per goal"),
+      r("progress_timeout", o.supervisor.progress_timeout,
+        "give up without progress for this long [s]"),
+      r("stall_timeout", o.supervisor.stall_timeout,
+        "avoid the gap ahead after no progress for [s]"),
+      r("avoid_radius", o.supervisor.avoid_radius, "radius of a keep-out zone [m]"),
+      i("max_avoids", o.supervisor.max_avoids, "keep-out zones per goal"),
       r("local_size", o.local_size, "local costmap side [m]"),
       r("lookahead", o.lookahead, "elastic band goal distance along the path [m]"),
-      r("dilate_radius", o.dilate_radius, "radius of the dilate agent [m]"),
-      r("safety_horizon", o.safety_horizon, "command safety check horizon [s]"),
-      r("safety_margin", o.safety_margin, "command safety margin [m]"),
+      r("dilate_radius", o.agent.dilate_radius, "radius of the dilate agent [m]"),
+      r("safety_horizon", o.supervisor.safety_horizon, "command safety check horizon [s]"),
+      r("safety_margin", o.supervisor.safety_margin, "command safety margin [m]"),
       i("laser.beams", o.laser.beams, "laser beams"),
-      r("laser.range_max", o.laser.range_max, "laser maximum range [m]"),
+      r("laser.range_max", o.laser.range_max,
+        "laser maximum range, also the fused map's clearing range [m]"),
       r("laser.noise_sigma", o.laser.noise_sigma, "laser range noise [m]"),
-      r("robot.v_max", o.robot.v_max, "robot maximum speed [m/s]"),
-      r("robot.w_max", o.robot.w_max, "robot maximum turn rate [rad/s]"),
-      r("robot.radius", o.robot.radius, "robot radius [m]"),
+      r("robot.v_max", o.robot.v_max, "robot maximum speed, also the band's [m/s]"),
+      r("robot.w_max", o.robot.w_max, "robot maximum turn rate, also the band's [rad/s]"),
+      r("robot.a_max", o.robot.a_max, "robot maximum acceleration, also the band's [m/s^2]"),
+      r("robot.alpha_max", o.robot.alpha_max,
+        "robot maximum angular acceleration, also the band's [rad/s^2]"),
+      r("robot.radius", o.robot.radius,
+        "robot radius: collisions, inscribed radius, band footprint [m]"),
       r("fused.imagination_hit", o.fused.imagination_hit, "P(occ | imagined occupied)"),
       r("fused.imagination_miss", o.fused.imagination_miss, "P(occ | imagined free)"),
-      r("costmap.inscribed_radius", o.costmap.inscribed_radius, "inscribed radius [m]"),
       r("costmap.inflation_radius", o.costmap.inflation_radius, "inflation radius [m]"),
       r("costmap.cost_scaling", o.costmap.cost_scaling, "inflation decay k [1/m]"),
       r("astar.cost_weight", o.astar.cost_weight, "A* cost weight w"),
-      r("band.v_max", o.band.v_max, "elastic band maximum speed [m/s]"),
       r("band.min_obstacle_dist", o.band.min_obstacle_dist, "band obstacle distance [m]"),
       r("band.inflation_dist", o.band.inflation_dist, "band inflation distance [m]"),
       i("band.outer_iterations", o.band.outer_iterations, "band outer iterations"),
@@ -89,16 +94,6 @@ void Apply(const YamlReader& node, const std::string& prefix, std::vector<Episod
 void ApplyEpisodeYaml(const YamlReader& node, EpisodeOptions& o) {
   std::vector<EpisodeField> fields = EpisodeFields(o);
   Apply(node.RequireMap(), "", fields);
-}
-
-void AddEpisodeFlags(CLI::App& app, EpisodeOptions& o) {
-  for (auto& f : EpisodeFields(o)) {
-    std::string flag = "--" + f.name;
-    std::replace(flag.begin() + 2, flag.end(), '_', '-');
-    std::replace(flag.begin() + 2, flag.end(), '.', '-');
-    if (f.real) app.add_option(flag, *f.real, f.help)->group("Episode options");
-    if (f.integer) app.add_option(flag, *f.integer, f.help)->group("Episode options");
-  }
 }
 
 std::string EpisodeOptionsText(const EpisodeOptions& o) {

@@ -1,15 +1,14 @@
 // The episode options as named fields, shared by the tools' flags and the experiment files'
 // `episode:` overrides: one table, so a flag and a YAML key always mean the same option.
-// Names are the option's C++ name, nested groups joined by a dot ("band.v_max"); the flag is the
-// name with '.' and '_' turned into '-' ("--band-v-max").
+// Names are the option's C++ name, nested groups joined by a dot ("band.w_path"); the flag is the
+// name with '.' and '_' turned into '-' ("--band-w-path", bin/episode_flags.h).
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "core/cli.h"
 #include "core/yaml_reader.h"
-#include "sim/episode.h"
+#include "sim/episode_options.h"
 
 namespace imaginav::sim {
 
@@ -25,9 +24,6 @@ std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o);
 // Applies a YAML mapping of overrides (nested maps or dotted keys); unknown keys fail naming
 // them. Validate() afterwards.
 void ApplyEpisodeYaml(const YamlReader& node, EpisodeOptions& o);
-
-// Adds one flag per field.
-void AddEpisodeFlags(CLI::App& app, EpisodeOptions& o);
 
 // Every field as "name: value" lines, sorted by name (resolved configuration, hashing).
 std::string EpisodeOptionsText(const EpisodeOptions& o);

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/episode.h"
+#include "sim/metrics.h"
 #include "world/render.h"
 
 namespace imaginav::sim {

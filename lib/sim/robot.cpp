@@ -7,15 +7,6 @@
 
 namespace imaginav::sim {
 
-void RobotLimits::Validate() const {
-  const std::string o = "robot limits";
-  RequirePositive(o, "v_max", v_max);
-  RequirePositive(o, "w_max", w_max);
-  RequirePositive(o, "a_max", a_max);
-  RequirePositive(o, "alpha_max", alpha_max);
-  RequirePositive(o, "radius", radius);
-}
-
 Pose2 IntegrateArc(const Pose2& p, double v, double w, double dt) {
   if (std::abs(w) < 1e-9) {
     return {p.x + v * dt * std::cos(p.theta), p.y + v * dt * std::sin(p.theta), p.theta};
@@ -25,7 +16,7 @@ Pose2 IntegrateArc(const Pose2& p, double v, double w, double dt) {
           p.y - v / w * (std::cos(th) - std::cos(p.theta)), NormalizeAngle(th)};
 }
 
-DiffDrive::DiffDrive(const Pose2& start, RobotLimits limits) : limits_(limits), pose_(start) {
+DiffDrive::DiffDrive(const Pose2& start, RobotDescription limits) : limits_(limits), pose_(start) {
   limits_.Validate();
 }
 

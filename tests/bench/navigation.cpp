@@ -85,10 +85,10 @@ void BM_ControlCycle(benchmark::State& state, const std::string& agent_name) {
   const world::MapPath& path = *m.FindPath("p1");
   sim::EpisodeOptions o;
   o.timeout = 20.0;
-  const sim::Agent agent{agent_name, nullptr};
+  const auto agent = imagination::MakeAgent(agent_name, {}, "");
   double cycles = 0, ms = 0;
   for (auto _ : state) {
-    const sim::EpisodeResult r = sim::RunEpisode(m, path, agent, o);
+    const sim::EpisodeResult r = sim::RunEpisode(m, path, *agent, o);
     cycles += static_cast<double>(r.trajectory.size());
     ms += r.compute_mean_ms * static_cast<double>(r.trajectory.size());
   }

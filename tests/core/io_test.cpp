@@ -5,7 +5,6 @@
 
 #include <filesystem>
 
-#include "core/cli.h"
 #include "core/options.h"
 #include "test_util.h"
 

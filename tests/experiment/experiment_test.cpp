@@ -50,9 +50,10 @@ TEST(ExperimentConfig, EpisodeOverridesAndHashes) {
   TempDir tmp;
   const ExperimentConfig a = ExperimentConfig::Load(WriteConfig(tmp, kGood));
   const ExperimentConfig b = ExperimentConfig::Load(
-      WriteConfig(tmp, std::string(kGood) + "episode: {timeout: 90, band: {v_max: 0.2}}\n"));
+      WriteConfig(tmp, std::string(kGood) + "episode: {timeout: 90, robot: {v_max: 0.2}}\n"));
   EXPECT_DOUBLE_EQ(b.episode.timeout, 90.0);
-  EXPECT_DOUBLE_EQ(b.episode.band.v_max, 0.2);
+  EXPECT_DOUBLE_EQ(b.episode.robot.v_max, 0.2);
+  EXPECT_DOUBLE_EQ(b.episode.Resolve().band.v_max, 0.2);
   EXPECT_EQ(a.Episodes().size(), 8u);
   EXPECT_NE(a.EpisodeHash(a.Episodes()[0]), b.EpisodeHash(b.Episodes()[0]));
   EXPECT_NE(a.EpisodeHash(a.Episodes()[0]), a.EpisodeHash(a.Episodes()[1]));

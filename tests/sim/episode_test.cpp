@@ -23,18 +23,21 @@ TEST(Episode, NoneDrivesUnderTheTableOracleGoesAround) {
   const world::Map m = TableRoom();
   EpisodeOptions o;
   o.timeout = 120.0;
-  const EpisodeResult none = RunEpisode(m, m.paths()[0], Agent{"none", nullptr}, o);
-  EXPECT_TRUE(none.success) << none.reason;
+  const EpisodeResult none =
+      RunEpisode(m, m.paths()[0], *imagination::MakeAgent("none", {}, ""), o);
+  EXPECT_TRUE(none.success) << EndReasonName(none.reason);
   EXPECT_EQ(none.collisions, 0);
   EXPECT_GT(none.share_under_objects, 0.05);
-  const EpisodeResult oracle = RunEpisode(m, m.paths()[0], Agent{"oracle", nullptr}, o);
-  EXPECT_TRUE(oracle.success) << oracle.reason;
+  const EpisodeResult oracle =
+      RunEpisode(m, m.paths()[0], *imagination::MakeAgent("oracle", {}, ""), o);
+  EXPECT_TRUE(oracle.success) << EndReasonName(oracle.reason);
   EXPECT_EQ(oracle.collisions, 0);
   EXPECT_EQ(oracle.time_under_objects, 0.0);
   EXPECT_GT(oracle.path_length, none.path_length);
   EXPECT_GT(oracle.min_clearance, 0.0);
   // Deterministic for a seed (compute times aside).
-  const EpisodeResult again = RunEpisode(m, m.paths()[0], Agent{"none", nullptr}, o);
+  const EpisodeResult again =
+      RunEpisode(m, m.paths()[0], *imagination::MakeAgent("none", {}, ""), o);
   EXPECT_EQ(again.path_length, none.path_length);
   EXPECT_EQ(again.duration, none.duration);
 }
@@ -51,9 +54,9 @@ TEST(Episode, UnreachableGoalEndsWithNoPath) {
   EpisodeOptions o;
   o.timeout = 60.0;
   o.no_path_timeout = 5.0;
-  const EpisodeResult r = RunEpisode(m, m.paths()[0], Agent{"none", nullptr}, o);
+  const EpisodeResult r = RunEpisode(m, m.paths()[0], *imagination::MakeAgent("none", {}, ""), o);
   EXPECT_FALSE(r.success);
-  EXPECT_EQ(r.reason, "no_path");
+  EXPECT_EQ(r.reason, EndReason::kNoPath);
   EXPECT_EQ(r.collisions, 0);
 }
 

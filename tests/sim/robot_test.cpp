@@ -10,7 +10,7 @@ namespace {
 
 TEST(Robot, IntegrationEqualsAnalyticArc) {
   // Constant (v, w) from the origin: a circle of radius v / w centred at (0, v / w).
-  RobotLimits lim;
+  RobotDescription lim;
   lim.a_max = lim.alpha_max = 1e9;  // reach the command at once
   DiffDrive robot({0, 0, 0}, lim);
   const double v = 0.2, w = 0.5, dt = 0.01;
@@ -39,7 +39,7 @@ TEST(Robot, LimitsSaturateVelocityAndAcceleration) {
   EXPECT_DOUBLE_EQ(r.w(), 2.84);
   r.Step(-1.0, 0.0, 1.0);
   EXPECT_DOUBLE_EQ(r.v(), 0.0);  // no reversing by default
-  RobotLimits bad;
+  RobotDescription bad;
   bad.v_max = 0;
   EXPECT_THROW(DiffDrive d({0, 0, 0}, bad), ValidationError);
 }

@@ -120,7 +120,7 @@ TEST(NavigateTool, BadInput) {
   ExpectBadInput("navigate", "--map maps/test/scenario8.yaml --path p9 --out " + out, tmp, out,
                  {"scenario8.yaml", "--path", "p9"});
   ExpectBadInput("navigate", base + " --timeout -5", tmp, out, {"timeout", "-5"});
-  ExpectBadInput("navigate", base + " --band-v-max nan", tmp, out, {"v_max"});
+  ExpectBadInput("navigate", base + " --robot-v-max nan", tmp, out, {"v_max"});
   ExpectBadInput("navigate", base + " --safety-margin 5", tmp, out, {"safety_margin", "5"});
   ExpectBadInput("navigate", base + " --imagination-rate 10", tmp, out, {"imagination_rate", "10"});
 }

@@ -1,10 +1,7 @@
-#include "core/cli.h"
+#include "bin/tool.h"
 
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
-#include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -56,11 +53,6 @@ class YamlConfig : public CLI::Config {
   }
 };
 
-double Now() {
-  using namespace std::chrono;
-  return duration<double>(steady_clock::now().time_since_epoch()).count();
-}
-
 }  // namespace
 
 int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& body) {
@@ -98,38 +90,6 @@ int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& b
   return 0;
 }
 
-namespace {
-
-// "a,b,..." -> exactly n finite numbers; throws ValidationError naming `field` and `form`.
-std::vector<double> ParseNumbers(const std::string& text, const std::string& field, size_t n,
-                                 const std::string& form) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string part;
-  while (std::getline(ss, part, ',')) {
-    char* end = nullptr;
-    const double d = std::strtod(part.c_str(), &end);
-    if (part.empty() || end == part.c_str() || *end != '\0')
-      throw ValidationError("command line", field, text, "expected " + form + " (numbers)");
-    if (!std::isfinite(d)) throw ValidationError("command line", field, text, "must be finite");
-    v.push_back(d);
-  }
-  if (v.size() != n) throw ValidationError("command line", field, text, "expected " + form);
-  return v;
-}
-
-}  // namespace
-
-Pose2 ParsePose(const std::string& text, const std::string& field) {
-  const std::vector<double> v = ParseNumbers(text, field, 3, "x,y,theta");
-  return {v[0], v[1], v[2]};
-}
-
-Point2 ParsePoint(const std::string& text, const std::string& field) {
-  const std::vector<double> v = ParseNumbers(text, field, 2, "x,y");
-  return {v[0], v[1]};
-}
-
 std::string RunMetadataYaml(const CLI::App& app) {
   YAML::Emitter e;
   e << YAML::BeginMap << YAML::Key << "tool" << YAML::Value << app.get_name();
@@ -153,27 +113,6 @@ std::string RunMetadataYaml(const CLI::App& app) {
   }
   e << YAML::EndMap << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
-}
-
-Progress::Progress(std::string label, long long total)
-    : label_(std::move(label)), total_(total), start_(Now()), tty_(isatty(2)) {}
-
-void Progress::Update(long long done) {
-  const double now = Now();
-  if (last_ >= 0.0 && now - last_ < (tty_ ? 0.5 : 5.0) && done < total_) return;
-  last_ = now;
-  const double el = now - start_;
-  const double rate = el > 0 ? done / el : 0.0;
-  const double eta = rate > 0 ? (total_ - done) / rate : 0.0;
-  std::fprintf(stderr, "%s%s: %lld/%lld (%.1f%%) %.1f/s ETA %.0fs%s", tty_ ? "\r" : "",
-               label_.c_str(), done, total_, total_ ? 100.0 * done / total_ : 100.0, rate, eta,
-               tty_ ? "   " : "\n");
-}
-
-void Progress::Finish() {
-  last_ = -1.0;
-  Update(total_);
-  if (tty_) std::fprintf(stderr, "\n");
 }
 
 }  // namespace imaginav

@@ -1,0 +1,25 @@
+// The published numbers of "Imagination-augmented Navigation Based on 2D Laser Sensor
+// Observations" (arXiv 2206.05775), in one place: Table II (imagination pixels over the paper's
+// three evaluation scenarios) and Table III (navigation means). Results tables show them beside
+// ours as `paper:<agent>` or `<model>_paper` columns.
+#pragma once
+
+#include <string>
+
+namespace imaginav::paper {
+
+// Table III, per agent (none and the four U-Nets).
+struct Navigation {
+  double length;    // trajectory length [m]
+  double duration;  // [s]
+  double velocity;  // average velocity [m/s]
+};
+const Navigation* TableIII(const std::string& agent);  // null when the paper has no such agent
+
+// Table II, per model: imagination pixels, and those inside and outside an object.
+struct Imagination {
+  double pixels, in_object, out_object;
+};
+const Imagination* TableII(const std::string& model);  // null when the paper has no such model
+
+}  // namespace imaginav::paper

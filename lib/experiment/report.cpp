@@ -1,0 +1,298 @@
+#include "experiment/report.h"
+
+#include <sys/utsname.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <opencv2/imgproc.hpp>
+#include <thread>
+
+#include "core/io.h"
+#include "core/paper.h"
+#include "core/version.h"
+#include "sim/figure.h"
+#include "sim/metrics.h"
+#include "world/render.h"
+
+namespace imaginav::experiment {
+
+double SteadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double EpisodeRow::Get(const std::string& column) const {
+  const auto& c = sim::EpisodeColumns();
+  const size_t i = static_cast<size_t>(std::find(c.begin(), c.end(), column) - c.begin());
+  const std::string& s = cells.at(i);
+  return s.empty() ? NAN : std::stod(s);
+}
+
+const NavigationRow* NavigationTable::Find(const std::string& name) const {
+  for (const auto& r : rows)
+    if (r.name == name) return &r;
+  return nullptr;
+}
+
+std::string NavigationTable::Csv() const {
+  std::vector<std::string> header = {"metric"};
+  for (const auto& a : agents) header.push_back(a);
+  for (const auto& a : paper_agents) header.push_back("paper:" + a);
+  CsvWriter csv(header);
+  for (const auto& r : rows) {
+    csv.Col(r.name);
+    for (double v : r.ours) std::isnan(v) ? csv.Col("") : csv.Col(v);
+    for (double v : r.paper) std::isnan(v) ? csv.Col("") : csv.Col(v);
+    csv.EndRow();
+  }
+  return csv.str();
+}
+
+namespace {
+
+// One summary over one agent's episodes, accumulated in the order of the sorted rows.
+struct Accumulator {
+  double sum = 0, min = HUGE_VAL, ratio_sum = 0, ratio_max = 0, ratio_min = HUGE_VAL;
+  int n = 0, pairs = 0;
+  double Value(sim::Aggregate how) const {
+    switch (how) {
+      case sim::Aggregate::kMean:
+        return sum / n;
+      case sim::Aggregate::kSum:
+        return sum;
+      case sim::Aggregate::kMin:
+        return min;
+      case sim::Aggregate::kCount:
+        return static_cast<double>(n);
+      case sim::Aggregate::kVsNoneMean:
+        return pairs ? ratio_sum / pairs : NAN;
+      case sim::Aggregate::kVsNoneMax:
+        return pairs ? ratio_max : NAN;
+      case sim::Aggregate::kVsNoneMin:
+        return pairs ? ratio_min : NAN;
+    }
+    return NAN;
+  }
+};
+
+std::string PairKey(const EpisodeRow& r) {
+  return r.cells[0] + "/" + r.cells[1] + "/" + r.cells[3];  // map/path/seed
+}
+
+}  // namespace
+
+NavigationTable SummariseEpisodes(const std::vector<std::string>& agents,
+                                  const std::vector<EpisodeRow>& rows) {
+  NavigationTable table;
+  table.agents = agents;
+  for (const auto& a : agents)
+    if (paper::TableIII(a)) table.paper_agents.push_back(a);
+  std::map<std::string, const EpisodeRow*> none_of;
+  for (const auto& r : rows)
+    if (r.cells[2] == "none") none_of[PairKey(r)] = &r;
+  struct Entry {
+    const sim::Metric* metric;
+    const sim::Summary* summary;
+  };
+  std::vector<Entry> entries;
+  for (const auto& m : sim::EpisodeMetrics())
+    for (const auto& s : m.summaries) entries.push_back({&m, &s});
+  std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+    return a.summary->order < b.summary->order;
+  });
+  for (const Entry& e : entries) {
+    std::map<std::string, Accumulator> acc;
+    for (const auto& r : rows) {
+      Accumulator& a = acc[r.cells[2]];
+      const double v = r.Get(e.metric->column);
+      ++a.n;
+      a.sum += v;
+      a.min = std::min(a.min, v);
+      const auto it = none_of.find(PairKey(r));
+      if (it == none_of.end()) continue;
+      const double base = it->second->Get(e.metric->column);
+      if (!(base > 0)) continue;
+      ++a.pairs;
+      a.ratio_sum += v / base;
+      a.ratio_max = std::max(a.ratio_max, v / base);
+      a.ratio_min = std::min(a.ratio_min, v / base);
+    }
+    NavigationRow row{e.summary->row, {}, {}};
+    for (const auto& a : agents) row.ours.push_back(acc[a].Value(e.summary->how));
+    for (const auto& a : table.paper_agents)
+      row.paper.push_back(e.summary->paper ? paper::TableIII(a)->*(e.summary->paper) : NAN);
+    table.rows.push_back(std::move(row));
+  }
+  return table;
+}
+
+namespace {
+
+std::string Fmt(double v, int digits) {
+  if (std::isnan(v)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string Machine() {
+  utsname u{};
+  uname(&u);
+  return std::string(u.sysname) + " " + u.release + " " + u.machine + ", " +
+         std::to_string(std::thread::hardware_concurrency()) + " cores";
+}
+
+struct Finished {
+  std::vector<EpisodeRow> rows;  // sorted by map, path, agent, seed
+  // Per map, every (agent, trajectory) in the schedule's order.
+  std::map<std::string, std::vector<std::pair<std::string, std::vector<sim::TrajectorySample>>>>
+      trajectories;
+};
+
+Finished ReadFinished(const ExperimentConfig& config, const Schedule& schedule) {
+  Finished f;
+  for (const ScheduledEpisode& e : schedule.episodes) {
+    const CsvTable t = ParseCsv(ReadFile(e.row_file), e.row_file);
+    const int h = t.Column(kHashColumn);
+    if (h < 0 || t.rows.size() != 1 || t.rows[0][static_cast<size_t>(h)] != e.hash)
+      throw ParseError(e.row_file, kHashColumn, "",
+                       "this episode file belongs to another configuration");
+    f.rows.push_back({{t.rows[0].begin(), t.rows[0].end() - 1}});
+    f.trajectories[config.maps[e.spec.map].name()].emplace_back(
+        e.spec.agent, sim::ReadTrajectoryCsv(ReadFile(e.trajectory_file), e.trajectory_file));
+  }
+  std::sort(f.rows.begin(), f.rows.end(), [](const EpisodeRow& a, const EpisodeRow& b) {
+    return a.cells < b.cells;  // map, path, agent, seed come first
+  });
+  return f;
+}
+
+std::string EpisodesCsv(const std::vector<EpisodeRow>& rows) {
+  CsvWriter csv(sim::EpisodeColumns());
+  for (const auto& r : rows) {
+    for (const auto& c : r.cells) csv.Col(c);
+    csv.EndRow();
+  }
+  return csv.str();
+}
+
+void AddFigures(OutputSet& out, const ExperimentConfig& config, const Finished& f,
+                const imagination::Evaluation* evaluation) {
+  for (const auto& m : config.maps) {
+    const world::View view{m.extent(), 40.0};
+    cv::Mat img = world::RenderMap(m, view, false);
+    std::vector<std::pair<std::string, cv::Scalar>> legend;
+    for (const auto& a : config.agents) legend.emplace_back(a, sim::AgentColor(a));
+    legend.emplace_back("under an object", cv::Scalar(0, 0, 230));
+    const auto it = f.trajectories.find(m.name());
+    if (it != f.trajectories.end())
+      for (const auto& [agent, traj] : it->second)
+        sim::DrawTrajectory(img, view, traj, sim::AgentColor(agent));
+    for (const auto& p : m.paths())
+      for (const auto& g : p.goals) cv::circle(img, view.ToPixel(g), 5, world::kPathColor, -1);
+    sim::DrawLegend(img, legend);
+    out.Add("trajectories_" + m.name() + ".png", EncodePng(img));
+  }
+  if (evaluation)
+    for (size_t i = 0; i < config.maps.size() && i < evaluation->per_map.size(); ++i)
+      if (!evaluation->per_map[i].empty())
+        out.Add("imagination_" + config.maps[i].name() + ".png", EncodePng(evaluation->per_map[i]));
+}
+
+std::string MarkdownTable(const NavigationTable& t) {
+  std::string md = "|metric|";
+  for (const auto& a : t.agents) md += a + "|";
+  for (const auto& a : t.paper_agents) md += "paper:" + a + "|";
+  md += "\n|---|";
+  for (size_t i = 0; i < t.agents.size() + t.paper_agents.size(); ++i) md += "---|";
+  md += "\n";
+  for (const auto& r : t.rows) {
+    md += "|" + r.name + "|";
+    for (double v : r.ours) md += Fmt(v, 3) + "|";
+    for (double v : r.paper) md += Fmt(v, 2) + "|";
+    md += "\n";
+  }
+  return md;
+}
+
+std::string NavigationWords(const NavigationTable& t) {
+  auto at = [&](const std::string& row, size_t i) {
+    const NavigationRow* r = t.Find(row);
+    return r ? r->ours[i] : NAN;
+  };
+  const bool has_none = std::find(t.agents.begin(), t.agents.end(), "none") != t.agents.end();
+  std::string p;
+  for (size_t i = 0; i < t.agents.size(); ++i) {
+    const std::string& a = t.agents[i];
+    p += "`" + a + "` completed " + Fmt(100.0 * at("success_rate", i), 0) + " % of its paths, " +
+         "spent " + Fmt(100.0 * at("under_object_share", i), 1) + " % of its time under objects";
+    if (has_none && a != "none" && !std::isnan(at("length_vs_none_mean", i)))
+      p += ", drove " + Fmt(at("length_vs_none_mean", i), 2) +
+           "x the distance of `none` (at most " + Fmt(at("length_vs_none_max", i), 2) + "x) at " +
+           Fmt(at("velocity_vs_none_mean", i), 2) + "x its average velocity (at least " +
+           Fmt(at("velocity_vs_none_min", i), 2) + "x)";
+    p += ". ";
+  }
+  return "What the numbers show: " + p +
+         "The paper's robot stopped while its network ran, so its durations and velocities are "
+         "not comparable with these, which use simulated time only.\n\n";
+}
+
+std::string ImaginationSection(const ExperimentConfig& config, const std::string& table_csv) {
+  const CsvTable t = ParseCsv(table_csv, "table_imagination.csv");
+  std::string md =
+      "Imagination (the paper's Table II and more; `_paper` columns are the paper's pixel "
+      "counts over its three scenarios, ours are over " +
+      std::to_string(config.evaluation.samples) + " seeded poses per map):\n\n|";
+  for (const auto& h : t.header) md += h + "|";
+  md += "\n|";
+  for (size_t i = 0; i < t.header.size(); ++i) md += "---|";
+  md += "\n";
+  for (const auto& r : t.rows) {
+    md += "|" + r[0] + "|";
+    for (size_t i = 1; i < r.size(); ++i) md += (r[i].empty() ? "" : Fmt(std::stod(r[i]), 3)) + "|";
+    md += "\n";
+  }
+  return md +
+         "\nWhat the numbers show: `in_object_share` is the share of imagined pixels that lie "
+         "inside an object (the paper's in-object / imagination pixels); `iou_own` compares "
+         "each model with the truth it was trained on; the `dilate` columns are the baseline "
+         "at its best radius and `none` is the laser's hits alone.\n\n";
+}
+
+std::string Summary(const ExperimentConfig& config, const NavigationTable& nav, size_t rows,
+                    const imagination::Evaluation* evaluation, const ReportStats& stats) {
+  const double wall_s = SteadySeconds() - stats.start_s;
+  std::string md = "# Experiment " + config.name + "\n\n";
+  md += "Navigation (the paper's Table III and more; means over " +
+        std::to_string(rows / std::max<size_t>(1, config.agents.size())) +
+        " episodes per agent; `paper:` columns are the paper's values):\n\n" + MarkdownTable(nav) +
+        "\n" + NavigationWords(nav);
+  if (evaluation) md += ImaginationSection(config, evaluation->table_csv);
+  md += "Configuration (resolved):\n\n```yaml\n" + config.ResolvedText() + "```\n\n";
+  md += "Git revision: " + std::string(GitRevision()) + "  \nMachine: " + Machine() +
+        "  \nEpisodes: " + std::to_string(stats.total) + " (" + std::to_string(stats.ran) +
+        " run now, " + std::to_string(stats.skipped) + " from an earlier run), " +
+        std::to_string(stats.jobs) + " at a time  \nWall time of this run: " + Fmt(wall_s, 1) +
+        " s\n";
+  return md;
+}
+
+}  // namespace
+
+void WriteReport(const ExperimentConfig& config, const Schedule& schedule,
+                 const std::string& out_dir, const imagination::Evaluation* evaluation,
+                 const ReportStats& stats) {
+  const Finished f = ReadFinished(config, schedule);
+  const NavigationTable nav = SummariseEpisodes(config.agents, f.rows);
+  OutputSet out(out_dir);
+  out.Add("episodes.csv", EpisodesCsv(f.rows));
+  out.Add("table_navigation.csv", nav.Csv());
+  if (evaluation) out.Add("table_imagination.csv", evaluation->table_csv);
+  AddFigures(out, config, f, evaluation);
+  out.Add("summary.md", Summary(config, nav, f.rows.size(), evaluation, stats));
+  out.Commit();
+}
+
+}  // namespace imaginav::experiment

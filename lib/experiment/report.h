@@ -1,0 +1,59 @@
+// The report of an experiment folder, built from its finished episode files alone (whether they
+// ran now or in an earlier run):
+//   episodes.csv           every episode row, sorted by map, path, agent, seed
+//   table_navigation.csv   the paper's Table III and more, one column per agent, paper:<agent>;
+//                          its rows are the summaries of sim::EpisodeMetrics()
+//   table_imagination.csv  the paper's Table II and more, when an evaluation ran
+//   trajectories_<map>.png every agent's trajectories (the paper's Fig. 8)
+//   imagination_<map>.png  one window per model, imagination over the truth (Fig. 6)
+//   summary.md
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "experiment/config.h"
+#include "experiment/schedule.h"
+#include "imagination/evaluation.h"
+
+namespace imaginav::experiment {
+
+// One summary row of table_navigation.csv: our value per agent (NaN: none) and the paper's per
+// agent of the paper (NaN where the paper has no such value).
+struct NavigationRow {
+  std::string name;
+  std::vector<double> ours;   // per config agent
+  std::vector<double> paper;  // per paper agent
+};
+struct NavigationTable {
+  std::vector<std::string> agents, paper_agents;
+  std::vector<NavigationRow> rows;
+  const NavigationRow* Find(const std::string& name) const;
+  std::string Csv() const;
+};
+
+// An episode row of episodes.csv (the columns of sim::EpisodeColumns()).
+struct EpisodeRow {
+  std::vector<std::string> cells;
+  double Get(const std::string& column) const;  // NaN for an empty cell
+};
+
+// Summarises episode rows per agent, as sim::EpisodeMetrics() says.
+NavigationTable SummariseEpisodes(const std::vector<std::string>& agents,
+                                  const std::vector<EpisodeRow>& rows);
+
+struct ReportStats {
+  size_t total = 0, ran = 0, skipped = 0;
+  int jobs = 1;
+  double start_s = 0.0;  // steady-clock seconds at the run's start
+};
+
+// Writes every result file of the folder at once. Throws ParseError naming an episode file
+// whose hash is not the schedule's.
+void WriteReport(const ExperimentConfig& config, const Schedule& schedule,
+                 const std::string& out_dir, const imagination::Evaluation* evaluation,
+                 const ReportStats& stats);
+
+double SteadySeconds();
+
+}  // namespace imaginav::experiment

@@ -1,0 +1,145 @@
+#include "imagination/agent.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "core/error.h"
+#include "core/options.h"
+#include "imagination/metrics.h"
+#include "sensing/egocentric.h"
+
+namespace imaginav::imagination {
+
+namespace fs = std::filesystem;
+
+void AgentOptions::Validate() const {
+  RequireNonNegative("agent options", "dilate_radius", dilate_radius);
+  imaginer.Validate();
+}
+
+namespace {
+
+class NoneAgent : public Agent {
+ public:
+  NoneAgent() : Agent("none") {}
+  bool imagines() const override { return false; }
+  ImaginationWindow Imagine(const AgentInput& in) const override {
+    return {Grid8(in.observation->width(), in.observation->height(), in.observation->resolution(),
+                  in.observation->origin(), 0),
+            GridF(in.observation->width(), in.observation->height(), in.observation->resolution(),
+                  in.observation->origin(), 0.f)};
+  }
+};
+
+class OracleAgent : public Agent {
+ public:
+  OracleAgent() : Agent("oracle") {}
+  ImaginationWindow Imagine(const AgentInput& in) const override {
+    const Grid8& obs = *in.observation;
+    return {sensing::GroundTruth(*in.map, in.pose.position(), obs.width(), false),
+            GridF(obs.width(), obs.height(), obs.resolution(), obs.origin(), 1.f)};
+  }
+};
+
+class DilateAgent : public Agent {
+ public:
+  explicit DilateAgent(double radius) : Agent("dilate"), radius_(radius) {}
+  ImaginationWindow Imagine(const AgentInput& in) const override {
+    const Grid8& obs = *in.observation;
+    const int r = static_cast<int>(std::lround(radius_ / obs.resolution()));
+    Grid8 occupied = obs;
+    occupied.data() = DilatedHits(obs.data(), obs.width(), r);
+    return {std::move(occupied), GaussianHitMask(sensing::ObjectHits(obs))};
+  }
+
+ private:
+  double radius_;
+};
+
+class ModelAgent : public Agent {
+ public:
+  ModelAgent(const std::string& name, const std::string& file, const ImaginerOptions& options)
+      : Agent(name), model_(file, options) {}
+  ImaginationWindow Imagine(const AgentInput& in) const override {
+    Imagination im = model_.Run(*in.observation);
+    return {std::move(im.occupied), std::move(im.mask)};
+  }
+  const Imaginer* model() const override { return &model_; }
+
+ private:
+  Imaginer model_;
+};
+
+std::string Available(const std::string& models_dir) {
+  std::string names;
+  for (const auto& n : BuiltinAgents()) names += (names.empty() ? "" : ", ") + n;
+  for (const auto& n : ModelAgents(models_dir)) names += ", " + n;
+  return names;
+}
+
+bool PlainStem(const std::string& name) {
+  return !name.empty() && name != "." && name != ".." &&
+         std::all_of(name.begin(), name.end(), [](char c) {
+           return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+         });
+}
+
+}  // namespace
+
+const std::vector<std::string>& BuiltinAgents() {
+  static const std::vector<std::string> names = {"none", "dilate", "oracle"};
+  return names;
+}
+
+bool IsBuiltinAgent(const std::string& name) {
+  const auto& b = BuiltinAgents();
+  return std::find(b.begin(), b.end(), name) != b.end();
+}
+
+std::vector<std::string> ModelAgents(const std::string& models_dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(models_dir, ec)) {
+    const fs::path p = e.path();
+    if (p.extension() != ".pt") continue;
+    fs::path meta = p;
+    meta.replace_extension(".yaml");
+    if (fs::is_regular_file(p, ec) && fs::is_regular_file(meta, ec))
+      names.push_back(p.stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string ModelAgentFile(const std::string& name, const std::string& models_dir,
+                           const std::string& source, const std::string& field) {
+  if (!PlainStem(name))
+    throw ValidationError(source, field, name,
+                          "an agent name is a built-in agent or a model file's stem (letters, "
+                          "digits, '_', '-', '.')");
+  const fs::path pt = fs::path(models_dir) / (name + ".pt");
+  const fs::path meta = fs::path(models_dir) / (name + ".yaml");
+  std::error_code ec;
+  if (!fs::is_regular_file(pt, ec))
+    throw ValidationError(source, field, name,
+                          "unknown agent: neither built in nor a model " + pt.string() +
+                              " (available: " + Available(models_dir) + ")");
+  if (!fs::is_regular_file(meta, ec))
+    throw ValidationError(source, field, name,
+                          "model " + pt.string() + " has no metadata file " + meta.string());
+  return pt.string();
+}
+
+std::unique_ptr<Agent> MakeAgent(const std::string& name, const AgentOptions& options,
+                                 const std::string& models_dir, const std::string& source,
+                                 const std::string& field) {
+  options.Validate();
+  if (name == "none") return std::make_unique<NoneAgent>();
+  if (name == "oracle") return std::make_unique<OracleAgent>();
+  if (name == "dilate") return std::make_unique<DilateAgent>(options.dilate_radius);
+  const std::string file = ModelAgentFile(name, models_dir, source, field);
+  return std::make_unique<ModelAgent>(name, file, options.imaginer);
+}
+
+}  // namespace imaginav::imagination

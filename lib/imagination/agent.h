@@ -1,0 +1,82 @@
+// Agents: what fills the imagination slice of the fused map. An agent turns what the robot
+// sees at one imagination step (the scan and its 60 x 60 observation grid) into a
+// post-processed window of imagined occupancy with the mask that weighs its free cells.
+//
+//   none     imagines nothing (the laser alone)
+//   dilate   the object returns dilated by a disk of `dilate_radius`, under the Gaussian hit mask
+//   oracle   the exact footprints of the true map in the 60 x 60 window, mask 1 everywhere
+//   NAME     any trained model: models_dir/NAME.pt with its metadata NAME.yaml (imaginav-train
+//            writes both), run and post-processed by an Imaginer
+//
+// MakeAgent builds one by name; nothing else in the project lists the model names, so a model
+// a user trains is an agent as soon as its files are in the models folder.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/geometry.h"
+#include "core/grid2d.h"
+#include "imagination/imaginer.h"
+#include "sensing/semantic_laser.h"
+#include "world/map.h"
+
+namespace imaginav::imagination {
+
+// What an agent sees at one imagination step.
+struct AgentInput {
+  const world::Map* map = nullptr;  // the true world: only the oracle reads it
+  Pose2 pose;                       // the robot
+  const sensing::Scan* scan = nullptr;
+  const Grid8* observation = nullptr;  // sensing::ObservationGrid(scan), 60 x 60 labels
+};
+
+// One post-processed imagination window: occupied (0/1) and the mask (peak 1) weighing its
+// free cells, on one geometry.
+struct ImaginationWindow {
+  Grid8 occupied;
+  GridF mask;
+};
+
+struct AgentOptions {
+  double dilate_radius = 0.25;  // `dilate`: radius around object returns [m], >= 0
+  ImaginerOptions imaginer;     // model agents: threads, threshold and mask overrides
+  void Validate() const;
+};
+
+class Agent {
+ public:
+  virtual ~Agent() = default;
+  const std::string& name() const { return name_; }
+  // False for `none`: the episode then skips imagination altogether.
+  virtual bool imagines() const { return true; }
+  virtual ImaginationWindow Imagine(const AgentInput& input) const = 0;
+  // The model behind a model agent; null for the built-in agents.
+  virtual const Imaginer* model() const { return nullptr; }
+
+ protected:
+  explicit Agent(std::string name) : name_(std::move(name)) {}
+
+ private:
+  std::string name_;
+};
+
+// none, dilate, oracle.
+const std::vector<std::string>& BuiltinAgents();
+bool IsBuiltinAgent(const std::string& name);
+// The model agents found in `models_dir`: every NAME.pt with a NAME.yaml beside it, sorted.
+std::vector<std::string> ModelAgents(const std::string& models_dir);
+// The model file of a model agent: `models_dir`/NAME.pt, checked together with its NAME.yaml.
+// Throws ValidationError naming `source` and `field` for a name that is neither built in nor a
+// model there (listing the names found), and for a name that is not a plain file stem.
+std::string ModelAgentFile(const std::string& name, const std::string& models_dir,
+                           const std::string& source, const std::string& field);
+
+// Builds agent `name`, loading its model when it is one. Errors as ModelAgentFile's, and the
+// model loader's for a corrupted or mismatching model.
+std::unique_ptr<Agent> MakeAgent(const std::string& name, const AgentOptions& options,
+                                 const std::string& models_dir, const std::string& source = "agent",
+                                 const std::string& field = "name");
+
+}  // namespace imaginav::imagination

@@ -1,0 +1,30 @@
+// The local planner interface (after Nav2's Controller and TEB's PlannerInterface): given the
+// local costmap as a distance field, the robot's pose, a target on the global path and the path
+// itself, it computes the velocity command of one control cycle. ElasticBand implements it;
+// another local planner is another implementation, and the episode loop does not change.
+#pragma once
+
+#include <vector>
+
+#include "core/geometry.h"
+#include "core/grid2d.h"
+
+namespace imaginav::planning {
+
+struct VelocityCommand {
+  double v = 0.0, w = 0.0;  // [m/s], [rad/s]
+  bool feasible = false;    // false: the planner found no safe motion this cycle
+};
+
+class LocalPlanner {
+ public:
+  virtual ~LocalPlanner() = default;
+  // The local costmap: the distance [m] from each cell to the nearest obstacle.
+  virtual void SetCostmap(const GridF& distance) = 0;
+  virtual VelocityCommand Compute(const Pose2& pose, const Pose2& target,
+                                  const std::vector<Point2>& path) = 0;
+  // Forgets any warm start (a new goal, a recovery).
+  virtual void Reset() = 0;
+};
+
+}  // namespace imaginav::planning

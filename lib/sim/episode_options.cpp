@@ -1,0 +1,52 @@
+#include "sim/episode_options.h"
+
+#include <algorithm>
+
+#include "core/options.h"
+
+namespace imaginav::sim {
+
+void EpisodeOptions::Validate() const {
+  const std::string o = "episode options";
+  RequireRange(o, "scan_rate", scan_rate, 1e-3, 100.0);
+  RequireRange(o, "imagination_rate", imagination_rate, 1e-3, scan_rate);
+  RequireRange(o, "control_rate", control_rate, 1e-3, 100.0);
+  RequireIntRange(o, "substeps", substeps, 1, 100);
+  RequirePositive(o, "timeout", timeout);
+  RequirePositive(o, "goal_tolerance", goal_tolerance);
+  RequirePositive(o, "replan_period", replan_period);
+  RequirePositive(o, "no_path_timeout", no_path_timeout);
+  supervisor.Validate(o);
+  RequireRange(o, "local_size", local_size, 1.0, 20.0);
+  RequirePositive(o, "lookahead", lookahead);
+  RequireNonNegative(o, "dilate_radius", agent.dilate_radius);
+  laser.Validate();
+  robot.Validate();
+  Resolve();
+}
+
+EpisodeOptions EpisodeOptions::Resolve() const {
+  EpisodeOptions r = *this;
+  r.costmap.inscribed_radius = robot.radius;
+  r.band.v_max = robot.v_max;
+  r.band.w_max = robot.w_max;
+  r.band.a_max = robot.a_max;
+  r.band.alpha_max = robot.alpha_max;
+  r.band.robot_radius = robot.radius;
+  r.fused.max_range = laser.range_max;
+  r.agent.Validate();
+  r.fused.Validate();
+  r.costmap.Validate();
+  r.astar.Validate();
+  r.band.Validate();
+  return r;
+}
+
+mapping::CostmapOptions EpisodeOptions::GlobalCostmap() const {
+  mapping::CostmapOptions c = costmap;
+  c.inscribed_radius = std::max(c.inscribed_radius, band.min_obstacle_dist);
+  c.inflation_radius = std::max(c.inflation_radius, c.inscribed_radius);
+  return c;
+}
+
+}  // namespace imaginav::sim

@@ -1,0 +1,54 @@
+// The options of a navigation episode, grouped by the part that reads them. The robot and the
+// laser are described once; Resolve() derives from them what the planners and the fused map
+// must agree on (the inscribed radius, the local planner's limits and footprint, the range up to
+// which beams without return clear). sim/episode_config.h lists the settable fields by name.
+#pragma once
+
+#include "core/robot.h"
+#include "imagination/agent.h"
+#include "mapping/costmap.h"
+#include "mapping/fused_map.h"
+#include "planning/astar.h"
+#include "planning/elastic_band.h"
+#include "sensing/semantic_laser.h"
+#include "sim/supervisor.h"
+
+namespace imaginav::sim {
+
+struct EpisodeOptions {
+  double scan_rate = 5.0;  // [Hz], (0, 100]
+  // The agent imagines on every k-th scan, k = round(scan_rate / imagination_rate): between two
+  // imaginations the robot moves at most 9 cm, and the fused map keeps what it imagined.
+  double imagination_rate = 2.5;  // [Hz], (0, scan_rate]
+  double control_rate = 10.0;     // [Hz], (0, 100]
+  int substeps = 5;               // integration steps per control cycle [1, 100]
+  double timeout = 600.0;         // simulated [s], > 0
+  double goal_tolerance = 0.2;    // [m], > 0
+  double replan_period = 1.0;     // [s], > 0
+  double no_path_timeout = 20.0;  // [s], > 0
+  double local_size = 5.0;        // rolling window side [m], [1, 20]
+  double lookahead = 2.0;         // local planner target distance along the global path [m], > 0
+  unsigned long long seed = 1;    // laser noise
+  RobotDescription robot;
+  sensing::LaserOptions laser;
+  imagination::AgentOptions agent;  // dilate_radius; the agent itself is built by MakeAgent
+  SupervisorOptions supervisor;
+  mapping::FusedMapOptions fused;
+  mapping::CostmapOptions costmap;  // inscribed_radius comes from the robot
+  planning::AStarOptions astar;
+  planning::ElasticBandOptions band;  // limits and robot_radius come from the robot
+
+  // Checks every field and the resolved parts; throws ValidationError naming the field.
+  void Validate() const;
+  // A copy with the derived fields set from the robot and the laser:
+  //   costmap.inscribed_radius = robot.radius
+  //   band.v_max, w_max, a_max, alpha_max = the robot's; band.robot_radius = robot.radius
+  //   fused.max_range = laser.range_max
+  // and the parts validated.
+  EpisodeOptions Resolve() const;
+  // The global costmap A* plans on: inscribed at least the band's minimum obstacle distance, so
+  // that A* never routes through a gap the band refuses (of resolved options).
+  mapping::CostmapOptions GlobalCostmap() const;
+};
+
+}  // namespace imaginav::sim

@@ -1,0 +1,93 @@
+// What an episode measures, described once. The metric table lists every episode.csv column
+// after map, path, agent and seed: its name, unit, definition, how it is computed from an
+// EpisodeResult and how the experiment tables summarise it. The episode CSV header, its cells,
+// the aggregation in table_navigation.csv and the documentation all derive from it, so adding a
+// metric is one row here. The trajectory table does the same for trajectory.csv.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/geometry.h"
+#include "core/grid2d.h"
+#include "core/io.h"
+#include "core/paper.h"
+
+namespace imaginav::sim {
+
+enum class EndReason { kGoalReached, kCollision, kTimeout, kNoPath, kStuck };
+// goal_reached, collision, timeout, no_path, stuck.
+const char* EndReasonName(EndReason r);
+
+struct TrajectorySample {
+  double t = 0.0;  // simulated [s]
+  Pose2 pose;
+  double v = 0.0, w = 0.0;  // commanded velocities of the cycle
+  bool under_object = false;
+  double clearance = 0.0;  // robot disk to legs and walls [m]
+};
+
+struct EpisodeResult {
+  bool success = false;
+  EndReason reason = EndReason::kTimeout;
+  int goals_reached = 0;
+  double path_length = 0.0;  // [m]
+  double duration = 0.0;     // simulated [s]
+  double average_velocity = 0.0;
+  double time_under_objects = 0.0;  // [s]
+  double share_under_objects = 0.0;
+  int collisions = 0;
+  double min_clearance = 0.0;                          // robot disk to legs and walls [m]
+  double compute_mean_ms = 0.0, compute_p95_ms = 0.0;  // wall time per control cycle
+  int replans = 0, recoveries = 0, keepouts = 0, safety_stops = 0;
+  int fallback_plans = 0;  // plans that had to treat imagination as costly instead of lethal
+  std::vector<TrajectorySample> trajectory;  // one sample per control cycle
+  Grid8 global_costmap;                      // the last global costmap (ROS cost values)
+  Grid8 imagination;                         // the imagination slice at the end (0/1)
+  std::vector<Point2> global_path;           // the last global plan
+};
+
+// How table_navigation.csv summarises a metric over an agent's episodes. The vs-none forms are
+// ratios to the `none` episode of the same map, path and seed, over the pairs where that
+// episode's value is > 0.
+enum class Aggregate { kMean, kSum, kMin, kCount, kVsNoneMean, kVsNoneMax, kVsNoneMin };
+
+struct Summary {
+  std::string row;  // the row of table_navigation.csv
+  Aggregate how;
+  int order;                                   // rows are listed by this
+  double paper::Navigation::*paper = nullptr;  // the paper's Table III value, where it has one
+};
+
+struct Metric {
+  enum class Kind { kReal, kInteger, kText };
+  std::string column, unit, definition;
+  Kind kind;
+  std::function<double(const EpisodeResult&)> value;      // kReal and kInteger
+  std::function<std::string(const EpisodeResult&)> text;  // kText
+  std::vector<Summary> summaries;
+  bool wall_clock = false;  // measured in wall time: machine dependent, never compared
+};
+
+const std::vector<Metric>& EpisodeMetrics();
+
+// episode.csv: map, path, agent, seed, then one column per metric.
+const std::vector<std::string>& EpisodeColumns();
+// A result's cells in that order (the caller ends the row, so it may append cells of its own).
+void AddEpisodeCells(CsvWriter& csv, const std::string& map, const std::string& path,
+                     const std::string& agent, unsigned long long seed, const EpisodeResult& r);
+
+// trajectory.csv: one row per control cycle, the columns of TrajectoryColumns().
+struct TrajectoryColumn {
+  std::string name, unit;
+  std::function<double(const TrajectorySample&)> get;
+  std::function<void(TrajectorySample&, double)> set;
+  bool integer = false;
+};
+const std::vector<TrajectoryColumn>& TrajectoryColumns();
+std::string TrajectoryCsv(const std::vector<TrajectorySample>& trajectory);
+// Reads trajectory.csv by column name; throws ParseError naming `source` for a missing column.
+std::vector<TrajectorySample> ReadTrajectoryCsv(const std::string& text, const std::string& source);
+
+}  // namespace imaginav::sim

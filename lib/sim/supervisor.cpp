@@ -1,0 +1,123 @@
+#include "sim/supervisor.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/options.h"
+#include "sim/robot.h"
+
+namespace imaginav::sim {
+
+void SupervisorOptions::Validate(const std::string& owner) const {
+  RequirePositive(owner, "progress_timeout", progress_timeout);
+  RequirePositive(owner, "stall_timeout", stall_timeout);
+  RequireRange(owner, "avoid_radius", avoid_radius, 0.05, 2.0);
+  RequireIntRange(owner, "max_avoids", max_avoids, 0, 100);
+  RequireRange(owner, "safety_horizon", safety_horizon, 0.0, 10.0);
+  RequireRange(owner, "safety_margin", safety_margin, 0.0, 1.0);
+}
+
+void ProgressMonitor::NewGoal() {
+  best_ = HUGE_VAL;
+  keepouts_goal_ = 0;
+}
+
+ProgressMonitor::Verdict ProgressMonitor::Check(double t, double goal_distance, bool have_plan) {
+  if (goal_distance < best_ - 0.1) {
+    best_ = goal_distance;
+    progress_at_ = t;
+    return Verdict::kProgress;
+  }
+  if (t - progress_at_ > o_.stall_timeout && keepouts_goal_ < o_.max_avoids && have_plan) {
+    ++keepouts_goal_;
+    ++keepouts_;
+    progress_at_ = t;
+    return Verdict::kKeepOut;
+  }
+  return t - progress_at_ > o_.progress_timeout ? Verdict::kStuck : Verdict::kWaiting;
+}
+
+void SafetyFilter::AddScan(const Point2& robot, const std::vector<Point2>& hits) {
+  scans_.emplace_back();
+  for (const Point2& h : hits)
+    if ((h - robot).norm() < 1.0) scans_.back().push_back(h);
+  if (scans_.size() > 10) scans_.pop_front();
+  recent_.clear();
+  for (const auto& s : scans_) recent_.insert(recent_.end(), s.begin(), s.end());
+}
+
+double SafetyFilter::Nearest(const Point2& p) const {
+  double best = HUGE_VAL;
+  for (const Point2& h : recent_) best = std::min(best, (h - p).squaredNorm());
+  return std::sqrt(best);
+}
+
+bool SafetyFilter::Unsafe(const Pose2& pose, double v, double w) const {
+  if (o_.safety_horizon <= 0.0 || recent_.empty()) return false;
+  const double now_d = Nearest(pose.position());
+  const double limit = robot_.radius + o_.safety_margin;
+  Pose2 q = pose;
+  const int steps = std::max(1, static_cast<int>(std::ceil(o_.safety_horizon / 0.05)));
+  for (int k = 0; k < steps && now_d < limit + 0.5; ++k) {
+    q = IntegrateArc(q, v, w, o_.safety_horizon / steps);
+    const double d = Nearest(q.position());
+    if (d < limit && d < now_d) return true;
+  }
+  return false;
+}
+
+void Recovery::Start() {
+  left_ = cycles_;
+  ++count_;
+}
+
+planning::VelocityCommand Recovery::Turn(const Pose2& pose, const Pose2& target, double w_max) {
+  if (left_ > 0) --left_;
+  const double err = NormalizeAngle(std::atan2(target.y - pose.y, target.x - pose.x) - pose.theta);
+  return {0.0, std::clamp(2.0 * err, -w_max, w_max), true};
+}
+
+Supervisor::Supervisor(const SupervisorOptions& options, const RobotDescription& robot,
+                       double control_rate)
+    : o_(options),
+      robot_(robot),
+      cycles_per_second_(static_cast<int>(control_rate)),
+      progress_(options),
+      safety_(options, robot),
+      recovery_(static_cast<int>(control_rate)) {
+  o_.Validate();
+}
+
+Supervisor::Command Supervisor::Supervise(const Pose2& pose, const Pose2& target,
+                                          const planning::VelocityCommand& local) {
+  Command out;
+  const bool usable = local.feasible && (local.v >= 0.0 || robot_.allow_reverse);
+  if (usable && !recovery_.active()) {
+    out.v = local.v;
+    out.w = local.w;
+  } else {
+    if (!recovery_.active()) {
+      recovery_.Start();
+      out.replan = true;
+    }
+    const planning::VelocityCommand turn = recovery_.Turn(pose, target, robot_.w_max);
+    out.v = turn.v;
+    out.w = turn.w;
+  }
+  // Turning in place cannot collide; only forward motion is filtered.
+  if (out.v > 0.0 && o_.safety_horizon > 0.0 && !safety_.recent().empty()) {
+    if (safety_.Unsafe(pose, out.v, out.w)) {
+      out.v = 0.0;
+      ++safety_stops_;
+    }
+    if (out.v == 0.0 && ++stalled_ >= cycles_per_second_ && !recovery_.active()) {
+      recovery_.Start();
+      out.replan = true;
+      stalled_ = 0;
+    }
+    if (out.v > 0.0) stalled_ = 0;
+  }
+  return out;
+}
+
+}  // namespace imaginav::sim

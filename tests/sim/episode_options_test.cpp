@@ -1,0 +1,83 @@
+// One robot description: the radius and limits reach planning, the local planner, the fused map
+// and the collision test through EpisodeOptions::Resolve().
+#include "sim/episode_options.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "sim/episode.h"
+#include "sim/episode_config.h"
+#include "test_util.h"
+
+namespace imaginav::sim {
+namespace {
+
+TEST(RobotResolution, DerivesThePlannersAndTheFusedMapFromTheRobotAndTheLaser) {
+  EpisodeOptions o;
+  o.robot.radius = 0.2;
+  o.robot.v_max = 0.3;
+  o.robot.w_max = 1.5;
+  o.robot.a_max = 1.0;
+  o.robot.alpha_max = 2.0;
+  o.laser.range_max = 5.0;
+  const EpisodeOptions r = o.Resolve();
+  EXPECT_EQ(r.costmap.inscribed_radius, 0.2);
+  EXPECT_EQ(r.band.robot_radius, 0.2);
+  EXPECT_EQ(r.band.v_max, 0.3);
+  EXPECT_EQ(r.band.w_max, 1.5);
+  EXPECT_EQ(r.band.a_max, 1.0);
+  EXPECT_EQ(r.band.alpha_max, 2.0);
+  EXPECT_EQ(r.fused.max_range, 5.0);
+  EXPECT_EQ(r.GlobalCostmap().inscribed_radius, 0.2);  // above the band's 0.15
+  EXPECT_EQ(EpisodeOptions{}.Resolve().GlobalCostmap().inscribed_radius, 0.15);
+  // A robot wider than the inflation radius is an error, not a silent change.
+  EpisodeOptions wide;
+  wide.robot.radius = 0.5;
+  EXPECT_THROW(wide.Validate(), ValidationError);
+}
+
+TEST(RobotResolution, TheDerivedFieldsAreNotSettableOnTheirOwn) {
+  EpisodeOptions o;
+  std::vector<std::string> names;
+  for (const auto& f : EpisodeFields(o)) names.push_back(f.name);
+  for (const char* derived : {"band.v_max", "costmap.inscribed_radius", "fused.max_range"})
+    EXPECT_EQ(std::find(names.begin(), names.end(), derived), names.end()) << derived;
+  for (const char* robot : {"robot.radius", "robot.v_max", "laser.range_max"})
+    EXPECT_NE(std::find(names.begin(), names.end(), robot), names.end()) << robot;
+}
+
+// A 7 m x 4 m room split by a wall with a 0.5 m doorway at y = 2.
+world::Map DoorRoom() {
+  const world::Catalog cat = world::Catalog::Load(testing::SourcePath("maps/objects.yaml"));
+  std::vector<world::Shape> walls = {
+      world::Shape::Box(-1, -1, 8, 0),      world::Shape::Box(-1, 4, 8, 5),
+      world::Shape::Box(-1, 0, 0, 4),       world::Shape::Box(7, 0, 8, 4),
+      world::Shape::Box(3.4, 0, 3.6, 1.75), world::Shape::Box(3.4, 2.25, 3.6, 4)};
+  world::MapPath path{"p1", {1.0, 2.0, 0.0}, {{6.0, 2.0}}};
+  return world::Map::FromParts("door", {{0, 0}, {7, 4}}, walls, cat, {}, {path});
+}
+
+TEST(RobotResolution, TheRadiusReachesPlanningTheBandAndTheCollisionTest) {
+  const world::Map m = DoorRoom();
+  const auto none = imagination::MakeAgent("none", {}, "");
+  EpisodeOptions o;
+  o.timeout = 90;
+  o.no_path_timeout = 5;
+  const EpisodeResult narrow = RunEpisode(m, m.paths()[0], *none, o);
+  EXPECT_TRUE(narrow.success) << EndReasonName(narrow.reason);
+  o.robot.radius = 0.3;  // wider than the doorway's half width
+  Episode wide(m, m.paths()[0], *none, o);
+  EXPECT_EQ(wide.options().band.robot_radius, 0.3);
+  EXPECT_EQ(wide.costmap().global_options().inscribed_radius, 0.3);
+  while (wide.Step()) {
+  }
+  const EpisodeResult r = wide.Finish();
+  EXPECT_EQ(r.reason, EndReason::kNoPath);  // A* refuses the doorway
+  EXPECT_EQ(r.path_length, 0.0);
+  // The collision test measures from the disk: the start is 1 m from the wall at x = 0.
+  EXPECT_NEAR(narrow.trajectory.front().clearance, 1.0 - 0.105, 1e-9);
+  EXPECT_NEAR(r.min_clearance, 1.0 - 0.3, 1e-9);
+}
+
+}  // namespace
+}  // namespace imaginav::sim
