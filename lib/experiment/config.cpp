@@ -1,6 +1,7 @@
 #include "experiment/config.h"
 
 #include <filesystem>
+#include <functional>
 
 #include "core/io.h"
 #include "core/version.h"
@@ -16,17 +17,11 @@ std::string EpisodeSpec::Key(const std::vector<world::Map>& maps) const {
   return maps[map].name() + "__" + path + "__" + agent + "__" + std::to_string(seed);
 }
 
-ExperimentConfig ExperimentConfig::Load(const std::string& file) {
-  ExperimentConfig c;
-  c.file = file;
-  const YamlReader root(file, LoadYamlFile(file));
-  root.RequireKnownKeys(
-      {"name", "maps", "paths", "agents", "models", "seeds", "episode", "evaluation"});
-  const fs::path dir = fs::path(file).parent_path();
-  auto resolve = [&](const std::string& p) { return (dir / p).lexically_normal().string(); };
-  c.name = root.Has("name") ? root["name"].AsString() : fs::path(file).stem().string();
+namespace {
 
-  const YamlReader maps = root["maps"].RequireSequence();
+void LoadMaps(const YamlReader& maps, const std::function<std::string(const std::string&)>& resolve,
+              ExperimentConfig& c) {
+  maps.RequireSequence();
   if (maps.size() == 0) maps.Fail("no maps listed");
   for (size_t i = 0; i < maps.size(); ++i) {
     const std::string p = resolve(maps[i].AsString());
@@ -40,8 +35,9 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
       if (c.maps[j].name() == c.maps.back().name())
         maps[i].Fail("map '" + c.maps.back().name() + "' listed twice");
   }
+}
 
-  const YamlReader paths = root["paths"];
+void LoadPaths(const YamlReader& paths, ExperimentConfig& c) {
   c.paths.resize(c.maps.size());
   if (paths.node().IsScalar()) {
     if (paths.AsString() != "all") paths.Fail("expected 'all' or a mapping {map: [paths]}");
@@ -64,10 +60,11 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
   size_t selected = 0;
   for (const auto& p : c.paths) selected += p.size();
   if (selected == 0) paths.Fail("the selection holds no path");
+}
 
-  const YamlReader agents = root["agents"].RequireSequence();
+void LoadAgents(const YamlReader& agents, const std::string& file, ExperimentConfig& c) {
+  agents.RequireSequence();
   if (agents.size() == 0) agents.Fail("no agents listed");
-  c.models = root.Has("models") ? resolve(root["models"].AsString()) : resolve("../models");
   for (size_t i = 0; i < agents.size(); ++i) {
     const std::string a = agents[i].AsString();
     std::string model;
@@ -85,7 +82,23 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
       c.model_hashes[a] =
           HashHex(ReadFile(model) + ReadFile(fs::path(model).replace_extension(".yaml").string()));
   }
+}
 
+}  // namespace
+
+ExperimentConfig ExperimentConfig::Load(const std::string& file) {
+  ExperimentConfig c;
+  c.file = file;
+  const YamlReader root(file, LoadYamlFile(file));
+  root.RequireKnownKeys(
+      {"name", "maps", "paths", "agents", "models", "seeds", "episode", "evaluation"});
+  const fs::path dir = fs::path(file).parent_path();
+  auto resolve = [&](const std::string& p) { return (dir / p).lexically_normal().string(); };
+  c.name = root.Has("name") ? root["name"].AsString() : fs::path(file).stem().string();
+  LoadMaps(root["maps"], resolve, c);
+  LoadPaths(root["paths"], c);
+  c.models = root.Has("models") ? resolve(root["models"].AsString()) : resolve("../models");
+  LoadAgents(root["agents"], file, c);
   if (root.Has("seeds")) {
     const YamlReader seeds = root["seeds"].RequireSequence();
     if (seeds.size() == 0) seeds.Fail("no seeds listed");

@@ -57,30 +57,25 @@ cv::Mat OverlayPanel(const std::vector<std::uint8_t>& truth, const Grid8& imagin
   return img;
 }
 
-}  // namespace
-
-Evaluation Evaluate(const std::vector<const world::Map*>& maps,
-                    const std::vector<const Imaginer*>& models, const EvaluationOptions& opt,
-                    Progress* progress) {
-  opt.Validate();
-  const int samples = opt.samples, examples = opt.examples, max_radius = opt.max_radius;
-  const unsigned long long seed = opt.seed;
-  Evaluation result;
-  std::vector<std::vector<std::pair<std::string, cv::Mat>>> per_map(maps.size());
-  // The evaluation set: `samples` poses per map, each map with its own seed.
+// The evaluation set: `samples` poses per map, each map with its own seed.
+std::vector<DatasetSample> EvaluationSet(const std::vector<const world::Map*>& maps,
+                                         const EvaluationOptions& opt) {
   std::vector<DatasetSample> set;
   for (size_t m = 0; m < maps.size(); ++m) {
     DatasetOptions o;
-    o.samples = samples;
-    o.seed = seed * 1000 + m;
+    o.samples = opt.samples;
+    o.seed = opt.seed * 1000 + m;
     auto part = GenerateDataset({maps[m]}, o);
     for (auto& s : part) s.map = static_cast<int>(m);
     set.insert(set.end(), part.begin(), part.end());
   }
+  return set;
+}
 
-  // Fig. 6: per map, the pose whose 60x60 scan returns from the most object cells (legs).
-  std::vector<size_t> example(maps.size(), 0);
-  std::vector<long> example_cells(maps.size(), -1);
+// Fig. 6: per map, the pose whose 60x60 scan returns from the most object cells (legs).
+std::vector<size_t> ExamplePoses(const std::vector<DatasetSample>& set, size_t maps) {
+  std::vector<size_t> example(maps, 0);
+  std::vector<long> example_cells(maps, -1);
   for (size_t i = 0; i < set.size(); ++i) {
     const auto& labels = set[i].labels;
     const long n = std::count_if(labels.begin(), labels.end(), [](std::uint8_t l) {
@@ -92,22 +87,35 @@ Evaluation Evaluate(const std::vector<const world::Map*>& maps,
       example[m] = i;
     }
   }
+  return example;
+}
+
+// Every model on every pose: its confusion counts, the per-map panels and the example rows.
+struct ModelRun {
   std::vector<Column> cols;
+  std::vector<std::vector<std::pair<std::string, cv::Mat>>> per_map;
+  std::vector<cv::Mat> rows;
+};
+
+ModelRun RunModels(const std::vector<DatasetSample>& set, size_t maps,
+                   const std::vector<const Imaginer*>& models, int examples, Progress* progress) {
+  ModelRun run;
+  run.per_map.resize(maps);
+  const std::vector<size_t> example = ExamplePoses(set, maps);
   for (const Imaginer* imp : models) {
     const Imaginer& im = *imp;
-    cols.push_back(
+    run.cols.push_back(
         {im.info().name, im.info().size, im.info().extended, im.threshold(), -1, {}, {}, {}});
   }
-  std::vector<cv::Mat> rows;
   for (size_t i = 0; i < set.size(); ++i) {
     const DatasetSample& s = set[i];
     for (size_t k = 0; k < models.size(); ++k) {
-      Column& c = cols[k];
+      Column& c = run.cols[k];
       Grid8 labels(c.size, c.size, 0.05, Point2(0, 0));
       labels.data() = Input(s, c.size);
       const Imagination im = models[k]->Run(labels);
       if (i == example[static_cast<size_t>(s.map)]) {
-        auto& panels = per_map[static_cast<size_t>(s.map)];
+        auto& panels = run.per_map[static_cast<size_t>(s.map)];
         if (panels.empty()) {
           Grid8 scan(kBig, kBig, 0.05, Point2(0, 0));
           scan.data() = s.Input100();
@@ -121,22 +129,26 @@ Evaluation Evaluate(const std::vector<const world::Map*>& maps,
       for (size_t p = 0; p < raw.size(); ++p) raw[p] = im.raw.data()[p] > 0.5f;
       c.raw_own.Add(raw, s.Truth(c.size, c.extended));
       if (static_cast<int>(i) % std::max<size_t>(1, set.size() / std::max(1, examples)) == 0 &&
-          static_cast<int>(rows.size()) < examples * static_cast<int>(models.size())) {
+          static_cast<int>(run.rows.size()) < examples * static_cast<int>(models.size())) {
         Grid8 gt(c.size, c.size, 0.05, Point2(0, 0));
         gt.data() = s.Truth(c.size, c.extended);
-        rows.push_back(FigureRow({{c.name + " truth", MaskPanel(gt)},
-                                  {"semantic scan", LabelPanel(labels)},
-                                  {"mask", ProbabilityPanel(im.mask)},
-                                  {"raw", ProbabilityPanel(im.raw)},
-                                  {"result", MaskPanel(im.occupied)}},
-                                 c.size == 60 ? 3 : 2));
+        run.rows.push_back(FigureRow({{c.name + " truth", MaskPanel(gt)},
+                                      {"semantic scan", LabelPanel(labels)},
+                                      {"mask", ProbabilityPanel(im.mask)},
+                                      {"raw", ProbabilityPanel(im.raw)},
+                                      {"result", MaskPanel(im.occupied)}},
+                                     c.size == 60 ? 3 : 2));
       }
     }
     if (progress) progress->Update(static_cast<long long>(i) + 1);
   }
   if (progress) progress->Finish();
+  return run;
+}
 
-  // Baselines for each window and truth: `dilate` at its best radius, `none` (hits only).
+// Baselines for each window and truth: `dilate` at its best radius, `none` (hits only).
+std::vector<Column> Baselines(const std::vector<DatasetSample>& set, int max_radius) {
+  std::vector<Column> cols;
   for (int size : {60, 100})
     for (bool ext : {false, true}) {
       Column best;
@@ -161,7 +173,11 @@ Evaluation Evaluate(const std::vector<const world::Map*>& maps,
     }
     cols.push_back(c);
   }
+  return cols;
+}
 
+// table_imagination.csv: one column per model and baseline (with the paper's where it has one).
+std::string TableCsv(const std::vector<Column>& cols, size_t samples) {
   std::vector<std::string> header = {"metric"};
   for (const auto& c : cols) {
     header.push_back(c.name);
@@ -230,11 +246,24 @@ Evaluation Evaluate(const std::vector<const world::Map*>& maps,
   row(
       "dilate_radius_px", [](const Column& c) { return static_cast<double>(c.radius); }, none);
   row(
-      "samples", [&](const Column&) { return static_cast<double>(set.size()); }, none);
+      "samples", [&](const Column&) { return static_cast<double>(samples); }, none);
 
-  result.table_csv = csv.str();
-  if (!rows.empty()) result.examples = StackRows(rows);
-  for (auto& panels : per_map)
+  return csv.str();
+}
+
+}  // namespace
+
+Evaluation Evaluate(const std::vector<const world::Map*>& maps,
+                    const std::vector<const Imaginer*>& models, const EvaluationOptions& opt,
+                    Progress* progress) {
+  opt.Validate();
+  const std::vector<DatasetSample> set = EvaluationSet(maps, opt);
+  ModelRun run = RunModels(set, maps.size(), models, opt.examples, progress);
+  for (Column& c : Baselines(set, opt.max_radius)) run.cols.push_back(std::move(c));
+  Evaluation result;
+  result.table_csv = TableCsv(run.cols, set.size());
+  if (!run.rows.empty()) result.examples = StackRows(run.rows);
+  for (auto& panels : run.per_map)
     result.per_map.push_back(panels.empty() ? cv::Mat() : FigureRow(panels, 3));
   return result;
 }

@@ -384,6 +384,78 @@ Split TrainValSplit(size_t available, const TrainOptions& o) {
   return {total - n_val, n_val};
 }
 
+namespace {
+
+// Resumes from o.checkpoint when asked and present: the weights, the optimiser and the log so
+// far. Returns the first epoch still to run.
+int LoadCheckpoint(const TrainOptions& o, UNet& model, torch::optim::Adam& opt,
+                   std::vector<EpochLog>& log) {
+  if (!o.resume || !std::filesystem::exists(o.checkpoint)) return 1;
+  torch::serialize::InputArchive ar;
+  try {
+    ar.load_from(o.checkpoint);
+    torch::Tensor ep, logs;
+    ar.read("epoch", ep);
+    ar.read("log", logs);
+    torch::serialize::InputArchive ma, oa;
+    ar.read("model", ma);
+    ar.read("optimizer", oa);
+    model->load(ma);
+    opt.load(oa);
+    auto l = logs.accessor<double, 2>();
+    for (int64_t i = 0; i < logs.size(0); ++i)
+      log.push_back({static_cast<int>(l[i][0]), l[i][1], l[i][2], l[i][3], l[i][4], l[i][5]});
+    return static_cast<int>(ep.item<int64_t>()) + 1;
+  } catch (const c10::Error&) {
+    throw ParseError(o.checkpoint, "", "", "not a readable checkpoint (delete it to restart)");
+  }
+}
+
+// Writes the checkpoint after `epoch` atomically.
+void SaveCheckpoint(const TrainOptions& o, UNet& model, torch::optim::Adam& opt,
+                    const std::vector<EpochLog>& log, int epoch) {
+  torch::serialize::OutputArchive ar, ma, oa;
+  model->save(ma);
+  opt.save(oa);
+  ar.write("epoch", torch::tensor(static_cast<int64_t>(epoch)));
+  auto logs = torch::empty({static_cast<int64_t>(log.size()), 6}, torch::kDouble);
+  for (size_t i = 0; i < log.size(); ++i) {
+    const auto& l = log[i];
+    const double row[6] = {
+        static_cast<double>(l.epoch), l.lr, l.train_loss, l.val_loss, l.val_iou, l.seconds};
+    for (int c = 0; c < 6; ++c) logs[i][c] = row[c];
+  }
+  ar.write("log", logs);
+  ar.write("model", ma);
+  ar.write("optimizer", oa);
+  const std::string tmp = TempBeside(o.checkpoint);
+  ar.save_to(tmp);
+  std::filesystem::rename(tmp, o.checkpoint);
+}
+
+// Validation: loss and IoU of (p > 0.5) against the ground truth, pooled over the split.
+std::pair<double, double> ValidationLossAndIoU(UNet& model, const Tensors& val) {
+  model->eval();
+  torch::NoGradGuard ng;
+  double val_loss = 0.0, inter = 0.0, uni = 0.0;
+  const int64_t nv = val.labels.size(0);
+  int64_t batches = 0;
+  for (int64_t b0 = 0; b0 < nv; b0 += 64, ++batches) {
+    const int64_t b1 = std::min<int64_t>(b0 + 64, nv);
+    const auto labels = val.labels.slice(0, b0, b1);
+    const auto gt = val.truth.slice(0, b0, b1);
+    const auto logits = model->forward(OneHot(labels, 5));
+    val_loss += WAlphaLoss(logits, gt, Hits(labels), 31).item<double>();
+    const auto pred = logits > 0;
+    const auto truth = gt > 0.5;
+    inter += (pred & truth).sum().item<double>();
+    uni += (pred | truth).sum().item<double>();
+  }
+  return {val_loss / std::max<int64_t>(1, batches), uni > 0 ? inter / uni : 1.0};
+}
+
+}  // namespace
+
 TrainResult Train(const TrainOptions& o, const std::function<void(long long, long long)>& on_step,
                   const std::function<void(const EpochLog&)>& on_epoch) {
   o.Validate();
@@ -400,29 +472,7 @@ TrainResult Train(const TrainOptions& o, const std::function<void(long long, lon
   torch::optim::Adam opt(model->parameters(), torch::optim::AdamOptions(o.lr));
 
   TrainResult result{std::move(net), {}, static_cast<int>(n_train), static_cast<int>(split.val)};
-  int first_epoch = 1;
-  if (o.resume && std::filesystem::exists(o.checkpoint)) {
-    torch::serialize::InputArchive ar;
-    try {
-      ar.load_from(o.checkpoint);
-      torch::Tensor ep, logs;
-      ar.read("epoch", ep);
-      ar.read("log", logs);
-      torch::serialize::InputArchive ma, oa;
-      ar.read("model", ma);
-      ar.read("optimizer", oa);
-      model->load(ma);
-      opt.load(oa);
-      first_epoch = static_cast<int>(ep.item<int64_t>()) + 1;
-      auto l = logs.accessor<double, 2>();
-      for (int64_t i = 0; i < logs.size(0); ++i)
-        result.log.push_back(
-            {static_cast<int>(l[i][0]), l[i][1], l[i][2], l[i][3], l[i][4], l[i][5]});
-    } catch (const c10::Error&) {
-      throw ParseError(o.checkpoint, "", "", "not a readable checkpoint (delete it to restart)");
-    }
-  }
-
+  const int first_epoch = LoadCheckpoint(o, model, opt, result.log);
   const int64_t steps_per_epoch = (static_cast<int64_t>(n_train) + o.batch - 1) / o.batch;
   const int64_t total_steps = steps_per_epoch * o.epochs;
   for (int epoch = first_epoch; epoch <= o.epochs; ++epoch) {
@@ -453,53 +503,16 @@ TrainResult Train(const TrainOptions& o, const std::function<void(long long, lon
       loss_sum += loss.item<double>();
       if (on_step) on_step(step + 1, total_steps);
     }
-    // Validation: loss and IoU of (p > 0.5) against the ground truth, pooled over the split.
-    model->eval();
-    double val_loss = 0.0, inter = 0.0, uni = 0.0;
-    {
-      torch::NoGradGuard ng;
-      const int64_t nv = val.labels.size(0);
-      int64_t batches = 0;
-      for (int64_t b0 = 0; b0 < nv; b0 += 64, ++batches) {
-        const int64_t b1 = std::min<int64_t>(b0 + 64, nv);
-        const auto labels = val.labels.slice(0, b0, b1);
-        const auto gt = val.truth.slice(0, b0, b1);
-        const auto logits = model->forward(OneHot(labels, 5));
-        val_loss += WAlphaLoss(logits, gt, Hits(labels), 31).item<double>();
-        const auto pred = logits > 0;
-        const auto truth = gt > 0.5;
-        inter += (pred & truth).sum().item<double>();
-        uni += (pred | truth).sum().item<double>();
-      }
-      val_loss /= std::max<int64_t>(1, batches);
-    }
+    const auto [val_loss, val_iou] = ValidationLossAndIoU(model, val);
     EpochLog log;
     log.epoch = epoch;
     log.lr = opt.param_groups()[0].options().get_lr();
     log.train_loss = loss_sum / steps_per_epoch;
     log.val_loss = val_loss;
-    log.val_iou = uni > 0 ? inter / uni : 1.0;
+    log.val_iou = val_iou;
     log.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     result.log.push_back(log);
-    if (!o.checkpoint.empty()) {
-      torch::serialize::OutputArchive ar, ma, oa;
-      model->save(ma);
-      opt.save(oa);
-      ar.write("epoch", torch::tensor(static_cast<int64_t>(epoch)));
-      auto logs = torch::empty({static_cast<int64_t>(result.log.size()), 6}, torch::kDouble);
-      for (size_t i = 0; i < result.log.size(); ++i) {
-        const auto& l = result.log[i];
-        const double row[6] = {
-            static_cast<double>(l.epoch), l.lr, l.train_loss, l.val_loss, l.val_iou, l.seconds};
-        for (int c = 0; c < 6; ++c) logs[i][c] = row[c];
-      }
-      ar.write("log", logs);
-      ar.write("model", ma);
-      ar.write("optimizer", oa);
-      const std::string tmp = TempBeside(o.checkpoint);
-      ar.save_to(tmp);
-      std::filesystem::rename(tmp, o.checkpoint);
-    }
+    if (!o.checkpoint.empty()) SaveCheckpoint(o, model, opt, result.log, epoch);
     if (on_epoch) on_epoch(log);
   }
   model->eval();

@@ -1,8 +1,9 @@
 // Navigation costs on one core: fusing a scan and a 60x60 imagination into the FusedMap, A*
 // across scenario6's global costmap, one warm-started elastic-band optimisation on a local
-// costmap recorded from scenario6, and whole control cycles of an episode.
+// costmap recorded from scenario6, and single control cycles of an episode.
 #include <benchmark/benchmark.h>
 
+#include <memory>
 #include <random>
 
 #include "mapping/costmap.h"
@@ -77,25 +78,31 @@ void BM_ElasticBandCycle(benchmark::State& state) {
 }
 BENCHMARK(BM_ElasticBandCycle)->Unit(benchmark::kMillisecond);
 
-// Everything in a control cycle except the network: scans at 5 Hz with fusion, global replans,
-// the local costmap and distance field, the elastic band and the robot step. One iteration is the
-// first 20 simulated seconds (200 cycles) of scenario6 p1; cycle_ms is the mean per cycle.
+// One control cycle of an episode of scenario6 p1 (the first 60 simulated seconds, then the
+// episode starts over): a scan at 5 Hz with fusion, imagination at 2.5 Hz, global replans, the
+// local costmap and distance field, the elastic band, the supervisor and the robot step. The time
+// per iteration is the mean over the cycles of an episode.
 void BM_ControlCycle(benchmark::State& state, const std::string& agent_name) {
   const world::Map& m = Scenario6();
   const world::MapPath& path = *m.FindPath("p1");
   sim::EpisodeOptions o;
-  o.timeout = 20.0;
-  const auto agent = imagination::MakeAgent(agent_name, {}, "");
-  double cycles = 0, ms = 0;
+  o.timeout = 60.0;
+  const auto agent = imagination::MakeAgent(agent_name, o.agent, IMAGINAV_SOURCE_DIR "/models");
+  auto episode = std::make_unique<sim::Episode>(m, path, *agent, o);
   for (auto _ : state) {
-    const sim::EpisodeResult r = sim::RunEpisode(m, path, *agent, o);
-    cycles += static_cast<double>(r.trajectory.size());
-    ms += r.compute_mean_ms * static_cast<double>(r.trajectory.size());
+    if (!episode->Step()) {
+      state.PauseTiming();
+      episode = std::make_unique<sim::Episode>(m, path, *agent, o);
+      state.ResumeTiming();
+    }
   }
-  state.counters["cycle_ms"] = ms / cycles;
 }
 BENCHMARK_CAPTURE(BM_ControlCycle, none, std::string("none"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ControlCycle, oracle, std::string("oracle"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ControlCycle, unet60ext, std::string("unet60ext"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ControlCycle, unet100ext, std::string("unet100ext"))
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace imaginav
