@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -148,6 +150,37 @@ TEST(Geometry, TransformAndNormalize) {
   EXPECT_TRUE(p.Transform({1.0, 0.0}).isApprox(Point2(1.0, 3.0)));
   EXPECT_NEAR(NormalizeAngle(3 * M_PI), M_PI, 1e-12);
   EXPECT_NEAR(NormalizeAngle(-M_PI / 2 - 2 * M_PI), -M_PI / 2, 1e-12);
+}
+
+}  // namespace
+}  // namespace imaginav
+
+namespace imaginav {
+namespace {
+
+TEST(Temporaries, OnlyStaleOnesOfTheExactPatternAreRemoved) {
+  testing::TempDir tmp;
+  // A pid that is gone: a child that has exited and was reaped.
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  ASSERT_GT(child, 0);
+  waitpid(child, nullptr, 0);
+  const std::string dead = std::to_string(child), live = std::to_string(getpid());
+  const std::string stale = ".episodes.csv.tmp" + dead + ".0123abcd";
+  const std::string mine = ".episodes.csv.tmp" + live + ".0123abcd";
+  EXPECT_TRUE(IsStaleTemporary(stale));
+  EXPECT_FALSE(IsStaleTemporary(mine));  // this process is alive
+  for (const std::string& other :
+       {std::string(".notes.tmp.txt"), ".x.tmp" + dead + ".12", "x.tmp" + dead + ".0123abcd",
+        ".x.tmp" + dead + ".0123abcg", std::string(".tmp1.0123abcd"), std::string("plain.csv")})
+    EXPECT_FALSE(IsStaleTemporary(other)) << other;
+  for (const std::string& n : {stale, mine, std::string(".notes.tmp.txt"), std::string("keep.csv")})
+    tmp.Write(n, "x");
+  RemoveStaleTemporaries(tmp.path());
+  EXPECT_FALSE(std::filesystem::exists(tmp.File(stale)));
+  EXPECT_TRUE(std::filesystem::exists(tmp.File(mine)));
+  EXPECT_TRUE(std::filesystem::exists(tmp.File(".notes.tmp.txt")));
+  EXPECT_TRUE(std::filesystem::exists(tmp.File("keep.csv")));
 }
 
 }  // namespace

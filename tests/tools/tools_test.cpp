@@ -183,6 +183,50 @@ TEST(PlanTool, PlansAndRejectsBlockedOrUnreachableQueries) {
                  {"cost_weight"});
 }
 
+// A model the user trains is an agent with no code change: imaginav-train --out DIR/mine.pt,
+// then --agent mine in imaginav-navigate and `agents: [mine]` in an experiment file.
+TEST(OwnModel, TrainedModelRunsAsAnAgentInNavigateAndExperiments) {
+  TempDir tmp;
+  const std::string data = tmp.File("data"), models = tmp.File("models");
+  ToolRun r = RunTool("dataset",
+                      "--maps maps/train/scenario3.yaml --samples 12 --seed 1 --out " + data, tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  fs::create_directories(models);
+  r = RunTool("train",
+              "--data " + data + " --size 60 --truth normal --epochs 1 --batch 4 --seed 1 --out " +
+                  models + "/mine.pt",
+              tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_TRUE(fs::exists(models + "/mine.yaml"));
+
+  const std::string nav = tmp.File("nav");
+  r = RunTool("navigate",
+              "--map maps/test/scenario8.yaml --path p2 --agent mine --models " + models +
+                  " --timeout 10 --out " + nav,
+              tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const CsvTable ep = ParseCsv(ReadFile(nav + "/episode.csv"), "episode.csv");
+  EXPECT_EQ(ep.rows[0][static_cast<size_t>(ep.Column("agent"))], "mine");
+  // An unknown name lists the agents that exist.
+  ExpectBadInput("navigate",
+                 "--map maps/test/scenario8.yaml --path p2 --agent yours --models " + models +
+                     " --out " + tmp.File("nav2"),
+                 tmp, tmp.File("nav2"), {"--agent", "yours", "none, dilate, oracle, mine"});
+
+  const std::string exp = tmp.Write(
+      "mine.yaml", "name: mine\nmaps: [" + SourcePath("maps/test/scenario8.yaml") +
+                       "]\npaths: {scenario8: [p2]}\nagents: [none, mine]\nmodels: " + models +
+                       "\nepisode: {timeout: 10}\nevaluation: {samples: 3, examples: 0}\n");
+  const std::string out = tmp.File("exp");
+  r = RunTool("experiment", "-e " + exp + " --out " + out + " --jobs 2", tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string episodes = ReadFile(out + "/episodes.csv");
+  EXPECT_NE(episodes.find("scenario8,p2,mine,1,"), std::string::npos) << episodes;
+  const CsvTable imag = ParseCsv(ReadFile(out + "/table_imagination.csv"), "imagination");
+  EXPECT_GE(imag.Column("mine"), 0);
+  EXPECT_LT(imag.Column("mine_paper"), 0);  // the paper has no such model
+}
+
 TEST(Tools, HelpExitsZero) {
   TempDir tmp;
   EXPECT_EQ(RunTool("scan", "--help", tmp).status, 0);

@@ -1,0 +1,78 @@
+#include "sim/metrics.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "core/error.h"
+
+namespace imaginav::sim {
+namespace {
+
+TEST(MetricTable, EpisodeColumnsDeriveFromItInOrder) {
+  const auto& cols = EpisodeColumns();
+  ASSERT_EQ(cols.size(), 4 + EpisodeMetrics().size());
+  EXPECT_EQ(std::vector<std::string>(cols.begin(), cols.begin() + 4),
+            (std::vector<std::string>{"map", "path", "agent", "seed"}));
+  // The columns every earlier results file has, first and in their order.
+  const std::vector<std::string> kept = {
+      "success",          "reason",         "path_length_m",      "duration_s",
+      "avg_velocity_mps", "under_object_s", "under_object_share", "collisions",
+      "min_clearance_m",  "cycle_ms_mean",  "cycle_ms_p95"};
+  for (size_t i = 0; i < kept.size(); ++i) EXPECT_EQ(cols[4 + i], kept[i]);
+  EXPECT_EQ(std::set<std::string>(cols.begin(), cols.end()).size(), cols.size());
+  for (const auto& m : EpisodeMetrics()) {
+    EXPECT_FALSE(m.definition.empty()) << m.column;
+    EXPECT_EQ(m.kind == Metric::Kind::kText, static_cast<bool>(m.text)) << m.column;
+    EXPECT_EQ(m.kind != Metric::Kind::kText, static_cast<bool>(m.value)) << m.column;
+  }
+}
+
+TEST(MetricTable, CellsFollowTheColumns) {
+  EpisodeResult r;
+  r.success = true;
+  r.reason = EndReason::kGoalReached;
+  r.path_length = 2.5;
+  r.duration = 10.0;
+  r.average_velocity = 0.25;
+  r.collisions = 0;
+  CsvWriter csv(EpisodeColumns());
+  AddEpisodeCells(csv, "m", "p1", "none", 3, r);
+  csv.EndRow();
+  const CsvTable t = ParseCsv(csv.str(), "episode");
+  ASSERT_EQ(t.rows.size(), 1u);
+  EXPECT_EQ(t.rows[0][static_cast<size_t>(t.Column("success"))], "1");
+  EXPECT_EQ(t.rows[0][static_cast<size_t>(t.Column("reason"))], "goal_reached");
+  EXPECT_EQ(t.rows[0][static_cast<size_t>(t.Column("path_length_m"))], "2.5");
+  EXPECT_EQ(t.rows[0][static_cast<size_t>(t.Column("seed"))], "3");
+}
+
+TEST(MetricTable, EveryEndReasonHasAName) {
+  std::set<std::string> names;
+  for (EndReason r : {EndReason::kGoalReached, EndReason::kCollision, EndReason::kTimeout,
+                      EndReason::kNoPath, EndReason::kStuck})
+    names.insert(EndReasonName(r));
+  EXPECT_EQ(names,
+            (std::set<std::string>{"goal_reached", "collision", "timeout", "no_path", "stuck"}));
+}
+
+TEST(TrajectoryTable, RoundTripsAndReadsByName) {
+  std::vector<TrajectorySample> traj = {{0.0, {1, 2, 0.5}, 0.1, -0.2, false, 0.3},
+                                        {0.1, {1.01, 2, 0.5}, 0.2, 0.0, true, 0.25}};
+  const std::vector<TrajectorySample> back = ReadTrajectoryCsv(TrajectoryCsv(traj), "t.csv");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[1].pose.x, 1.01);
+  EXPECT_EQ(back[1].under_object, true);
+  EXPECT_EQ(back[0].w, -0.2);
+  EXPECT_EQ(back[1].clearance, 0.25);
+  // Columns are found by name, not position.
+  const std::vector<TrajectorySample> swapped = ReadTrajectoryCsv(
+      "clearance,omega,v,under_object,theta,y,x,t\n0.5,0.1,0.2,1,0.3,4,3,7\n", "s.csv");
+  EXPECT_EQ(swapped[0].pose.x, 3.0);
+  EXPECT_EQ(swapped[0].t, 7.0);
+  EXPECT_TRUE(swapped[0].under_object);
+  EXPECT_THROW(ReadTrajectoryCsv("t,x\n0,1\n", "short.csv"), ParseError);
+}
+
+}  // namespace
+}  // namespace imaginav::sim
