@@ -1,5 +1,6 @@
 // imaginav-experiment: runs an experiment file (experiments/*.yaml): every (map, path, agent,
-// seed) episode, J at a time, resumable; then the tables, figures and summary.md.
+// seed) episode, J at a time, resumable; then the tables, figures and summary.md. With
+// --shard K/N only shard K's episodes (no results), with --report-only only the results.
 #include <thread>
 
 #include "bin/tool.h"
@@ -9,14 +10,34 @@
 
 using namespace imaginav;
 
+namespace {
+
+std::string Indented(const std::string& text) {
+  std::string t, line;
+  for (char c : text) {
+    line += c;
+    if (c == '\n') {
+      t += "  " + line;
+      line.clear();
+    }
+  }
+  return t;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app(
       "Runs an experiment: every episode of the file's maps, paths, agents and seeds, J at a\n"
       "time, each written to OUT/episodes/ as it finishes (a rerun skips finished episodes of\n"
       "the same configuration), then episodes.csv, table_navigation.csv,\n"
-      "table_imagination.csv, trajectories_<map>.png, imagination_<map>.png and summary.md.",
+      "table_imagination.csv, trajectories_<map>.png, imagination_<map>.png and summary.md.\n"
+      "On a cluster: one run per shard (--shard K/N, K = 0..N-1, also at the same time and on\n"
+      "several hosts sharing OUT), then one --report-only run. Exit status 3: --report-only\n"
+      "found episodes missing (it lists them and writes the results of the others).\n\n"
+      "Example: imaginav-experiment -e experiments/quick.yaml --out results/quick --jobs 2",
       "imaginav-experiment");
-  std::string config_file, out_dir;
+  std::string config_file, out_dir, shard_text = "0/1";
   experiment::RunOptions ro;
   app.add_option("--experiment,-e", config_file, "experiment file (experiments/NAME.yaml)")
       ->required();
@@ -24,33 +45,45 @@ int main(int argc, char** argv) {
   app.add_option("--jobs,-j", ro.jobs, "parallel episodes (0: number of cores)");
   app.add_option("--max-episodes", ro.max_episodes,
                  "stop after running this many episodes (resume later)");
+  app.add_option("--shard", shard_text,
+                 "run only shard K of N (K/N, 0 <= K < N; Slurm: $SLURM_ARRAY_TASK_ID/N); "
+                 "writes no results");
+  app.add_flag("--report-only", ro.report_only,
+               "run no episode: write the results from the finished episode files");
 
-  return RunTool(app, argc, argv, [&] {
+  return RunToolWithStatus(app, argc, argv, [&] {
     RequireIntRange("command line", "--jobs", ro.jobs, 0, 1024);
+    ro.shard = experiment::ParseShard(shard_text, "--shard");
+    if (ro.report_only && ro.shard.count > 1)
+      throw ValidationError("command line", "--report-only", "",
+                            "reports cover every shard: drop --shard");
     const experiment::ExperimentConfig config = experiment::ExperimentConfig::Load(config_file);
     CheckOutputDir(out_dir);
     const experiment::RunReport r = experiment::RunExperiment(config, out_dir, ro);
-    if (r.complete) {
+    if (r.reported) {
       OutputSet meta(out_dir);
-      meta.Add(
-          "run.yaml", RunMetadataYaml(app) + "resolved: |\n" + [&] {
-            std::string t, line;
-            for (char c : config.ResolvedText()) {
-              line += c;
-              if (c == '\n') {
-                t += "  " + line;
-                line.clear();
-              }
-            }
-            return t;
-          }());
+      meta.Add("run.yaml",
+               RunMetadataYaml(app) + "resolved: |\n" + Indented(config.ResolvedText()));
       meta.Commit();
+    }
+    if (!r.missing.empty()) {
+      std::string keys;
+      for (size_t i = 0; i < r.missing.size() && i < 10; ++i) keys += " " + r.missing[i];
+      std::fprintf(stderr,
+                   "imaginav-experiment: %zu of %zu episodes missing (results cover the %zu "
+                   "finished):%s%s\n",
+                   r.missing.size(), r.total, r.skipped, keys.c_str(),
+                   r.missing.size() > 10 ? " ..." : "");
+      return 3;
+    }
+    if (r.complete)
       std::fprintf(stderr,
                    "imaginav-experiment: %zu episodes (%zu run, %zu reused) in %.1f s -> %s\n",
                    r.total, r.ran, r.skipped, r.wall_s, out_dir.c_str());
-    } else {
-      std::fprintf(stderr, "imaginav-experiment: stopped after %zu episodes; %zu of %zu done\n",
-                   r.ran, r.ran + r.skipped, r.total);
-    }
+    else
+      std::fprintf(stderr, "imaginav-experiment: %s%zu of %zu episodes done (%zu run now)\n",
+                   ro.shard.count > 1 ? ("shard " + shard_text + ": ").c_str() : "stopped; ",
+                   r.ran + r.skipped, r.total, r.ran);
+    return 0;
   });
 }

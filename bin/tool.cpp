@@ -55,7 +55,7 @@ class YamlConfig : public CLI::Config {
 
 }  // namespace
 
-int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& body) {
+int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
   const std::string name = app.get_name();
   app.config_formatter(std::make_shared<YamlConfig>());
   app.set_config("--config", "", "read options from a YAML file (flags given too override it)");
@@ -79,7 +79,7 @@ int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& b
     return 2;
   }
   try {
-    body();
+    return body();
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
     return 2;
@@ -87,7 +87,13 @@ int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& b
     std::fprintf(stderr, "%s: internal error: %s\n", name.c_str(), e.what());
     return 1;
   }
-  return 0;
+}
+
+int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& body) {
+  return RunToolWithStatus(app, argc, argv, [&] {
+    body();
+    return 0;
+  });
 }
 
 std::string RunMetadataYaml(const CLI::App& app) {

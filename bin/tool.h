@@ -16,6 +16,8 @@ namespace imaginav {
 // Parses argv and runs body. Returns the process exit status: 0 on success (and for --help),
 // 2 for bad input (flags, files, options), 1 for an internal error.
 int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& body);
+// The same for a body that returns its own exit status (e.g. 3: incomplete results).
+int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
 // YAML text describing the run: the tool, the git revision and every resolved option.
 std::string RunMetadataYaml(const CLI::App& app);

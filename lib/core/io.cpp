@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <sstream>
@@ -46,32 +47,56 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
+std::string HostName() {
+  char host[256] = {};
+  if (gethostname(host, sizeof host - 1) != 0 || host[0] == '\0') return "localhost";
+  std::string h(host);
+  for (char& c : h)
+    if (c == '~' || c == '/') c = '_';
+  return h;
+}
+
 namespace {
 
 std::string TempName(const std::string& path) {
   static std::mt19937_64 rng(std::random_device{}());
+  static std::mutex mu;
+  unsigned long long r = 0;
+  {
+    const std::lock_guard<std::mutex> lock(mu);
+    r = rng() & 0xffffffffULL;
+  }
   const fs::path p(path);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, ".tmp%d.%08llx", static_cast<int>(getpid()),
-                static_cast<unsigned long long>(rng() & 0xffffffffULL));
-  return (p.parent_path() / ("." + p.filename().string() + buf)).string();
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "~%d~%08llx", static_cast<int>(getpid()), r);
+  return (p.parent_path() / ("." + p.filename().string() + ".tmp~" + HostName() + buf)).string();
 }
 
-// The writer's pid of a temporary's file name, or -1 when the name is not a temporary's.
-long TemporaryPid(const std::string& n) {
-  if (n.size() < 16 || n[0] != '.') return -1;
-  const size_t dot = n.rfind('.');
-  if (dot == std::string::npos || n.size() - dot != 9) return -1;
-  for (size_t i = dot + 1; i < n.size(); ++i)
-    if (!std::isxdigit(static_cast<unsigned char>(n[i]))) return -1;
-  const size_t tmp = n.rfind(".tmp", dot);
-  if (tmp == std::string::npos || tmp == 0 || tmp + 4 >= dot) return -1;
+// The writer's host and pid of a temporary's file name; pid -1 when the name is not a
+// temporary's.
+struct TempOwner {
+  std::string host;
+  long pid = -1;
+};
+TempOwner TemporaryOwner(const std::string& n) {
+  TempOwner o;
+  if (n.size() < 2 || n[0] != '.') return o;
+  const size_t tmp = n.rfind(".tmp~");
+  if (tmp == std::string::npos || tmp == 0) return o;
+  const std::string rest = n.substr(tmp + 5);  // host~pid~hex8
+  const size_t a = rest.find('~'), b = rest.rfind('~');
+  if (a == std::string::npos || a == 0 || b == a || rest.size() - b != 9) return o;
+  for (size_t i = b + 1; i < rest.size(); ++i)
+    if (!std::isxdigit(static_cast<unsigned char>(rest[i]))) return o;
   long pid = 0;
-  for (size_t i = tmp + 4; i < dot; ++i) {
-    if (!std::isdigit(static_cast<unsigned char>(n[i])) || pid > 100000000L) return -1;
-    pid = pid * 10 + (n[i] - '0');
+  if (b - a < 2) return o;
+  for (size_t i = a + 1; i < b; ++i) {
+    if (!std::isdigit(static_cast<unsigned char>(rest[i])) || pid > 100000000L) return o;
+    pid = pid * 10 + (rest[i] - '0');
   }
-  return pid;
+  o.host = rest.substr(0, a);
+  o.pid = pid;
+  return o;
 }
 
 void WriteRaw(const std::string& path, const std::string& data) {
@@ -369,10 +394,10 @@ CsvTable ParseCsv(const std::string& text, const std::string& source) {
 }
 
 bool IsStaleTemporary(const std::string& filename) {
-  const long pid = TemporaryPid(filename);
-  if (pid <= 0) return false;
-  if (pid == static_cast<long>(getpid())) return false;
-  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+  const TempOwner o = TemporaryOwner(filename);
+  if (o.pid <= 0 || o.host != HostName()) return false;  // another host's: not ours to judge
+  if (o.pid == static_cast<long>(getpid())) return false;
+  return ::kill(static_cast<pid_t>(o.pid), 0) != 0 && errno == ESRCH;
 }
 
 void RemoveStaleTemporaries(const std::string& dir) {

@@ -24,10 +24,14 @@ std::string ReadFile(const std::string& path);
 // never sees a partial file. Throws IoError.
 void WriteFileAtomic(const std::string& path, const std::string& data);
 
-// Temporaries are hidden siblings named ".<name>.tmp<pid>.<8 hex digits>". A stale one is a
-// temporary whose writing process (on this host) is gone; RemoveStaleTemporaries deletes exactly
-// those in `dir` (not recursive) and leaves every other file, a live process's included.
+// Temporaries are hidden siblings named ".<name>.tmp~<host>~<pid>~<8 hex digits>", so that
+// several processes, also on several hosts sharing a network file system, can write into one
+// folder. A stale one is a temporary of this host whose writing process is gone;
+// RemoveStaleTemporaries deletes exactly those in `dir` (not recursive) and leaves every other
+// file: a live process's temporaries and every other host's.
 bool IsStaleTemporary(const std::string& filename);
+// This host's name as temporaries carry it.
+std::string HostName();
 void RemoveStaleTemporaries(const std::string& dir);
 
 // A set of files for one output folder, built in memory and committed together: every file is

@@ -78,9 +78,11 @@ void LoadAgents(const YamlReader& agents, const std::string& file, ExperimentCon
     for (const auto& prev : c.agents)
       if (prev == a) agents[i].Fail("agent listed twice");
     c.agents.push_back(a);
-    if (!model.empty())
-      c.model_hashes[a] =
-          HashHex(ReadFile(model) + ReadFile(fs::path(model).replace_extension(".yaml").string()));
+    if (!model.empty()) {
+      const std::string meta = fs::path(model).replace_extension(".yaml").string();
+      c.model_hashes[a] = HashHex(ReadFile(model) + ReadFile(meta));
+      c.agent_costs[a] = imagination::ModelInfo::Load(meta).size > 60 ? 2.4 : 1.6;
+    }
   }
 }
 

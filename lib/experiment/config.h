@@ -45,6 +45,8 @@ struct ExperimentConfig {
   // Content hashes, read once at load: per map file, and per model agent (.pt and .yaml).
   std::vector<std::string> map_hashes;
   std::map<std::string, std::string> model_hashes;
+  // Estimated cost of an episode per unit of path length, per model agent (see EpisodeCost).
+  std::map<std::string, double> agent_costs;
 
   static ExperimentConfig Load(const std::string& file);
   // Every (map, path, agent, seed), in the order maps, paths, agents, seeds.

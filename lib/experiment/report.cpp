@@ -145,6 +145,7 @@ std::string Machine() {
 
 struct Finished {
   std::vector<EpisodeRow> rows;  // sorted by map, path, agent, seed
+  size_t missing = 0;            // episodes without a finished file
   // Per map, every (agent, trajectory) in the schedule's order.
   std::map<std::string, std::vector<std::pair<std::string, std::vector<sim::TrajectorySample>>>>
       trajectories;
@@ -153,6 +154,10 @@ struct Finished {
 Finished ReadFinished(const ExperimentConfig& config, const Schedule& schedule) {
   Finished f;
   for (const ScheduledEpisode& e : schedule.episodes) {
+    if (!EpisodeDone(e)) {  // a report-only run over unfinished episodes
+      ++f.missing;
+      continue;
+    }
     const CsvTable t = ParseCsv(ReadFile(e.row_file), e.row_file);
     const int h = t.Column(kHashColumn);
     if (h < 0 || t.rows.size() != 1 || t.rows[0][static_cast<size_t>(h)] != e.hash)
@@ -262,9 +267,14 @@ std::string ImaginationSection(const ExperimentConfig& config, const std::string
 }
 
 std::string Summary(const ExperimentConfig& config, const NavigationTable& nav, size_t rows,
-                    const imagination::Evaluation* evaluation, const ReportStats& stats) {
+                    size_t missing, const imagination::Evaluation* evaluation,
+                    const ReportStats& stats) {
   const double wall_s = SteadySeconds() - stats.start_s;
   std::string md = "# Experiment " + config.name + "\n\n";
+  if (missing > 0)
+    md += "**Incomplete: " + std::to_string(missing) + " of " + std::to_string(stats.total) +
+          " episodes have not finished; the tables cover the " + std::to_string(rows) +
+          " that have.**\n\n";
   md += "Navigation (the paper's Table III and more; means over " +
         std::to_string(rows / std::max<size_t>(1, config.agents.size())) +
         " episodes per agent; `paper:` columns are the paper's values):\n\n" + MarkdownTable(nav) +
@@ -291,7 +301,7 @@ void WriteReport(const ExperimentConfig& config, const Schedule& schedule,
   out.Add("table_navigation.csv", nav.Csv());
   if (evaluation) out.Add("table_imagination.csv", evaluation->table_csv);
   AddFigures(out, config, f, evaluation);
-  out.Add("summary.md", Summary(config, nav, f.rows.size(), evaluation, stats));
+  out.Add("summary.md", Summary(config, nav, f.rows.size(), f.missing, evaluation, stats));
   out.Commit();
 }
 

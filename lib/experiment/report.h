@@ -48,8 +48,9 @@ struct ReportStats {
   double start_s = 0.0;  // steady-clock seconds at the run's start
 };
 
-// Writes every result file of the folder at once. Throws ParseError naming an episode file
-// whose hash is not the schedule's.
+// Writes every result file of the folder at once, from the schedule's finished episodes (see
+// EpisodeDone; a report-only run may have others missing). Throws ParseError naming an episode
+// file whose hash is not the schedule's.
 void WriteReport(const ExperimentConfig& config, const Schedule& schedule,
                  const std::string& out_dir, const imagination::Evaluation* evaluation,
                  const ReportStats& stats);

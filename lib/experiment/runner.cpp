@@ -5,6 +5,7 @@
 #include <memory>
 #include <thread>
 
+#include "core/error.h"
 #include "core/io.h"
 #include "experiment/report.h"
 #include "experiment/schedule.h"
@@ -29,24 +30,49 @@ imagination::Evaluation EvaluateModels(const ExperimentConfig& config) {
   return imagination::Evaluate(maps, models, config.evaluation);
 }
 
+bool UsesModels(const ExperimentConfig& config) {
+  return std::any_of(config.agents.begin(), config.agents.end(),
+                     [](const std::string& a) { return !imagination::IsBuiltinAgent(a); });
+}
+
+// Writes the results from whatever episodes are finished; lists the missing ones.
+RunReport ReportOnly(const ExperimentConfig& config, const std::string& out_dir, double start) {
+  RunReport report;
+  const Schedule schedule = MakeSchedule(config, out_dir);
+  report.total = schedule.episodes.size();
+  report.skipped = schedule.done();
+  if (report.skipped == 0)
+    throw ValidationError(out_dir, "--report-only", "",
+                          "no finished episode of this experiment in the folder");
+  for (size_t i : schedule.pending) report.missing.push_back(schedule.episodes[i].key);
+  imagination::Evaluation evaluation;
+  if (UsesModels(config)) evaluation = EvaluateModels(config);
+  WriteReport(config, schedule, out_dir, UsesModels(config) ? &evaluation : nullptr,
+              {report.total, 0, report.skipped, 1, start});
+  report.reported = true;
+  report.complete = report.missing.empty();
+  report.wall_s = SteadySeconds() - start;
+  return report;
+}
+
 }  // namespace
 
 RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_dir,
                         const RunOptions& options) {
   const double start = SteadySeconds();
-  RunReport report;
   CheckOutputDir(out_dir);
-  const Schedule schedule = MakeSchedule(config, out_dir);
-  report.total = schedule.episodes.size();
+  if (options.report_only) return ReportOnly(config, out_dir, start);
+  RunReport report;
+  const Schedule schedule = MakeSchedule(config, out_dir, options.shard);
+  report.total = schedule.share;
   report.skipped = schedule.done();
   RunPendingOptions run;
   run.count = schedule.pending.size();
   if (options.max_episodes >= 0)
     run.count = std::min(run.count, static_cast<size_t>(options.max_episodes));
-  const bool finishes = run.count == schedule.pending.size();
-  const bool evaluate =
-      finishes && std::any_of(config.agents.begin(), config.agents.end(),
-                              [](const std::string& a) { return !imagination::IsBuiltinAgent(a); });
+  // A shard never reports: the report-only run does, once every shard has finished.
+  const bool finishes = run.count == schedule.pending.size() && options.shard.count == 1;
+  const bool evaluate = finishes && UsesModels(config);
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   run.jobs = std::max(1, options.jobs > 0 ? options.jobs : cores);
   run.progress = options.progress;
@@ -55,11 +81,14 @@ RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_d
   if (options.progress && report.skipped > 0)
     std::fprintf(stderr, "imaginav-experiment: %zu of %zu episodes already done, skipped\n",
                  report.skipped, report.total);
+  if (options.progress && options.shard.count > 1)
+    std::fprintf(stderr, "imaginav-experiment: shard %d/%d: %zu episodes to run\n",
+                 options.shard.index, options.shard.count, schedule.pending.size());
   report.ran = RunPending(config, schedule, run);
   if (finishes) {
     WriteReport(config, schedule, out_dir, evaluate ? &evaluation : nullptr,
                 {report.total, report.ran, report.skipped, run.jobs, start});
-    report.complete = true;
+    report.complete = report.reported = true;
   }
   report.wall_s = SteadySeconds() - start;
   return report;

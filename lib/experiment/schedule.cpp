@@ -1,10 +1,12 @@
 #include "experiment/schedule.h"
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <numeric>
 #include <thread>
 
 #include "core/io.h"
@@ -30,7 +32,54 @@ bool EpisodeDone(const ScheduledEpisode& e) {
   }
 }
 
-Schedule MakeSchedule(const ExperimentConfig& config, const std::string& out_dir) {
+Shard ParseShard(const std::string& text, const std::string& field) {
+  const size_t slash = text.find('/');
+  auto number = [&](const std::string& s) {
+    if (s.empty() || s.size() > 5 ||
+        !std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      throw ValidationError("command line", field, text, "expected K/N, shard K of N, 0 <= K < N");
+    return std::stoi(s);
+  };
+  if (slash == std::string::npos)
+    throw ValidationError("command line", field, text, "expected K/N, shard K of N, 0 <= K < N");
+  const Shard s{number(text.substr(0, slash)), number(text.substr(slash + 1))};
+  if (s.count < 1 || s.count > 10000)
+    throw ValidationError("command line", field, text, "the shard count N must be in [1, 10000]");
+  if (s.index >= s.count)
+    throw ValidationError("command line", field, text,
+                          "the shard index K must be in [0, N) (0-based, like Slurm array ids)");
+  return s;
+}
+
+double EpisodeCost(const ExperimentConfig& config, const EpisodeSpec& e) {
+  const world::MapPath& p = *config.maps[e.map].FindPath(e.path);
+  double length = 0.0;
+  Point2 at = p.start.position();
+  for (const Point2& g : p.goals) {
+    length += (g - at).norm();
+    at = g;
+  }
+  const auto it = config.agent_costs.find(e.agent);
+  return std::max(length, 0.1) * (it == config.agent_costs.end() ? 1.0 : it->second);
+}
+
+std::vector<int> AssignShards(const std::vector<double>& costs, int count) {
+  std::vector<size_t> order(costs.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return costs[a] > costs[b]; });
+  std::vector<double> load(static_cast<size_t>(std::max(1, count)), 0.0);
+  std::vector<int> shard(costs.size(), 0);
+  for (size_t i : order) {
+    const size_t k = static_cast<size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+    shard[i] = static_cast<int>(k);
+    load[k] += costs[i];
+  }
+  return shard;
+}
+
+Schedule MakeSchedule(const ExperimentConfig& config, const std::string& out_dir,
+                      const Shard& shard) {
   Schedule s;
   s.episodes_dir = (fs::path(out_dir) / "episodes").string();
   std::error_code ec;
@@ -38,16 +87,25 @@ Schedule MakeSchedule(const ExperimentConfig& config, const std::string& out_dir
   if (ec) throw IoError(s.episodes_dir, "", "", "cannot create folder: " + ec.message());
   RemoveStaleTemporaries(out_dir);
   RemoveStaleTemporaries(s.episodes_dir);
+  std::vector<double> costs;
   for (const EpisodeSpec& spec : config.Episodes()) {
     ScheduledEpisode e;
     e.spec = spec;
     e.key = spec.Key(config.maps);
     e.hash = config.EpisodeHash(spec);
+    e.cost = EpisodeCost(config, spec);
     const std::string base = (fs::path(s.episodes_dir) / e.key).string();
     e.row_file = base + ".csv";
     e.trajectory_file = base + ".trajectory.csv";
-    if (!EpisodeDone(e)) s.pending.push_back(s.episodes.size());
+    costs.push_back(e.cost);
     s.episodes.push_back(std::move(e));
+  }
+  const std::vector<int> shards = AssignShards(costs, shard.count);
+  for (size_t i = 0; i < s.episodes.size(); ++i) {
+    s.episodes[i].shard = shards[i];
+    if (shards[i] != shard.index) continue;
+    ++s.share;
+    if (!EpisodeDone(s.episodes[i])) s.pending.push_back(i);
   }
   return s;
 }

@@ -18,18 +18,39 @@ struct ScheduledEpisode {
   EpisodeSpec spec;
   std::string key, hash;
   std::string row_file, trajectory_file;
+  double cost = 1.0;  // estimated (EpisodeCost)
+  int shard = 0;      // the shard that runs it
 };
+
+// A share of an experiment's episodes: shard `index` of `count`, index in [0, count).
+struct Shard {
+  int index = 0, count = 1;
+};
+// "K/N" with 0 <= K < N <= 10000; throws ValidationError naming `field` otherwise.
+Shard ParseShard(const std::string& text, const std::string& field);
+
+// The estimated cost of an episode: the length of its path (start through the goals) times the
+// agent's factor (1 for the built-in agents, 1.6 for a 60 x 60 model, 2.4 for a 100 x 100 one,
+// from the measured cycle times).
+double EpisodeCost(const ExperimentConfig& config, const EpisodeSpec& e);
+// The shard of every episode: largest cost first (ties by index) to the least loaded shard
+// (ties by the lower shard). Deterministic; depends only on the costs and the count.
+std::vector<int> AssignShards(const std::vector<double>& costs, int count);
 
 struct Schedule {
   std::string episodes_dir;
   std::vector<ScheduledEpisode> episodes;  // in the order of ExperimentConfig::Episodes()
-  std::vector<size_t> pending;             // indices of the episodes not done yet
-  size_t done() const { return episodes.size() - pending.size(); }
+  size_t share = 0;                        // episodes of this run's shard
+  std::vector<size_t> pending;             // indices of the shard's episodes not done yet
+  size_t done() const { return share - pending.size(); }  // of the shard's
 };
 
 // Creates OUT/episodes/, removes the stale temporaries of killed runs there and in OUT (only
-// those: see RemoveStaleTemporaries), and finds the pending episodes.
-Schedule MakeSchedule(const ExperimentConfig& config, const std::string& out_dir);
+// those: see RemoveStaleTemporaries), assigns every episode its shard, and lists as pending the
+// episodes of `shard` that are not done. The split covers all episodes, done or not, so shards
+// started at different times agree on it.
+Schedule MakeSchedule(const ExperimentConfig& config, const std::string& out_dir,
+                      const Shard& shard = {});
 
 // An episode is done when its row file parses, holds the expected hash and the episode columns,
 // and its trajectory file exists (it is written first).

@@ -101,7 +101,7 @@ std::vector<std::string> ModelAgents(const std::string& models_dir) {
   std::vector<std::string> names;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(models_dir, ec)) {
-    const fs::path p = e.path();
+    const fs::path& p = e.path();
     if (p.extension() != ".pt") continue;
     fs::path meta = p;
     meta.replace_extension(".yaml");

@@ -166,19 +166,25 @@ TEST(Temporaries, OnlyStaleOnesOfTheExactPatternAreRemoved) {
   ASSERT_GT(child, 0);
   waitpid(child, nullptr, 0);
   const std::string dead = std::to_string(child), live = std::to_string(getpid());
-  const std::string stale = ".episodes.csv.tmp" + dead + ".0123abcd";
-  const std::string mine = ".episodes.csv.tmp" + live + ".0123abcd";
+  const std::string host = HostName();
+  const std::string stale = ".episodes.csv.tmp~" + host + "~" + dead + "~0123abcd";
+  const std::string mine = ".episodes.csv.tmp~" + host + "~" + live + "~0123abcd";
+  const std::string remote = ".episodes.csv.tmp~elsewhere" + host + "~" + dead + "~0123abcd";
   EXPECT_TRUE(IsStaleTemporary(stale));
-  EXPECT_FALSE(IsStaleTemporary(mine));  // this process is alive
+  EXPECT_FALSE(IsStaleTemporary(mine));    // this process is alive
+  EXPECT_FALSE(IsStaleTemporary(remote));  // another host's process: not ours to judge
   for (const std::string& other :
-       {std::string(".notes.tmp.txt"), ".x.tmp" + dead + ".12", "x.tmp" + dead + ".0123abcd",
-        ".x.tmp" + dead + ".0123abcg", std::string(".tmp1.0123abcd"), std::string("plain.csv")})
+       {std::string(".notes.tmp.txt"), ".x.tmp~" + host + "~" + dead + "~12",
+        "x.tmp~" + host + "~" + dead + "~0123abcd", ".x.tmp~" + host + "~" + dead + "~0123abcg",
+        ".x.tmp~" + host + "~~0123abcd", std::string("plain.csv")})
     EXPECT_FALSE(IsStaleTemporary(other)) << other;
-  for (const std::string& n : {stale, mine, std::string(".notes.tmp.txt"), std::string("keep.csv")})
+  for (const std::string& n :
+       {stale, mine, remote, std::string(".notes.tmp.txt"), std::string("keep.csv")})
     tmp.Write(n, "x");
   RemoveStaleTemporaries(tmp.path());
   EXPECT_FALSE(std::filesystem::exists(tmp.File(stale)));
   EXPECT_TRUE(std::filesystem::exists(tmp.File(mine)));
+  EXPECT_TRUE(std::filesystem::exists(tmp.File(remote)));
   EXPECT_TRUE(std::filesystem::exists(tmp.File(".notes.tmp.txt")));
   EXPECT_TRUE(std::filesystem::exists(tmp.File("keep.csv")));
 }
