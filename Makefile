@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: all deps configure build test test-asan fuzz tidy bench experiment quick compare reference models eval format format-check clean
+.PHONY: all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -87,6 +87,25 @@ experiment: build
 
 quick: build
 	$(BIN)/imaginav-experiment -e experiments/quick.yaml --out results/quick --jobs $(EXPERIMENT_JOBS)
+
+# Sharded on a cluster: `make experiment-slurm EXP=experiments/paper.yaml SHARDS=8
+# [PARTITION=p] [OUT=dir]` submits an array of SHARDS shards and a report job that runs after all
+# of them succeeded, and prints the job ids. OUT (default results/<name>) must be on a folder
+# every node shares, and every node runs this build. Without Slurm: `make experiment-parallel`
+# (GNU parallel, optionally HOSTS=sshloginfile). See the README.
+SHARDS ?= 4
+EXP_OUT = $(or $(OUT),results/$(basename $(notdir $(EXP))))
+experiment-slurm: build
+	@test -n "$(EXP)" || { echo "usage: make experiment-slurm EXP=FILE SHARDS=N [PARTITION=P] [OUT=DIR]" >&2; exit 2; }
+	scripts/slurm/submit.sh $(EXP) $(EXP_OUT) $(SHARDS) "$(PARTITION)" $(BIN)
+
+experiment-parallel: build
+	@test -n "$(EXP)" || { echo "usage: make experiment-parallel EXP=FILE SHARDS=N [HOSTS=FILE] [OUT=DIR]" >&2; exit 2; }
+	scripts/parallel/experiment.sh $(EXP) $(EXP_OUT) $(SHARDS) $(JOBS) "$(HOSTS)" $(BIN)
+
+# The sharded runner on a real single-node Slurm started on this machine (root; stops it after).
+test-slurm: build
+	tests/slurm/slurm_test.sh $(BIN)
 
 compare: build
 	@test -n "$(A)" -a -n "$(B)" || { echo "usage: make compare A=DIR B=DIR [TOL=FILE]" >&2; exit 2; }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <thread>
 
@@ -38,6 +39,9 @@ bool UsesModels(const ExperimentConfig& config) {
 // Writes the results from whatever episodes are finished; lists the missing ones.
 RunReport ReportOnly(const ExperimentConfig& config, const std::string& out_dir, double start) {
   RunReport report;
+  if (!std::filesystem::is_directory(std::filesystem::path(out_dir) / "episodes"))
+    throw ValidationError(out_dir, "--report-only", "",
+                          "no episodes/ folder here: nothing to report");
   const Schedule schedule = MakeSchedule(config, out_dir);
   report.total = schedule.episodes.size();
   report.skipped = schedule.done();

@@ -219,6 +219,15 @@ TEST(BadInputMatrix, ExperimentsAndComparisons) {
   const std::string file = tmp.Write("a_file", "x");
   ExpectBadInput("experiment", "-e " + good + " --out " + file + "/out", tmp, file + "/out",
                  {"a_file"});
+  // Shards: K/N with 0 <= K < N; a report needs finished episodes.
+  for (const char* shard : {"0/0", "5/4", "x", "4/4", "-1/3", "1/", "2/1x"})
+    ExpectBadInput("experiment", "-e " + good + " --out " + out + " --shard " + shard, tmp, out,
+                   {"--shard", shard});
+  fs::create_directories(out);
+  ExpectBadInput("experiment", "-e " + good + " --out " + out + " --report-only", tmp, out,
+                 {"--report-only", "nothing to report"});
+  ExpectBadInput("experiment", "-e " + good + " --out " + out + " --report-only --shard 1/2", tmp,
+                 out, {"--report-only"});
   ExpectBadInput("compare", tmp.File("nowhere") + " " + tmp.path(), tmp, out, {"nowhere"});
   const std::string tol = tmp.Write("tol.yaml", "numbers: {abs: -3}\n");
   ExpectBadInput("compare", tmp.path() + " " + tmp.path() + " --tol " + tol, tmp, out,
