@@ -1,5 +1,7 @@
 #include "experiment/config.h"
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <functional>
 
@@ -19,6 +21,20 @@ std::string EpisodeSpec::Key(const std::vector<world::Map>& maps) const {
 
 namespace {
 
+// Names become the episode files' keys <map>__<path>__<agent>__<seed>: they must stay inside
+// the episodes folder and never collide.
+const char* const kKeyRule =
+    "must be letters, digits, '_', '-' or '.', not start with '.' and not contain '__' (it "
+    "names the experiment's episode files)";
+
+bool KeyName(const std::string& n) {
+  return !n.empty() && n.size() <= 100 && n[0] != '.' && n.find("__") == std::string::npos &&
+         std::all_of(n.begin(), n.end(), [](char ch) {
+           return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' ||
+                  ch == '.';
+         });
+}
+
 void LoadMaps(const YamlReader& maps, const std::function<std::string(const std::string&)>& resolve,
               ExperimentConfig& c) {
   maps.RequireSequence();
@@ -30,7 +46,13 @@ void LoadMaps(const YamlReader& maps, const std::function<std::string(const std:
                         "map file not found (resolved to " + p + ")");
     c.map_files.push_back(p);
     c.maps.push_back(world::Map::Load(p));
-    c.map_hashes.push_back(HashHex(ReadFile(p)));
+    // What an episode reads of the map: the map file and the catalog it names.
+    c.map_hashes.push_back(
+        HashHex(ReadFile(p) + "\ncatalog:\n" + ReadFile(c.maps.back().catalog_file())));
+    if (!KeyName(c.maps.back().name()))
+      maps[i].Fail("map name '" + c.maps.back().name() + "' " + kKeyRule);
+    for (const auto& path : c.maps.back().paths())
+      if (!KeyName(path.name)) maps[i].Fail("path name '" + path.name + "' " + kKeyRule);
     for (size_t j = 0; j + 1 < c.maps.size(); ++j)
       if (c.maps[j].name() == c.maps.back().name())
         maps[i].Fail("map '" + c.maps.back().name() + "' listed twice");
@@ -75,6 +97,7 @@ void LoadAgents(const YamlReader& agents, const std::string& file, ExperimentCon
         agents[i].Fail(e.reason() + " (see 'models')");
       }
     }
+    if (!KeyName(a)) agents[i].Fail(std::string("agent name ") + kKeyRule);
     for (const auto& prev : c.agents)
       if (prev == a) agents[i].Fail("agent listed twice");
     c.agents.push_back(a);

@@ -53,8 +53,9 @@ struct ExperimentConfig {
   std::vector<EpisodeSpec> Episodes() const;
   // A canonical text of everything that determines the results (for summary.md and run.yaml).
   std::string ResolvedText() const;
-  // The hash of what determines one episode: the code's git revision, the map file's bytes, the
-  // path, the agent (with its model's bytes), the seed and the resolved episode options.
+  // The hash of what determines one episode: the code's git revision, the map file's and its
+  // catalog's bytes, the path, the agent (with its model's bytes), the seed and the resolved
+  // episode options.
   std::string EpisodeHash(const EpisodeSpec& e) const;
 };
 

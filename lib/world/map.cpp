@@ -225,6 +225,7 @@ Map Map::Load(const std::string& path) {
     cat_entry.FailValue("'" + cat_entry.AsString() + "'",
                         "catalog file not found (resolved to " + cat_path + ")");
   m.catalog_ = Catalog::Load(cat_path, &m.warnings_);
+  m.catalog_file_ = cat_path;
 
   const auto b = root["bounds"].AsDoubles(4);
   if (!(b[2] > b[0] && b[3] > b[1])) root["bounds"].Fail("bounds need xmax > xmin and ymax > ymin");

@@ -72,6 +72,7 @@ class Map {
   const std::vector<Object>& objects() const { return objects_; }
   const std::vector<MapPath>& paths() const { return paths_; }
   const Catalog& catalog() const { return catalog_; }
+  const std::string& catalog_file() const { return catalog_file_; }  // "" when built from parts
   const std::vector<std::string>& warnings() const { return warnings_; }
   const MapPath* FindPath(const std::string& name) const;
 
@@ -97,7 +98,7 @@ class Map {
 
  private:
   void Finish();
-  std::string file_, name_, role_;
+  std::string file_, name_, role_, catalog_file_;
   Box2 bounds_, extent_;
   std::vector<Shape> walls_;
   std::vector<Object> objects_;

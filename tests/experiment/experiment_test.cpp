@@ -60,6 +60,47 @@ TEST(ExperimentConfig, EpisodeOverridesAndHashes) {
   EXPECT_EQ(a.EpisodeHash(a.Episodes()[0]), a.EpisodeHash(a.Episodes()[0]));
 }
 
+// A copy of scenario8 with its own catalog beside it, named `name` (and its first path `path`).
+std::string CopyScenario8(const TempDir& tmp, const std::string& dir, const std::string& name,
+                          const std::string& path = "p1") {
+  std::string map = ReadFile(SourcePath("maps/test/scenario8.yaml"));
+  const auto swap = [&](const std::string& from, const std::string& to) {
+    map.replace(map.find(from), from.size(), to);
+  };
+  swap("name: scenario8", "name: " + name);
+  swap("name: p1", "name: " + path);
+  swap("../objects.yaml", "objects.yaml");
+  tmp.Write(dir + "/objects.yaml", ReadFile(SourcePath("maps/objects.yaml")));
+  return tmp.Write(dir + "/map.yaml", map);
+}
+
+TEST(ExperimentConfig, EditingTheCatalogChangesTheEpisodeHash) {
+  TempDir tmp;
+  const std::string map = CopyScenario8(tmp, "m", "room");
+  const std::string exp =
+      tmp.Write("exp.yaml", "maps: [" + map + "]\npaths: all\nagents: [none]\n");
+  const ExperimentConfig before = ExperimentConfig::Load(exp);
+  tmp.Write("m/objects.yaml", ReadFile(tmp.File("m/objects.yaml")) + "\n");  // any edit counts
+  const ExperimentConfig after = ExperimentConfig::Load(exp);
+  EXPECT_NE(before.EpisodeHash(before.Episodes()[0]), after.EpisodeHash(after.Episodes()[0]));
+}
+
+TEST(ExperimentConfig, NamesThatWouldCollideOrEscapeAreRefused) {
+  TempDir tmp;
+  for (const auto& [name, path] : std::vector<std::pair<std::string, std::string>>{
+           {"a__b", "c"}, {"a", "b__c"}, {"../../X", "p1"}, {".hidden", "p1"}, {"a/b", "p1"}}) {
+    const std::string map = CopyScenario8(tmp, "n", "'" + name + "'", path);
+    const std::string exp =
+        tmp.Write("exp.yaml", "maps: [" + map + "]\npaths: all\nagents: [none]\n");
+    try {
+      ExperimentConfig::Load(exp);
+      ADD_FAILURE() << "accepted map " << name << " path " << path;
+    } catch (const ValidationError& e) {
+      EXPECT_NE(std::string(e.what()).find("episode files"), std::string::npos) << e.what();
+    }
+  }
+}
+
 void ExpectConfigError(const std::string& body, const std::vector<std::string>& fragments) {
   TempDir tmp;
   const std::string file = WriteConfig(tmp, body);
