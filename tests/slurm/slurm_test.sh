@@ -8,7 +8,7 @@
 # Starts the daemons and stops them at the end. Run from the repository root after make build:
 #   tests/slurm/slurm_test.sh [BIN]     (make test-slurm)
 set -uo pipefail
-cd "$(dirname "$0")/../.."
+cd "$(dirname "$0")/../.." || exit 1
 BIN=${1:-build/bin}
 EXP=experiments/quick.yaml
 export IMAGINAV_SLURM_DIR=${IMAGINAV_SLURM_DIR:-/tmp/imaginav-slurm-test}
@@ -43,6 +43,7 @@ eval "$(scripts/slurm/localhost.sh env)"
 
 # 1. the array and the report job.
 line=$(scripts/slurm/submit.sh "$EXP" "$tmp/array" 4 "" "$BIN" | tail -1)
+array="" report=""
 eval "$line"  # array=ID report=ID
 gone "$report" 300
 check "4-shard array + report job equals the unsharded run" same "$tmp/array"
