@@ -86,7 +86,7 @@ start() {
   fi
   start_munge
   write_conf
-  /usr/sbin/slurmctld -f "$CONF" -i
+  /usr/sbin/slurmctld -f "$CONF" -c  # -c: a fresh cluster, no jobs of an earlier start
   /usr/sbin/slurmd -f "$CONF" -N localhost
   for _ in $(seq 300); do
     if [[ $(sinfo -h -N -o %t 2>/dev/null | head -1) == idle ]]; then
