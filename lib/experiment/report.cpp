@@ -154,16 +154,12 @@ struct Finished {
 Finished ReadFinished(const ExperimentConfig& config, const Schedule& schedule) {
   Finished f;
   for (const ScheduledEpisode& e : schedule.episodes) {
-    if (!EpisodeDone(e)) {  // a report-only run over unfinished episodes
+    EpisodeRow row;
+    if (!EpisodeDone(e, &row.cells)) {  // a report-only run over unfinished episodes
       ++f.missing;
       continue;
     }
-    const CsvTable t = ParseCsv(ReadFile(e.row_file), e.row_file);
-    const int h = t.Column(kHashColumn);
-    if (h < 0 || t.rows.size() != 1 || t.rows[0][static_cast<size_t>(h)] != e.hash)
-      throw ParseError(e.row_file, kHashColumn, "",
-                       "this episode file belongs to another configuration");
-    f.rows.push_back({{t.rows[0].begin(), t.rows[0].end() - 1}});
+    f.rows.push_back(std::move(row));
     f.trajectories[config.maps[e.spec.map].name()].emplace_back(
         e.spec.agent, sim::ReadTrajectoryCsv(ReadFile(e.trajectory_file), e.trajectory_file));
   }

@@ -49,8 +49,8 @@ struct ReportStats {
 };
 
 // Writes every result file of the folder at once, from the schedule's finished episodes (see
-// EpisodeDone; a report-only run may have others missing). Throws ParseError naming an episode
-// file whose hash is not the schedule's.
+// EpisodeDone: a file with another configuration's hash is not finished; a report-only run may
+// have episodes missing, and summary.md says so).
 void WriteReport(const ExperimentConfig& config, const Schedule& schedule,
                  const std::string& out_dir, const imagination::Evaluation* evaluation,
                  const ReportStats& stats);

@@ -20,13 +20,15 @@ namespace fs = std::filesystem;
 
 const char* const kHashColumn = "config_hash";
 
-bool EpisodeDone(const ScheduledEpisode& e) {
+bool EpisodeDone(const ScheduledEpisode& e, std::vector<std::string>* row) {
   if (!fs::exists(e.row_file) || !fs::exists(e.trajectory_file)) return false;
   try {
     const CsvTable t = ParseCsv(ReadFile(e.row_file), e.row_file);
     const int h = t.Column(kHashColumn);
-    return h >= 0 && t.rows.size() == 1 && t.rows[0][static_cast<size_t>(h)] == e.hash &&
-           t.header.size() == sim::EpisodeColumns().size() + 1;
+    const bool done = h >= 0 && t.rows.size() == 1 && t.rows[0][static_cast<size_t>(h)] == e.hash &&
+                      t.header.size() == sim::EpisodeColumns().size() + 1;
+    if (done && row) row->assign(t.rows[0].begin(), t.rows[0].end() - 1);
+    return done;
   } catch (const InputError&) {
     return false;
   }

@@ -53,8 +53,9 @@ Schedule MakeSchedule(const ExperimentConfig& config, const std::string& out_dir
                       const Shard& shard = {});
 
 // An episode is done when its row file parses, holds the expected hash and the episode columns,
-// and its trajectory file exists (it is written first).
-bool EpisodeDone(const ScheduledEpisode& e);
+// and its trajectory file exists (it is written first). When done and `row` is given, the row's
+// episode cells (without the hash) are stored there.
+bool EpisodeDone(const ScheduledEpisode& e, std::vector<std::string>* row = nullptr);
 
 struct RunPendingOptions {
   size_t count = 0;  // how many of the pending episodes to run, in order
