@@ -68,7 +68,7 @@ target_include_directories(imaginav_core PUBLIC ${CMAKE_SOURCE_DIR}/lib)
 target_link_libraries(imaginav_core PUBLIC Eigen3::Eigen yaml-cpp opencv_core opencv_imgcodecs opencv_imgproc)
 
 add_library(imaginav_world lib/world/shape.cpp lib/world/map.cpp lib/world/raster.cpp
-                           lib/world/render.cpp)
+                           lib/world/render.cpp lib/world/map_writer.cpp)
 target_link_libraries(imaginav_world PUBLIC imaginav_core opencv_imgproc PRIVATE CGAL::CGAL)
 
 add_library(imaginav_sensing lib/sensing/semantic_laser.cpp lib/sensing/egocentric.cpp
@@ -89,6 +89,9 @@ target_include_directories(imaginav_mapping PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 
 add_library(imaginav_planning lib/planning/astar.cpp lib/planning/elastic_band.cpp)
 target_link_libraries(imaginav_planning PUBLIC imaginav_mapping PRIVATE Ceres::ceres)
+
+add_library(imaginav_scenario lib/scenario/generator.cpp)
+target_link_libraries(imaginav_scenario PUBLIC imaginav_planning imaginav_world)
 
 add_library(imaginav_sim lib/sim/robot.cpp lib/sim/supervisor.cpp lib/sim/metrics.cpp
             lib/sim/episode_options.cpp lib/sim/episode.cpp lib/sim/episode_config.cpp
@@ -119,6 +122,7 @@ imaginav_tool(navigate imaginav_sim)
 imaginav_tool(plan imaginav_sim)
 imaginav_tool(experiment imaginav_experiment)
 imaginav_tool(compare imaginav_experiment)
+imaginav_tool(generate imaginav_scenario)
 
 # Tests: one GoogleTest binary per module, discovered by ctest.
 enable_testing()

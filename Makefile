@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: worlds heldout dev all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -73,6 +73,18 @@ models: build
 	  --init models/unet60.pt --epochs 2 --max-samples 3000 --lr 5e-4 --seed 3 --threads $(TRAIN_THREADS) & pid=$$!; \
 	$(BIN)/imaginav-train --data data/train --size 100 --truth ext --out models/unet100ext.pt \
 	  --init models/unet60ext.pt --epochs 2 --max-samples 3000 --lr 5e-4 --seed 4 --threads $(TRAIN_THREADS); st=$$?; wait $$pid && test $$st -eq 0
+
+# The generated map sets (maps/README.md): fixed seeds, byte-identical on every run.
+worlds: build
+	$(BIN)/imaginav-generate --count 100 --seed 1001 --role train --prefix train --out maps/generated/train --force
+	$(BIN)/imaginav-generate --count 10 --seed 2002 --role dev --prefix dev --out maps/dev --force
+	$(BIN)/imaginav-generate --count 20 --seed 3003 --role heldout --prefix heldout --out maps/heldout --force
+
+# The held-out and dev benchmarks: every agent on maps/heldout (60 paths) and maps/dev (30).
+heldout: build
+	$(BIN)/imaginav-experiment -e experiments/heldout.yaml --out results/heldout --jobs $(JOBS)
+dev: build
+	$(BIN)/imaginav-experiment -e experiments/dev.yaml --out results/dev --jobs $(JOBS)
 
 # Table II and beyond from the shipped models: results/imagination/table_imagination.csv.
 eval: build

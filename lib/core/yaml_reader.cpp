@@ -7,8 +7,9 @@
 
 namespace imaginav {
 
-YAML::Node LoadYamlFile(const std::string& path) {
-  const std::string text = ReadFile(path);
+YAML::Node LoadYamlFile(const std::string& path) { return ParseYamlText(ReadFile(path), path); }
+
+YAML::Node ParseYamlText(const std::string& text, const std::string& path) {
   try {
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {

@@ -13,6 +13,8 @@ namespace imaginav {
 
 // Parses a YAML file; throws IoError (unreadable) or ParseError (malformed), naming the file.
 YAML::Node LoadYamlFile(const std::string& path);
+// Parses YAML text as if read from `path` (named in errors); throws ParseError.
+YAML::Node ParseYamlText(const std::string& text, const std::string& path);
 
 class YamlReader {
  public:

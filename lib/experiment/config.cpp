@@ -35,28 +35,58 @@ bool KeyName(const std::string& n) {
          });
 }
 
+std::vector<std::string> MapFilesOf(const std::string& entry, const YamlReader& where);
+void AddMap(const std::string& p, const YamlReader& where, ExperimentConfig& c);
+
 void LoadMaps(const YamlReader& maps, const std::function<std::string(const std::string&)>& resolve,
               ExperimentConfig& c) {
   maps.RequireSequence();
   if (maps.size() == 0) maps.Fail("no maps listed");
   for (size_t i = 0; i < maps.size(); ++i) {
-    const std::string p = resolve(maps[i].AsString());
-    if (!fs::exists(p))
+    const std::string entry = resolve(maps[i].AsString());
+    if (!fs::exists(entry))
       maps[i].FailValue("'" + maps[i].AsString() + "'",
-                        "map file not found (resolved to " + p + ")");
-    c.map_files.push_back(p);
-    c.maps.push_back(world::Map::Load(p));
-    // What an episode reads of the map: the map file and the catalog it names.
-    c.map_hashes.push_back(
-        HashHex(ReadFile(p) + "\ncatalog:\n" + ReadFile(c.maps.back().catalog_file())));
-    if (!KeyName(c.maps.back().name()))
-      maps[i].Fail("map name '" + c.maps.back().name() + "' " + kKeyRule);
-    for (const auto& path : c.maps.back().paths())
-      if (!KeyName(path.name)) maps[i].Fail("path name '" + path.name + "' " + kKeyRule);
-    for (size_t j = 0; j + 1 < c.maps.size(); ++j)
-      if (c.maps[j].name() == c.maps.back().name())
-        maps[i].Fail("map '" + c.maps.back().name() + "' listed twice");
+                        "map file not found (resolved to " + entry + ")");
+    for (const std::string& p : MapFilesOf(entry, maps[i])) AddMap(p, maps[i], c);
   }
+}
+
+// A map entry: a map file, or a folder of maps (those its manifest.csv lists, else every
+// *.yaml but run.yaml, in name order).
+std::vector<std::string> MapFilesOf(const std::string& entry, const YamlReader& where) {
+  if (!fs::is_directory(entry)) return {entry};
+  std::vector<std::string> files;
+  const fs::path manifest = fs::path(entry) / "manifest.csv";
+  if (fs::exists(manifest)) {
+    const CsvTable t = ParseCsv(ReadFile(manifest.string()), manifest.string());
+    const int col = t.Column("file");
+    if (col < 0) where.Fail("its manifest.csv has no 'file' column");
+    for (const auto& r : t.rows) files.push_back((fs::path(entry) / r[col]).string());
+  } else {
+    for (const auto& e : fs::directory_iterator(entry))
+      if (e.path().extension() == ".yaml" && e.path().filename() != "run.yaml")
+        files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+  }
+  if (files.empty()) where.Fail("the folder holds no map files");
+  for (const auto& f : files)
+    if (!fs::is_regular_file(f)) where.FailValue("'" + f + "'", "map file not found");
+  return files;
+}
+
+void AddMap(const std::string& p, const YamlReader& maps, ExperimentConfig& c) {
+  c.map_files.push_back(p);
+  c.maps.push_back(world::Map::Load(p));
+  // What an episode reads of the map: the map file and the catalog it names.
+  c.map_hashes.push_back(
+      HashHex(ReadFile(p) + "\ncatalog:\n" + ReadFile(c.maps.back().catalog_file())));
+  if (!KeyName(c.maps.back().name()))
+    maps.Fail("map name '" + c.maps.back().name() + "' " + kKeyRule);
+  for (const auto& path : c.maps.back().paths())
+    if (!KeyName(path.name)) maps.Fail("path name '" + path.name + "' " + kKeyRule);
+  for (size_t j = 0; j + 1 < c.maps.size(); ++j)
+    if (c.maps[j].name() == c.maps.back().name())
+      maps.Fail("map '" + c.maps.back().name() + "' listed twice");
 }
 
 void LoadPaths(const YamlReader& paths, ExperimentConfig& c) {

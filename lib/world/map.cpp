@@ -5,12 +5,17 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/io.h"
 #include "core/yaml_reader.h"
 
 namespace imaginav::world {
 namespace fs = std::filesystem;
 
 const char* ClassName(ObjectClass c) { return c == ObjectClass::kTable ? "table" : "chair"; }
+
+bool IsMapRole(const std::string& role) {
+  return role == "train" || role == "dev" || role == "test" || role == "heldout";
+}
 
 namespace {
 
@@ -208,15 +213,17 @@ void Map::Finish() {
   }
 }
 
-Map Map::Load(const std::string& path) {
+Map Map::Load(const std::string& path) { return Parse(ReadFile(path), path); }
+
+Map Map::Parse(const std::string& text, const std::string& path) {
   Map m;
   m.file_ = path;
-  const YamlReader root(path, LoadYamlFile(path));
+  const YamlReader root(path, ParseYamlText(text, path));
   root.RequireKnownKeys({"name", "role", "catalog", "bounds", "walls", "objects", "paths"});
   m.name_ = root.Has("name") ? root["name"].AsString() : fs::path(path).stem().string();
   m.role_ = root.Has("role") ? root["role"].AsString() : "";
-  if (!m.role_.empty() && m.role_ != "train" && m.role_ != "test")
-    root["role"].Fail("unknown role (expected train or test)");
+  if (!m.role_.empty() && !IsMapRole(m.role_))
+    root["role"].Fail("unknown role (expected train, dev, test or heldout)");
 
   const YamlReader cat_entry = root["catalog"];
   const std::string cat_path =

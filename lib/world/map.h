@@ -17,6 +17,9 @@ namespace imaginav::world {
 
 enum class ObjectClass { kTable, kChair };
 const char* ClassName(ObjectClass c);
+// Map roles: train (training data), dev (the only maps settings are tuned on), test and heldout
+// (judged on only).
+bool IsMapRole(const std::string& role);
 
 struct ObjectType {
   std::string name;  // e.g. "table4"
@@ -61,6 +64,8 @@ class Map {
   // Loads a map file, its catalog (relative to the file) and validates everything: shapes,
   // objects inside `bounds`, path points in bounds and outside legs, walls and tops.
   static Map Load(const std::string& path);
+  // The same for map text that is (or will be) the file `path`; the catalog resolves against it.
+  static Map Parse(const std::string& text, const std::string& path);
 
   const std::string& file() const { return file_; }
   const std::string& name() const { return name_; }

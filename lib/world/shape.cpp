@@ -84,6 +84,42 @@ Shape Shape::Transformed(const Pose2& pose) const {
   return s;
 }
 
+namespace {
+
+K::Segment_2 Edge(const std::vector<Point2>& v, size_t i) {
+  const Point2& a = v[i];
+  const Point2& b = v[(i + 1) % v.size()];
+  return {CPoint(a.x(), a.y()), CPoint(b.x(), b.y())};
+}
+
+double PolygonDistance(const Shape& a, const Shape& b) {
+  // One polygon inside the other: no edges cross, but a vertex of it is contained.
+  if (a.Bounds().Intersects(b.Bounds()) &&
+      (a.Contains(b.vertices.front()) || b.Contains(a.vertices.front())))
+    return 0.0;
+  double best = HUGE_VAL;
+  for (size_t i = 0; i < a.vertices.size(); ++i) {
+    const K::Segment_2 ea = Edge(a.vertices, i);
+    for (size_t j = 0; j < b.vertices.size(); ++j) {
+      const K::Segment_2 eb = Edge(b.vertices, j);
+      if (CGAL::do_intersect(ea, eb)) return 0.0;
+      best = std::min(best, CGAL::to_double(CGAL::squared_distance(ea, eb)));
+    }
+  }
+  return std::sqrt(best);
+}
+
+}  // namespace
+
+double ShapeDistance(const Shape& a, const Shape& b) {
+  using Kind = Shape::Kind;
+  if (a.kind == Kind::kCircle && b.kind == Kind::kCircle)
+    return std::max(0.0, (a.center - b.center).norm() - a.radius - b.radius);
+  if (a.kind == Kind::kCircle) return std::max(0.0, b.Distance(a.center) - a.radius);
+  if (b.kind == Kind::kCircle) return std::max(0.0, a.Distance(b.center) - b.radius);
+  return PolygonDistance(a, b);
+}
+
 bool IsSimplePolygon(const std::vector<Point2>& v) {
   const auto poly = ToCgal(v);
   return CGAL::is_simple_2(poly.begin(), poly.end(), K());

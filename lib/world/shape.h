@@ -35,6 +35,10 @@ struct Shape {
   std::string KindName() const { return kind == Kind::kCircle ? "circle" : "polygon"; }
 };
 
+// Euclidean distance between two shapes; 0 when they touch or overlap. Exact predicates decide
+// whether polygon edges cross or one polygon holds the other.
+double ShapeDistance(const Shape& a, const Shape& b);
+
 // Polygon checks used by the loader (CGAL predicates).
 bool IsSimplePolygon(const std::vector<Point2>& v);
 double SignedArea(const std::vector<Point2>& v);  // > 0 when counter-clockwise

@@ -1,0 +1,106 @@
+// imaginav-generate: N furnished rooms in the project's map format, each with its paths, and
+// manifest.csv describing them (lib/scenario/generator.h has the rules every map satisfies).
+#include <filesystem>
+
+#include "bin/common.h"
+#include "core/io.h"
+#include "scenario/generator.h"
+
+using namespace imaginav;
+namespace fs = std::filesystem;
+
+namespace {
+
+// The map files of an earlier set in `dir`, from its manifest.csv.
+std::vector<std::string> PreviousSet(const std::string& dir) {
+  const fs::path manifest = fs::path(dir) / "manifest.csv";
+  if (!fs::exists(manifest)) return {};
+  const CsvTable t = ParseCsv(ReadFile(manifest.string()), manifest.string());
+  const int col = t.Column("file");
+  std::vector<std::string> files;
+  for (const auto& r : t.rows)
+    if (col >= 0 && !r[col].empty() && r[col].find('/') == std::string::npos)
+      files.push_back(r[col]);
+  return files;
+}
+
+void CheckFolder(const std::string& dir, bool force) {
+  if (!fs::is_directory(dir)) return;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    const bool ours = e.path().extension() == ".yaml" || name == "manifest.csv";
+    if (ours && !force)
+      throw ValidationError(dir, "--out", name,
+                            "the folder holds maps already; use --force to replace the set "
+                            "listed in its manifest.csv");
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app(
+      "Generates furnished rooms: walls, optional partitions with doorways, tables with chairs,\n"
+      "rows of joined tables, chair rows and single pieces at any orientation, with paths of\n"
+      "which at least --crossing-share pass under a top on the laser-only plan.",
+      "imaginav-generate");
+  app.footer(
+      "Example: imaginav-generate --count 10 --seed 202 --role dev --prefix dev --out maps/dev\n"
+      "Writes <prefix>NNNN.yaml per map, manifest.csv and run.yaml. The same options and seed\n"
+      "give byte-identical maps.");
+  int count = 0;
+  std::uint64_t seed = 1;
+  std::string out_dir, catalog = "maps/objects.yaml";
+  bool force = false;
+  scenario::GeneratorOptions o;
+  app.add_option("--count", count, "number of maps")->required();
+  app.add_option("--seed", seed, "seed of the set (map i draws from seed and i)")->required();
+  app.add_option("--out", out_dir, "output folder")->required();
+  app.add_option("--catalog", catalog, "object catalog; maps refer to it by a relative path");
+  app.add_flag("--force", force, "replace the set of an earlier run in --out");
+  app.add_option("--role", o.role, "role written into the maps: train, dev, test or heldout");
+  app.add_option("--prefix", o.prefix, "map name prefix");
+  app.add_option("--room-min", o.room_min, "shortest room side [m]");
+  app.add_option("--room-max", o.room_max, "longest room side [m]");
+  app.add_option("--partition-share", o.partition_share, "probability of a partition wall");
+  app.add_option("--doorway", o.doorway, "doorway width [m]");
+  app.add_option("--density", o.density, "target share of the room under furniture");
+  app.add_option("--min-groups", o.min_groups, "furniture groups every map must hold");
+  app.add_option("--clearance", o.clearance, "gap between groups and to walls [m]");
+  app.add_option("--max-table-length", o.max_table_length, "longest row of joined tables [m]");
+  app.add_option("--weight-table-chairs", o.weight_table_chairs, "frequency of tables with chairs");
+  app.add_option("--weight-long-table", o.weight_long_table, "frequency of joined tables");
+  app.add_option("--weight-chair-row", o.weight_chair_row, "frequency of chair rows");
+  app.add_option("--weight-single", o.weight_single, "frequency of single pieces");
+  app.add_option("--paths", o.paths, "paths per map");
+  app.add_option("--min-path-distance", o.min_path_distance, "start to goal, straight [m]");
+  app.add_option("--crossing-share", o.crossing_share,
+                 "least share of paths whose laser-only plan passes under a top");
+  app.add_option("--robot-clearance", o.robot_clearance,
+                 "start and goal keep this from walls, legs and tops [m]");
+  app.add_option("--attempts", o.attempts, "rooms drawn per map before giving up");
+
+  return RunTool(app, argc, argv, [&] {
+    RequireIntRange("command line", "--count", count, 1, 10000);
+    o.Validate("command line");
+    CheckOutputDir(out_dir);
+    CheckFolder(out_dir, force);
+    std::vector<scenario::ManifestRow> rows;
+    OutputSet out(out_dir);
+    Progress progress("maps", count);
+    for (int i = 0; i < count; ++i) {
+      const scenario::GeneratedMap g = scenario::GenerateMap(o, catalog, out_dir, seed, i);
+      out.Add(g.file, g.text);
+      rows.push_back(g.row);
+      progress.Update(i + 1);
+    }
+    progress.Finish();
+    out.Add("manifest.csv", scenario::ManifestCsv(rows));
+    out.Add("run.yaml", RunMetadataYaml(app));
+    const std::vector<std::string> previous = PreviousSet(out_dir);
+    out.Commit();
+    for (const auto& old : previous)  // maps of the replaced set that the new one lacks
+      if (!out.Has(old)) fs::remove(fs::path(out_dir) / old);
+    std::fprintf(stderr, "imaginav-generate: wrote %d maps to %s\n", count, out_dir.c_str());
+  });
+}

@@ -1,0 +1,10 @@
+# The held-out benchmark: 20 generated rooms x 3 paths (maps/heldout, seed 3003), every agent.
+# Never tune anything on these maps; they only judge (maps/README.md).
+name: heldout
+maps: [../maps/heldout]    # a folder: the maps its manifest.csv lists
+paths: all
+agents: [none, unet60, unet60ext, unet100, unet100ext, dilate, oracle]
+models: ../models
+seeds: [1]
+episode: {}
+evaluation: {samples: 30, seed: 7}  # 30 poses per map: 600 poses

@@ -1,0 +1,27 @@
+tool: imaginav-generate
+revision: 4dd202022540-dirty
+options:
+  count: 100
+  seed: 1001
+  out: maps/generated/train
+  catalog: maps/objects.yaml
+  force: ~
+  role: train
+  prefix: train
+  room-min: 7
+  room-max: 14
+  partition-share: 0.3
+  doorway: 1.2
+  density: 0.15
+  min-groups: 2
+  clearance: 0.6
+  max-table-length: 8
+  weight-table-chairs: 0.4
+  weight-long-table: 0.25
+  weight-chair-row: 0.15
+  weight-single: 0.2
+  paths: 3
+  min-path-distance: 3
+  crossing-share: 0.5
+  robot-clearance: 0.25
+  attempts: 40
