@@ -90,7 +90,7 @@ target_include_directories(imaginav_mapping PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 add_library(imaginav_planning lib/planning/astar.cpp lib/planning/elastic_band.cpp)
 target_link_libraries(imaginav_planning PUBLIC imaginav_mapping PRIVATE Ceres::ceres)
 
-add_library(imaginav_scenario lib/scenario/generator.cpp)
+add_library(imaginav_scenario lib/scenario/generator.cpp lib/scenario/interchange.cpp)
 target_link_libraries(imaginav_scenario PUBLIC imaginav_planning imaginav_world)
 
 add_library(imaginav_sim lib/sim/robot.cpp lib/sim/supervisor.cpp lib/sim/metrics.cpp
@@ -123,6 +123,8 @@ imaginav_tool(plan imaginav_sim)
 imaginav_tool(experiment imaginav_experiment)
 imaginav_tool(compare imaginav_experiment)
 imaginav_tool(generate imaginav_scenario)
+imaginav_tool(import imaginav_scenario)
+imaginav_tool(export imaginav_scenario)
 
 # Tests: one GoogleTest binary per module, discovered by ctest.
 enable_testing()
@@ -146,6 +148,9 @@ imaginav_test(planning imaginav_planning Ceres::ceres)
 imaginav_test(sim imaginav_sim)
 imaginav_test(experiment imaginav_experiment)
 add_dependencies(test_experiment imaginav-experiment imaginav-compare)
+imaginav_test(scenario imaginav_scenario)
+add_dependencies(test_scenario imaginav-import imaginav-export imaginav-generate imaginav-render
+                 imaginav-plan)
 imaginav_test(cli imaginav_core)
 add_dependencies(test_cli imaginav-scan imaginav-render imaginav-dataset imaginav-train
                  imaginav-imagine imaginav-eval imaginav-navigate imaginav-plan

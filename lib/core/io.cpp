@@ -14,9 +14,12 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <sstream>
+
+#include "core/yaml_reader.h"
 
 namespace imaginav {
 namespace fs = std::filesystem;
@@ -169,6 +172,12 @@ void OutputSet::Commit() const {
   try {
     for (const auto& [name, data] : files_) {
       const std::string final_path = (fs::path(dir_) / name).string();
+      const fs::path sub = fs::path(final_path).parent_path();
+      if (!fs::exists(sub)) {  // a file in a subfolder of the set, e.g. models/x.yaml
+        fs::create_directories(sub, ec);
+        if (ec) throw IoError(sub.string(), "--out", "", "cannot create folder: " + ec.message());
+        created.insert(created.begin(), sub);
+      }
       const std::string tmp = TempName(final_path);
       WriteRaw(tmp, data);
       temps.emplace_back(tmp, final_path);
@@ -260,43 +269,99 @@ void AddMapServer(OutputSet& out, const std::string& stem, const Grid8& occupanc
   AddMapServerRaw(out, stem, pix);
 }
 
-Grid8 ReadMapServer(const std::string& yaml_path, MapServerInfo* info_out) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(ReadFile(yaml_path));
-  } catch (const YAML::Exception& e) {
-    throw ParseError(yaml_path, "", "", std::string("malformed YAML: ") + e.what());
-  }
+namespace {
+
+MapServerInfo ReadMapServerYaml(const std::string& yaml_path) {
+  const YamlReader root(yaml_path, LoadYamlFile(yaml_path));
+  root.RequireMap();
+  root.RequireKnownKeys(
+      {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode"});
   MapServerInfo info;
-  auto field = [&](const char* name) {
-    if (!root.IsMap() || !root[name]) throw ValidationError(yaml_path, name, "", "missing");
-    return root[name];
-  };
-  try {
-    info.image = field("image").as<std::string>();
-    info.resolution = field("resolution").as<double>();
-    const YAML::Node o = field("origin");
-    if (!o.IsSequence() || o.size() < 2)
-      throw ValidationError(yaml_path, "origin", "", "expected [x, y, yaw]");
-    info.origin = {o[0].as<double>(), o[1].as<double>()};
-    if (root["occupied_thresh"]) info.occupied_thresh = root["occupied_thresh"].as<double>();
-    if (root["free_thresh"]) info.free_thresh = root["free_thresh"].as<double>();
-    if (root["negate"]) info.negate = root["negate"].as<int>();
-  } catch (const YAML::Exception& e) {
-    throw ValidationError(yaml_path, "", "", std::string("bad value: ") + e.what());
+  info.image = root["image"].AsString();
+  info.resolution = root["resolution"].AsDouble();
+  if (!(info.resolution > 0.0 && info.resolution <= 10.0))
+    root["resolution"].Fail("must be in (0, 10] m per cell");
+  const YamlReader o = root["origin"].RequireSequence();
+  if (o.size() != 3) o.Fail("expected [x, y, yaw]");
+  const auto xyz = o.AsDoubles(3);
+  info.origin = {xyz[0], xyz[1]};
+  if (xyz[2] != 0.0) o.Fail("a rotated map (yaw != 0) is not supported");
+  if (root.Has("occupied_thresh")) info.occupied_thresh = root["occupied_thresh"].AsDouble();
+  if (root.Has("free_thresh")) info.free_thresh = root["free_thresh"].AsDouble();
+  if (!(info.free_thresh >= 0.0 && info.free_thresh < info.occupied_thresh &&
+        info.occupied_thresh <= 1.0))
+    root["free_thresh"].Fail("thresholds need 0 <= free_thresh < occupied_thresh <= 1");
+  if (root.Has("negate")) {
+    info.negate = static_cast<int>(root["negate"].AsInt());
+    if (info.negate != 0 && info.negate != 1) root["negate"].Fail("expected 0 or 1");
   }
-  if (!(info.resolution > 0.0) || !std::isfinite(info.resolution))
-    throw ValidationError(yaml_path, "resolution", FormatValue(info.resolution), "must be > 0");
-  const fs::path img_path = fs::path(yaml_path).parent_path() / info.image;
-  const cv::Mat img = DecodeImageFile(img_path.string());
-  Grid8 pix = ImageToGrid(img, info.resolution, info.origin);
+  if (root.Has("mode")) {
+    info.mode = root["mode"].AsString();
+    if (info.mode != "trinary" && info.mode != "scale" && info.mode != "raw")
+      root["mode"].Fail("unknown mode (expected trinary, scale or raw)");
+  }
+  const fs::path img = fs::path(yaml_path).parent_path() / info.image;
+  if (!fs::is_regular_file(img))
+    root["image"].Fail("image file not found (resolved to " + img.string() + ")");
+  return info;
+}
+
+// The mean of the colour channels, as map_server reads a pixel; alpha 0 marks unknown (255).
+cv::Mat MeanOfChannels(const cv::Mat& img, bool* has_alpha) {
+  *has_alpha = img.channels() == 4 || img.channels() == 2;
+  if (img.channels() == 1) return img;
+  std::vector<cv::Mat> ch;
+  cv::split(img, ch);
+  const int colours = *has_alpha ? img.channels() - 1 : img.channels();
+  cv::Mat sum(img.size(), CV_32S, cv::Scalar(0));
+  for (int c = 0; c < colours; ++c) {
+    cv::Mat c32;
+    ch[c].convertTo(c32, CV_32S);
+    sum += c32;
+  }
+  cv::Mat mean;
+  sum.convertTo(mean, CV_8U, 1.0 / colours);
+  if (*has_alpha) mean.setTo(cv::Scalar(255), ch.back() == 0);
+  return mean;
+}
+
+}  // namespace
+
+Grid8 ReadMapServer(const std::string& yaml_path, MapServerInfo* info_out) {
+  const MapServerInfo info = ReadMapServerYaml(yaml_path);
+  const std::string img_path = (fs::path(yaml_path).parent_path() / info.image).string();
+  const std::string data = ReadFile(img_path);
+  const cv::Mat raw(1, static_cast<int>(data.size()), CV_8UC1, const_cast<char*>(data.data()));
+  const cv::Mat decoded = data.empty() ? cv::Mat() : cv::imdecode(raw, cv::IMREAD_UNCHANGED);
+  if (decoded.empty() || decoded.depth() != CV_8U)
+    throw ParseError(img_path, "", "", "not a readable 8-bit PGM/PNG image");
+  bool has_alpha = false;
+  const cv::Mat mean = MeanOfChannels(decoded, &has_alpha);
+  cv::Mat alpha;
+  if (has_alpha) cv::extractChannel(decoded, alpha, decoded.channels() - 1);
+  Grid8 pix = ImageToGrid(mean, info.resolution, info.origin);
+  Grid8 transparent(pix.width(), pix.height(), pix.resolution(), pix.origin());
+  if (has_alpha) transparent = ImageToGrid(alpha == 0, info.resolution, info.origin);
   Grid8 occ(pix.width(), pix.height(), pix.resolution(), pix.origin());
   for (size_t i = 0; i < pix.size(); ++i) {
-    const double v = info.negate ? pix.data()[i] : 255 - pix.data()[i];
-    const double p = v / 255.0;
-    occ.data()[i] = p > info.occupied_thresh ? kOccOccupied
-                    : p < info.free_thresh   ? kOccFree
-                                             : kOccUnknown;
+    const int v = pix.data()[i];
+    if (info.mode == "raw") {  // the pixel is the occupancy value itself
+      occ.data()[i] = v <= 100 ? static_cast<unsigned char>(v) : kOccUnknown;
+      continue;
+    }
+    const double p = (info.negate ? v : 255 - v) / 255.0;
+    if (info.mode == "scale" && transparent.data()[i]) {
+      occ.data()[i] = kOccUnknown;
+    } else if (p > info.occupied_thresh) {
+      occ.data()[i] = kOccOccupied;
+    } else if (p < info.free_thresh) {
+      occ.data()[i] = kOccFree;
+    } else if (info.mode == "scale") {
+      occ.data()[i] = static_cast<unsigned char>(99.0 * (p - info.free_thresh) /
+                                                 (info.occupied_thresh - info.free_thresh));
+    } else {
+      occ.data()[i] = kOccUnknown;
+    }
   }
   if (info_out) *info_out = info;
   return occ;

@@ -79,13 +79,17 @@ struct MapServerInfo {
   double occupied_thresh = 0.65;
   double free_thresh = 0.196;
   int negate = 0;
+  std::string mode = "trinary";  // trinary | scale | raw, as map_server reads them
 };
 
 // Adds <stem>.pgm and <stem>.yaml to the set; `occupancy` holds kOcc* values.
 void AddMapServer(OutputSet& out, const std::string& stem, const Grid8& occupancy);
 // Adds <stem>.pgm (raw 8-bit pixels, e.g. costs 0..255) and its map_server YAML.
 void AddMapServerRaw(OutputSet& out, const std::string& stem, const Grid8& pixels);
-// Reads a map_server YAML + image into kOcc* values using its thresholds. Throws InputError.
+// Reads a map_server YAML + image into occupancy values (kOcc*, and 1..99 in scale mode) as ROS
+// map_server does: the mean of the colour channels, `negate`, the thresholds and `mode`
+// (trinary, scale, raw). Unknown keys, a missing image, a bad mode or non-finite numbers throw
+// InputError naming the file and field.
 Grid8 ReadMapServer(const std::string& yaml_path, MapServerInfo* info = nullptr);
 
 // CSV row builder: doubles are written with 17 significant digits, so the same numbers give

@@ -31,6 +31,7 @@ std::string YamlReader::ValueText() const {
   YAML::Emitter e;
   e << YAML::Flow << node_;
   std::string s = e.c_str();
+  std::replace(s.begin(), s.end(), '\n', ' ');  // errors are one line
   if (s.size() > 60) s = s.substr(0, 57) + "...";
   return s;
 }

@@ -215,7 +215,7 @@ void Map::Finish() {
 
 Map Map::Load(const std::string& path) { return Parse(ReadFile(path), path); }
 
-Map Map::Parse(const std::string& text, const std::string& path) {
+Map Map::Parse(const std::string& text, const std::string& path, const Catalog* catalog) {
   Map m;
   m.file_ = path;
   const YamlReader root(path, ParseYamlText(text, path));
@@ -228,10 +228,10 @@ Map Map::Parse(const std::string& text, const std::string& path) {
   const YamlReader cat_entry = root["catalog"];
   const std::string cat_path =
       (fs::path(path).parent_path() / cat_entry.AsString()).lexically_normal().string();
-  if (!fs::exists(cat_path))
+  if (!catalog && !fs::exists(cat_path))
     cat_entry.FailValue("'" + cat_entry.AsString() + "'",
                         "catalog file not found (resolved to " + cat_path + ")");
-  m.catalog_ = Catalog::Load(cat_path, &m.warnings_);
+  m.catalog_ = catalog ? *catalog : Catalog::Load(cat_path, &m.warnings_);
   m.catalog_file_ = cat_path;
 
   const auto b = root["bounds"].AsDoubles(4);

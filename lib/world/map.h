@@ -65,7 +65,9 @@ class Map {
   // objects inside `bounds`, path points in bounds and outside legs, walls and tops.
   static Map Load(const std::string& path);
   // The same for map text that is (or will be) the file `path`; the catalog resolves against it.
-  static Map Parse(const std::string& text, const std::string& path);
+  // With `catalog`, the map's catalog entry names that catalog instead of a file read from disk.
+  static Map Parse(const std::string& text, const std::string& path,
+                   const Catalog* catalog = nullptr);
 
   const std::string& file() const { return file_; }
   const std::string& name() const { return name_; }

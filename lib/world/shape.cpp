@@ -2,6 +2,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2_algorithms.h>
+#include <CGAL/convex_hull_2.h>
 
 #include <algorithm>
 #include <cmath>
@@ -118,6 +119,15 @@ double ShapeDistance(const Shape& a, const Shape& b) {
   if (a.kind == Kind::kCircle) return std::max(0.0, b.Distance(a.center) - a.radius);
   if (b.kind == Kind::kCircle) return std::max(0.0, a.Distance(b.center) - b.radius);
   return PolygonDistance(a, b);
+}
+
+std::vector<Point2> ConvexHull(const std::vector<Point2>& points) {
+  const auto in = ToCgal(points);
+  std::vector<CPoint> hull;
+  CGAL::convex_hull_2(in.begin(), in.end(), std::back_inserter(hull), K());
+  std::vector<Point2> out;
+  for (const auto& p : hull) out.emplace_back(p.x(), p.y());
+  return out;
 }
 
 bool IsSimplePolygon(const std::vector<Point2>& v) {

@@ -39,6 +39,10 @@ struct Shape {
 // whether polygon edges cross or one polygon holds the other.
 double ShapeDistance(const Shape& a, const Shape& b);
 
+// The convex hull of the points, counter-clockwise (CGAL); fewer than 3 points when they are
+// all on one line.
+std::vector<Point2> ConvexHull(const std::vector<Point2>& points);
+
 // Polygon checks used by the loader (CGAL predicates).
 bool IsSimplePolygon(const std::vector<Point2>& v);
 double SignedArea(const std::vector<Point2>& v);  // > 0 when counter-clockwise
