@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: worlds heldout dev all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: worlds heldout dev reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -130,6 +130,14 @@ reference: experiment quick
 	cp -r results/paper results/reference/paper
 	cp -r results/quick results/reference/quick
 	rm -rf results/reference/paper/episodes results/reference/quick/episodes
+
+# The held-out reference (about 25 min on 2 cores): the tables and summary, without the figures
+# but one.
+reference-heldout: heldout
+	rm -rf results/reference/heldout
+	mkdir -p results/reference/heldout
+	cp results/heldout/*.csv results/heldout/summary.md results/heldout/run.yaml results/reference/heldout/
+	cp results/heldout/trajectories_heldout0004.png results/reference/heldout/
 
 # clang-tidy (.clang-tidy: bugprone, performance, a few modernize checks) over the project's
 # library and tool sources, from build/compile_commands.json; any finding fails. The headers the

@@ -63,7 +63,7 @@ void ImportMapServer(const Inputs& in) {
   spec.paths = ReadPaths(in);
   spec.comments = {"imported by imaginav-import from the map_server map " + in.source};
   if (placed.empty()) {
-    spec.comments.push_back(
+    spec.comments.emplace_back(
         "no furniture classes: every occupied cell is a wall (add --placements for objects)");
     std::fprintf(stderr,
                  "imaginav-import: note: %s carries no furniture classes; its occupied cells "

@@ -350,13 +350,12 @@ Grid8 ReadMapServer(const std::string& yaml_path, MapServerInfo* info_out) {
       continue;
     }
     const double p = (info.negate ? v : 255 - v) / 255.0;
-    if (info.mode == "scale" && transparent.data()[i]) {
-      occ.data()[i] = kOccUnknown;
-    } else if (p > info.occupied_thresh) {
+    const bool scale = info.mode == "scale";
+    if (p > info.occupied_thresh && !(scale && transparent.data()[i])) {
       occ.data()[i] = kOccOccupied;
-    } else if (p < info.free_thresh) {
+    } else if (p < info.free_thresh && !(scale && transparent.data()[i])) {
       occ.data()[i] = kOccFree;
-    } else if (info.mode == "scale") {
+    } else if (scale && !transparent.data()[i]) {
       occ.data()[i] = static_cast<unsigned char>(99.0 * (p - info.free_thresh) /
                                                  (info.occupied_thresh - info.free_thresh));
     } else {

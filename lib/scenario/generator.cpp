@@ -189,6 +189,7 @@ std::vector<Placed> LongTable(const Catalog& cat, const GeneratorOptions& o, Rng
   constexpr double kJoint = 0.002;  // tops touch but never overlap
   const double step = c.along + kJoint, total = c.count * c.along + (c.count - 1) * kJoint;
   std::vector<Placed> out;
+  out.reserve(c.count);
   for (int i = 0; i < c.count; ++i)
     out.push_back(
         {c.type->name, {-total / 2 + c.along / 2 + i * step, 0.0, c.turn ? -M_PI / 2 : 0.0}});
@@ -210,6 +211,7 @@ std::vector<Placed> ChairRow(const Catalog& cat, Rng& rng) {
   const int count = rng.Int(2, 6);
   const double step = cb.max.x() - cb.min.x() + rng.Uniform(0.05, 0.25);
   std::vector<Placed> out;
+  out.reserve(count);
   for (int i = 0; i < count; ++i)
     out.push_back({chair.name, {(i - (count - 1) / 2.0) * step, 0.0, 0.0}});
   return out;

@@ -75,6 +75,7 @@ void AddBlob(const cv::Mat& blob, const Grid8& g, std::vector<Shape>& out) {
     std::vector<cv::Point> approx;
     cv::approxPolyDP(contours[0], approx, 1.0, true);
     std::vector<Point2> v;
+    v.reserve(approx.size());
     for (const auto& p : approx) v.push_back(Centre(g, p));
     if (v.size() >= 3 && world::IsSimplePolygon(v) && std::abs(world::SignedArea(v)) > 1e-12) {
       if (world::SignedArea(v) < 0) std::reverse(v.begin(), v.end());

@@ -126,6 +126,7 @@ std::vector<Point2> ConvexHull(const std::vector<Point2>& points) {
   std::vector<CPoint> hull;
   CGAL::convex_hull_2(in.begin(), in.end(), std::back_inserter(hull), K());
   std::vector<Point2> out;
+  out.reserve(hull.size());
   for (const auto& p : hull) out.emplace_back(p.x(), p.y());
   return out;
 }
