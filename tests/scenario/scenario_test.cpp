@@ -363,7 +363,8 @@ TEST(ImportExportTools, HelpExitsZeroWithAnExample) {
                            "import flatland --help", "export --help", "export flatland --help"}) {
     const std::string a(args);
     const std::string tool = a.substr(0, a.find(' '));
-    const std::string cmd = std::string(IMAGINAV_BIN_DIR) + "/imaginav-" + a + " > " + tmp.File("h.txt");
+    const std::string cmd =
+        std::string(IMAGINAV_BIN_DIR) + "/imaginav-" + a + " > " + tmp.File("h.txt");
     ASSERT_EQ(std::system(cmd.c_str()), 0) << args;
     if (a.find(' ', tool.size() + 1) == std::string::npos || a.rfind("generate", 0) == 0)
       EXPECT_NE(ReadFile(tmp.File("h.txt")).find("Example"), std::string::npos) << args;
