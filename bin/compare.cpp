@@ -1,6 +1,7 @@
 // imaginav-compare: compares two result folders (CSV cell by cell with tolerances, PGM pixel by
-// pixel); prints a short report; exit 0 when they agree, 1 when anything differs beyond
-// tolerance, 2 on bad input.
+// pixel); prints a short report; exit 0 when they agree, 3 when anything differs beyond
+// tolerance, 2 on bad input, 1 only for an internal error (so that a crash never reads as a
+// difference).
 #include "experiment/compare.h"
 
 #include <cstdio>
@@ -13,12 +14,14 @@ int main(int argc, char** argv) {
   CLI::App app(
       "Compares two result folders: CSV tables cell by cell (numeric tolerance per column,\n"
       "counts exact, wall-clock cycle times ignored by default) and PGM images pixel by\n"
-      "pixel. Exit status 1 when anything differs beyond tolerance.",
+      "pixel. Exit status 0: they agree; 3: something differs beyond tolerance; 2: bad input;\n"
+      "1: internal error.",
       "imaginav-compare");
   std::string a, b, tol;
   app.add_option("A", a, "first result folder")->required();
   app.add_option("B", b, "second result folder")->required();
   app.add_option("--tol", tol, "tolerance file (YAML: numbers, columns, pixel_share)");
+  app.footer("Example: imaginav-compare results/reference/paper results/paper");
   int status = 0;
   const int rc = RunTool(app, argc, argv, [&] {
     experiment::CompareOptions o = experiment::CompareOptions::Defaults();
@@ -27,7 +30,7 @@ int main(int argc, char** argv) {
     for (const auto& l : r.lines) std::printf("%s\n", l.c_str());
     std::printf("%d files compared, %d differences beyond tolerance\n", r.files_compared,
                 r.differences);
-    status = r.differences > 0 ? 1 : 0;
+    status = r.differences > 0 ? 3 : 0;
   });
   return rc != 0 ? rc : status;
 }

@@ -16,6 +16,7 @@ inline void AddEpisodeFlags(CLI::App& app, sim::EpisodeOptions& o) {
     std::replace(flag.begin() + 2, flag.end(), '.', '-');
     if (f.real) app.add_option(flag, *f.real, f.help)->group("Episode options");
     if (f.integer) app.add_option(flag, *f.integer, f.help)->group("Episode options");
+    if (f.text) app.add_option(flag, *f.text, f.help)->group("Episode options");
   }
 }
 

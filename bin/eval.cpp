@@ -2,6 +2,8 @@
 // per model the imagination pixels, in-object and out-of-object pixels, the in-object share,
 // and IoU / precision / recall / F1 against its own and the normal ground truth; the same for
 // the baselines `dilate` (best radius) and `none` (hits only).
+#include <cmath>
+
 #include "bin/common.h"
 #include "core/io.h"
 #include "imagination/evaluation.h"
@@ -27,6 +29,15 @@ int main(int argc, char** argv) {
   app.add_option("--examples", examples, "example rows in examples.png");
   app.add_option("--max-radius", max_radius, "largest dilation radius tried by `dilate` [px]");
   app.add_option("--threads", threads, "intra-op threads");
+  std::string precision = "auto";
+  double mask_sigma = NAN;
+  int mask_kernel = 0;
+  app.add_option("--mask-sigma", mask_sigma,
+                 "every model's mask sigma [px] (the paper's: 5, with --mask-kernel 31); "
+                 "default: each model's calibrated one");
+  app.add_option("--mask-kernel", mask_kernel, "every model's mask kernel [px, odd]");
+  app.add_option("--precision", precision,
+                 "inference arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units)");
 
   return RunTool(app, argc, argv, [&] {
     RequireIntRange("command line", "--samples", samples, 1, 100000);
@@ -38,9 +49,13 @@ int main(int argc, char** argv) {
     for (const auto& p : map_paths) maps.push_back(tools::LoadMap(p));
     ImaginerOptions io;
     io.threads = threads;
+    io.precision = ParsePrecision(precision, "--precision");
+    io.mask_sigma = mask_sigma;
+    io.mask_kernel = mask_kernel;
     std::vector<Imaginer> imaginers;
     imaginers.reserve(models.size());
     for (const auto& m : models) imaginers.emplace_back(m, io);
+    std::fprintf(stderr, "imaginav-eval: inference in %s\n", PrecisionName(io.precision));
 
     std::vector<const world::Map*> map_ptrs;
     map_ptrs.reserve(maps.size());

@@ -36,10 +36,17 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "output folder")->required();
   app.add_option("--seed", seed, "laser noise seed");
   app.add_option("--threshold", io.threshold, "override the model's threshold");
+  app.add_option("--mask-sigma", io.mask_sigma,
+                 "override the model's mask sigma [px] (the paper's: 5, with --mask-kernel 31)");
+  app.add_option("--mask-kernel", io.mask_kernel, "override the model's mask kernel [px, odd]");
   app.add_option("--threads", io.threads, "intra-op threads");
+  std::string precision = "auto";
+  app.add_option("--precision", precision,
+                 "network arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units)");
   tools::AddLaserFlags(app, laser);
 
   return RunTool(app, argc, argv, [&] {
+    io.precision = imagination::ParsePrecision(precision, "--precision");
     laser.Validate();
     io.Validate();
     const Pose2 pose = ParsePose(pose_text, "--pose");

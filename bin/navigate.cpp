@@ -25,6 +25,10 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "output folder")->required();
   app.add_option("--seed", o.seed, "laser noise seed");
   tools::AddEpisodeFlags(app, o);
+  bool profile = false;
+  app.add_flag("--profile", profile,
+               "write profile.csv: wall-clock ms per control cycle of each stage (sense, fuse, "
+               "imagine, plan, costmap, band, safety, step)");
 
   return RunTool(app, argc, argv, [&] {
     o.Validate();
@@ -38,8 +42,11 @@ int main(int argc, char** argv) {
                             "no such path in the map (it has: " + names + ")");
     }
     const auto agent =
-        imagination::MakeAgent(agent_name, o.agent, models, "command line", "--agent");
-    const sim::EpisodeResult r = sim::RunEpisode(map, *path, *agent, o);
+        imagination::MakeAgent(agent_name, o.Resolve().agent, models, "command line", "--agent");
+    sim::Episode run(map, *path, *agent, o);
+    while (run.Step()) {
+    }
+    const sim::EpisodeResult r = run.Finish();
     std::fprintf(stderr, "%s %s %s: %s after %.1f s, %.2f m, under objects %.1f%%\n",
                  map.name().c_str(), path->name.c_str(), agent_name.c_str(),
                  sim::EndReasonName(r.reason), r.duration, r.path_length,
@@ -50,6 +57,13 @@ int main(int argc, char** argv) {
     episode.EndRow();
 
     OutputSet out(out_dir);
+    if (profile) {
+      const sim::StageProfile& p = run.profile();
+      CsvWriter csv({"stage", "ms_per_cycle"});
+      for (int st = 0; st < sim::StageProfile::kStages; ++st)
+        csv.Col(sim::StageProfile::Name(st)).Col(p.PerCycle(st)).EndRow();
+      out.Add("profile.csv", csv.str());
+    }
     out.Add("episode.csv", episode.str());
     out.Add("trajectory.csv", sim::TrajectoryCsv(r.trajectory));
     out.Add("trajectory.png", EncodePng(sim::EpisodeFigure(map, *path, r)));

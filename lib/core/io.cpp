@@ -42,6 +42,13 @@ std::string HashHex(const std::string& data) {
 std::string ReadFile(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw IoError(path, "", "", "is a folder, not a file");
+  // A FIFO would block and a device such as /dev/zero never ends: only regular files are read.
+  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec))
+    throw IoError(path, "", "", "not a regular file");
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > kMaxInputBytes)
+    throw IoError(path, "", std::to_string(size) + " bytes",
+                  "larger than the input limit of " + std::to_string(kMaxInputBytes) + " bytes");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path, "", "", std::string("cannot open: ") + std::strerror(errno));
   std::ostringstream s;
@@ -292,7 +299,7 @@ MapServerInfo ReadMapServerYaml(const std::string& yaml_path) {
         info.occupied_thresh <= 1.0))
     root["free_thresh"].Fail("thresholds need 0 <= free_thresh < occupied_thresh <= 1");
   if (root.Has("negate")) {
-    info.negate = static_cast<int>(root["negate"].AsInt());
+    info.negate = root["negate"].AsInt32();
     if (info.negate != 0 && info.negate != 1) root["negate"].Fail("expected 0 or 1");
   }
   if (root.Has("mode")) {

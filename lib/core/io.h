@@ -19,6 +19,8 @@ std::string HashHex(const std::string& data);
 
 // Reads a whole file; throws IoError naming the file when it is missing or unreadable.
 std::string ReadFile(const std::string& path);
+// The largest file ReadFile reads (datasets included) [bytes].
+constexpr unsigned long long kMaxInputBytes = 4ULL << 30;
 
 // Writes data to a temporary name beside path, then renames it into place, so that a reader
 // never sees a partial file. Throws IoError.

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <set>
 
 #include "core/io.h"
 
@@ -9,13 +11,41 @@ namespace imaginav {
 
 YAML::Node LoadYamlFile(const std::string& path) { return ParseYamlText(ReadFile(path), path); }
 
+namespace {
+
+// Fails on a mapping with a repeated key anywhere in the document, and on a document that expands
+// (YAML aliases repeat the node they name) to more than kMaxYamlNodes nodes.
+void CheckTree(const YAML::Node& n, const std::string& path, size_t& visited) {
+  if (++visited > kMaxYamlNodes)
+    throw ParseError(path, "", "",
+                     "the document expands to more than " + std::to_string(kMaxYamlNodes) +
+                         " nodes (aliases repeating large nodes?)");
+  if (n.IsSequence()) {
+    for (const auto& c : n) CheckTree(c, path, visited);
+  } else if (n.IsMap()) {
+    std::set<std::string> keys;
+    for (const auto& kv : n) {
+      if (kv.first.IsScalar() && !keys.insert(kv.first.Scalar()).second)
+        throw ParseError(path, kv.first.Scalar(), "",
+                         "duplicate key at line " + std::to_string(kv.first.Mark().line + 1));
+      CheckTree(kv.second, path, visited);
+    }
+  }
+}
+
+}  // namespace
+
 YAML::Node ParseYamlText(const std::string& text, const std::string& path) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ParseError(path, "", "",
                      "malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
+  size_t visited = 0;
+  CheckTree(root, path, visited);
+  return root;
 }
 
 std::string YamlReader::Where() const {
@@ -128,6 +158,14 @@ long long YamlReader::AsInt() const {
   } catch (const YAML::Exception&) {
     Fail("expected an integer");
   }
+}
+
+int YamlReader::AsInt32() const {
+  const long long v = AsInt();
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+    Fail("integer out of range [" + std::to_string(std::numeric_limits<int>::min()) + ", " +
+         std::to_string(std::numeric_limits<int>::max()) + "]");
+  return static_cast<int>(v);
 }
 
 std::string YamlReader::AsString() const {

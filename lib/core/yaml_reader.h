@@ -13,7 +13,11 @@ namespace imaginav {
 
 // Parses a YAML file; throws IoError (unreadable) or ParseError (malformed), naming the file.
 YAML::Node LoadYamlFile(const std::string& path);
-// Parses YAML text as if read from `path` (named in errors); throws ParseError.
+// The most nodes a document may expand to, aliases counted each time they are used.
+constexpr size_t kMaxYamlNodes = 2000000;
+
+// Parses YAML text as if read from `path` (named in errors); throws ParseError, also for a
+// repeated mapping key and for a document expanding to more than kMaxYamlNodes nodes.
 YAML::Node ParseYamlText(const std::string& text, const std::string& path);
 
 class YamlReader {
@@ -35,6 +39,7 @@ class YamlReader {
   YamlReader RequireSequence() const;
   double AsDouble() const;  // finite
   long long AsInt() const;
+  int AsInt32() const;  // fails outside the range of int instead of wrapping
   std::string AsString() const;
   // A sequence of exactly n finite numbers (n < 0: any length >= 1).
   std::vector<double> AsDoubles(int n) const;

@@ -175,9 +175,9 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
   if (root.Has("evaluation")) {
     const YamlReader ev = root["evaluation"];
     ev.RequireKnownKeys({"samples", "seed", "examples"});
-    if (ev.Has("samples")) c.evaluation.samples = static_cast<int>(ev["samples"].AsInt());
+    if (ev.Has("samples")) c.evaluation.samples = ev["samples"].AsInt32();
     if (ev.Has("seed")) c.evaluation.seed = static_cast<unsigned long long>(ev["seed"].AsInt());
-    if (ev.Has("examples")) c.evaluation.examples = static_cast<int>(ev["examples"].AsInt());
+    if (ev.Has("examples")) c.evaluation.examples = ev["examples"].AsInt32();
     try {
       c.evaluation.Validate();
     } catch (const InputError& e) {

@@ -151,8 +151,8 @@ size_t RunPending(const ExperimentConfig& config, const Schedule& schedule,
         const ScheduledEpisode& e = schedule.episodes[schedule.pending[k]];
         auto& agent = agents[e.spec.agent];
         if (!agent)
-          agent = imagination::MakeAgent(e.spec.agent, config.episode.agent, config.models,
-                                         config.file, "agents");
+          agent = imagination::MakeAgent(e.spec.agent, config.episode.Resolve().agent,
+                                         config.models, config.file, "agents");
         RunAndWrite(config, e, *agent);
         std::lock_guard<std::mutex> lock(mu);
         ++done;

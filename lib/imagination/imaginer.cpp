@@ -45,7 +45,7 @@ Imaginer::Imaginer(const std::string& model_path, ImaginerOptions options)
   if (net_.in_channels() != sensing::kNumChannels || net_.base() != info_.base)
     throw ValidationError(ModelInfo::PathFor(model_path), "base", std::to_string(info_.base),
                           "metadata does not match the network in " + model_path);
-  net_.PrepareInference(options_.threads, options_.fold_batch_norm);
+  net_.PrepareInference(options_.threads, options_.fold_batch_norm, options_.precision);
 }
 
 Imagination Imaginer::PostProcess(const Grid8& labels, GridF raw) const {

@@ -20,8 +20,9 @@ struct ImaginerOptions {
   int threads = 1;         // intra-op threads [1, 64]
   double threshold = NAN;  // NaN: the model's; else (0, 1)
   bool fold_batch_norm = true;
-  int mask_kernel = 0;      // Gaussian kernel size [px], odd; 0: the model's
-  double mask_sigma = NAN;  // [px], > 0; NaN: the model's
+  int mask_kernel = 0;                     // Gaussian kernel size [px], odd; 0: the model's
+  double mask_sigma = NAN;                 // [px], > 0; NaN: the model's
+  Precision precision = Precision::kFp32;  // inference arithmetic (network.h)
   void Validate() const;
 };
 

@@ -49,7 +49,7 @@ ModelInfo ModelInfo::Load(const std::string& path) {
   r.RequireMap();
   ModelInfo m;
   m.name = r["name"].AsString();
-  m.size = static_cast<int>(r["size"].AsInt());
+  m.size = r["size"].AsInt32();
   if (m.size != 60 && m.size != 100) r["size"].Fail("must be 60 or 100");
   const std::string truth = r["truth"].AsString();
   if (truth != "normal" && truth != "ext") r["truth"].Fail("must be normal or ext");
@@ -61,7 +61,7 @@ ModelInfo ModelInfo::Load(const std::string& path) {
                                 sensing::kChannelNames + sensing::kNumChannels);
   if (m.channels != ours)
     ch.Fail("channel encoding differs from this build's (unknown, free, wall, chair, table)");
-  m.base = static_cast<int>(r["base"].AsInt());
+  m.base = r["base"].AsInt32();
   m.threshold = r["threshold"].AsDouble();
   if (!(m.threshold > 0.0 && m.threshold < 1.0)) r["threshold"].Fail("must be in (0, 1)");
   if (r.Has("mask_sigma")) {
@@ -70,7 +70,7 @@ ModelInfo ModelInfo::Load(const std::string& path) {
       r["mask_sigma"].Fail("must be in (0, 1000]");
   }
   if (r.Has("mask_kernel")) {
-    m.mask_kernel = static_cast<int>(r["mask_kernel"].AsInt());
+    m.mask_kernel = r["mask_kernel"].AsInt32();
     if (m.mask_kernel < 1 || m.mask_kernel > 2001 || m.mask_kernel % 2 == 0)
       r["mask_kernel"].Fail("must be odd and in [1, 2001]");
   }
@@ -82,7 +82,7 @@ ModelInfo ModelInfo::Load(const std::string& path) {
     if (d.Has("maps"))
       for (size_t i = 0; i < d["maps"].size(); ++i) m.maps.push_back(d["maps"][i].AsString());
   }
-  if (r.Has("epochs")) m.epochs = static_cast<int>(r["epochs"].AsInt());
+  if (r.Has("epochs")) m.epochs = r["epochs"].AsInt32();
   if (r.Has("init")) m.init = r["init"].AsString();
   if (r.Has("validation")) {
     const YamlReader v = r["validation"];

@@ -2,6 +2,7 @@
 // fp16 weight files, the W_alpha loss and the training loop.
 #include "imagination/network.h"
 
+#include <cpuid.h>
 #include <dlfcn.h>
 #include <torch/torch.h>
 #include <unistd.h>
@@ -57,6 +58,11 @@ struct DoubleConvImpl : nn::Module {
     FoldOne(c2, b2, &w2, &f2);
     folded = true;
   }
+  void ToBf16() {
+    for (auto* t : {&w1, &f1, &w2, &f2}) *t = t->to(torch::kBFloat16);
+    w1 = w1.contiguous(torch::MemoryFormat::ChannelsLast);
+    w2 = w2.contiguous(torch::MemoryFormat::ChannelsLast);
+  }
   nn::Conv2d c1;
   nn::BatchNorm2d b1;
   nn::Conv2d c2;
@@ -111,6 +117,13 @@ struct UNetImpl : nn::Module {
   void Fold() {
     for (auto* m : {&inc, &d1, &d2, &d3, &d4, &u1, &u2, &u3, &u4}) (*m)->Fold();
   }
+  void ToBf16() {
+    for (auto* m : {&inc, &d1, &d2, &d3, &d4, &u1, &u2, &u3, &u4}) (*m)->ToBf16();
+    torch::NoGradGuard ng;
+    outc->weight.set_data(
+        outc->weight.to(torch::kBFloat16).contiguous(torch::MemoryFormat::ChannelsLast));
+    outc->bias.set_data(outc->bias.to(torch::kBFloat16));
+  }
   DoubleConv inc, d1, d2, d3, d4, u1, u2, u3, u4;
   nn::Conv2d outc;
 };
@@ -151,7 +164,26 @@ struct Network::Impl {
   UNet net;
   bool inference = false;
   bool channels_last = false;
+  Precision precision = Precision::kFp32;
 };
+
+const char* PrecisionName(Precision p) { return p == Precision::kBf16 ? "bf16" : "fp32"; }
+
+bool CpuHasFastBf16() {
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  if (__get_cpuid_count(7, 0, &a, &b, &c, &d) == 0) return false;
+  const bool amx_bf16 = (d >> 22) & 1u;
+  unsigned a1 = 0, b1 = 0, c1 = 0, d1 = 0;
+  const bool avx512_bf16 = __get_cpuid_count(7, 1, &a1, &b1, &c1, &d1) != 0 && ((a1 >> 5) & 1u);
+  return amx_bf16 || avx512_bf16;
+}
+
+Precision ParsePrecision(const std::string& text, const std::string& field) {
+  if (text == "fp32") return Precision::kFp32;
+  if (text == "bf16") return Precision::kBf16;
+  if (text == "auto") return CpuHasFastBf16() ? Precision::kBf16 : Precision::kFp32;
+  throw ValidationError("options", field, text, "expected fp32, bf16 or auto");
+}
 
 Network::Network(int in_channels, int base, unsigned long long seed) {
   torch::manual_seed(seed);
@@ -261,10 +293,13 @@ void Network::CopyFrom(const Network& other) {
   for (size_t i = 0; i < dst.size(); ++i) dst[i].second.copy_(src[i].second);
 }
 
-void Network::PrepareInference(int threads, bool fold) {
+void Network::PrepareInference(int threads, bool fold, Precision precision) {
   torch::set_num_threads(threads);
   impl_->net->eval();
+  fold = fold || precision == Precision::kBf16;
   if (fold) impl_->net->Fold();
+  impl_->precision = precision;
+  if (precision == Precision::kBf16) impl_->net->ToBf16();
   impl_->inference = true;
   // Channels-last activations let the convolutions run on oneDNN's NHWC kernels.
   impl_->channels_last = fold;
@@ -280,7 +315,8 @@ std::vector<float> Network::Predict(const float* input, int n, int size) const {
   const auto blas = BlasLock();
   auto x = torch::from_blob(const_cast<float*>(input), {n, impl_->in_channels, size, size});
   if (impl_->channels_last) x = x.contiguous(torch::MemoryFormat::ChannelsLast);
-  auto y = torch::sigmoid(impl_->net->forward(x)).contiguous();
+  if (impl_->precision == Precision::kBf16) x = x.to(torch::kBFloat16);
+  auto y = torch::sigmoid(impl_->net->forward(x).to(torch::kFloat)).contiguous();
   return std::vector<float>(y.data_ptr<float>(), y.data_ptr<float>() + y.numel());
 }
 

@@ -15,6 +15,16 @@
 
 namespace imaginav::imagination {
 
+// Inference arithmetic. bf16 runs the folded convolutions in bfloat16 through oneDNN (AMX or
+// AVX512-BF16 tile kernels where the CPU has them) and returns fp32 probabilities.
+enum class Precision { kFp32, kBf16 };
+const char* PrecisionName(Precision p);
+// Parses fp32 | bf16 | auto (auto: bf16 where CpuHasFastBf16(), else fp32); throws
+// ValidationError naming `field`.
+Precision ParsePrecision(const std::string& text, const std::string& field);
+// Whether this CPU has bf16 matrix units (AMX-BF16 or AVX512-BF16), read with cpuid at run time.
+bool CpuHasFastBf16();
+
 class Network {
  public:
   explicit Network(int in_channels = 5, int base = 32, unsigned long long seed = 1);
@@ -36,7 +46,8 @@ class Network {
 
   // Inference setup: eval mode, batch norm folded into the convolutions (unless `fold` is off),
   // intra-op threads. Predict then runs without autograd.
-  void PrepareInference(int threads, bool fold = true);
+  // With kBf16 the weights are folded whatever `fold` says.
+  void PrepareInference(int threads, bool fold = true, Precision precision = Precision::kFp32);
   // Probabilities (sigmoid) for n inputs of size x size.
   std::vector<float> Predict(const float* input, int n, int size) const;
   // The same network in plain eager mode: unfolded, autograd on (a baseline for benchmarks).

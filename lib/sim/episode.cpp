@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "planning/elastic_band.h"
 #include "sensing/egocentric.h"
@@ -42,6 +43,24 @@ Box2 Reach(const world::Map& map, const sensing::LaserOptions& laser) {
   return reach;
 }
 
+// Adds the time from its construction to its end to one stage of a profile.
+class StageTimer {
+ public:
+  StageTimer(StageProfile& p, int stage)
+      : p_(p), stage_(stage), t0_(std::chrono::steady_clock::now()) {}
+  ~StageTimer() {
+    p_.ms[stage_] +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_).count();
+  }
+  StageTimer(const StageTimer&) = delete;
+  StageTimer& operator=(const StageTimer&) = delete;
+
+ private:
+  StageProfile& p_;
+  int stage_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
 double Millis(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
       .count();
@@ -76,6 +95,12 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
 
 Episode::~Episode() = default;
 
+const char* StageProfile::Name(int stage) {
+  static const char* const kNames[kStages] = {"sense",   "fuse", "imagine", "plan",
+                                              "costmap", "band", "safety",  "step"};
+  return stage >= 0 && stage < kStages ? kNames[stage] : "?";
+}
+
 bool Episode::Step() {
   if (ended_) return false;
   const long cycle = cycle_++;
@@ -93,6 +118,7 @@ bool Episode::Step() {
   const Command c = plan_.status == planning::PlanStatus::kOk ? Control(pose) : Command{};
   Sample(t, c.v, c.w);
   compute_ms_.push_back(Millis(t0));
+  ++profile_.cycles;
   if (Move(c.v, c.w)) {
     ++res_.collisions;
     return End(EndReason::kCollision, t + dt_);
@@ -146,19 +172,24 @@ bool Episode::CheckProgress(double t, const Pose2& pose) {
 }
 
 void Episode::Sense(const Pose2& pose) {
+  std::optional<StageTimer> timer(std::in_place, profile_, StageProfile::kSense);
   const sensing::Scan scan = laser_.Cast(pose, &rng_);
   std::vector<Point2> hits, clear;
   sensing::ScanPoints(scan, &hits, &clear);
+  timer.emplace(profile_, StageProfile::kFuse);
   fused_.InsertScan(pose.position(), hits, clear);
   supervisor_.AddScan(pose.position(), hits);
   if (agent_.imagines() && scans_++ % imagine_every_ == 0) {
+    timer.emplace(profile_, StageProfile::kImagine);
     const Grid8 obs = sensing::ObservationGrid(scan, sensing::kObservedSize);
     const imagination::ImaginationWindow w = agent_.Imagine({&map_, pose, &scan, &obs});
+    timer.emplace(profile_, StageProfile::kFuse);
     fused_.InsertImagination(w.occupied, w.mask);
   }
 }
 
 bool Episode::PlanGlobal(double t, const Pose2& pose) {
+  const StageTimer timer(profile_, StageProfile::kPlan);
   using Layer = mapping::LayeredCostmap::Imagination;
   const Point2 goal = path_.goals[goal_];
   const Eigen::Vector2i rc = costmap_->walls().WorldToCell(pose.position());
@@ -202,7 +233,9 @@ bool Episode::PlanGlobal(double t, const Pose2& pose) {
 }
 
 Episode::Command Episode::Control(const Pose2& pose) {
+  std::optional<StageTimer> timer(std::in_place, profile_, StageProfile::kCostmap);
   const GridF dist = costmap_->LocalDistance(pose.position(), o_.local_size, !soft_imagination_);
+  timer.emplace(profile_, StageProfile::kBand);
   local_->SetCostmap(dist);
   for (const Point2& p : plan_.path) {
     const Eigen::Vector2i c = dist.WorldToCell(p);
@@ -213,6 +246,7 @@ Episode::Command Episode::Control(const Pose2& pose) {
   }
   const Pose2 target = LookAhead(plan_.path, pose.position(), o_.lookahead);
   const planning::VelocityCommand local = local_->Compute(pose, target, plan_.path);
+  timer.emplace(profile_, StageProfile::kSafety);
   const Supervisor::Command s = supervisor_.Supervise(pose, target, local);
   if (s.replan) {
     last_plan_ = -HUGE_VAL;
@@ -222,6 +256,7 @@ Episode::Command Episode::Control(const Pose2& pose) {
 }
 
 bool Episode::Move(double v, double w) {
+  const StageTimer timer(profile_, StageProfile::kStep);
   for (int s = 0; s < o_.substeps; ++s) {
     const Point2 before = robot_.pose().position();
     robot_.Step(v, w, dt_ / o_.substeps);

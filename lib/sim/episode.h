@@ -32,6 +32,15 @@
 
 namespace imaginav::sim {
 
+// Wall-clock time of the stages of the control cycles run so far: where a cycle's time goes.
+struct StageProfile {
+  enum Stage { kSense, kFuse, kImagine, kPlan, kCostmap, kBand, kSafety, kStep, kStages };
+  static const char* Name(int stage);  // sense, fuse, imagine, plan, costmap, band, safety, step
+  double ms[kStages] = {};             // summed over the cycles [ms]
+  long cycles = 0;
+  double PerCycle(int stage) const { return cycles ? ms[stage] / static_cast<double>(cycles) : 0; }
+};
+
 class Episode {
  public:
   // `map`, `path` and `agent` must outlive the episode. Throws ValidationError for bad options.
@@ -51,6 +60,7 @@ class Episode {
   const Pose2& pose() const { return robot_.pose(); }
   const mapping::LayeredCostmap& costmap() const { return *costmap_; }
   const Supervisor& supervisor() const { return supervisor_; }
+  const StageProfile& profile() const { return profile_; }
 
  private:
   struct Command {
@@ -87,6 +97,7 @@ class Episode {
   double clearance_ = 0.0;  // contacts of the robot where it stands, updated as it moves
   bool under_ = false;
   std::vector<double> compute_ms_;
+  StageProfile profile_;
   bool ended_ = false;
   EpisodeResult res_;
 };

@@ -9,10 +9,13 @@ namespace imaginav::sim {
 
 std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o) {
   auto r = [](std::string n, double& v, std::string h) {
-    return EpisodeField{std::move(n), &v, nullptr, std::move(h)};
+    return EpisodeField{std::move(n), &v, nullptr, nullptr, std::move(h)};
   };
   auto i = [](std::string n, int& v, std::string h) {
-    return EpisodeField{std::move(n), nullptr, &v, std::move(h)};
+    return EpisodeField{std::move(n), nullptr, &v, nullptr, std::move(h)};
+  };
+  auto s = [](std::string n, std::string& v, std::string h) {
+    return EpisodeField{std::move(n), nullptr, nullptr, &v, std::move(h)};
   };
   return {
       r("scan_rate", o.scan_rate, "scans per second"),
@@ -32,6 +35,8 @@ std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o) {
       r("local_size", o.local_size, "local costmap side [m]"),
       r("lookahead", o.lookahead, "elastic band goal distance along the path [m]"),
       r("dilate_radius", o.agent.dilate_radius, "radius of the dilate agent [m]"),
+      s("precision", o.precision,
+        "network arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units)"),
       r("safety_horizon", o.supervisor.safety_horizon, "command safety check horizon [s]"),
       r("safety_margin", o.supervisor.safety_margin, "command safety margin [m]"),
       i("laser.beams", o.laser.beams, "laser beams"),
@@ -80,6 +85,7 @@ void Apply(const YamlReader& node, const std::string& prefix, std::vector<Episod
     for (auto& f : fields)
       if (f.name == prefix + key) {
         if (f.real) *f.real = v.AsDouble();
+        if (f.text) *f.text = v.AsString();
         if (f.integer) {
           const long long x = v.AsInt();
           if (x < -1000000000LL || x > 1000000000LL) v.Fail("integer out of range");
@@ -98,13 +104,17 @@ void ApplyEpisodeYaml(const YamlReader& node, EpisodeOptions& o) {
 
 std::string EpisodeOptionsText(const EpisodeOptions& o) {
   EpisodeOptions copy = o;
+  if (copy.precision == "auto")
+    copy.precision = imagination::PrecisionName(imagination::ParsePrecision("auto", "precision"));
   std::vector<EpisodeField> fields = EpisodeFields(copy);
   std::sort(fields.begin(), fields.end(),
             [](const EpisodeField& a, const EpisodeField& b) { return a.name < b.name; });
   std::string text;
   for (const auto& f : fields)
     text += f.name + ": " +
-            (f.real ? FormatDouble(*f.real) : std::to_string(static_cast<long long>(*f.integer))) +
+            (f.real   ? FormatDouble(*f.real)
+             : f.text ? *f.text
+                      : std::to_string(static_cast<long long>(*f.integer))) +
             "\n";
   return text;
 }

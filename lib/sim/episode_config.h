@@ -14,8 +14,9 @@ namespace imaginav::sim {
 
 struct EpisodeField {
   std::string name;
-  double* real = nullptr;  // exactly one of real, integer is set
+  double* real = nullptr;  // exactly one of real, integer, text is set
   int* integer = nullptr;
+  std::string* text = nullptr;
   std::string help;
 };
 
@@ -25,7 +26,8 @@ std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o);
 // them. Validate() afterwards.
 void ApplyEpisodeYaml(const YamlReader& node, EpisodeOptions& o);
 
-// Every field as "name: value" lines, sorted by name (resolved configuration, hashing).
+// Every field as "name: value" lines, sorted by name (resolved configuration, hashing); the
+// precision as resolved on this machine (auto -> fp32 or bf16).
 std::string EpisodeOptionsText(const EpisodeOptions& o);
 
 }  // namespace imaginav::sim

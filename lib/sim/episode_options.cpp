@@ -20,6 +20,8 @@ void EpisodeOptions::Validate() const {
   RequireRange(o, "local_size", local_size, 1.0, 20.0);
   RequirePositive(o, "lookahead", lookahead);
   RequireNonNegative(o, "dilate_radius", agent.dilate_radius);
+  if (precision != "fp32" && precision != "bf16" && precision != "auto")
+    throw ValidationError(o, "precision", precision, "expected fp32, bf16 or auto");
   laser.Validate();
   robot.Validate();
   Resolve();
@@ -34,6 +36,8 @@ EpisodeOptions EpisodeOptions::Resolve() const {
   r.band.alpha_max = robot.alpha_max;
   r.band.robot_radius = robot.radius;
   r.fused.max_range = laser.range_max;
+  r.agent.imaginer.precision = imagination::ParsePrecision(precision, "precision");
+  r.precision = imagination::PrecisionName(r.agent.imaginer.precision);
   r.agent.Validate();
   r.fused.Validate();
   r.costmap.Validate();

@@ -29,6 +29,9 @@ struct EpisodeOptions {
   double local_size = 5.0;        // rolling window side [m], [1, 20]
   double lookahead = 2.0;         // local planner target distance along the global path [m], > 0
   unsigned long long seed = 1;    // laser noise
+  // The networks' arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units; on the dev
+  // maps bf16 changes no model's IoU by more than 0.001). Resolve() turns auto into the choice.
+  std::string precision = "auto";
   RobotDescription robot;
   sensing::LaserOptions laser;
   imagination::AgentOptions agent;  // dilate_radius; the agent itself is built by MakeAgent
@@ -44,6 +47,7 @@ struct EpisodeOptions {
   //   costmap.inscribed_radius = robot.radius
   //   band.v_max, w_max, a_max, alpha_max = the robot's; band.robot_radius = robot.radius
   //   fused.max_range = laser.range_max
+  //   precision (auto -> fp32 or bf16) and agent.imaginer.precision
   // and the parts validated.
   EpisodeOptions Resolve() const;
   // The global costmap A* plans on: inscribed at least the band's minimum obstacle distance, so

@@ -120,7 +120,7 @@ Catalog Catalog::Load(const std::string& path, std::vector<std::string>* warning
     t.RequireKnownKeys({"class", "id", "top", "legs"});
     ObjectType type;
     type.name = name;
-    type.id = static_cast<int>(t["id"].AsInt());
+    type.id = t["id"].AsInt32();
     if (type.id <= 0 || type.id > 250) t["id"].Fail("type id must be in [1, 250]");
     if (ids.count(type.id)) t["id"].Fail("type id already used by '" + ids[type.id] + "'");
     ids[type.id] = name;

@@ -36,7 +36,10 @@ Grid8 Labels(int size) {
 
 void BM_Imagine(benchmark::State& state) {
   const int size = static_cast<int>(state.range(0));
-  const Imaginer im(ModelFile(size));
+  ImaginerOptions o;
+  o.precision = Precision::kFp32;
+  state.SetLabel("fp32");
+  const Imaginer im(ModelFile(size), o);
   const Grid8 labels = Labels(size);
   for (auto _ : state) {
     const Imagination r = im.Run(labels);
@@ -44,6 +47,25 @@ void BM_Imagine(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Imagine)->Arg(60)->Arg(100)->Unit(benchmark::kMillisecond);
+
+// The same in bf16 where the CPU has bf16 matrix units (skipped elsewhere).
+void BM_ImagineBf16(benchmark::State& state) {
+  if (!CpuHasFastBf16()) {
+    state.SkipWithError("no AMX-BF16 / AVX512-BF16 on this CPU");
+    return;
+  }
+  const int size = static_cast<int>(state.range(0));
+  ImaginerOptions o;
+  o.precision = Precision::kBf16;
+  state.SetLabel("bf16");
+  const Imaginer im(ModelFile(size), o);
+  const Grid8 labels = Labels(size);
+  for (auto _ : state) {
+    const Imagination r = im.Run(labels);
+    benchmark::DoNotOptimize(r.occupied.data().data());
+  }
+}
+BENCHMARK(BM_ImagineBf16)->Arg(60)->Arg(100)->Unit(benchmark::kMillisecond);
 
 void BM_ImagineEager(benchmark::State& state) {
   const int size = static_cast<int>(state.range(0));

@@ -82,26 +82,45 @@ BENCHMARK(BM_ElasticBandCycle)->Unit(benchmark::kMillisecond);
 // episode starts over): a scan at 5 Hz with fusion, imagination at 2.5 Hz, global replans, the
 // local costmap and distance field, the elastic band, the supervisor and the robot step. The time
 // per iteration is the mean over the cycles of an episode.
-void BM_ControlCycle(benchmark::State& state, const std::string& agent_name) {
+// The networks run at the default precision (auto); the fp32 captures are the baseline.
+void BM_ControlCycle(benchmark::State& state, const std::string& agent_name,
+                     const std::string& precision = "auto") {
   const world::Map& m = Scenario6();
   const world::MapPath& path = *m.FindPath("p1");
   sim::EpisodeOptions o;
   o.timeout = 60.0;
-  const auto agent = imagination::MakeAgent(agent_name, o.agent, IMAGINAV_SOURCE_DIR "/models");
+  o.precision = precision;
+  const sim::EpisodeOptions resolved = o.Resolve();
+  state.SetLabel(resolved.precision);
+  const auto agent =
+      imagination::MakeAgent(agent_name, resolved.agent, IMAGINAV_SOURCE_DIR "/models");
   auto episode = std::make_unique<sim::Episode>(m, path, *agent, o);
+  sim::StageProfile total;  // of every episode run, as ms per cycle in the counters
+  auto add = [&](const sim::StageProfile& p) {
+    for (int s = 0; s < sim::StageProfile::kStages; ++s) total.ms[s] += p.ms[s];
+    total.cycles += p.cycles;
+  };
   for (auto _ : state) {
     if (!episode->Step()) {
       state.PauseTiming();
+      add(episode->profile());
       episode = std::make_unique<sim::Episode>(m, path, *agent, o);
       state.ResumeTiming();
     }
   }
+  add(episode->profile());
+  for (int s = 0; s < sim::StageProfile::kStages; ++s)
+    state.counters[std::string(sim::StageProfile::Name(s)) + "_ms"] = total.PerCycle(s);
 }
 BENCHMARK_CAPTURE(BM_ControlCycle, none, std::string("none"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ControlCycle, oracle, std::string("oracle"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ControlCycle, unet60ext, std::string("unet60ext"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ControlCycle, unet100ext, std::string("unet100ext"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ControlCycle, unet60ext_fp32, std::string("unet60ext"), std::string("fp32"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ControlCycle, unet100ext_fp32, std::string("unet100ext"), std::string("fp32"))
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -41,6 +41,17 @@ TEST(ExperimentConfig, LoadsTheQuickExperiment) {
   EXPECT_EQ(c.Episodes()[1].Key(c.maps), "scenario8__p2__unet60ext__1");
 }
 
+TEST(ExperimentConfig, AFolderEntryStandsForTheMapsItsManifestLists) {
+  const ExperimentConfig c = ExperimentConfig::Load(SourcePath("experiments/heldout.yaml"));
+  ASSERT_EQ(c.maps.size(), 20u);
+  EXPECT_EQ(c.maps.front().name(), "heldout0000");
+  EXPECT_EQ(c.maps.back().name(), "heldout0019");
+  EXPECT_EQ(c.maps.front().role(), "heldout");
+  EXPECT_EQ(c.Episodes().size(), 20u * 3 * 7);
+  const ExperimentConfig dev = ExperimentConfig::Load(SourcePath("experiments/dev.yaml"));
+  EXPECT_EQ(dev.maps.size(), 10u);
+}
+
 TEST(ExperimentConfig, PaperSelectsEveryPathAndAgent) {
   const ExperimentConfig c = ExperimentConfig::Load(SourcePath("experiments/paper.yaml"));
   EXPECT_EQ(c.Episodes().size(), 3u * 7u * 7u);

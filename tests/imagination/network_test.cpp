@@ -283,3 +283,34 @@ TEST(Imaginer, ChecksMetadataAgainstInputAndNetwork) {
 
 }  // namespace
 }  // namespace imaginav::imagination
+
+namespace imaginav::imagination {
+namespace {
+
+TEST(Precision, ParsesTheThreeNamesAndRefusesOthers) {
+  EXPECT_EQ(ParsePrecision("fp32", "f"), Precision::kFp32);
+  EXPECT_EQ(ParsePrecision("bf16", "f"), Precision::kBf16);
+  EXPECT_EQ(ParsePrecision("auto", "f"), CpuHasFastBf16() ? Precision::kBf16 : Precision::kFp32);
+  EXPECT_THROW(ParsePrecision("fp16", "f"), ValidationError);
+  EXPECT_STREQ(PrecisionName(Precision::kBf16), "bf16");
+}
+
+// bf16 inference stays close to fp32 on the same weights (8 bits of mantissa per activation).
+TEST(Precision, Bf16ProbabilitiesStayCloseToFp32) {
+  if (!CpuHasFastBf16()) GTEST_SKIP() << "this CPU has no bf16 units";
+  Network a(5, 32, 3), b(5, 32, 3);
+  a.PrepareInference(1, true, Precision::kFp32);
+  b.PrepareInference(1, true, Precision::kBf16);
+  for (const int size : {60, 100}) {
+    const std::vector<float> x = RandomOneHot(2, size, 9);
+    const std::vector<float> pa = a.Predict(x.data(), 2, size), pb = b.Predict(x.data(), 2, size);
+    EXPECT_LT(MaxDiff(pa, pb), 0.05) << size;
+    double mean = 0;
+    for (size_t i = 0; i < pa.size(); ++i) mean += std::abs(pa[i] - pb[i]);
+    EXPECT_LT(mean / pa.size(), 0.01) << size;
+    EXPECT_GT(MaxDiff(pa, pb), 0.0) << "bf16 ran in fp32";
+  }
+}
+
+}  // namespace
+}  // namespace imaginav::imagination

@@ -366,8 +366,9 @@ TEST(ImportExportTools, HelpExitsZeroWithAnExample) {
     const std::string cmd =
         std::string(IMAGINAV_BIN_DIR) + "/imaginav-" + a + " > " + tmp.File("h.txt");
     ASSERT_EQ(std::system(cmd.c_str()), 0) << args;
-    if (a.find(' ', tool.size() + 1) == std::string::npos || a.rfind("generate", 0) == 0)
+    if (a.find(' ', tool.size() + 1) == std::string::npos || a.rfind("generate", 0) == 0) {
       EXPECT_NE(ReadFile(tmp.File("h.txt")).find("Example"), std::string::npos) << args;
+    }
   }
 }
 

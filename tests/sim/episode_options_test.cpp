@@ -81,3 +81,22 @@ TEST(RobotResolution, TheRadiusReachesPlanningTheBandAndTheCollisionTest) {
 
 }  // namespace
 }  // namespace imaginav::sim
+
+namespace imaginav::sim {
+namespace {
+
+TEST(Precision, AutoResolvesToTheMachinesChoiceAndIsHashedResolved) {
+  EpisodeOptions o;
+  EXPECT_EQ(o.precision, "auto");
+  const std::string chosen = imagination::CpuHasFastBf16() ? "bf16" : "fp32";
+  EXPECT_EQ(o.Resolve().precision, chosen);
+  EXPECT_EQ(imagination::PrecisionName(o.Resolve().agent.imaginer.precision), chosen);
+  EXPECT_NE(EpisodeOptionsText(o).find("precision: " + chosen + "\n"), std::string::npos);
+  o.precision = "fp32";
+  EXPECT_EQ(o.Resolve().agent.imaginer.precision, imagination::Precision::kFp32);
+  o.precision = "fast";
+  EXPECT_THROW(o.Validate(), ValidationError);
+}
+
+}  // namespace
+}  // namespace imaginav::sim

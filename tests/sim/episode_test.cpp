@@ -62,3 +62,26 @@ TEST(Episode, UnreachableGoalEndsWithNoPath) {
 
 }  // namespace
 }  // namespace imaginav::sim
+
+namespace imaginav::sim {
+namespace {
+
+TEST(Episode, ProfileCountsEveryCycleAndTimesTheStages) {
+  const world::Map m = TableRoom();
+  EpisodeOptions o;
+  o.timeout = 30.0;
+  const auto agent = imagination::MakeAgent("oracle", {}, "");
+  Episode e(m, m.paths()[0], *agent, o);
+  long steps = 0;
+  while (e.Step()) ++steps;
+  const StageProfile& p = e.profile();
+  EXPECT_GE(p.cycles, steps - 1);
+  EXPECT_LE(p.cycles, steps + 1);
+  for (const int s : {StageProfile::kSense, StageProfile::kFuse, StageProfile::kImagine,
+                      StageProfile::kPlan, StageProfile::kBand, StageProfile::kStep})
+    EXPECT_GT(p.ms[s], 0.0) << StageProfile::Name(s);
+  EXPECT_STREQ(StageProfile::Name(StageProfile::kBand), "band");
+}
+
+}  // namespace
+}  // namespace imaginav::sim

@@ -1,10 +1,12 @@
 tool: imaginav-experiment
-revision: 5724e91d9a5f
+revision: ea62fa87451d-dirty
 options:
   experiment: experiments/paper.yaml
   out: results/paper
   jobs: 2
   max-episodes: -1
+  shard: 0/1
+  report-only: ~
 resolved: |
   name: paper
   maps:
@@ -25,11 +27,9 @@ resolved: |
     band.inner_iterations: 5
     band.min_obstacle_dist: 0.15
     band.outer_iterations: 2
-    band.v_max: 0.22
     control_rate: 10
     costmap.cost_scaling: 8
     costmap.inflation_radius: 0.35
-    costmap.inscribed_radius: 0.105
     dilate_radius: 0.25
     fused.imagination_hit: 0.7
     fused.imagination_miss: 0.4
@@ -42,8 +42,11 @@ resolved: |
     lookahead: 2
     max_avoids: 4
     no_path_timeout: 20
+    precision: bf16
     progress_timeout: 60
     replan_period: 1
+    robot.a_max: 2.5
+    robot.alpha_max: 3.2
     robot.radius: 0.105
     robot.v_max: 0.22
     robot.w_max: 2.84

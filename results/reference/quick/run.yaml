@@ -1,10 +1,12 @@
 tool: imaginav-experiment
-revision: 7bde25f30829-dirty
+revision: ea62fa87451d-dirty
 options:
   experiment: experiments/quick.yaml
-  out: /tmp/q2
-  jobs: 0
+  out: results/quick
+  jobs: 2
   max-episodes: -1
+  shard: 0/1
+  report-only: ~
 resolved: |
   name: quick
   maps:
@@ -21,11 +23,9 @@ resolved: |
     band.inner_iterations: 5
     band.min_obstacle_dist: 0.15
     band.outer_iterations: 2
-    band.v_max: 0.22
     control_rate: 10
     costmap.cost_scaling: 8
     costmap.inflation_radius: 0.35
-    costmap.inscribed_radius: 0.105
     dilate_radius: 0.25
     fused.imagination_hit: 0.7
     fused.imagination_miss: 0.4
@@ -38,8 +38,11 @@ resolved: |
     lookahead: 2
     max_avoids: 4
     no_path_timeout: 20
+    precision: fp32
     progress_timeout: 60
     replan_period: 1
+    robot.a_max: 2.5
+    robot.alpha_max: 3.2
     robot.radius: 0.105
     robot.v_max: 0.22
     robot.w_max: 2.84
