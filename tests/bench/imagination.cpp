@@ -34,30 +34,17 @@ Grid8 Labels(int size) {
   return g;
 }
 
-void BM_Imagine(benchmark::State& state) {
-  const int size = static_cast<int>(state.range(0));
-  ImaginerOptions o;
-  o.precision = Precision::kFp32;
-  state.SetLabel("fp32");
-  const Imaginer im(ModelFile(size), o);
-  const Grid8 labels = Labels(size);
-  for (auto _ : state) {
-    const Imagination r = im.Run(labels);
-    benchmark::DoNotOptimize(r.occupied.data().data());
-  }
-}
-BENCHMARK(BM_Imagine)->Arg(60)->Arg(100)->Unit(benchmark::kMillisecond);
-
-// The same in bf16 where the CPU has bf16 matrix units (skipped elsewhere).
-void BM_ImagineBf16(benchmark::State& state) {
-  if (!CpuHasFastBf16()) {
+// The optimised Imaginer in fp32, and in bf16 where the CPU has bf16 units (skipped elsewhere);
+// the label names the precision.
+void BM_Imagine(benchmark::State& state, Precision precision) {
+  if (precision == Precision::kBf16 && !CpuHasFastBf16()) {
     state.SkipWithError("no AMX-BF16 / AVX512-BF16 on this CPU");
     return;
   }
   const int size = static_cast<int>(state.range(0));
   ImaginerOptions o;
-  o.precision = Precision::kBf16;
-  state.SetLabel("bf16");
+  o.precision = precision;
+  state.SetLabel(PrecisionName(precision));
   const Imaginer im(ModelFile(size), o);
   const Grid8 labels = Labels(size);
   for (auto _ : state) {
@@ -65,7 +52,14 @@ void BM_ImagineBf16(benchmark::State& state) {
     benchmark::DoNotOptimize(r.occupied.data().data());
   }
 }
-BENCHMARK(BM_ImagineBf16)->Arg(60)->Arg(100)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Imagine, fp32, Precision::kFp32)
+    ->Arg(60)
+    ->Arg(100)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Imagine, bf16, Precision::kBf16)
+    ->Arg(60)
+    ->Arg(100)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_ImagineEager(benchmark::State& state) {
   const int size = static_cast<int>(state.range(0));
