@@ -7,7 +7,9 @@
 
 #include <filesystem>
 
+#include "core/error.h"
 #include "core/options.h"
+#include "core/yaml_reader.h"
 #include "test_util.h"
 
 namespace imaginav {
@@ -187,6 +189,56 @@ TEST(Temporaries, OnlyStaleOnesOfTheExactPatternAreRemoved) {
   EXPECT_TRUE(std::filesystem::exists(tmp.File(remote)));
   EXPECT_TRUE(std::filesystem::exists(tmp.File(".notes.tmp.txt")));
   EXPECT_TRUE(std::filesystem::exists(tmp.File("keep.csv")));
+}
+
+}  // namespace
+}  // namespace imaginav
+
+namespace imaginav {
+namespace {
+
+// Strict inputs: special files, repeated keys, alias amplification, integers wider than int.
+TEST(StrictInput, SpecialFilesAreRefusedWithoutBlocking) {
+  testing::TempDir tmp;
+  const std::string fifo = tmp.File("fifo.yaml");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_THROW(LoadYamlFile(fifo), IoError);  // would block forever if opened
+  EXPECT_THROW(ReadFile("/dev/zero"), IoError);
+}
+
+TEST(StrictInput, DuplicateKeysFailNamingTheKeyAndLine) {
+  try {
+    ParseYamlText("a: 1\nb: {c: 2, c: 3}\n", "f.yaml");
+    FAIL() << "accepted a repeated key";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("f.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("duplicate key"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("c"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(ParseYamlText("a: {c: 1}\nb: {c: 2}\n", "f.yaml"));
+}
+
+TEST(StrictInput, AliasAmplificationIsBounded) {
+  // Seven levels of ten aliases each: 10^7 nodes once expanded.
+  std::string text = "l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i <= 6; ++i) {
+    text += "l" + std::to_string(i) + ": &l" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) text += (k ? ", *l" : "*l") + std::to_string(i - 1);
+    text += "]\n";
+  }
+  try {
+    ParseYamlText(text, "bomb.yaml");
+    FAIL() << "accepted an alias bomb";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("aliases"), std::string::npos) << e.what();
+  }
+}
+
+TEST(StrictInput, IntegersWiderThanIntAreRefused) {
+  const YamlReader r("f.yaml", ParseYamlText("n: 4294967297\nm: 7\n", "f.yaml"));
+  EXPECT_THROW(r["n"].AsInt32(), ValidationError);
+  EXPECT_EQ(r["m"].AsInt32(), 7);
+  EXPECT_EQ(r["n"].AsInt(), 4294967297LL);
 }
 
 }  // namespace
