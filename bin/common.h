@@ -1,7 +1,9 @@
 // Flags shared by several tools.
 #pragma once
 
+#include <algorithm>
 #include <cstdio>
+#include <thread>
 
 #include "bin/tool.h"
 #include "core/options.h"
@@ -18,6 +20,15 @@ inline void AddLaserFlags(CLI::App& app, sensing::LaserOptions& o) {
   app.add_option("--range-min", o.range_min, "minimum range [m]");
   app.add_option("--range-max", o.range_max, "maximum range [m]");
   app.add_option("--noise", o.noise_sigma, "Gaussian range noise sigma [m]");
+}
+
+// More workers than cores only add memory (each loads its own models): capped, with a warning.
+inline int CapJobs(int jobs, const char* flag) {
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  if (jobs <= cores) return jobs;
+  std::fprintf(stderr, "warning: %s %d capped at the %d cores of this machine\n", flag, jobs,
+               cores);
+  return cores;
 }
 
 // Loads a map and prints its warnings (e.g. reversed clockwise polygons) to stderr.

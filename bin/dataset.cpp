@@ -2,6 +2,8 @@
 // egocentric inputs with their four ground truths to one binary dataset file.
 #include "imagination/dataset.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "bin/common.h"
@@ -31,6 +33,18 @@ int main(int argc, char** argv) {
 
   return RunTool(app, argc, argv, [&] {
     o.Validate();
+    o.jobs = tools::CapJobs(o.jobs, "--jobs");
+    // The samples are held in memory and the file is built there too: refuse what cannot fit.
+    const double per_sample =
+        2.0 * (3 * imagination::kIn * imagination::kIn + 2 * imagination::kBig * imagination::kBig);
+    const double ram = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * sysconf(_SC_PAGE_SIZE);
+    if (static_cast<double>(o.samples) * per_sample > 0.75 * ram) {
+      char why[200];
+      std::snprintf(why, sizeof why,
+                    "needs about %.1f GB in memory, more than 75 %% of this machine's %.1f GB",
+                    o.samples * per_sample / 1e9, ram / 1e9);
+      throw ValidationError("command line", "--samples", std::to_string(o.samples), why);
+    }
     RequireIntRange("command line", "--dump-pgm", dump, 0, 10000);
     CheckOutputDir(out_dir);
     std::vector<world::Map> maps;

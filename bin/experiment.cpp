@@ -3,6 +3,7 @@
 // --shard K/N only shard K's episodes (no results), with --report-only only the results.
 #include <thread>
 
+#include "bin/common.h"
 #include "bin/tool.h"
 #include "core/io.h"
 #include "core/options.h"
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
       throw ValidationError("command line", "--report-only", "",
                             "reports cover every shard: drop --shard");
     const experiment::ExperimentConfig config = experiment::ExperimentConfig::Load(config_file);
+    ro.jobs = tools::CapJobs(ro.jobs, "--jobs");
     CheckOutputDir(out_dir);
     const experiment::RunReport r = experiment::RunExperiment(config, out_dir, ro);
     if (r.reported) {

@@ -75,11 +75,12 @@ namespace imaginav {
 
 void RobotDescription::Validate() const {
   const std::string o = "robot";
-  RequirePositive(o, "v_max", v_max);
-  RequirePositive(o, "w_max", w_max);
-  RequirePositive(o, "a_max", a_max);
-  RequirePositive(o, "alpha_max", alpha_max);
-  RequirePositive(o, "radius", radius);
+  // Plausible for a ground robot indoors: an impossible value is an error, not an outcome row.
+  RequireRange(o, "v_max", v_max, 0.01, 10.0);
+  RequireRange(o, "w_max", w_max, 0.01, 20.0);
+  RequireRange(o, "a_max", a_max, 0.01, 1e9);  // 1e9: reaches any command at once
+  RequireRange(o, "alpha_max", alpha_max, 0.01, 1e9);
+  RequireRange(o, "radius", radius, 0.01, 2.0);
 }
 
 }  // namespace imaginav

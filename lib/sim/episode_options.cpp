@@ -12,10 +12,11 @@ void EpisodeOptions::Validate() const {
   RequireRange(o, "imagination_rate", imagination_rate, 1e-3, scan_rate);
   RequireRange(o, "control_rate", control_rate, 1e-3, 100.0);
   RequireIntRange(o, "substeps", substeps, 1, 100);
-  RequirePositive(o, "timeout", timeout);
-  RequirePositive(o, "goal_tolerance", goal_tolerance);
-  RequirePositive(o, "replan_period", replan_period);
-  RequirePositive(o, "no_path_timeout", no_path_timeout);
+  // Every timeout is bounded: an unreachable goal must end (one simulated day at most).
+  RequireRange(o, "timeout", timeout, 1e-3, 86400.0);
+  RequireRange(o, "goal_tolerance", goal_tolerance, 1e-3, 5.0);
+  RequireRange(o, "replan_period", replan_period, 1e-3, timeout);
+  RequireRange(o, "no_path_timeout", no_path_timeout, 1e-3, 86400.0);
   supervisor.Validate(o);
   RequireRange(o, "local_size", local_size, 1.0, 20.0);
   RequirePositive(o, "lookahead", lookahead);

@@ -9,8 +9,8 @@
 namespace imaginav::sim {
 
 void SupervisorOptions::Validate(const std::string& owner) const {
-  RequirePositive(owner, "progress_timeout", progress_timeout);
-  RequirePositive(owner, "stall_timeout", stall_timeout);
+  RequireRange(owner, "progress_timeout", progress_timeout, 1e-3, 86400.0);
+  RequireRange(owner, "stall_timeout", stall_timeout, 1e-3, 86400.0);
   RequireRange(owner, "avoid_radius", avoid_radius, 0.05, 2.0);
   RequireIntRange(owner, "max_avoids", max_avoids, 0, 100);
   RequireRange(owner, "safety_horizon", safety_horizon, 0.0, 10.0);

@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: 4dd202022540-dirty
+revision: ea62fa87451d-dirty
 options:
   experiment: experiments/heldout.yaml
   out: results/heldout
@@ -76,6 +76,7 @@ resolved: |
     lookahead: 2
     max_avoids: 4
     no_path_timeout: 20
+    precision: bf16
     progress_timeout: 60
     replan_period: 1
     robot.a_max: 2.5
