@@ -2,10 +2,12 @@
 // per model the imagination pixels, in-object and out-of-object pixels, the in-object share,
 // and IoU / precision / recall / F1 against its own and the normal ground truth; the same for
 // the baselines `dilate` (best radius) and `none` (hits only).
+#include <algorithm>
 #include <cmath>
 
 #include "bin/common.h"
 #include "core/io.h"
+#include "core/paper.h"
 #include "imagination/evaluation.h"
 
 using namespace imaginav;
@@ -68,6 +70,9 @@ int main(int argc, char** argv) {
     eo.seed = seed;
     eo.examples = examples;
     eo.max_radius = max_radius;
+    eo.paper_columns = std::all_of(maps.begin(), maps.end(), [](const world::Map& m) {
+      return paper::IsPaperTestMap(m.name(), m.role());
+    });
     eo.Validate();
     Progress progress("imaginav-eval", static_cast<long long>(samples) * maps.size());
     const Evaluation ev = Evaluate(map_ptrs, model_ptrs, eo, &progress);

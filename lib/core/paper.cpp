@@ -23,4 +23,8 @@ const Imagination* TableII(const std::string& model) {
   return it == kTable.end() ? nullptr : &it->second;
 }
 
+bool IsPaperTestMap(const std::string& name, const std::string& role) {
+  return role == "test" && (name == "scenario6" || name == "scenario7" || name == "scenario8");
+}
+
 }  // namespace imaginav::paper

@@ -22,4 +22,8 @@ struct Imagination {
 };
 const Imagination* TableII(const std::string& model);  // null when the paper has no such model
 
+// Whether a map is one of the paper's three evaluation scenarios (scenario6-8, role test): the
+// tables show the paper's columns only for experiments on those maps.
+bool IsPaperTestMap(const std::string& name, const std::string& role);
+
 }  // namespace imaginav::paper

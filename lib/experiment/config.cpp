@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "core/io.h"
+#include "core/paper.h"
 #include "core/version.h"
 #include "core/yaml_reader.h"
 #include "imagination/agent.h"
@@ -194,6 +195,11 @@ std::vector<EpisodeSpec> ExperimentConfig::Episodes() const {
       for (const auto& a : agents)
         for (unsigned long long s : seeds) out.push_back({m, p, a, s});
   return out;
+}
+
+bool ExperimentConfig::OnPaperMaps() const {
+  return std::all_of(maps.begin(), maps.end(),
+                     [](const world::Map& m) { return paper::IsPaperTestMap(m.name(), m.role()); });
 }
 
 std::string ExperimentConfig::ResolvedText() const {

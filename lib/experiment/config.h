@@ -52,6 +52,9 @@ struct ExperimentConfig {
   // Every (map, path, agent, seed), in the order maps, paths, agents, seeds.
   std::vector<EpisodeSpec> Episodes() const;
   // A canonical text of everything that determines the results (for summary.md and run.yaml).
+  // Whether every map is one of the paper's evaluation scenarios: only then do the tables show
+  // the paper's columns beside ours.
+  bool OnPaperMaps() const;
   std::string ResolvedText() const;
   // The hash of what determines one episode: the code's git revision, the map file's and its
   // catalog's bytes, the path, the agent (with its model's bytes), the seed and the resolved

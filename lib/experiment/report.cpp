@@ -83,11 +83,11 @@ std::string PairKey(const EpisodeRow& r) {
 }  // namespace
 
 NavigationTable SummariseEpisodes(const std::vector<std::string>& agents,
-                                  const std::vector<EpisodeRow>& rows) {
+                                  const std::vector<EpisodeRow>& rows, bool paper_columns) {
   NavigationTable table;
   table.agents = agents;
   for (const auto& a : agents)
-    if (paper::TableIII(a)) table.paper_agents.push_back(a);
+    if (paper_columns && paper::TableIII(a)) table.paper_agents.push_back(a);
   std::map<std::string, const EpisodeRow*> none_of;
   for (const auto& r : rows)
     if (r.cells[2] == "none") none_of[PairKey(r)] = &r;
@@ -243,8 +243,11 @@ std::string NavigationWords(const NavigationTable& t) {
 std::string ImaginationSection(const ExperimentConfig& config, const std::string& table_csv) {
   const CsvTable t = ParseCsv(table_csv, "table_imagination.csv");
   std::string md =
-      "Imagination (the paper's Table II and more; `_paper` columns are the paper's pixel "
-      "counts over its three scenarios, ours are over " +
+      "Imagination (the paper's Table II and more; " +
+      std::string(config.OnPaperMaps()
+                      ? "`_paper` columns are the paper's pixel counts over its three scenarios, "
+                        "ours are over "
+                      : "not the paper's maps, so no `_paper` columns; ours are over ") +
       std::to_string(config.evaluation.samples) + " seeded poses per map):\n\n|";
   for (const auto& h : t.header) md += h + "|";
   md += "\n|";
@@ -272,9 +275,10 @@ std::string Summary(const ExperimentConfig& config, const NavigationTable& nav, 
           " episodes have not finished; the tables cover the " + std::to_string(rows) +
           " that have.**\n\n";
   md += "Navigation (the paper's Table III and more; means over " +
-        std::to_string(rows / std::max<size_t>(1, config.agents.size())) +
-        " episodes per agent; `paper:` columns are the paper's values):\n\n" + MarkdownTable(nav) +
-        "\n" + NavigationWords(nav);
+        std::to_string(rows / std::max<size_t>(1, config.agents.size())) + " episodes per agent" +
+        (config.OnPaperMaps() ? "; `paper:` columns are the paper's values"
+                              : "; no `paper:` columns: these are not the paper's maps") +
+        "):\n\n" + MarkdownTable(nav) + "\n" + NavigationWords(nav);
   if (evaluation) md += ImaginationSection(config, evaluation->table_csv);
   md += "Configuration (resolved):\n\n```yaml\n" + config.ResolvedText() + "```\n\n";
   md += "Git revision: " + std::string(GitRevision()) + "  \nMachine: " + Machine() +
@@ -291,7 +295,7 @@ void WriteReport(const ExperimentConfig& config, const Schedule& schedule,
                  const std::string& out_dir, const imagination::Evaluation* evaluation,
                  const ReportStats& stats) {
   const Finished f = ReadFinished(config, schedule);
-  const NavigationTable nav = SummariseEpisodes(config.agents, f.rows);
+  const NavigationTable nav = SummariseEpisodes(config.agents, f.rows, config.OnPaperMaps());
   OutputSet out(out_dir);
   out.Add("episodes.csv", EpisodesCsv(f.rows));
   out.Add("table_navigation.csv", nav.Csv());

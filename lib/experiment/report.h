@@ -39,8 +39,9 @@ struct EpisodeRow {
 };
 
 // Summarises episode rows per agent, as sim::EpisodeMetrics() says.
+// `paper_columns`: the paper's Table III beside ours (only for experiments on the paper's maps).
 NavigationTable SummariseEpisodes(const std::vector<std::string>& agents,
-                                  const std::vector<EpisodeRow>& rows);
+                                  const std::vector<EpisodeRow>& rows, bool paper_columns);
 
 struct ReportStats {
   size_t total = 0, ran = 0, skipped = 0;

@@ -28,7 +28,9 @@ imagination::Evaluation EvaluateModels(const ExperimentConfig& config) {
   }
   std::vector<const world::Map*> maps;
   for (const auto& m : config.maps) maps.push_back(&m);
-  return imagination::Evaluate(maps, models, config.evaluation);
+  imagination::EvaluationOptions eo = config.evaluation;
+  eo.paper_columns = config.OnPaperMaps();
+  return imagination::Evaluate(maps, models, eo);
 }
 
 bool UsesModels(const ExperimentConfig& config) {

@@ -177,11 +177,14 @@ std::vector<Column> Baselines(const std::vector<DatasetSample>& set, int max_rad
 }
 
 // table_imagination.csv: one column per model and baseline (with the paper's where it has one).
-std::string TableCsv(const std::vector<Column>& cols, size_t samples) {
+std::string TableCsv(const std::vector<Column>& cols, size_t samples, bool paper_columns) {
   std::vector<std::string> header = {"metric"};
+  auto paper_of = [&](const std::string& name) {
+    return paper_columns ? paper::TableII(name) : nullptr;
+  };
   for (const auto& c : cols) {
     header.push_back(c.name);
-    if (paper::TableII(c.name)) header.push_back(c.name + "_paper");
+    if (paper_of(c.name)) header.push_back(c.name + "_paper");
   }
   CsvWriter csv(header);
   auto row = [&](const std::string& metric, auto ours, auto paper_value) {
@@ -192,7 +195,7 @@ std::string TableCsv(const std::vector<Column>& cols, size_t samples) {
         csv.Col("");
       else
         csv.Col(v_ours);
-      if (const paper::Imagination* p = paper::TableII(c.name)) {
+      if (const paper::Imagination* p = paper_of(c.name)) {
         const double v = paper_value(*p);
         if (std::isnan(v))
           csv.Col("");
@@ -261,7 +264,7 @@ Evaluation Evaluate(const std::vector<const world::Map*>& maps,
   ModelRun run = RunModels(set, maps.size(), models, opt.examples, progress);
   for (Column& c : Baselines(set, opt.max_radius)) run.cols.push_back(std::move(c));
   Evaluation result;
-  result.table_csv = TableCsv(run.cols, set.size());
+  result.table_csv = TableCsv(run.cols, set.size(), opt.paper_columns);
   if (!run.rows.empty()) result.examples = StackRows(run.rows);
   for (auto& panels : run.per_map)
     result.per_map.push_back(panels.empty() ? cv::Mat() : FigureRow(panels, 3));

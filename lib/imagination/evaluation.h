@@ -20,6 +20,7 @@ struct EvaluationOptions {
   unsigned long long seed = 7;  // map m uses seed * 1000 + m
   int examples = 4;             // example rows of the examples figure, [0, 100]
   int max_radius = 12;          // largest dilation radius tried by `dilate` [px], [1, 50]
+  bool paper_columns = true;    // the paper's Table II beside ours (only on the paper's maps)
   void Validate() const;
 };
 

@@ -50,6 +50,11 @@ TEST(ExperimentConfig, AFolderEntryStandsForTheMapsItsManifestLists) {
   EXPECT_EQ(c.Episodes().size(), 20u * 3 * 7);
   const ExperimentConfig dev = ExperimentConfig::Load(SourcePath("experiments/dev.yaml"));
   EXPECT_EQ(dev.maps.size(), 10u);
+  // The paper's columns belong beside results on the paper's maps only.
+  EXPECT_FALSE(c.OnPaperMaps());
+  EXPECT_FALSE(dev.OnPaperMaps());
+  EXPECT_TRUE(ExperimentConfig::Load(SourcePath("experiments/paper.yaml")).OnPaperMaps());
+  EXPECT_TRUE(ExperimentConfig::Load(SourcePath("experiments/quick.yaml")).OnPaperMaps());
 }
 
 TEST(ExperimentConfig, PaperSelectsEveryPathAndAgent) {

@@ -31,7 +31,8 @@ TEST(NavigationTable, SummariesFollowTheMetricTable) {
   const std::vector<EpisodeRow> rows = {
       Row("p1", "none", 2.0, 0.2, 0.5, 0), Row("p1", "oracle", 3.0, 0.1, 0.3, 0),
       Row("p2", "none", 4.0, 0.2, 0.4, 0), Row("p2", "oracle", 4.0, 0.2, 0.1, 1)};
-  const NavigationTable t = SummariseEpisodes({"none", "oracle", "unet60"}, rows);
+  const NavigationTable t = SummariseEpisodes({"none", "oracle", "unet60"}, rows, true);
+  EXPECT_TRUE(SummariseEpisodes({"none", "oracle", "unet60"}, rows, false).paper_agents.empty());
   EXPECT_EQ(t.paper_agents, (std::vector<std::string>{"none", "unet60"}));
   // Rows in the order the summaries give.
   std::vector<std::string> names;
