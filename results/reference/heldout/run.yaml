@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: ea62fa87451d-dirty
+revision: f1bf026e794a
 options:
   experiment: experiments/heldout.yaml
   out: results/heldout
