@@ -113,6 +113,16 @@ Point2 PointOf(const YamlReader& r) {
   return {p[0], p[1]};
 }
 
+// A path's goals (map files: goals; scenario JSON: subgoals), at least one.
+std::vector<Point2> GoalsOf(const YamlReader& r) {
+  r.RequireSequence();
+  if (r.size() == 0) r.Fail("a path needs at least one goal");
+  std::vector<Point2> goals;
+  goals.reserve(r.size());
+  for (size_t g = 0; g < r.size(); ++g) goals.push_back(PointOf(r[g]));
+  return goals;
+}
+
 std::string Num(double v) { return FormatDouble(v); }
 
 }  // namespace
@@ -178,9 +188,7 @@ std::vector<world::MapPath> ReadPathsYaml(const std::string& path) {
     world::MapPath mp;
     mp.name = p["name"].AsString();
     mp.start = PoseOf(p["start"], false);
-    const YamlReader goals = p["goals"].RequireSequence();
-    if (goals.size() == 0) goals.Fail("a path needs at least one goal");
-    for (size_t g = 0; g < goals.size(); ++g) mp.goals.push_back(PointOf(goals[g]));
+    mp.goals = GoalsOf(p["goals"]);
     out.push_back(std::move(mp));
   }
   return out;
@@ -198,9 +206,7 @@ std::vector<world::MapPath> ReadScenarioJson(const std::string& path) {
     world::MapPath mp;
     mp.name = p.Has("name") ? p["name"].AsString() : "p" + std::to_string(i + 1);
     mp.start = PoseOf(p["initial_pos"], true);
-    const YamlReader goals = p["subgoals"].RequireSequence();
-    if (goals.size() == 0) goals.Fail("a path needs at least one subgoal");
-    for (size_t g = 0; g < goals.size(); ++g) mp.goals.push_back(PointOf(goals[g]));
+    mp.goals = GoalsOf(p["subgoals"]);
     out.push_back(std::move(mp));
   }
   return out;

@@ -104,8 +104,8 @@ void ApplyEpisodeYaml(const YamlReader& node, EpisodeOptions& o) {
 
 std::string EpisodeOptionsText(const EpisodeOptions& o) {
   EpisodeOptions copy = o;
-  if (copy.precision == "auto")
-    copy.precision = imagination::PrecisionName(imagination::ParsePrecision("auto", "precision"));
+  copy.precision =  // as resolved on this machine, like Resolve()
+      imagination::PrecisionName(imagination::ParsePrecision(copy.precision, "precision"));
   std::vector<EpisodeField> fields = EpisodeFields(copy);
   std::sort(fields.begin(), fields.end(),
             [](const EpisodeField& a, const EpisodeField& b) { return a.name < b.name; });
