@@ -172,7 +172,7 @@ int main(int argc, char** argv) {
     info.revision = GitRevision();
     // Write under temporary names first: the model and metadata appear together.
     const std::string tmp_model = (outp.parent_path() / ("." + name + ".new.pt")).string();
-    r.network.Save(tmp_model, true);
+    r.network.Save(tmp_model, true, o.size);
     WriteFileAtomic(ModelInfo::PathFor(tmp_model), info.ToYaml());
     if (calibrate) calibrate_into(tmp_model, info);
     WriteFileAtomic(log_path, LogCsv(r.log));

@@ -133,9 +133,13 @@ void LoadAgents(const YamlReader& agents, const std::string& file, ExperimentCon
       if (prev == a) agents[i].Fail("agent listed twice");
     c.agents.push_back(a);
     if (!model.empty()) {
-      const std::string meta = fs::path(model).replace_extension(".yaml").string();
-      c.model_hashes[a] = HashHex(ReadFile(model) + ReadFile(meta));
-      c.agent_costs[a] = imagination::ModelInfo::Load(meta).size > 60 ? 2.4 : 1.6;
+      // Read once: the hash is of the bytes every worker's agent is built from.
+      auto files =
+          std::make_shared<const imagination::ModelFiles>(imagination::ModelFiles::Read(model));
+      const imagination::Imaginer check(*files);  // metadata against weights, now, not later
+      c.agent_costs[a] = check.info().size > 60 ? 2.4 : 1.6;
+      c.model_hashes[a] = files->Hash();
+      c.model_files[a] = std::move(files);
     }
   }
 }
@@ -223,6 +227,13 @@ std::string ExperimentConfig::ResolvedText() const {
     start = end + 1;
   }
   return t;
+}
+
+std::unique_ptr<imagination::Agent> ExperimentConfig::MakeAgent(const std::string& agent) const {
+  const auto files = model_files.find(agent);
+  if (files == model_files.end())
+    return imagination::MakeAgent(agent, episode.Resolve().agent, models, file, "agents");
+  return imagination::MakeAgent(agent, episode.Resolve().agent, *files->second);
 }
 
 std::string ExperimentConfig::EpisodeHash(const EpisodeSpec& e) const {

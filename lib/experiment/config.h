@@ -15,9 +15,11 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "imagination/agent.h"
 #include "imagination/evaluation.h"
 #include "sim/episode_options.h"
 #include "world/map.h"
@@ -45,6 +47,8 @@ struct ExperimentConfig {
   // Content hashes, read once at load: per map file, and per model agent (.pt and .yaml).
   std::vector<std::string> map_hashes;
   std::map<std::string, std::string> model_hashes;
+  // Per model agent, its files as read at load (hashed above; every agent is built from them).
+  std::map<std::string, std::shared_ptr<const imagination::ModelFiles>> model_files;
   // Estimated cost of an episode per unit of path length, per model agent (see EpisodeCost).
   std::map<std::string, double> agent_costs;
 
@@ -60,6 +64,8 @@ struct ExperimentConfig {
   // catalog's bytes, the path, the agent (with its model's bytes), the seed and the resolved
   // episode options.
   std::string EpisodeHash(const EpisodeSpec& e) const;
+  // Builds `agent` with the episode options; a model agent from model_files, never from disk.
+  std::unique_ptr<imagination::Agent> MakeAgent(const std::string& agent) const;
 };
 
 }  // namespace imaginav::experiment

@@ -22,8 +22,7 @@ imagination::Evaluation EvaluateModels(const ExperimentConfig& config) {
   std::vector<const imagination::Imaginer*> models;
   for (const auto& a : config.agents) {
     if (imagination::IsBuiltinAgent(a)) continue;
-    agents.push_back(imagination::MakeAgent(a, config.episode.Resolve().agent, config.models,
-                                            config.file, "agents"));
+    agents.push_back(config.MakeAgent(a));
     models.push_back(agents.back()->model());
   }
   std::vector<const world::Map*> maps;

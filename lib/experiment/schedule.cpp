@@ -150,9 +150,7 @@ size_t RunPending(const ExperimentConfig& config, const Schedule& schedule,
         if (k >= to_run || failed) return;
         const ScheduledEpisode& e = schedule.episodes[schedule.pending[k]];
         auto& agent = agents[e.spec.agent];
-        if (!agent)
-          agent = imagination::MakeAgent(e.spec.agent, config.episode.Resolve().agent,
-                                         config.models, config.file, "agents");
+        if (!agent) agent = config.MakeAgent(e.spec.agent);
         RunAndWrite(config, e, *agent);
         std::lock_guard<std::mutex> lock(mu);
         ++done;

@@ -59,8 +59,8 @@ class DilateAgent : public Agent {
 
 class ModelAgent : public Agent {
  public:
-  ModelAgent(const std::string& name, const std::string& file, const ImaginerOptions& options)
-      : Agent(name), model_(file, options) {}
+  ModelAgent(const std::string& name, const ModelFiles& files, const ImaginerOptions& options)
+      : Agent(name), model_(files, options) {}
   ImaginationWindow Imagine(const AgentInput& in) const override {
     Imagination im = model_.Run(*in.observation);
     return {std::move(im.occupied), std::move(im.mask)};
@@ -138,8 +138,14 @@ std::unique_ptr<Agent> MakeAgent(const std::string& name, const AgentOptions& op
   if (name == "none") return std::make_unique<NoneAgent>();
   if (name == "oracle") return std::make_unique<OracleAgent>();
   if (name == "dilate") return std::make_unique<DilateAgent>(options.dilate_radius);
-  const std::string file = ModelAgentFile(name, models_dir, source, field);
-  return std::make_unique<ModelAgent>(name, file, options.imaginer);
+  return MakeAgent(name, options,
+                   ModelFiles::Read(ModelAgentFile(name, models_dir, source, field)));
+}
+
+std::unique_ptr<Agent> MakeAgent(const std::string& name, const AgentOptions& options,
+                                 const ModelFiles& files) {
+  options.Validate();
+  return std::make_unique<ModelAgent>(name, files, options.imaginer);
 }
 
 }  // namespace imaginav::imagination

@@ -78,5 +78,8 @@ std::string ModelAgentFile(const std::string& name, const std::string& models_di
 std::unique_ptr<Agent> MakeAgent(const std::string& name, const AgentOptions& options,
                                  const std::string& models_dir, const std::string& source = "agent",
                                  const std::string& field = "name");
+// Builds model agent `name` from its files, already read (an experiment reads each model once).
+std::unique_ptr<Agent> MakeAgent(const std::string& name, const AgentOptions& options,
+                                 const ModelFiles& files);
 
 }  // namespace imaginav::imagination

@@ -34,17 +34,31 @@ GridF GaussianHitMask(const Grid8& hits, int kernel, double sigma) {
 }
 
 Imaginer::Imaginer(const std::string& model_path, ImaginerOptions options)
-    : path_(model_path),
-      info_(ModelInfo::Load(ModelInfo::PathFor(model_path))),
+    : Imaginer(ModelFiles::Read(model_path), options) {}
+
+Imaginer::Imaginer(const ModelFiles& files, ImaginerOptions options)
+    : path_(files.weights_path),
+      info_(ModelInfo::Parse(files.metadata, files.metadata_path())),
       options_(options),
       threshold_(std::isnan(options.threshold) ? info_.threshold : options.threshold),
-      net_(Network::Load(model_path)) {
+      net_(Network::FromBytes(files.weights, files.weights_path)) {
   options_.Validate();
   if (options_.mask_kernel == 0) options_.mask_kernel = info_.mask_kernel;
   if (std::isnan(options_.mask_sigma)) options_.mask_sigma = info_.mask_sigma;
-  if (net_.in_channels() != sensing::kNumChannels || net_.base() != info_.base)
-    throw ValidationError(ModelInfo::PathFor(model_path), "base", std::to_string(info_.base),
-                          "metadata does not match the network in " + model_path);
+  const std::string meta = files.metadata_path();
+  if (net_.in_channels() != sensing::kNumChannels)
+    throw ValidationError(meta, "channels", std::to_string(info_.channels.size()),
+                          "metadata does not match the network in " + path_ + ", which has " +
+                              std::to_string(net_.in_channels()) + " input channels");
+  if (net_.base() != info_.base)
+    throw ValidationError(meta, "base", std::to_string(info_.base),
+                          "metadata does not match the network in " + path_ + ", whose base is " +
+                              std::to_string(net_.base()));
+  if (net_.trained_size() != 0 && net_.trained_size() != info_.size)
+    throw ValidationError(meta, "size", std::to_string(info_.size),
+                          "metadata does not match the network in " + path_ +
+                              ", which was trained at " + std::to_string(net_.trained_size()) +
+                              " x " + std::to_string(net_.trained_size()));
   net_.PrepareInference(options_.threads, options_.fold_batch_norm, options_.precision);
 }
 

@@ -40,6 +40,8 @@ class Imaginer {
  public:
   // Loads NAME.pt and NAME.yaml; throws InputError for missing, corrupted or mismatching files.
   explicit Imaginer(const std::string& model_path, ImaginerOptions options = {});
+  // The same from the model's files, already read.
+  explicit Imaginer(const ModelFiles& files, ImaginerOptions options = {});
   const ModelInfo& info() const { return info_; }
   double threshold() const { return threshold_; }
   // `labels`: the observation labels (sensing::Label) of the model's window size; a 100 model

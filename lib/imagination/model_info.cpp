@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/io.h"
 #include "core/yaml_reader.h"
 #include "sensing/egocentric.h"
 
@@ -44,8 +45,20 @@ std::string ModelInfo::ToYaml() const {
   return std::string(e.c_str()) + "\n";
 }
 
-ModelInfo ModelInfo::Load(const std::string& path) {
-  const YamlReader r(path, LoadYamlFile(path));
+ModelInfo ModelInfo::Load(const std::string& path) { return Parse(ReadFile(path), path); }
+
+ModelFiles ModelFiles::Read(const std::string& weights_path) {
+  ModelFiles f;
+  f.weights_path = weights_path;
+  f.weights = ReadFile(weights_path);
+  f.metadata = ReadFile(f.metadata_path());
+  return f;
+}
+
+std::string ModelFiles::Hash() const { return HashHex(weights + metadata); }
+
+ModelInfo ModelInfo::Parse(const std::string& text, const std::string& path) {
+  const YamlReader r(path, ParseYamlText(text, path));
   r.RequireMap();
   ModelInfo m;
   m.name = r["name"].AsString();

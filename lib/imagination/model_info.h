@@ -29,8 +29,22 @@ struct ModelInfo {
   std::string ToYaml() const;
   // Throws InputError naming the file and field.
   static ModelInfo Load(const std::string& path);
+  // The same from the metadata's text, already read (`path` names it in errors).
+  static ModelInfo Parse(const std::string& text, const std::string& path);
   // models/NAME.pt -> models/NAME.yaml
   static std::string PathFor(const std::string& model_path);
+};
+
+// A model's two files, read once: what a run hashes is exactly what it loads, and workers share
+// these bytes read-only, so a model file replaced during a run changes nothing in it.
+struct ModelFiles {
+  std::string weights_path;  // NAME.pt
+  std::string weights;       // its bytes
+  std::string metadata;      // the text of NAME.yaml
+  // Reads both; throws InputError naming the missing or unreadable file.
+  static ModelFiles Read(const std::string& weights_path);
+  std::string metadata_path() const { return ModelInfo::PathFor(weights_path); }
+  std::string Hash() const;  // of both files' bytes
 };
 
 }  // namespace imaginav::imagination

@@ -16,6 +16,7 @@
 #include <random>
 
 #include "core/error.h"
+#include "core/io.h"
 #include "core/options.h"
 #include "imagination/dataset_format.h"
 #include "imagination/train.h"
@@ -161,6 +162,7 @@ std::unique_lock<std::mutex> BlasLock() {
 struct Network::Impl {
   Impl(int in, int base) : in_channels(in), base(base), net(in, base) { SetUpBlas(); }
   int in_channels, base;
+  int trained_size = 0;
   UNet net;
   bool inference = false;
   bool channels_last = false;
@@ -196,6 +198,7 @@ Network& Network::operator=(Network&&) noexcept = default;
 
 int Network::in_channels() const { return impl_->in_channels; }
 int Network::base() const { return impl_->base; }
+int Network::trained_size() const { return impl_->trained_size; }
 
 size_t Network::ParameterCount() const {
   size_t n = 0;
@@ -221,9 +224,10 @@ std::string TempBeside(const std::string& path) {
 
 }  // namespace
 
-void Network::Save(const std::string& path, bool half) const {
+void Network::Save(const std::string& path, bool half, int trained_size) const {
   torch::serialize::OutputArchive ar;
   ar.write("meta.in_channels", torch::tensor(static_cast<int64_t>(impl_->in_channels)));
+  if (trained_size > 0) ar.write("meta.size", torch::tensor(static_cast<int64_t>(trained_size)));
   ar.write("meta.base", torch::tensor(static_cast<int64_t>(impl_->base)));
   for (auto& [name, t] : NamedState(impl_->net)) {
     const bool to_half = half && t.is_floating_point();
@@ -248,9 +252,13 @@ Network Network::Load(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw IoError(path, "", "", "model file not found");
+  return FromBytes(ReadFile(path), path);
+}
+
+Network Network::FromBytes(const std::string& bytes, const std::string& path) {
   torch::serialize::InputArchive ar;
   try {
-    ar.load_from(path);
+    ar.load_from(bytes.data(), bytes.size());
   } catch (const c10::Error&) {
     throw ParseError(path, "", "", "not a readable model file (truncated or corrupted)");
   }
@@ -268,6 +276,15 @@ Network Network::Load(const std::string& path) {
     throw ParseError(path, "meta", std::to_string(in) + "/" + std::to_string(base),
                      "implausible network shape");
   auto impl = std::make_unique<Impl>(in, base);
+  {
+    torch::Tensor t;
+    if (ar.try_read("meta.size", t)) {
+      impl->trained_size = static_cast<int>(t.item<int64_t>());
+      if (impl->trained_size != 60 && impl->trained_size != 100)
+        throw ParseError(path, "meta.size", std::to_string(impl->trained_size),
+                         "implausible trained window (60 or 100)");
+    }
+  }
   torch::NoGradGuard ng;
   for (auto& [name, t] : NamedState(impl->net)) {
     torch::Tensor v;

@@ -35,8 +35,15 @@ class Network {
   // Loads weights written by Save. Throws ParseError naming the file when it is missing,
   // truncated, corrupted or holds a different network.
   static Network Load(const std::string& path);
-  // Writes the weights atomically; fp16 on disk when `half` (about 6.7 MB).
-  void Save(const std::string& path, bool half = true) const;
+  // The same from the file's bytes, already read (`path` names it in errors).
+  static Network FromBytes(const std::string& bytes, const std::string& path);
+  // Writes the weights atomically; fp16 on disk when `half` (about 6.7 MB). `trained_size`
+  // (60 or 100; 0: not recorded) is stored beside the weights, so metadata that claims another
+  // window is caught when the model is loaded.
+  void Save(const std::string& path, bool half = true, int trained_size = 0) const;
+  // The window the weights were trained at, as Save recorded it; 0 for files written before it
+  // was recorded.
+  int trained_size() const;
   // Copies every weight from another network of the same shape (fine-tuning starts).
   void CopyFrom(const Network& other);
 

@@ -101,6 +101,43 @@ TEST(ExperimentConfig, EditingTheCatalogChangesTheEpisodeHash) {
   EXPECT_NE(before.EpisodeHash(before.Episodes()[0]), after.EpisodeHash(after.Episodes()[0]));
 }
 
+// The model bytes are read once, at load: a model file replaced while the experiment runs
+// changes neither its episodes nor their hash. (Before, each worker loaded the file when it
+// started, so the swapped model drove under the first model's hash.)
+TEST(Experiment, AModelSwappedMidRunChangesNothingInThatRun) {
+  TempDir tmp;
+  const auto put = [&](const std::string& model) {
+    for (const char* ext : {".pt", ".yaml"})
+      tmp.Write(std::string("models/mine") + ext, ReadFile(SourcePath("models/" + model + ext)));
+  };
+  put("unet60ext");
+  const std::string exp =
+      WriteConfig(tmp,
+                  "name: swap\nmaps: [@/maps/test/scenario8.yaml]\npaths: {scenario8: [p2]}\n"
+                  "agents: [mine]\nmodels: models\nepisode: {precision: fp32}\n");
+  const ExperimentConfig c = ExperimentConfig::Load(exp);
+  const std::string hash = c.EpisodeHash(c.Episodes()[0]);
+  put("unet60");  // replaced after the run read it
+  RunOptions ro;
+  ro.progress = false;
+  RunExperiment(c, tmp.File("out"), ro);
+  const CsvTable got = ParseCsv(ReadFile(tmp.File("out/episodes/scenario8__p2__mine__1.csv")), "");
+  EXPECT_EQ(got.rows[0].back(), hash);
+  // The row is the quick reference's unet60ext row (same bytes, same seed, fp32).
+  const CsvTable ref = ParseCsv(ReadFile(SourcePath("results/reference/quick/episodes.csv")), "");
+  const auto row = std::find_if(ref.rows.begin(), ref.rows.end(),
+                                [](const auto& r) { return r[1] == "p2" && r[2] == "unet60ext"; });
+  ASSERT_NE(row, ref.rows.end());
+  for (const char* col : {"success", "reason", "path_length_m", "duration_s", "under_object_s",
+                          "collisions", "min_clearance_m"})
+    EXPECT_EQ(got.rows[0][static_cast<size_t>(got.Column(col))],
+              (*row)[static_cast<size_t>(ref.Column(col))])
+        << col;
+  // A config loaded now reads the new bytes: another hash, so the episode would run again.
+  const ExperimentConfig now = ExperimentConfig::Load(exp);
+  EXPECT_NE(now.EpisodeHash(now.Episodes()[0]), hash);
+}
+
 TEST(ExperimentConfig, NamesThatWouldCollideOrEscapeAreRefused) {
   TempDir tmp;
   for (const auto& [name, path] : std::vector<std::pair<std::string, std::string>>{

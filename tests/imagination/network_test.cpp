@@ -281,6 +281,46 @@ TEST(Imaginer, ChecksMetadataAgainstInputAndNetwork) {
   EXPECT_THROW(Imaginer missing(p), IoError);
 }
 
+// The weights record the window they were trained at; metadata that claims another is refused
+// naming the metadata file, the field and both sizes.
+TEST(Imaginer, MetadataSizeMustMatchTheTrainedWindow) {
+  TempDir tmp;
+  const std::string p = tmp.File("w.pt");
+  Network(5, 32, 1).Save(p, true, 60);
+  EXPECT_EQ(Network::Load(p).trained_size(), 60);
+  ModelInfo info;
+  info.name = "w";
+  info.size = 100;
+  WriteFileAtomic(ModelInfo::PathFor(p), info.ToYaml());
+  try {
+    Imaginer bad(p);
+    ADD_FAILURE() << "size 100 accepted on weights trained at 60";
+  } catch (const ValidationError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("w.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("size"), std::string::npos) << what;
+    EXPECT_NE(what.find("trained at 60 x 60"), std::string::npos) << what;
+  }
+  info.size = 60;
+  WriteFileAtomic(ModelInfo::PathFor(p), info.ToYaml());
+  EXPECT_NO_THROW(Imaginer good(p));
+  // Files written before the size was recorded still load (the size cannot be checked there).
+  Network(5, 32, 1).Save(p, true);
+  EXPECT_EQ(Network::Load(p).trained_size(), 0);
+}
+
+// A model is built from the bytes read once: replacing the files afterwards changes nothing.
+TEST(Imaginer, BuiltFromTheBytesReadNotTheFileNow) {
+  TempDir tmp;
+  const std::string p = WriteModel(tmp, 60, 0.3);
+  const ModelFiles files = ModelFiles::Read(p);
+  const std::string hash = files.Hash();
+  WriteModel(tmp, 60, 0.7);  // the same path, other metadata
+  EXPECT_NE(ModelFiles::Read(p).Hash(), hash);
+  EXPECT_DOUBLE_EQ(Imaginer(files).threshold(), 0.3);
+  EXPECT_DOUBLE_EQ(Imaginer(p).threshold(), 0.7);
+}
+
 }  // namespace
 }  // namespace imaginav::imagination
 
