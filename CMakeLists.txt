@@ -99,6 +99,7 @@ add_library(imaginav_sim lib/sim/robot.cpp lib/sim/supervisor.cpp lib/sim/metric
 target_link_libraries(imaginav_sim PUBLIC imaginav_imagination imaginav_planning)
 
 add_library(imaginav_experiment lib/experiment/config.cpp lib/experiment/schedule.cpp
+  lib/experiment/folder.cpp
             lib/experiment/report.cpp lib/experiment/runner.cpp
             lib/experiment/compare.cpp)
 target_link_libraries(imaginav_experiment PUBLIC imaginav_sim)

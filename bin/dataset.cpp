@@ -85,10 +85,19 @@ int main(int argc, char** argv) {
       out.Add(std::string(stem) + "gt100ext.pgm", EncodePgm(grid(s.gt100ext, 100), true));
     }
     out.Add("run.yaml", RunMetadataYaml(app));
-    out.Commit();
-    // The dataset itself is written atomically on its own (it is large).
-    imagination::WriteDataset((std::filesystem::path(out_dir) / "dataset.bin").string(), header,
-                              samples);
+    // The dataset is written atomically on its own (it is large), and first: if it fails (a
+    // full disk), nothing else is written; if the rest fails, it is removed again.
+    const std::string dataset = (std::filesystem::path(out_dir) / "dataset.bin").string();
+    const bool existed = std::filesystem::exists(dataset);
+    CheckOutputDir(out_dir);
+    std::filesystem::create_directories(out_dir);
+    imagination::WriteDataset(dataset, header, samples);
+    try {
+      out.Commit();
+    } catch (...) {
+      if (!existed) std::filesystem::remove(dataset);
+      throw;
+    }
     std::fprintf(stderr, "imaginav-dataset: wrote %s/dataset.bin (%zu samples)\n", out_dir.c_str(),
                  samples.size());
   });

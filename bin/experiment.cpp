@@ -35,7 +35,10 @@ int main(int argc, char** argv) {
       "table_imagination.csv, trajectories_<map>.png, imagination_<map>.png and summary.md.\n"
       "On a cluster: one run per shard (--shard K/N, K = 0..N-1, also at the same time and on\n"
       "several hosts sharing OUT), then one --report-only run. Exit status 3: --report-only\n"
-      "found episodes missing (it lists them and writes the results of the others).\n\n"
+      "found episodes missing (it lists them and writes the results of the others).\n"
+      "One experiment per folder: OUT/experiment.lock names it; a folder holding another\n"
+      "experiment's results is refused (exit 2) unless --force, and so is a folder in use by a\n"
+      "running experiment of another configuration (shards of the same one may share it).\n\n"
       "Example: imaginav-experiment -e experiments/quick.yaml --out results/quick --jobs 2",
       "imaginav-experiment");
   std::string config_file, out_dir, shard_text = "0/1";
@@ -51,6 +54,9 @@ int main(int argc, char** argv) {
                  "writes no results");
   app.add_flag("--report-only", ro.report_only,
                "run no episode: write the results from the finished episode files");
+  app.add_flag("--force", ro.force,
+               "the folder holds another experiment's results: remove them (episodes/, the "
+               "tables, figures, summary.md, run.yaml; nothing else) and start clean");
 
   return RunToolWithStatus(app, argc, argv, [&] {
     RequireIntRange("command line", "--jobs", ro.jobs, 0, 1024);
@@ -61,13 +67,8 @@ int main(int argc, char** argv) {
     const experiment::ExperimentConfig config = experiment::ExperimentConfig::Load(config_file);
     ro.jobs = tools::CapJobs(ro.jobs, "--jobs");
     CheckOutputDir(out_dir);
+    ro.run_yaml = RunMetadataYaml(app) + "resolved: |\n" + Indented(config.ResolvedText());
     const experiment::RunReport r = experiment::RunExperiment(config, out_dir, ro);
-    if (r.reported) {
-      OutputSet meta(out_dir);
-      meta.Add("run.yaml",
-               RunMetadataYaml(app) + "resolved: |\n" + Indented(config.ResolvedText()));
-      meta.Commit();
-    }
     if (!r.missing.empty()) {
       std::string keys;
       for (size_t i = 0; i < r.missing.size() && i < 10; ++i) keys += " " + r.missing[i];

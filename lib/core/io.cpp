@@ -10,6 +10,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -193,13 +194,42 @@ void OutputSet::Commit() const {
     cleanup();
     throw;
   }
+  const std::string marker = (fs::path(dir_) / kIncompleteMarker).string();
+  const bool several = temps.size() > 1;
+  if (several) {
+    std::string text =
+        "A run was interrupted while it renamed these results into place, so they may mix two "
+        "runs.\nRun the same command again to write them all anew. The set:\n";
+    for (const auto& [name, data] : files_) text += "  " + name + "\n";
+    try {
+      WriteFileAtomic(marker, text);
+    } catch (...) {
+      cleanup();
+      throw;
+    }
+  }
+  const char* kill_after = std::getenv("IMAGINAV_TEST_KILL_AFTER_RENAMES");
+  const int kill_at = kill_after ? std::atoi(kill_after) : -1;
+  int renamed = 0;
   for (auto& [tmp, final_path] : temps) {
+    if (renamed++ == kill_at) ::raise(SIGKILL);
     if (std::rename(tmp.c_str(), final_path.c_str()) != 0) {
       const int err = errno;
       cleanup();
       throw IoError(final_path, "", "", std::string("rename failed: ") + std::strerror(err));
     }
   }
+  if (several) ::unlink(marker.c_str());
+}
+
+const char* const kIncompleteMarker = "INCOMPLETE";
+
+void RequireCommitted(const std::string& dir) {
+  std::error_code ec;
+  if (fs::exists(fs::path(dir) / kIncompleteMarker, ec))
+    throw ValidationError(dir, kIncompleteMarker, "",
+                          "these results are incomplete: a run was interrupted while writing "
+                          "them; run it again to repair them");
 }
 
 cv::Mat GridToImage(const Grid8& grid) {

@@ -38,7 +38,11 @@ void RemoveStaleTemporaries(const std::string& dir);
 
 // A set of files for one output folder, built in memory and committed together: every file is
 // first written under a temporary name, then all are renamed. If anything fails, the temporaries
-// are removed and no file of the set is left behind.
+// are removed and no file of the set is left behind. A set of several files is renamed under a
+// marker, <dir>/INCOMPLETE, written before the first rename and removed after the last: a
+// process killed between the renames leaves it, and readers (imaginav-compare) refuse such a
+// folder until a rerun commits the set again. The environment variable
+// IMAGINAV_TEST_KILL_AFTER_RENAMES=k makes the process SIGKILL itself after k renames (tests).
 class OutputSet {
  public:
   explicit OutputSet(std::string dir) : dir_(std::move(dir)) {}
@@ -53,6 +57,11 @@ class OutputSet {
   std::string dir_;
   std::map<std::string, std::string> files_;
 };
+
+// The marker of a set being renamed into place (see OutputSet).
+extern const char* const kIncompleteMarker;
+// Throws ValidationError naming the folder when it holds the marker of an interrupted commit.
+void RequireCommitted(const std::string& dir);
 
 // Throws IoError unless dir exists (or can be created) and is writable. Creates nothing that
 // stays behind when the folder already exists.

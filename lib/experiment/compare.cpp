@@ -139,8 +139,10 @@ void CompareOptions::LoadFile(const std::string& file) {
 }
 
 CompareReport CompareFolders(const std::string& a, const std::string& b, const CompareOptions& o) {
-  for (const auto& d : {a, b})
+  for (const auto& d : {a, b}) {
     if (!fs::is_directory(d)) throw IoError(d, "", "", "not a result folder");
+    RequireCommitted(d);  // an interrupted commit may mix two runs' files
+  }
   CompareReport r;
   const std::set<std::string> fa = ListFiles(a), fb = ListFiles(b);
   for (const auto& f : fa)

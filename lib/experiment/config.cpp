@@ -206,16 +206,30 @@ bool ExperimentConfig::OnPaperMaps() const {
                      [](const world::Map& m) { return paper::IsPaperTestMap(m.name(), m.role()); });
 }
 
-std::string ExperimentConfig::ResolvedText() const {
+std::string ExperimentConfig::ResolvedText() const { return Text(false); }
+
+std::string ExperimentConfig::IdentityText() const {
+  return Text(true) + "code: " + GitRevision() + "\n";
+}
+
+std::string ExperimentConfig::Text(bool by_content) const {
   std::string t = "name: " + name + "\nmaps:\n";
   for (size_t m = 0; m < maps.size(); ++m) {
-    t += "  - file: " + map_files[m] + "\n    paths: [";
+    t += by_content ? "  - map: " + maps[m].name() + " " + map_hashes[m] + " (with its catalog)"
+                    : "  - file: " + map_files[m];
+    t += "\n    paths: [";
     for (size_t i = 0; i < paths[m].size(); ++i) t += (i ? ", " : "") + paths[m][i];
     t += "]\n";
   }
   t += "agents: [";
   for (size_t i = 0; i < agents.size(); ++i) t += (i ? ", " : "") + agents[i];
-  t += "]\nmodels: " + models + "\nseeds: [";
+  if (by_content) {
+    t += "]\nmodels:\n";
+    for (const auto& [agent, hash] : model_hashes) t += "  " + agent + ": " + hash + "\n";
+    t += "seeds: [";
+  } else {
+    t += "]\nmodels: " + models + "\nseeds: [";
+  }
   for (size_t i = 0; i < seeds.size(); ++i) t += (i ? ", " : "") + std::to_string(seeds[i]);
   t += "]\nevaluation: {samples: " + std::to_string(evaluation.samples) +
        ", seed: " + std::to_string(evaluation.seed) + "}\nepisode:\n";

@@ -60,12 +60,19 @@ struct ExperimentConfig {
   // the paper's columns beside ours.
   bool OnPaperMaps() const;
   std::string ResolvedText() const;
+  // ResolvedText with the maps and models named by their content hashes instead of their paths,
+  // and the code identity: equal for two runs exactly when their results are interchangeable,
+  // wherever the files lie (the folder lock compares it).
+  std::string IdentityText() const;
   // The hash of what determines one episode: the code's git revision, the map file's and its
   // catalog's bytes, the path, the agent (with its model's bytes), the seed and the resolved
   // episode options.
   std::string EpisodeHash(const EpisodeSpec& e) const;
   // Builds `agent` with the episode options; a model agent from model_files, never from disk.
   std::unique_ptr<imagination::Agent> MakeAgent(const std::string& agent) const;
+
+ private:
+  std::string Text(bool by_content) const;
 };
 
 }  // namespace imaginav::experiment

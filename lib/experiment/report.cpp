@@ -155,8 +155,9 @@ Finished ReadFinished(const ExperimentConfig& config, const Schedule& schedule) 
   Finished f;
   for (const ScheduledEpisode& e : schedule.episodes) {
     EpisodeRow row;
-    if (!EpisodeDone(e, &row.cells)) {  // a report-only run over unfinished episodes
-      ++f.missing;
+    if (!EpisodeDone(e, &row.cells)) {
+      RequireNotForeign(e);
+      ++f.missing;  // a report-only run over unfinished episodes
       continue;
     }
     f.rows.push_back(std::move(row));
@@ -302,7 +303,8 @@ void WriteReport(const ExperimentConfig& config, const Schedule& schedule,
   if (evaluation) out.Add("table_imagination.csv", evaluation->table_csv);
   AddFigures(out, config, f, evaluation);
   out.Add("summary.md", Summary(config, nav, f.rows.size(), f.missing, evaluation, stats));
-  out.Commit();
+  if (!stats.run_yaml.empty()) out.Add("run.yaml", stats.run_yaml);
+  out.Commit();  // one set: a kill between its renames leaves INCOMPLETE (core/io.h)
 }
 
 }  // namespace imaginav::experiment

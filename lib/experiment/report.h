@@ -47,6 +47,7 @@ struct ReportStats {
   size_t total = 0, ran = 0, skipped = 0;
   int jobs = 1;
   double start_s = 0.0;  // steady-clock seconds at the run's start
+  std::string run_yaml;  // the tool's run.yaml, committed with the results ("" for none)
 };
 
 // Writes every result file of the folder at once, from the schedule's finished episodes (see

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/io.h"
+#include "experiment/folder.h"
 #include "experiment/report.h"
 #include "experiment/schedule.h"
 #include "imagination/agent.h"
@@ -38,14 +39,13 @@ bool UsesModels(const ExperimentConfig& config) {
 }
 
 // Writes the results from whatever episodes are finished; lists the missing ones.
-RunReport ReportOnly(const ExperimentConfig& config, const std::string& out_dir, double start) {
+RunReport ReportOnly(const ExperimentConfig& config, const std::string& out_dir, double start,
+                     const std::string& run_yaml) {
   RunReport report;
-  if (!std::filesystem::is_directory(std::filesystem::path(out_dir) / "episodes"))
-    throw ValidationError(out_dir, "--report-only", "",
-                          "no episodes/ folder here: nothing to report");
   const Schedule schedule = MakeSchedule(config, out_dir);
   report.total = schedule.episodes.size();
   report.skipped = schedule.done();
+  for (size_t i : schedule.pending) RequireNotForeign(schedule.episodes[i]);
   if (report.skipped == 0)
     throw ValidationError(out_dir, "--report-only", "",
                           "no finished episode of this experiment in the folder");
@@ -53,7 +53,7 @@ RunReport ReportOnly(const ExperimentConfig& config, const std::string& out_dir,
   imagination::Evaluation evaluation;
   if (UsesModels(config)) evaluation = EvaluateModels(config);
   WriteReport(config, schedule, out_dir, UsesModels(config) ? &evaluation : nullptr,
-              {report.total, 0, report.skipped, 1, start});
+              {report.total, 0, report.skipped, 1, start, run_yaml});
   report.reported = true;
   report.complete = report.missing.empty();
   report.wall_s = SteadySeconds() - start;
@@ -66,11 +66,28 @@ RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_d
                         const RunOptions& options) {
   const double start = SteadySeconds();
   CheckOutputDir(out_dir);
-  if (options.report_only) return ReportOnly(config, out_dir, start);
+  if (options.report_only && options.force)
+    throw ValidationError("command line", "--force", "", "--report-only never clears a folder");
+  if (options.report_only &&
+      !std::filesystem::is_directory(std::filesystem::path(out_dir) / "episodes"))
+    throw ValidationError(out_dir, "--report-only", "",
+                          "no episodes/ folder here: nothing to report");
+  const FolderLock lock(config, out_dir, options.force);  // one experiment per folder
+  if (options.report_only) return ReportOnly(config, out_dir, start, options.run_yaml);
   RunReport report;
   const Schedule schedule = MakeSchedule(config, out_dir, options.shard);
   report.total = schedule.share;
   report.skipped = schedule.done();
+  for (size_t i : schedule.pending)
+    report.rerun += std::filesystem::exists(schedule.episodes[i].row_file) ? 1 : 0;
+  if (report.rerun > 0 && !lock.joined())
+    report.rerun_why = lock.previous().empty()
+                           ? "their files hold another configuration's hash"
+                           : "the configuration changed since the last run here: " +
+                                 ChangedLines(lock.previous(), config.IdentityText());
+  if (options.progress && report.rerun > 0 && !lock.joined())
+    std::fprintf(stderr, "imaginav-experiment: %zu of %zu episodes will run again: %s\n",
+                 report.rerun, report.total, report.rerun_why.c_str());
   RunPendingOptions run;
   run.count = schedule.pending.size();
   if (options.max_episodes >= 0)
@@ -92,7 +109,7 @@ RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_d
   report.ran = RunPending(config, schedule, run);
   if (finishes) {
     WriteReport(config, schedule, out_dir, evaluate ? &evaluation : nullptr,
-                {report.total, report.ran, report.skipped, run.jobs, start});
+                {report.total, report.ran, report.skipped, run.jobs, start, options.run_yaml});
     report.complete = report.reported = true;
   }
   report.wall_s = SteadySeconds() - start;

@@ -22,6 +22,8 @@ struct RunOptions {
   bool progress = true;
   Shard shard;               // this run's share of the episodes
   bool report_only = false;  // run nothing; write the results of the finished episodes
+  bool force = false;        // clear another experiment's results from the folder first
+  std::string run_yaml;      // the tool's run.yaml, written with the results as one set
 };
 
 struct RunReport {
@@ -29,9 +31,13 @@ struct RunReport {
   bool complete = false;  // every episode done and the results written
   bool reported = false;  // the results were written (a report-only run also with missing ones)
   std::vector<std::string> missing;  // report-only: keys of the episodes not finished
+  size_t rerun = 0;       // pending episodes whose files held another configuration's hash
+  std::string rerun_why;  // what changed (the lines of the configuration), when known
   double wall_s = 0.0;
 };
 
+// The folder is locked for the run (experiment/folder.h): another experiment's results or a
+// running experiment of another configuration there is a ValidationError.
 RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_dir,
                         const RunOptions& options);
 

@@ -34,6 +34,15 @@ bool EpisodeDone(const ScheduledEpisode& e, std::vector<std::string>* row) {
   }
 }
 
+void RequireNotForeign(const ScheduledEpisode& e) {
+  if (fs::exists(e.row_file) && !EpisodeDone(e))
+    throw ValidationError(e.row_file, kHashColumn, "",
+                          "not written by this experiment's configuration (expected hash " +
+                              e.hash +
+                              "); run the experiment without --report-only to run it "
+                              "again");
+}
+
 Shard ParseShard(const std::string& text, const std::string& field) {
   const size_t slash = text.find('/');
   auto number = [&](const std::string& s) {

@@ -57,6 +57,10 @@ Schedule MakeSchedule(const ExperimentConfig& config, const std::string& out_dir
 // episode cells (without the hash) are stored there.
 bool EpisodeDone(const ScheduledEpisode& e, std::vector<std::string>* row = nullptr);
 
+// Throws ValidationError naming the episode's row file when one exists that this experiment did
+// not write (another configuration's hash): the results are gathered only from its own files.
+void RequireNotForeign(const ScheduledEpisode& e);
+
 struct RunPendingOptions {
   size_t count = 0;  // how many of the pending episodes to run, in order
   int jobs = 1;      // worker threads, each with its own agents

@@ -205,9 +205,29 @@ void Map::CheckRobotPose(const Pose2& pose, double radius, const std::string& fi
 }
 
 void Map::Finish() {
+  const std::string value = FormatValue(bounds_.min.x()) + "," + FormatValue(bounds_.min.y()) +
+                            "," + FormatValue(bounds_.max.x()) + "," + FormatValue(bounds_.max.y());
+  for (double c : {bounds_.min.x(), bounds_.min.y(), bounds_.max.x(), bounds_.max.y()})
+    if (!(std::abs(c) <= kMaxMapCoordinate))
+      throw ValidationError(
+          file_, "bounds", value,
+          "coordinates must lie within " + FormatValue(kMaxMapCoordinate) + " m of the origin");
+  const double cells =
+      (bounds_.max.x() - bounds_.min.x()) * (bounds_.max.y() - bounds_.min.y()) / (0.05 * 0.05);
+  if (cells > kMaxMapCells)
+    throw ValidationError(file_, "bounds", value,
+                          "the map would be " + FormatValue(std::round(cells)) +
+                              " cells of 0.05 m, more than the limit of " +
+                              FormatValue(kMaxMapCells) + " (200 m x 200 m)");
+  const Box2 allowed{bounds_.min - Point2(kWallMargin, kWallMargin),
+                     bounds_.max + Point2(kWallMargin, kWallMargin)};
   extent_ = bounds_;
-  for (const auto& w : walls_) {
-    const Box2 b = w.Bounds();
+  for (size_t i = 0; i < walls_.size(); ++i) {
+    const Box2 b = walls_[i].Bounds();
+    if (!allowed.ContainsBox(b))
+      throw ValidationError(
+          file_, "walls[" + std::to_string(i) + "]", "",
+          "wall reaches more than " + FormatValue(kWallMargin) + " m outside the bounds " + value);
     extent_.Extend(b.min);
     extent_.Extend(b.max);
   }

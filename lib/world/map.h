@@ -59,6 +59,14 @@ struct MapPath {
   std::vector<Point2> goals;
 };
 
+// Limits on a map's extent, so that every grid over it (rasters, costmaps, the fused OctoMap,
+// whose keys reach about 1,638 m from the origin at 0.05 m) stays bounded: coordinates within
+// kMaxMapCoordinate of the origin, at most kMaxMapCells cells of 0.05 m inside the bounds (200 m
+// x 200 m), and walls at most kWallMargin outside the bounds.
+constexpr double kMaxMapCoordinate = 1000.0;  // [m]
+constexpr double kMaxMapCells = 16e6;         // at 0.05 m
+constexpr double kWallMargin = 10.0;          // [m]
+
 class Map {
  public:
   // Loads a map file, its catalog (relative to the file) and validates everything: shapes,

@@ -35,7 +35,7 @@ std::string TinyMap(const std::string& extra = "", const std::string& objects = 
 
 struct Files {
   std::string empty, garbage, malformed, unknown_key, wrong_type, non_finite, unknown_type,
-      non_simple, outside, start_inside, good, walled_goal;
+      non_simple, outside, start_inside, good, walled_goal, huge_bounds, km_bounds, far_wall;
 };
 
 Files MakeFiles(const TempDir& tmp) {
@@ -64,6 +64,20 @@ Files MakeFiles(const TempDir& tmp) {
       tmp.Write("start_inside.yaml",
                 TinyMap("", "", "paths: [{name: p1, start: [3, 3, 0], goals: [[5.5, 5.5]]}]\n"));
   f.good = tmp.Write("good.yaml", TinyMap());
+  // Geometry that would need grids of gigabytes (or overflow them): bounds of 1e10 m and of
+  // 1 km, and a wall 1 km outside a 6 m room.
+  const auto with_bounds = [&](const std::string& name, const std::string& bounds) {
+    std::string m = TinyMap();
+    m.replace(m.find("bounds: [0, 0, 6, 6]"), 20, "bounds: " + bounds);
+    return tmp.Write(name, m);
+  };
+  f.huge_bounds = with_bounds("huge_bounds.yaml", "[0, 0, 1e10, 1e10]");
+  f.km_bounds = with_bounds("km_bounds.yaml", "[0, 0, 1000, 1000]");
+  {
+    std::string m = TinyMap();
+    m.replace(m.find("walls: ["), 8, "walls: [{box: [1000, 1000, 1001, 1001]}, ");
+    f.far_wall = tmp.Write("far_wall.yaml", m);
+  }
   // The goal sits in a closed box of walls: reachable by nobody.
   {
     std::string m = TinyMap("", "objects: []\n");
@@ -96,6 +110,9 @@ TEST(BadInputMatrix, MapFiles) {
       {"non-simple polygon", f.non_simple, {"non_simple.yaml", "walls[0]", "not simple"}},
       {"object outside bounds", f.outside, {"outside.yaml", "objects[0]", "outside"}},
       {"start inside an obstacle", f.start_inside, {"start_inside.yaml", "paths[0].start"}},
+      {"bounds of 1e10 m", f.huge_bounds, {"huge_bounds.yaml", "bounds", "1000 m of the origin"}},
+      {"bounds of 1 km", f.km_bounds, {"km_bounds.yaml", "bounds", "more than the limit"}},
+      {"a wall 1 km away", f.far_wall, {"far_wall.yaml", "walls[0]", "outside the bounds"}},
   };
   const std::string out = tmp.File("out");
   int n = 0;
@@ -111,7 +128,7 @@ TEST(BadInputMatrix, MapFiles) {
                    c.fragments);
     n += 5;
   }
-  EXPECT_EQ(n, 55);
+  EXPECT_EQ(n, 70);
 }
 
 TEST(BadInputMatrix, OptionsAndOutputs) {

@@ -1,10 +1,14 @@
 // Shared by the experiment tests: episodes.csv without its wall-clock columns, the part of a
-// run that must be the same every time.
+// run that must be the same every time, and starting a quick run in a child process.
 #pragma once
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <string>
 
 #include "core/io.h"
+#include "test_util.h"
 
 namespace imaginav::testing {
 
@@ -17,6 +21,21 @@ inline std::string WithoutWallClock(const std::string& episodes_csv) {
     out += "\n";
   }
   return out;
+}
+
+// Starts imaginav-experiment on experiments/quick.yaml into `out` in a child process (stderr
+// discarded); returns its pid.
+inline pid_t StartQuick(const std::string& out, const char* jobs) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string bin = std::string(IMAGINAV_BIN_DIR) + "/imaginav-experiment";
+    const std::string exp = SourcePath("experiments/quick.yaml");
+    if (!std::freopen("/dev/null", "w", stderr)) _exit(126);
+    execl(bin.c_str(), "imaginav-experiment", "-e", exp.c_str(), "--out", out.c_str(), "--jobs",
+          jobs, static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
 }
 
 }  // namespace imaginav::testing
