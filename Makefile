@@ -35,7 +35,8 @@ test-asan: deps
 
 # libFuzzer targets (clang, ASan + UBSan) in build-fuzz/: the map and catalog loader, the
 # experiment file loader, the dataset reader and the model metadata reader, each for FUZZ_RUNS
-# executions or FUZZ_SECONDS, whichever comes first.
+# executions or FUZZ_SECONDS, whichever comes first, each input limited to 10 s and 2 GB
+# (scripts/fuzz.sh; FUZZ_TARGETS picks some, e.g. FUZZ_TARGETS=map).
 FUZZ_BUILD = build-fuzz
 FUZZ_RUNS ?= 1000000
 FUZZ_SECONDS ?= 600
@@ -45,7 +46,7 @@ fuzz: deps
 	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target fuzz_map fuzz_experiment fuzz_dataset \
 	  fuzz_model_info imaginav-dataset
 	ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
-	  scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_RUNS) $(FUZZ_SECONDS)
+	  scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_RUNS) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 bench: build
 	@mkdir -p results/bench

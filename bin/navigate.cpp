@@ -47,10 +47,6 @@ int main(int argc, char** argv) {
     while (run.Step()) {
     }
     const sim::EpisodeResult r = run.Finish();
-    std::fprintf(stderr, "%s %s %s: %s after %.1f s, %.2f m, under objects %.1f%%\n",
-                 map.name().c_str(), path->name.c_str(), agent_name.c_str(),
-                 sim::EndReasonName(r.reason), r.duration, r.path_length,
-                 100.0 * r.share_under_objects);
 
     CsvWriter episode(sim::EpisodeColumns());
     sim::AddEpisodeCells(episode, map.name(), path->name, agent_name, o.seed, r);
@@ -69,6 +65,10 @@ int main(int argc, char** argv) {
     out.Add("trajectory.png", EncodePng(sim::EpisodeFigure(map, *path, r)));
     AddMapServerRaw(out, "costmap", r.global_costmap);
     out.Add("run.yaml", RunMetadataYaml(app));
-    out.Commit();
+    out.Commit();  // the summary after it: an error is then the only line
+    std::fprintf(stderr, "%s %s %s: %s after %.1f s, %.2f m, under objects %.1f%%\n",
+                 map.name().c_str(), path->name.c_str(), agent_name.c_str(),
+                 sim::EndReasonName(r.reason), r.duration, r.path_length,
+                 100.0 * r.share_under_objects);
   });
 }

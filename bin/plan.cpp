@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
     astar.Validate();
     CheckOutputDir(out_dir);
     const world::Map map = tools::LoadMap(map_path);
+    // The shared validator: what navigate and scan accept as a start and a goal.
+    map.CheckStart(Pose2{start.x(), start.y(), 0.0}, costmap.inscribed_radius, "--start");
+    map.CheckGoal(goal, "--goal");
     Grid8 lethal = world::MapGrid(map, resolution);
     world::RasteriseLayer(map, world::Layer::kWalls, lethal, 1);
     world::RasteriseLayer(map, world::Layer::kLegs, lethal, 1);

@@ -2,18 +2,32 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/progress.h"
+#include "core/yaml_reader.h"
 
 namespace imaginav {
 namespace {
 
 // CLI11 config reader for YAML files: top-level keys are option names (without dashes),
 // scalars or lists of scalars.
+// The long names of an app's options (without dashes), --help and --config aside.
+std::vector<std::string> OptionNames(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::Option* opt : app.get_options())
+    for (const auto& n : opt->get_lnames())
+      if (n != "help" && n != "config") names.push_back(n);
+  return names;
+}
+
 class YamlConfig : public CLI::Config {
  public:
+  explicit YamlConfig(const CLI::App* app) : app_(app) {}
+
   std::string to_config(const CLI::App* app, bool, bool, std::string) const override {
     return RunMetadataYaml(*app);
   }
@@ -22,10 +36,10 @@ class YamlConfig : public CLI::Config {
     std::stringstream ss;
     ss << input.rdbuf();
     YAML::Node root;
-    try {
-      root = YAML::Load(ss.str());
-    } catch (const YAML::Exception& e) {
-      throw CLI::ConfigError("malformed YAML in --config file: " + std::string(e.what()));
+    try {  // the project's strict reader: duplicate keys and alias bombs are errors
+      root = ParseYamlText(ss.str(), "--config");
+    } catch (const InputError& e) {
+      throw CLI::ConfigError((e.field().empty() ? "" : e.field() + ": ") + e.reason());
     }
     std::vector<CLI::ConfigItem> items;
     if (root.IsNull()) return items;
@@ -34,6 +48,14 @@ class YamlConfig : public CLI::Config {
       CLI::ConfigItem item;
       if (!kv.first.IsScalar()) throw CLI::ConfigError("--config file: option names must be plain");
       item.name = kv.first.Scalar();
+      // Strict like experiment files: an unknown key is an error naming it and the valid ones.
+      const std::vector<std::string> names = OptionNames(*app_);
+      if (std::find(names.begin(), names.end(), item.name) == names.end()) {
+        std::string valid;
+        for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
+        throw CLI::ConfigError("unknown key '" + item.name + "'" + DidYouMean(item.name, names) +
+                               "; the keys are the long flag names: " + valid);
+      }
       const YAML::Node& v = kv.second;
       if (v.IsScalar()) {
         item.inputs = {v.Scalar()};
@@ -51,13 +73,16 @@ class YamlConfig : public CLI::Config {
     }
     return items;
   }
+
+ private:
+  const CLI::App* app_;
 };
 
 }  // namespace
 
 int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
   const std::string name = app.get_name();
-  app.config_formatter(std::make_shared<YamlConfig>());
+  app.config_formatter(std::make_shared<YamlConfig>(&app));
   app.set_config("--config", "", "read options from a YAML file (flags given too override it)");
   for (CLI::Option* opt : app.get_options()) opt->capture_default_str();
   try {
@@ -74,16 +99,42 @@ int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<
     std::fprintf(stderr, "%s: error: %s%s\n", name.c_str(),
                  file.empty() ? "" : (file + ": ").c_str(), e.what());
     return 2;
+  } catch (const CLI::ExtrasError& e) {
+    // Unknown flags: suggest the nearest one.
+    std::string hint;
+    for (int i = 1; i < argc && hint.empty(); ++i) {
+      const std::string a = argv[i];
+      if (a.rfind("--", 0) != 0) continue;
+      const std::string flag =
+          a.substr(2, a.find('=') == std::string::npos ? std::string::npos : a.find('=') - 2);
+      const std::vector<std::string> names = OptionNames(app);
+      if (std::find(names.begin(), names.end(), flag) == names.end()) {
+        std::vector<std::string> dashed;
+        for (const auto& n : names) dashed.push_back("--" + n);
+        hint = DidYouMean("--" + flag, dashed);
+      }
+    }
+    std::fprintf(stderr, "%s: error: %s%s\n", name.c_str(), e.what(), hint.c_str());
+    return 2;
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
     return 2;
+  } catch (const InputError& e) {  // raised while options were read (e.g. a --config file)
+    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: internal error while reading the options: %s\n", name.c_str(),
+                 e.what());
+    return 1;
   }
   try {
     return body();
   } catch (const InputError& e) {
+    Progress::ClearLine();  // the error is the one line left
     std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
     return 2;
   } catch (const std::exception& e) {
+    Progress::ClearLine();
     std::fprintf(stderr, "%s: internal error: %s\n", name.c_str(), e.what());
     return 1;
   }

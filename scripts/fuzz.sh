@@ -1,9 +1,15 @@
 #!/usr/bin/env bash
-# Runs every libFuzzer target of a fuzz build: usage scripts/fuzz.sh BUILD RUNS SECONDS.
+# Runs every libFuzzer target of a fuzz build: usage scripts/fuzz.sh BUILD RUNS SECONDS
+# [TARGET ...] (default: all four). Each input is limited to FUZZ_INPUT_SECONDS (10 s) and every
+# run to FUZZ_MEMORY_MB (2048 MB resident, and no single allocation above it): a slow or
+# memory-hungry input is a finding like a crash.
 # The seed corpus is made from the shipped files; findings land in BUILD/artifacts/<target>/ and
 # belong in tests/fuzz/regressions/<target>/ once fixed. Prints executions per target.
 set -euo pipefail
 build=$1 runs=$2 seconds=$3
+shift 3
+targets=${*:-map experiment dataset model_info}
+input_seconds=${FUZZ_INPUT_SECONDS:-10} memory_mb=${FUZZ_MEMORY_MB:-2048}
 cd "$(dirname "$0")/.."
 corpus=$build/corpus
 rm -rf "$corpus" && mkdir -p "$corpus"/{map,experiment,dataset,model_info}
@@ -17,10 +23,11 @@ cp models/*.yaml "$corpus/model_info/"
   --out "$build/corpus-dataset" 2>/dev/null
 cp "$build/corpus-dataset/dataset.bin" "$corpus/dataset/two.bin"
 status=0
-for t in map experiment dataset model_info; do
+for t in $targets; do
   mkdir -p "$build/artifacts/$t"
   echo "== fuzz_$t"
-  if ! "$build/bin/fuzz_$t" -runs="$runs" -max_total_time="$seconds" -rss_limit_mb=4096 \
+  if ! "$build/bin/fuzz_$t" -runs="$runs" -max_total_time="$seconds" -timeout="$input_seconds" \
+      -rss_limit_mb="$memory_mb" -malloc_limit_mb="$memory_mb" \
       -artifact_prefix="$build/artifacts/$t/" "$corpus/$t" tests/fuzz/regressions/$t \
       2> "$build/fuzz_$t.log"; then
     status=1

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace imaginav {
 
@@ -41,6 +42,10 @@ class ValidationError : public InputError {
 
 // Formats a double compactly and exactly enough for messages.
 std::string FormatValue(double v);
+
+// " (did you mean 'x'?)" for the name in `names` nearest to `given` (at most a third of its
+// letters edited, Levenshtein), or "" when none is that near.
+std::string DidYouMean(const std::string& given, const std::vector<std::string>& names);
 
 [[noreturn]] void CheckFailed(const char* expr, const char* file, int line, const std::string& msg);
 

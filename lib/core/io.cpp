@@ -151,6 +151,8 @@ void OutputSet::Add(const std::string& name, const Bytes& data) {
 
 void CheckOutputDir(const std::string& dir) {
   std::error_code ec;
+  if (fs::is_symlink(fs::symlink_status(dir, ec)) && !fs::exists(dir, ec))
+    throw IoError(dir, "--out", "", "is a symbolic link to nothing (a dangling link)");
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) throw IoError(dir, "--out", "", "exists and is not a folder");
     if (::access(dir.c_str(), W_OK | X_OK) != 0)

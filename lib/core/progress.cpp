@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 
@@ -13,27 +14,41 @@ double Now() {
   return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
 
+std::atomic<bool> g_line_open{false};  // a progress line on the terminal not yet ended
+
 }  // namespace
 
 Progress::Progress(std::string label, long long total)
     : label_(std::move(label)), total_(total), start_(Now()), tty_(isatty(2)) {}
 
-void Progress::Update(long long done) {
-  const double now = Now();
-  if (last_ >= 0.0 && now - last_ < (tty_ ? 0.5 : 5.0) && done < total_) return;
+void Progress::Print(long long done, double now) {
   last_ = now;
+  printed_ = done;
   const double el = now - start_;
   const double rate = el > 0 ? done / el : 0.0;
   const double eta = rate > 0 ? (total_ - done) / rate : 0.0;
-  std::fprintf(stderr, "%s%s: %lld/%lld (%.1f%%) %.1f/s ETA %.0fs%s", tty_ ? "\r" : "",
-               label_.c_str(), done, total_, total_ ? 100.0 * done / total_ : 100.0, rate, eta,
+  std::FILE* out = tty_ ? stderr : stdout;
+  std::fprintf(out, "%s%s: %lld/%lld (%.1f%%) %.1f/s ETA %.0fs%s", tty_ ? "\r" : "", label_.c_str(),
+               done, total_, total_ ? 100.0 * done / total_ : 100.0, rate, eta,
                tty_ ? "   " : "\n");
+  std::fflush(out);
+  if (tty_) g_line_open = true;
+}
+
+void Progress::Update(long long done) {
+  const double now = Now();
+  if (last_ >= 0.0 && now - last_ < (tty_ ? 0.5 : 5.0) && done < total_) return;
+  if (done == printed_) return;
+  Print(done, now);
 }
 
 void Progress::Finish() {
-  last_ = -1.0;
-  Update(total_);
-  if (tty_) std::fprintf(stderr, "\n");
+  if (printed_ != total_) Print(total_, Now());
+  if (tty_ && g_line_open.exchange(false)) std::fprintf(stderr, "\n");
+}
+
+void Progress::ClearLine() {
+  if (g_line_open.exchange(false)) std::fprintf(stderr, "\r\033[K");
 }
 
 }  // namespace imaginav

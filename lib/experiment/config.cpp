@@ -10,6 +10,7 @@
 #include "core/version.h"
 #include "core/yaml_reader.h"
 #include "imagination/agent.h"
+#include "sim/episode.h"
 #include "sim/episode_config.h"
 
 namespace imaginav::experiment {
@@ -177,6 +178,9 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
   } catch (const InputError& e) {
     throw ValidationError(file, "episode." + e.field(), e.value(), e.what());
   }
+  for (size_t m = 0; m < c.maps.size(); ++m)  // every start for this robot, before any episode
+    for (const auto& p : c.paths[m])
+      sim::CheckEpisodeStart(c.maps[m], *c.maps[m].FindPath(p), c.episode);
   if (root.Has("evaluation")) {
     const YamlReader ev = root["evaluation"];
     ev.RequireKnownKeys({"samples", "seed", "examples"});

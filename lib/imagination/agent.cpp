@@ -78,6 +78,12 @@ std::string Available(const std::string& models_dir) {
   return names;
 }
 
+std::string Suggestion(const std::string& name, const std::string& models_dir) {
+  std::vector<std::string> names = BuiltinAgents();
+  for (const auto& n : ModelAgents(models_dir)) names.push_back(n);
+  return DidYouMean(name, names);
+}
+
 bool PlainStem(const std::string& name) {
   return !name.empty() && name != "." && name != ".." &&
          std::all_of(name.begin(), name.end(), [](char c) {
@@ -124,7 +130,8 @@ std::string ModelAgentFile(const std::string& name, const std::string& models_di
   if (!fs::is_regular_file(pt, ec))
     throw ValidationError(source, field, name,
                           "unknown agent: neither built in nor a model " + pt.string() +
-                              " (available: " + Available(models_dir) + ")");
+                              " (available: " + Available(models_dir) + ")" +
+                              Suggestion(name, models_dir));
   if (!fs::is_regular_file(meta, ec))
     throw ValidationError(source, field, name,
                           "model " + pt.string() + " has no metadata file " + meta.string());

@@ -68,12 +68,19 @@ double Millis(std::chrono::steady_clock::time_point since) {
 
 }  // namespace
 
+void CheckEpisodeStart(const world::Map& map, const world::MapPath& path,
+                       const EpisodeOptions& options) {
+  map.CheckStart(path.start, options.Resolve().robot.radius,
+                 "paths[" + path.name + "].start (robot.radius " +
+                     FormatValue(options.Resolve().robot.radius) + " m)");
+}
+
 Episode::Episode(const world::Map& map, const world::MapPath& path, const imagination::Agent& agent,
                  const EpisodeOptions& options)
     : map_(map),
       path_(path),
       agent_(agent),
-      o_((options.Validate(), options.Resolve())),
+      o_((options.Validate(), CheckEpisodeStart(map, path, options), options.Resolve())),
       laser_(map, o_.laser),
       rng_(o_.seed),
       fused_(o_.fused),

@@ -41,6 +41,12 @@ struct StageProfile {
   double PerCycle(int stage) const { return cycles ? ms[stage] / static_cast<double>(cycles) : 0; }
 };
 
+// The shared pose validator (world::Map::CheckRobotPose) on the path's start for this
+// episode's robot: throws ValidationError naming the map file, the path and the radius when the
+// robot there would overlap a wall or a leg (before, such a start ran and became a collision).
+void CheckEpisodeStart(const world::Map& map, const world::MapPath& path,
+                       const EpisodeOptions& options);
+
 class Episode {
  public:
   // `map`, `path` and `agent` must outlive the episode. Throws ValidationError for bad options.

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/io.h"
+#include "core/robot.h"
 #include "core/yaml_reader.h"
 
 namespace imaginav::world {
@@ -192,16 +193,51 @@ std::string Map::Blocker(const Point2& p, double radius, bool tops) const {
   return "";
 }
 
-void Map::CheckRobotPose(const Pose2& pose, double radius, const std::string& field) const {
-  const std::string value =
-      FormatValue(pose.x) + "," + FormatValue(pose.y) + "," + FormatValue(pose.theta);
-  const Point2 p = pose.position();
-  if (!bounds_.Contains(p))
-    throw ValidationError(file_, field, value, "pose is outside the map bounds");
+std::string Map::RobotPoseProblem(const Point2& p, double radius) const {
+  if (!bounds_.Contains(p)) return "pose is outside the map bounds";
   const std::string blocker = Blocker(p, radius, false);
-  if (!blocker.empty())
-    throw ValidationError(file_, field, value,
-                          "robot (radius " + FormatValue(radius) + " m) overlaps " + blocker);
+  if (!blocker.empty()) return "robot (radius " + FormatValue(radius) + " m) overlaps " + blocker;
+  return "";
+}
+
+std::string Map::StartProblem(const Point2& p, double radius) const {
+  const std::string problem = RobotPoseProblem(p, radius);
+  if (!problem.empty()) return problem;
+  const std::string top = Blocker(p);
+  return top.empty() ? "" : "the start lies under " + top;
+}
+
+std::string Map::GoalProblem(const Point2& p) const {
+  if (!bounds_.Contains(p)) return "outside the map bounds";
+  const std::string blocker = Blocker(p);
+  return blocker.empty() ? "" : "lies inside " + blocker;
+}
+
+namespace {
+
+void ThrowIfProblem(const std::string& file, const std::string& field, const Pose2& pose,
+                    const std::string& problem) {
+  if (problem.empty()) return;
+  throw ValidationError(
+      file, field, FormatValue(pose.x) + "," + FormatValue(pose.y) + "," + FormatValue(pose.theta),
+      problem);
+}
+
+}  // namespace
+
+void Map::CheckRobotPose(const Pose2& pose, double radius, const std::string& field) const {
+  ThrowIfProblem(file_, field, pose, RobotPoseProblem(pose.position(), radius));
+}
+
+void Map::CheckStart(const Pose2& pose, double radius, const std::string& field) const {
+  ThrowIfProblem(file_, field, pose, StartProblem(pose.position(), radius));
+}
+
+void Map::CheckGoal(const Point2& goal, const std::string& field) const {
+  const std::string problem = GoalProblem(goal);
+  if (!problem.empty())
+    throw ValidationError(file_, field, FormatValue(goal.x()) + "," + FormatValue(goal.y()),
+                          problem);
 }
 
 void Map::Finish() {
@@ -291,13 +327,14 @@ Map Map::Parse(const std::string& text, const std::string& path, const Catalog* 
       const YamlReader goals = pr["goals"].RequireSequence();
       if (goals.size() == 0) goals.Fail("a path needs at least one goal");
       for (size_t g = 0; g < goals.size(); ++g) p.goals.push_back(ParsePoint(goals[g]));
-      auto check = [&](const Point2& pt, const YamlReader& where) {
-        if (!m.bounds_.Contains(pt)) where.FailValue(PointText(pt), "path point is outside bounds");
-        const std::string blocker = m.Blocker(pt);
-        if (!blocker.empty()) where.FailValue(PointText(pt), "path point lies inside " + blocker);
-      };
-      check(p.start.position(), pr["start"]);
-      for (size_t g = 0; g < goals.size(); ++g) check(p.goals[g], goals[g]);
+      // The shared validator: the start for the default robot (an episode checks its own robot
+      // again), every goal as a goal.
+      const std::string start = m.StartProblem(p.start.position(), RobotDescription{}.radius);
+      if (!start.empty()) pr["start"].FailValue(PointText(p.start.position()), "start: " + start);
+      for (size_t g = 0; g < goals.size(); ++g) {
+        const std::string goal = m.GoalProblem(p.goals[g]);
+        if (!goal.empty()) goals[g].FailValue(PointText(p.goals[g]), "goal " + goal);
+      }
       m.paths_.push_back(std::move(p));
     }
   }

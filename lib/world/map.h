@@ -101,9 +101,21 @@ class Map {
   // or returns "" when it is free.
   std::string Blocker(const Point2& p, double radius = 0.0, bool tops = true) const;
 
-  // Throws ValidationError (naming `field` and the pose) when the robot disk of `radius` at
-  // `pose` leaves bounds or overlaps a leg or a wall. Tops are allowed: a robot can be under one.
+  // The one pose and goal validator of every tool (scan, imagine, plan, render through the map
+  // loader, navigate and experiments through the episode):
+  // - a robot pose is valid when the robot disk of `radius` at it lies in bounds and overlaps
+  //   no leg and no wall (tops are allowed: a robot can be under one);
+  // - a path's start (navigate, plan, experiments) is a valid robot pose that is not under a
+  //   top either (scan and imagine take observation poses under tops, as the dataset does);
+  // - a goal is valid when it lies in bounds and inside no wall, leg or top.
+  // The *Problem functions say why not ("" when valid); the Check* ones throw ValidationError
+  // naming the map file, `field` and the value.
+  std::string RobotPoseProblem(const Point2& position, double radius) const;
+  std::string StartProblem(const Point2& position, double radius) const;
+  std::string GoalProblem(const Point2& goal) const;
   void CheckRobotPose(const Pose2& pose, double radius, const std::string& field) const;
+  void CheckStart(const Pose2& pose, double radius, const std::string& field) const;
+  void CheckGoal(const Point2& goal, const std::string& field) const;
 
   // Builds a map programmatically (tests, generated maps); validates like Load.
   static Map FromParts(std::string name, const Box2& bounds, std::vector<Shape> walls,

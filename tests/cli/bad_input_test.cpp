@@ -3,6 +3,7 @@
 // field, and nothing written to the output folder. Episode outcomes (an unreachable goal) are
 // rows with a reason instead.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -131,6 +132,104 @@ TEST(BadInputMatrix, MapFiles) {
   EXPECT_EQ(n, 70);
 }
 
+// One pose and goal validator (world::Map::CheckRobotPose, CheckGoal) for every tool: a start
+// 0.2 m from a wall is valid for the default robot (radius 0.105 m) and invalid for a 0.3 m
+// one in navigate, scan, plan and an experiment alike (before, navigate ran it into a collision
+// row while scan refused it); a goal on a table top is refused by plan as by the map loader.
+TEST(BadInputMatrix, OneValidatorForStartsAndGoals) {
+  TempDir tmp;
+  const std::string map =
+      tmp.Write("near_wall.yaml",
+                TinyMap("", "", "paths: [{name: p1, start: [0.2, 3, 0], goals: [[5, 5]]}]\n"));
+  const std::string out = tmp.File("out");
+  ExpectBadInput("navigate", "--map " + map + " --path p1 --robot-radius 0.3 --out " + out, tmp,
+                 out, {"near_wall.yaml", "paths[p1].start", "overlaps wall"});
+  ExpectBadInput("scan", "--map " + map + " --pose 0.2,3,0 --robot-radius 0.3 --out " + out, tmp,
+                 out, {"near_wall.yaml", "--pose", "overlaps wall"});
+  ExpectBadInput("plan",
+                 "--map " + map + " --start 0.2,3 --goal 5,5 --inscribed-radius 0.3 --out " + out,
+                 tmp, out, {"near_wall.yaml", "--start", "overlaps wall"});
+  const std::string exp =
+      tmp.Write("exp.yaml", "maps: [" + map +
+                                "]\npaths: all\nagents: [none]\nepisode: {robot: {radius: 0.3}}\n");
+  ExpectBadInput("experiment", "-e " + exp + " --out " + out, tmp, out,
+                 {"near_wall.yaml", "paths[p1].start", "overlaps wall"});
+  // The default robot fits: the same start is valid everywhere.
+  EXPECT_EQ(RunTool("scan", "--map " + map + " --pose 0.2,3,0 --out " + out, tmp).status, 0);
+  // A goal on the table top: refused by plan as the loader refuses it in a map's paths.
+  ExpectBadInput("plan", "--map " + map + " --start 1,1 --goal 3,3 --out " + tmp.File("o2"), tmp,
+                 tmp.File("o2"), {"--goal", "inside the top of object 0"});
+  const std::string top_goal = tmp.Write(
+      "top_goal.yaml", TinyMap("", "", "paths: [{name: p1, start: [1, 1, 0], goals: [[3, 3]]}]\n"));
+  ExpectBadInput("navigate", "--map " + top_goal + " --path p1 --out " + tmp.File("o3"), tmp,
+                 tmp.File("o3"), {"paths[0].goals[0]", "inside the top of object 0"});
+}
+
+// Bounds on everything a user can ask for: physical values, timeouts, dataset size and jobs.
+TEST(BadInputMatrix, ImplausibleValuesAndRunawayRequestsAreRefused) {
+  TempDir tmp;
+  const Files f = MakeFiles(tmp);
+  const std::string out = tmp.File("out");
+  const std::string nav = "--map " + f.good + " --path p1 --out " + out + " ";
+  ExpectBadInput("navigate", nav + "--robot-radius 1e6", tmp, out, {"radius", "1000000"});
+  ExpectBadInput("navigate", nav + "--goal-tolerance 1e6", tmp, out, {"goal_tolerance"});
+  ExpectBadInput("navigate", nav + "--robot-v-max 1e-9", tmp, out, {"v_max"});
+  for (const char* t : {"--timeout", "--no-path-timeout", "--progress-timeout", "--stall-timeout"})
+    ExpectBadInput("navigate", nav + t + " 1e12", tmp, out, {"timeout"});
+  // 10 M samples would need hundreds of GB held in memory: refused before any work.
+  ExpectBadInput("dataset", "--maps " + f.good + " --samples 10000000 --out " + out, tmp, out,
+                 {"--samples", "GB"});
+  // --jobs beyond the cores is capped with a warning, not obeyed.
+  const std::string exp =
+      tmp.Write("exp.yaml", "maps: [" + f.good + "]\npaths: all\nagents: [none]\n");
+  const testing::ToolRun jobs =
+      RunTool("experiment", "-e " + exp + " --out " + out + " -j 1024", tmp);
+  EXPECT_EQ(jobs.status, 0) << jobs.err;
+  EXPECT_NE(jobs.err.find("--jobs 1024 capped"), std::string::npos) << jobs.err;
+}
+
+// A full disk while imaginav-dataset writes: nothing is left behind (before, run.yaml was).
+TEST(BadInputMatrix, AFullDiskDuringDatasetLeavesNothing) {
+  TempDir tmp;
+  const std::string disk = tmp.File("disk");
+  fs::create_directories(disk);
+  const std::string mount = "mount -t tmpfs -o size=64k tmpfs " + disk + " 2> /dev/null";
+  if (geteuid() != 0 || std::system(mount.c_str()) != 0)
+    GTEST_SKIP() << "needs root to mount a small tmpfs";
+  const Files f = MakeFiles(tmp);
+  const testing::ToolRun r =
+      RunTool("dataset", "--maps " + f.good + " --samples 40 --out " + disk + "/out", tmp);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(testing::Lines(r.err), 1) << r.err;
+  size_t left = 0;
+  for (const auto& e : fs::recursive_directory_iterator(disk)) left += e.is_regular_file();
+  EXPECT_EQ(left, 0u) << "files left on the full disk";
+  std::system(("umount " + disk).c_str());
+}
+
+// --config files are strict like experiment files, and unknown names get a suggestion.
+TEST(BadInputMatrix, ConfigFilesAreStrictAndNamesGetSuggestions) {
+  TempDir tmp;
+  const Files f = MakeFiles(tmp);
+  const std::string out = tmp.File("out");
+  const std::string nav = "--map " + f.good + " --path p1 --out " + out + " ";
+  const std::string typo = tmp.Write("typo.yaml", "timout: 100\n");
+  ExpectBadInput("navigate", nav + "--config " + typo, tmp, out,
+                 {"typo.yaml", "unknown key 'timout'", "did you mean 'timeout'", "goal-tolerance"});
+  const std::string twice = tmp.Write("twice.yaml", "timeout: 100\ntimeout: 200\n");
+  ExpectBadInput("navigate", nav + "--config " + twice, tmp, out, {"twice.yaml", "timeout"});
+  const std::string bomb = tmp.Write("bomb.yaml", "seed: [1, 2\n");
+  ExpectBadInput("navigate", nav + "--config " + bomb, tmp, out, {"bomb.yaml"});
+  ExpectBadInput("navigate", nav + "--agnet oracle", tmp, out,
+                 {"--agnet", "did you mean '--agent'"});
+  ExpectBadInput("navigate", nav + "--agent unet60xt", tmp, out,
+                 {"unet60xt", "did you mean 'unet60ext'"});
+  // A valid file is read, and flags override it.
+  const std::string good = tmp.Write("good_config.yaml", "timeout: 3\n");
+  EXPECT_EQ(RunTool("navigate", nav + "--config " + good, tmp).status, 0);
+  EXPECT_NE(ReadFile(out + "/episode.csv").find(",timeout,"), std::string::npos);
+}
+
 TEST(BadInputMatrix, OptionsAndOutputs) {
   TempDir tmp;
   const Files f = MakeFiles(tmp);
@@ -146,9 +245,14 @@ TEST(BadInputMatrix, OptionsAndOutputs) {
   ExpectBadInput("navigate", map + " --path p1 --agent teleport --out " + out, tmp, out,
                  {"--agent", "teleport"});
   ExpectBadInput("plan", map + " --start 0.05,3 --goal 5,5 --out " + out, tmp, out,
-                 {"--start", "blocked"});
+                 {"--start", "overlaps wall"});
   ExpectBadInput("plan", " --map " + f.walled_goal + " --start 1,1 --goal 5.5,5.5 --out " + out,
                  tmp, out, {"--goal", "unreachable"});
+  // A dangling symbolic link as --out: refused before the episode runs, in one line.
+  const std::string link = tmp.File("dangling");
+  fs::create_symlink(tmp.File("nowhere/at/all"), link);
+  ExpectBadInput("navigate", map + " --path p1 --out " + link, tmp, link, {"dangling"});
+  ExpectBadInput("experiment", "-e experiments/quick.yaml --out " + link, tmp, link, {"dangling"});
   // Unwritable output: a folder below a regular file.
   const std::string file = tmp.Write("a_file", "x");
   ExpectBadInput("render", map + " --out " + file + "/out", tmp, file + "/out", {"a_file"});

@@ -177,7 +177,7 @@ TEST_F(LoaderErrors, ObjectOutsideBounds) {
 
 TEST_F(LoaderErrors, PathPointInsideLeg) {
   paths_ = "  - {name: p1, start: [4.6, 4.6, 0], goals: [[8, 8]]}\n";
-  ExpectError({"paths[0].start", "inside a leg of object 0"});
+  ExpectError({"paths[0].start", "overlaps a leg of object 0"});
 }
 
 TEST_F(LoaderErrors, PathPointInsideTop) {
@@ -192,7 +192,7 @@ TEST_F(LoaderErrors, PathPointInsideWall) {
 
 TEST_F(LoaderErrors, PathPointOutsideBounds) {
   paths_ = "  - {name: p1, start: [-0.5, 1, 0], goals: [[8, 8]]}\n";
-  ExpectError({"paths[0].start", "outside bounds"});
+  ExpectError({"paths[0].start", "outside the map bounds"});
 }
 
 TEST_F(LoaderErrors, UnknownClass) {
