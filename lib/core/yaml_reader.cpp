@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
 
 #include "core/io.h"
@@ -14,24 +15,47 @@ YAML::Node LoadYamlFile(const std::string& path) { return ParseYamlText(ReadFile
 namespace {
 
 // Fails on a mapping with a repeated key anywhere in the document, and on a document that expands
-// (YAML aliases repeat the node they name) to more than kMaxYamlNodes nodes.
-void CheckTree(const YAML::Node& n, const std::string& path, size_t& visited) {
-  if (++visited > kMaxYamlNodes)
-    throw ParseError(path, "", "",
-                     "the document expands to more than " + std::to_string(kMaxYamlNodes) +
-                         " nodes (aliases repeating large nodes?)");
-  if (n.IsSequence()) {
-    for (const auto& c : n) CheckTree(c, path, visited);
-  } else if (n.IsMap()) {
-    std::set<std::string> keys;
-    for (const auto& kv : n) {
-      if (kv.first.IsScalar() && !keys.insert(kv.first.Scalar()).second)
-        throw ParseError(path, kv.first.Scalar(), "",
-                         "duplicate key at line " + std::to_string(kv.first.Mark().line + 1));
-      CheckTree(kv.second, path, visited);
+// (YAML aliases repeat the node they name) to more than kMaxYamlNodes nodes. An alias is the
+// very node it names, at the same place in the text, so each node is walked once and its
+// expanded size remembered by its position: the check is linear in the text, not in the
+// expansion.
+class TreeCheck {
+ public:
+  explicit TreeCheck(const std::string& path) : path_(path) {}
+
+  size_t Size(const YAML::Node& n) {
+    const int pos = n.Mark().pos;
+    if (pos >= 0) {
+      const auto it = sizes_.find(pos);
+      if (it != sizes_.end()) return it->second;
     }
+    size_t size = 1;
+    if (n.IsSequence()) {
+      for (const auto& c : n) size = Add(size, Size(c));
+    } else if (n.IsMap()) {
+      std::set<std::string> keys;
+      for (const auto& kv : n) {
+        if (kv.first.IsScalar() && !keys.insert(kv.first.Scalar()).second)
+          throw ParseError(path_, kv.first.Scalar(), "",
+                           "duplicate key at line " + std::to_string(kv.first.Mark().line + 1));
+        size = Add(size, Add(1, Size(kv.second)));
+      }
+    }
+    if (pos >= 0) sizes_[pos] = size;
+    return size;
   }
-}
+
+ private:
+  size_t Add(size_t a, size_t b) const {
+    if (a + b > kMaxYamlNodes)
+      throw ParseError(path_, "", "",
+                       "the document expands to more than " + std::to_string(kMaxYamlNodes) +
+                           " nodes (aliases repeating large nodes?)");
+    return a + b;
+  }
+  const std::string& path_;
+  std::map<int, size_t> sizes_;
+};
 
 }  // namespace
 
@@ -43,8 +67,7 @@ YAML::Node ParseYamlText(const std::string& text, const std::string& path) {
     throw ParseError(path, "", "",
                      "malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
-  size_t visited = 0;
-  CheckTree(root, path, visited);
+  TreeCheck(path).Size(root);
   return root;
 }
 

@@ -230,6 +230,17 @@ TEST(BadInputMatrix, ConfigFilesAreStrictAndNamesGetSuggestions) {
   EXPECT_NE(ReadFile(out + "/episode.csv").find(",timeout,"), std::string::npos);
 }
 
+// Exit codes: 0 equal, 3 differences found, 2 bad input; 1 is reserved for internal errors.
+TEST(BadInputMatrix, CompareExitCodesTellDifferencesFromErrors) {
+  TempDir tmp;
+  tmp.Write("a/t.csv", "x\n1.5\n");
+  tmp.Write("b/t.csv", "x\n2.5\n");
+  const std::string a = tmp.File("a"), b = tmp.File("b");
+  EXPECT_EQ(RunTool("compare", a + " " + a, tmp).status, 0);
+  EXPECT_EQ(RunTool("compare", a + " " + b, tmp).status, 3);
+  ExpectBadInput("compare", a + " " + tmp.File("nowhere"), tmp, tmp.File("x"), {"nowhere"});
+}
+
 TEST(BadInputMatrix, OptionsAndOutputs) {
   TempDir tmp;
   const Files f = MakeFiles(tmp);

@@ -141,7 +141,12 @@ TEST(Experiment, AModelSwappedMidRunChangesNothingInThatRun) {
 TEST(ExperimentConfig, NamesThatWouldCollideOrEscapeAreRefused) {
   TempDir tmp;
   for (const auto& [name, path] : std::vector<std::pair<std::string, std::string>>{
-           {"a__b", "c"}, {"a", "b__c"}, {"../../X", "p1"}, {".hidden", "p1"}, {"a/b", "p1"}}) {
+           {"a__b", "c"},
+           {"a", "b__c"},
+           {"../../X", "p1"},
+           {".hidden", "p1"},
+           {"a/b", "p1"},
+           {std::string(150, 'x'), "p1"}}) {  // too long for a file name: refused at load
     const std::string map = CopyScenario8(tmp, "n", "'" + name + "'", path);
     const std::string exp =
         tmp.Write("exp.yaml", "maps: [" + map + "]\npaths: all\nagents: [none]\n");
