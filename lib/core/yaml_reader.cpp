@@ -23,22 +23,32 @@ class TreeCheck {
  public:
   explicit TreeCheck(const std::string& path) : path_(path) {}
 
-  size_t Size(const YAML::Node& n) {
+  size_t Size(const YAML::Node& n, int depth = 0) {
+    if (depth > kMaxDepth)
+      throw ParseError(path_, "", "",
+                       "nested deeper than " + std::to_string(kMaxDepth) + " levels");
     const int pos = n.Mark().pos;
     if (pos >= 0) {
       const auto it = sizes_.find(pos);
-      if (it != sizes_.end()) return it->second;
+      if (it != sizes_.end()) {
+        if (it->second == kInProgress)  // an alias inside the node it names
+          throw ParseError(path_, "", "",
+                           "an alias at or below line " + std::to_string(n.Mark().line + 1) +
+                               " names a node that contains it (a cycle)");
+        return it->second;
+      }
+      sizes_[pos] = kInProgress;
     }
     size_t size = 1;
     if (n.IsSequence()) {
-      for (const auto& c : n) size = Add(size, Size(c));
+      for (const auto& c : n) size = Add(size, Size(c, depth + 1));
     } else if (n.IsMap()) {
       std::set<std::string> keys;
       for (const auto& kv : n) {
         if (kv.first.IsScalar() && !keys.insert(kv.first.Scalar()).second)
           throw ParseError(path_, kv.first.Scalar(), "",
                            "duplicate key at line " + std::to_string(kv.first.Mark().line + 1));
-        size = Add(size, Add(1, Size(kv.second)));
+        size = Add(size, Add(1, Size(kv.second, depth + 1)));
       }
     }
     if (pos >= 0) sizes_[pos] = size;
@@ -46,6 +56,8 @@ class TreeCheck {
   }
 
  private:
+  static constexpr int kMaxDepth = 500;
+  static constexpr size_t kInProgress = static_cast<size_t>(-1);
   size_t Add(size_t a, size_t b) const {
     if (a + b > kMaxYamlNodes)
       throw ParseError(path_, "", "",

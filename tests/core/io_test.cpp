@@ -234,6 +234,21 @@ TEST(StrictInput, AliasAmplificationIsBounded) {
   }
 }
 
+// An alias inside the node it names is a cycle (found by the map fuzzer: the walk recursed until
+// the stack ran out); deep nesting is bounded too. A node aliased many times is fine.
+TEST(StrictInput, AliasCyclesAndDeepNestingAreRefused) {
+  EXPECT_THROW(ParseYamlText("a: &a [1, *a]\n", "cycle.yaml"), ParseError);
+  try {
+    ParseYamlText("a: &a {b: [*a]}\n", "cycle.yaml");
+    FAIL() << "accepted a cycle";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("cycle"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ParseYamlText(std::string(600, '[') + std::string(600, ']'), "deep.yaml"),
+               ParseError);
+  EXPECT_NO_THROW(ParseYamlText("a: &a [1, 2]\nb: [*a, *a, *a]\nc: *a\n", "ok.yaml"));
+}
+
 TEST(StrictInput, IntegersWiderThanIntAreRefused) {
   const YamlReader r("f.yaml", ParseYamlText("n: 4294967297\nm: 7\n", "f.yaml"));
   EXPECT_THROW(r["n"].AsInt32(), ValidationError);
