@@ -68,7 +68,16 @@ int main(int argc, char** argv) {
     ro.jobs = tools::CapJobs(ro.jobs, "--jobs");
     CheckOutputDir(out_dir);
     ro.run_yaml = RunMetadataYaml(app) + "resolved: |\n" + Indented(config.ResolvedText());
-    const experiment::RunReport r = experiment::RunExperiment(config, out_dir, ro);
+    experiment::RunReport r;
+    try {
+      r = experiment::RunExperiment(config, out_dir, ro);
+    } catch (const experiment::Interrupted& i) {
+      std::fprintf(stderr,
+                   "imaginav-experiment: interrupted after %zu of %zu episodes; run the same "
+                   "command to resume\n",
+                   i.done, i.of);
+      return 128 + i.signal;
+    }
     if (!r.missing.empty()) {
       std::string keys;
       for (size_t i = 0; i < r.missing.size() && i < 10; ++i) keys += " " + r.missing[i];

@@ -18,14 +18,14 @@ std::atomic<bool> g_line_open{false};  // a progress line on the terminal not ye
 
 }  // namespace
 
-Progress::Progress(std::string label, long long total)
-    : label_(std::move(label)), total_(total), start_(Now()), tty_(isatty(2)) {}
+Progress::Progress(std::string label, long long total, long long already)
+    : label_(std::move(label)), total_(total), already_(already), start_(Now()), tty_(isatty(2)) {}
 
 void Progress::Print(long long done, double now) {
   last_ = now;
   printed_ = done;
   const double el = now - start_;
-  const double rate = el > 0 ? done / el : 0.0;
+  const double rate = el > 0 ? static_cast<double>(done - already_) / el : 0.0;
   const double eta = rate > 0 ? (total_ - done) / rate : 0.0;
   std::FILE* out = tty_ ? stderr : stdout;
   std::fprintf(out, "%s%s: %lld/%lld (%.1f%%) %.1f/s ETA %.0fs%s", tty_ ? "\r" : "", label_.c_str(),

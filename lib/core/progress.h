@@ -12,7 +12,9 @@ namespace imaginav {
 
 class Progress {
  public:
-  Progress(std::string label, long long total);
+  // `already`: work done before this run (a resumed run counts on from it; the rate and ETA
+  // cover this run's work only).
+  Progress(std::string label, long long total, long long already = 0);
   void Update(long long done);
   // Prints the final count once (unless it was the last printed) and ends the line.
   void Finish();
@@ -22,7 +24,7 @@ class Progress {
  private:
   void Print(long long done, double now);
   std::string label_;
-  long long total_;
+  long long total_, already_;
   double start_;
   double last_ = -1.0;
   long long printed_ = -1;  // the count last printed

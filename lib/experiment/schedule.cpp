@@ -1,5 +1,8 @@
 #include "experiment/schedule.h"
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <filesystem>
@@ -123,13 +126,47 @@ Schedule MakeSchedule(const ExperimentConfig& config, const std::string& out_dir
 
 namespace {
 
-// Runs one episode with `agent` and writes its two files.
-void RunAndWrite(const ExperimentConfig& config, const ScheduledEpisode& e,
+// The signal that interrupted the run (SIGINT or SIGTERM), 0 while none has.
+std::atomic<int> g_signal{0};
+
+extern "C" void OnSignal(int sig) {
+  if (g_signal.exchange(sig) != 0) _exit(128 + sig);  // a second one: stop at once
+}
+
+// Installs OnSignal for SIGINT and SIGTERM while it lives; restores what was there.
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = OnSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+
+ private:
+  struct sigaction old_int_ {
+  }, old_term_{};
+};
+
+// Runs one episode with `agent` and writes its two files; false (nothing written) when a signal
+// stopped it.
+bool RunAndWrite(const ExperimentConfig& config, const ScheduledEpisode& e,
                  const imagination::Agent& agent) {
   sim::EpisodeOptions o = config.episode;
   o.seed = e.spec.seed;
   const world::Map& map = config.maps[e.spec.map];
-  const sim::EpisodeResult r = sim::RunEpisode(map, *map.FindPath(e.spec.path), agent, o);
+  sim::Episode episode(map, *map.FindPath(e.spec.path), agent, o);
+  while (episode.Step())
+    if (g_signal != 0) return false;
+  const sim::EpisodeResult r = episode.Finish();
   std::vector<std::string> header = sim::EpisodeColumns();
   header.emplace_back(kHashColumn);
   CsvWriter row(header);
@@ -137,6 +174,7 @@ void RunAndWrite(const ExperimentConfig& config, const ScheduledEpisode& e,
   row.Col(e.hash).EndRow();
   WriteFileAtomic(e.trajectory_file, sim::TrajectoryCsv(r.trajectory));
   WriteFileAtomic(e.row_file, row.str());
+  return true;
 }
 
 }  // namespace
@@ -148,7 +186,11 @@ size_t RunPending(const ExperimentConfig& config, const Schedule& schedule,
   std::atomic<bool> failed{false};
   std::exception_ptr error;
   std::mutex mu;
-  Progress progress("imaginav-experiment " + config.name, static_cast<long long>(to_run));
+  // Counts on from the episodes finished before (a resumed run says k of the shard's N).
+  const auto before = static_cast<long long>(schedule.done());
+  Progress progress("imaginav-experiment " + config.name, before + static_cast<long long>(to_run),
+                    before);
+  const SignalGuard signals;
   size_t done = 0;
   auto worker = [&](int id) {
     std::map<std::string, std::unique_ptr<imagination::Agent>> agents;  // this thread's own
@@ -156,14 +198,14 @@ size_t RunPending(const ExperimentConfig& config, const Schedule& schedule,
       if (id == 0 && options.beside) options.beside();
       for (;;) {
         const size_t k = next.fetch_add(1);
-        if (k >= to_run || failed) return;
+        if (k >= to_run || failed || g_signal != 0) return;
         const ScheduledEpisode& e = schedule.episodes[schedule.pending[k]];
         auto& agent = agents[e.spec.agent];
         if (!agent) agent = config.MakeAgent(e.spec.agent);
-        RunAndWrite(config, e, *agent);
+        if (!RunAndWrite(config, e, *agent)) return;
         std::lock_guard<std::mutex> lock(mu);
         ++done;
-        if (options.progress) progress.Update(static_cast<long long>(done));
+        if (options.progress) progress.Update(before + static_cast<long long>(done));
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(mu);
@@ -178,6 +220,10 @@ size_t RunPending(const ExperimentConfig& config, const Schedule& schedule,
   for (int t = 0; t < n_threads; ++t) threads.emplace_back(worker, t);
   for (auto& t : threads) t.join();
   if (error) std::rethrow_exception(error);
+  if (g_signal != 0) {
+    Progress::ClearLine();
+    throw Interrupted(g_signal, schedule.done() + done, schedule.share);
+  }
   if (options.progress && to_run > 0) progress.Finish();
   return done;
 }

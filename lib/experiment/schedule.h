@@ -4,6 +4,7 @@
 // trajectory <key>.trajectory.csv, so a killed run resumes losing and duplicating nothing.
 #pragma once
 
+#include <exception>
 #include <functional>
 #include <string>
 #include <vector>
@@ -61,6 +62,15 @@ bool EpisodeDone(const ScheduledEpisode& e, std::vector<std::string>* row = null
 // not write (another configuration's hash): the results are gathered only from its own files.
 void RequireNotForeign(const ScheduledEpisode& e);
 
+// SIGINT or SIGTERM stopped a run: the episodes in flight were dropped (nothing of them is
+// written), the finished ones stay; a rerun resumes. A second signal exits at once.
+struct Interrupted : std::exception {
+  Interrupted(int sig, size_t finished, size_t total) : signal(sig), done(finished), of(total) {}
+  const char* what() const noexcept override { return "interrupted"; }
+  int signal;
+  size_t done, of;
+};
+
 struct RunPendingOptions {
   size_t count = 0;  // how many of the pending episodes to run, in order
   int jobs = 1;      // worker threads, each with its own agents
@@ -68,7 +78,8 @@ struct RunPendingOptions {
   std::function<void()> beside;  // runs on the first worker before its episodes
 };
 // Runs the first `count` pending episodes and writes their files; returns how many ran. The
-// first error of any worker is rethrown once all have stopped.
+// first error of any worker is rethrown once all have stopped. SIGINT/SIGTERM while it runs:
+// every worker stops within a control cycle and Interrupted is thrown.
 size_t RunPending(const ExperimentConfig& config, const Schedule& schedule,
                   const RunPendingOptions& options);
 

@@ -23,14 +23,15 @@ inline std::string WithoutWallClock(const std::string& episodes_csv) {
   return out;
 }
 
-// Starts imaginav-experiment on experiments/quick.yaml into `out` in a child process (stderr
-// discarded); returns its pid.
-inline pid_t StartQuick(const std::string& out, const char* jobs) {
+// Starts imaginav-experiment on experiments/quick.yaml into `out` in a child process (stderr to
+// `err`, discarded by default); returns its pid.
+inline pid_t StartQuick(const std::string& out, const char* jobs,
+                        const std::string& err = "/dev/null") {
   const pid_t pid = fork();
   if (pid == 0) {
     const std::string bin = std::string(IMAGINAV_BIN_DIR) + "/imaginav-experiment";
     const std::string exp = SourcePath("experiments/quick.yaml");
-    if (!std::freopen("/dev/null", "w", stderr)) _exit(126);
+    if (!std::freopen(err.c_str(), "w", stderr)) _exit(126);
     execl(bin.c_str(), "imaginav-experiment", "-e", exp.c_str(), "--out", out.c_str(), "--jobs",
           jobs, static_cast<char*>(nullptr));
     _exit(127);

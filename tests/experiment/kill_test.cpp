@@ -68,6 +68,54 @@ TEST(ExperimentKill, FiveKillsThenResumeEqualsAnUninterruptedRun) {
       testing::WithoutWallClock(ReadFile(SourcePath("results/reference/quick/episodes.csv"))));
 }
 
+// SIGINT and SIGTERM: a message naming how many episodes are done, exit 128 + the signal, no
+// temporaries; the resumed run counts on from the episodes already done.
+TEST(ExperimentKill, SignalsSayHowFarTheRunGotAndTheResumeCountsOn) {
+  TempDir tmp;
+  const std::string out = tmp.File("out"), err = tmp.File("err.txt");
+  const auto finished = [&] {
+    size_t n = 0;
+    if (!fs::exists(out + "/episodes")) return n;
+    for (const auto& e : fs::directory_iterator(out + "/episodes")) {
+      const std::string name = e.path().filename().string();
+      n += name[0] != '.' && name.find(".trajectory.") == std::string::npos;
+    }
+    return n;
+  };
+  size_t expected_done = 0;
+  for (const int sig : {SIGINT, SIGTERM}) {
+    const pid_t pid = testing::StartQuick(out, "1", err);
+    ASSERT_GT(pid, 0);
+    const size_t before = finished();
+    for (int i = 0; i < 1200 && finished() == before; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    kill(pid, sig);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status)) << status;
+    EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
+    expected_done = finished();
+    const std::string text = ReadFile(err);
+    EXPECT_NE(text.find("interrupted after " + std::to_string(expected_done) +
+                        " of 4 episodes; run the same command to resume"),
+              std::string::npos)
+        << text;
+    for (const auto& e : fs::recursive_directory_iterator(out))
+      EXPECT_NE(e.path().filename().string()[0], '.') << "temporary left: " << e.path();
+  }
+  ASSERT_LT(expected_done, 4u) << "the run finished before the signal";
+  // The resume's first progress line (stdout, off a terminal) counts on from those done.
+  const std::string log = tmp.File("out.txt");
+  const std::string cmd = std::string(IMAGINAV_BIN_DIR) + "/imaginav-experiment -e " +
+                          SourcePath("experiments/quick.yaml") + " --out " + out + " --jobs 1 > " +
+                          log + " 2> /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string progress = ReadFile(log);
+  EXPECT_EQ(progress.find("quick: " + std::to_string(expected_done + 1) + "/4"),
+            progress.find("quick: "))
+      << progress;
+}
+
 // A kill between the final renames: the folder is marked INCOMPLETE, imaginav-compare refuses
 // it (exit 2) naming the marker, and a rerun commits the whole set again.
 TEST(ExperimentKill, AKillBetweenTheFinalRenamesIsMarkedAndARerunRepairsIt) {
