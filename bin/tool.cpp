@@ -110,6 +110,7 @@ int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<
       const std::vector<std::string> names = OptionNames(app);
       if (std::find(names.begin(), names.end(), flag) == names.end()) {
         std::vector<std::string> dashed;
+        dashed.reserve(names.size());
         for (const auto& n : names) dashed.push_back("--" + n);
         hint = DidYouMean("--" + flag, dashed);
       }

@@ -201,7 +201,7 @@ std::string Map::RobotPoseProblem(const Point2& p, double radius) const {
 }
 
 std::string Map::StartProblem(const Point2& p, double radius) const {
-  const std::string problem = RobotPoseProblem(p, radius);
+  std::string problem = RobotPoseProblem(p, radius);
   if (!problem.empty()) return problem;
   const std::string top = Blocker(p);
   return top.empty() ? "" : "the start lies under " + top;
