@@ -1,6 +1,7 @@
 #include "core/options.h"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <vector>
 
@@ -61,6 +62,11 @@ std::vector<double> ParseNumbers(const std::string& text, const std::string& fie
 
 Pose2 ParsePose(const std::string& text, const std::string& field) {
   const std::vector<double> v = ParseNumbers(text, field, 3, "x,y,theta");
+  if (std::abs(v[2]) > 2.0 * M_PI)  // 90 meant as degrees, most likely
+    std::fprintf(stderr,
+                 "warning: %s theta %s is outside [-2 pi, 2 pi]: angles are in radians (90 "
+                 "degrees is 1.5708)\n",
+                 field.c_str(), FormatValue(v[2]).c_str());
   return {v[0], v[1], v[2]};
 }
 

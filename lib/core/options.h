@@ -18,6 +18,7 @@ void RequireIntRange(const std::string& owner, const std::string& field, long lo
                      long long hi);
 
 // "x,y,theta" -> Pose2; throws ValidationError naming `field`.
+// Prints a warning naming radians when |theta| > 2 pi (degrees given by mistake).
 Pose2 ParsePose(const std::string& text, const std::string& field);
 // "x,y" -> Point2; throws ValidationError naming `field`.
 Point2 ParsePoint(const std::string& text, const std::string& field);

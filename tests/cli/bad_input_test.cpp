@@ -224,6 +224,11 @@ TEST(BadInputMatrix, ConfigFilesAreStrictAndNamesGetSuggestions) {
                  {"--agnet", "did you mean '--agent'"});
   ExpectBadInput("navigate", nav + "--agent unet60xt", tmp, out,
                  {"unet60xt", "did you mean 'unet60ext'"});
+  // An angle in degrees by mistake: accepted, with a warning naming radians.
+  const testing::ToolRun degrees =
+      RunTool("scan", "--map " + f.good + " --pose 1,1,90 --out " + out, tmp);
+  EXPECT_EQ(degrees.status, 0) << degrees.err;
+  EXPECT_NE(degrees.err.find("radians"), std::string::npos) << degrees.err;
   // A valid file is read, and flags override it.
   const std::string good = tmp.Write("good_config.yaml", "timeout: 3\n");
   EXPECT_EQ(RunTool("navigate", nav + "--config " + good, tmp).status, 0);
