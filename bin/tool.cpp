@@ -43,13 +43,13 @@ class YamlConfig : public CLI::Config {
     }
     std::vector<CLI::ConfigItem> items;
     if (root.IsNull()) return items;
+    const std::vector<std::string> names = OptionNames(*app_);
     if (!root.IsMap()) throw CLI::ConfigError("--config file: expected a mapping of options");
     for (const auto& kv : root) {
       CLI::ConfigItem item;
       if (!kv.first.IsScalar()) throw CLI::ConfigError("--config file: option names must be plain");
       item.name = kv.first.Scalar();
       // Strict like experiment files: an unknown key is an error naming it and the valid ones.
-      const std::vector<std::string> names = OptionNames(*app_);
       if (std::find(names.begin(), names.end(), item.name) == names.end()) {
         std::string valid;
         for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
@@ -102,12 +102,12 @@ int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<
   } catch (const CLI::ExtrasError& e) {
     // Unknown flags: suggest the nearest one.
     std::string hint;
+    const std::vector<std::string> names = OptionNames(app);
     for (int i = 1; i < argc && hint.empty(); ++i) {
       const std::string a = argv[i];
       if (a.rfind("--", 0) != 0) continue;
       const std::string flag =
           a.substr(2, a.find('=') == std::string::npos ? std::string::npos : a.find('=') - 2);
-      const std::vector<std::string> names = OptionNames(app);
       if (std::find(names.begin(), names.end(), flag) == names.end()) {
         std::vector<std::string> dashed;
         dashed.reserve(names.size());
