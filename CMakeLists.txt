@@ -62,7 +62,8 @@ add_custom_target(imaginav_version_file
 # One target per lib/ module; dependencies follow DESIGN.md (no cycles).
 add_library(imaginav_core
   lib/core/error.cpp lib/core/io.cpp lib/core/options.cpp lib/core/yaml_reader.cpp
-  lib/core/progress.cpp lib/core/paper.cpp lib/core/distance.cpp ${VERSION_CPP})
+  lib/core/progress.cpp lib/core/paper.cpp lib/core/distance.cpp lib/core/gnuplot.cpp
+  ${VERSION_CPP})
 add_dependencies(imaginav_core imaginav_version_file)
 target_include_directories(imaginav_core PUBLIC ${CMAKE_SOURCE_DIR}/lib)
 target_link_libraries(imaginav_core PUBLIC Eigen3::Eigen yaml-cpp opencv_core opencv_imgcodecs opencv_imgproc)
@@ -101,7 +102,7 @@ target_link_libraries(imaginav_sim PUBLIC imaginav_imagination imaginav_planning
 add_library(imaginav_experiment lib/experiment/config.cpp lib/experiment/schedule.cpp
   lib/experiment/folder.cpp
             lib/experiment/report.cpp lib/experiment/runner.cpp
-            lib/experiment/compare.cpp)
+            lib/experiment/compare.cpp lib/experiment/stats.cpp lib/experiment/figures.cpp)
 target_link_libraries(imaginav_experiment PUBLIC imaginav_sim)
 
 # Tools: build/bin/imaginav-<stage>. Only the tools' shared frame (bin/tool.cpp) sees CLI11.

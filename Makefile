@@ -131,14 +131,17 @@ reference: experiment quick
 	cp -r results/paper results/reference/paper
 	cp -r results/quick results/reference/quick
 	rm -rf results/reference/paper/episodes results/reference/quick/episodes
+	rm -f results/reference/*/experiment.lock
 
-# The held-out reference (about 25 min on 2 cores): the tables and summary, without the figures
-# but one.
+# The held-out reference (about 25 min on 2 cores): the tables and summary, the box plots and one
+# map's paths.
 reference-heldout: heldout
 	rm -rf results/reference/heldout
 	mkdir -p results/reference/heldout
 	cp results/heldout/*.csv results/heldout/summary.md results/heldout/run.yaml results/reference/heldout/
-	cp results/heldout/trajectories_heldout0004.png results/reference/heldout/
+	mkdir -p results/reference/heldout/figures
+	cp results/heldout/figures/paths_heldout0004.png results/heldout/figures/box_*.png \
+	  results/reference/heldout/figures/
 
 # clang-tidy (.clang-tidy: bugprone, performance, a few modernize checks) over the project's
 # library and tool sources, from build/compile_commands.json; any finding fails. The headers the

@@ -29,7 +29,13 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "seed of the evaluation set");
   app.add_option("--out", out_dir, "output folder")->required();
   app.add_option("--examples", examples, "example rows in examples.png");
-  app.add_option("--max-radius", max_radius, "largest dilation radius tried by `dilate` [px]");
+  bool choose_dilate = false;
+  app.add_flag("--choose-dilate", choose_dilate,
+               "the `dilate` columns at their best radius on these maps (up to --max-radius) "
+               "instead of the radii chosen on the dev maps (7, 10, 24, 25 px); for the dev maps "
+               "only, never the maps you report");
+  app.add_option("--max-radius", max_radius,
+                 "largest dilation radius tried with --choose-dilate [px]");
   app.add_option("--threads", threads, "intra-op threads");
   std::string precision = "auto";
   double mask_sigma = NAN;
@@ -70,6 +76,7 @@ int main(int argc, char** argv) {
     eo.seed = seed;
     eo.examples = examples;
     eo.max_radius = max_radius;
+    eo.choose_dilate = choose_dilate;
     eo.paper_columns = std::all_of(maps.begin(), maps.end(), [](const world::Map& m) {
       return paper::IsPaperTestMap(m.name(), m.role());
     });

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
 
 #include "core/io.h"
 #include "core/yaml_reader.h"
+#include "sim/metrics.h"
 
 namespace imaginav::experiment {
 
@@ -15,8 +17,18 @@ namespace fs = std::filesystem;
 
 CompareOptions CompareOptions::Defaults() {
   CompareOptions o;
-  o.columns["cycle_ms_mean"] = {0, 0, true};
-  o.columns["cycle_ms_p95"] = {0, 0, true};
+  for (const auto& m : sim::EpisodeMetrics())  // wall-clock: machine dependent
+    if (m.wall_clock) o.columns[m.column] = {0, 0, true};
+  o.columns["cycle_ms_p95"] = {0, 0, true};  // table_navigation.csv's row
+  // The imagination table across CPUs: BLAS kernels differ between CPUs, so a few pixels of a
+  // million may flip. Pixel counts agree within 1e-4 of their value (a 1 % change fails), the
+  // shares and scores within 0.001 (a change of 0.005 fails).
+  for (const char* row : {"imagination_pixels", "in_object_pixels", "out_of_object_pixels"})
+    o.columns[row] = {0, 1e-4, false};
+  for (const char* row :
+       {"in_object_share", "iou_own", "precision_own", "recall_own", "f1_own",
+        "iou_own_raw_unmasked", "iou_normal", "precision_normal", "recall_normal", "f1_normal"})
+    o.columns[row] = {1e-3, 0, false};
   return o;
 }
 
@@ -47,45 +59,114 @@ bool Within(double a, double b, const Tolerance& t) {
   return d <= t.abs || d <= t.rel * std::max(std::abs(a), std::abs(b));
 }
 
+// The columns that name a row: the leading ones among map, path, agent, seed, metric and vs
+// (episodes.csv: map/path/agent/seed; stats.csv: metric/agent/vs; the tables: metric), else the
+// first column.
+size_t KeyColumns(const std::vector<std::string>& header) {
+  static const std::set<std::string> keys = {"map", "path", "agent", "seed", "metric", "vs"};
+  size_t n = 0;
+  while (n < header.size() && keys.count(header[n])) ++n;
+  return std::max<size_t>(n, header.empty() ? 0 : 1);
+}
+
+std::string RowKey(const std::vector<std::string>& row, size_t key_columns) {
+  std::string k;
+  for (size_t i = 0; i < key_columns && i < row.size(); ++i) k += (i ? "/" : "") + row[i];
+  return k;
+}
+
+std::string Signed(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%+.6g", v);
+  return buf;
+}
+
+// Per column: how many rows differ beyond tolerance and the largest |delta| among them.
+struct ColumnDiff {
+  int rows = 0;
+  double max_abs = 0.0, max_rel = 0.0;
+};
+
 void CompareCsv(const std::string& name, const std::string& a, const std::string& b,
                 const CompareOptions& o, CompareReport& r) {
   const CsvTable ta = ParseCsv(a, name + " (A)"), tb = ParseCsv(b, name + " (B)");
   if (ta.header != tb.header) {
     ++r.differences;
-    r.lines.push_back(name + ": headers differ");
+    std::string only;
+    for (const auto& h : ta.header)
+      if (std::find(tb.header.begin(), tb.header.end(), h) == tb.header.end()) only += " -" + h;
+    for (const auto& h : tb.header)
+      if (std::find(ta.header.begin(), ta.header.end(), h) == ta.header.end()) only += " +" + h;
+    r.lines.push_back(name + ": headers differ" +
+                      (only.empty() ? std::string(" (same columns, another order)")
+                                    : " (columns only in A -, only in B +:" + only + ")"));
     return;
   }
-  if (ta.rows.size() != tb.rows.size()) {
-    ++r.differences;
-    r.lines.push_back(name + ": " + std::to_string(ta.rows.size()) + " rows vs " +
-                      std::to_string(tb.rows.size()));
-    return;
-  }
-  int diffs = 0;
-  for (size_t i = 0; i < ta.rows.size(); ++i)
-    for (size_t j = 0; j < ta.header.size(); ++j) {
-      const std::string &ca = ta.rows[i][j], &cb = tb.rows[i][j];
+  const size_t nk = KeyColumns(ta.header);
+  std::string key_name;
+  for (size_t i = 0; i < nk; ++i) key_name += (i ? "/" : "") + ta.header[i];
+  std::map<std::string, size_t> rows_b;
+  for (size_t i = 0; i < tb.rows.size(); ++i) rows_b[RowKey(tb.rows[i], nk)] = i;
+  std::set<std::string> seen;
+  int diffs = 0, listed = 0;
+  auto finding = [&](const std::string& line) {
+    ++diffs;
+    if (++listed <= 10) r.lines.push_back(line);
+  };
+  std::map<size_t, ColumnDiff> by_column;
+  for (const auto& row_a : ta.rows) {
+    const std::string key = RowKey(row_a, nk);
+    seen.insert(key);
+    const auto it = rows_b.find(key);
+    if (it == rows_b.end()) {
+      finding(name + ": row " + key_name + " = " + key + " only in A");
+      continue;
+    }
+    const auto& row_b = tb.rows[it->second];
+    for (size_t j = nk; j < ta.header.size(); ++j) {
+      const std::string &ca = row_a[j], &cb = row_b[j];
       if (ca == cb) continue;
       const Tolerance* t = nullptr;
-      if (auto it = o.columns.find(ta.header[j]); it != o.columns.end()) t = &it->second;
-      if (auto it = o.columns.find(ta.rows[i][0]); !t && it != o.columns.end()) t = &it->second;
+      if (auto c = o.columns.find(ta.header[j]); c != o.columns.end()) t = &c->second;
+      if (auto c = o.columns.find(row_a[0]); !t && c != o.columns.end()) t = &c->second;
       if (t && t->ignore) continue;
       double va, vb;
       bool ia, ib;
+      const bool numbers = ParseNumber(ca, &va, &ia) && ParseNumber(cb, &vb, &ib);
       bool ok = false;
-      if (ParseNumber(ca, &va, &ia) && ParseNumber(cb, &vb, &ib)) {
+      if (numbers) {
         if (t)
           ok = Within(va, vb, *t);
         else if (!(ia && ib))
           ok = Within(va, vb, o.numbers);
       }
       if (ok) continue;
-      ++diffs;
-      if (diffs <= 10)
-        r.lines.push_back(name + ": row " + std::to_string(i + 1) + " (" + ta.rows[i][0] +
-                          "), column " + ta.header[j] + ": " + ca + " vs " + cb);
+      std::string delta;
+      if (numbers) {
+        const double d = vb - va, rel = va != 0.0 ? d / std::abs(va) : NAN;
+        delta = " (B - A " + Signed(d) +
+                (std::isnan(rel) ? std::string() : ", " + Signed(100.0 * rel) + " %") + ")";
+        ColumnDiff& c = by_column[j];
+        c.max_abs = std::max(c.max_abs, std::abs(d));
+        if (!std::isnan(rel)) c.max_rel = std::max(c.max_rel, std::abs(rel));
+      }
+      ++by_column[j].rows;
+      finding(name + ": " + key_name + " = " + key + ", " + ta.header[j] + ": " + ca + " vs " + cb +
+              delta);
     }
-  if (diffs > 10) r.lines.push_back(name + ": ... " + std::to_string(diffs) + " cells differ");
+  }
+  for (const auto& row_b : tb.rows) {
+    const std::string key = RowKey(row_b, nk);
+    if (!seen.count(key)) finding(name + ": row " + key_name + " = " + key + " only in B");
+  }
+  if (listed > 10)
+    r.lines.push_back(name + ": ... " + std::to_string(listed - 10) + " more findings");
+  for (const auto& [j, c] : by_column) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "max |B - A| %.6g (%.3g %%)", c.max_abs, 100.0 * c.max_rel);
+    r.lines.push_back(name + ": column " + ta.header[j] + " differs in " + std::to_string(c.rows) +
+                      " of " + std::to_string(ta.rows.size()) + " rows, " + buf);
+  }
   r.differences += diffs;
 }
 

@@ -1,9 +1,13 @@
 // Comparing two result folders: every CSV table cell by cell and every PGM image pixel by
-// pixel, matched by relative path. Numbers compare within a tolerance per column (absolute,
-// `abs`, or relative to the larger magnitude, `rel`; a value passes when within either);
-// integer-looking cells (counts) and text compare exactly unless their column has a tolerance;
-// columns can be ignored (the wall-clock cycle times by default). Images compare within a share
-// of differing pixels (0 by default).
+// pixel, matched by relative path. Rows are matched by their key, the leading columns among
+// map, path, agent, seed, metric and vs (episodes.csv: map/path/agent/seed; stats.csv:
+// metric/agent/vs; the tables: metric), so a row missing on one side is named by its key and the
+// others still compare. A differing number is reported with B - A and its relative change, and
+// each differing column gets a summary line (rows, largest |B - A|). Numbers compare within a
+// tolerance per column (absolute, `abs`, or relative to the larger magnitude, `rel`; a value passes
+// when within either); integer-looking cells (counts) and text compare exactly unless their column
+// has a tolerance; columns can be ignored (the wall-clock cycle times by default). Images compare
+// within a share of differing pixels (0 by default).
 #pragma once
 
 #include <map>
@@ -21,8 +25,10 @@ struct CompareOptions {
   Tolerance numbers{1e-9, 1e-9, false};      // default for non-integer numbers
   std::map<std::string, Tolerance> columns;  // by column name (or metric row name)
   double pixel_share = 0.0;                  // allowed share of differing pixels
-  // Defaults: cycle_ms_mean and cycle_ms_p95 (wall-clock, machine dependent) are ignored, as are
-  // summary.md, run.yaml and the per-episode folder.
+  // Defaults: the wall-clock columns (cycle_ms_*, imagination_ms_mean; machine dependent) are
+  // ignored, as are summary.md, run.yaml, the figures and the per-episode folder; the
+  // imagination table's pixel counts compare within rel 1e-4 and its shares and scores within
+  // abs 0.001, so that a run on another CPU passes (its BLAS may flip a pixel of a million).
   static CompareOptions Defaults();
   // Loads a tolerance file over the defaults:
   //   numbers: {abs: 1e-6, rel: 1e-6}

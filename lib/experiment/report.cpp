@@ -5,16 +5,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <map>
-#include <opencv2/imgproc.hpp>
 #include <thread>
 
 #include "core/io.h"
 #include "core/paper.h"
 #include "core/version.h"
-#include "sim/figure.h"
+#include "experiment/figures.h"
+#include "experiment/stats.h"
 #include "sim/metrics.h"
-#include "world/render.h"
 
 namespace imaginav::experiment {
 
@@ -146,9 +146,8 @@ std::string Machine() {
 struct Finished {
   std::vector<EpisodeRow> rows;  // sorted by map, path, agent, seed
   size_t missing = 0;            // episodes without a finished file
-  // Per map, every (agent, trajectory) in the schedule's order.
-  std::map<std::string, std::vector<std::pair<std::string, std::vector<sim::TrajectorySample>>>>
-      trajectories;
+  // Per map, every trajectory in the schedule's order.
+  std::map<std::string, std::vector<AgentTrajectory>> trajectories;
 };
 
 Finished ReadFinished(const ExperimentConfig& config, const Schedule& schedule) {
@@ -161,8 +160,9 @@ Finished ReadFinished(const ExperimentConfig& config, const Schedule& schedule) 
       continue;
     }
     f.rows.push_back(std::move(row));
-    f.trajectories[config.maps[e.spec.map].name()].emplace_back(
-        e.spec.agent, sim::ReadTrajectoryCsv(ReadFile(e.trajectory_file), e.trajectory_file));
+    f.trajectories[config.maps[e.spec.map].name()].push_back(
+        {e.spec.agent, e.spec.path, e.spec.seed,
+         sim::ReadTrajectoryCsv(ReadFile(e.trajectory_file), e.trajectory_file)});
   }
   std::sort(f.rows.begin(), f.rows.end(), [](const EpisodeRow& a, const EpisodeRow& b) {
     return a.cells < b.cells;  // map, path, agent, seed come first
@@ -181,25 +181,15 @@ std::string EpisodesCsv(const std::vector<EpisodeRow>& rows) {
 
 void AddFigures(OutputSet& out, const ExperimentConfig& config, const Finished& f,
                 const imagination::Evaluation* evaluation) {
+  AddBoxPlots(out, config.agents, f.rows);
+  static const std::vector<AgentTrajectory> kNone;
   for (const auto& m : config.maps) {
-    const world::View view{m.extent(), 40.0};
-    cv::Mat img = world::RenderMap(m, view, false);
-    std::vector<std::pair<std::string, cv::Scalar>> legend;
-    for (const auto& a : config.agents) legend.emplace_back(a, sim::AgentColor(a));
-    legend.emplace_back("under an object", cv::Scalar(0, 0, 230));
     const auto it = f.trajectories.find(m.name());
-    if (it != f.trajectories.end())
-      for (const auto& [agent, traj] : it->second)
-        sim::DrawTrajectory(img, view, traj, sim::AgentColor(agent));
-    for (const auto& p : m.paths())
-      for (const auto& g : p.goals) cv::circle(img, view.ToPixel(g), 5, world::kPathColor, -1);
-    sim::DrawLegend(img, legend);
-    out.Add("trajectories_" + m.name() + ".png", EncodePng(img));
+    AddPathFigure(out, m, config.agents, it == f.trajectories.end() ? kNone : it->second);
   }
   if (evaluation)
     for (size_t i = 0; i < config.maps.size() && i < evaluation->per_map.size(); ++i)
-      if (!evaluation->per_map[i].empty())
-        out.Add("imagination_" + config.maps[i].name() + ".png", EncodePng(evaluation->per_map[i]));
+      AddImaginationFigure(out, config.maps[i].name(), evaluation->per_map[i]);
 }
 
 std::string MarkdownTable(const NavigationTable& t) {
@@ -216,6 +206,24 @@ std::string MarkdownTable(const NavigationTable& t) {
     md += "\n";
   }
   return md;
+}
+
+// How the rows of table_navigation.csv aggregate, in words (not every row is a mean).
+std::string AggregateWords() {
+  std::vector<std::string> sums, mins;
+  for (const auto& m : sim::EpisodeMetrics())
+    for (const auto& s : m.summaries) {
+      if (s.how == sim::Aggregate::kSum) sums.push_back(s.row);
+      if (s.how == sim::Aggregate::kMin) mins.push_back(s.row);
+    }
+  auto join = [](const std::vector<std::string>& v) {
+    std::string t;
+    for (size_t i = 0; i < v.size(); ++i) t += (i ? ", " : "") + v[i];
+    return t;
+  };
+  return join(sums) + " are sums, " + join(mins) +
+         " the minimum, episodes a count, the *_vs_none_* rows ratios to `none` on the same map, "
+         "path and seed, every other row a mean";
 }
 
 std::string NavigationWords(const NavigationTable& t) {
@@ -239,6 +247,88 @@ std::string NavigationWords(const NavigationTable& t) {
   return "What the numbers show: " + p +
          "The paper's robot stopped while its network ran, so its durations and velocities are "
          "not comparable with these, which use simulated time only.\n\n";
+}
+
+// The metrics summary.md lists with their intervals and tests.
+const std::vector<std::string>& KeyMetrics() {
+  static const std::vector<std::string> keys = {"success",
+                                                "spl",
+                                                "path_length_m",
+                                                "duration_s",
+                                                "under_object_share",
+                                                "min_clearance_m",
+                                                "safety_share_0.1",
+                                                "fallback_s"};
+  return keys;
+}
+
+const StatsRow* FindStats(const std::vector<StatsRow>& stats, const std::string& metric,
+                          const std::string& agent, const std::string& vs) {
+  for (const auto& r : stats)
+    if (r.metric == metric && r.agent == agent && r.vs == vs) return &r;
+  return nullptr;
+}
+
+std::string PValue(double p) {
+  if (std::isnan(p)) return "n/a";
+  if (p < 0.001) return "< 0.001";
+  return Fmt(p, 3);
+}
+
+// Means with their 95 % bootstrap intervals, and in words which paired differences against
+// `none` and `oracle` are significant at 0.05 (Wilcoxon signed-rank, two-sided, uncorrected).
+std::string StatsSection(const ExperimentConfig& config, const std::vector<StatsRow>& stats) {
+  std::string md =
+      "Means with 95 % bootstrap confidence intervals over the episodes (stats.csv has every "
+      "metric, the standard deviations and the paired tests):\n\n|metric|";
+  for (const auto& a : config.agents) md += a + "|";
+  md += "\n|---|";
+  for (size_t i = 0; i < config.agents.size(); ++i) md += "---|";
+  md += "\n";
+  for (const auto& m : KeyMetrics()) {
+    md += "|" + m + "|";
+    for (const auto& a : config.agents) {
+      const StatsRow* r = FindStats(stats, m, a, "");
+      md += r && r->n > 0
+                ? Fmt(r->mean, 3) + " [" + Fmt(r->ci_low, 3) + ", " + Fmt(r->ci_high, 3) + "]"
+                : std::string();
+      md += "|";
+    }
+    md += "\n";
+  }
+  std::string words;
+  for (const char* vs : {"none", "oracle"}) {
+    for (const auto& a : config.agents) {
+      if (a == vs) continue;
+      std::vector<std::string> sig, not_sig;
+      for (const auto& m : KeyMetrics()) {
+        const StatsRow* r = FindStats(stats, m, a, vs);
+        if (!r || r->n == 0) continue;
+        if (r->test.p < 0.05)
+          sig.push_back(m + " (" + (r->mean > 0 ? "+" : "") + Fmt(r->mean, 3) + ", p " +
+                        PValue(r->test.p) + ")");
+        else
+          not_sig.push_back(
+              m + (std::isnan(r->test.p) ? " (no difference)" : " (p " + PValue(r->test.p) + ")"));
+      }
+      if (sig.empty() && not_sig.empty()) continue;
+      auto join = [](const std::vector<std::string>& v) {
+        std::string t;
+        for (size_t i = 0; i < v.size(); ++i) t += (i ? ", " : "") + v[i];
+        return t.empty() ? std::string("no metric") : t;
+      };
+      words += "- `" + a + "` against `" + vs + "`: significant in " + join(sig) +
+               "; not significant in " + join(not_sig) + ".\n";
+    }
+  }
+  if (!words.empty())
+    md +=
+        "\nWhich paired differences (agent minus baseline, over the episodes of the same map, "
+        "path and seed) are significant at p < 0.05 by Wilcoxon's signed-rank test "
+        "(two-sided, not corrected for the many comparisons; mean differences in "
+        "brackets):\n\n" +
+        words;
+  return md + "\n";
 }
 
 std::string ImaginationSection(const ExperimentConfig& config, const std::string& table_csv) {
@@ -268,18 +358,20 @@ std::string ImaginationSection(const ExperimentConfig& config, const std::string
 
 std::string Summary(const ExperimentConfig& config, const NavigationTable& nav, size_t rows,
                     size_t missing, const imagination::Evaluation* evaluation,
-                    const ReportStats& stats) {
+                    const std::vector<StatsRow>& episode_stats, const ReportStats& stats) {
   const double wall_s = SteadySeconds() - stats.start_s;
   std::string md = "# Experiment " + config.name + "\n\n";
   if (missing > 0)
     md += "**Incomplete: " + std::to_string(missing) + " of " + std::to_string(stats.total) +
           " episodes have not finished; the tables cover the " + std::to_string(rows) +
           " that have.**\n\n";
-  md += "Navigation (the paper's Table III and more; means over " +
-        std::to_string(rows / std::max<size_t>(1, config.agents.size())) + " episodes per agent" +
+  md += "Navigation (the paper's Table III and more, over " +
+        std::to_string(rows / std::max<size_t>(1, config.agents.size())) +
+        " episodes per agent: " + AggregateWords() +
         (config.OnPaperMaps() ? "; `paper:` columns are the paper's values"
                               : "; no `paper:` columns: these are not the paper's maps") +
-        "):\n\n" + MarkdownTable(nav) + "\n" + NavigationWords(nav);
+        "):\n\n" + MarkdownTable(nav) + "\n" + NavigationWords(nav) +
+        StatsSection(config, episode_stats);
   if (evaluation) md += ImaginationSection(config, evaluation->table_csv);
   md += "Configuration (resolved):\n\n```yaml\n" + config.ResolvedText() + "```\n\n";
   md += "Git revision: " + std::string(GitRevision()) + "  \nMachine: " + Machine() +
@@ -288,6 +380,33 @@ std::string Summary(const ExperimentConfig& config, const NavigationTable& nav, 
         std::to_string(stats.jobs) + " at a time  \nWall time of this run: " + Fmt(wall_s, 1) +
         " s\n";
   return md;
+}
+
+// A report's files that an earlier report wrote and this one did not (figures of a map or a
+// metric no longer in the experiment, the OpenCV figures of earlier versions): figures/ belongs
+// to the report, and at the top level only names a report writes are touched.
+void RemoveStaleReportFiles(const OutputSet& out) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dir(out.dir());
+  auto stale = [&](const fs::path& p) {
+    const std::string rel = fs::relative(p, dir, ec).generic_string();
+    return !out.Has(rel) && !IsStaleTemporary(p.filename().string()) &&
+           p.filename().string()[0] != '.';
+  };
+  if (fs::is_directory(dir / "figures", ec))
+    for (const auto& e : fs::directory_iterator(dir / "figures", ec))
+      if (e.is_regular_file(ec) && stale(e.path())) fs::remove(e.path(), ec);
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (!e.is_regular_file(ec)) continue;
+    const std::string n = e.path().filename().string();
+    const std::string ext = e.path().extension().string();
+    const bool old_figure =
+        (n.rfind("trajectories_", 0) == 0 || n.rfind("imagination_", 0) == 0) && ext == ".png";
+    const bool table = (n.rfind("table_", 0) == 0 && ext == ".csv") || n == "stats.csv";
+    const bool report_name = old_figure || table;
+    if (report_name && stale(e.path())) fs::remove(e.path(), ec);
+  }
 }
 
 }  // namespace
@@ -300,11 +419,15 @@ void WriteReport(const ExperimentConfig& config, const Schedule& schedule,
   OutputSet out(out_dir);
   out.Add("episodes.csv", EpisodesCsv(f.rows));
   out.Add("table_navigation.csv", nav.Csv());
+  const std::vector<StatsRow> episode_stats = EpisodeStats(config.agents, f.rows);
+  out.Add("stats.csv", StatsCsv(episode_stats));
   if (evaluation) out.Add("table_imagination.csv", evaluation->table_csv);
   AddFigures(out, config, f, evaluation);
-  out.Add("summary.md", Summary(config, nav, f.rows.size(), f.missing, evaluation, stats));
+  out.Add("summary.md",
+          Summary(config, nav, f.rows.size(), f.missing, evaluation, episode_stats, stats));
   if (!stats.run_yaml.empty()) out.Add("run.yaml", stats.run_yaml);
   out.Commit();  // one set: a kill between its renames leaves INCOMPLETE (core/io.h)
+  RemoveStaleReportFiles(out);
 }
 
 }  // namespace imaginav::experiment

@@ -101,6 +101,7 @@ Schedule MakeSchedule(const ExperimentConfig& config, const std::string& out_dir
   if (ec) throw IoError(s.episodes_dir, "", "", "cannot create folder: " + ec.message());
   RemoveStaleTemporaries(out_dir);
   RemoveStaleTemporaries(s.episodes_dir);
+  RemoveStaleTemporaries((std::filesystem::path(out_dir) / "figures").string());
   std::vector<double> costs;
   for (const EpisodeSpec& spec : config.Episodes()) {
     ScheduledEpisode e;

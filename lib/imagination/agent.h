@@ -40,8 +40,10 @@ struct ImaginationWindow {
 };
 
 struct AgentOptions {
-  double dilate_radius = 0.25;  // `dilate`: radius around object returns [m], >= 0
-  ImaginerOptions imaginer;     // model agents: threads, threshold and mask overrides
+  // `dilate`: radius around object returns [m], >= 0; 0.35 m = 7 px, the radius chosen on the
+  // dev maps for the 60 x 60 window and the normal truth (imagination/evaluation.h).
+  double dilate_radius = 0.35;
+  ImaginerOptions imaginer;  // model agents: threads, threshold and mask overrides
   void Validate() const;
 };
 

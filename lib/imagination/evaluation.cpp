@@ -20,6 +20,7 @@ void EvaluationOptions::Validate() const {
   RequireIntRange(o, "samples", samples, 1, 100000);
   RequireIntRange(o, "examples", examples, 0, 100);
   RequireIntRange(o, "max_radius", max_radius, 1, 50);
+  for (const int r : dilate_radius_px) RequireIntRange(o, "dilate_radius_px", r, 0, 50);
 }
 
 namespace {
@@ -47,11 +48,11 @@ cv::Mat OverlayPanel(const std::vector<std::uint8_t>& truth, const Grid8& imagin
       const bool t = truth[static_cast<size_t>(iy) * n + ix] != 0, p = imagined.at(ix, iy) != 0;
       cv::Vec3b c(255, 255, 255);
       if (t && p)
-        c = {160, 40, 140};
+        c = kOverlayBoth;
       else if (t)
-        c = {240, 200, 150};
+        c = kOverlayMissed;
       else if (p)
-        c = {40, 40, 230};
+        c = kOverlayFalse;
       img.at<cv::Vec3b>(n - 1 - iy, ix) = c;
     }
   return img;
@@ -146,13 +147,17 @@ ModelRun RunModels(const std::vector<DatasetSample>& set, size_t maps,
   return run;
 }
 
-// Baselines for each window and truth: `dilate` at its best radius, `none` (hits only).
-std::vector<Column> Baselines(const std::vector<DatasetSample>& set, int max_radius) {
+// Baselines for each window and truth: `dilate` at its radius (or the best on this set when
+// choosing), `none` (hits only).
+std::vector<Column> Baselines(const std::vector<DatasetSample>& set, const EvaluationOptions& o) {
   std::vector<Column> cols;
+  size_t column = 0;
   for (int size : {60, 100})
     for (bool ext : {false, true}) {
       Column best;
-      for (int r = 1; r <= max_radius; ++r) {
+      const int fixed = o.dilate_radius_px[column++];
+      for (int r = o.choose_dilate ? 1 : fixed; r <= (o.choose_dilate ? o.max_radius : fixed);
+           ++r) {
         Column c{
             "dilate" + std::to_string(size) + (ext ? "ext" : ""), size, ext, NAN, r, {}, {}, {}};
         for (const auto& s : set) {
@@ -262,7 +267,7 @@ Evaluation Evaluate(const std::vector<const world::Map*>& maps,
   opt.Validate();
   const std::vector<DatasetSample> set = EvaluationSet(maps, opt);
   ModelRun run = RunModels(set, maps.size(), models, opt.examples, progress);
-  for (Column& c : Baselines(set, opt.max_radius)) run.cols.push_back(std::move(c));
+  for (Column& c : Baselines(set, opt)) run.cols.push_back(std::move(c));
   Evaluation result;
   result.table_csv = TableCsv(run.cols, set.size(), opt.paper_columns);
   if (!run.rows.empty()) result.examples = StackRows(run.rows);

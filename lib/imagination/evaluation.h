@@ -1,10 +1,14 @@
 // Evaluation of imagination models and baselines on a seeded set of poses from evaluation maps
 // (the paper's Table II and more): per model the imagination pixels, in-object and
 // out-of-object pixels against the normal ground truth, the in-object share, and IoU /
-// precision / recall / F1 against its own and the normal truth; `dilate` at its best radius and
-// `none` (hits only) as baselines for each window and truth.
+// precision / recall / F1 against its own and the normal truth; `dilate` (the laser's object
+// hits dilated by a disk) and `none` (hits only) as baselines for each window and truth.
+// The dilation radii were chosen on the dev maps (maps/dev, 60 poses per map, seed 11, the
+// best IoU against each column's own truth for radii 1..40 px: `imaginav-eval --choose-dilate`),
+// never on the maps an evaluation reports.
 #pragma once
 
+#include <array>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -15,12 +19,18 @@
 
 namespace imaginav::imagination {
 
+// The radii chosen on the dev maps (see above); the navigation agent `dilate` uses the first.
+constexpr std::array<int, 4> kDevDilateRadiusPx = {7, 10, 24, 25};
+
 struct EvaluationOptions {
   int samples = 200;            // poses per map, [1, 100000]
   unsigned long long seed = 7;  // map m uses seed * 1000 + m
   int examples = 4;             // example rows of the examples figure, [0, 100]
-  int max_radius = 12;          // largest dilation radius tried by `dilate` [px], [1, 50]
-  bool paper_columns = true;    // the paper's Table II beside ours (only on the paper's maps)
+  // The `dilate` radius [px] of the columns dilate60, dilate60ext, dilate100, dilate100ext.
+  std::array<int, 4> dilate_radius_px = kDevDilateRadiusPx;
+  bool choose_dilate = false;  // instead: the best radius on this set, up to max_radius
+  int max_radius = 12;         // largest dilation radius tried then [px], [1, 50]
+  bool paper_columns = true;   // the paper's Table II beside ours (only on the paper's maps)
   void Validate() const;
 };
 

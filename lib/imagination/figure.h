@@ -11,6 +11,11 @@
 
 namespace imaginav::imagination {
 
+// The colours (BGR) of an imagination over its truth: imagined and true, imagined only (false
+// positive), true only (missed); the rest is white.
+inline const cv::Vec3b kOverlayBoth{160, 40, 140}, kOverlayFalse{40, 40, 230},
+    kOverlayMissed{240, 200, 150};
+
 // Grey panels (row 0 = top of the grid): 0/1 grids as black on white, probabilities as grey.
 cv::Mat MaskPanel(const Grid8& mask);
 cv::Mat ProbabilityPanel(const GridF& p);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <optional>
 
+#include "mapping/costmap.h"
 #include "planning/elastic_band.h"
 #include "sensing/egocentric.h"
 #include "world/raster.h"
@@ -75,16 +76,56 @@ void CheckEpisodeStart(const world::Map& map, const world::MapPath& path,
                      FormatValue(options.Resolve().robot.radius) + " m)");
 }
 
+Pose2 JitteredStart(const world::Map& map, const world::MapPath& path,
+                    const EpisodeOptions& options) {
+  const Pose2& start = path.start;
+  if (options.start_jitter_xy <= 0.0 && options.start_jitter_deg <= 0.0) return start;
+  std::mt19937_64 rng(options.seed * 0x9E3779B97F4A7C15ULL + 0x6A09E667F3BCC909ULL);
+  std::uniform_real_distribution<double> xy(-options.start_jitter_xy, options.start_jitter_xy);
+  const double th_max = options.start_jitter_deg * M_PI / 180.0;
+  std::uniform_real_distribution<double> th(-th_max, th_max);
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const double dx = xy(rng), dy = xy(rng), dth = th(rng);
+    const Pose2 p{start.x + dx, start.y + dy, NormalizeAngle(start.theta + dth)};
+    if (map.StartProblem(p.position(), options.robot.radius).empty()) return p;
+  }
+  return start;
+}
+
+double ShortestPathLength(const world::Map& map, const Point2& start,
+                          const std::vector<Point2>& goals, const EpisodeOptions& options) {
+  Grid8 obstacles = world::MapGrid(map, options.fused.resolution);
+  world::RasteriseLayer(map, world::Layer::kWalls, obstacles, 1);
+  world::RasteriseLayer(map, world::Layer::kFootprints, obstacles, 1);
+  Grid8 costs = mapping::Inflate(obstacles, options.GlobalCostmap());
+  planning::AStarOptions shortest = options.astar;
+  shortest.cost_weight = 0.0;
+  double length = 0.0;
+  Point2 from = start;
+  for (const Point2& goal : goals) {
+    Grid8 leg = costs;
+    const Eigen::Vector2i rc = leg.WorldToCell(from);
+    if (leg.InBounds(rc.x(), rc.y())) leg.at(rc.x(), rc.y()) = 0;  // as the planner does
+    const planning::Plan plan = planning::PlanPath(leg, from, goal, shortest);
+    if (plan.status != planning::PlanStatus::kOk) return 0.0;
+    for (size_t i = 1; i < plan.path.size(); ++i)
+      length += (plan.path[i] - plan.path[i - 1]).norm();
+    from = goal;
+  }
+  return length;
+}
+
 Episode::Episode(const world::Map& map, const world::MapPath& path, const imagination::Agent& agent,
                  const EpisodeOptions& options)
     : map_(map),
       path_(path),
       agent_(agent),
       o_((options.Validate(), CheckEpisodeStart(map, path, options), options.Resolve())),
+      start_(JitteredStart(map, path, o_)),
       laser_(map, o_.laser),
       rng_(o_.seed),
       fused_(o_.fused),
-      robot_(path.start, o_.robot),
+      robot_(start_, o_.robot),
       supervisor_(o_.supervisor, o_.robot, o_.control_rate),
       dt_(1.0 / o_.control_rate),
       scan_every_(std::max(1, static_cast<int>(std::lround(o_.control_rate / o_.scan_rate)))),
@@ -123,6 +164,7 @@ bool Episode::Step() {
       !PlanGlobal(t, pose))
     return false;
   const Command c = plan_.status == planning::PlanStatus::kOk ? Control(pose) : Command{};
+  if (soft_imagination_ && plan_.status == planning::PlanStatus::kOk) res_.fallback_time += dt_;
   Sample(t, c.v, c.w);
   compute_ms_.push_back(Millis(t0));
   ++profile_.cycles;
@@ -188,6 +230,7 @@ void Episode::Sense(const Pose2& pose) {
   supervisor_.AddScan(pose.position(), hits);
   if (agent_.imagines() && scans_++ % imagine_every_ == 0) {
     timer.emplace(profile_, StageProfile::kImagine);
+    ++res_.imaginations;
     const Grid8 obs = sensing::ObservationGrid(scan, sensing::kObservedSize);
     const imagination::ImaginationWindow w = agent_.Imagine({&map_, pose, &scan, &obs});
     timer.emplace(profile_, StageProfile::kFuse);
@@ -288,6 +331,14 @@ EpisodeResult Episode::Finish() {
   r.safety_stops = supervisor_.safety_stops();
   r.average_velocity = r.duration > 0 ? r.path_length / r.duration : 0.0;
   r.share_under_objects = r.duration > 0 ? r.time_under_objects / r.duration : 0.0;
+  r.start = start_;
+  r.shortest_path = ShortestPathLength(map_, start_.position(), path_.goals, o_);
+  r.spl = Spl(r.success, r.shortest_path, r.path_length);
+  r.safety_share = SafetyShare(r.trajectory, kSafetyDistance);
+  r.jerk_rms = JerkRms(r.trajectory);
+  r.curvature_mean = CurvatureMean(r.trajectory);
+  if (r.imaginations > 0)
+    r.imagination_ms_mean = profile_.ms[StageProfile::kImagine] / r.imaginations;
   if (!compute_ms_.empty()) {
     double sum = 0;
     for (double c : compute_ms_) sum += c;

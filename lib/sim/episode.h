@@ -47,6 +47,18 @@ struct StageProfile {
 void CheckEpisodeStart(const world::Map& map, const world::MapPath& path,
                        const EpisodeOptions& options);
 
+// The start of an episode: the path's start jittered as options.start_jitter_* say, from a
+// stream of the seed of its own (the laser noise's stream stays as it was). A draw where the
+// robot would overlap a wall or a leg is redrawn, up to 100 times, then the path's start is used.
+Pose2 JitteredStart(const world::Map& map, const world::MapPath& path,
+                    const EpisodeOptions& options);
+
+// The length [m] of the shortest way from `start` through `goals` in order that keeps the robot
+// clear of every wall, leg and object top: A* without cost weighting on the true footprints,
+// inflated like the global costmap (options resolved). 0 when some goal cannot be reached.
+double ShortestPathLength(const world::Map& map, const Point2& start,
+                          const std::vector<Point2>& goals, const EpisodeOptions& options);
+
 class Episode {
  public:
   // `map`, `path` and `agent` must outlive the episode. Throws ValidationError for bad options.
@@ -85,6 +97,7 @@ class Episode {
   const world::MapPath& path_;
   const imagination::Agent& agent_;
   EpisodeOptions o_;
+  Pose2 start_;
   sensing::SemanticLaser laser_;
   std::mt19937_64 rng_;
   mapping::FusedMap fused_;

@@ -21,6 +21,8 @@ void EpisodeOptions::Validate() const {
   RequireRange(o, "local_size", local_size, 1.0, 20.0);
   RequirePositive(o, "lookahead", lookahead);
   RequireNonNegative(o, "dilate_radius", agent.dilate_radius);
+  RequireRange(o, "start_jitter_xy", start_jitter_xy, 0.0, 1.0);
+  RequireRange(o, "start_jitter_deg", start_jitter_deg, 0.0, 180.0);
   if (precision != "fp32" && precision != "bf16" && precision != "auto")
     throw ValidationError(o, "precision", precision, "expected fp32, bf16 or auto");
   laser.Validate();

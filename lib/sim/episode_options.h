@@ -28,7 +28,13 @@ struct EpisodeOptions {
   double no_path_timeout = 20.0;  // [s], > 0
   double local_size = 5.0;        // rolling window side [m], [1, 20]
   double lookahead = 2.0;         // local planner target distance along the global path [m], > 0
-  unsigned long long seed = 1;    // laser noise
+  // The seed draws the laser noise and the start pose's jitter: the robot starts at the path's
+  // start moved by uniform offsets in [-start_jitter_xy, start_jitter_xy] per axis and
+  // [-start_jitter_deg, start_jitter_deg] in heading (redrawn where the robot would touch a wall
+  // or a leg). Both 0: every seed starts exactly at the path's start, as in the paper.
+  unsigned long long seed = 1;
+  double start_jitter_xy = 0.05;  // [m], [0, 1]
+  double start_jitter_deg = 5.0;  // [deg], [0, 180]
   // The networks' arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units; on the dev
   // maps bf16 changes no model's IoU by more than 0.001). Resolve() turns auto into the choice.
   std::string precision = "auto";

@@ -1,5 +1,6 @@
 #include "sim/metrics.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -111,8 +112,131 @@ const std::vector<Metric>& EpisodeMetrics() {
        nullptr,
        {{"cycle_ms_p95", A::kMean, 130}},
        true},
+      {"fallback_s",
+       "s",
+       "time driven on a fallback plan, which crossed imagined cells at cost 252 because no "
+       "path avoided them (the local costmap then leaves imagination out)",
+       K::kReal,
+       [](R r) { return r.fallback_time; },
+       nullptr,
+       {{"fallback_s", A::kMean, 140}}},
+      {"fallback_plans",
+       "",
+       "global plans that had to be fallback plans",
+       K::kInteger,
+       [](R r) { return static_cast<double>(r.fallback_plans); },
+       nullptr,
+       {{"fallback_plans", A::kSum, 150}}},
+      {"recoveries",
+       "",
+       "recoveries: a second of turning in place after an infeasible command or a robot held by "
+       "the safety filter",
+       K::kInteger,
+       [](R r) { return static_cast<double>(r.recoveries); },
+       nullptr,
+       {{"recoveries", A::kSum, 160}}},
+      {"keepouts",
+       "",
+       "keep-out disks placed on the path ahead after a stall",
+       K::kInteger,
+       [](R r) { return static_cast<double>(r.keepouts); },
+       nullptr,
+       {{"keepouts", A::kSum, 170}}},
+      {"replans",
+       "",
+       "global plans made",
+       K::kInteger,
+       [](R r) { return static_cast<double>(r.replans); },
+       nullptr,
+       {}},
+      {"shortest_path_m",
+       "m",
+       "A* length from the start through the goals on the true footprints (walls, legs and "
+       "tops, inflated like the global costmap, no cost weighting)",
+       K::kReal,
+       [](R r) { return r.shortest_path; },
+       nullptr,
+       {}},
+      {"spl",
+       "",
+       "success weighted by path length: success * shortest_path_m / max(path_length_m, "
+       "shortest_path_m)",
+       K::kReal,
+       [](R r) { return r.spl; },
+       nullptr,
+       {{"spl", A::kMean, 45}}},
+      {"safety_share_0.1",
+       "",
+       "share of time with clearance (min_clearance_m's distance) under 0.1 m (MRPB's safety)",
+       K::kReal,
+       [](R r) { return r.safety_share; },
+       nullptr,
+       {{"safety_share_0.1", A::kMean, 75}}},
+      {"jerk_rms",
+       "m/s^3",
+       "root mean square of the commanded linear velocity's second derivative",
+       K::kReal,
+       [](R r) { return r.jerk_rms; },
+       nullptr,
+       {{"jerk_rms", A::kMean, 112}}},
+      {"curvature_mean",
+       "1/m",
+       "mean Menger curvature of positions at least 2 cm apart",
+       K::kReal,
+       [](R r) { return r.curvature_mean; },
+       nullptr,
+       {{"curvature_mean", A::kMean, 114}}},
+      {"imagination_ms_mean",
+       "ms",
+       "mean wall time of one imagination (0 for agents that do not imagine)",
+       K::kReal,
+       [](R r) { return r.imagination_ms_mean; },
+       nullptr,
+       {},
+       true},
   };
   return metrics;
+}
+
+double Spl(bool success, double shortest, double driven) {
+  if (!success || !(shortest > 0)) return 0.0;
+  return shortest / std::max(driven, shortest);
+}
+
+double SafetyShare(const std::vector<TrajectorySample>& t, double distance) {
+  if (t.empty()) return 0.0;
+  size_t close = 0;
+  for (const auto& s : t) close += s.clearance < distance ? 1 : 0;
+  return static_cast<double>(close) / static_cast<double>(t.size());
+}
+
+double JerkRms(const std::vector<TrajectorySample>& t) {
+  double sum = 0.0;
+  size_t n = 0;
+  for (size_t i = 1; i + 1 < t.size(); ++i) {
+    const double h0 = t[i].t - t[i - 1].t, h1 = t[i + 1].t - t[i].t;
+    if (!(h0 > 0) || !(h1 > 0)) continue;
+    const double a0 = (t[i].v - t[i - 1].v) / h0, a1 = (t[i + 1].v - t[i].v) / h1;
+    const double j = (a1 - a0) / (0.5 * (h0 + h1));
+    sum += j * j;
+    ++n;
+  }
+  return n ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
+}
+
+double CurvatureMean(const std::vector<TrajectorySample>& t) {
+  std::vector<Point2> p;
+  for (const auto& s : t)
+    if (p.empty() || (s.pose.position() - p.back()).norm() >= 0.02) p.push_back(s.pose.position());
+  double sum = 0.0;
+  size_t n = 0;
+  for (size_t i = 1; i + 1 < p.size(); ++i) {
+    const Point2 a = p[i] - p[i - 1], b = p[i + 1] - p[i], c = p[i + 1] - p[i - 1];
+    const double cross = a.x() * b.y() - a.y() * b.x();  // twice the triangle's area
+    sum += 2.0 * std::abs(cross) / (a.norm() * b.norm() * c.norm());
+    ++n;
+  }
+  return n ? sum / static_cast<double>(n) : 0.0;
 }
 
 const std::vector<std::string>& EpisodeColumns() {

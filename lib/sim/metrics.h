@@ -41,7 +41,13 @@ struct EpisodeResult {
   double min_clearance = 0.0;                          // robot disk to legs and walls [m]
   double compute_mean_ms = 0.0, compute_p95_ms = 0.0;  // wall time per control cycle
   int replans = 0, recoveries = 0, keepouts = 0, safety_stops = 0;
-  int fallback_plans = 0;  // plans that had to treat imagination as costly instead of lethal
+  int fallback_plans = 0;      // plans that had to treat imagination as costly instead of lethal
+  double fallback_time = 0.0;  // simulated time driven on such a plan [s]
+  int imaginations = 0;
+  double imagination_ms_mean = 0.0;  // wall time per imagination (network and fusion input)
+  Pose2 start;                       // where the robot started (the path's start, jittered)
+  double shortest_path = 0.0;        // [m], ShortestPathLength from `start`; 0 when none
+  double spl = 0.0, safety_share = 0.0, jerk_rms = 0.0, curvature_mean = 0.0;  // see below
   std::vector<TrajectorySample> trajectory;  // one sample per control cycle
   Grid8 global_costmap;                      // the last global costmap (ROS cost values)
   Grid8 imagination;                         // the imagination slice at the end (0/1)
@@ -71,6 +77,19 @@ struct Metric {
 };
 
 const std::vector<Metric>& EpisodeMetrics();
+
+// The standard metrics, on a trajectory sampled once per control cycle.
+// Success weighted by path length (Anderson et al. 2018): success * l / max(p, l) with l the
+// shortest path and p the driven length; 0 without success or without a shortest path.
+double Spl(bool success, double shortest, double driven);
+// MRPB's safety: the share of samples (of time) with clearance below `distance` [m].
+constexpr double kSafetyDistance = 0.1;
+double SafetyShare(const std::vector<TrajectorySample>& t, double distance);
+// Root mean square of the commanded linear velocity's second time derivative [m/s^3].
+double JerkRms(const std::vector<TrajectorySample>& t);
+// Mean Menger curvature [1/m] of consecutive positions at least 2 cm apart (the circle through
+// three points; 0 on a straight line).
+double CurvatureMean(const std::vector<TrajectorySample>& t);
 
 // episode.csv: map, path, agent, seed, then one column per metric.
 const std::vector<std::string>& EpisodeColumns();

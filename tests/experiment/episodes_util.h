@@ -5,19 +5,24 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <set>
 #include <string>
 
 #include "core/io.h"
+#include "sim/metrics.h"
 #include "test_util.h"
 
 namespace imaginav::testing {
 
 inline std::string WithoutWallClock(const std::string& episodes_csv) {
   const CsvTable t = ParseCsv(episodes_csv, "episodes.csv");
+  std::set<std::string> wall;
+  for (const auto& m : sim::EpisodeMetrics())
+    if (m.wall_clock) wall.insert(m.column);
   std::string out;
   for (const auto& row : t.rows) {
     for (size_t j = 0; j < row.size(); ++j)
-      if (t.header[j].rfind("cycle_ms", 0) != 0) out += row[j] + ",";
+      if (!wall.count(t.header[j])) out += row[j] + ",";
     out += "\n";
   }
   return out;

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/error.h"
 #include "core/io.h"
 #include "episodes_util.h"
 #include "experiment/compare.h"
@@ -59,7 +61,8 @@ TEST(ExperimentConfig, AFolderEntryStandsForTheMapsItsManifestLists) {
 
 TEST(ExperimentConfig, PaperSelectsEveryPathAndAgent) {
   const ExperimentConfig c = ExperimentConfig::Load(SourcePath("experiments/paper.yaml"));
-  EXPECT_EQ(c.Episodes().size(), 3u * 7u * 7u);
+  EXPECT_EQ(c.Episodes().size(), 3u * 7u * 7u * 3u);  // maps, paths, agents, seeds
+  EXPECT_EQ(c.seeds, (std::vector<unsigned long long>{1, 2, 3}));
 }
 
 TEST(ExperimentConfig, EpisodeOverridesAndHashes) {
@@ -256,8 +259,11 @@ TEST(Experiment, QuickResumesAfterACutAndEqualsAFullRunAndTheReference) {
   r = RunExperiment(c, full, ro);
   EXPECT_EQ(r.ran, 4u);
   for (const char* f : {"episodes.csv", "table_navigation.csv", "table_imagination.csv",
-                        "trajectories_scenario8.png", "imagination_scenario8.png", "summary.md"})
+                        "stats.csv", "figures/paths_scenario8.png", "figures/paths_scenario8.gp",
+                        "figures/paths_scenario8.dat", "figures/imagination_scenario8.png",
+                        "figures/box_spl.png", "figures/box_spl.dat", "summary.md"})
     EXPECT_TRUE(fs::exists(full + "/" + f)) << f;
+  EXPECT_EQ(ReadFile(cut + "/stats.csv"), ReadFile(full + "/stats.csv"));  // seeded bootstrap
   EXPECT_EQ(testing::WithoutWallClock(ReadFile(cut + "/episodes.csv")),
             testing::WithoutWallClock(ReadFile(full + "/episodes.csv")));
   EXPECT_EQ(ReadFile(cut + "/table_imagination.csv"), ReadFile(full + "/table_imagination.csv"));
@@ -272,6 +278,94 @@ TEST(Experiment, QuickResumesAfterACutAndEqualsAFullRunAndTheReference) {
   std::string lines;
   for (const auto& l : ref.lines) lines += l + "\n";
   EXPECT_EQ(ref.differences, 0) << lines;
+}
+
+}  // namespace
+}  // namespace imaginav::experiment
+
+namespace imaginav::experiment {
+namespace {
+
+// Replaces the cell of `row` (first column) and `column` in a CSV text.
+std::string SetCell(const std::string& csv, const std::string& row, const std::string& column,
+                    const std::function<std::string(const std::string&)>& change) {
+  CsvTable t = ParseCsv(csv, "t");
+  const int j = t.Column(column);
+  CsvWriter out(t.header);
+  for (auto& r : t.rows) {
+    if (r[0] == row) r[static_cast<size_t>(j)] = change(r[static_cast<size_t>(j)]);
+    for (const auto& c : r) out.Col(c);
+    out.EndRow();
+  }
+  return out.str();
+}
+
+TEST(Compare, TheImaginationTablePassesAcrossCpusAndARegressionDoesNot) {
+  testing::TempDir tmp;
+  const std::string ref =
+      ReadFile(testing::SourcePath("results/reference/quick/table_imagination.csv"));
+  const std::string a = tmp.File("a"), b = tmp.File("b");
+  fs::create_directories(a);
+  fs::create_directories(b);
+  WriteFileAtomic(a + "/table_imagination.csv", ref);
+  auto compare_with = [&](const std::string& text) {
+    WriteFileAtomic(b + "/table_imagination.csv", text);
+    return CompareFolders(a, b, CompareOptions::Defaults());
+  };
+  auto add = [](double delta, bool integer) {
+    return [=](const std::string& cell) {
+      const double v = std::stod(cell) + delta;
+      return integer ? std::to_string(std::llround(v)) : FormatValue(v);
+    };
+  };
+  auto scale = [](double factor) {
+    return [=](const std::string& cell) {
+      return std::to_string(std::llround(std::stod(cell) * factor));
+    };
+  };
+  EXPECT_EQ(compare_with(ref).differences, 0);
+  // One pixel more, and the scores it moves by a few 1e-6: another CPU's BLAS.
+  std::string one = SetCell(ref, "imagination_pixels", "unet60ext", add(1, true));
+  one = SetCell(one, "iou_own", "unet60ext", add(3e-6, false));
+  CompareReport r = compare_with(one);
+  EXPECT_EQ(r.differences, 0) << (r.lines.empty() ? "" : r.lines[0]);
+  // 1 % of the pixels, or an IoU lower by 0.005: a regression.
+  r = compare_with(SetCell(ref, "imagination_pixels", "unet60ext", scale(1.01)));
+  EXPECT_EQ(r.differences, 1);
+  ASSERT_FALSE(r.lines.empty());
+  EXPECT_NE(r.lines[0].find("metric = imagination_pixels, unet60ext"), std::string::npos)
+      << r.lines[0];
+  EXPECT_NE(r.lines[0].find("(B - A +353, +1.00"), std::string::npos) << r.lines[0];
+  EXPECT_EQ(compare_with(SetCell(ref, "iou_own", "unet60ext", add(-0.005, false))).differences, 1);
+}
+
+TEST(Compare, RowsMatchByTheirKeyAndMissingOnesAreNamed) {
+  testing::TempDir tmp;
+  const std::string a = tmp.File("a"), b = tmp.File("b");
+  fs::create_directories(a);
+  fs::create_directories(b);
+  WriteFileAtomic(
+      a + "/episodes.csv",
+      "map,path,agent,seed,path_length_m\nm,p1,none,1,10\nm,p1,mine,1,12\nm,p2,none,1,8\n");
+  // Another order is no difference.
+  WriteFileAtomic(
+      b + "/episodes.csv",
+      "map,path,agent,seed,path_length_m\nm,p2,none,1,8\nm,p1,mine,1,12\nm,p1,none,1,10\n");
+  EXPECT_EQ(CompareFolders(a, b, CompareOptions::Defaults()).differences, 0);
+  WriteFileAtomic(
+      b + "/episodes.csv",
+      "map,path,agent,seed,path_length_m\nm,p1,none,1,10\nm,p1,mine,1,11\nm,p3,none,1,8\n");
+  const CompareReport r = CompareFolders(a, b, CompareOptions::Defaults());
+  EXPECT_EQ(r.differences, 3);
+  std::string all;
+  for (const auto& l : r.lines) all += l + "\n";
+  EXPECT_NE(
+      all.find("map/path/agent/seed = m/p1/mine/1, path_length_m: 12 vs 11 (B - A -1, -8.33333 %)"),
+      std::string::npos)
+      << all;
+  EXPECT_NE(all.find("row map/path/agent/seed = m/p2/none/1 only in A"), std::string::npos) << all;
+  EXPECT_NE(all.find("row map/path/agent/seed = m/p3/none/1 only in B"), std::string::npos) << all;
+  EXPECT_NE(all.find("column path_length_m differs in 1 of 3 rows"), std::string::npos) << all;
 }
 
 }  // namespace

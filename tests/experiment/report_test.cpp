@@ -37,11 +37,27 @@ TEST(NavigationTable, SummariesFollowTheMetricTable) {
   // Rows in the order the summaries give.
   std::vector<std::string> names;
   for (const auto& r : t.rows) names.push_back(r.name);
-  EXPECT_EQ(names, (std::vector<std::string>{
-                       "trajectory_length_m", "duration_s", "avg_velocity_mps", "success_rate",
-                       "collisions", "under_object_share", "min_clearance_m", "length_vs_none_mean",
-                       "length_vs_none_max", "velocity_vs_none_mean", "velocity_vs_none_min",
-                       "episodes", "cycle_ms_p95"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"trajectory_length_m",
+                                             "duration_s",
+                                             "avg_velocity_mps",
+                                             "success_rate",
+                                             "spl",
+                                             "collisions",
+                                             "under_object_share",
+                                             "min_clearance_m",
+                                             "safety_share_0.1",
+                                             "length_vs_none_mean",
+                                             "length_vs_none_max",
+                                             "velocity_vs_none_mean",
+                                             "velocity_vs_none_min",
+                                             "jerk_rms",
+                                             "curvature_mean",
+                                             "episodes",
+                                             "cycle_ms_p95",
+                                             "fallback_s",
+                                             "fallback_plans",
+                                             "recoveries",
+                                             "keepouts"}));
   const auto& len = *t.Find("trajectory_length_m");
   EXPECT_DOUBLE_EQ(len.ours[0], 3.0);
   EXPECT_DOUBLE_EQ(len.ours[1], 3.5);

@@ -61,6 +61,7 @@ TEST(RobotResolution, TheRadiusReachesPlanningTheBandAndTheCollisionTest) {
   const world::Map m = DoorRoom();
   const auto none = imagination::MakeAgent("none", {}, "");
   EpisodeOptions o;
+  o.start_jitter_xy = 0.0;  // the start exactly 1 m from the wall
   o.timeout = 90;
   o.no_path_timeout = 5;
   const EpisodeResult narrow = RunEpisode(m, m.paths()[0], *none, o);

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <set>
+
+#include "core/error.h"
 #include "test_util.h"
 
 namespace imaginav::sim {
@@ -81,6 +85,77 @@ TEST(Episode, ProfileCountsEveryCycleAndTimesTheStages) {
                       StageProfile::kPlan, StageProfile::kBand, StageProfile::kStep})
     EXPECT_GT(p.ms[s], 0.0) << StageProfile::Name(s);
   EXPECT_STREQ(StageProfile::Name(StageProfile::kBand), "band");
+}
+
+}  // namespace
+}  // namespace imaginav::sim
+
+namespace imaginav::sim {
+namespace {
+
+// A 1.6 m wide corridor blocked by a table5 across it: its legs leave a 1 m gap between them, so
+// the only way to the goal is under the top, which the oracle imagines.
+world::Map BlockedCorridor() {
+  const world::Catalog cat = world::Catalog::Load(testing::SourcePath("maps/objects.yaml"));
+  std::vector<world::Shape> walls = {
+      world::Shape::Box(-1, -1, 9, 0), world::Shape::Box(-1, 1.6, 9, 2.6),
+      world::Shape::Box(-1, 0, 0, 1.6), world::Shape::Box(8, 0, 9, 1.6)};
+  world::MapPath path{"p1", {1.0, 0.8, 0.0}, {{7.0, 0.8}}};
+  return world::Map::FromParts("blocked", {{0, 0}, {8, 1.6}}, walls, cat,
+                               {{"table5", {4.0, 0.8, 0.0}}}, {path});
+}
+
+TEST(Episode, AForcedFallbackIsCountedInTimeAndPlans) {
+  const world::Map m = BlockedCorridor();
+  EpisodeOptions o;
+  o.timeout = 120.0;
+  const EpisodeResult r = RunEpisode(m, m.paths()[0], *imagination::MakeAgent("oracle", {}, ""), o);
+  EXPECT_TRUE(r.success) << EndReasonName(r.reason);
+  EXPECT_GT(r.fallback_plans, 0);
+  EXPECT_GT(r.fallback_time, 0.0);
+  EXPECT_LE(r.fallback_time, r.duration);
+  EXPECT_GT(r.time_under_objects, 0.0);  // the fallback is why it drove under the table
+  EXPECT_EQ(r.shortest_path, 0.0);       // no way keeps clear of the top
+  EXPECT_EQ(r.spl, 0.0);
+  // Without imagination nothing falls back.
+  const EpisodeResult none =
+      RunEpisode(m, m.paths()[0], *imagination::MakeAgent("none", {}, ""), o);
+  EXPECT_EQ(none.fallback_plans, 0);
+  EXPECT_EQ(none.fallback_time, 0.0);
+}
+
+TEST(Episode, TheSeedJittersTheStartWithinItsBounds) {
+  const world::Map m = TableRoom();
+  const world::MapPath& p = m.paths()[0];
+  EpisodeOptions o;
+  std::set<std::pair<double, double>> starts;
+  for (unsigned long long seed = 1; seed <= 20; ++seed) {
+    o.seed = seed;
+    const Pose2 s = JitteredStart(m, p, o);
+    EXPECT_LE(std::abs(s.x - p.start.x), o.start_jitter_xy);
+    EXPECT_LE(std::abs(s.y - p.start.y), o.start_jitter_xy);
+    EXPECT_LE(std::abs(NormalizeAngle(s.theta - p.start.theta)), o.start_jitter_deg * M_PI / 180);
+    starts.insert({s.x, s.y});
+    const Pose2 again = JitteredStart(m, p, o);
+    EXPECT_EQ(again.x, s.x);
+    EXPECT_EQ(again.theta, s.theta);
+  }
+  EXPECT_EQ(starts.size(), 20u);
+  o.start_jitter_xy = 0.0;
+  o.start_jitter_deg = 0.0;
+  const Pose2 exact = JitteredStart(m, p, o);
+  EXPECT_EQ(exact.x, p.start.x);
+  EXPECT_EQ(exact.theta, p.start.theta);
+  // The episode starts there, and the shortest path is the A* way around the table.
+  o.seed = 3;
+  o.start_jitter_xy = 0.05;
+  o.timeout = 1.0;
+  const EpisodeResult r = RunEpisode(m, p, *imagination::MakeAgent("oracle", {}, ""), o);
+  EXPECT_EQ(r.start.x, JitteredStart(m, p, o).x);
+  EXPECT_GT(r.shortest_path, 5.0);  // longer than the straight 5 m through the table
+  EXPECT_LT(r.shortest_path, 7.5);
+  o.start_jitter_xy = 1.5;
+  EXPECT_THROW(o.Validate(), ValidationError);
 }
 
 }  // namespace

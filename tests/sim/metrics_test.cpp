@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "core/error.h"
@@ -72,6 +73,58 @@ TEST(TrajectoryTable, RoundTripsAndReadsByName) {
   EXPECT_EQ(swapped[0].t, 7.0);
   EXPECT_TRUE(swapped[0].under_object);
   EXPECT_THROW(ReadTrajectoryCsv("t,x\n0,1\n", "short.csv"), ParseError);
+}
+
+}  // namespace
+}  // namespace imaginav::sim
+
+namespace imaginav::sim {
+namespace {
+
+// Samples at 10 Hz driving from (0, 0) along `direction` at a constant speed.
+std::vector<TrajectorySample> Line(double v, double direction, int n) {
+  std::vector<TrajectorySample> t;
+  for (int i = 0; i < n; ++i) {
+    const double s = v * 0.1 * i;
+    t.push_back({0.1 * i,
+                 {s * std::cos(direction), s * std::sin(direction), direction},
+                 v,
+                 0.0,
+                 false,
+                 1.0});
+  }
+  return t;
+}
+
+TEST(StandardMetrics, AStraightLineHasZeroCurvatureAndJerk) {
+  for (const double dir : {0.0, 0.7, -2.0}) {
+    const auto t = Line(0.3, dir, 200);
+    EXPECT_NEAR(CurvatureMean(t), 0.0, 1e-6) << dir;
+    EXPECT_NEAR(JerkRms(t), 0.0, 1e-9) << dir;
+  }
+  // A circle of radius 2 m has curvature 1/2; a speed step has jerk.
+  std::vector<TrajectorySample> circle;
+  for (int i = 0; i < 300; ++i) {
+    const double a = 0.01 * i;
+    circle.push_back(
+        {0.1 * i, {2 * std::cos(a), 2 * std::sin(a), a + M_PI / 2}, 0.2, 0.1, false, 1.0});
+  }
+  EXPECT_NEAR(CurvatureMean(circle), 0.5, 1e-3);
+  auto step = Line(0.3, 0.0, 50);
+  for (size_t i = 25; i < step.size(); ++i) step[i].v = 0.1;
+  EXPECT_GT(JerkRms(step), 1.0);
+}
+
+TEST(StandardMetrics, SplIsOneOnTheShortestPathAndSafetyCountsCloseSamples) {
+  EXPECT_DOUBLE_EQ(Spl(true, 12.5, 12.5), 1.0);
+  EXPECT_DOUBLE_EQ(Spl(true, 10.0, 20.0), 0.5);
+  EXPECT_DOUBLE_EQ(Spl(false, 10.0, 10.0), 0.0);
+  EXPECT_DOUBLE_EQ(Spl(true, 0.0, 10.0), 0.0);  // no shortest path known
+  auto t = Line(0.2, 0.0, 10);
+  t[3].clearance = 0.05;
+  t[4].clearance = 0.099;
+  EXPECT_DOUBLE_EQ(SafetyShare(t, 0.1), 0.2);
+  EXPECT_DOUBLE_EQ(SafetyShare({}, 0.1), 0.0);
 }
 
 }  // namespace

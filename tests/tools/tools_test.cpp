@@ -145,7 +145,8 @@ TEST(NavigateTool, WritesTheEpisodeFiles) {
   EXPECT_EQ(header,
             "map,path,agent,seed,success,reason,path_length_m,duration_s,avg_velocity_mps,"
             "under_object_s,under_object_share,collisions,min_clearance_m,cycle_ms_mean,"
-            "cycle_ms_p95");
+            "cycle_ms_p95,fallback_s,fallback_plans,recoveries,keepouts,replans,shortest_path_m,"
+            "spl,safety_share_0.1,jerk_rms,curvature_mean,imagination_ms_mean");
   EXPECT_EQ(row.rfind("scenario8,p1,oracle,3,0,timeout,", 0), 0u) << row;
   // 8 s at 10 Hz: one trajectory row per control cycle.
   std::istringstream traj(ReadFile(out + "/trajectory.csv"));

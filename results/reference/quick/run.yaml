@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: ea62fa87451d-dirty
+revision: 6d9bca091119-dirty+src.29360ef4b8ed
 options:
   experiment: experiments/quick.yaml
   out: results/quick
@@ -7,6 +7,7 @@ options:
   max-episodes: -1
   shard: 0/1
   report-only: ~
+  force: ~
 resolved: |
   name: quick
   maps:
@@ -26,7 +27,7 @@ resolved: |
     control_rate: 10
     costmap.cost_scaling: 8
     costmap.inflation_radius: 0.35
-    dilate_radius: 0.25
+    dilate_radius: 0.35
     fused.imagination_hit: 0.7
     fused.imagination_miss: 0.4
     goal_tolerance: 0.2
@@ -50,5 +51,7 @@ resolved: |
     safety_margin: 0.01
     scan_rate: 5
     stall_timeout: 15
+    start_jitter_deg: 5
+    start_jitter_xy: 0.05
     substeps: 5
     timeout: 600

@@ -1,0 +1,112 @@
+#include "core/gnuplot.h"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/error.h"
+
+namespace imaginav {
+
+namespace fs = std::filesystem;
+
+std::string GnuplotFigure::FullScript() const {
+  return "# " + name + ".png, drawn by imaginav; run `gnuplot " + name +
+         ".gp` here to redraw it.\nset terminal pngcairo size " + std::to_string(width) + "," +
+         std::to_string(height) + " font 'sans,10' noenhanced\nset output " +
+         GnuplotQuote(name + ".png") + "\n" + script;
+}
+
+std::string GnuplotQuote(const std::string& text) {
+  std::string q = "'";
+  for (char c : text) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string GnuplotColor(double b, double g, double r) {
+  char buf[16];
+  auto byte = [](double v) { return static_cast<unsigned>(std::max(0.0, std::min(255.0, v))); };
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", byte(r), byte(g), byte(b));
+  return buf;
+}
+
+namespace {
+
+// A scratch folder under the system temporary folder, removed with the object.
+class ScratchDir {
+ public:
+  ScratchDir() {
+    std::string pattern = (fs::temp_directory_path() / "imaginav_gnuplot_XXXXXX").string();
+    if (!::mkdtemp(pattern.data()))
+      throw IoError(fs::temp_directory_path().string(), "", "", "cannot create a scratch folder");
+    path_ = pattern;
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+
+std::string RenderGnuplot(const GnuplotFigure& figure) {
+  const ScratchDir dir;
+  const std::string script = figure.name + ".gp";
+  WriteFileAtomic((fs::path(dir.path()) / script).string(), figure.FullScript());
+  for (const auto& [file, contents] : figure.data)
+    WriteFileAtomic((fs::path(dir.path()) / file).string(), contents);
+  const std::string err_file = (fs::path(dir.path()) / "gnuplot.err").string();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw IoError("gnuplot", "", "", "cannot start a process");
+  if (pid == 0) {
+    const int fd = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, STDERR_FILENO);
+      ::dup2(fd, STDOUT_FILENO);
+    }
+    if (::chdir(dir.path().c_str()) != 0) ::_exit(126);
+    ::execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  const std::string png = (fs::path(dir.path()) / (figure.name + ".png")).string();
+  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(png);
+  if (!ok) {
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+      throw IoError("gnuplot", "", "",
+                    "not found on PATH; `make deps` installs it (Debian package gnuplot-nox)");
+    // gnuplot ends its report with `"NAME.gp" line N: what went wrong`.
+    std::string last;
+    if (fs::exists(err_file)) {
+      std::string text = ReadFile(err_file);
+      while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+      last = text.substr(
+          text.find_last_of('\n') == std::string::npos ? 0 : text.find_last_of('\n') + 1);
+    }
+    throw IoError("gnuplot", figure.name + ".gp", "",
+                  "failed" + (last.empty() ? std::string() : ": " + last));
+  }
+  return ReadFile(png);
+}
+
+void AddGnuplotFigure(OutputSet& out, const std::string& folder, const GnuplotFigure& figure) {
+  const std::string prefix = folder.empty() ? "" : folder + "/";
+  out.Add(prefix + figure.name + ".png", RenderGnuplot(figure));
+  out.Add(prefix + figure.name + ".gp", figure.FullScript());
+  for (const auto& [file, contents] : figure.data) out.Add(prefix + file, contents);
+}
+
+}  // namespace imaginav

@@ -1,0 +1,34 @@
+// Figures drawn by gnuplot (Debian's gnuplot-nox, installed by `make deps`). A figure is its
+// script and its data files; the script reads the data by bare file names and writes NAME.png,
+// so a user can restyle it and run `gnuplot NAME.gp` in the folder that holds them.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "core/io.h"
+
+namespace imaginav {
+
+struct GnuplotFigure {
+  std::string name;                         // NAME: NAME.gp, NAME.png
+  std::string script;                       // gnuplot commands, without terminal and output
+  std::map<std::string, std::string> data;  // file name -> contents, beside the script
+  int width = 900, height = 540;            // [px]
+  // The script as written: terminal, output NAME.png, then `script`.
+  std::string FullScript() const;
+};
+
+// Renders the figure in a scratch folder and returns the PNG bytes. Throws IoError naming
+// gnuplot and its first line of error output when it is missing or fails.
+std::string RenderGnuplot(const GnuplotFigure& figure);
+
+// Adds NAME.gp, the data files and NAME.png (rendered now) under `folder` of the set.
+void AddGnuplotFigure(OutputSet& out, const std::string& folder, const GnuplotFigure& figure);
+
+// A gnuplot string literal: single-quoted, with quotes doubled.
+std::string GnuplotQuote(const std::string& text);
+// "#rrggbb" of a BGR triple as OpenCV holds colours.
+std::string GnuplotColor(double b, double g, double r);
+
+}  // namespace imaginav

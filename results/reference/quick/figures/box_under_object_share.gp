@@ -1,0 +1,16 @@
+# box_under_object_share.png, drawn by imaginav; run `gnuplot box_under_object_share.gp` here to redraw it.
+set terminal pngcairo size 800,480 font 'sans,10' noenhanced
+set output 'box_under_object_share.png'
+set title 'under_object_share per episode (2 episodes per agent)'
+set ylabel 'under_object_share'
+set style fill solid 0.35 border -1
+set style boxplot outliers pointtype 7
+set pointsize 0.5
+set boxwidth 0.5
+set grid ytics
+unset key
+set xrange [0.4:2.6]
+set xtics ('none' 1, 'unet60ext' 2) rotate by -30
+plot \
+  'box_under_object_share.dat' index 0 using (1):1 with boxplot lc rgb '#003cc8', \
+  'box_under_object_share.dat' index 1 using (2):1 with boxplot lc rgb '#c8c800'
