@@ -113,6 +113,8 @@ function(imaginav_tool stage)
   add_executable(imaginav-${stage} bin/${stage}.cpp)
   target_link_libraries(imaginav-${stage} PRIVATE ${IMAGINAV_BLAS_FIRST} ${ARGN} imaginav_tool)
   target_include_directories(imaginav-${stage} PRIVATE ${CMAKE_SOURCE_DIR})
+  # The repository, where a tool run from elsewhere finds the shipped models.
+  target_compile_definitions(imaginav-${stage} PRIVATE IMAGINAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endfunction()
 imaginav_tool(scan imaginav_sensing)
 imaginav_tool(render imaginav_world)
@@ -162,6 +164,11 @@ add_dependencies(test_tools imaginav-scan imaginav-render imaginav-dataset imagi
                  imaginav-imagine imaginav-eval imaginav-navigate imaginav-plan
                  imaginav-experiment imaginav-compare)
 
+# The tutorial (docs/tutorial.md): every command in it, run as written.
+add_test(NAME Tutorial.EveryCommandRuns
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/docs/tutorial_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(Tutorial.EveryCommandRuns PROPERTIES LABELS docs TIMEOUT 900)
+
 # Fuzz targets (tests/fuzz/): with IMAGINAV_FUZZ (clang) libFuzzer binaries for `make fuzz`;
 # otherwise each harness is linked with a replay driver and ctest feeds it the regression inputs
 # of past findings (tests/fuzz/regressions/<target>/).
@@ -181,7 +188,11 @@ foreach(target map experiment dataset model_info)
 endforeach()
 
 # Benchmarks: `make bench` runs every bench_<module> and writes results/bench/<module>.json.
+option(IMAGINAV_BENCH "Build the Google Benchmark targets" ON)
 function(imaginav_bench module)
+  if(NOT IMAGINAV_BENCH)
+    return()
+  endif()
   add_executable(bench_${module} tests/bench/${module}.cpp)
   target_link_libraries(bench_${module} PRIVATE ${IMAGINAV_BLAS_FIRST} ${ARGN} benchmark::benchmark)
   target_compile_definitions(bench_${module} PRIVATE IMAGINAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

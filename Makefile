@@ -22,12 +22,15 @@ build: configure
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 
-# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer, in build-asan/.
+# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer, in build-asan/, at -O1 with
+# line tables only (-g1: the sanitizers' reports keep file and line; the build takes far less
+# than at -O2 -g) and without the benchmarks.
 # ASAN_OPTIONS keep leak checking on; third-party leaks at exit are listed in the suppressions.
 ASAN_BUILD = build-asan
 test-asan: deps
 	@test -f $(ASAN_BUILD)/CMakeCache.txt || cmake -S . -B $(ASAN_BUILD) \
-	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIMAGINAV_SANITIZE=ON $(CMAKE_FLAGS)
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
+	  -DIMAGINAV_SANITIZE=ON -DIMAGINAV_BENCH=OFF $(CMAKE_FLAGS)
 	cmake --build $(ASAN_BUILD) -j$(JOBS)
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1 \

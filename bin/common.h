@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <thread>
 
 #include "bin/tool.h"
@@ -29,6 +30,15 @@ inline int CapJobs(int jobs, const char* flag) {
   std::fprintf(stderr, "warning: %s %d capped at the %d cores of this machine\n", flag, jobs,
                cores);
   return cores;
+}
+
+// The folder where a tool finds model agents: `given` when set; else models/ in the current
+// folder when there is one; else the repository's models/ (the shipped models, from anywhere).
+inline std::string ModelsDir(const std::string& given) {
+  if (!given.empty()) return given;
+  std::error_code ec;
+  if (std::filesystem::is_directory("models", ec)) return "models";
+  return std::string(IMAGINAV_SOURCE_DIR) + "/models";
 }
 
 // Loads a map and prints its warnings (e.g. reversed clockwise polygons) to stderr.

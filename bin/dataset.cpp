@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
       "Generates a dataset file (DIR/dataset.bin) of semantic-scan inputs and ground\n"
       "truths from poses sampled near the objects of the given maps.",
       "imaginav-dataset");
+  app.footer(
+      "Example: imaginav-dataset --maps maps/train/*.yaml --out data/train --samples 10000 --seed "
+      "1 --jobs 2");
   std::vector<std::string> map_paths;
   std::string out_dir;
   int dump = 0;

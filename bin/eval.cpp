@@ -18,6 +18,9 @@ int main(int argc, char** argv) {
       "Evaluates imagination models and baselines on seeded poses from the test maps;\n"
       "writes table_imagination.csv and examples.png.",
       "imaginav-eval");
+  app.footer(
+      "Example: imaginav-eval --models models/unet60.pt models/unet60ext.pt --maps "
+      "maps/test/*.yaml --samples 200 --seed 7 --out results/imagination");
   std::vector<std::string> models, map_paths;
   std::string out_dir;
   int samples = 200, examples = 4, max_radius = 12;
@@ -35,15 +38,17 @@ int main(int argc, char** argv) {
                "instead of the radii chosen on the dev maps (7, 10, 24, 25 px); for the dev maps "
                "only, never the maps you report");
   app.add_option("--max-radius", max_radius,
-                 "largest dilation radius tried with --choose-dilate [px]");
+                 "largest dilation radius tried with --choose-dilate [px of 0.05 m]");
   app.add_option("--threads", threads, "intra-op threads");
   std::string precision = "auto";
   double mask_sigma = NAN;
   int mask_kernel = 0;
   app.add_option("--mask-sigma", mask_sigma,
                  "every model's mask sigma [px] (the paper's: 5, with --mask-kernel 31); "
-                 "default: each model's calibrated one");
-  app.add_option("--mask-kernel", mask_kernel, "every model's mask kernel [px, odd]");
+                 "default: each model's calibrated one")
+      ->default_str("model's");
+  app.add_option("--mask-kernel", mask_kernel, "every model's mask kernel [px, odd]")
+      ->default_str("model's");
   app.add_option("--precision", precision,
                  "inference arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units)");
 

@@ -31,8 +31,9 @@ int main(int argc, char** argv) {
   CLI::App app(
       "Runs an experiment: every episode of the file's maps, paths, agents and seeds, J at a\n"
       "time, each written to OUT/episodes/ as it finishes (a rerun skips finished episodes of\n"
-      "the same configuration), then episodes.csv, table_navigation.csv,\n"
-      "table_imagination.csv, trajectories_<map>.png, imagination_<map>.png and summary.md.\n"
+      "the same configuration), then episodes.csv, table_navigation.csv, stats.csv,\n"
+      "table_imagination.csv, figures/ (gnuplot: box plots, paths, imagination panels, each with\n"
+      "its script and data) and summary.md; docs/metrics.md defines every column.\n"
       "On a cluster: one run per shard (--shard K/N, K = 0..N-1, also at the same time and on\n"
       "several hosts sharing OUT), then one --report-only run. Exit status 3: --report-only\n"
       "found episodes missing (it lists them and writes the results of the others).\n"

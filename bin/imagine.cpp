@@ -1,6 +1,9 @@
 // imaginav-imagine: one imagination at a pose: the network's raw probability, the Gaussian mask,
 // the post-processed result, the ground truth and a figure like the paper's Fig. 7.
+#include <opencv2/imgproc.hpp>
+
 #include "bin/common.h"
+#include "core/error.h"
 #include "core/io.h"
 #include "imagination/figure.h"
 #include "imagination/imaginer.h"
@@ -23,22 +26,31 @@ Bytes ProbabilityPgm(const GridF& p) {
 
 int main(int argc, char** argv) {
   CLI::App app(
-      "Runs a trained U-Net at one pose and writes raw.pgm, mask.pgm, result.pgm\n"
-      "(probabilities x 255), gt.pgm (255 = object) and figure.png.",
+      "Runs a trained U-Net at one pose and writes raw.pgm (the network's probability x 255),\n"
+      "mask.pgm (the post-processing mask x 255), probability.pgm (raw x mask x 255), result.pgm\n"
+      "(255 where probability > threshold: the imagination the agent fuses), gt.pgm (255 =\n"
+      "object), figure.png and run.yaml (with the threshold and mask used).",
       "imaginav-imagine");
+  app.footer(
+      "Example: imaginav-imagine --model models/unet60ext.pt --map maps/test/scenario8.yaml --pose "
+      "15,2.5,1.5708 --out /tmp/imagine");
   std::string model, map_path, pose_text, out_dir;
   unsigned long long seed = 1;
   ImaginerOptions io;
   sensing::LaserOptions laser;
   app.add_option("--model", model, "model file models/NAME.pt (NAME.yaml beside it)")->required();
   app.add_option("--map", map_path, "map file (YAML)")->required();
-  app.add_option("--pose", pose_text, "robot pose x,y,theta")->required();
+  app.add_option("--pose", pose_text, "robot pose x,y,theta [m, m, rad]")->required();
   app.add_option("--out", out_dir, "output folder")->required();
   app.add_option("--seed", seed, "laser noise seed");
-  app.add_option("--threshold", io.threshold, "override the model's threshold");
+  app.add_option("--threshold", io.threshold,
+                 "override the model's threshold, in (0, 1) (default: the model's calibrated one)")
+      ->default_str("model's");
   app.add_option("--mask-sigma", io.mask_sigma,
-                 "override the model's mask sigma [px] (the paper's: 5, with --mask-kernel 31)");
-  app.add_option("--mask-kernel", io.mask_kernel, "override the model's mask kernel [px, odd]");
+                 "override the model's mask sigma [px] (the paper's: 5, with --mask-kernel 31)")
+      ->default_str("model's");
+  app.add_option("--mask-kernel", io.mask_kernel, "override the model's mask kernel [px, odd]")
+      ->default_str("model's");
   app.add_option("--threads", io.threads, "intra-op threads");
   std::string precision = "auto";
   app.add_option("--precision", precision,
@@ -59,22 +71,38 @@ int main(int argc, char** argv) {
     const sensing::Scan scan = sensor.Cast(pose, &rng);
     const int size = imaginer.info().size;
     const Grid8 obs = sensing::EmbedObservation(sensing::ObservationGrid(scan), size);
+    // The laser panel shows every return in the window; the network sees only the central
+    // 60 x 60 (boxed in the 100 x 100 figure).
+    cv::Mat laser_panel = ScanPanel(sensing::ObservationGrid(scan, size));
+    if (size > sensing::kObservedSize) {
+      const int o = (size - sensing::kObservedSize) / 2;
+      cv::rectangle(laser_panel, cv::Rect(o, o, sensing::kObservedSize, sensing::kObservedSize),
+                    cv::Scalar(0, 0, 230));
+    }
     const Imagination im = imaginer.Run(obs);
     const Grid8 gt = sensing::GroundTruth(map, pose.position(), size, imaginer.info().extended);
 
     OutputSet out(out_dir);
     out.Add("raw.pgm", ProbabilityPgm(im.raw));
     out.Add("mask.pgm", ProbabilityPgm(im.mask));
-    out.Add("result.pgm", ProbabilityPgm(im.result));
+    out.Add("probability.pgm", ProbabilityPgm(im.result));
+    out.Add("result.pgm", EncodePgm(im.occupied, true));
     out.Add("gt.pgm", EncodePgm(gt, true));
-    out.Add("figure.png", EncodePng(FigureRow({{"ground truth", MaskPanel(gt)},
-                                               {"laser scan", ScanPanel(obs)},
-                                               {"semantic scan", LabelPanel(obs)},
-                                               {"mask", ProbabilityPanel(im.mask)},
-                                               {"raw imagination", ProbabilityPanel(im.raw)},
-                                               {"result", MaskPanel(im.occupied)}},
-                                              size == 60 ? 4 : 3)));
-    out.Add("run.yaml", RunMetadataYaml(app));
+    out.Add("figure.png",
+            EncodePng(FigureRow(
+                {{"ground truth", MaskPanel(gt)},
+                 {size > sensing::kObservedSize ? "laser scan (box: observed)" : "laser scan",
+                  laser_panel},
+                 {"semantic scan", LabelPanel(obs)},
+                 {"mask", ProbabilityPanel(im.mask)},
+                 {"raw imagination", ProbabilityPanel(im.raw)},
+                 {"result", MaskPanel(im.occupied)}},
+                size == 60 ? 4 : 3)));
+    // The post-processing actually used (the model's calibrated values unless overridden).
+    out.Add("run.yaml", RunMetadataYaml(app) +
+                            "used:\n  threshold: " + FormatValue(imaginer.threshold()) +
+                            "\n  mask_sigma: " + FormatValue(imaginer.mask_sigma()) +
+                            "\n  mask_kernel: " + std::to_string(imaginer.mask_kernel()) + "\n");
     out.Commit();
     std::fprintf(stderr, "imaginav-imagine: wrote %s\n", out_dir.c_str());
   });

@@ -15,15 +15,22 @@ int main(int argc, char** argv) {
       "costmap.pgm/.yaml (the final global costmap). An episode that fails is a row with its\n"
       "reason (collision, timeout, no_path, stuck), not an error.",
       "imaginav-navigate");
-  std::string map_path, path_name, agent_name = "none", models = "models", out_dir;
+  app.footer(
+      "Example: imaginav-navigate --map maps/test/scenario8.yaml --path p4 --agent unet60ext --out "
+      "/tmp/episode");
+  std::string map_path, path_name, agent_name = "none", models, out_dir;
   sim::EpisodeOptions o;
   app.add_option("--map", map_path, "map file (YAML)")->required();
   app.add_option("--path", path_name, "path name in the map (p1, ...)")->required();
   app.add_option("--agent", agent_name,
-                 "none, dilate, oracle, or the name of any model NAME.pt in --models");
-  app.add_option("--models", models, "folder of NAME.pt / NAME.yaml for model agents");
+                 "none, dilate, oracle, the name of any model NAME.pt in --models, or a model "
+                 "file path/NAME.pt (its NAME.yaml beside it)");
+  app.add_option("--models", models, "folder of NAME.pt / NAME.yaml for model agents")
+      ->default_str("./models if it exists, else the repository's models/");
   app.add_option("--out", out_dir, "output folder")->required();
-  app.add_option("--seed", o.seed, "laser noise seed");
+  app.add_option(
+      "--seed", o.seed,
+      "seed of the laser noise and the start jitter (--start-jitter-xy, --start-jitter-deg)");
   tools::AddEpisodeFlags(app, o);
   bool profile = false;
   app.add_flag("--profile", profile,
@@ -41,15 +48,15 @@ int main(int argc, char** argv) {
       throw ValidationError(map_path, "--path", path_name,
                             "no such path in the map (it has: " + names + ")");
     }
-    const auto agent =
-        imagination::MakeAgent(agent_name, o.Resolve().agent, models, "command line", "--agent");
+    const auto agent = imagination::MakeAgent(agent_name, o.Resolve().agent,
+                                              tools::ModelsDir(models), "command line", "--agent");
     sim::Episode run(map, *path, *agent, o);
     while (run.Step()) {
     }
     const sim::EpisodeResult r = run.Finish();
 
     CsvWriter episode(sim::EpisodeColumns());
-    sim::AddEpisodeCells(episode, map.name(), path->name, agent_name, o.seed, r);
+    sim::AddEpisodeCells(episode, map.name(), path->name, agent->name(), o.seed, r);
     episode.EndRow();
 
     OutputSet out(out_dir);

@@ -15,6 +15,9 @@ using namespace imaginav;
 int main(int argc, char** argv) {
   CLI::App app("Plans an 8-connected, cost-aware A* path on a map's walls and legs.",
                "imaginav-plan");
+  app.footer(
+      "Example: imaginav-plan --map maps/test/scenario6.yaml --start 1,1 --goal 8,6 --out "
+      "/tmp/plan");
   std::string map_path, start_text, goal_text, out_dir;
   double resolution = 0.05;
   mapping::CostmapOptions costmap;

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
       "Writes map.pgm + map.yaml (map_server: walls and legs occupied) and map.png\n"
       "(walls, legs, tops by class, paths).",
       "imaginav-render");
+  app.footer("Example: imaginav-render --map maps/test/scenario6.yaml --out /tmp/render");
   std::string map_path, out_dir;
   double resolution = 0.05, ppm = 40.0;
   app.add_option("--map", map_path, "map file (YAML)")->required();

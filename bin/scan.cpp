@@ -13,6 +13,9 @@ int main(int argc, char** argv) {
       "Casts one semantic laser scan and writes scan.csv, the egocentric 60x60 and\n"
       "100x100 inputs (one PGM per channel), the four ground truths and scene.png.",
       "imaginav-scan");
+  app.footer(
+      "Example: imaginav-scan --map maps/test/scenario6.yaml --pose 3.8,6.2,1.5708 --out "
+      "/tmp/scan");
   std::string map_path, pose_text, out_dir;
   unsigned long long seed = 1;
   double robot_radius = RobotDescription{}.radius;

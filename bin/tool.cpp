@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "core/error.h"
@@ -24,9 +25,30 @@ std::vector<std::string> OptionNames(const CLI::App& app) {
   return names;
 }
 
+// The options that name files or folders: in a --config file their relative values are
+// relative to that file, as paths inside map and experiment files are.
+bool IsPathOption(const std::string& name) {
+  static const std::vector<std::string> kPaths = {
+      "map", "maps",       "model",      "models", "data",     "out",    "init",
+      "tol", "experiment", "placements", "paths",  "scenario", "catalog"};
+  return std::find(kPaths.begin(), kPaths.end(), name) != kPaths.end();
+}
+
+// The file named by --config FILE or --config=FILE ("" for none).
+std::string ConfigFile(int argc, char** argv) {
+  std::string file;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--config" && i + 1 < argc) file = argv[i + 1];
+    if (a.rfind("--config=", 0) == 0) file = a.substr(9);
+  }
+  return file;
+}
+
 class YamlConfig : public CLI::Config {
  public:
-  explicit YamlConfig(const CLI::App* app) : app_(app) {}
+  YamlConfig(const CLI::App* app, std::string config_dir)
+      : app_(app), config_dir_(std::move(config_dir)) {}
 
   std::string to_config(const CLI::App* app, bool, bool, std::string) const override {
     return RunMetadataYaml(*app);
@@ -69,6 +91,10 @@ class YamlConfig : public CLI::Config {
         throw CLI::ConfigError("--config file: option '" + item.name +
                                "' must be a scalar or list");
       }
+      if (IsPathOption(item.name) && !config_dir_.empty())
+        for (auto& in : item.inputs)
+          if (!in.empty() && std::filesystem::path(in).is_relative())
+            in = (std::filesystem::path(config_dir_) / in).lexically_normal().string();
       items.push_back(std::move(item));
     }
     return items;
@@ -76,15 +102,28 @@ class YamlConfig : public CLI::Config {
 
  private:
   const CLI::App* app_;
+  std::string config_dir_;  // the --config file's folder
 };
 
 }  // namespace
 
 int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
   const std::string name = app.get_name();
-  app.config_formatter(std::make_shared<YamlConfig>(&app));
+  const std::string config_file = ConfigFile(argc, argv);
+  app.config_formatter(std::make_shared<YamlConfig>(
+      &app, config_file.empty() ? std::string()
+                                : std::filesystem::path(config_file).parent_path().string()));
   app.set_config("--config", "", "read options from a YAML file (flags given too override it)");
-  for (CLI::Option* opt : app.get_options()) opt->capture_default_str();
+  // Help shows each option's default, except where the tool named it in words ("model's") and
+  // for required options, whose initial value is no default.
+  for (CLI::Option* opt : app.get_options()) {
+    const auto& long_names = opt->get_lnames();
+    if (std::any_of(long_names.begin(), long_names.end(), IsPathOption)) opt->type_name("PATH");
+    if (opt->get_required())
+      opt->default_str("");
+    else if (opt->get_default_str().empty())
+      opt->capture_default_str();
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -93,11 +132,8 @@ int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<
     return app.exit(e);
   } catch (const CLI::ConfigError& e) {
     // Name the --config file: the formatter only sees its text.
-    std::string file;
-    for (int i = 1; i + 1 < argc; ++i)
-      if (std::string(argv[i]) == "--config") file = argv[i + 1];
     std::fprintf(stderr, "%s: error: %s%s\n", name.c_str(),
-                 file.empty() ? "" : (file + ": ").c_str(), e.what());
+                 config_file.empty() ? "" : (config_file + ": ").c_str(), e.what());
     return 2;
   } catch (const CLI::ExtrasError& e) {
     // Unknown flags: suggest the nearest one.

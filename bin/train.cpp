@@ -66,6 +66,9 @@ int main(int argc, char** argv) {
       "Trains an imagination U-Net (weighted BCE with W_alpha, Adam, 8-fold symmetry\n"
       "augmentation) and writes the model, its metadata and a CSV log.",
       "imaginav-train");
+  app.footer(
+      "Example: imaginav-train --data data/train --size 60 --truth ext --out models/mine.pt "
+      "--epochs 5");
   TrainOptions o;
   std::string truth = "normal", out;
   bool calibrate = true, calibrate_only = false;

@@ -6,12 +6,19 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 namespace imaginav::testing {
 
 inline std::string SourcePath(const std::string& rel) {
   return std::string(IMAGINAV_SOURCE_DIR) + "/" + rel;
+}
+
+// The contents of a file of the source tree ("" when it is missing).
+inline std::string ReadSource(const std::string& rel) {
+  std::ifstream in(SourcePath(rel));
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 // A fresh scratch folder per test, removed at the end.

@@ -145,6 +145,13 @@ std::unique_ptr<Agent> MakeAgent(const std::string& name, const AgentOptions& op
   if (name == "none") return std::make_unique<NoneAgent>();
   if (name == "oracle") return std::make_unique<OracleAgent>();
   if (name == "dilate") return std::make_unique<DilateAgent>(options.dilate_radius);
+  const fs::path as_path(name);
+  if (as_path.extension() == ".pt") {  // a model file named by its path: the agent is its stem
+    std::error_code ec;
+    if (!fs::is_regular_file(as_path, ec))
+      throw ValidationError(source, field, name, "no such model file");
+    return MakeAgent(as_path.stem().string(), options, ModelFiles::Read(name));
+  }
   return MakeAgent(name, options,
                    ModelFiles::Read(ModelAgentFile(name, models_dir, source, field)));
 }

@@ -75,8 +75,9 @@ std::vector<std::string> ModelAgents(const std::string& models_dir);
 std::string ModelAgentFile(const std::string& name, const std::string& models_dir,
                            const std::string& source, const std::string& field);
 
-// Builds agent `name`, loading its model when it is one. Errors as ModelAgentFile's, and the
-// model loader's for a corrupted or mismatching model.
+// Builds agent `name`, loading its model when it is one: a built-in name, a model NAME in
+// `models_dir`, or a model file's path ending in .pt (the agent is then named by its stem).
+// Errors as ModelAgentFile's, and the model loader's for a corrupted or mismatching model.
 std::unique_ptr<Agent> MakeAgent(const std::string& name, const AgentOptions& options,
                                  const std::string& models_dir, const std::string& source = "agent",
                                  const std::string& field = "name");

@@ -43,7 +43,10 @@ class Imaginer {
   // The same from the model's files, already read.
   explicit Imaginer(const ModelFiles& files, ImaginerOptions options = {});
   const ModelInfo& info() const { return info_; }
+  // The post-processing in use: the options' values, or the model's calibrated ones.
   double threshold() const { return threshold_; }
+  double mask_sigma() const { return options_.mask_sigma; }
+  int mask_kernel() const { return options_.mask_kernel; }
   // `labels`: the observation labels (sensing::Label) of the model's window size; a 100 model
   // also accepts the 60 x 60 observation and embeds it. Throws ValidationError on a size the
   // model was not trained for.

@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
+#include <iterator>
+
 #include "core/error.h"
 #include "sim/episode.h"
 #include "sim/episode_config.h"
@@ -97,6 +101,32 @@ TEST(Precision, AutoResolvesToTheMachinesChoiceAndIsHashedResolved) {
   EXPECT_EQ(o.Resolve().agent.imaginer.precision, imagination::Precision::kFp32);
   o.precision = "fast";
   EXPECT_THROW(o.Validate(), ValidationError);
+}
+
+}  // namespace
+}  // namespace imaginav::sim
+
+namespace imaginav::sim {
+namespace {
+
+TEST(EpisodeFields, EveryOptionIsInTheDocsWithItsFlagAndDefault) {
+  const std::string doc = testing::ReadSource("docs/options.md");
+  ASSERT_FALSE(doc.empty());
+  EpisodeOptions o;
+  for (const auto& f : EpisodeFields(o)) {
+    std::string flag = "--" + f.name;
+    std::replace(flag.begin() + 2, flag.end(), '_', '-');
+    std::replace(flag.begin() + 2, flag.end(), '.', '-');
+    const std::string value = f.real      ? FormatValue(*f.real)
+                              : f.integer ? std::to_string(*f.integer)
+                                          : *f.text;
+    const std::string row = "| `" + f.name + "` | `" + flag + "` | ";
+    const size_t at = doc.find(row);
+    ASSERT_NE(at, std::string::npos) << f.name;
+    const std::string line = doc.substr(at, doc.find('\n', at) - at);
+    EXPECT_NE(line.find("| " + value + " |"), std::string::npos)
+        << line << " (default " << value << ")";
+  }
 }
 
 }  // namespace

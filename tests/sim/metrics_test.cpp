@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <set>
 
 #include "core/error.h"
+#include "test_util.h"
 
 namespace imaginav::sim {
 namespace {
@@ -125,6 +128,24 @@ TEST(StandardMetrics, SplIsOneOnTheShortestPathAndSafetyCountsCloseSamples) {
   t[4].clearance = 0.099;
   EXPECT_DOUBLE_EQ(SafetyShare(t, 0.1), 0.2);
   EXPECT_DOUBLE_EQ(SafetyShare({}, 0.1), 0.0);
+}
+
+}  // namespace
+}  // namespace imaginav::sim
+
+namespace imaginav::sim {
+namespace {
+
+TEST(MetricTable, EveryColumnIsDefinedInTheDocs) {
+  const std::string doc = testing::ReadSource("docs/metrics.md");
+  ASSERT_FALSE(doc.empty());
+  for (const auto& m : EpisodeMetrics()) {
+    EXPECT_NE(doc.find("| `" + m.column + "` |"), std::string::npos) << m.column;
+    for (const auto& s : m.summaries)
+      EXPECT_NE(doc.find("`" + s.row + "`"), std::string::npos) << s.row;
+  }
+  for (const auto& c : TrajectoryColumns())
+    EXPECT_NE(doc.find("`" + c.name + "`"), std::string::npos) << c.name;
 }
 
 }  // namespace

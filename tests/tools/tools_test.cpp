@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "cli_util.h"
@@ -125,6 +126,92 @@ TEST(NavigateTool, BadInput) {
   ExpectBadInput("navigate", base + " --imagination-rate 10", tmp, out, {"imagination_rate", "10"});
 }
 
+// Runs a tool from `dir` (not the source folder); returns its exit status.
+int RunIn(const std::string& dir, const std::string& tool, const std::string& args,
+          const std::string& err) {
+  const std::string cmd = "cd " + dir + " && " + std::string(IMAGINAV_BIN_DIR) + "/imaginav-" +
+                          tool + " " + args + " > /dev/null 2> " + err;
+  const int raw = std::system(cmd.c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+TEST(NavigateTool, FindsModelsByPathByFolderAndFromOutsideTheRepository) {
+  TempDir tmp;
+  const std::string map = SourcePath("maps/test/scenario8.yaml");
+  const std::string base = "--map " + map + " --path p1 --timeout 2 ";
+  const std::string err = tmp.File("err.txt");
+  // From a folder without models/: the repository's shipped models.
+  ASSERT_EQ(RunIn(tmp.path(), "navigate", base + "--agent unet60 --out a", err), 0)
+      << ReadFile(err);
+  EXPECT_NE(ReadFile(tmp.File("a/episode.csv")).find(",unet60,"), std::string::npos);
+  // A model file by its path: the agent is named by the stem.
+  fs::create_directories(tmp.File("mine"));
+  fs::copy_file(SourcePath("models/unet60ext.pt"), tmp.File("mine/tiny.pt"));
+  fs::copy_file(SourcePath("models/unet60ext.yaml"), tmp.File("mine/tiny.yaml"));
+  ASSERT_EQ(RunIn(tmp.path(), "navigate", base + "--agent mine/tiny.pt --out b", err), 0)
+      << ReadFile(err);
+  EXPECT_NE(ReadFile(tmp.File("b/episode.csv")).find(",tiny,"), std::string::npos);
+  // --models names the folder; a name missing there is bad input naming it.
+  ASSERT_EQ(RunIn(tmp.path(), "navigate", base + "--agent tiny --models mine --out c", err), 0)
+      << ReadFile(err);
+  EXPECT_EQ(RunIn(tmp.path(), "navigate", base + "--agent unet60 --models mine --out d", err), 2);
+  EXPECT_NE(ReadFile(err).find("tiny"), std::string::npos) << ReadFile(err);  // what is there
+  EXPECT_EQ(RunIn(tmp.path(), "navigate", base + "--agent mine/nope.pt --out d", err), 2);
+  EXPECT_FALSE(fs::exists(tmp.File("d")));
+}
+
+TEST(ImagineTool, ResultIsTheThresholdedImaginationAndRunYamlRecordsWhatWasUsed) {
+  TempDir tmp;
+  const std::string out = tmp.File("im");
+  const ToolRun r = RunTool("imagine",
+                            "--model models/unet100ext.pt --map maps/test/scenario8.yaml "
+                            "--pose 13.5,7,0 --out " +
+                                out,
+                            tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const cv::Mat result = cv::imread(out + "/result.pgm", cv::IMREAD_UNCHANGED);
+  const cv::Mat probability = cv::imread(out + "/probability.pgm", cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(result.empty());
+  ASSERT_FALSE(probability.empty());
+  EXPECT_EQ(result.rows, 100);
+  // 0 or 255 only, and 255 exactly where the probability is above the threshold.
+  const std::string run = ReadFile(out + "/run.yaml");
+  const size_t at = run.find("used:\n  threshold: ");
+  ASSERT_NE(at, std::string::npos) << run;
+  const double threshold = std::stod(run.substr(at + 19));
+  EXPECT_GT(threshold, 0.0);
+  EXPECT_LT(threshold, 1.0);
+  EXPECT_NE(run.find("mask_sigma: 40"), std::string::npos) << run;
+  int set = 0;
+  for (int y = 0; y < result.rows; ++y)
+    for (int x = 0; x < result.cols; ++x) {
+      const int v = result.at<unsigned char>(y, x);
+      ASSERT_TRUE(v == 0 || v == 255) << v;
+      set += v == 255;
+      if (std::abs(probability.at<unsigned char>(y, x) - 255.0 * threshold) > 1.5) {
+        EXPECT_EQ(v == 255, probability.at<unsigned char>(y, x) > 255.0 * threshold);
+      }
+    }
+  EXPECT_GT(set, 0);
+}
+
+TEST(Tools, ConfigPathsAreRelativeToTheConfigFile) {
+  TempDir tmp;
+  fs::create_directories(tmp.File("cfg"));
+  tmp.Write("cfg/render.yaml", "map: " + SourcePath("maps/test/scenario6.yaml") + "\nout: here\n");
+  const std::string err = tmp.File("err.txt");
+  // Run from the source folder: `out: here` is cfg/here, not ./here.
+  ASSERT_EQ(RunIn(SourcePath(""), "render", "--config " + tmp.File("cfg/render.yaml"), err), 0)
+      << ReadFile(err);
+  EXPECT_TRUE(fs::exists(tmp.File("cfg/here/map.png")));
+  EXPECT_FALSE(fs::exists(SourcePath("here")));
+  // A flag still wins over the file.
+  ASSERT_EQ(RunIn(SourcePath(""), "render",
+                  "--config " + tmp.File("cfg/render.yaml") + " --out " + tmp.File("flag"), err),
+            0);
+  EXPECT_TRUE(fs::exists(tmp.File("flag/map.png")));
+}
+
 TEST(NavigateTool, WritesTheEpisodeFiles) {
   TempDir tmp;
   const std::string out = tmp.File("nav");
@@ -228,12 +315,25 @@ TEST(OwnModel, TrainedModelRunsAsAnAgentInNavigateAndExperiments) {
   EXPECT_LT(imag.Column("mine_paper"), 0);  // the paper has no such model
 }
 
-TEST(Tools, HelpExitsZero) {
+TEST(Tools, HelpExitsZeroWithAnExampleAndNoDefaultOnARequiredOption) {
   TempDir tmp;
-  EXPECT_EQ(RunTool("scan", "--help", tmp).status, 0);
-  EXPECT_EQ(RunTool("render", "--help", tmp).status, 0);
-  for (const char* t : {"dataset", "train", "imagine", "eval", "navigate", "plan"})
+  for (const char* t : {"scan", "render", "dataset", "train", "imagine", "eval", "navigate", "plan",
+                        "experiment", "compare", "generate", "import", "export"}) {
     EXPECT_EQ(RunTool(t, "--help", tmp).status, 0) << t;
+    const std::string file = tmp.File(std::string(t) + ".help");
+    ASSERT_EQ(std::system(
+                  (std::string(IMAGINAV_BIN_DIR) + "/imaginav-" + t + " --help > " + file).c_str()),
+              0);
+    const std::string help = ReadFile(file);
+    EXPECT_NE(help.find("Example"), std::string::npos) << t;
+    std::istringstream lines(help);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.find("REQUIRED") == std::string::npos) continue;
+      const std::string head = line.substr(0, line.find("REQUIRED"));
+      EXPECT_EQ(head.find('='), std::string::npos) << t << ": " << line;  // INT=60 REQUIRED
+    }
+    EXPECT_EQ(help.find("=nan"), std::string::npos) << t;  // a default in words instead
+  }
 }
 
 }  // namespace

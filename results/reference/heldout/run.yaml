@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: f1bf026e794a
+revision: 4e13ef731346
 options:
   experiment: experiments/heldout.yaml
   out: results/heldout
@@ -7,6 +7,7 @@ options:
   max-episodes: -1
   shard: 0/1
   report-only: ~
+  force: ~
 resolved: |
   name: heldout
   maps:
@@ -64,7 +65,7 @@ resolved: |
     control_rate: 10
     costmap.cost_scaling: 8
     costmap.inflation_radius: 0.35
-    dilate_radius: 0.25
+    dilate_radius: 0.35
     fused.imagination_hit: 0.7
     fused.imagination_miss: 0.4
     goal_tolerance: 0.2
@@ -88,5 +89,7 @@ resolved: |
     safety_margin: 0.01
     scan_rate: 5
     stall_timeout: 15
+    start_jitter_deg: 5
+    start_jitter_xy: 0.05
     substeps: 5
     timeout: 600

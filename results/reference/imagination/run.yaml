@@ -1,5 +1,5 @@
 tool: imaginav-eval
-revision: 456f633c0764
+revision: 4e13ef731346
 options:
   models: [models/unet60.pt, models/unet60ext.pt, models/unet100.pt, models/unet100ext.pt]
   maps: [maps/test/scenario6.yaml, maps/test/scenario7.yaml, maps/test/scenario8.yaml]
@@ -7,5 +7,9 @@ options:
   seed: 7
   out: results/imagination
   examples: 4
+  choose-dilate: ~
   max-radius: 12
   threads: 1
+  mask-sigma: nan
+  mask-kernel: 0
+  precision: auto

@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: ea62fa87451d-dirty
+revision: 4e13ef731346
 options:
   experiment: experiments/paper.yaml
   out: results/paper
@@ -7,6 +7,7 @@ options:
   max-episodes: -1
   shard: 0/1
   report-only: ~
+  force: ~
 resolved: |
   name: paper
   maps:
@@ -18,7 +19,7 @@ resolved: |
       paths: [p1, p2, p3, p4, p5, p6, p7]
   agents: [none, unet60, unet60ext, unet100, unet100ext, dilate, oracle]
   models: models
-  seeds: [1]
+  seeds: [1, 2, 3]
   evaluation: {samples: 200, seed: 7}
   episode:
     astar.cost_weight: 2
@@ -30,7 +31,7 @@ resolved: |
     control_rate: 10
     costmap.cost_scaling: 8
     costmap.inflation_radius: 0.35
-    dilate_radius: 0.25
+    dilate_radius: 0.35
     fused.imagination_hit: 0.7
     fused.imagination_miss: 0.4
     goal_tolerance: 0.2
@@ -54,5 +55,7 @@ resolved: |
     safety_margin: 0.01
     scan_rate: 5
     stall_timeout: 15
+    start_jitter_deg: 5
+    start_jitter_xy: 0.05
     substeps: 5
     timeout: 600
