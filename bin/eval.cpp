@@ -93,6 +93,7 @@ int main(int argc, char** argv) {
     if (!ev.examples.empty()) out.Add("examples.png", EncodePng(ev.examples));
     out.Add("run.yaml", RunMetadataYaml(app));
     out.Commit();
+    out.RemoveOtherOutputs({"examples.png"});
     std::fprintf(stderr, "imaginav-eval: wrote %s/table_imagination.csv\n", out_dir.c_str());
   });
 }

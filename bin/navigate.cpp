@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
     AddMapServerRaw(out, "costmap", r.global_costmap);
     out.Add("run.yaml", RunMetadataYaml(app));
     out.Commit();  // the summary after it: an error is then the only line
+    out.RemoveOtherOutputs({"profile.csv"});
     std::fprintf(stderr, "%s %s %s: %s after %.1f s, %.2f m, under objects %.1f%%\n",
                  map.name().c_str(), path->name.c_str(), agent_name.c_str(),
                  sim::EndReasonName(r.reason), r.duration, r.path_length,

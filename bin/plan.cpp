@@ -69,11 +69,19 @@ int main(int argc, char** argv) {
                  plan.path.size(), length, plan.cost, plan.expanded);
     const world::View view{map.extent(), 40.0};
     cv::Mat img = world::RenderMap(map, view, false);
+    const cv::Scalar path_color(200, 60, 0);
     for (size_t i = 1; i < plan.path.size(); ++i)
-      cv::line(img, view.ToPixel(plan.path[i - 1]), view.ToPixel(plan.path[i]), {200, 60, 0}, 2,
+      cv::line(img, view.ToPixel(plan.path[i - 1]), view.ToPixel(plan.path[i]), path_color, 2,
                cv::LINE_AA);
-    cv::circle(img, view.ToPixel(start), 6, world::kPathColor, -1);
-    cv::circle(img, view.ToPixel(goal), 6, {0, 0, 230}, -1);
+    world::DrawStart(img, view, start);
+    world::DrawGoal(img, view, goal);
+    std::vector<world::LegendRow> legend = {
+        {"A* path", path_color, world::LegendMark::kLine},
+        {"start", world::kStartColor, world::LegendMark::kSquare},
+        {"goal", world::kGoalColor, world::LegendMark::kDisc}};
+    for (auto& r : world::MapLegend(map)) legend.push_back(r);
+    world::DrawScaleBar(img, view);
+    img = world::WithLegend(img, legend);
     OutputSet out(out_dir);
     out.Add("path.csv", csv.str());
     out.Add("path.png", EncodePng(img));

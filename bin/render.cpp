@@ -28,7 +28,17 @@ int main(int argc, char** argv) {
     const world::Map map = tools::LoadMap(map_path);
     OutputSet out(out_dir);
     AddMapServer(out, "map", world::OccupancyMap(map, resolution));
-    out.Add("map.png", EncodePng(world::RenderMap(map, world::View{map.extent(), ppm}, true)));
+    const world::View view{map.extent(), ppm};
+    cv::Mat img = world::RenderMap(map, view, true);
+    std::vector<world::LegendRow> legend = world::MapLegend(map);
+    if (!map.paths().empty()) {
+      legend.push_back({"path start (named)", world::kStartColor, world::LegendMark::kSquare});
+      legend.push_back({"goal", world::kGoalColor, world::LegendMark::kDisc});
+      legend.push_back({"straight legs of a path", world::kPathColor, world::LegendMark::kLine});
+    }
+    world::DrawScaleBar(img, view);
+    img = world::WithLegend(img, legend);
+    out.Add("map.png", EncodePng(img));
     out.Add("run.yaml", RunMetadataYaml(app));
     out.Commit();
     std::fprintf(stderr, "imaginav-render: wrote %s\n", out_dir.c_str());

@@ -166,6 +166,12 @@ void CheckOutputDir(const std::string& dir) {
     throw IoError(dir, "--out", "", "cannot create folder (parent not writable)");
 }
 
+void OutputSet::RemoveOtherOutputs(const std::vector<std::string>& outputs) const {
+  std::error_code ec;
+  for (const auto& name : outputs)
+    if (!files_.count(name)) fs::remove(fs::path(dir_) / name, ec);
+}
+
 void OutputSet::Commit() const {
   CheckOutputDir(dir_);
   std::error_code ec;

@@ -52,6 +52,10 @@ class OutputSet {
   // Creates the folder when needed and writes every file. Throws IoError naming the folder.
   void Commit() const;
   const std::string& dir() const { return dir_; }
+  // After Commit: removes the files among `outputs` (names a tool writes into the folder) that
+  // this set did not write, so that no earlier run's output stays beside this run's
+  // (imaginav-navigate's profile.csv of a run with --profile, for one).
+  void RemoveOtherOutputs(const std::vector<std::string>& outputs) const;
 
  private:
   std::string dir_;

@@ -40,11 +40,27 @@ cv::Mat RenderScene(const world::Map& map, const Scan& scan, double half_size,
   const double side = kObservedSize * kEgoResolution;
   cv::rectangle(img, view.ToPixel(o60), view.ToPixel(o60 + Point2(side, side)),
                 cv::Scalar(120, 120, 120), 1);
-  const int rr = static_cast<int>(RobotDescription{}.radius * pixels_per_meter);
-  cv::circle(img, robot, rr, cv::Scalar(0, 140, 255), 2, cv::LINE_AA);
-  const Point2 head = c + 0.2 * Point2(std::cos(scan.pose.theta), std::sin(scan.pose.theta));
-  cv::line(img, robot, view.ToPixel(head), cv::Scalar(0, 140, 255), 2, cv::LINE_AA);
-  return img;
+  world::DrawRobot(img, view, scan.pose, RobotDescription{}.radius);
+  // Only what is drawn: the kinds of return this scan has, and the map's parts near it.
+  bool table = false, chair = false, wall = false;
+  for (const Beam& b : scan.beams) {
+    if (!b.valid() || b.kind == HitKind::kNone) continue;
+    wall = wall || b.kind == HitKind::kWall;
+    chair = chair || (b.kind != HitKind::kWall && b.cls == world::ObjectClass::kChair);
+    table = table || (b.kind != HitKind::kWall && b.cls == world::ObjectClass::kTable);
+  }
+  std::vector<world::LegendRow> legend = {
+      {"robot and heading", world::kRobotColor, world::LegendMark::kLine},
+      {"beam", world::kBeamColor, world::LegendMark::kLine}};
+  if (table) legend.push_back({"return: table", world::kTableHitColor, world::LegendMark::kDisc});
+  if (chair) legend.push_back({"return: chair", world::kChairHitColor, world::LegendMark::kDisc});
+  if (wall) legend.push_back({"return: wall", world::kWallHitColor, world::LegendMark::kDisc});
+  legend.push_back(
+      {"observed 60 x 60 window", cv::Scalar(120, 120, 120), world::LegendMark::kLine});
+  for (auto& r : world::MapLegend(map))
+    if (r.label != "wall" || wall) legend.push_back(r);
+  world::DrawScaleBar(img, view);
+  return world::WithLegend(img, legend);
 }
 
 }  // namespace imaginav::sensing

@@ -1,5 +1,6 @@
 #include "sim/figure.h"
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 
 namespace imaginav::sim {
@@ -46,26 +47,31 @@ void DrawCells(cv::Mat& img, const world::View& view, const Grid8& cells, const 
 cv::Mat EpisodeFigure(const world::Map& map, const world::MapPath& path, const EpisodeResult& r) {
   const world::View view{map.extent(), 40.0};
   cv::Mat img = world::RenderMap(map, view, false);
-  DrawCells(img, view, r.imagination, {200, 120, 255}, 0.5);
+  const cv::Scalar imagination(200, 120, 255), trajectory(200, 60, 0);
+  DrawCells(img, view, r.imagination, imagination, 0.5);
   for (size_t i = 1; i < r.global_path.size(); ++i)
     cv::line(img, view.ToPixel(r.global_path[i - 1]), view.ToPixel(r.global_path[i]),
              world::kPathColor, 1, cv::LINE_AA);
-  for (const auto& g : path.goals) cv::circle(img, view.ToPixel(g), 6, world::kPathColor, -1);
-  DrawTrajectory(img, view, r.trajectory, {200, 60, 0});
-  DrawLegend(img, {{"trajectory", {200, 60, 0}},
-                   {"under an object", {0, 0, 230}},
-                   {"imagination (end)", {200, 120, 255}},
-                   {"global path", world::kPathColor}});
-  return img;
-}
-
-void DrawLegend(cv::Mat& img, const std::vector<std::pair<std::string, cv::Scalar>>& rows) {
-  int y = 8;
-  for (const auto& [label, color] : rows) {
-    cv::rectangle(img, {8, y}, {26, y + 12}, color, cv::FILLED);
-    cv::putText(img, label, {32, y + 11}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
-    y += 18;
-  }
+  DrawTrajectory(img, view, r.trajectory, trajectory);
+  for (const auto& g : path.goals) world::DrawGoal(img, view, g);
+  world::DrawStart(
+      img, view,
+      r.trajectory.empty() ? path.start.position() : r.trajectory.front().pose.position());
+  // Only what is drawn: the imagination and the under-object stretches may be empty.
+  std::vector<world::LegendRow> legend = {{"trajectory", trajectory, world::LegendMark::kLine}};
+  if (std::any_of(r.trajectory.begin(), r.trajectory.end(),
+                  [](const TrajectorySample& t) { return t.under_object; }))
+    legend.push_back({"under an object", cv::Scalar(0, 0, 230), world::LegendMark::kLine});
+  if (std::any_of(r.imagination.data().begin(), r.imagination.data().end(),
+                  [](unsigned char c) { return c != 0; }))
+    legend.push_back({"imagination at the end", imagination});
+  if (r.global_path.size() > 1)
+    legend.push_back({"last global path", world::kPathColor, world::LegendMark::kLine});
+  legend.push_back({"start", world::kStartColor, world::LegendMark::kSquare});
+  legend.push_back({"goal", world::kGoalColor, world::LegendMark::kDisc});
+  for (auto& row : world::MapLegend(map)) legend.push_back(row);
+  world::DrawScaleBar(img, view);
+  return world::WithLegend(img, legend);
 }
 
 }  // namespace imaginav::sim

@@ -22,11 +22,8 @@ void DrawTrajectory(cv::Mat& img, const world::View& view,
 void DrawCells(cv::Mat& img, const world::View& view, const Grid8& cells, const cv::Scalar& color,
                double alpha);
 
-// One episode: the map, the imagination slice at the end, the last global path, the goals and
-// the trajectory (blue, red under objects).
+// One episode: the map, the imagination slice at the end, the last global path, the start and
+// goals (world/render.h marks), the trajectory (blue, red under objects), a legend and a scale.
 cv::Mat EpisodeFigure(const world::Map& map, const world::MapPath& path, const EpisodeResult& r);
-
-// Draws a legend of (label, colour) rows in the top-left corner.
-void DrawLegend(cv::Mat& img, const std::vector<std::pair<std::string, cv::Scalar>>& rows);
 
 }  // namespace imaginav::sim

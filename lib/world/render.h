@@ -3,6 +3,8 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <string>
+#include <vector>
 
 #include "world/map.h"
 
@@ -21,9 +23,31 @@ struct View {
 extern const cv::Scalar kWallColor, kLegColor, kTableTopColor, kChairTopColor, kTableHitColor,
     kChairHitColor, kWallHitColor, kBeamColor, kPathColor, kFreeColor;
 
+// The marks every figure of the tools shares (the experiment's gnuplot figures use the same):
+// a start is a black square, a goal an orange disc, the robot an orange circle with its heading.
+extern const cv::Scalar kStartColor, kGoalColor, kRobotColor;
+
 void DrawShape(cv::Mat& img, const View& view, const Shape& shape, const cv::Scalar& color,
                bool filled = true);
-// Walls, tops (by class), legs; paths with start and goals when `paths` is set.
+void DrawStart(cv::Mat& img, const View& view, const Point2& p);
+void DrawGoal(cv::Mat& img, const View& view, const Point2& p);
+void DrawRobot(cv::Mat& img, const View& view, const Pose2& pose, double radius);
+// A scale bar in the bottom-left corner: 1, 2, 5 or 10 m, whichever is nearest a fifth of the
+// width, labelled.
+void DrawScaleBar(cv::Mat& img, const View& view);
+// What a legend row shows: a filled box, a square (start), a disc (goal) or a line.
+enum class LegendMark { kBox, kSquare, kDisc, kLine };
+struct LegendRow {
+  std::string label;
+  cv::Scalar color;
+  LegendMark mark = LegendMark::kBox;
+};
+// The image with a legend of the rows in a white panel to its right (nothing of the image is
+// covered). List only what is drawn.
+cv::Mat WithLegend(const cv::Mat& img, const std::vector<LegendRow>& rows);
+// The legend rows of a map's own colours: wall, leg, table top, chair top, those the map has.
+std::vector<LegendRow> MapLegend(const Map& map);
+// Walls, tops (by class), legs; paths with start (labelled) and goals when `paths` is set.
 cv::Mat RenderMap(const Map& map, const View& view, bool paths);
 
 }  // namespace imaginav::world

@@ -212,6 +212,18 @@ TEST(Tools, ConfigPathsAreRelativeToTheConfigFile) {
   EXPECT_TRUE(fs::exists(tmp.File("flag/map.png")));
 }
 
+TEST(NavigateTool, ARerunLeavesNoOutputOfTheEarlierRun) {
+  TempDir tmp;
+  const std::string out = tmp.File("nav");
+  const std::string base =
+      "--map maps/test/scenario8.yaml --path p1 --agent none --timeout 3 --out " + out;
+  ASSERT_EQ(RunTool("navigate", base + " --profile", tmp).status, 0);
+  EXPECT_TRUE(fs::exists(out + "/profile.csv"));
+  ASSERT_EQ(RunTool("navigate", base, tmp).status, 0);
+  EXPECT_FALSE(fs::exists(out + "/profile.csv"));  // not this run's
+  EXPECT_TRUE(fs::exists(out + "/trajectory.png"));
+}
+
 TEST(NavigateTool, WritesTheEpisodeFiles) {
   TempDir tmp;
   const std::string out = tmp.File("nav");
