@@ -137,8 +137,8 @@ void CompareCsv(const std::string& name, const std::string& a, const std::string
       if (numbers) {
         if (t)
           ok = Within(va, vb, *t);
-        else if (!(ia && ib))
-          ok = Within(va, vb, o.numbers);
+        else
+          ok = Within(va, vb, ia && ib ? o.counts : o.numbers);
       }
       if (ok) continue;
       std::string delta;
@@ -207,8 +207,9 @@ std::set<std::string> ListFiles(const std::string& dir) {
 
 void CompareOptions::LoadFile(const std::string& file) {
   const YamlReader root(file, LoadYamlFile(file));
-  root.RequireKnownKeys({"numbers", "columns", "pixel_share"});
+  root.RequireKnownKeys({"numbers", "counts", "columns", "pixel_share"});
   if (root.Has("numbers")) numbers = ReadTolerance(root["numbers"], numbers);
+  if (root.Has("counts")) counts = ReadTolerance(root["counts"], counts);
   if (root.Has("columns"))
     for (const auto& key : root["columns"].Keys())
       columns[key] =

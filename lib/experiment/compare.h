@@ -23,6 +23,7 @@ struct Tolerance {
 
 struct CompareOptions {
   Tolerance numbers{1e-9, 1e-9, false};      // default for non-integer numbers
+  Tolerance counts{0, 0, false};             // default for integer cells: exact unless set
   std::map<std::string, Tolerance> columns;  // by column name (or metric row name)
   double pixel_share = 0.0;                  // allowed share of differing pixels
   // Defaults: the wall-clock columns (cycle_ms_*, imagination_ms_mean; machine dependent) are
@@ -32,6 +33,7 @@ struct CompareOptions {
   static CompareOptions Defaults();
   // Loads a tolerance file over the defaults:
   //   numbers: {abs: 1e-6, rel: 1e-6}
+  //   counts: {rel: 0.001}            (integer cells, e.g. pixel counts and collisions)
   //   columns: {path_length_m: {abs: 0.01}, cycle_ms_p95: {ignore: true}}
   //   pixel_share: 0.001
   void LoadFile(const std::string& file);

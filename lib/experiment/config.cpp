@@ -120,9 +120,22 @@ void LoadAgents(const YamlReader& agents, const std::string& file, ExperimentCon
   agents.RequireSequence();
   if (agents.size() == 0) agents.Fail("no agents listed");
   for (size_t i = 0; i < agents.size(); ++i) {
-    const std::string a = agents[i].AsString();
+    std::string a = agents[i].AsString();
     std::string model;
-    if (!imagination::IsBuiltinAgent(a)) {
+    if (fs::path(a).extension() == ".pt") {
+      // A model file named by its path, relative to the experiment file: the agent is its stem.
+      const fs::path pt = fs::path(a).is_absolute()
+                              ? fs::path(a)
+                              : (fs::path(file).parent_path() / a).lexically_normal();
+      std::error_code ec;
+      if (!fs::is_regular_file(pt, ec)) agents[i].Fail("no such model file " + pt.string());
+      fs::path meta = pt;
+      meta.replace_extension(".yaml");
+      if (!fs::is_regular_file(meta, ec))
+        agents[i].Fail("model " + pt.string() + " has no metadata file " + meta.string());
+      model = pt.string();
+      a = pt.stem().string();
+    } else if (!imagination::IsBuiltinAgent(a)) {
       try {
         model = imagination::ModelAgentFile(a, c.models, file, "agents");
       } catch (const InputError& e) {
@@ -206,8 +219,13 @@ std::vector<EpisodeSpec> ExperimentConfig::Episodes() const {
 }
 
 bool ExperimentConfig::OnPaperMaps() const {
-  return std::all_of(maps.begin(), maps.end(),
-                     [](const world::Map& m) { return paper::IsPaperTestMap(m.name(), m.role()); });
+  if (!std::all_of(maps.begin(), maps.end(),
+                   [](const world::Map& m) { return paper::IsPaperTestMap(m.name(), m.role()); }))
+    return false;
+  // And every path of those maps: a subset is not what the paper's tables summarise.
+  for (size_t m = 0; m < maps.size(); ++m)
+    if (m >= paths.size() || paths[m].size() != maps[m].paths().size()) return false;
+  return true;
 }
 
 std::string ExperimentConfig::ResolvedText() const { return Text(false); }

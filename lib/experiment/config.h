@@ -56,8 +56,8 @@ struct ExperimentConfig {
   // Every (map, path, agent, seed), in the order maps, paths, agents, seeds.
   std::vector<EpisodeSpec> Episodes() const;
   // A canonical text of everything that determines the results (for summary.md and run.yaml).
-  // Whether every map is one of the paper's evaluation scenarios: only then do the tables show
-  // the paper's columns beside ours.
+  // Whether every map is one of the paper's evaluation scenarios and every path of those maps
+  // runs: only then do the tables show the paper's columns beside ours.
   bool OnPaperMaps() const;
   std::string ResolvedText() const;
   // ResolvedText with the maps and models named by their content hashes instead of their paths,

@@ -56,7 +56,8 @@ TEST(ExperimentConfig, AFolderEntryStandsForTheMapsItsManifestLists) {
   EXPECT_FALSE(c.OnPaperMaps());
   EXPECT_FALSE(dev.OnPaperMaps());
   EXPECT_TRUE(ExperimentConfig::Load(SourcePath("experiments/paper.yaml")).OnPaperMaps());
-  EXPECT_TRUE(ExperimentConfig::Load(SourcePath("experiments/quick.yaml")).OnPaperMaps());
+  // quick.yaml runs two of scenario8's paths: not the paper's suite, so no paper columns.
+  EXPECT_FALSE(ExperimentConfig::Load(SourcePath("experiments/quick.yaml")).OnPaperMaps());
 }
 
 TEST(ExperimentConfig, PaperSelectsEveryPathAndAgent) {
@@ -214,6 +215,12 @@ TEST(Compare, TolerancesOnTablesAndImages) {
   r = CompareFolders(a, b, o);
   EXPECT_EQ(r.differences, 2);  // the count differs exactly, the length beyond 1e-9
   o.columns["length"] = {0.01, 0, false};
+  EXPECT_EQ(CompareFolders(a, b, o).differences, 1);  // 3 vs 4: counts are exact by default
+  o.counts = {0, 0.3, false};                         // a relative tolerance for counts
+  EXPECT_EQ(CompareFolders(a, b, o).differences, 0);
+  o.counts = {0, 0.2, false};
+  EXPECT_EQ(CompareFolders(a, b, o).differences, 1);
+  o.counts = {};
   o.columns["count"] = {1, 0, false};
   EXPECT_EQ(CompareFolders(a, b, o).differences, 0);
 
@@ -366,6 +373,33 @@ TEST(Compare, RowsMatchByTheirKeyAndMissingOnesAreNamed) {
   EXPECT_NE(all.find("row map/path/agent/seed = m/p2/none/1 only in A"), std::string::npos) << all;
   EXPECT_NE(all.find("row map/path/agent/seed = m/p3/none/1 only in B"), std::string::npos) << all;
   EXPECT_NE(all.find("column path_length_m differs in 1 of 3 rows"), std::string::npos) << all;
+}
+
+}  // namespace
+}  // namespace imaginav::experiment
+
+namespace imaginav::experiment {
+namespace {
+
+TEST(ExperimentConfig, AnAgentMayNameAModelFileRelativeToTheExperiment) {
+  testing::TempDir tmp;
+  fs::create_directories(tmp.File("mine"));
+  fs::copy_file(testing::SourcePath("models/unet60ext.pt"), tmp.File("mine/tiny.pt"));
+  fs::copy_file(testing::SourcePath("models/unet60ext.yaml"), tmp.File("mine/tiny.yaml"));
+  const std::string maps =
+      "maps: [" + testing::SourcePath("maps/test/scenario8.yaml") + "]\npaths: {scenario8: [p1]}\n";
+  const ExperimentConfig c = ExperimentConfig::Load(
+      tmp.Write("e.yaml", maps + "agents: [none, mine/tiny.pt, unet60]\nmodels: " +
+                              testing::SourcePath("models") + "\n"));
+  EXPECT_EQ(c.agents, (std::vector<std::string>{"none", "tiny", "unet60"}));
+  EXPECT_TRUE(c.model_files.count("tiny"));
+  EXPECT_FALSE(c.OnPaperMaps());  // one path of scenario8 is not the paper's suite
+  try {
+    ExperimentConfig::Load(tmp.Write("bad.yaml", maps + "agents: [mine/nope.pt]\n"));
+    ADD_FAILURE() << "a missing model file loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("nope.pt"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

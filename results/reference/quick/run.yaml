@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: 6d9bca091119-dirty+src.29360ef4b8ed
+revision: 469eacd347c6-dirty+src.6b67c9c94397
 options:
   experiment: experiments/quick.yaml
   out: results/quick
