@@ -25,12 +25,16 @@ void Progress::Print(long long done, double now) {
   last_ = now;
   printed_ = done;
   const double el = now - start_;
-  const double rate = el > 0 ? static_cast<double>(done - already_) / el : 0.0;
+  // A rate over less than a second of work says nothing yet (the first update of a run came
+  // out as 59840/s): until then the line shows no rate and no ETA.
+  const bool measured = el >= 1.0 || (done >= total_ && el > 0);
+  const double rate = measured ? static_cast<double>(done - already_) / el : 0.0;
   const double eta = rate > 0 ? (total_ - done) / rate : 0.0;
+  char speed[64] = "-/s ETA -";
+  if (measured) std::snprintf(speed, sizeof speed, "%.1f/s ETA %.0fs", rate, eta);
   std::FILE* out = tty_ ? stderr : stdout;
-  std::fprintf(out, "%s%s: %lld/%lld (%.1f%%) %.1f/s ETA %.0fs%s", tty_ ? "\r" : "", label_.c_str(),
-               done, total_, total_ ? 100.0 * done / total_ : 100.0, rate, eta,
-               tty_ ? "   " : "\n");
+  std::fprintf(out, "%s%s: %lld/%lld (%.1f%%) %s%s", tty_ ? "\r" : "", label_.c_str(), done, total_,
+               total_ ? 100.0 * done / total_ : 100.0, speed, tty_ ? "   " : "\n");
   std::fflush(out);
   if (tty_) g_line_open = true;
 }
