@@ -76,10 +76,6 @@ struct Accumulator {
   }
 };
 
-std::string PairKey(const EpisodeRow& r) {
-  return r.cells[0] + "/" + r.cells[1] + "/" + r.cells[3];  // map/path/seed
-}
-
 }  // namespace
 
 NavigationTable SummariseEpisodes(const std::vector<std::string>& agents,
@@ -90,7 +86,7 @@ NavigationTable SummariseEpisodes(const std::vector<std::string>& agents,
     if (paper_columns && paper::TableIII(a)) table.paper_agents.push_back(a);
   std::map<std::string, const EpisodeRow*> none_of;
   for (const auto& r : rows)
-    if (r.cells[2] == "none") none_of[PairKey(r)] = &r;
+    if (r.cells[2] == "none") none_of[r.PairKey()] = &r;
   struct Entry {
     const sim::Metric* metric;
     const sim::Summary* summary;
@@ -109,7 +105,7 @@ NavigationTable SummariseEpisodes(const std::vector<std::string>& agents,
       ++a.n;
       a.sum += v;
       a.min = std::min(a.min, v);
-      const auto it = none_of.find(PairKey(r));
+      const auto it = none_of.find(r.PairKey());
       if (it == none_of.end()) continue;
       const double base = it->second->Get(e.metric->column);
       if (!(base > 0)) continue;

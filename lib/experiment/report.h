@@ -36,6 +36,8 @@ struct NavigationTable {
 struct EpisodeRow {
   std::vector<std::string> cells;
   double Get(const std::string& column) const;  // NaN for an empty cell
+  // map/path/seed: the episodes of two agents that are compared pairwise.
+  std::string PairKey() const { return cells[0] + "/" + cells[1] + "/" + cells[3]; }
 };
 
 // Summarises episode rows per agent, as sim::EpisodeMetrics() says.

@@ -109,10 +109,6 @@ void Describe(const std::vector<double>& x, const StatsOptions& o, StatsRow& r) 
   r.median = Quantile(x, 0.5);
 }
 
-std::string PairKey(const EpisodeRow& r) {
-  return r.cells[0] + "/" + r.cells[1] + "/" + r.cells[3];  // map/path/seed
-}
-
 }  // namespace
 
 std::vector<StatsRow> EpisodeStats(const std::vector<std::string>& agents,
@@ -124,7 +120,7 @@ std::vector<StatsRow> EpisodeStats(const std::vector<std::string>& agents,
   for (const auto& m : sim::EpisodeMetrics()) {
     if (m.kind == sim::Metric::Kind::kText || m.wall_clock) continue;
     std::map<std::string, std::map<std::string, double>> by_agent;  // agent -> pair key -> value
-    for (const auto& r : rows) by_agent[r.cells[2]][PairKey(r)] = r.Get(m.column);
+    for (const auto& r : rows) by_agent[r.cells[2]][r.PairKey()] = r.Get(m.column);
     for (const auto& a : agents) {
       StatsRow own;
       own.metric = m.column;
