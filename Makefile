@@ -63,20 +63,39 @@ BIN = $(BUILD)/bin
 TRAIN_MAPS = $(wildcard maps/train/*.yaml)
 TEST_MAPS = $(wildcard maps/test/*.yaml)
 TRAIN_THREADS ?= 1
-# The 60x60 models train from scratch on 10,000 samples; the 100x100 models are fine-tuned from
-# them (the network is fully convolutional) on a subset, which costs far less than from scratch.
-# The two models of each size train side by side, one thread each.
+# Imagination v2 (docs/training.md). One dataset of 30,000 samples from the five original
+# training maps and the 100 generated ones, half of its poses from the hard cases. Validation is
+# by map: the 60 models validate and calibrate on train0080-0089, the 100 models on
+# train0090-0099, and no model trains on either set. The 60 models train from scratch; the 100
+# models start from them with a schedule of their own. bf16 mixed precision where the CPU has
+# bf16 units (--precision auto), fp32 elsewhere. The two models of each size train side by side,
+# one thread each: measured here, 1.6x the throughput of one model on two threads.
+# A kill resumes: every run continues from its checkpoint (models/NAME.ckpt), which is removed
+# only when all four models are written.
+GEN_TRAIN_MAPS = $(wildcard maps/generated/train/train*.yaml)
+VAL60_MAPS = train0080,train0081,train0082,train0083,train0084,train0085,train0086,train0087,train0088,train0089
+VAL100_MAPS = train0090,train0091,train0092,train0093,train0094,train0095,train0096,train0097,train0098,train0099
+MODEL_SAMPLES ?= 30000
+EPOCHS60 ?= 4
+EPOCHS100 ?= 3
+SAMPLES100 ?= 8000
+TRAIN = $(BIN)/imaginav-train --data data/train --threads $(TRAIN_THREADS) --precision auto --resume
+TRAIN60 = $(TRAIN) --size 60 --epochs $(EPOCHS60) --lr 1e-3 --val-maps $(VAL60_MAPS) \
+  --exclude-maps $(VAL100_MAPS) --max-val-samples 1500
+TRAIN100 = $(TRAIN) --size 100 --epochs $(EPOCHS100) --lr 5e-4 --max-samples $(SAMPLES100) \
+  --val-maps $(VAL100_MAPS) --exclude-maps $(VAL60_MAPS) --max-val-samples 1000
 models: build
-	$(BIN)/imaginav-dataset --maps $(TRAIN_MAPS) --out data/train --samples 10000 --seed 1 --jobs $(JOBS)
+	@echo "== make models 1/3: the dataset (data/train, $(MODEL_SAMPLES) samples)"
+	$(BIN)/imaginav-dataset --maps $(TRAIN_MAPS) $(GEN_TRAIN_MAPS) \
+	  --out data/train --samples $(MODEL_SAMPLES) --seed 1 --jobs $(JOBS)
+	@echo "== make models 2/3: unet60 and unet60ext side by side ($(EPOCHS60) epochs)"
+	$(TRAIN60) --truth normal --out models/unet60.pt --seed 1 & pid=$$!; \
+	$(TRAIN60) --truth ext --out models/unet60ext.pt --seed 2; st=$$?; wait $$pid && test $$st -eq 0
+	@echo "== make models 3/3: unet100 and unet100ext side by side ($(EPOCHS100) epochs)"
+	$(TRAIN100) --truth normal --out models/unet100.pt --init models/unet60.pt --seed 3 & pid=$$!; \
+	$(TRAIN100) --truth ext --out models/unet100ext.pt --init models/unet60ext.pt --seed 4; \
+	  st=$$?; wait $$pid && test $$st -eq 0
 	rm -f models/*.ckpt
-	$(BIN)/imaginav-train --data data/train --size 60 --truth normal --out models/unet60.pt \
-	  --epochs 5 --seed 1 --threads $(TRAIN_THREADS) & pid=$$!; \
-	$(BIN)/imaginav-train --data data/train --size 60 --truth ext --out models/unet60ext.pt \
-	  --epochs 5 --seed 2 --threads $(TRAIN_THREADS); st=$$?; wait $$pid && test $$st -eq 0
-	$(BIN)/imaginav-train --data data/train --size 100 --truth normal --out models/unet100.pt \
-	  --init models/unet60.pt --epochs 2 --max-samples 3000 --lr 5e-4 --seed 3 --threads $(TRAIN_THREADS) & pid=$$!; \
-	$(BIN)/imaginav-train --data data/train --size 100 --truth ext --out models/unet100ext.pt \
-	  --init models/unet60ext.pt --epochs 2 --max-samples 3000 --lr 5e-4 --seed 4 --threads $(TRAIN_THREADS); st=$$?; wait $$pid && test $$st -eq 0
 
 # The generated map sets (maps/README.md): fixed seeds, byte-identical on every run.
 worlds: build

@@ -31,6 +31,13 @@ int main(int argc, char** argv) {
   app.add_option("--max-object-distance", o.max_object_distance,
                  "distance of a pose to its object's footprint [m]");
   app.add_option("--robot-radius", o.robot_radius, "clearance to legs, walls and tops [m]");
+  app.add_option("--hard-share", o.hard_share,
+                 "share of poses drawn from the hard cases: beside a long table's top with its "
+                 "legs out of reach, or with the object only partly in view (0: none)");
+  app.add_option("--long-table-weight", o.long_table_weight,
+                 "sampling weight of tables longer than 1.5 m (1: uniform)");
+  app.add_option("--rotated-weight", o.rotated_weight,
+                 "sampling weight of rotated objects (1: uniform)");
   app.add_option("--dump-pgm", dump, "write the first K samples as PGM for inspection");
   tools::AddLaserFlags(app, o.laser);
 

@@ -3,13 +3,16 @@
 // (NAME.ckpt) is written after every epoch; --resume continues from it.
 #include "imagination/train.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <optional>
+#include <sstream>
 
 #include "bin/common.h"
 #include "core/io.h"
 #include "imagination/dataset_format.h"
 #include "imagination/imaginer.h"
+#include "sensing/egocentric.h"
 
 using namespace imaginav;
 using namespace imaginav::imagination;
@@ -29,34 +32,77 @@ std::string LogCsv(const std::vector<EpochLog>& log) {
   return csv.str();
 }
 
-// Pooled IoU of the post-processed imagination on the validation split, for each threshold,
-// with the Gaussian mask of the given sigma (kernel 6 sigma + 1).
-std::vector<double> CalibrationIoU(const std::string& model, const DatasetReader& data, int size,
-                                   bool extended, size_t begin, size_t end,
-                                   const std::vector<double>& thresholds, double sigma,
-                                   int threads) {
+// The calibration grid: mask sigmas [px] (kernel 6 sigma + 1, the paper's 31 for 5 px) and
+// thresholds. The paper's post-processing (5 px, 31, 0.2) is one of its points.
+const std::vector<double> kSigmas = {5.0, 10.0, 20.0, 40.0};
+const std::vector<double> kThresholds = {0.005, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.25,
+                                         0.3,   0.35, 0.4,  0.45, 0.5,  0.6,  0.7, 0.8,  0.9};
+int KernelFor(double sigma) {
+  return sigma == 5.0 ? 31 : 2 * static_cast<int>(std::lround(3 * sigma)) + 1;
+}
+
+struct CalibrationGrid {
+  std::vector<std::vector<double>> iou;  // [sigma][threshold], pooled over the samples
+  double none_iou = 0;                   // raw probability > 0.5, no mask
+};
+
+// Pooled IoU of the post-processed imagination on the validation samples for every sigma and
+// threshold of the grid: the network runs once per sample, the masks are applied after.
+CalibrationGrid Calibrate(const std::string& model, const DatasetReader& data, int size,
+                          bool extended, const std::vector<size_t>& samples, int threads,
+                          Precision precision) {
   ImaginerOptions io;
   io.threads = threads;
-  io.mask_sigma = sigma;
-  io.mask_kernel = 2 * static_cast<int>(std::lround(3 * sigma)) + 1;
+  io.precision = precision;
   const Imaginer imaginer(model, io);
-  std::vector<double> inter(thresholds.size(), 0), uni(thresholds.size(), 0);
-  for (size_t i = begin; i < end; ++i) {
-    const DatasetSample s = data.Get(i);
+  const size_t ns = kSigmas.size(), nt = kThresholds.size();
+  std::vector<double> inter(ns * nt, 0), uni(ns * nt, 0);
+  double none_inter = 0, none_uni = 0;
+  Progress progress("calibration", static_cast<long long>(samples.size()));
+  for (size_t j = 0; j < samples.size(); ++j) {
+    const DatasetSample s = data.Get(samples[j]);
     Grid8 labels(size, size, 0.05, Point2(0, 0));
     labels.data() = size == kIn ? s.labels : s.Input100();
-    const Imagination im = imaginer.Run(labels);
+    const GridF raw = imaginer.Run(labels).raw;
+    const Grid8 hits = sensing::ObjectHits(labels);
     const auto& gt = s.Truth(size, extended);
-    for (size_t k = 0; k < thresholds.size(); ++k)
+    for (size_t c = 0; c < gt.size(); ++c) {
+      const bool p = raw.data()[c] > 0.5f;
+      none_inter += p && gt[c];
+      none_uni += p || gt[c];
+    }
+    for (size_t a = 0; a < ns; ++a) {
+      const GridF mask = GaussianHitMask(hits, KernelFor(kSigmas[a]), kSigmas[a]);
       for (size_t c = 0; c < gt.size(); ++c) {
-        const bool p = im.result.data()[c] > thresholds[k];
-        inter[k] += p && gt[c];
-        uni[k] += p || gt[c];
+        const double v = raw.data()[c] * mask.data()[c];
+        for (size_t k = 0; k < nt; ++k) {
+          const bool p = v > kThresholds[k];
+          inter[a * nt + k] += p && gt[c];
+          uni[a * nt + k] += p || gt[c];
+        }
       }
+    }
+    progress.Update(static_cast<long long>(j + 1));
   }
-  std::vector<double> iou(thresholds.size());
-  for (size_t k = 0; k < iou.size(); ++k) iou[k] = uni[k] > 0 ? inter[k] / uni[k] : 1.0;
-  return iou;
+  progress.Finish();
+  CalibrationGrid g;
+  g.iou.assign(ns, std::vector<double>(nt, 1.0));
+  for (size_t a = 0; a < ns; ++a)
+    for (size_t k = 0; k < nt; ++k)
+      if (uni[a * nt + k] > 0) g.iou[a][k] = inter[a * nt + k] / uni[a * nt + k];
+  g.none_iou = none_uni > 0 ? none_inter / none_uni : 1.0;
+  return g;
+}
+
+// Splits a comma-separated list given as one flag value or several.
+std::vector<std::string> ListFlag(const std::vector<std::string>& values) {
+  std::vector<std::string> out;
+  for (const auto& v : values) {
+    std::stringstream ss(v);
+    for (std::string item; std::getline(ss, item, ',');)
+      if (!item.empty()) out.push_back(item);
+  }
+  return out;
 }
 
 }  // namespace
@@ -82,9 +128,23 @@ int main(int argc, char** argv) {
   app.add_option("--lr", o.lr, "initial learning rate (cosine schedule)");
   app.add_option("--lr-min", o.lr_min, "final learning rate");
   app.add_option("--val-fraction", o.val_fraction, "share of samples held out for validation");
-  app.add_option("--max-samples", o.max_samples, "use at most this many samples (0: all)");
+  app.add_option("--max-samples", o.max_samples, "train on at most this many samples (0: all)");
+  app.add_option("--max-val-samples", o.max_val_samples,
+                 "validate and calibrate on at most this many samples (0: all)");
+  std::vector<std::string> val_maps, exclude_maps;
+  app.add_option("--val-maps", val_maps,
+                 "validate and calibrate on the samples of these dataset maps (names, or a "
+                 "comma-separated list), and train on none of them; without it the last "
+                 "--val-fraction of the samples validates");
+  app.add_option("--exclude-maps", exclude_maps,
+                 "dataset maps to neither train nor validate on (another model's validation "
+                 "maps)");
   app.add_option("--seed", o.seed, "seed");
   app.add_option("--threads", o.threads, "intra-op threads");
+  std::string precision = "auto";
+  app.add_option("--precision", precision,
+                 "training arithmetic: fp32, bf16 (mixed precision: bf16 convolutions, fp32 "
+                 "weights) or auto (bf16 where the CPU has bf16 units)");
   app.add_option("--init", o.init, "start from these weights (fine-tuning)");
   app.add_flag("--resume", o.resume, "continue from the checkpoint NAME.ckpt");
   app.add_option("--calibrate", calibrate, "pick the threshold on the validation split");
@@ -95,6 +155,9 @@ int main(int argc, char** argv) {
     if (truth != "normal" && truth != "ext")
       throw ValidationError("command line", "--truth", truth, "must be normal or ext");
     o.extended = truth == "ext";
+    o.precision = ParsePrecision(precision, "--precision");
+    o.val_maps = ListFlag(val_maps);
+    o.exclude_maps = ListFlag(exclude_maps);
     if (std::filesystem::is_directory(o.data))
       o.data = (std::filesystem::path(o.data) / "dataset.bin").string();
     const std::filesystem::path outp(out);
@@ -111,39 +174,38 @@ int main(int argc, char** argv) {
     const std::string name = outp.stem().string();
     const std::string log_path = (outp.parent_path() / (name + ".train.csv")).string();
 
-    const std::vector<double> th = {0.005, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.25,
-                                    0.3,   0.35, 0.4,  0.45, 0.5,  0.6,  0.7, 0.8,  0.9};
-    const Split split = TrainValSplit(data.size(), o);
+    const Split split = TrainValSplit(data, o);
+    char hash[17];
+    std::snprintf(hash, sizeof hash, "%016llx",
+                  static_cast<unsigned long long>(data.header().checksum));
     // Picks the mask sigma and threshold with the best pooled validation IoU after
-    // post-processing (sigma 5 px with a 31 px kernel is the paper's).
+    // post-processing, on the validation maps, and records the search in the metadata.
     auto calibrate_into = [&](const std::string& model, ModelInfo& info) {
+      const CalibrationGrid g =
+          Calibrate(model, data, o.size, o.extended, split.val, o.threads, o.precision);
       double best_iou = -1;
-      for (const double sigma : {5.0, 10.0, 20.0, 40.0}) {
-        const auto iou = CalibrationIoU(model, data, o.size, o.extended, split.train,
-                                        split.train + split.val, th, sigma, o.threads);
-        for (size_t k = 0; k < th.size(); ++k) {
-          std::fprintf(stderr, "sigma %.0f px, threshold %.3f: validation IoU %.4f\n", sigma, th[k],
-                       iou[k]);
-          if (iou[k] > best_iou) {
-            best_iou = iou[k];
-            info.threshold = th[k];
-            info.mask_sigma = sigma;
-            info.mask_kernel = sigma == 5.0 ? 31 : 2 * static_cast<int>(std::lround(3 * sigma)) + 1;
+      for (size_t a = 0; a < kSigmas.size(); ++a)
+        for (size_t k = 0; k < kThresholds.size(); ++k) {
+          std::fprintf(stderr, "sigma %.0f px, threshold %.3f: validation IoU %.4f\n", kSigmas[a],
+                       kThresholds[k], g.iou[a][k]);
+          if (g.iou[a][k] > best_iou) {
+            best_iou = g.iou[a][k];
+            info.threshold = kThresholds[k];
+            info.mask_sigma = kSigmas[a];
+            info.mask_kernel = KernelFor(kSigmas[a]);
           }
         }
-      }
       info.val_iou_post = best_iou;
+      info.val_maps = split.val_maps;
+      info.val_samples = static_cast<long long>(split.val.size());
+      info.calibration.revision = GitRevision();
+      info.calibration.sigmas = kSigmas;
+      info.calibration.thresholds = kThresholds;
+      const size_t paper_k = static_cast<size_t>(
+          std::find(kThresholds.begin(), kThresholds.end(), 0.2) - kThresholds.begin());
+      info.calibration.paper_iou = g.iou[0][paper_k];
+      info.calibration.none_iou = g.none_iou;
     };
-    if (calibrate_only) {
-      ModelInfo info = ModelInfo::Load(ModelInfo::PathFor(out));
-      calibrate_into(out, info);
-      WriteFileAtomic(ModelInfo::PathFor(out), info.ToYaml());
-      std::fprintf(stderr,
-                   "imaginav-train: recalibrated %s (sigma %.0f px, threshold %.3f, IoU %.4f)\n",
-                   out.c_str(), info.mask_sigma, info.threshold, info.val_iou_post);
-      return;
-    }
-
     std::optional<Progress> progress;  // created at the first step, when the total is known
     TrainResult r = Train(
         o,
@@ -165,10 +227,28 @@ int main(int argc, char** argv) {
     info.extended = o.extended;
     info.dataset = o.data;
     info.maps = data.header().maps;
-    info.samples = data.size();
+    info.samples = static_cast<long long>(data.size());
     info.seed = data.header().seed;
+    info.dataset_hash = hash;
     info.epochs = o.epochs;
     info.init = o.init;
+    info.training.maps = split.train_maps;
+    for (const auto& m : data.header().maps)
+      if (std::find(split.train_maps.begin(), split.train_maps.end(), m) ==
+              split.train_maps.end() &&
+          std::find(split.val_maps.begin(), split.val_maps.end(), m) == split.val_maps.end())
+        info.training.excluded_maps.push_back(m);
+    info.training.samples = static_cast<long long>(split.train.size());
+    info.training.batch = o.batch;
+    info.training.lr = o.lr;
+    info.training.lr_min = o.lr_min;
+    info.training.schedule = "cosine";
+    info.training.seed = o.seed;
+    info.training.precision = PrecisionName(o.precision);
+    info.training.threads = o.threads;
+    info.training.augmentation = "8 symmetries of the square";
+    info.val_maps = split.val_maps;
+    info.val_samples = static_cast<long long>(split.val.size());
     info.val_loss = r.log.back().val_loss;
     info.val_iou = r.log.back().val_iou;
     info.train_seconds = seconds;
@@ -182,7 +262,7 @@ int main(int argc, char** argv) {
     WriteFileAtomic(ModelInfo::PathFor(out), info.ToYaml());
     std::filesystem::rename(tmp_model, out);
     std::filesystem::remove(ModelInfo::PathFor(tmp_model));
-    std::fprintf(stderr, "imaginav-train: wrote %s (threshold %.2f, validation IoU %.4f)\n",
+    std::fprintf(stderr, "imaginav-train: wrote %s (threshold %.3f, validation IoU %.4f)\n",
                  out.c_str(), info.threshold, info.val_iou_post);
   });
 }

@@ -2,9 +2,15 @@
 // at each, its 60 x 60 observation and the four ground truths (60, 60ext, 100, 100ext).
 //
 // Sample i draws everything from its own generator seeded by (seed, i), so the dataset is the
-// same whatever the number of jobs. A pose: pick an object uniformly among all objects of all
-// maps, then a point within `max_object_distance` of that object's footprint, inside bounds,
-// whose robot disk is clear of every leg, wall and top; a uniform heading.
+// same whatever the number of jobs. A pose: pick an object among all objects of all maps (tables
+// whose top is longer than 1.5 m weigh `long_table_weight`, rotated objects `rotated_weight`,
+// the rest 1), then a point within `max_object_distance` of that object's footprint, inside
+// bounds, whose robot disk is clear of every leg, wall and top; a uniform heading. A share
+// `hard_share` of the poses is drawn from the hard cases instead, half each: beside a top whose
+// legs are all more than 1.2 m away (a long table crossed in its middle: the legs are at the
+// window's edge or outside it), and with the object only partly in view (its footprint 1.0 to
+// 1.6 m away, the 60 x 60 window reaching 1.5 m). Where a case has no such point, the plain rule
+// draws the pose. hard_share 0 and both weights 1 give the uniform rule.
 #pragma once
 
 #include <functional>
@@ -24,6 +30,9 @@ struct DatasetOptions {
   int jobs = 1;                      // worker threads [1, 256]
   double max_object_distance = 2.0;  // pose distance to the chosen object's footprint [m], > 0
   double robot_radius = RobotDescription{}.radius;  // clearance to legs, walls and tops [m], >= 0
+  double hard_share = 0.5;                          // share of hard-case poses [0, 1]
+  double long_table_weight = 3.0;                   // weight of tables longer than 1.5 m, >= 1
+  double rotated_weight = 2.0;                      // weight of rotated objects, >= 1
   sensing::LaserOptions laser;                      // the sensor (noise included)
 
   void Validate() const;

@@ -125,6 +125,7 @@ DatasetReader::DatasetReader(const std::string& path) : path_(path), data_(ReadF
   header_.seed = get64("seed");
   const std::uint64_t record = get64("record_bytes");
   const std::uint64_t checksum = get64("checksum");
+  header_.checksum = checksum;
   if (record != DatasetRecordBytes())
     throw ParseError(path_, "record_bytes", std::to_string(record), "unexpected record size");
   if (header_.sample_count == 0) throw ParseError(path_, "sample_count", "0", "empty dataset");

@@ -47,6 +47,7 @@ struct DatasetHeader {
   std::uint32_t sample_count = 0;
   std::uint64_t seed = 0;
   std::vector<std::string> maps;
+  std::uint64_t checksum = 0;  // as read from a file (FNV-1a 64 of the records); unused by writes
 };
 
 // Writes a dataset file atomically. Throws IoError.

@@ -11,6 +11,23 @@
 
 namespace imaginav::imagination {
 
+namespace {
+
+std::vector<std::string> Strings(const YamlReader& r) {
+  r.RequireSequence();
+  std::vector<std::string> out;
+  for (size_t i = 0; i < r.size(); ++i) out.push_back(r[i].AsString());
+  return out;
+}
+std::vector<double> Doubles(const YamlReader& r) {
+  r.RequireSequence();
+  std::vector<double> out;
+  for (size_t i = 0; i < r.size(); ++i) out.push_back(r[i].AsDouble());
+  return out;
+}
+
+}  // namespace
+
 std::string ModelInfo::PathFor(const std::string& model_path) {
   std::filesystem::path p(model_path);
   p.replace_extension(".yaml");
@@ -32,13 +49,36 @@ std::string ModelInfo::ToYaml() const {
   e << YAML::Key << "file" << YAML::Value << dataset;
   e << YAML::Key << "maps" << YAML::Value << YAML::Flow << maps;
   e << YAML::Key << "samples" << YAML::Value << samples;
-  e << YAML::Key << "seed" << YAML::Value << seed << YAML::EndMap;
+  e << YAML::Key << "seed" << YAML::Value << seed;
+  e << YAML::Key << "hash" << YAML::Value << dataset_hash << YAML::EndMap;
   e << YAML::Key << "epochs" << YAML::Value << epochs;
   e << YAML::Key << "init" << YAML::Value << init;
+  const Training& t = training;
+  e << YAML::Key << "training" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "maps" << YAML::Value << YAML::Flow << t.maps;
+  e << YAML::Key << "excluded_maps" << YAML::Value << YAML::Flow << t.excluded_maps;
+  e << YAML::Key << "samples" << YAML::Value << t.samples;
+  e << YAML::Key << "batch" << YAML::Value << t.batch;
+  e << YAML::Key << "lr" << YAML::Value << t.lr;
+  e << YAML::Key << "lr_min" << YAML::Value << t.lr_min;
+  e << YAML::Key << "schedule" << YAML::Value << t.schedule;
+  e << YAML::Key << "seed" << YAML::Value << t.seed;
+  e << YAML::Key << "precision" << YAML::Value << t.precision;
+  e << YAML::Key << "threads" << YAML::Value << t.threads;
+  e << YAML::Key << "augmentation" << YAML::Value << t.augmentation << YAML::EndMap;
   e << YAML::Key << "validation" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "maps" << YAML::Value << YAML::Flow << val_maps;
+  e << YAML::Key << "samples" << YAML::Value << val_samples;
   e << YAML::Key << "loss" << YAML::Value << val_loss;
   e << YAML::Key << "iou_raw" << YAML::Value << val_iou;
   e << YAML::Key << "iou" << YAML::Value << val_iou_post << YAML::EndMap;
+  const Calibration& c = calibration;
+  e << YAML::Key << "calibration" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "revision" << YAML::Value << c.revision;
+  e << YAML::Key << "sigmas" << YAML::Value << YAML::Flow << c.sigmas;
+  e << YAML::Key << "thresholds" << YAML::Value << YAML::Flow << c.thresholds;
+  e << YAML::Key << "paper_iou" << YAML::Value << c.paper_iou;
+  e << YAML::Key << "none_iou" << YAML::Value << c.none_iou << YAML::EndMap;
   e << YAML::Key << "train_seconds" << YAML::Value << train_seconds;
   e << YAML::Key << "revision" << YAML::Value << revision;
   e << YAML::EndMap;
@@ -92,13 +132,39 @@ ModelInfo ModelInfo::Parse(const std::string& text, const std::string& path) {
     if (d.Has("file")) m.dataset = d["file"].AsString();
     if (d.Has("samples")) m.samples = d["samples"].AsInt();
     if (d.Has("seed")) m.seed = static_cast<unsigned long long>(d["seed"].AsInt());
-    if (d.Has("maps"))
-      for (size_t i = 0; i < d["maps"].size(); ++i) m.maps.push_back(d["maps"][i].AsString());
+    if (d.Has("hash")) m.dataset_hash = d["hash"].AsString();
+    if (d.Has("maps")) m.maps = Strings(d["maps"]);
+  }
+  if (r.Has("training")) {
+    const YamlReader t = r["training"];
+    Training& o = m.training;
+    if (t.Has("maps")) o.maps = Strings(t["maps"]);
+    if (t.Has("excluded_maps")) o.excluded_maps = Strings(t["excluded_maps"]);
+    if (t.Has("samples")) o.samples = t["samples"].AsInt();
+    if (t.Has("batch")) o.batch = t["batch"].AsInt32();
+    if (t.Has("lr")) o.lr = t["lr"].AsDouble();
+    if (t.Has("lr_min")) o.lr_min = t["lr_min"].AsDouble();
+    if (t.Has("schedule")) o.schedule = t["schedule"].AsString();
+    if (t.Has("seed")) o.seed = static_cast<unsigned long long>(t["seed"].AsInt());
+    if (t.Has("precision")) o.precision = t["precision"].AsString();
+    if (t.Has("threads")) o.threads = t["threads"].AsInt32();
+    if (t.Has("augmentation")) o.augmentation = t["augmentation"].AsString();
+  }
+  if (r.Has("calibration")) {
+    const YamlReader c = r["calibration"];
+    Calibration& o = m.calibration;
+    if (c.Has("revision")) o.revision = c["revision"].AsString();
+    if (c.Has("sigmas")) o.sigmas = Doubles(c["sigmas"]);
+    if (c.Has("thresholds")) o.thresholds = Doubles(c["thresholds"]);
+    if (c.Has("paper_iou")) o.paper_iou = c["paper_iou"].AsDouble();
+    if (c.Has("none_iou")) o.none_iou = c["none_iou"].AsDouble();
   }
   if (r.Has("epochs")) m.epochs = r["epochs"].AsInt32();
   if (r.Has("init")) m.init = r["init"].AsString();
   if (r.Has("validation")) {
     const YamlReader v = r["validation"];
+    if (v.Has("maps")) m.val_maps = Strings(v["maps"]);
+    if (v.Has("samples")) m.val_samples = v["samples"].AsInt();
     if (v.Has("loss")) m.val_loss = v["loss"].AsDouble();
     if (v.Has("iou_raw")) m.val_iou = v["iou_raw"].AsDouble();
     if (v.Has("iou")) m.val_iou_post = v["iou"].AsDouble();

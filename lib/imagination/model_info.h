@@ -20,9 +20,34 @@ struct ModelInfo {
   std::vector<std::string> maps;  // maps of that dataset
   long long samples = 0;          // samples in the dataset
   unsigned long long seed = 0;    // dataset seed
+  std::string dataset_hash;       // the dataset file's record checksum (FNV-1a 64, hex)
   int epochs = 0;
   std::string init;  // weights it was fine-tuned from ("" = from scratch)
+  // How it was trained: the maps and samples actually used, the schedule and the arithmetic.
+  struct Training {
+    std::vector<std::string> maps;           // maps whose samples trained
+    std::vector<std::string> excluded_maps;  // dataset maps neither trained nor validated on
+    long long samples = 0;                   // training samples used per epoch
+    int batch = 0;
+    double lr = 0, lr_min = 0;
+    std::string schedule;  // "cosine" (per step, lr -> lr_min)
+    unsigned long long seed = 0;
+    std::string precision;  // fp32 | bf16 (mixed)
+    int threads = 0;
+    std::string augmentation;  // "8 symmetries of the square"
+  } training;
+  std::vector<std::string> val_maps;  // maps of the validation (and calibration) samples
+  long long val_samples = 0;
   double val_loss = 0, val_iou = 0, val_iou_post = 0;  // last epoch; iou_post at `threshold`
+  // The calibration that picked threshold / mask_sigma / mask_kernel (imaginav-train, also
+  // --calibrate-only): on the validation maps above, pooled IoU, the grid it searched, and the
+  // IoU the paper's post-processing gets there.
+  struct Calibration {
+    std::string revision;
+    std::vector<double> sigmas, thresholds;
+    double paper_iou = 0;  // sigma 5 px, 31 x 31 kernel, threshold 0.2
+    double none_iou = 0;   // raw probability > 0.5, no mask
+  } calibration;
   double train_seconds = 0;
   std::string revision;
 

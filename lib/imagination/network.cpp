@@ -2,11 +2,13 @@
 // fp16 weight files, the W_alpha loss and the training loop.
 #include "imagination/network.h"
 
+#include <ATen/autocast_mode.h>
 #include <cpuid.h>
 #include <dlfcn.h>
 #include <torch/torch.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -113,7 +115,14 @@ struct UNetImpl : nn::Module {
     y = u2(Up(y, x3));
     y = u3(Up(y, x2));
     y = u4(Up(y, x1));
-    return outc(y);
+    if (!at::autocast::is_cpu_enabled()) return outc(y);
+    // Under bf16 mixed precision the 32 -> 1 head runs in fp32: oneDNN 2.6's bf16 1x1
+    // backward-data kernel for a single output channel returns gradients about 1000x too small
+    // (measured: every layer below the head learnt nothing). The head costs little.
+    at::autocast::set_cpu_enabled(false);
+    auto logits = outc(y.to(torch::kFloat));
+    at::autocast::set_cpu_enabled(true);
+    return logits;
   }
   void Fold() {
     for (auto* m : {&inc, &d1, &d2, &d3, &d4, &u1, &u2, &u3, &u4}) (*m)->Fold();
@@ -379,6 +388,7 @@ void TrainOptions::Validate() const {
   RequireRange(o, "lr_min", lr_min, 0.0, lr);
   RequireRange(o, "val_fraction", val_fraction, 1e-6, 0.5);
   RequireIntRange(o, "max_samples", max_samples, 0, 100000000);
+  RequireIntRange(o, "max_val_samples", max_val_samples, 0, 100000000);
   RequireIntRange(o, "threads", threads, 1, 64);
   if (resume && checkpoint.empty())
     throw ValidationError(o, "resume", "true", "needs a checkpoint file");
@@ -391,18 +401,19 @@ struct Tensors {
   torch::Tensor truth;   // n x 1 x S x S, float
 };
 
-Tensors LoadTensors(const DatasetReader& data, int size, bool extended, size_t begin, size_t end) {
-  const int64_t n = static_cast<int64_t>(end - begin);
+Tensors LoadTensors(const DatasetReader& data, int size, bool extended,
+                    const std::vector<size_t>& which) {
+  const int64_t n = static_cast<int64_t>(which.size());
   Tensors t{torch::empty({n, size, size}, torch::kUInt8), torch::empty({n, 1, size, size})};
   auto* lab = t.labels.data_ptr<uint8_t>();
   auto* gt = t.truth.data_ptr<float>();
   const size_t cells = static_cast<size_t>(size) * size;
-  for (size_t i = begin; i < end; ++i) {
-    const DatasetSample s = data.Get(i);
+  for (size_t j = 0; j < which.size(); ++j) {
+    const DatasetSample s = data.Get(which[j]);
     const auto in = size == kIn ? s.labels : s.Input100();
     const auto& truth = s.Truth(size, extended);
-    std::copy(in.begin(), in.end(), lab + (i - begin) * cells);
-    for (size_t c = 0; c < cells; ++c) gt[(i - begin) * cells + c] = truth[c];
+    std::copy(in.begin(), in.end(), lab + j * cells);
+    for (size_t c = 0; c < cells; ++c) gt[j * cells + c] = truth[c];
   }
   return t;
 }
@@ -426,15 +437,57 @@ torch::Tensor Symmetry(const torch::Tensor& t, int k) {
 
 }  // namespace
 
-Split TrainValSplit(size_t available, const TrainOptions& o) {
-  size_t total = available;
-  if (o.max_samples > 0) total = std::min(total, static_cast<size_t>(o.max_samples));
-  const size_t n_val =
-      std::max<size_t>(1, static_cast<size_t>(std::lround(total * o.val_fraction)));
-  if (total < n_val + 1)
-    throw ValidationError(o.data, "sample_count", std::to_string(total),
-                          "too few samples for a training and a validation split");
-  return {total - n_val, n_val};
+Split TrainValSplit(const DatasetReader& data, const TrainOptions& o) {
+  const auto& names = data.header().maps;
+  auto known = [&](const std::vector<std::string>& list, const char* field) {
+    for (const auto& m : list)
+      if (std::find(names.begin(), names.end(), m) == names.end())
+        throw ValidationError(o.data, field, m, "is not a map of this dataset");
+  };
+  known(o.val_maps, "val_maps");
+  known(o.exclude_maps, "exclude_maps");
+  auto in = [](const std::vector<std::string>& list, const std::string& m) {
+    return std::find(list.begin(), list.end(), m) != list.end();
+  };
+  for (const auto& m : o.val_maps)
+    if (in(o.exclude_maps, m))
+      throw ValidationError(o.data, "exclude_maps", m, "is also a validation map");
+  Split split;
+  if (o.val_maps.empty()) {
+    size_t total = data.size();
+    if (o.max_samples > 0) total = std::min(total, static_cast<size_t>(o.max_samples));
+    const size_t n_val =
+        std::max<size_t>(1, static_cast<size_t>(std::lround(total * o.val_fraction)));
+    if (total < n_val + 1)
+      throw ValidationError(o.data, "sample_count", std::to_string(total),
+                            "too few samples for a training and a validation split");
+    for (size_t i = 0; i < total; ++i) (i < total - n_val ? split.train : split.val).push_back(i);
+    split.train_maps = names;
+    split.val_maps = names;
+  } else {
+    for (size_t i = 0; i < data.size(); ++i) {
+      const std::string& m = names[static_cast<size_t>(data.Get(i).map)];
+      if (in(o.val_maps, m)) {
+        if (o.max_val_samples == 0 || split.val.size() < static_cast<size_t>(o.max_val_samples))
+          split.val.push_back(i);
+      } else if (!in(o.exclude_maps, m)) {
+        if (o.max_samples == 0 || split.train.size() < static_cast<size_t>(o.max_samples))
+          split.train.push_back(i);
+      }
+    }
+    for (const auto& m : names)
+      if (!in(o.val_maps, m) && !in(o.exclude_maps, m)) split.train_maps.push_back(m);
+    split.val_maps = o.val_maps;
+    if (split.train.empty())
+      throw ValidationError(o.data, "val_maps", std::to_string(o.val_maps.size()) + " maps",
+                            "leave no sample to train on");
+    if (split.val.empty())
+      throw ValidationError(o.data, "val_maps", o.val_maps.front(), "hold no sample");
+  }
+  if (o.val_maps.empty() && o.max_val_samples > 0 &&
+      split.val.size() > static_cast<size_t>(o.max_val_samples))
+    split.val.resize(static_cast<size_t>(o.max_val_samples));
+  return split;
 }
 
 namespace {
@@ -487,7 +540,37 @@ void SaveCheckpoint(const TrainOptions& o, UNet& model, torch::optim::Adam& opt,
 }
 
 // Validation: loss and IoU of (p > 0.5) against the ground truth, pooled over the split.
-std::pair<double, double> ValidationLossAndIoU(UNet& model, const Tensors& val) {
+// bf16 mixed precision for one forward pass: while alive, oneDNN runs the convolutions in
+// bfloat16 (AMX tiles where present) on bf16 copies of the fp32 master weights; the backward pass
+// returns fp32 gradients to them. Off (kFp32): nothing changes.
+class MixedPrecision {
+ public:
+  explicit MixedPrecision(Precision p) : on_(p == Precision::kBf16) {
+    if (!on_) return;
+    at::autocast::set_autocast_cpu_dtype(at::kBFloat16);
+    at::autocast::set_cpu_enabled(true);
+  }
+  ~MixedPrecision() {
+    if (!on_) return;
+    at::autocast::set_cpu_enabled(false);
+    at::autocast::clear_cache();
+  }
+  MixedPrecision(const MixedPrecision&) = delete;
+  MixedPrecision& operator=(const MixedPrecision&) = delete;
+
+ private:
+  bool on_;
+};
+
+// The network's logits in fp32 for one-hot inputs, in the given arithmetic.
+torch::Tensor Logits(UNet& model, const torch::Tensor& labels, Precision p) {
+  auto x = OneHot(labels, 5);
+  if (p == Precision::kBf16) x = x.contiguous(torch::MemoryFormat::ChannelsLast);
+  const MixedPrecision mp(p);
+  return model->forward(x).to(torch::kFloat).contiguous();
+}
+
+std::pair<double, double> ValidationLossAndIoU(UNet& model, const Tensors& val, Precision p) {
   model->eval();
   torch::NoGradGuard ng;
   double val_loss = 0.0, inter = 0.0, uni = 0.0;
@@ -497,7 +580,7 @@ std::pair<double, double> ValidationLossAndIoU(UNet& model, const Tensors& val) 
     const int64_t b1 = std::min<int64_t>(b0 + 64, nv);
     const auto labels = val.labels.slice(0, b0, b1);
     const auto gt = val.truth.slice(0, b0, b1);
-    const auto logits = model->forward(OneHot(labels, 5));
+    const auto logits = Logits(model, labels, p);
     val_loss += WAlphaLoss(logits, gt, Hits(labels), 31).item<double>();
     const auto pred = logits > 0;
     const auto truth = gt > 0.5;
@@ -514,17 +597,17 @@ TrainResult Train(const TrainOptions& o, const std::function<void(long long, lon
   o.Validate();
   torch::set_num_threads(o.threads);
   const DatasetReader data(o.data);
-  const Split split = TrainValSplit(data.size(), o);
-  const size_t n_train = split.train, total = split.train + split.val;
-  const Tensors train = LoadTensors(data, o.size, o.extended, 0, n_train);
-  const Tensors val = LoadTensors(data, o.size, o.extended, n_train, total);
+  const Split split = TrainValSplit(data, o);
+  const size_t n_train = split.train.size();
+  const Tensors train = LoadTensors(data, o.size, o.extended, split.train);
+  const Tensors val = LoadTensors(data, o.size, o.extended, split.val);
 
   Network net(5, 32, o.seed);
   if (!o.init.empty()) net.CopyFrom(Network::Load(o.init));
   UNet& model = net.impl().net;
   torch::optim::Adam opt(model->parameters(), torch::optim::AdamOptions(o.lr));
 
-  TrainResult result{std::move(net), {}, static_cast<int>(n_train), static_cast<int>(split.val)};
+  TrainResult result{std::move(net), {}, split};
   const int first_epoch = LoadCheckpoint(o, model, opt, result.log);
   const int64_t steps_per_epoch = (static_cast<int64_t>(n_train) + o.batch - 1) / o.batch;
   const int64_t total_steps = steps_per_epoch * o.epochs;
@@ -549,14 +632,14 @@ TrainResult Train(const TrainOptions& o, const std::function<void(long long, lon
       const auto labels = Symmetry(train.labels.index_select(0, idx), k).contiguous();
       const auto gt = Symmetry(train.truth.index_select(0, idx), k).contiguous();
       opt.zero_grad();
-      const auto logits = model->forward(OneHot(labels, 5));
+      const auto logits = Logits(model, labels, o.precision);
       const auto loss = WAlphaLoss(logits, gt, Hits(labels), 31);
       loss.backward();
       opt.step();
       loss_sum += loss.item<double>();
       if (on_step) on_step(step + 1, total_steps);
     }
-    const auto [val_loss, val_iou] = ValidationLossAndIoU(model, val);
+    const auto [val_loss, val_iou] = ValidationLossAndIoU(model, val, o.precision);
     EpochLog log;
     log.epoch = epoch;
     log.lr = opt.param_groups()[0].options().get_lr();

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "imagination/dataset_format.h"
 #include "imagination/network.h"
 
 namespace imaginav::imagination {
@@ -21,13 +22,21 @@ struct TrainOptions {
   int batch = 16;             // [1, 1024]
   double lr = 1e-3;           // initial Adam learning rate, (0, 1]
   double lr_min = 2e-5;       // end of the cosine schedule, [0, lr]
-  double val_fraction = 0.1;  // last share of samples held out, (0, 0.5]
-  int max_samples = 0;        // use at most this many samples (0: all)
+  double val_fraction = 0.1;  // without val_maps: last share of samples held out, (0, 0.5]
+  int max_samples = 0;        // train on at most this many samples (0: all)
+  int max_val_samples = 0;    // validate on at most this many samples (0: all)
+  // Validation by map: the samples of these maps (dataset map names) validate, and no sample of
+  // theirs or of exclude_maps trains. Empty: the last val_fraction of the samples validates.
+  std::vector<std::string> val_maps;
+  std::vector<std::string> exclude_maps;
   unsigned long long seed = 1;
   int threads = 1;         // intra-op threads [1, 64]
   std::string init;        // optional weights to start from (fine-tuning)
   std::string checkpoint;  // checkpoint file (written every epoch)
   bool resume = false;     // continue from `checkpoint`
+  // Training arithmetic: kBf16 is mixed precision (bf16 convolutions, fp32 master weights,
+  // fp32 loss); the caller resolves "auto" with CpuHasFastBf16().
+  Precision precision = Precision::kFp32;
 
   void Validate() const;
 };
@@ -37,18 +46,20 @@ struct EpochLog {
   double lr = 0, train_loss = 0, val_loss = 0, val_iou = 0, seconds = 0;
 };
 
+// The samples Train trains and validates on, in dataset order, and the maps of each part. Throws
+// ValidationError when a named map is not in the dataset, when a map is both validated on and
+// excluded, or when a part is empty.
+struct Split {
+  std::vector<size_t> train, val;
+  std::vector<std::string> train_maps, val_maps;
+};
+Split TrainValSplit(const DatasetReader& data, const TrainOptions& options);
+
 struct TrainResult {
   Network network;
   std::vector<EpochLog> log;
-  int train_samples = 0, val_samples = 0;
+  Split split;
 };
-
-// The training and validation sample counts Train uses for a dataset of `available` samples:
-// the first `train` samples train, the next `val` validate.
-struct Split {
-  size_t train = 0, val = 0;
-};
-Split TrainValSplit(size_t available, const TrainOptions& options);
 
 // `on_step(done, total)` reports progress; `on_epoch` is called after each epoch (after the
 // checkpoint is written).

@@ -157,7 +157,7 @@ TEST(Training, ThirtyStepsLowerTheLossAndFoldingKeepsOutputs) {
   o.lr = 2e-3;
   TrainResult r = Train(o);
   ASSERT_EQ(r.log.size(), 30u);
-  EXPECT_EQ(r.train_samples, 8);
+  EXPECT_EQ(r.split.train.size(), 8u);
   const double first = r.log[0].train_loss, last = r.log.back().train_loss;
   EXPECT_LT(last, 0.7 * first) << first << " -> " << last;
 
@@ -171,6 +171,73 @@ TEST(Training, ThirtyStepsLowerTheLossAndFoldingKeepsOutputs) {
     EXPECT_LT(MaxDiff(a.Predict(x.data(), 2, size), b.Predict(x.data(), 2, size)), 1e-4);
     EXPECT_LT(MaxDiff(a.PredictEager(x.data(), 2, size), b.Predict(x.data(), 2, size)), 1e-4);
   }
+}
+
+// Two maps, so that validation can be by map.
+std::string TwoMapDataset(const TempDir& tmp, int samples) {
+  const world::Map a = world::Map::Load(testing::SourcePath("maps/train/scenario3.yaml"));
+  const world::Map b = world::Map::Load(testing::SourcePath("maps/train/scenario4.yaml"));
+  DatasetOptions o;
+  o.samples = samples;
+  o.seed = 12;
+  DatasetHeader h;
+  h.maps = {a.name(), b.name()};
+  const std::string path = tmp.File("two.bin");
+  WriteDataset(path, h, GenerateDataset({&a, &b}, o));
+  return path;
+}
+
+TEST(Training, ValidationByMapKeepsTheValidationMapsOutOfTraining) {
+  TempDir tmp;
+  TrainOptions o;
+  o.data = TwoMapDataset(tmp, 40);
+  const DatasetReader data(o.data);
+  o.val_maps = {"scenario4"};
+  const Split split = TrainValSplit(data, o);
+  ASSERT_FALSE(split.train.empty());
+  ASSERT_FALSE(split.val.empty());
+  EXPECT_EQ(split.train.size() + split.val.size(), 40u);
+  for (size_t i : split.train) EXPECT_EQ(data.Get(i).map, 0);
+  for (size_t i : split.val) EXPECT_EQ(data.Get(i).map, 1);
+  EXPECT_EQ(split.train_maps, std::vector<std::string>{"scenario3"});
+  EXPECT_EQ(split.val_maps, std::vector<std::string>{"scenario4"});
+  o.max_val_samples = 3;
+  o.max_samples = 5;
+  const Split capped = TrainValSplit(data, o);
+  EXPECT_EQ(capped.val.size(), 3u);
+  EXPECT_EQ(capped.train.size(), 5u);
+
+  // An excluded map neither trains nor validates; names must be the dataset's.
+  o.max_val_samples = o.max_samples = 0;
+  o.val_maps = {"scenario3"};
+  o.exclude_maps = {"scenario4"};
+  EXPECT_THROW(TrainValSplit(data, o), ValidationError);  // nothing left to train on
+  o.val_maps = {"scenario9"};
+  o.exclude_maps = {};
+  EXPECT_THROW(TrainValSplit(data, o), ValidationError);
+  o.val_maps = {"scenario4"};
+  o.exclude_maps = {"scenario4"};
+  EXPECT_THROW(TrainValSplit(data, o), ValidationError);
+}
+
+TEST(Training, MixedPrecisionLowersTheLossWhereTheCpuHasBf16) {
+  if (!CpuHasFastBf16()) GTEST_SKIP() << "this CPU has no bf16 units";
+  TempDir tmp;
+  TrainOptions o;
+  o.data = TinyDataset(tmp, 9);
+  o.epochs = 30;
+  o.batch = 8;
+  o.lr = 2e-3;
+  o.precision = Precision::kBf16;
+  TrainResult r = Train(o);
+  const double first = r.log[0].train_loss, last = r.log.back().train_loss;
+  EXPECT_LT(last, 0.7 * first) << first << " -> " << last;
+  // The master weights stay fp32: the saved model loads and predicts in fp32.
+  r.network.Save(tmp.File("b.pt"), false);
+  Network n = Network::Load(tmp.File("b.pt"));
+  n.PrepareInference(1);
+  const auto x = RandomOneHot(1, 60, 5);
+  for (float p : n.Predict(x.data(), 1, 60)) ASSERT_TRUE(p >= 0.f && p <= 1.f);
 }
 
 TEST(Training, ResumeFromCheckpointEqualsAnUninterruptedRun) {
