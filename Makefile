@@ -87,7 +87,8 @@ TRAIN100 = $(TRAIN) --size 100 --epochs $(EPOCHS100) --lr 5e-4 --max-samples $(S
 models: build
 	@echo "== make models 1/3: the dataset (data/train, $(MODEL_SAMPLES) samples)"
 	$(BIN)/imaginav-dataset --maps $(TRAIN_MAPS) $(GEN_TRAIN_MAPS) \
-	  --out data/train --samples $(MODEL_SAMPLES) --seed 1 --jobs $(JOBS)
+	  --out data/train --samples $(MODEL_SAMPLES) --seed 1 --jobs $(JOBS) \
+	  --hard-share 0.5 --long-table-weight 3 --rotated-weight 2
 	@echo "== make models 2/3: unet60 and unet60ext side by side ($(EPOCHS60) epochs)"
 	$(TRAIN60) --truth normal --out models/unet60.pt --seed 1 & pid=$$!; \
 	$(TRAIN60) --truth ext --out models/unet60ext.pt --seed 2; st=$$?; wait $$pid && test $$st -eq 0

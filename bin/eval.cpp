@@ -43,12 +43,18 @@ int main(int argc, char** argv) {
   std::string precision = "auto";
   double mask_sigma = NAN;
   int mask_kernel = 0;
+  std::vector<std::string> postprocess = {"calibrated", "paper"};
+  app.add_option("--postprocess", postprocess,
+                 "the post-processings to report for every model, each a column: calibrated "
+                 "(the model's mask and threshold; column NAME), paper (sigma 5 px, 31 x 31, "
+                 "threshold 0.2; column NAME:paper), none (no mask, threshold 0.5; NAME:none)")
+      ->delimiter(',');
   app.add_option("--mask-sigma", mask_sigma,
-                 "every model's mask sigma [px] (the paper's: 5, with --mask-kernel 31); "
-                 "default: each model's calibrated one")
-      ->default_str("model's");
-  app.add_option("--mask-kernel", mask_kernel, "every model's mask kernel [px, odd]")
-      ->default_str("model's");
+                 "every model's mask sigma [px], overriding the post-processing's")
+      ->default_str("--postprocess's");
+  app.add_option("--mask-kernel", mask_kernel,
+                 "every model's mask kernel [px, odd], overriding the post-processing's")
+      ->default_str("--postprocess's");
   app.add_option("--precision", precision,
                  "inference arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units)");
 
@@ -65,9 +71,26 @@ int main(int argc, char** argv) {
     io.precision = ParsePrecision(precision, "--precision");
     io.mask_sigma = mask_sigma;
     io.mask_kernel = mask_kernel;
+    std::vector<PostProcessing> pps;
+    for (const auto& p : postprocess) {
+      const PostProcessing pp = ParsePostProcessing(p, "--postprocess");
+      if (std::find(pps.begin(), pps.end(), pp) != pps.end())
+        throw ValidationError("command line", "--postprocess", p, "is listed twice");
+      pps.push_back(pp);
+    }
+    if (pps.empty())
+      throw ValidationError("command line", "--postprocess", "", "names no post-processing");
+    // One Imaginer per model and post-processing, the model's post-processings side by side
+    // (the evaluation runs each network once per pose for all of them).
     std::vector<Imaginer> imaginers;
-    imaginers.reserve(models.size());
-    for (const auto& m : models) imaginers.emplace_back(m, io);
+    imaginers.reserve(models.size() * pps.size());
+    for (const auto& m : models) {
+      const ModelFiles files = ModelFiles::Read(m);
+      for (const PostProcessing pp : pps) {
+        io.postprocess = pp;
+        imaginers.emplace_back(files, io);
+      }
+    }
     std::fprintf(stderr, "imaginav-eval: inference in %s\n", PrecisionName(io.precision));
 
     std::vector<const world::Map*> map_ptrs;

@@ -43,14 +43,17 @@ int main(int argc, char** argv) {
   app.add_option("--pose", pose_text, "robot pose x,y,theta [m, m, rad]")->required();
   app.add_option("--out", out_dir, "output folder")->required();
   app.add_option("--seed", seed, "laser noise seed");
-  app.add_option("--threshold", io.threshold,
-                 "override the model's threshold, in (0, 1) (default: the model's calibrated one)")
-      ->default_str("model's");
-  app.add_option("--mask-sigma", io.mask_sigma,
-                 "override the model's mask sigma [px] (the paper's: 5, with --mask-kernel 31)")
-      ->default_str("model's");
-  app.add_option("--mask-kernel", io.mask_kernel, "override the model's mask kernel [px, odd]")
-      ->default_str("model's");
+  std::string postprocess = "calibrated";
+  app.add_option("--postprocess", postprocess,
+                 "calibrated (the model's mask and threshold), paper (Gaussian mask sigma 5 px, "
+                 "31 x 31 kernel, threshold 0.2) or none (no mask, threshold 0.5)");
+  app.add_option("--threshold", io.threshold, "override the threshold of --postprocess, in (0, 1)")
+      ->default_str("--postprocess's");
+  app.add_option("--mask-sigma", io.mask_sigma, "override the mask sigma of --postprocess [px]")
+      ->default_str("--postprocess's");
+  app.add_option("--mask-kernel", io.mask_kernel,
+                 "override the mask kernel of --postprocess [px, odd]")
+      ->default_str("--postprocess's");
   app.add_option("--threads", io.threads, "intra-op threads");
   std::string precision = "auto";
   app.add_option("--precision", precision,
@@ -59,6 +62,7 @@ int main(int argc, char** argv) {
 
   return RunTool(app, argc, argv, [&] {
     io.precision = imagination::ParsePrecision(precision, "--precision");
+    io.postprocess = imagination::ParsePostProcessing(postprocess, "--postprocess");
     laser.Validate();
     io.Validate();
     const Pose2 pose = ParsePose(pose_text, "--pose");
@@ -98,11 +102,15 @@ int main(int argc, char** argv) {
                  {"raw imagination", ProbabilityPanel(im.raw)},
                  {"result", MaskPanel(im.occupied)}},
                 size == 60 ? 4 : 3)));
-    // The post-processing actually used (the model's calibrated values unless overridden).
-    out.Add("run.yaml", RunMetadataYaml(app) +
-                            "used:\n  threshold: " + FormatValue(imaginer.threshold()) +
-                            "\n  mask_sigma: " + FormatValue(imaginer.mask_sigma()) +
-                            "\n  mask_kernel: " + std::to_string(imaginer.mask_kernel()) + "\n");
+    // The post-processing actually used (--postprocess's values unless overridden).
+    const bool masked = imaginer.mask_kernel() != 0;
+    out.Add("run.yaml",
+            RunMetadataYaml(app) +
+                "used:\n  postprocess: " + PostProcessingName(imaginer.postprocess()) +
+                "\n  threshold: " + FormatValue(imaginer.threshold()) + "\n  mask_sigma: " +
+                (masked ? FormatValue(imaginer.mask_sigma()) : std::string("none")) +
+                "\n  mask_kernel: " +
+                (masked ? std::to_string(imaginer.mask_kernel()) : std::string("none")) + "\n");
     out.Commit();
     std::fprintf(stderr, "imaginav-imagine: wrote %s\n", out_dir.c_str());
   });

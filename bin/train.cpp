@@ -149,7 +149,8 @@ int main(int argc, char** argv) {
   app.add_flag("--resume", o.resume, "continue from the checkpoint NAME.ckpt");
   app.add_option("--calibrate", calibrate, "pick the threshold on the validation split");
   app.add_flag("--calibrate-only", calibrate_only,
-               "no training: recalibrate the threshold of the existing --out model");
+               "no training: recalibrate the mask and threshold of the existing --out model on "
+               "its validation maps (or --val-maps), recording the calibration in its metadata");
 
   return RunTool(app, argc, argv, [&] {
     if (truth != "normal" && truth != "ext")
@@ -174,6 +175,15 @@ int main(int argc, char** argv) {
     const std::string name = outp.stem().string();
     const std::string log_path = (outp.parent_path() / (name + ".train.csv")).string();
 
+    // --calibrate-only without --val-maps calibrates on the model's own validation maps.
+    std::optional<ModelInfo> existing;
+    if (calibrate_only) {
+      existing = ModelInfo::Load(ModelInfo::PathFor(out));
+      if (o.val_maps.empty()) o.val_maps = existing->val_maps;
+      if (o.val_maps.empty())
+        throw ValidationError(ModelInfo::PathFor(out), "validation.maps", "",
+                              "records no validation maps: give --val-maps");
+    }
     const Split split = TrainValSplit(data, o);
     char hash[17];
     std::snprintf(hash, sizeof hash, "%016llx",
@@ -206,6 +216,16 @@ int main(int argc, char** argv) {
       info.calibration.paper_iou = g.iou[0][paper_k];
       info.calibration.none_iou = g.none_iou;
     };
+    if (calibrate_only) {
+      ModelInfo& info = *existing;
+      calibrate_into(out, info);
+      WriteFileAtomic(ModelInfo::PathFor(out), info.ToYaml());
+      std::fprintf(stderr,
+                   "imaginav-train: recalibrated %s (sigma %.0f px, threshold %.3f, IoU %.4f)\n",
+                   out.c_str(), info.mask_sigma, info.threshold, info.val_iou_post);
+      return;
+    }
+
     std::optional<Progress> progress;  // created at the first step, when the total is known
     TrainResult r = Train(
         o,

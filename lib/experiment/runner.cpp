@@ -17,14 +17,29 @@ namespace imaginav::experiment {
 
 namespace {
 
-// The imagination table of the experiment's maps, for every model agent.
+// The imagination table of the experiment's maps, for every model agent: with the episodes'
+// post-processing (column NAME, or NAME:paper / NAME:none), and beside it the other of
+// calibrated and paper, so that Table II always shows both.
 imagination::Evaluation EvaluateModels(const ExperimentConfig& config) {
+  using imagination::PostProcessing;
   std::vector<std::unique_ptr<imagination::Agent>> agents;
+  std::vector<std::unique_ptr<imagination::Imaginer>> others;
   std::vector<const imagination::Imaginer*> models;
   for (const auto& a : config.agents) {
     if (imagination::IsBuiltinAgent(a)) continue;
     agents.push_back(config.MakeAgent(a));
-    models.push_back(agents.back()->model());
+    const imagination::Imaginer* used = agents.back()->model();
+    models.push_back(used);
+    imagination::ImaginerOptions io = config.episode.Resolve().agent.imaginer;
+    for (const PostProcessing pp : {PostProcessing::kCalibrated, PostProcessing::kPaper}) {
+      if (pp == io.postprocess) continue;
+      const auto files = config.model_files.find(a);
+      if (files == config.model_files.end()) continue;
+      imagination::ImaginerOptions other = io;
+      other.postprocess = pp;
+      others.push_back(std::make_unique<imagination::Imaginer>(*files->second, other));
+      models.push_back(others.back().get());
+    }
   }
   std::vector<const world::Map*> maps;
   for (const auto& m : config.maps) maps.push_back(&m);

@@ -30,10 +30,12 @@ struct DatasetOptions {
   int jobs = 1;                      // worker threads [1, 256]
   double max_object_distance = 2.0;  // pose distance to the chosen object's footprint [m], > 0
   double robot_radius = RobotDescription{}.radius;  // clearance to legs, walls and tops [m], >= 0
-  double hard_share = 0.5;                          // share of hard-case poses [0, 1]
-  double long_table_weight = 3.0;                   // weight of tables longer than 1.5 m, >= 1
-  double rotated_weight = 2.0;                      // weight of rotated objects, >= 1
-  sensing::LaserOptions laser;                      // the sensor (noise included)
+  // The defaults are the uniform rule (evaluation sets use it); make models asks for
+  // hard_share 0.5, long_table_weight 3, rotated_weight 2.
+  double hard_share = 0.0;         // share of hard-case poses [0, 1]
+  double long_table_weight = 1.0;  // weight of tables longer than 1.5 m, >= 1
+  double rotated_weight = 1.0;     // weight of rotated objects, >= 1
+  sensing::LaserOptions laser;     // the sensor (noise included)
 
   void Validate() const;
 };

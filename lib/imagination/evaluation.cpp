@@ -30,6 +30,7 @@ struct Column {
   int size = 60;
   bool extended = false;
   double threshold = NAN;
+  double mask_sigma = NAN;  // models: the mask's sigma [px]; NaN without a mask
   int radius = -1;
   Confusion own, normal;
   Confusion raw_own;  // models only: raw probability > 0.5, without the mask
@@ -105,16 +106,30 @@ ModelRun RunModels(const std::vector<DatasetSample>& set, size_t maps,
   const std::vector<size_t> example = ExamplePoses(set, maps);
   for (const Imaginer* imp : models) {
     const Imaginer& im = *imp;
-    run.cols.push_back(
-        {im.info().name, im.info().size, im.info().extended, im.threshold(), -1, {}, {}, {}});
+    const std::string suffix = im.postprocess() == PostProcessing::kCalibrated
+                                   ? ""
+                                   : std::string(":") + PostProcessingName(im.postprocess());
+    run.cols.push_back({im.info().name + suffix,
+                        im.info().size,
+                        im.info().extended,
+                        im.threshold(),
+                        im.mask_kernel() == 0 ? NAN : im.mask_sigma(),
+                        -1,
+                        {},
+                        {},
+                        {}});
   }
   for (size_t i = 0; i < set.size(); ++i) {
     const DatasetSample& s = set[i];
+    GridF raw;
     for (size_t k = 0; k < models.size(); ++k) {
       Column& c = run.cols[k];
       Grid8 labels(c.size, c.size, 0.05, Point2(0, 0));
       labels.data() = Input(s, c.size);
-      const Imagination im = models[k]->Run(labels);
+      // The same network as the column before (another post-processing): its probabilities.
+      const bool same = k > 0 && models[k]->path() == models[k - 1]->path();
+      const Imagination im = same ? models[k]->PostProcess(labels, raw) : models[k]->Run(labels);
+      raw = im.raw;
       if (i == example[static_cast<size_t>(s.map)]) {
         auto& panels = run.per_map[static_cast<size_t>(s.map)];
         if (panels.empty()) {
@@ -158,8 +173,15 @@ std::vector<Column> Baselines(const std::vector<DatasetSample>& set, const Evalu
       const int fixed = o.dilate_radius_px[column++];
       for (int r = o.choose_dilate ? 1 : fixed; r <= (o.choose_dilate ? o.max_radius : fixed);
            ++r) {
-        Column c{
-            "dilate" + std::to_string(size) + (ext ? "ext" : ""), size, ext, NAN, r, {}, {}, {}};
+        Column c{"dilate" + std::to_string(size) + (ext ? "ext" : ""),
+                 size,
+                 ext,
+                 NAN,
+                 NAN,
+                 r,
+                 {},
+                 {},
+                 {}};
         for (const auto& s : set) {
           const auto pred = DilatedHits(Input(s, size), size, r);
           c.own.Add(pred, s.Truth(size, ext));
@@ -170,7 +192,7 @@ std::vector<Column> Baselines(const std::vector<DatasetSample>& set, const Evalu
       cols.push_back(best);
     }
   for (int size : {60, 100}) {
-    Column c{"none" + std::to_string(size), size, false, NAN, 0, {}, {}, {}};
+    Column c{"none" + std::to_string(size), size, false, NAN, NAN, 0, {}, {}, {}};
     for (const auto& s : set) {
       const auto pred = DilatedHits(Input(s, size), size, 0);
       c.own.Add(pred, s.Truth(size, false));
@@ -251,6 +273,8 @@ std::string TableCsv(const std::vector<Column>& cols, size_t samples, bool paper
       "truth_extended", [](const Column& c) { return c.extended ? 1.0 : 0.0; }, none);
   row(
       "threshold", [](const Column& c) { return c.threshold; }, none);
+  row(
+      "mask_sigma_px", [](const Column& c) { return c.mask_sigma; }, none);
   row(
       "dilate_radius_px", [](const Column& c) { return static_cast<double>(c.radius); }, none);
   row(

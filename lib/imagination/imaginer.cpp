@@ -17,6 +17,24 @@ void ImaginerOptions::Validate() const {
   if (!std::isnan(mask_sigma)) RequireRange(o, "mask_sigma", mask_sigma, 1e-6, 1000.0);
 }
 
+const char* PostProcessingName(PostProcessing p) {
+  switch (p) {
+    case PostProcessing::kPaper:
+      return "paper";
+    case PostProcessing::kNone:
+      return "none";
+    case PostProcessing::kCalibrated:
+      break;
+  }
+  return "calibrated";
+}
+
+PostProcessing ParsePostProcessing(const std::string& text, const std::string& field) {
+  for (const auto p : {PostProcessing::kCalibrated, PostProcessing::kPaper, PostProcessing::kNone})
+    if (text == PostProcessingName(p)) return p;
+  throw ValidationError("options", field, text, "expected calibrated, paper or none");
+}
+
 GridF GaussianHitMask(const Grid8& hits, int kernel, double sigma) {
   cv::Mat src(hits.height(), hits.width(), CV_32F);
   for (int iy = 0; iy < hits.height(); ++iy)
@@ -40,11 +58,26 @@ Imaginer::Imaginer(const ModelFiles& files, ImaginerOptions options)
     : path_(files.weights_path),
       info_(ModelInfo::Parse(files.metadata, files.metadata_path())),
       options_(options),
-      threshold_(std::isnan(options.threshold) ? info_.threshold : options.threshold),
+      threshold_(options.threshold),
       net_(Network::FromBytes(files.weights, files.weights_path)) {
   options_.Validate();
-  if (options_.mask_kernel == 0) options_.mask_kernel = info_.mask_kernel;
-  if (std::isnan(options_.mask_sigma)) options_.mask_sigma = info_.mask_sigma;
+  // The choice's threshold and mask, where the options leave them open.
+  double threshold = info_.threshold, sigma = info_.mask_sigma;
+  int kernel = info_.mask_kernel;
+  if (options_.postprocess == PostProcessing::kPaper) {
+    threshold = 0.2, sigma = 5.0, kernel = 31;
+  } else if (options_.postprocess == PostProcessing::kNone) {
+    threshold = 0.5, sigma = NAN, kernel = 0;
+  }
+  if (std::isnan(threshold_)) threshold_ = threshold;
+  if (options_.mask_kernel == 0) options_.mask_kernel = kernel;
+  if (std::isnan(options_.mask_sigma)) options_.mask_sigma = sigma;
+  if (options_.postprocess == PostProcessing::kNone &&
+      (options_.mask_kernel != 0 || !std::isnan(options_.mask_sigma)) &&
+      (options_.mask_kernel == 0 || std::isnan(options_.mask_sigma)))
+    throw ValidationError("imaginer options", "mask_sigma",
+                          std::isnan(options_.mask_sigma) ? "" : FormatValue(options_.mask_sigma),
+                          "postprocess none with a mask needs both mask_sigma and mask_kernel");
   const std::string meta = files.metadata_path();
   if (net_.in_channels() != sensing::kNumChannels)
     throw ValidationError(meta, "channels", std::to_string(info_.channels.size()),
@@ -64,8 +97,11 @@ Imaginer::Imaginer(const ModelFiles& files, ImaginerOptions options)
 
 Imagination Imaginer::PostProcess(const Grid8& labels, GridF raw) const {
   Imagination out;
-  out.mask =
-      GaussianHitMask(sensing::ObjectHits(labels), options_.mask_kernel, options_.mask_sigma);
+  if (options_.mask_kernel == 0)  // no mask
+    out.mask = GridF(labels.width(), labels.height(), labels.resolution(), labels.origin(), 1.f);
+  else
+    out.mask =
+        GaussianHitMask(sensing::ObjectHits(labels), options_.mask_kernel, options_.mask_sigma);
   out.raw = std::move(raw);
   out.result = out.raw;
   out.occupied = Grid8(labels.width(), labels.height(), labels.resolution(), labels.origin(), 0);

@@ -16,8 +16,20 @@
 
 namespace imaginav::imagination {
 
+// The post-processing of the network's probabilities:
+//   calibrated  the model's own mask and threshold, from its metadata (imaginav-train picks
+//               them on the model's validation maps)
+//   paper       the paper's: Gaussian mask of sigma 5 px with a 31 x 31 kernel, threshold 0.2
+//   none        no mask (1 everywhere), threshold 0.5
+// A threshold, mask sigma or mask kernel given in ImaginerOptions overrides the choice's.
+enum class PostProcessing { kCalibrated, kPaper, kNone };
+const char* PostProcessingName(PostProcessing p);
+// Parses calibrated | paper | none; throws ValidationError naming `field`.
+PostProcessing ParsePostProcessing(const std::string& text, const std::string& field);
+
 struct ImaginerOptions {
-  int threads = 1;         // intra-op threads [1, 64]
+  int threads = 1;  // intra-op threads [1, 64]
+  PostProcessing postprocess = PostProcessing::kCalibrated;
   double threshold = NAN;  // NaN: the model's; else (0, 1)
   bool fold_batch_norm = true;
   int mask_kernel = 0;                     // Gaussian kernel size [px], odd; 0: the model's
@@ -45,8 +57,10 @@ class Imaginer {
   const ModelInfo& info() const { return info_; }
   // The post-processing in use: the options' values, or the model's calibrated ones.
   double threshold() const { return threshold_; }
-  double mask_sigma() const { return options_.mask_sigma; }
-  int mask_kernel() const { return options_.mask_kernel; }
+  double mask_sigma() const { return options_.mask_sigma; }  // NaN: no mask
+  int mask_kernel() const { return options_.mask_kernel; }   // 0: no mask
+  PostProcessing postprocess() const { return options_.postprocess; }
+  const std::string& path() const { return path_; }
   // `labels`: the observation labels (sensing::Label) of the model's window size; a 100 model
   // also accepts the 60 x 60 observation and embeds it. Throws ValidationError on a size the
   // model was not trained for.

@@ -41,6 +41,9 @@ std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o) {
         "start heading jitter, uniform in +-value, drawn from the seed [deg]"),
       s("precision", o.precision,
         "network arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units)"),
+      s("postprocess", o.postprocess,
+        "model agents' post-processing: calibrated (the model's), paper (sigma 5 px, 31 x 31, "
+        "threshold 0.2) or none (no mask, threshold 0.5)"),
       r("safety_horizon", o.supervisor.safety_horizon, "command safety check horizon [s]"),
       r("safety_margin", o.supervisor.safety_margin, "command safety margin [m]"),
       i("laser.beams", o.laser.beams, "laser beams"),

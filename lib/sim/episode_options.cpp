@@ -25,6 +25,7 @@ void EpisodeOptions::Validate() const {
   RequireRange(o, "start_jitter_deg", start_jitter_deg, 0.0, 180.0);
   if (precision != "fp32" && precision != "bf16" && precision != "auto")
     throw ValidationError(o, "precision", precision, "expected fp32, bf16 or auto");
+  imagination::ParsePostProcessing(postprocess, "postprocess");
   laser.Validate();
   robot.Validate();
   Resolve();
@@ -41,6 +42,7 @@ EpisodeOptions EpisodeOptions::Resolve() const {
   r.fused.max_range = laser.range_max;
   r.agent.imaginer.precision = imagination::ParsePrecision(precision, "precision");
   r.precision = imagination::PrecisionName(r.agent.imaginer.precision);
+  r.agent.imaginer.postprocess = imagination::ParsePostProcessing(postprocess, "postprocess");
   r.agent.Validate();
   r.fused.Validate();
   r.costmap.Validate();

@@ -38,6 +38,9 @@ struct EpisodeOptions {
   // The networks' arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units; on the dev
   // maps bf16 changes no model's IoU by more than 0.001). Resolve() turns auto into the choice.
   std::string precision = "auto";
+  // The model agents' post-processing: calibrated (each model's own mask and threshold), paper
+  // (sigma 5 px, 31 x 31 kernel, threshold 0.2) or none (no mask, threshold 0.5).
+  std::string postprocess = "calibrated";
   RobotDescription robot;
   sensing::LaserOptions laser;
   imagination::AgentOptions agent;  // dilate_radius; the agent itself is built by MakeAgent
@@ -54,6 +57,7 @@ struct EpisodeOptions {
   //   band.v_max, w_max, a_max, alpha_max = the robot's; band.robot_radius = robot.radius
   //   fused.max_range = laser.range_max
   //   precision (auto -> fp32 or bf16) and agent.imaginer.precision
+  //   agent.imaginer.postprocess from postprocess
   // and the parts validated.
   EpisodeOptions Resolve() const;
   // The global costmap A* plans on: inscribed at least the band's minimum obstacle distance, so

@@ -330,6 +330,49 @@ TEST(PostProcessing, ThresholdingAtTheta) {
   EXPECT_DOUBLE_EQ(Imaginer(WriteModel(tmp, 60, 0.3), o).threshold(), 0.9);
 }
 
+TEST(PostProcessing, PaperCalibratedAndNoneUseTheirMasksAndThresholds) {
+  TempDir tmp;
+  const std::string model = WriteModel(tmp, 60, 0.3);
+  {  // the metadata's own (calibrated): threshold 0.3, sigma 5, kernel 31 by default
+    ModelInfo info = ModelInfo::Load(ModelInfo::PathFor(model));
+    info.mask_sigma = 40;
+    info.mask_kernel = 241;
+    WriteFileAtomic(ModelInfo::PathFor(model), info.ToYaml());
+  }
+  ImaginerOptions o;
+  const Imaginer calibrated(model, o);
+  EXPECT_EQ(calibrated.postprocess(), PostProcessing::kCalibrated);
+  EXPECT_DOUBLE_EQ(calibrated.threshold(), 0.3);
+  EXPECT_DOUBLE_EQ(calibrated.mask_sigma(), 40);
+  EXPECT_EQ(calibrated.mask_kernel(), 241);
+  o.postprocess = PostProcessing::kPaper;
+  const Imaginer paper(model, o);
+  EXPECT_DOUBLE_EQ(paper.threshold(), 0.2);
+  EXPECT_DOUBLE_EQ(paper.mask_sigma(), 5);
+  EXPECT_EQ(paper.mask_kernel(), 31);
+  o.postprocess = PostProcessing::kNone;
+  const Imaginer none(model, o);
+  EXPECT_DOUBLE_EQ(none.threshold(), 0.5);
+  EXPECT_EQ(none.mask_kernel(), 0);
+  Grid8 labels(60, 60, 0.05, Point2(0, 0), sensing::kFree);
+  labels.at(30, 30) = sensing::kTable;
+  GridF raw(60, 60, 0.05, Point2(0, 0), 0.6f);
+  raw.at(0, 0) = 0.4f;
+  const Imagination n = none.PostProcess(labels, raw);
+  EXPECT_EQ(n.mask.data(), std::vector<float>(3600, 1.f));  // no mask
+  EXPECT_EQ(n.occupied.at(59, 59), 1);                      // far from the hit, still imagined
+  EXPECT_EQ(n.occupied.at(0, 0), 0);
+  const Imagination p = paper.PostProcess(labels, raw);
+  EXPECT_EQ(p.occupied.at(59, 59), 0);  // outside the paper's 31 x 31 mask
+  EXPECT_EQ(p.occupied.at(30, 30), 1);
+  // Overrides still win over the choice's values.
+  o.postprocess = PostProcessing::kPaper;
+  o.threshold = 0.7;
+  EXPECT_DOUBLE_EQ(Imaginer(model, o).threshold(), 0.7);
+  EXPECT_EQ(ParsePostProcessing("paper", "f"), PostProcessing::kPaper);
+  EXPECT_THROW(ParsePostProcessing("Paper", "f"), ValidationError);
+}
+
 TEST(Imaginer, ChecksMetadataAgainstInputAndNetwork) {
   TempDir tmp;
   const Imaginer im60(WriteModel(tmp, 60, 0.2));

@@ -101,6 +101,12 @@ TEST(Precision, AutoResolvesToTheMachinesChoiceAndIsHashedResolved) {
   EXPECT_EQ(o.Resolve().agent.imaginer.precision, imagination::Precision::kFp32);
   o.precision = "fast";
   EXPECT_THROW(o.Validate(), ValidationError);
+  o.precision = "fp32";
+  EXPECT_EQ(o.Resolve().agent.imaginer.postprocess, imagination::PostProcessing::kCalibrated);
+  o.postprocess = "paper";
+  EXPECT_EQ(o.Resolve().agent.imaginer.postprocess, imagination::PostProcessing::kPaper);
+  o.postprocess = "sigma5";
+  EXPECT_THROW(o.Validate(), ValidationError);
 }
 
 }  // namespace

@@ -176,12 +176,19 @@ TEST(ImagineTool, ResultIsTheThresholdedImaginationAndRunYamlRecordsWhatWasUsed)
   EXPECT_EQ(result.rows, 100);
   // 0 or 255 only, and 255 exactly where the probability is above the threshold.
   const std::string run = ReadFile(out + "/run.yaml");
-  const size_t at = run.find("used:\n  threshold: ");
+  EXPECT_NE(run.find("used:\n  postprocess: calibrated\n"), std::string::npos) << run;
+  const size_t at = run.find("\n  threshold: ", run.find("used:\n"));
   ASSERT_NE(at, std::string::npos) << run;
-  const double threshold = std::stod(run.substr(at + 19));
+  const double threshold = std::stod(run.substr(at + 14));
   EXPECT_GT(threshold, 0.0);
   EXPECT_LT(threshold, 1.0);
-  EXPECT_NE(run.find("mask_sigma: 40"), std::string::npos) << run;
+  const std::string meta = ReadFile(SourcePath("models/unet100ext.yaml"));
+  const size_t sigma = meta.find("\nmask_sigma: ");
+  ASSERT_NE(sigma, std::string::npos);
+  EXPECT_NE(
+      run.find("mask_sigma: " + meta.substr(sigma + 13, meta.find('\n', sigma + 1) - sigma - 13)),
+      std::string::npos)
+      << run;
   int set = 0;
   for (int y = 0; y < result.rows; ++y)
     for (int x = 0; x < result.cols; ++x) {
@@ -193,6 +200,41 @@ TEST(ImagineTool, ResultIsTheThresholdedImaginationAndRunYamlRecordsWhatWasUsed)
       }
     }
   EXPECT_GT(set, 0);
+}
+
+TEST(EvalTool, ReportsEveryPostProcessingOfEveryModelAsItsOwnColumn) {
+  TempDir tmp;
+  const std::string out = tmp.File("ev");
+  const ToolRun r = RunTool("eval",
+                            "--models models/unet60ext.pt --maps maps/test/scenario8.yaml "
+                            "--samples 3 --examples 0 --postprocess calibrated,paper,none --out " +
+                                out,
+                            tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<std::string> lines;
+  std::stringstream csv(ReadFile(out + "/table_imagination.csv"));
+  for (std::string l; std::getline(csv, l);) lines.push_back(l);
+  ASSERT_FALSE(lines.empty());
+  // NAME_paper: the paper's published figures (on its test maps); NAME:paper: this model with
+  // the paper's post-processing.
+  EXPECT_EQ(lines[0].rfind("metric,unet60ext,unet60ext_paper,unet60ext:paper,unet60ext:none,", 0),
+            0u)
+      << lines[0];
+  bool threshold_row = false;
+  for (const auto& l : lines)
+    if (l.rfind("threshold,", 0) == 0) {
+      threshold_row = true;
+      EXPECT_NE(l.find(",,0.2,0.5,"), std::string::npos) << l;  // paper's, then none's
+    }
+  EXPECT_TRUE(threshold_row);
+  const ToolRun bad = RunTool("eval",
+                              "--models models/unet60ext.pt --maps maps/test/scenario8.yaml "
+                              "--samples 3 --postprocess paper,Paper --out " +
+                                  tmp.File("ev2"),
+                              tmp);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--postprocess"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp.File("ev2")));
 }
 
 TEST(Tools, ConfigPathsAreRelativeToTheConfigFile) {

@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: 469eacd347c6-dirty+src.6b67c9c94397
+revision: 871f889d38b2-dirty+src.5825aaa48220
 options:
   experiment: experiments/quick.yaml
   out: results/quick
@@ -39,6 +39,7 @@ resolved: |
     lookahead: 2
     max_avoids: 4
     no_path_timeout: 20
+    postprocess: calibrated
     precision: fp32
     progress_timeout: 60
     replan_period: 1
