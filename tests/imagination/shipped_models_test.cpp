@@ -1,0 +1,78 @@
+// The shipped models' metadata: complete enough to reproduce each model, and made by a commit of
+// this repository (never an uncommitted tree).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <regex>
+
+#include "imagination/model_info.h"
+#include "test_util.h"
+
+using namespace imaginav;
+using namespace imaginav::imagination;
+
+namespace {
+
+bool Disjoint(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+  return std::none_of(a.begin(), a.end(), [&](const std::string& m) {
+    return std::find(b.begin(), b.end(), m) != b.end();
+  });
+}
+
+ModelInfo Shipped(const std::string& name) {
+  return ModelInfo::Load(imaginav::testing::SourcePath("models/" + name + ".yaml"));
+}
+
+}  // namespace
+
+TEST(ShippedModels, MetadataIsCompleteAndNamesACommit) {
+  for (const char* name : {"unet60", "unet60ext", "unet100", "unet100ext"}) {
+    SCOPED_TRACE(name);
+    const ModelInfo m = Shipped(name);
+    EXPECT_EQ(m.name, name);
+    EXPECT_TRUE(std::regex_match(m.revision, std::regex("[0-9a-f]{12}"))) << m.revision;
+    // The revision is a commit of this repository (CI runs on a full clone).
+    const std::string git = "git -C " + imaginav::testing::SourcePath("") + " cat-file -e " +
+                            m.revision + "^{commit} 2>/dev/null";
+    EXPECT_EQ(std::system(git.c_str()), 0) << m.revision << " is not a commit here";
+    EXPECT_EQ(m.calibration.revision, m.revision);
+    EXPECT_FALSE(m.dataset.empty());
+    EXPECT_TRUE(std::regex_match(m.dataset_hash, std::regex("[0-9a-f]{16}"))) << m.dataset_hash;
+    EXPECT_GT(m.samples, 0);
+    EXPECT_GT(m.seed, 0u);
+    EXPECT_FALSE(m.maps.empty());
+    EXPECT_GT(m.epochs, 0);
+    EXPECT_GT(m.train_seconds, 0);
+    const auto& t = m.training;
+    EXPECT_FALSE(t.maps.empty());
+    EXPECT_GT(t.samples, 0);
+    EXPECT_LE(t.samples, m.samples);
+    EXPECT_GT(t.batch, 0);
+    EXPECT_GT(t.lr, 0);
+    EXPECT_GE(t.lr_min, 0);
+    EXPECT_EQ(t.schedule, "cosine");
+    EXPECT_GT(t.seed, 0u);
+    EXPECT_TRUE(t.precision == "fp32" || t.precision == "bf16") << t.precision;
+    EXPECT_GT(t.threads, 0);
+    EXPECT_FALSE(t.augmentation.empty());
+    // Validation by map: its maps are the dataset's, and none of them trained.
+    EXPECT_FALSE(m.val_maps.empty());
+    EXPECT_GT(m.val_samples, 0);
+    EXPECT_TRUE(Disjoint(t.maps, m.val_maps));
+    for (const auto& v : m.val_maps)
+      EXPECT_NE(std::find(m.maps.begin(), m.maps.end(), v), m.maps.end()) << v;
+    EXPECT_FALSE(m.calibration.sigmas.empty());
+    EXPECT_FALSE(m.calibration.thresholds.empty());
+    EXPECT_GT(m.val_iou_post, 0);
+    EXPECT_GT(m.calibration.paper_iou, 0);
+    // Nothing its initial weights trained on picked its threshold and mask.
+    if (!m.init.empty()) {
+      const std::string init = std::filesystem::path(m.init).stem().string();
+      const ModelInfo parent = Shipped(init);
+      EXPECT_TRUE(Disjoint(parent.training.maps, m.val_maps)) << init;
+      EXPECT_TRUE(Disjoint(parent.val_maps, m.val_maps)) << init;
+    }
+  }
+}
