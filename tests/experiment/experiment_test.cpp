@@ -342,7 +342,15 @@ TEST(Compare, TheImaginationTablePassesAcrossCpusAndARegressionDoesNot) {
   ASSERT_FALSE(r.lines.empty());
   EXPECT_NE(r.lines[0].find("metric = imagination_pixels, unet60ext"), std::string::npos)
       << r.lines[0];
-  EXPECT_NE(r.lines[0].find("(B - A +353, +1.00"), std::string::npos) << r.lines[0];
+  const CsvTable t = ParseCsv(ref, "ref");
+  long long pixels = -1;
+  for (const auto& row : t.rows)
+    if (row[0] == "imagination_pixels")
+      pixels = std::stoll(row[static_cast<size_t>(t.Column("unet60ext"))]);
+  ASSERT_GT(pixels, 0);
+  const long long delta = std::llround(static_cast<double>(pixels) * 1.01) - pixels;
+  EXPECT_NE(r.lines[0].find("(B - A +" + std::to_string(delta) + ", +"), std::string::npos)
+      << r.lines[0];
   EXPECT_EQ(compare_with(SetCell(ref, "iou_own", "unet60ext", add(-0.005, false))).differences, 1);
 }
 

@@ -1,5 +1,5 @@
 tool: imaginav-eval
-revision: 4e13ef731346
+revision: 13d21e8c0dcb
 options:
   models: [models/unet60.pt, models/unet60ext.pt, models/unet100.pt, models/unet100ext.pt]
   maps: [maps/test/scenario6.yaml, maps/test/scenario7.yaml, maps/test/scenario8.yaml]
@@ -10,6 +10,7 @@ options:
   choose-dilate: ~
   max-radius: 12
   threads: 1
-  mask-sigma: nan
-  mask-kernel: 0
+  postprocess: ["[calibrated,paper]"]
+  mask-sigma: --postprocess's
+  mask-kernel: --postprocess's
   precision: auto

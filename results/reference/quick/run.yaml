@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: 871f889d38b2-dirty+src.5825aaa48220
+revision: 13d21e8c0dcb
 options:
   experiment: experiments/quick.yaml
   out: results/quick
