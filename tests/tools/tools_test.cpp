@@ -11,7 +11,6 @@
 
 #include "cli_util.h"
 #include "core/io.h"
-#include "imagination/model_info.h"
 
 namespace imaginav {
 namespace {
