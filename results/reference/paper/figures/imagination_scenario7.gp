@@ -1,12 +1,12 @@
 # imagination_scenario7.png, drawn by imaginav; run `gnuplot imagination_scenario7.gp` here to redraw it.
-set terminal pngcairo size 1388,470 font 'sans,10' noenhanced
+set terminal pngcairo size 2380,470 font 'sans,10' noenhanced
 set output 'imagination_scenario7.png'
 set title 'scenario7: each model''s imagination over its own truth, one pose'
 set size ratio -1
 unset xtics
 unset ytics
 unset border
-set xrange [0:1308]
+set xrange [0:2300]
 set yrange [0:330]
 set key below horizontal
 set style fill solid 1.0
