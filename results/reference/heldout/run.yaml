@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: 4e13ef731346
+revision: 13d21e8c0dcb
 options:
   experiment: experiments/heldout.yaml
   out: results/heldout
@@ -77,6 +77,7 @@ resolved: |
     lookahead: 2
     max_avoids: 4
     no_path_timeout: 20
+    postprocess: calibrated
     precision: bf16
     progress_timeout: 60
     replan_period: 1
