@@ -82,7 +82,7 @@ CalibrationGrid Calibrate(const std::string& model, const DatasetReader& data, i
         }
       }
     }
-    progress.Update(static_cast<long long>(j + 1));
+    progress.Update(static_cast<long long>(j) + 1);
   }
   progress.Finish();
   CalibrationGrid g;
