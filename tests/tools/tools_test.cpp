@@ -2,6 +2,7 @@
 // exactly one error line naming the file/field, nothing written).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 #include <fstream>
@@ -367,6 +368,52 @@ TEST(OwnModel, TrainedModelRunsAsAnAgentInNavigateAndExperiments) {
   const CsvTable imag = ParseCsv(ReadFile(out + "/table_imagination.csv"), "imagination");
   EXPECT_GE(imag.Column("mine"), 0);
   EXPECT_LT(imag.Column("mine_paper"), 0);  // the paper has no such model
+}
+
+// Validation by map through the tool, and --calibrate-only rewriting the calibration record on
+// the model's own validation maps.
+TEST(TrainTool, ValidatesByMapAndRecalibratesOnTheRecordedValidationMaps) {
+  TempDir tmp;
+  const std::string data = tmp.File("data"), models = tmp.File("models");
+  ToolRun r = RunTool("dataset",
+                      "--maps maps/train/scenario3.yaml maps/train/scenario4.yaml --samples 16 "
+                      "--seed 1 --hard-share 0.5 --long-table-weight 3 --out " +
+                          data,
+                      tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  fs::create_directories(models);
+  const std::string model = models + "/m.pt";
+  r = RunTool("train",
+              "--data " + data + " --size 60 --truth normal --epochs 1 --batch 4 --val-maps " +
+                  "scenario4 --precision fp32 --out " + model,
+              tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto list = [](const YAML::Node& n) { return n.as<std::vector<std::string>>(); };
+  YAML::Node info = YAML::LoadFile(models + "/m.yaml");
+  EXPECT_EQ(list(info["validation"]["maps"]), std::vector<std::string>{"scenario4"});
+  EXPECT_EQ(list(info["training"]["maps"]), std::vector<std::string>{"scenario3"});
+  EXPECT_EQ(info["training"]["precision"].as<std::string>(), "fp32");
+  EXPECT_EQ(info["training"]["samples"].as<int>() + info["validation"]["samples"].as<int>(), 16);
+  const std::string revision = info["revision"].as<std::string>();
+  EXPECT_EQ(info["calibration"]["revision"].as<std::string>(), revision);
+  // Spoil the calibration record; --calibrate-only (no --val-maps) writes it again.
+  info["calibration"]["revision"] = "spoiled";
+  info["threshold"] = 0.999;
+  YAML::Emitter e;
+  e << info;
+  WriteFileAtomic(models + "/m.yaml", std::string(e.c_str()) + "\n");
+  r = RunTool("train",
+              "--data " + data + " --size 60 --truth normal --calibrate-only --out " + model, tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const YAML::Node again = YAML::LoadFile(models + "/m.yaml");
+  EXPECT_EQ(again["calibration"]["revision"].as<std::string>(), revision);
+  EXPECT_NE(again["threshold"].as<double>(), 0.999);
+  EXPECT_EQ(list(again["validation"]["maps"]), std::vector<std::string>{"scenario4"});
+  EXPECT_EQ(list(again["training"]["maps"]), std::vector<std::string>{"scenario3"});
+  ExpectBadInput(
+      "train",
+      "--data " + data + " --size 60 --truth normal --val-maps scenario9 --out " + models + "/n.pt",
+      tmp, models + "/n.pt", {"val_maps", "scenario9"});
 }
 
 TEST(Tools, HelpExitsZeroWithAnExampleAndNoDefaultOnARequiredOption) {
