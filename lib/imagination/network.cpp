@@ -466,7 +466,12 @@ Split TrainValSplit(const DatasetReader& data, const TrainOptions& o) {
     split.val_maps = names;
   } else {
     for (size_t i = 0; i < data.size(); ++i) {
-      const std::string& m = names[static_cast<size_t>(data.Get(i).map)];
+      const std::int32_t map = data.Get(i).map;
+      if (map < 0 || static_cast<size_t>(map) >= names.size())
+        throw ParseError(
+            o.data, "sample " + std::to_string(i) + " map", std::to_string(map),
+            "is not an index into the dataset's " + std::to_string(names.size()) + " map names");
+      const std::string& m = names[static_cast<size_t>(map)];
       if (in(o.val_maps, m)) {
         if (o.max_val_samples == 0 || split.val.size() < static_cast<size_t>(o.max_val_samples))
           split.val.push_back(i);

@@ -218,6 +218,18 @@ TEST(Training, ValidationByMapKeepsTheValidationMapsOutOfTraining) {
   o.val_maps = {"scenario4"};
   o.exclude_maps = {"scenario4"};
   EXPECT_THROW(TrainValSplit(data, o), ValidationError);
+
+  // A sample whose map index names no map (the checksum is right): a clear error, not a read
+  // past the list of names.
+  DatasetHeader h;
+  h.maps = {"only"};
+  DatasetSample bad = data.Get(0);
+  bad.map = 7;
+  WriteDataset(tmp.File("bad.bin"), h, {bad, bad});
+  TrainOptions b;
+  b.data = tmp.File("bad.bin");
+  b.val_maps = {"only"};
+  EXPECT_THROW(TrainValSplit(DatasetReader(b.data), b), ParseError);
 }
 
 TEST(Training, MixedPrecisionLowersTheLossWhereTheCpuHasBf16) {
