@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <optional>
-#include <sstream>
 
 #include "bin/common.h"
 #include "core/io.h"
@@ -94,17 +93,6 @@ CalibrationGrid Calibrate(const std::string& model, const DatasetReader& data, i
   return g;
 }
 
-// Splits a comma-separated list given as one flag value or several.
-std::vector<std::string> ListFlag(const std::vector<std::string>& values) {
-  std::vector<std::string> out;
-  for (const auto& v : values) {
-    std::stringstream ss(v);
-    for (std::string item; std::getline(ss, item, ',');)
-      if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -131,14 +119,15 @@ int main(int argc, char** argv) {
   app.add_option("--max-samples", o.max_samples, "train on at most this many samples (0: all)");
   app.add_option("--max-val-samples", o.max_val_samples,
                  "validate and calibrate on at most this many samples (0: all)");
-  std::vector<std::string> val_maps, exclude_maps;
-  app.add_option("--val-maps", val_maps,
+  app.add_option("--val-maps", o.val_maps,
                  "validate and calibrate on the samples of these dataset maps (names, or a "
                  "comma-separated list), and train on none of them; without it the last "
-                 "--val-fraction of the samples validates");
-  app.add_option("--exclude-maps", exclude_maps,
+                 "--val-fraction of the samples validates")
+      ->delimiter(',');
+  app.add_option("--exclude-maps", o.exclude_maps,
                  "dataset maps to neither train nor validate on (another model's validation "
-                 "maps)");
+                 "maps)")
+      ->delimiter(',');
   app.add_option("--seed", o.seed, "seed");
   app.add_option("--threads", o.threads, "intra-op threads");
   std::string precision = "auto";
@@ -157,8 +146,6 @@ int main(int argc, char** argv) {
       throw ValidationError("command line", "--truth", truth, "must be normal or ext");
     o.extended = truth == "ext";
     o.precision = ParsePrecision(precision, "--precision");
-    o.val_maps = ListFlag(val_maps);
-    o.exclude_maps = ListFlag(exclude_maps);
     if (std::filesystem::is_directory(o.data))
       o.data = (std::filesystem::path(o.data) / "dataset.bin").string();
     const std::filesystem::path outp(out);

@@ -25,12 +25,12 @@ imagination::Evaluation EvaluateModels(const ExperimentConfig& config) {
   std::vector<std::unique_ptr<imagination::Agent>> agents;
   std::vector<std::unique_ptr<imagination::Imaginer>> others;
   std::vector<const imagination::Imaginer*> models;
+  const imagination::ImaginerOptions io = config.episode.Resolve().agent.imaginer;
   for (const auto& a : config.agents) {
     if (imagination::IsBuiltinAgent(a)) continue;
     agents.push_back(config.MakeAgent(a));
     const imagination::Imaginer* used = agents.back()->model();
     models.push_back(used);
-    imagination::ImaginerOptions io = config.episode.Resolve().agent.imaginer;
     for (const PostProcessing pp : {PostProcessing::kCalibrated, PostProcessing::kPaper}) {
       if (pp == io.postprocess) continue;
       const auto files = config.model_files.find(a);

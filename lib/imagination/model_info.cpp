@@ -13,18 +13,16 @@ namespace imaginav::imagination {
 
 namespace {
 
-std::vector<std::string> Strings(const YamlReader& r) {
+// A YAML sequence of scalars, each read by `read`.
+template <typename T>
+std::vector<T> List(const YamlReader& r, T (YamlReader::*read)() const) {
   r.RequireSequence();
-  std::vector<std::string> out;
-  for (size_t i = 0; i < r.size(); ++i) out.push_back(r[i].AsString());
+  std::vector<T> out;
+  for (size_t i = 0; i < r.size(); ++i) out.push_back((r[i].*read)());
   return out;
 }
-std::vector<double> Doubles(const YamlReader& r) {
-  r.RequireSequence();
-  std::vector<double> out;
-  for (size_t i = 0; i < r.size(); ++i) out.push_back(r[i].AsDouble());
-  return out;
-}
+std::vector<std::string> Strings(const YamlReader& r) { return List(r, &YamlReader::AsString); }
+std::vector<double> Doubles(const YamlReader& r) { return List(r, &YamlReader::AsDouble); }
 
 }  // namespace
 
