@@ -61,10 +61,21 @@ struct FusedMap::Impl {
   // The mirrored value of a voxel, or nullptr without a mirror or outside it.
   float* MirrorCell(Slice s, const octomap::OcTreeKey& key) {
     if (!mirrored) return nullptr;
-    const octomap::point3d c = tree.keyToCoord(key);
-    const long k = CellIndex(c.x(), c.y());
+    const long k = KeyIndex(key);
     return k < 0 ? nullptr : &mirror[s == Slice::kLaser ? 0 : 1][static_cast<size_t>(k)];
   }
+  // Index into the mirror of a laser-slice key's cell, or -1 outside it.
+  long KeyIndex(const octomap::OcTreeKey& key) const {
+    const long ix = static_cast<long>(key[0]) - kx0, iy = static_cast<long>(key[1]) - ky0;
+    return ix < 0 || iy < 0 || ix >= mw || iy >= mh ? -1 : iy * mw + ix;
+  }
+  void Insert(const octomap::Pointcloud& cloud, const octomap::point3d& origin, double maxrange);
+  long kx0 = 0, ky0 = 0;  // the key of the mirror's first cell
+  // Per-cell stamps of the scan being inserted (the sets of free and occupied cells).
+  std::vector<unsigned> free_stamp, occupied_stamp;
+  unsigned stamp = 0;
+  std::vector<octomap::OcTreeKey> free_keys, occupied_keys;
+  octomap::KeyRay ray;
   void Mirror(Slice s, const octomap::OcTreeKey& key, float log_odds) {
     if (float* cell = MirrorCell(s, key))
       *cell = log_odds;
@@ -97,18 +108,86 @@ void FusedMap::InsertScan(const Point2& origin, const std::vector<Point2>& hits,
     cloud.push_back(static_cast<float>(far.x()), static_cast<float>(far.y()),
                     static_cast<float>(z));
   }
-  // As OcTree::insertPointCloud does (free cells first, then the occupied ones, which
-  // computeUpdate keeps out of the free set), with each changed node also mirrored.
-  auto& tree = impl_->tree;
-  octomap::KeySet free_cells, occupied_cells;
-  tree.computeUpdate(cloud,
-                     octomap::point3d(static_cast<float>(origin.x()),
-                                      static_cast<float>(origin.y()), static_cast<float>(z)),
-                     free_cells, occupied_cells, options_.max_range + options_.resolution);
-  for (const auto& key : free_cells)
-    impl_->Mirror(Slice::kLaser, key, tree.updateNode(key, false)->getLogOdds());
-  for (const auto& key : occupied_cells)
-    impl_->Mirror(Slice::kLaser, key, tree.updateNode(key, true)->getLogOdds());
+  impl_->Insert(cloud,
+                octomap::point3d(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
+                                 static_cast<float>(z)),
+                options_.max_range + options_.resolution);
+}
+
+// As OcTree::insertPointCloud does (OccupancyOcTreeBase::computeUpdate, then the free cells'
+// updates and the occupied ones'): every return's ray cells are free, its end cell occupied;
+// a beam longer than `maxrange` only clears up to maxrange; occupied wins over free; every cell
+// is updated once. Two differences, neither of which changes a cell's value:
+//  - the sets are the mirror's per-cell stamps instead of hash sets, so the cells are updated in
+//    the order the rays first reach them, not in the hash set's order (each cell is updated once,
+//    and updates of different cells commute);
+//  - a cell whose mirrored value is already clamped in the update's direction is not looked up:
+//    OccupancyOcTreeBase::updateNode returns such a leaf unchanged.
+// Without a mirror (or for cells outside it), OctoMap's own KeySet is used.
+void FusedMap::Impl::Insert(const octomap::Pointcloud& cloud, const octomap::point3d& origin,
+                            double maxrange) {
+  if (!mirrored) {
+    octomap::KeySet free_cells, occupied_cells;
+    tree.computeUpdate(cloud, origin, free_cells, occupied_cells, maxrange);
+    for (const auto& key : free_cells) tree.updateNode(key, false);
+    for (const auto& key : occupied_cells) tree.updateNode(key, true);
+    return;
+  }
+  if (++stamp == 0) {  // wrapped: forget every old stamp
+    std::fill(free_stamp.begin(), free_stamp.end(), 0u);
+    std::fill(occupied_stamp.begin(), occupied_stamp.end(), 0u);
+    stamp = 1;
+  }
+  free_keys.clear();
+  occupied_keys.clear();
+  octomap::KeySet free_outside, occupied_outside;
+  auto mark = [&](const octomap::OcTreeKey& key, bool occupied) {
+    const long k = KeyIndex(key);
+    if (k < 0) {
+      (occupied ? occupied_outside : free_outside).insert(key);
+      return;
+    }
+    auto& stamps = occupied ? occupied_stamp : free_stamp;
+    if (stamps[static_cast<size_t>(k)] == stamp) return;
+    stamps[static_cast<size_t>(k)] = stamp;
+    (occupied ? occupied_keys : free_keys).push_back(key);
+  };
+  for (const octomap::point3d& p : cloud) {
+    if (maxrange < 0.0 || (p - origin).norm() <= maxrange) {
+      if (tree.computeRayKeys(origin, p, ray))
+        for (const auto& key : ray) mark(key, false);
+      octomap::OcTreeKey key;
+      if (tree.coordToKeyChecked(p, key)) mark(key, true);
+    } else {
+      const octomap::point3d end =
+          origin + (p - origin).normalized() * static_cast<float>(maxrange);
+      if (tree.computeRayKeys(origin, end, ray))
+        for (const auto& key : ray) mark(key, false);
+    }
+  }
+  const float miss_floor = tree.getClampingThresMinLog(),
+              hit_ceiling = tree.getClampingThresMaxLog();
+  for (const auto& key : free_keys) {
+    const size_t k = static_cast<size_t>(KeyIndex(key));
+    if (occupied_stamp[k] == stamp) continue;  // occupied wins
+    float& cell = mirror[0][k];
+    if (cell <= miss_floor) continue;  // clamped: OctoMap would not change it
+    cell = tree.updateNode(key, false)->getLogOdds();
+  }
+  for (const auto& key : free_outside)
+    if (!occupied_outside.count(key)) {
+      tree.updateNode(key, false);
+      outside = true;
+    }
+  for (const auto& key : occupied_keys) {
+    float& cell = mirror[0][static_cast<size_t>(KeyIndex(key))];
+    if (cell >= hit_ceiling) continue;
+    cell = tree.updateNode(key, true)->getLogOdds();
+  }
+  for (const auto& key : occupied_outside) {
+    tree.updateNode(key, true);
+    outside = true;
+  }
 }
 
 void FusedMap::SetExtent(const Box2& box) {
@@ -122,6 +201,13 @@ void FusedMap::SetExtent(const Box2& box) {
   IMAGINAV_CHECK(m.mw > 0 && m.mh > 0 && static_cast<double>(m.mw) * m.mh < 1e9,
                  "bad extent for the fused map mirror");
   for (auto& v : m.mirror) v.assign(static_cast<size_t>(m.mw) * m.mh, 0.f);
+  m.free_stamp.assign(m.mirror[0].size(), 0u);
+  m.occupied_stamp.assign(m.mirror[0].size(), 0u);
+  const octomap::OcTreeKey first = m.tree.coordToKey(
+      octomap::point3d(static_cast<float>((m.mx0 + 0.5) * m.res),
+                       static_cast<float>((m.my0 + 0.5) * m.res), static_cast<float>(m.z_laser)));
+  m.kx0 = first[0];
+  m.ky0 = first[1];
   m.mirrored = true;
 }
 

@@ -23,23 +23,49 @@ const world::Map& Scenario6() {
   return m;
 }
 
+// Scans along a drive across scenario6 (0.04 m apart, as at 0.2 m/s and 5 Hz), each fused with
+// a 60x60 imagination window, into a map that starts empty every 100 scans (outside the timing):
+// cells already clamped cost less than new ones, so a repeated scan would flatter the figure.
 void BM_FuseScan(benchmark::State& state) {
   const world::Map& m = Scenario6();
   const sensing::SemanticLaser laser(m);
   std::mt19937_64 rng(1);
-  const Pose2 pose{3.8, 7.6, 1.57};
-  const sensing::Scan scan = laser.Cast(pose, &rng);
-  std::vector<Point2> hits, clear;
-  sensing::ScanPoints(scan, &hits, &clear);
-  const Grid8 occ = sensing::GroundTruth(m, pose.position(), 60, false);
-  const GridF mask(60, 60, 0.05, occ.origin(), 1.f);
-  mapping::FusedMap fused;
-  fused.SetExtent(m.extent());  // as in an episode
-  for (auto _ : state) {
-    fused.InsertScan(pose.position(), hits, clear);
-    fused.InsertImagination(occ, mask);
+  struct Input {
+    Point2 origin;
+    std::vector<Point2> hits, clear;
+    Grid8 occ;
+    GridF mask;
+  };
+  std::vector<Input> inputs;
+  for (int i = 0; i < 100; ++i) {
+    const Pose2 pose{3.8, 5.6 + 0.04 * i, 1.57};
+    const sensing::Scan scan = laser.Cast(pose, &rng);
+    Grid8 occ = sensing::GroundTruth(m, pose.position(), 60, false);
+    GridF mask(60, 60, 0.05, occ.origin(), 1.f);
+    Input in{pose.position(), {}, {}, std::move(occ), std::move(mask)};
+    sensing::ScanPoints(scan, &in.hits, &in.clear);
+    inputs.push_back(std::move(in));
   }
-  state.counters["nodes"] = static_cast<double>(fused.NodeCount());
+  auto fresh = [&] {
+    auto f = std::make_unique<mapping::FusedMap>();
+    f->SetExtent(m.extent());  // as in an episode
+    return f;
+  };
+  auto fused = fresh();
+  size_t next = 0, nodes = 0;
+  for (auto _ : state) {
+    if (next == inputs.size()) {
+      state.PauseTiming();
+      nodes = fused->NodeCount();
+      fused = fresh();
+      next = 0;
+      state.ResumeTiming();
+    }
+    const Input& in = inputs[next++];
+    fused->InsertScan(in.origin, in.hits, in.clear);
+    fused->InsertImagination(in.occ, in.mask);
+  }
+  state.counters["nodes"] = static_cast<double>(nodes);
 }
 BENCHMARK(BM_FuseScan)->Unit(benchmark::kMillisecond);
 
@@ -78,6 +104,9 @@ void BM_ElasticBandCycle(benchmark::State& state) {
 }
 BENCHMARK(BM_ElasticBandCycle)->Unit(benchmark::kMillisecond);
 
+// Every capture runs the 600 cycles of one 60 s episode, so its mean is over a whole episode.
+constexpr int kEpisodeCycles = 600;
+
 // One control cycle of an episode of scenario6 p1 (the first 60 simulated seconds, then the
 // episode starts over): a scan at 5 Hz with fusion, imagination at 2.5 Hz, global replans, the
 // local costmap and distance field, the elastic band, the supervisor and the robot step. The time
@@ -88,7 +117,7 @@ void BM_ControlCycle(benchmark::State& state, const std::string& agent_name,
   const world::Map& m = Scenario6();
   const world::MapPath& path = *m.FindPath("p1");
   sim::EpisodeOptions o;
-  o.timeout = 60.0;
+  o.timeout = kEpisodeCycles / o.control_rate;
   o.precision = precision;
   const sim::EpisodeOptions resolved = o.Resolve();
   state.SetLabel(resolved.precision);
@@ -112,16 +141,24 @@ void BM_ControlCycle(benchmark::State& state, const std::string& agent_name,
   for (int s = 0; s < sim::StageProfile::kStages; ++s)
     state.counters[std::string(sim::StageProfile::Name(s)) + "_ms"] = total.PerCycle(s);
 }
-BENCHMARK_CAPTURE(BM_ControlCycle, none, std::string("none"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ControlCycle, oracle, std::string("oracle"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ControlCycle, none, std::string("none"))
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(kEpisodeCycles);
+BENCHMARK_CAPTURE(BM_ControlCycle, oracle, std::string("oracle"))
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(kEpisodeCycles);
 BENCHMARK_CAPTURE(BM_ControlCycle, unet60ext, std::string("unet60ext"))
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(kEpisodeCycles);
 BENCHMARK_CAPTURE(BM_ControlCycle, unet100ext, std::string("unet100ext"))
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(kEpisodeCycles);
 BENCHMARK_CAPTURE(BM_ControlCycle, unet60ext_fp32, std::string("unet60ext"), std::string("fp32"))
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(kEpisodeCycles);
 BENCHMARK_CAPTURE(BM_ControlCycle, unet100ext_fp32, std::string("unet100ext"), std::string("fp32"))
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(kEpisodeCycles);
 
 }  // namespace
 }  // namespace imaginav

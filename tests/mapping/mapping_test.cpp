@@ -86,6 +86,39 @@ TEST(FusedMap, LaserMissThroughImaginedCellLeavesImaginationUnchanged) {
 }
 
 // The dense mirror gives the same rasters as walking the tree, inside and across its extent.
+// The mirrored map inserts a scan through its own cell stamps and skips cells already clamped;
+// every cell's log-odds must still equal the plain map's, which inserts through OctoMap's
+// computeUpdate and updateNode: scans repeated from nearby origins until cells clamp, returns
+// beyond max range, and returns outside the mirror.
+TEST(FusedMap, MirroredInsertionEqualsOctomapCellByCell) {
+  FusedMap plain, mirrored;
+  mirrored.SetExtent({{-2.0, -2.0}, {2.0, 2.0}});
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), jitter(-0.03, 0.03);
+  std::vector<Point2> hits, clear;
+  for (int i = 0; i < 40; ++i) hits.emplace_back(u(rng), u(rng));  // some outside the mirror
+  for (int i = 0; i < 10; ++i) clear.emplace_back(u(rng), u(rng));
+  hits.emplace_back(3.9, 0.1);  // beyond max range (3.5 m): clears only
+  for (int k = 0; k < 30; ++k) {
+    const Point2 origin(0.3 + jitter(rng), -0.2 + jitter(rng));
+    plain.InsertScan(origin, hits, clear);
+    mirrored.InsertScan(origin, hits, clear);
+  }
+  int clamped = 0, known = 0;
+  for (double y = -3.975; y < 4.0; y += 0.05)
+    for (double x = -3.975; x < 4.0; x += 0.05) {
+      const Point2 p(x, y);
+      ASSERT_EQ(plain.Known(Slice::kLaser, p), mirrored.Known(Slice::kLaser, p)) << x << " " << y;
+      ASSERT_EQ(plain.LogOdds(Slice::kLaser, p), mirrored.LogOdds(Slice::kLaser, p))
+          << x << " " << y;
+      known += plain.Known(Slice::kLaser, p);
+      clamped += std::abs(plain.LogOdds(Slice::kLaser, p) - Logit(0.1192)) < 1e-4 ||
+                 std::abs(plain.LogOdds(Slice::kLaser, p) - Logit(0.971)) < 1e-4;
+    }
+  EXPECT_GT(known, 1000);
+  EXPECT_GT(clamped, 500);  // the skip was exercised
+}
+
 TEST(FusedMap, MirrorRasterEqualsTheTree) {
   FusedMap plain, mirrored;
   mirrored.SetExtent({{-3.0, -3.0}, {3.0, 3.0}});
