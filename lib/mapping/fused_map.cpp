@@ -264,18 +264,27 @@ void FusedMap::Rasterize(Grid8& grid, bool laser, bool imagination) const {
   const auto& tree = impl_->tree;
   const Impl& m = *impl_;
   if (m.mirrored && !m.outside && std::abs(grid.resolution() - m.res) < 1e-12) {
-    // From the mirror: a cell is the voxel containing its centre.
+    // From the mirror: a cell is the voxel containing its centre. The voxel's column depends on
+    // the cell's column only and its row on the cell's row, so both are looked up once.
     const double thr = Logit(options_.occupancy_threshold);
-    for (int iy = 0; iy < grid.height(); ++iy)
+    std::vector<long> column(static_cast<size_t>(grid.width()));
+    for (int ix = 0; ix < grid.width(); ++ix) {
+      const long i = m.Lattice(grid.CellCenter(ix, 0).x()) - m.mx0;
+      column[static_cast<size_t>(ix)] = i < 0 || i >= m.mw ? -1 : i;
+    }
+    unsigned char* out = grid.data().data();
+    for (int iy = 0; iy < grid.height(); ++iy, out += grid.width()) {
+      const long j = m.Lattice(grid.CellCenter(0, iy).y()) - m.my0;
+      if (j < 0 || j >= m.mh) continue;
+      const float* row[2] = {m.mirror[0].data() + j * m.mw, m.mirror[1].data() + j * m.mw};
       for (int ix = 0; ix < grid.width(); ++ix) {
-        const Point2 c = grid.CellCenter(ix, iy);
-        const long cell = m.CellIndex(c.x(), c.y());
-        if (cell < 0) continue;
-        const size_t k = static_cast<size_t>(cell);
-        if ((laser && static_cast<double>(m.mirror[0][k]) > thr) ||
-            (imagination && static_cast<double>(m.mirror[1][k]) > thr))
-          grid.at(ix, iy) = 1;
+        const long i = column[static_cast<size_t>(ix)];
+        if (i < 0) continue;
+        if ((laser && static_cast<double>(row[0][i]) > thr) ||
+            (imagination && static_cast<double>(row[1][i]) > thr))
+          out[ix] = 1;
       }
+    }
     return;
   }
   const Box2 box = grid.Extent();

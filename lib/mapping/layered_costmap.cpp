@@ -1,18 +1,30 @@
 #include "mapping/layered_costmap.h"
 
 #include <cmath>
+#include <vector>
 
 namespace imaginav::mapping {
 
 namespace {
 
-// Occupied cells of `src` copied into `dst` where the geometries share the lattice.
+// Occupied cells of `src` copied into `dst` where the geometries share the lattice. The source
+// column of a cell depends on its column only, its source row on its row only.
 void OrInto(Grid8& dst, const Grid8& src) {
-  for (int iy = 0; iy < dst.height(); ++iy)
+  std::vector<int> column(static_cast<size_t>(dst.width()));
+  for (int ix = 0; ix < dst.width(); ++ix) {
+    const int c = src.WorldToCell(dst.CellCenter(ix, 0)).x();
+    column[static_cast<size_t>(ix)] = c >= 0 && c < src.width() ? c : -1;
+  }
+  for (int iy = 0; iy < dst.height(); ++iy) {
+    const int r = src.WorldToCell(dst.CellCenter(0, iy)).y();
+    if (r < 0 || r >= src.height()) continue;
+    const unsigned char* in = src.data().data() + static_cast<size_t>(r) * src.width();
+    unsigned char* out = dst.data().data() + static_cast<size_t>(iy) * dst.width();
     for (int ix = 0; ix < dst.width(); ++ix) {
-      const Eigen::Vector2i c = src.WorldToCell(dst.CellCenter(ix, iy));
-      if (src.InBounds(c.x(), c.y()) && src.at(c.x(), c.y())) dst.at(ix, iy) = 1;
+      const int c = column[static_cast<size_t>(ix)];
+      if (c >= 0 && in[c]) out[ix] = 1;
     }
+  }
 }
 
 }  // namespace

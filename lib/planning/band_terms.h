@@ -1,6 +1,8 @@
-// The residuals of the timed elastic band (elastic_band.h) as Ceres autodiff functors. Internal
-// to the planning module (Ceres stays inside planning/); tests check each against numeric
-// differentiation.
+// The residuals of the timed elastic band (elastic_band.h): each term as a Ceres autodiff functor
+// (the definition; tests check each against numeric differentiation), and the cost functions
+// the band solves with, which group the terms by the variables they share and give their
+// Jacobians analytically (tests check them against the functors' autodiff). Internal to the
+// planning module (Ceres stays inside planning/).
 #pragma once
 
 #include <ceres/ceres.h>
@@ -108,6 +110,160 @@ struct Obstacle {
     r[1] = T(w_inf) * Hinge(T(inflation_dist) - d);
     return true;
   }
+};
+
+// WrapAngle for doubles without the trigonometry: the angle itself inside [-pi, pi], else its
+// remainder of 2 pi (the same angle up to rounding).
+inline double WrapAngleFast(double a) {
+  return a >= -M_PI && a <= M_PI ? a : std::remainder(a, 2.0 * M_PI);
+}
+
+// The sign with which a two-sided hinge(x - max) + hinge(-x - max) grows with x: 1 above max,
+// -1 below -max, else 0 (the hinge's derivative, as autodiff takes it at the kink).
+inline double TwoSidedSlope(double x, double max) {
+  return x - max > 0.0 ? 1.0 : (-x - max > 0.0 ? -1.0 : 0.0);
+}
+
+// One segment between poses a, b over step dt: Velocity's two residuals, Kinematics' two and
+// TimeStep's one, in that order, with analytic Jacobians (the angle wrap's derivative is 1).
+class SegmentCost final : public ceres::SizedCostFunction<5, 3, 3, 1> {
+ public:
+  SegmentCost(const Velocity& v, const Kinematics& k, const TimeStep& t) : v_(v), k_(k), t_(t) {}
+  bool Evaluate(double const* const* p, double* r, double** J) const override {
+    const double *a = p[0], *b = p[1], dt = p[2][0];
+    const double dx = b[0] - a[0], dy = b[1] - a[1];
+    const double dist = std::sqrt(dx * dx + dy * dy + 1e-12);
+    const double v = dist / dt, w = WrapAngleFast(b[2] - a[2]) / dt;
+    const double ca = std::cos(a[2]), sa = std::sin(a[2]), cb = std::cos(b[2]), sb = std::sin(b[2]);
+    const double fwd = -(dx * ca + dy * sa);
+    const double sqrt_w = std::sqrt(t_.w);
+    r[0] = v_.wv * Hinge(v - v_.v_max);
+    r[1] = v_.ww * (Hinge(w - v_.w_max) + Hinge(-w - v_.w_max));
+    r[2] = k_.w_nh * ((ca + cb) * dy - (sa + sb) * dx);
+    r[3] = k_.w_fwd * Hinge(fwd);
+    r[4] = sqrt_w * dt;
+    if (J == nullptr) return true;
+    double ja[5][3] = {}, jb[5][3] = {}, jt[5] = {};
+    if (v - v_.v_max > 0.0) {
+      const double g = v_.wv / (dist * dt);
+      ja[0][0] = -g * dx, ja[0][1] = -g * dy, jb[0][0] = g * dx, jb[0][1] = g * dy;
+      jt[0] = -v_.wv * v / dt;
+    }
+    if (const double s = TwoSidedSlope(w, v_.w_max); s != 0.0) {
+      ja[1][2] = -s * v_.ww / dt, jb[1][2] = s * v_.ww / dt;
+      jt[1] = -s * v_.ww * w / dt;
+    }
+    const double sc = ca + cb, ss = sa + sb;
+    ja[2][0] = k_.w_nh * ss, ja[2][1] = -k_.w_nh * sc, ja[2][2] = k_.w_nh * (-sa * dy - ca * dx);
+    jb[2][0] = -k_.w_nh * ss, jb[2][1] = k_.w_nh * sc, jb[2][2] = k_.w_nh * (-sb * dy - cb * dx);
+    if (fwd > 0.0) {
+      ja[3][0] = k_.w_fwd * ca, ja[3][1] = k_.w_fwd * sa, ja[3][2] = k_.w_fwd * (dx * sa - dy * ca);
+      jb[3][0] = -k_.w_fwd * ca, jb[3][1] = -k_.w_fwd * sa;
+    }
+    jt[4] = sqrt_w;
+    for (int i = 0; i < 5; ++i)
+      for (int c = 0; c < 3; ++c) {
+        if (J[0]) J[0][i * 3 + c] = ja[i][c];
+        if (J[1]) J[1][i * 3 + c] = jb[i][c];
+      }
+    if (J[2])
+      for (int i = 0; i < 5; ++i) J[2][i] = jt[i];
+    return true;
+  }
+
+ private:
+  Velocity v_;
+  Kinematics k_;
+  TimeStep t_;
+};
+
+// Acceleration over poses a, b, c and steps dt1, dt2 with analytic Jacobians.
+class AccelerationCost final : public ceres::SizedCostFunction<2, 3, 3, 3, 1, 1> {
+ public:
+  explicit AccelerationCost(const Acceleration& f) : f_(f) {}
+  bool Evaluate(double const* const* p, double* r, double** J) const override {
+    const double *a = p[0], *b = p[1], *c = p[2], dt1 = p[3][0], dt2 = p[4][0];
+    const double x1 = b[0] - a[0], y1 = b[1] - a[1], x2 = c[0] - b[0], y2 = c[1] - b[1];
+    const double d1 = std::sqrt(x1 * x1 + y1 * y1 + 1e-12);
+    const double d2 = std::sqrt(x2 * x2 + y2 * y2 + 1e-12);
+    const double v1 = d1 / dt1, v2 = d2 / dt2;
+    const double w1 = WrapAngleFast(b[2] - a[2]) / dt1, w2 = WrapAngleFast(c[2] - b[2]) / dt2;
+    const double half = (dt1 + dt2) * 0.5;
+    const double acc = (v2 - v1) / half, alpha = (w2 - w1) / half;
+    r[0] = f_.wa * (Hinge(acc - f_.a_max) + Hinge(-acc - f_.a_max));
+    r[1] = f_.wal * (Hinge(alpha - f_.alpha_max) + Hinge(-alpha - f_.alpha_max));
+    if (J == nullptr) return true;
+    double ja[2][3] = {}, jb[2][3] = {}, jc[2][3] = {}, j1[2] = {}, j2[2] = {};
+    if (const double s = TwoSidedSlope(acc, f_.a_max); s != 0.0) {
+      const double g1 = s * f_.wa / (d1 * dt1 * half), g2 = s * f_.wa / (d2 * dt2 * half);
+      ja[0][0] = g1 * x1, ja[0][1] = g1 * y1;
+      jb[0][0] = -g2 * x2 - g1 * x1, jb[0][1] = -g2 * y2 - g1 * y1;
+      jc[0][0] = g2 * x2, jc[0][1] = g2 * y2;
+      j1[0] = s * f_.wa * (v1 / dt1 - 0.5 * acc) / half;
+      j2[0] = s * f_.wa * (-v2 / dt2 - 0.5 * acc) / half;
+    }
+    if (const double s = TwoSidedSlope(alpha, f_.alpha_max); s != 0.0) {
+      const double g = s * f_.wal / half;
+      ja[1][2] = g / dt1, jb[1][2] = -g / dt2 - g / dt1, jc[1][2] = g / dt2;
+      j1[1] = g * (w1 / dt1 - 0.5 * alpha);
+      j2[1] = g * (-w2 / dt2 - 0.5 * alpha);
+    }
+    for (int i = 0; i < 2; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        if (J[0]) J[0][i * 3 + k] = ja[i][k];
+        if (J[1]) J[1][i * 3 + k] = jb[i][k];
+        if (J[2]) J[2][i * 3 + k] = jc[i][k];
+      }
+      if (J[3]) J[3][i] = j1[i];
+      if (J[4]) J[4][i] = j2[i];
+    }
+    return true;
+  }
+
+ private:
+  Acceleration f_;
+};
+
+// One pose's obstacle (two residuals; zero without a distance field) and path (two residuals;
+// zero without a path point) terms, with analytic Jacobians through the bicubic field.
+class PoseCost final : public ceres::SizedCostFunction<4, 3> {
+ public:
+  PoseCost(const Obstacle* obstacle, const PathPoint* path)
+      : has_obstacle_(obstacle != nullptr), has_path_(path != nullptr) {
+    if (obstacle) obstacle_ = *obstacle;
+    if (path) path_ = *path;
+  }
+  bool Evaluate(double const* const* p, double* r, double** J) const override {
+    const double* a = p[0];
+    double jr[4][3] = {};
+    r[0] = r[1] = r[2] = r[3] = 0.0;
+    if (has_obstacle_) {
+      const Obstacle& o = obstacle_;
+      double d, dd_drow, dd_dcol;
+      o.field->Evaluate((a[1] - o.oy) / o.res - 0.5, (a[0] - o.ox) / o.res - 0.5, &d, &dd_drow,
+                        &dd_dcol);
+      r[0] = o.w_obs * Hinge(o.min_dist - d);
+      r[1] = o.w_inf * Hinge(o.inflation_dist - d);
+      if (o.min_dist - d > 0.0)
+        jr[0][0] = -o.w_obs * dd_dcol / o.res, jr[0][1] = -o.w_obs * dd_drow / o.res;
+      if (o.inflation_dist - d > 0.0)
+        jr[1][0] = -o.w_inf * dd_dcol / o.res, jr[1][1] = -o.w_inf * dd_drow / o.res;
+    }
+    if (has_path_) {
+      r[2] = path_.w * (a[0] - path_.px);
+      r[3] = path_.w * (a[1] - path_.py);
+      jr[2][0] = path_.w, jr[3][1] = path_.w;
+    }
+    if (J && J[0])
+      for (int i = 0; i < 4; ++i)
+        for (int c = 0; c < 3; ++c) J[0][i * 3 + c] = jr[i][c];
+    return true;
+  }
+
+ private:
+  bool has_obstacle_, has_path_;
+  Obstacle obstacle_{};
+  PathPoint path_{};
 };
 
 }  // namespace imaginav::planning::band_terms

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <utility>
 
 #include "core/options.h"
 #include "planning/band_terms.h"
@@ -36,6 +38,8 @@ void ElasticBandOptions::Validate() const {
     RequireNonNegative(o, name, v);
   RequireIntRange(o, "outer_iterations", outer_iterations, 1, 50);
   RequireIntRange(o, "inner_iterations", inner_iterations, 1, 100);
+  if (line_search != "bisection" && line_search != "cubic" && line_search != "none")
+    throw ValidationError(o, "line_search", line_search, "expected bisection, cubic or none");
   RequireIntRange(o, "feasibility_poses", feasibility_poses, 1, 100);
   RequireNonNegative(o, "robot_radius", robot_radius);
 }
@@ -48,7 +52,10 @@ struct ElasticBand::Field {
   std::unique_ptr<Obstacle::Interp> interp;
 };
 
-ElasticBand::ElasticBand(ElasticBandOptions options) : options_(options) { options_.Validate(); }
+ElasticBand::ElasticBand(ElasticBandOptions options)
+    : options_(std::move(options)), context_(ceres::Context::Create()) {
+  options_.Validate();
+}
 ElasticBand::~ElasticBand() = default;
 
 void ElasticBand::SetDistanceField(const GridF& distance) {
@@ -154,45 +161,47 @@ BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
     Resize(b, o);
     ceres::Problem::Options po;
     po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    po.context = context_.get();  // one per band, not one per problem
     ceres::Problem problem(po);
     const size_t n = b.poses.size();
     std::vector<std::array<double, 3>> x(n);
     for (size_t i = 0; i < n; ++i) x[i] = {b.poses[i].x, b.poses[i].y, b.poses[i].theta};
     std::vector<double> dt = b.dts;
+    // The terms grouped by the variables they share, with analytic Jacobians (band_terms.h).
+    const Velocity velocity{o.v_max, o.w_max, o.w_velocity, o.w_angular_velocity};
+    const Kinematics kinematics{o.w_nonholonomic, o.w_forward};
+    const Acceleration acceleration{o.a_max, o.alpha_max, o.w_acceleration,
+                                    o.w_angular_acceleration};
     for (size_t i = 0; i + 1 < n; ++i) {
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Velocity, 2, 3, 3, 1>(new Velocity{
-                                   o.v_max, o.w_max, o.w_velocity, o.w_angular_velocity}),
-                               nullptr, x[i].data(), x[i + 1].data(), &dt[i]);
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Kinematics, 2, 3, 3>(
-                                   new Kinematics{o.w_nonholonomic, o.w_forward}),
-                               nullptr, x[i].data(), x[i + 1].data());
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<TimeStep, 1, 1>(new TimeStep{o.w_time}), nullptr, &dt[i]);
+      problem.AddResidualBlock(new SegmentCost(velocity, kinematics, TimeStep{o.w_time}), nullptr,
+                               x[i].data(), x[i + 1].data(), &dt[i]);
       problem.SetParameterLowerBound(&dt[i], 0, 0.01);
     }
     for (size_t i = 0; i + 2 < n; ++i)
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<Acceleration, 2, 3, 3, 3, 1, 1>(
-              new Acceleration{o.a_max, o.alpha_max, o.w_acceleration, o.w_angular_acceleration}),
-          nullptr, x[i].data(), x[i + 1].data(), x[i + 2].data(), &dt[i], &dt[i + 1]);
+      problem.AddResidualBlock(new AccelerationCost(acceleration), nullptr, x[i].data(),
+                               x[i + 1].data(), x[i + 2].data(), &dt[i], &dt[i + 1]);
     for (size_t i = 1; i + 1 < n; ++i) {
+      std::optional<Obstacle> obstacle;
+      std::optional<PathPoint> pull;
       if (field_)
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Obstacle, 2, 3>(new Obstacle{
-                                     field_->interp.get(), field_->ox, field_->oy, field_->res,
-                                     o.min_obstacle_dist, o.inflation_dist, w_obs, o.w_inflation}),
-                                 nullptr, x[i].data());
+        obstacle = Obstacle{field_->interp.get(), field_->ox,       field_->oy, field_->res,
+                            o.min_obstacle_dist,  o.inflation_dist, w_obs,      o.w_inflation};
       if (!path.empty() && o.w_path > 0) {
         const size_t k = NearestIndex(path, Point2(x[i][0], x[i][1]));
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PathPoint, 2, 3>(
-                                     new PathPoint{path[k].x(), path[k].y(), o.w_path}),
-                                 nullptr, x[i].data());
+        pull = PathPoint{path[k].x(), path[k].y(), o.w_path};
       }
+      if (obstacle || pull)
+        problem.AddResidualBlock(
+            new PoseCost(obstacle ? &*obstacle : nullptr, pull ? &*pull : nullptr), nullptr,
+            x[i].data());
     }
     problem.SetParameterBlockConstant(x.front().data());
     problem.SetParameterBlockConstant(x.back().data());
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     so.max_num_iterations = o.inner_iterations;
+    if (o.line_search == "none") so.max_num_line_search_step_size_iterations = 0;
+    so.line_search_interpolation_type = o.line_search == "cubic" ? ceres::CUBIC : ceres::BISECTION;
     so.num_threads = 1;
     so.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;

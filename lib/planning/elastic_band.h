@@ -18,11 +18,16 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/grid2d.h"
 #include "core/robot.h"
 #include "planning/local_planner.h"
+
+namespace ceres {
+class Context;
+}
 
 namespace imaginav::planning {
 
@@ -43,8 +48,14 @@ struct ElasticBandOptions {
   double w_nonholonomic = 1000.0, w_forward = 100.0;  // forward: the robot cannot reverse
   double w_obstacle = 50.0, w_inflation = 0.1;
   double w_path = 1.0, w_time = 1.0;
-  int outer_iterations = 2;                         // [1, 50]; warm-started, two suffice at 10 Hz
-  int inner_iterations = 5;                         // [1, 100]
+  int outer_iterations = 2;  // [1, 50]; warm-started, two suffice at 10 Hz
+  int inner_iterations = 5;  // [1, 100]
+  // The projected line search Ceres runs along each step while dT is bounded below:
+  // "bisection" (step halving, the residuals only), "cubic" (Ceres' default: a cubic fit that
+  // also evaluates the Jacobians at every trial step; the band's behaviour before
+  // docs/performance.md) or "none" (the step is projected onto the bound; a fifth of the cost,
+  // but the band then stalls on a pose sequence crossing an obstacle's centre).
+  std::string line_search = "bisection";
   int feasibility_poses = 5;                        // poses checked against the costmap, [1, 100]
   double robot_radius = RobotDescription{}.radius;  // for the feasibility check [m]
   void Validate() const;
@@ -86,6 +97,7 @@ class ElasticBand : public LocalPlanner {
  private:
   struct Field;
   ElasticBandOptions options_;
+  std::unique_ptr<ceres::Context> context_;
   std::unique_ptr<Field> field_;
   BandState state_;
 };

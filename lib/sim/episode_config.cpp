@@ -66,6 +66,9 @@ std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o) {
       r("band.inflation_dist", o.band.inflation_dist, "band inflation distance [m]"),
       i("band.outer_iterations", o.band.outer_iterations, "band outer iterations"),
       i("band.inner_iterations", o.band.inner_iterations, "band solver iterations"),
+      s("band.line_search", o.band.line_search,
+        "band: Ceres' line search along each step: bisection, cubic (Ceres' default, the "
+        "band before docs/performance.md) or none"),
   };
 }
 

@@ -43,7 +43,7 @@ const std::vector<Pose2>& Poses() {
 
 enum class Caster { kBucketed, kBruteForce, kGridWalk };
 
-template <Caster kCaster>
+template <Caster kCaster, bool kNoise = true>
 void ScanBench(benchmark::State& state) {
   LaserOptions o;
   if (kCaster == Caster::kGridWalk) o.fov = 2.0 * M_PI - 1e-6;  // not a full circle: per-beam walk
@@ -53,8 +53,9 @@ void ScanBench(benchmark::State& state) {
   size_t i = 0;
   for (auto _ : state) {
     const Pose2& p = poses[i++ % poses.size()];
+    std::mt19937_64* noise = kNoise ? &rng : nullptr;
     const Scan s =
-        kCaster == Caster::kBruteForce ? laser.CastBruteForce(p, &rng) : laser.Cast(p, &rng);
+        kCaster == Caster::kBruteForce ? laser.CastBruteForce(p, noise) : laser.Cast(p, noise);
     benchmark::DoNotOptimize(s.beams.data());
   }
   state.SetItemsProcessed(state.iterations() * laser.options().beams);
@@ -69,6 +70,16 @@ void BM_SemanticScanGridWalk(benchmark::State& state) { ScanBench<Caster::kGridW
 BENCHMARK(BM_SemanticScan);
 BENCHMARK(BM_SemanticScanBruteForce);
 BENCHMARK(BM_SemanticScanGridWalk);
+// Without range noise: the same casts, so the difference to the two above is what drawing one
+// Gaussian per beam costs (the episode's random stream, kept as it is for equal results).
+void BM_SemanticScanNoiseless(benchmark::State& state) {
+  ScanBench<Caster::kBucketed, false>(state);
+}
+void BM_SemanticScanBruteForceNoiseless(benchmark::State& state) {
+  ScanBench<Caster::kBruteForce, false>(state);
+}
+BENCHMARK(BM_SemanticScanNoiseless);
+BENCHMARK(BM_SemanticScanBruteForceNoiseless);
 
 // Scan plus the 60x60 observation and the four ground-truth windows: one dataset sample.
 void BM_EgocentricSample(benchmark::State& state) {
