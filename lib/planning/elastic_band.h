@@ -53,8 +53,8 @@ struct ElasticBandOptions {
   // The projected line search Ceres runs along each step while dT is bounded below:
   // "bisection" (step halving, the residuals only), "cubic" (Ceres' default: a cubic fit that
   // also evaluates the Jacobians at every trial step; the band's behaviour before
-  // docs/performance.md) or "none" (the step is projected onto the bound; a fifth of the cost,
-  // but the band then stalls on a pose sequence crossing an obstacle's centre).
+  // docs/performance.md) or "none" (the step is projected onto the bound; faster still, but the
+  // band then stalls on a pose sequence crossing an obstacle's centre).
   std::string line_search = "bisection";
   int feasibility_poses = 5;                        // poses checked against the costmap, [1, 100]
   double robot_radius = RobotDescription{}.radius;  // for the feasibility check [m]

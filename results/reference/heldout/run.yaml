@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: 13d21e8c0dcb
+revision: 05c3d007a887
 options:
   experiment: experiments/heldout.yaml
   out: results/heldout
@@ -60,6 +60,7 @@ resolved: |
     avoid_radius: 0.3
     band.inflation_dist: 0.35
     band.inner_iterations: 5
+    band.line_search: bisection
     band.min_obstacle_dist: 0.15
     band.outer_iterations: 2
     control_rate: 10
