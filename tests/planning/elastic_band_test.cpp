@@ -14,34 +14,61 @@ namespace {
 
 using namespace band_terms;
 
+// A cost function's residuals and Jacobians (one vector per parameter block) at `params`.
+struct Evaluation {
+  std::vector<double> r;
+  std::vector<std::vector<double>> j;
+};
+
+Evaluation Evaluate(const ceres::CostFunction& f, const std::vector<std::vector<double>>& params) {
+  std::vector<const double*> ptrs;
+  for (const auto& p : params) ptrs.push_back(p.data());
+  Evaluation e;
+  e.r.assign(static_cast<size_t>(f.num_residuals()), 0.0);
+  std::vector<double*> jp;
+  for (const int32_t size : f.parameter_block_sizes())
+    e.j.emplace_back(static_cast<size_t>(f.num_residuals() * size));
+  for (auto& b : e.j) jp.push_back(b.data());
+  EXPECT_TRUE(f.Evaluate(ptrs.data(), e.r.data(), jp.data()));
+  return e;
+}
+
+// Residuals within tol_r and Jacobian entries within tol_j, both relative to 1 + |expected|.
+void ExpectClose(const Evaluation& got, const Evaluation& want, double tol_r, double tol_j) {
+  ASSERT_EQ(got.r.size(), want.r.size());
+  ASSERT_EQ(got.j.size(), want.j.size());
+  for (size_t i = 0; i < want.r.size(); ++i)
+    EXPECT_NEAR(got.r[i], want.r[i], tol_r * (1 + std::abs(want.r[i]))) << "residual " << i;
+  for (size_t b = 0; b < want.j.size(); ++b)
+    for (size_t k = 0; k < want.j[b].size(); ++k)
+      EXPECT_NEAR(got.j[b][k], want.j[b][k], tol_j * (1 + std::abs(want.j[b][k])))
+          << "block " << b << " entry " << k;
+}
+
 // Compares the Jacobians of an autodiff cost function with central numeric differences.
 template <typename Functor, int kRes, int... kBlocks>
 void ExpectJacobiansMatch(Functor* f_auto, Functor* f_num,
-                          std::vector<std::vector<double>> params) {
-  ceres::AutoDiffCostFunction<Functor, kRes, kBlocks...> a(f_auto);
-  ceres::NumericDiffCostFunction<Functor, ceres::CENTRAL, kRes, kBlocks...> n(f_num);
-  std::vector<const double*> ptrs;
-  for (auto& p : params) ptrs.push_back(p.data());
-  const int sizes[] = {kBlocks...};
-  std::vector<std::vector<double>> ja, jn;
-  std::vector<double*> pa, pn;
-  for (int s : sizes) {
-    ja.emplace_back(kRes * s);
-    jn.emplace_back(kRes * s);
-  }
-  for (size_t i = 0; i < ja.size(); ++i) {
-    pa.push_back(ja[i].data());
-    pn.push_back(jn[i].data());
-  }
-  double ra[kRes], rn[kRes];
-  ASSERT_TRUE(a.Evaluate(ptrs.data(), ra, pa.data()));
-  ASSERT_TRUE(n.Evaluate(ptrs.data(), rn, pn.data()));
-  for (int r = 0; r < kRes; ++r) EXPECT_NEAR(ra[r], rn[r], 1e-12);
-  for (size_t b = 0; b < ja.size(); ++b)
-    for (size_t k = 0; k < ja[b].size(); ++k)
-      EXPECT_NEAR(ja[b][k], jn[b][k], 1e-5 * (1 + std::abs(ja[b][k])))
-          << "block " << b << " entry " << k;
+                          const std::vector<std::vector<double>>& params) {
+  const ceres::AutoDiffCostFunction<Functor, kRes, kBlocks...> a(f_auto);
+  const ceres::NumericDiffCostFunction<Functor, ceres::CENTRAL, kRes, kBlocks...> n(f_num);
+  ExpectClose(Evaluate(a, params), Evaluate(n, params), 1e-12, 1e-5);
 }
+
+// A distance field with one lethal cell at the centre of a 3 m square around the origin.
+struct CentreField {
+  static std::vector<double> Distances() {
+    Grid8 lethal(60, 60, 0.05, Point2(-1.5, -1.5), 0);
+    lethal.at(30, 30) = 1;
+    const GridF dist = mapping::DistanceField(lethal);
+    return {dist.data().begin(), dist.data().end()};
+  }
+  CentreField() = default;
+  CentreField(const CentreField&) = delete;  // grid and interp point into data
+  CentreField& operator=(const CentreField&) = delete;
+  std::vector<double> data = Distances();
+  ceres::Grid2D<double, 1> grid{data.data(), 0, 60, 0, 60};
+  Obstacle::Interp interp{grid};
+};
 
 TEST(ElasticBandTerms, AutodiffJacobiansMatchNumericDifferentiation) {
   std::mt19937 rng(5);
@@ -62,12 +89,8 @@ TEST(ElasticBandTerms, AutodiffJacobiansMatchNumericDifferentiation) {
                                           {a});
   }
   // The obstacle term through the bicubic distance field.
-  Grid8 lethal(60, 60, 0.05, Point2(-1.5, -1.5), 0);
-  lethal.at(30, 30) = 1;
-  const GridF dist = mapping::DistanceField(lethal);
-  std::vector<double> data(dist.data().begin(), dist.data().end());
-  ceres::Grid2D<double, 1> grid(data.data(), 0, 60, 0, 60);
-  const Obstacle::Interp interp(grid);
+  const CentreField field;
+  const Obstacle::Interp& interp = field.interp;
   for (int t = 0; t < 20; ++t) {
     std::vector<double> p = {0.3 * u(rng), 0.3 * u(rng), 0.0};
     ExpectJacobiansMatch<Obstacle, 2, 3>(
@@ -76,55 +99,24 @@ TEST(ElasticBandTerms, AutodiffJacobiansMatchNumericDifferentiation) {
   }
 }
 
-// Evaluates a cost function's residuals and Jacobians (one vector per parameter block).
-void EvaluateCost(const ceres::CostFunction& f, const std::vector<std::vector<double>>& params,
-                  std::vector<double>* r, std::vector<std::vector<double>>* j) {
-  std::vector<const double*> ptrs;
-  for (const auto& p : params) ptrs.push_back(p.data());
-  r->assign(f.num_residuals(), 0.0);
-  j->clear();
-  std::vector<double*> jp;
-  for (const int32_t size : f.parameter_block_sizes()) j->emplace_back(f.num_residuals() * size);
-  for (auto& b : *j) jp.push_back(b.data());
-  ASSERT_TRUE(f.Evaluate(ptrs.data(), r->data(), jp.data()));
-}
-
 // Appends the residuals and Jacobian rows of `part` (whose blocks are `blocks` of the whole) to
 // the expected whole.
 void Append(const ceres::CostFunction& part, const std::vector<std::vector<double>>& params,
-            const std::vector<int>& blocks, const std::vector<int>& sizes, std::vector<double>* r,
-            std::vector<std::vector<double>>* j) {
-  std::vector<double> pr;
-  std::vector<std::vector<double>> pj;
+            const std::vector<int>& blocks, const std::vector<int>& sizes, Evaluation* whole) {
   std::vector<std::vector<double>> sub;
   for (int b : blocks) sub.push_back(params[static_cast<size_t>(b)]);
-  EvaluateCost(part, sub, &pr, &pj);
-  const int rows = part.num_residuals();
-  if (j->empty()) j->resize(sizes.size());
-  for (int i = 0; i < rows; ++i) {
-    r->push_back(pr[static_cast<size_t>(i)]);
+  const Evaluation e = Evaluate(part, sub);
+  if (whole->j.empty()) whole->j.resize(sizes.size());
+  for (int i = 0; i < part.num_residuals(); ++i) {
+    whole->r.push_back(e.r[static_cast<size_t>(i)]);
     for (size_t b = 0; b < sizes.size(); ++b) {
       const auto at = std::find(blocks.begin(), blocks.end(), static_cast<int>(b));
       for (int c = 0; c < sizes[b]; ++c)
-        (*j)[b].push_back(at == blocks.end() ? 0.0
-                                             : pj[static_cast<size_t>(at - blocks.begin())]
-                                                 [static_cast<size_t>(i * sizes[b] + c)]);
+        whole->j[b].push_back(at == blocks.end() ? 0.0
+                                                 : e.j[static_cast<size_t>(at - blocks.begin())]
+                                                      [static_cast<size_t>(i * sizes[b] + c)]);
     }
   }
-}
-
-void ExpectSame(const ceres::CostFunction& analytic, const std::vector<double>& r,
-                const std::vector<std::vector<double>>& j,
-                const std::vector<std::vector<double>>& params) {
-  std::vector<double> ar;
-  std::vector<std::vector<double>> aj;
-  EvaluateCost(analytic, params, &ar, &aj);
-  ASSERT_EQ(ar.size(), r.size());
-  for (size_t i = 0; i < r.size(); ++i) EXPECT_NEAR(ar[i], r[i], 1e-12 * (1 + std::abs(r[i])));
-  for (size_t b = 0; b < j.size(); ++b)
-    for (size_t k = 0; k < j[b].size(); ++k)
-      EXPECT_NEAR(aj[b][k], j[b][k], 1e-9 * (1 + std::abs(j[b][k])))
-          << "block " << b << " entry " << k;
 }
 
 // The band solves with grouped cost functions whose Jacobians are written out by hand; they
@@ -143,45 +135,37 @@ TEST(ElasticBandTerms, AnalyticCostsEqualTheTermsAutodiff) {
                         b = {a[0] + step * u(rng), a[1] + step * u(rng), a[2] + 1.5 * u(rng)},
                         c = {b[0] + step * u(rng), b[1] + step * u(rng), b[2] + 1.5 * u(rng)};
     std::vector<double> dt1 = {0.1 + 0.3 * std::abs(u(rng))}, dt2 = {0.1 + 0.3 * std::abs(u(rng))};
-    std::vector<double> r;
-    std::vector<std::vector<double>> j;
     using V = ceres::AutoDiffCostFunction<Velocity, 2, 3, 3, 1>;
     using K = ceres::AutoDiffCostFunction<Kinematics, 2, 3, 3>;
     using T = ceres::AutoDiffCostFunction<TimeStep, 1, 1>;
-    Append(V(new Velocity(velocity)), {a, b, dt1}, {0, 1, 2}, {3, 3, 1}, &r, &j);
-    Append(K(new Kinematics(kinematics)), {a, b, dt1}, {0, 1}, {3, 3, 1}, &r, &j);
-    Append(T(new TimeStep(time)), {a, b, dt1}, {2}, {3, 3, 1}, &r, &j);
-    ExpectSame(SegmentCost(velocity, kinematics, time), r, j, {a, b, dt1});
-    r.clear();
-    j.clear();
+    Evaluation segment;
+    Append(V(new Velocity(velocity)), {a, b, dt1}, {0, 1, 2}, {3, 3, 1}, &segment);
+    Append(K(new Kinematics(kinematics)), {a, b, dt1}, {0, 1}, {3, 3, 1}, &segment);
+    Append(T(new TimeStep(time)), {a, b, dt1}, {2}, {3, 3, 1}, &segment);
+    ExpectClose(Evaluate(SegmentCost(velocity, kinematics, time), {a, b, dt1}), segment, 1e-12,
+                1e-9);
     using A = ceres::AutoDiffCostFunction<Acceleration, 2, 3, 3, 3, 1, 1>;
+    Evaluation accel;
     Append(A(new Acceleration(acceleration)), {a, b, c, dt1, dt2}, {0, 1, 2, 3, 4}, {3, 3, 3, 1, 1},
-           &r, &j);
-    ExpectSame(AccelerationCost(acceleration), r, j, {a, b, c, dt1, dt2});
+           &accel);
+    ExpectClose(Evaluate(AccelerationCost(acceleration), {a, b, c, dt1, dt2}), accel, 1e-12, 1e-9);
   }
-  Grid8 lethal(60, 60, 0.05, Point2(-1.5, -1.5), 0);
-  lethal.at(30, 30) = 1;
-  const GridF dist = mapping::DistanceField(lethal);
-  std::vector<double> data(dist.data().begin(), dist.data().end());
-  ceres::Grid2D<double, 1> grid(data.data(), 0, 60, 0, 60);
-  const Obstacle::Interp interp(grid);
+  const CentreField field;
+  const Obstacle::Interp& interp = field.interp;
   const Obstacle obstacle{&interp, -1.5, -1.5, 0.05, 0.2, 0.35, 50, 0.1};
   const PathPoint pull{0.3, -0.2, 1};
   for (int t = 0; t < 50; ++t) {
     const std::vector<double> p = {0.5 * u(rng), 0.5 * u(rng), u(rng)};
-    std::vector<double> r;
-    std::vector<std::vector<double>> j;
-    Append(ceres::AutoDiffCostFunction<Obstacle, 2, 3>(new Obstacle(obstacle)), {p}, {0}, {3}, &r,
-           &j);
-    Append(ceres::AutoDiffCostFunction<PathPoint, 2, 3>(new PathPoint(pull)), {p}, {0}, {3}, &r,
-           &j);
-    ExpectSame(PoseCost(&obstacle, &pull), r, j, {p});
-    // Without a field or without a path point, those residuals are zero.
-    std::vector<double> pr(r.begin(), r.begin() + 2), zeros(2, 0.0);
-    std::vector<std::vector<double>> pj = {std::vector<double>(j[0].begin(), j[0].begin() + 6)};
-    pr.insert(pr.end(), zeros.begin(), zeros.end());
-    pj[0].resize(12, 0.0);
-    ExpectSame(PoseCost(&obstacle, nullptr), pr, pj, {p});
+    Evaluation pose;
+    Append(ceres::AutoDiffCostFunction<Obstacle, 2, 3>(new Obstacle(obstacle)), {p}, {0}, {3},
+           &pose);
+    Append(ceres::AutoDiffCostFunction<PathPoint, 2, 3>(new PathPoint(pull)), {p}, {0}, {3}, &pose);
+    ExpectClose(Evaluate(PoseCost(&obstacle, &pull), {p}), pose, 1e-12, 1e-9);
+    // Without a path point, its two residuals and their Jacobian rows are zero.
+    Evaluation obstacle_only = pose;
+    std::fill(obstacle_only.r.begin() + 2, obstacle_only.r.end(), 0.0);
+    std::fill(obstacle_only.j[0].begin() + 6, obstacle_only.j[0].end(), 0.0);
+    ExpectClose(Evaluate(PoseCost(&obstacle, nullptr), {p}), obstacle_only, 1e-12, 1e-9);
   }
 }
 
