@@ -31,6 +31,16 @@ void RequireRange(const std::string& owner, const std::string& field, double v, 
                           "must be in [" + FormatValue(lo) + ", " + FormatValue(hi) + "]");
 }
 
+void RequireOneOf(const std::string& owner, const std::string& field, const std::string& value,
+                  const std::vector<std::string>& choices) {
+  for (const auto& c : choices)
+    if (value == c) return;
+  std::string list;
+  for (size_t i = 0; i < choices.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + choices[i];
+  throw ValidationError(owner, field, value, "expected " + list);
+}
+
 void RequireIntRange(const std::string& owner, const std::string& field, long long v, long long lo,
                      long long hi) {
   if (v < lo || v > hi)

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "core/geometry.h"
@@ -14,6 +15,9 @@ void RequirePositive(const std::string& owner, const std::string& field, double 
 void RequireNonNegative(const std::string& owner, const std::string& field, double v);
 void RequireRange(const std::string& owner, const std::string& field, double v, double lo,
                   double hi);
+// Throws ValidationError "expected a, b or c" unless `value` is one of `choices`.
+void RequireOneOf(const std::string& owner, const std::string& field, const std::string& value,
+                  const std::vector<std::string>& choices);
 void RequireIntRange(const std::string& owner, const std::string& field, long long v, long long lo,
                      long long hi);
 

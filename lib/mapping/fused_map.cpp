@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "core/options.h"
 
@@ -53,11 +55,6 @@ struct FusedMap::Impl {
   int mw = 0, mh = 0;
   std::vector<float> mirror[2];
   long Lattice(double v) const { return static_cast<long>(std::floor(v / res + 1e-9)); }
-  // Index into the mirror of the cell containing (x, y), or -1 outside it.
-  long CellIndex(double x, double y) const {
-    const long ix = Lattice(x) - mx0, iy = Lattice(y) - my0;
-    return ix < 0 || iy < 0 || ix >= mw || iy >= mh ? -1 : iy * mw + ix;
-  }
   // The mirrored value of a voxel, or nullptr without a mirror or outside it.
   float* MirrorCell(Slice s, const octomap::OcTreeKey& key) {
     if (!mirrored) return nullptr;
@@ -74,7 +71,8 @@ struct FusedMap::Impl {
   // Per-cell stamps of the scan being inserted (the sets of free and occupied cells).
   std::vector<unsigned> free_stamp, occupied_stamp;
   unsigned stamp = 0;
-  std::vector<octomap::OcTreeKey> free_keys, occupied_keys;
+  // The scan's cells inside the mirror, with their mirror index, in the order rays reach them.
+  std::vector<std::pair<octomap::OcTreeKey, size_t>> free_keys, occupied_keys;
   octomap::KeyRay ray;
   void Mirror(Slice s, const octomap::OcTreeKey& key, float log_odds) {
     if (float* cell = MirrorCell(s, key))
@@ -147,10 +145,11 @@ void FusedMap::Impl::Insert(const octomap::Pointcloud& cloud, const octomap::poi
       (occupied ? occupied_outside : free_outside).insert(key);
       return;
     }
+    const size_t i = static_cast<size_t>(k);
     auto& stamps = occupied ? occupied_stamp : free_stamp;
-    if (stamps[static_cast<size_t>(k)] == stamp) return;
-    stamps[static_cast<size_t>(k)] = stamp;
-    (occupied ? occupied_keys : free_keys).push_back(key);
+    if (stamps[i] == stamp) return;
+    stamps[i] = stamp;
+    (occupied ? occupied_keys : free_keys).emplace_back(key, i);
   };
   for (const octomap::point3d& p : cloud) {
     if (maxrange < 0.0 || (p - origin).norm() <= maxrange) {
@@ -167,8 +166,7 @@ void FusedMap::Impl::Insert(const octomap::Pointcloud& cloud, const octomap::poi
   }
   const float miss_floor = tree.getClampingThresMinLog(),
               hit_ceiling = tree.getClampingThresMaxLog();
-  for (const auto& key : free_keys) {
-    const size_t k = static_cast<size_t>(KeyIndex(key));
+  for (const auto& [key, k] : free_keys) {
     if (occupied_stamp[k] == stamp) continue;  // occupied wins
     float& cell = mirror[0][k];
     if (cell <= miss_floor) continue;  // clamped: OctoMap would not change it
@@ -179,8 +177,8 @@ void FusedMap::Impl::Insert(const octomap::Pointcloud& cloud, const octomap::poi
       tree.updateNode(key, false);
       outside = true;
     }
-  for (const auto& key : occupied_keys) {
-    float& cell = mirror[0][static_cast<size_t>(KeyIndex(key))];
+  for (const auto& [key, k] : occupied_keys) {
+    float& cell = mirror[0][k];
     if (cell >= hit_ceiling) continue;
     cell = tree.updateNode(key, true)->getLogOdds();
   }

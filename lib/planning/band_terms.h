@@ -9,6 +9,7 @@
 #include <ceres/cubic_interpolation.h>
 
 #include <cmath>
+#include <optional>
 
 namespace imaginav::planning::band_terms {
 
@@ -228,17 +229,14 @@ class AccelerationCost final : public ceres::SizedCostFunction<2, 3, 3, 3, 1, 1>
 // zero without a path point) terms, with analytic Jacobians through the bicubic field.
 class PoseCost final : public ceres::SizedCostFunction<4, 3> {
  public:
-  PoseCost(const Obstacle* obstacle, const PathPoint* path)
-      : has_obstacle_(obstacle != nullptr), has_path_(path != nullptr) {
-    if (obstacle) obstacle_ = *obstacle;
-    if (path) path_ = *path;
-  }
+  PoseCost(const std::optional<Obstacle>& obstacle, const std::optional<PathPoint>& path)
+      : obstacle_(obstacle), path_(path) {}
   bool Evaluate(double const* const* p, double* r, double** J) const override {
     const double* a = p[0];
     double jr[4][3] = {};
     r[0] = r[1] = r[2] = r[3] = 0.0;
-    if (has_obstacle_) {
-      const Obstacle& o = obstacle_;
+    if (obstacle_) {
+      const Obstacle& o = *obstacle_;
       double d, dd_drow, dd_dcol;
       o.field->Evaluate((a[1] - o.oy) / o.res - 0.5, (a[0] - o.ox) / o.res - 0.5, &d, &dd_drow,
                         &dd_dcol);
@@ -249,10 +247,10 @@ class PoseCost final : public ceres::SizedCostFunction<4, 3> {
       if (o.inflation_dist - d > 0.0)
         jr[1][0] = -o.w_inf * dd_dcol / o.res, jr[1][1] = -o.w_inf * dd_drow / o.res;
     }
-    if (has_path_) {
-      r[2] = path_.w * (a[0] - path_.px);
-      r[3] = path_.w * (a[1] - path_.py);
-      jr[2][0] = path_.w, jr[3][1] = path_.w;
+    if (path_) {
+      r[2] = path_->w * (a[0] - path_->px);
+      r[3] = path_->w * (a[1] - path_->py);
+      jr[2][0] = path_->w, jr[3][1] = path_->w;
     }
     if (J && J[0])
       for (int i = 0; i < 4; ++i)
@@ -261,9 +259,8 @@ class PoseCost final : public ceres::SizedCostFunction<4, 3> {
   }
 
  private:
-  bool has_obstacle_, has_path_;
-  Obstacle obstacle_{};
-  PathPoint path_{};
+  std::optional<Obstacle> obstacle_;
+  std::optional<PathPoint> path_;
 };
 
 }  // namespace imaginav::planning::band_terms

@@ -38,8 +38,7 @@ void ElasticBandOptions::Validate() const {
     RequireNonNegative(o, name, v);
   RequireIntRange(o, "outer_iterations", outer_iterations, 1, 50);
   RequireIntRange(o, "inner_iterations", inner_iterations, 1, 100);
-  if (line_search != "bisection" && line_search != "cubic" && line_search != "none")
-    throw ValidationError(o, "line_search", line_search, "expected bisection, cubic or none");
+  RequireOneOf(o, "line_search", line_search, {"bisection", "cubic", "none"});
   RequireIntRange(o, "feasibility_poses", feasibility_poses, 1, 100);
   RequireNonNegative(o, "robot_radius", robot_radius);
 }
@@ -181,8 +180,8 @@ BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
       problem.AddResidualBlock(new AccelerationCost(acceleration), nullptr, x[i].data(),
                                x[i + 1].data(), x[i + 2].data(), &dt[i], &dt[i + 1]);
     for (size_t i = 1; i + 1 < n; ++i) {
-      std::optional<Obstacle> obstacle;
-      std::optional<PathPoint> pull;
+      std::optional<Obstacle> obstacle;  // none without a distance field
+      std::optional<PathPoint> pull;     // none without a path
       if (field_)
         obstacle = Obstacle{field_->interp.get(), field_->ox,       field_->oy, field_->res,
                             o.min_obstacle_dist,  o.inflation_dist, w_obs,      o.w_inflation};
@@ -191,9 +190,7 @@ BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
         pull = PathPoint{path[k].x(), path[k].y(), o.w_path};
       }
       if (obstacle || pull)
-        problem.AddResidualBlock(
-            new PoseCost(obstacle ? &*obstacle : nullptr, pull ? &*pull : nullptr), nullptr,
-            x[i].data());
+        problem.AddResidualBlock(new PoseCost(obstacle, pull), nullptr, x[i].data());
     }
     problem.SetParameterBlockConstant(x.front().data());
     problem.SetParameterBlockConstant(x.back().data());

@@ -23,8 +23,7 @@ void EpisodeOptions::Validate() const {
   RequireNonNegative(o, "dilate_radius", agent.dilate_radius);
   RequireRange(o, "start_jitter_xy", start_jitter_xy, 0.0, 1.0);
   RequireRange(o, "start_jitter_deg", start_jitter_deg, 0.0, 180.0);
-  if (precision != "fp32" && precision != "bf16" && precision != "auto")
-    throw ValidationError(o, "precision", precision, "expected fp32, bf16 or auto");
+  RequireOneOf(o, "precision", precision, {"fp32", "bf16", "auto"});
   imagination::ParsePostProcessing(postprocess, "postprocess");
   laser.Validate();
   robot.Validate();

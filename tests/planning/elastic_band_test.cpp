@@ -160,12 +160,12 @@ TEST(ElasticBandTerms, AnalyticCostsEqualTheTermsAutodiff) {
     Append(ceres::AutoDiffCostFunction<Obstacle, 2, 3>(new Obstacle(obstacle)), {p}, {0}, {3},
            &pose);
     Append(ceres::AutoDiffCostFunction<PathPoint, 2, 3>(new PathPoint(pull)), {p}, {0}, {3}, &pose);
-    ExpectClose(Evaluate(PoseCost(&obstacle, &pull), {p}), pose, 1e-12, 1e-9);
+    ExpectClose(Evaluate(PoseCost(obstacle, pull), {p}), pose, 1e-12, 1e-9);
     // Without a path point, its two residuals and their Jacobian rows are zero.
     Evaluation obstacle_only = pose;
     std::fill(obstacle_only.r.begin() + 2, obstacle_only.r.end(), 0.0);
     std::fill(obstacle_only.j[0].begin() + 6, obstacle_only.j[0].end(), 0.0);
-    ExpectClose(Evaluate(PoseCost(&obstacle, nullptr), {p}), obstacle_only, 1e-12, 1e-9);
+    ExpectClose(Evaluate(PoseCost(obstacle, std::nullopt), {p}), obstacle_only, 1e-12, 1e-9);
   }
 }
 
