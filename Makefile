@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: worlds heldout dev reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: worlds heldout heldout2 dev reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -103,10 +103,15 @@ worlds: build
 	$(BIN)/imaginav-generate --count 100 --seed 1001 --role train --prefix train --out maps/generated/train --force
 	$(BIN)/imaginav-generate --count 10 --seed 2002 --role dev --prefix dev --out maps/dev --force
 	$(BIN)/imaginav-generate --count 20 --seed 3003 --role heldout --prefix heldout --out maps/heldout --force
+	$(BIN)/imaginav-generate --count 20 --seed 4004 --role heldout --prefix heldout2_ --room-max 20 \
+	  --max-table-length 8 --out maps/heldout2 --force
 
-# The held-out and dev benchmarks: every agent on maps/heldout (60 paths) and maps/dev (30).
+# The held-out and dev benchmarks: every agent on maps/heldout and maps/heldout2 (60 paths each)
+# and maps/dev (30).
 heldout: build
 	$(BIN)/imaginav-experiment -e experiments/heldout.yaml --out results/heldout --jobs $(JOBS)
+heldout2: build
+	$(BIN)/imaginav-experiment -e experiments/heldout2.yaml --out results/heldout2 --jobs $(JOBS)
 dev: build
 	$(BIN)/imaginav-experiment -e experiments/dev.yaml --out results/dev --jobs $(JOBS)
 

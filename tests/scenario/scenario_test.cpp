@@ -114,12 +114,15 @@ TEST(Generator, CommittedSetsRegenerateByteIdentical) {
     std::string dir, role, prefix;
     int count;
     std::uint64_t seed;
+    double room_max;
   };
-  for (const Set& s :
-       {Set{"dev", "dev", "dev", 10, 2002}, Set{"heldout", "heldout", "heldout", 20, 3003}}) {
+  for (const Set& s : {Set{"dev", "dev", "dev", 10, 2002, 14.0},
+                       Set{"heldout", "heldout", "heldout", 20, 3003, 14.0},
+                       Set{"heldout2", "heldout", "heldout2_", 20, 4004, 20.0}}) {
     scenario::GeneratorOptions o;
     o.role = s.role;
     o.prefix = s.prefix;
+    o.room_max = s.room_max;
     std::vector<scenario::ManifestRow> rows;
     for (int i = 0; i < s.count; ++i) {
       const auto g = scenario::GenerateMap(o, tmp.File("objects.yaml"), tmp.File(s.dir), s.seed, i);

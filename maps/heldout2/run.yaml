@@ -1,0 +1,27 @@
+tool: imaginav-generate
+revision: d4c7ab041272-dirty+src.66e6122bc2d8
+options:
+  count: 20
+  seed: 4004
+  out: maps/heldout2
+  catalog: maps/objects.yaml
+  force: ~
+  role: heldout
+  prefix: heldout2_
+  room-min: 7
+  room-max: 20
+  partition-share: 0.3
+  doorway: 1.2
+  density: 0.15
+  min-groups: 2
+  clearance: 0.6
+  max-table-length: 8
+  weight-table-chairs: 0.4
+  weight-long-table: 0.25
+  weight-chair-row: 0.15
+  weight-single: 0.2
+  paths: 3
+  min-path-distance: 3
+  crossing-share: 0.5
+  robot-clearance: 0.25
+  attempts: 40
