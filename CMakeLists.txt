@@ -72,7 +72,7 @@ add_library(imaginav_world lib/world/shape.cpp lib/world/map.cpp lib/world/raste
                            lib/world/render.cpp lib/world/map_writer.cpp)
 target_link_libraries(imaginav_world PUBLIC imaginav_core opencv_imgproc PRIVATE CGAL::CGAL)
 
-add_library(imaginav_sensing lib/sensing/semantic_laser.cpp lib/sensing/egocentric.cpp
+add_library(imaginav_sensing lib/sensing/semantic_laser.cpp lib/sensing/egocentric.cpp lib/sensing/memory.cpp
                              lib/sensing/scene.cpp)
 target_link_libraries(imaginav_sensing PUBLIC imaginav_world opencv_imgproc)
 

@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: worlds heldout heldout2 dev reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: worlds heldout heldout2 dev memory-models reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -97,6 +97,45 @@ models: build
 	$(TRAIN100) --truth ext --out models/unet100ext.pt --init models/unet60ext.pt --seed 4; \
 	  st=$$?; wait $$pid && test $$st -eq 0
 	rm -f models/*.ckpt
+
+# The observation variants beside the paper's four (docs/agents.md): one dataset with history
+# (data/history: every sample the end of a collision-free approach, with the semantic memory of
+# its last MEMORY_S seconds and the 100 x 100 scan), then four models, each fine-tuned from the
+# paper model of its window size with that model's validation and excluded maps:
+#   mem60ext    memory 60 x 60 -> 60 x 60          (from unet60ext)
+#   wide60ext   memory 100 x 100 -> the central 60 x 60 (from unet100ext)
+#   mem100ext   memory 100 x 100 -> 100 x 100      (from unet100ext)
+#   scan100ext  the current scan 100 x 100 -> 100 x 100 (from unet100ext): the wider view alone
+# Two side by side, one thread each, resumable like `make models`. Needs models/unet60ext.pt and
+# models/unet100ext.pt.
+MEMORY_S ?= 4
+HISTORY_SAMPLES ?= 30000
+EPOCHS_MEM60 ?= 2
+EPOCHS_MEM100 ?= 1
+SAMPLES_MEM60 ?= 12000
+SAMPLES_MEM100 ?= 8000
+HTRAIN = $(BIN)/imaginav-train --data data/history --threads $(TRAIN_THREADS) --precision auto \
+  --resume --truth ext
+HTRAIN60 = $(HTRAIN) --epochs $(EPOCHS_MEM60) --lr 3e-4 --max-samples $(SAMPLES_MEM60) --val-maps $(VAL60_MAPS) \
+  --exclude-maps $(VAL100_MAPS) --max-val-samples 1500 --init models/unet60ext.pt
+HTRAIN100 = $(HTRAIN) --epochs $(EPOCHS_MEM100) --lr 2e-4 --max-samples $(SAMPLES_MEM100) --val-maps $(VAL100_MAPS) \
+  --exclude-maps $(VAL60_MAPS) --max-val-samples 1000 --init models/unet100ext.pt
+memory-models: build
+	@echo "== make memory-models 1/3: the dataset with history (data/history, $(HISTORY_SAMPLES) samples)"
+	$(BIN)/imaginav-dataset --maps $(TRAIN_MAPS) $(GEN_TRAIN_MAPS) \
+	  --out data/history --samples $(HISTORY_SAMPLES) --seed 5 --jobs $(JOBS) \
+	  --hard-share 0.5 --long-table-weight 3 --rotated-weight 2 --memory-s $(MEMORY_S)
+	@echo "== make memory-models 2/3: mem60ext and wide60ext side by side"
+	$(HTRAIN60) --size 60 --observation memory --observation-size 60 --memory-s $(MEMORY_S) \
+	  --out models/mem60ext.pt --seed 11 & pid=$$!; \
+	$(HTRAIN100) --size 60 --observation memory --observation-size 100 --memory-s $(MEMORY_S) \
+	  --out models/wide60ext.pt --seed 12; st=$$?; wait $$pid && test $$st -eq 0
+	@echo "== make memory-models 3/3: mem100ext and scan100ext side by side"
+	$(HTRAIN100) --size 100 --observation memory --observation-size 100 --memory-s $(MEMORY_S) \
+	  --out models/mem100ext.pt --seed 13 & pid=$$!; \
+	$(HTRAIN100) --size 100 --observation scan --observation-size 100 \
+	  --out models/scan100ext.pt --seed 14; st=$$?; wait $$pid && test $$st -eq 0
+	rm -f models/mem60ext.ckpt models/wide60ext.ckpt models/mem100ext.ckpt models/scan100ext.ckpt
 
 # The generated map sets (maps/README.md): fixed seeds, byte-identical on every run.
 worlds: build

@@ -38,6 +38,14 @@ int main(int argc, char** argv) {
                  "sampling weight of tables longer than 1.5 m (1: uniform)");
   app.add_option("--rotated-weight", o.rotated_weight,
                  "sampling weight of rotated objects (1: uniform)");
+  app.add_option("--memory-s", o.memory_s,
+                 "history: each sample is the end of a collision-free approach, and the dataset "
+                 "keeps the semantic memory of its last S seconds and the 100 x 100 scan "
+                 "(dataset version 2; 0: no history)");
+  app.add_option("--approach-min", o.approach_min, "shortest approach path [m]");
+  app.add_option("--approach-max", o.approach_max, "longest approach path [m]");
+  app.add_option("--approach-speed", o.approach_speed, "speed along the approach [m/s]");
+  app.add_option("--scan-rate", o.scan_rate, "scans per second along the approach");
   app.add_option("--dump-pgm", dump, "write the first K samples as PGM for inspection");
   tools::AddLaserFlags(app, o.laser);
 
@@ -46,7 +54,8 @@ int main(int argc, char** argv) {
     o.jobs = tools::CapJobs(o.jobs, "--jobs");
     // The samples are held in memory and the file is built there too: refuse what cannot fit.
     const double per_sample =
-        2.0 * (3 * imagination::kIn * imagination::kIn + 2 * imagination::kBig * imagination::kBig);
+        2.0 * (3 * imagination::kIn * imagination::kIn +
+               (o.memory_s > 0 ? 4 : 2) * imagination::kBig * imagination::kBig);
     const double ram = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * sysconf(_SC_PAGE_SIZE);
     if (static_cast<double>(o.samples) * per_sample > 0.75 * ram) {
       char why[200];
@@ -64,6 +73,10 @@ int main(int argc, char** argv) {
     ptrs.reserve(maps.size());
     imagination::DatasetHeader header;
     header.seed = o.seed;
+    if (o.memory_s > 0) {
+      header.version = imagination::kDatasetVersionHistory;
+      header.memory_s = o.memory_s;
+    }
     for (const auto& m : maps) {
       ptrs.push_back(&m);
       header.maps.push_back(m.name());
@@ -89,6 +102,14 @@ int main(int argc, char** argv) {
       for (auto& v : labels.data())
         v = static_cast<unsigned char>(v * 60);  // labels 0..4 -> 0..240
       out.Add(std::string(stem) + "input60.pgm", EncodePgm(labels));
+      if (!s.memory100.empty()) {
+        for (const auto* v : {&s.scan100, &s.memory100}) {
+          Grid8 g = grid(*v, imagination::kBig);
+          for (auto& c : g.data()) c = static_cast<unsigned char>(c * 60);
+          out.Add(std::string(stem) + (v == &s.scan100 ? "scan100.pgm" : "memory100.pgm"),
+                  EncodePgm(g));
+        }
+      }
       out.Add(std::string(stem) + "gt60.pgm", EncodePgm(grid(s.gt60, 60), true));
       out.Add(std::string(stem) + "gt60ext.pgm", EncodePgm(grid(s.gt60ext, 60), true));
       out.Add(std::string(stem) + "gt100.pgm", EncodePgm(grid(s.gt100, 100), true));

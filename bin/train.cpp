@@ -32,8 +32,12 @@ std::string LogCsv(const std::vector<EpochLog>& log) {
 }
 
 // The calibration grid: mask sigmas [px] (kernel 6 sigma + 1, the paper's 31 for 5 px) and
-// thresholds. The paper's post-processing (5 px, 31, 0.2) is one of its points.
+// thresholds. The paper's post-processing (5 px, 31, 0.2) is one of its points, and so is no mask
+// at all (every threshold). The sigmas start at kSigmas and double while the best lies on the
+// largest, up to kMaxSigma, so the optimum is never the edge of the search unless the edge is
+// that large (a mask that wide is flat over the window: no mask, which is searched too).
 const std::vector<double> kSigmas = {5.0, 10.0, 20.0, 40.0};
+constexpr double kMaxSigma = 640.0;
 const std::vector<double> kThresholds = {0.005, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.25,
                                          0.3,   0.35, 0.4,  0.45, 0.5,  0.6,  0.7, 0.8,  0.9};
 int KernelFor(double sigma) {
@@ -41,55 +45,78 @@ int KernelFor(double sigma) {
 }
 
 struct CalibrationGrid {
+  std::vector<double> sigmas;            // searched; 0 stands for no mask
   std::vector<std::vector<double>> iou;  // [sigma][threshold], pooled over the samples
   double none_iou = 0;                   // raw probability > 0.5, no mask
 };
 
 // Pooled IoU of the post-processed imagination on the validation samples for every sigma and
 // threshold of the grid: the network runs once per sample, the masks are applied after.
-CalibrationGrid Calibrate(const std::string& model, const DatasetReader& data, int size,
-                          bool extended, const std::vector<size_t>& samples, int threads,
-                          Precision precision) {
+CalibrationGrid Calibrate(const std::string& model, const DatasetReader& data,
+                          const TrainOptions& o, const std::vector<size_t>& samples) {
   ImaginerOptions io;
-  io.threads = threads;
-  io.precision = precision;
+  io.threads = o.threads;
+  io.precision = o.precision;
+  io.postprocess = PostProcessing::kNone;
   const Imaginer imaginer(model, io);
-  const size_t ns = kSigmas.size(), nt = kThresholds.size();
-  std::vector<double> inter(ns * nt, 0), uni(ns * nt, 0);
-  double none_inter = 0, none_uni = 0;
+  const int window = o.Window(), out = o.size, off = (window - out) / 2;
+  // The network's probabilities, the window's object hits and the truth, once per sample.
+  std::vector<GridF> raws;
+  std::vector<Grid8> hits;
+  std::vector<std::vector<std::uint8_t>> truths;
   Progress progress("calibration", static_cast<long long>(samples.size()));
   for (size_t j = 0; j < samples.size(); ++j) {
     const DatasetSample s = data.Get(samples[j]);
-    Grid8 labels(size, size, 0.05, Point2(0, 0));
-    labels.data() = size == kIn ? s.labels : s.Input100();
-    const GridF raw = imaginer.Run(labels).raw;
-    const Grid8 hits = sensing::ObjectHits(labels);
-    const auto& gt = s.Truth(size, extended);
-    for (size_t c = 0; c < gt.size(); ++c) {
-      const bool p = raw.data()[c] > 0.5f;
-      none_inter += p && gt[c];
-      none_uni += p || gt[c];
-    }
-    for (size_t a = 0; a < ns; ++a) {
-      const GridF mask = GaussianHitMask(hits, KernelFor(kSigmas[a]), kSigmas[a]);
-      for (size_t c = 0; c < gt.size(); ++c) {
-        const double v = raw.data()[c] * mask.data()[c];
-        for (size_t k = 0; k < nt; ++k) {
-          const bool p = v > kThresholds[k];
-          inter[a * nt + k] += p && gt[c];
-          uni[a * nt + k] += p || gt[c];
-        }
-      }
-    }
+    Grid8 labels(window, window, 0.05, Point2(0, 0));
+    labels.data() = s.Observation(o.observation, window, data.header().memory_s, o.data);
+    raws.push_back(imaginer.Run(labels).raw);
+    hits.push_back(sensing::ObjectHits(labels));
+    truths.push_back(s.Truth(out, o.extended));
     progress.Update(static_cast<long long>(j) + 1);
   }
   progress.Finish();
+  const size_t nt = kThresholds.size();
   CalibrationGrid g;
-  g.iou.assign(ns, std::vector<double>(nt, 1.0));
-  for (size_t a = 0; a < ns; ++a)
+  // One row of the grid: sigma 0 is no mask.
+  auto row = [&](double sigma) {
+    std::vector<double> inter(nt, 0), uni(nt, 0);
+    for (size_t j = 0; j < raws.size(); ++j) {
+      const GridF mask = sigma > 0 ? GaussianHitMask(hits[j], KernelFor(sigma), sigma) : GridF();
+      const auto& gt = truths[j];
+      for (int iy = 0; iy < out; ++iy)
+        for (int ix = 0; ix < out; ++ix) {
+          const size_t c = static_cast<size_t>(iy) * out + ix;
+          const double m = sigma > 0 ? mask.at(ix + off, iy + off) : 1.0;
+          const double v = raws[j].data()[c] * m;
+          for (size_t k = 0; k < nt; ++k) {
+            const bool p = v > kThresholds[k];
+            inter[k] += p && gt[c];
+            uni[k] += p || gt[c];
+          }
+        }
+    }
+    std::vector<double> iou(nt, 1.0);
     for (size_t k = 0; k < nt; ++k)
-      if (uni[a * nt + k] > 0) g.iou[a][k] = inter[a * nt + k] / uni[a * nt + k];
-  g.none_iou = none_uni > 0 ? none_inter / none_uni : 1.0;
+      if (uni[k] > 0) iou[k] = inter[k] / uni[k];
+    g.sigmas.push_back(sigma);
+    g.iou.push_back(iou);
+  };
+  row(0.0);
+  for (double sigma : kSigmas) row(sigma);
+  // Extend while the best mask is the widest searched.
+  for (;;) {
+    size_t best = 0;
+    double best_iou = -1;
+    for (size_t a = 0; a < g.sigmas.size(); ++a)
+      for (size_t k = 0; k < nt; ++k)
+        if (g.iou[a][k] > best_iou) best_iou = g.iou[a][k], best = a;
+    const double widest = g.sigmas.back();
+    if (g.sigmas[best] != widest || widest * 2 > kMaxSigma) break;
+    row(widest * 2);
+  }
+  const size_t half =
+      static_cast<size_t>(std::find(kThresholds.begin(), kThresholds.end(), 0.5) - kThresholds.begin());
+  g.none_iou = g.iou[0][half];
   return g;
 }
 
@@ -108,7 +135,17 @@ int main(int argc, char** argv) {
   bool calibrate = true, calibrate_only = false;
   app.add_option("--data", o.data, "dataset file (dataset.bin) or the folder holding it")
       ->required();
-  app.add_option("--size", o.size, "window size: 60 or 100")->required();
+  app.add_option("--size", o.size, "the window it imagines (output): 60 or 100")->required();
+  std::string observation = "scan";
+  int observation_size = 60;
+  app.add_option("--observation", observation,
+                 "what it sees: scan (the current scan) or memory (the semantic memory of the "
+                 "last --memory-s seconds; needs a dataset with history)");
+  app.add_option("--observation-size", observation_size,
+                 "the observed window: 60 or 100 (60 in a 100 output is embedded in unknown "
+                 "cells; 100 with a 60 output imagines the centre)");
+  app.add_option("--memory-s", o.observation.memory_s,
+                 "memory: seconds of scans (the dataset's)");
   app.add_option("--truth", truth, "ground truth: normal or ext")->required();
   app.add_option("--out", out, "model file models/NAME.pt")->required();
   app.add_option("--epochs", o.epochs, "epochs");
@@ -145,6 +182,8 @@ int main(int argc, char** argv) {
     if (truth != "normal" && truth != "ext")
       throw ValidationError("command line", "--truth", truth, "must be normal or ext");
     o.extended = truth == "ext";
+    o.observation.kind = sensing::ParseObservationKind(observation, "command line", "--observation");
+    o.observation.size = observation_size;
     o.precision = ParsePrecision(precision, "--precision");
     if (std::filesystem::is_directory(o.data))
       o.data = (std::filesystem::path(o.data) / "dataset.bin").string();
@@ -167,6 +206,8 @@ int main(int argc, char** argv) {
     if (calibrate_only) {
       existing = ModelInfo::Load(ModelInfo::PathFor(out));
       if (o.val_maps.empty()) o.val_maps = existing->val_maps;
+      o.observation = existing->observation;  // the model's, whatever the flags say
+      o.size = existing->OutputSize();
       if (o.val_maps.empty())
         throw ValidationError(ModelInfo::PathFor(out), "validation.maps", "",
                               "records no validation maps: give --val-maps");
@@ -178,29 +219,30 @@ int main(int argc, char** argv) {
     // Picks the mask sigma and threshold with the best pooled validation IoU after
     // post-processing, on the validation maps, and records the search in the metadata.
     auto calibrate_into = [&](const std::string& model, ModelInfo& info) {
-      const CalibrationGrid g =
-          Calibrate(model, data, o.size, o.extended, split.val, o.threads, o.precision);
+      const CalibrationGrid g = Calibrate(model, data, o, split.val);
       double best_iou = -1;
-      for (size_t a = 0; a < kSigmas.size(); ++a)
+      // No mask first: a mask must be strictly better to be chosen.
+      for (size_t a = 0; a < g.sigmas.size(); ++a)
         for (size_t k = 0; k < kThresholds.size(); ++k) {
-          std::fprintf(stderr, "sigma %.0f px, threshold %.3f: validation IoU %.4f\n", kSigmas[a],
-                       kThresholds[k], g.iou[a][k]);
+          std::fprintf(stderr, "sigma %.0f px%s, threshold %.3f: validation IoU %.4f\n",
+                       g.sigmas[a], g.sigmas[a] == 0 ? " (no mask)" : "", kThresholds[k],
+                       g.iou[a][k]);
           if (g.iou[a][k] > best_iou) {
             best_iou = g.iou[a][k];
             info.threshold = kThresholds[k];
-            info.mask_sigma = kSigmas[a];
-            info.mask_kernel = KernelFor(kSigmas[a]);
+            info.mask_sigma = g.sigmas[a];
+            info.mask_kernel = g.sigmas[a] > 0 ? KernelFor(g.sigmas[a]) : 0;
           }
         }
       info.val_iou_post = best_iou;
       info.val_maps = split.val_maps;
       info.val_samples = static_cast<long long>(split.val.size());
       info.calibration.revision = GitRevision();
-      info.calibration.sigmas = kSigmas;
+      info.calibration.sigmas = g.sigmas;
       info.calibration.thresholds = kThresholds;
       const size_t paper_k = static_cast<size_t>(
           std::find(kThresholds.begin(), kThresholds.end(), 0.2) - kThresholds.begin());
-      info.calibration.paper_iou = g.iou[0][paper_k];
+      info.calibration.paper_iou = g.iou[1][paper_k];
       info.calibration.none_iou = g.none_iou;
     };
     if (calibrate_only) {
@@ -230,7 +272,9 @@ int main(int argc, char** argv) {
 
     ModelInfo info;
     info.name = name;
-    info.size = o.size;
+    info.size = o.Window();
+    info.observation = o.observation;
+    info.output = o.size;
     info.extended = o.extended;
     info.dataset = o.data;
     info.maps = data.header().maps;
@@ -262,7 +306,7 @@ int main(int argc, char** argv) {
     info.revision = GitRevision();
     // Write under temporary names first: the model and metadata appear together.
     const std::string tmp_model = (outp.parent_path() / ("." + name + ".new.pt")).string();
-    r.network.Save(tmp_model, true, o.size);
+    r.network.Save(tmp_model, true, o.Window());
     WriteFileAtomic(ModelInfo::PathFor(tmp_model), info.ToYaml());
     if (calibrate) calibrate_into(tmp_model, info);
     WriteFileAtomic(log_path, LogCsv(r.log));

@@ -66,6 +66,7 @@ class ModelAgent : public Agent {
     return {std::move(im.occupied), std::move(im.mask)};
   }
   const Imaginer* model() const override { return &model_; }
+  sensing::ObservationSpec observation() const override { return model_.info().observation; }
 
  private:
   Imaginer model_;

@@ -19,6 +19,7 @@
 #include "core/geometry.h"
 #include "core/grid2d.h"
 #include "imagination/imaginer.h"
+#include "sensing/memory.h"
 #include "sensing/semantic_laser.h"
 #include "world/map.h"
 
@@ -29,7 +30,9 @@ struct AgentInput {
   const world::Map* map = nullptr;  // the true world: only the oracle reads it
   Pose2 pose;                       // the robot
   const sensing::Scan* scan = nullptr;
-  const Grid8* observation = nullptr;  // sensing::ObservationGrid(scan), 60 x 60 labels
+  // The labels of the observation the agent declares (observation()): the current scan's
+  // window, or the semantic memory rendered at the pose.
+  const Grid8* observation = nullptr;
 };
 
 // One post-processed imagination window: occupied (0/1) and the mask (peak 1) weighing its
@@ -54,6 +57,9 @@ class Agent {
   // False for `none`: the episode then skips imagination altogether.
   virtual bool imagines() const { return true; }
   virtual ImaginationWindow Imagine(const AgentInput& input) const = 0;
+  // The observation it needs: the built-in agents and the paper's models take the current
+  // scan's 60 x 60 window; a model declares its own (model metadata `observation:`).
+  virtual sensing::ObservationSpec observation() const { return {}; }
   // The model behind a model agent; null for the built-in agents.
   virtual const Imaginer* model() const { return nullptr; }
 

@@ -6,10 +6,14 @@
 #include <cmath>
 #include <mutex>
 #include <optional>
+#include <queue>
 #include <thread>
 
+#include "core/distance.h"
 #include "core/options.h"
 #include "sensing/egocentric.h"
+#include "sensing/memory.h"
+#include "world/raster.h"
 
 namespace imaginav::imagination {
 
@@ -22,6 +26,11 @@ void DatasetOptions::Validate() const {
   RequireRange(o, "hard_share", hard_share, 0.0, 1.0);
   RequireRange(o, "long_table_weight", long_table_weight, 1.0, 1000.0);
   RequireRange(o, "rotated_weight", rotated_weight, 1.0, 1000.0);
+  RequireRange(o, "memory_s", memory_s, 0.0, 60.0);
+  RequirePositive(o, "approach_min", approach_min);
+  RequireRange(o, "approach_max", approach_max, approach_min, 100.0);
+  RequirePositive(o, "approach_speed", approach_speed);
+  RequirePositive(o, "scan_rate", scan_rate);
   laser.Validate();
 }
 
@@ -34,6 +43,123 @@ DatasetSample MakeSample(const world::Map& map, int map_index, const sensing::Se
   s.theta = pose.theta;
   const sensing::Scan scan = laser.Cast(pose, &rng);
   s.labels = sensing::ObservationGrid(scan, kIn).data();
+  s.gt60 = sensing::GroundTruth(map, pose.position(), kIn, false).data();
+  s.gt60ext = sensing::GroundTruth(map, pose.position(), kIn, true).data();
+  s.gt100 = sensing::GroundTruth(map, pose.position(), kBig, false).data();
+  s.gt100ext = sensing::GroundTruth(map, pose.position(), kBig, true).data();
+  return s;
+}
+
+Grid8 ApproachFreeCells(const world::Map& map, double radius) {
+  Grid8 blocked = world::MapGrid(map, sensing::kEgoResolution);
+  world::RasteriseLayer(map, world::Layer::kWalls, blocked, 1);
+  world::RasteriseLayer(map, world::Layer::kFootprints, blocked, 1);
+  const GridF dist = DistanceToSetCells(blocked);
+  const double res = blocked.resolution();
+  Grid8 free(blocked.width(), blocked.height(), res, blocked.origin(), 0);
+  for (int iy = 0; iy < free.height(); ++iy)
+    for (int ix = 0; ix < free.width(); ++ix)
+      free.at(ix, iy) = map.bounds().Contains(free.CellCenter(ix, iy)) &&
+                        dist.at(ix, iy) * res > radius + 2.0 * res;
+  return free;
+}
+
+std::vector<Pose2> ApproachPoses(const Grid8& free, const Pose2& goal, const DatasetOptions& o,
+                                 std::mt19937_64& rng) {
+  const double res = free.resolution();
+  const Eigen::Vector2i g = free.WorldToCell(goal.position());
+  if (!free.InBounds(g.x(), g.y()) || !free.at(g.x(), g.y())) return {};
+  // Dijkstra from the goal over the free cells, within approach_max of path.
+  const int reach = static_cast<int>(std::ceil(o.approach_max / res)) + 1;
+  const int x0 = std::max(0, g.x() - reach), y0 = std::max(0, g.y() - reach);
+  const int x1 = std::min(free.width() - 1, g.x() + reach);
+  const int y1 = std::min(free.height() - 1, g.y() + reach);
+  const int w = x1 - x0 + 1, h = y1 - y0 + 1;
+  std::vector<double> dist(static_cast<size_t>(w) * h, HUGE_VAL);
+  std::vector<int> parent(dist.size(), -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  const int start = (g.y() - y0) * w + (g.x() - x0);
+  dist[start] = 0.0;
+  open.push({0.0, start});
+  std::vector<int> candidates;
+  while (!open.empty()) {
+    const auto [d, c] = open.top();
+    open.pop();
+    if (d > dist[c]) continue;
+    if (d >= o.approach_min) candidates.push_back(c);
+    const int cx = c % w, cy = c / w;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0) continue;
+        const int nx = cx + dx, ny = cy + dy;
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h || !free.at(nx + x0, ny + y0)) continue;
+        const double nd = d + res * ((dx != 0 && dy != 0) ? M_SQRT2 : 1.0);
+        const int n = ny * w + nx;
+        if (nd > o.approach_max || nd >= dist[n]) continue;
+        dist[n] = nd;
+        parent[n] = c;
+        open.push({nd, n});
+      }
+  }
+  if (candidates.empty()) return {};
+  // Candidates in settling order are deterministic; the start is drawn among them.
+  int c = candidates[std::uniform_int_distribution<size_t>(0, candidates.size() - 1)(rng)];
+  std::vector<Point2> path;
+  for (; c != start; c = parent[c]) path.push_back(free.CellCenter(c % w + x0, c / w + y0));
+  path.push_back(goal.position());
+  // Arc length along the polyline, and the point at arc length s.
+  std::vector<double> arc(path.size(), 0.0);
+  for (size_t i = 1; i < path.size(); ++i) arc[i] = arc[i - 1] + (path[i] - path[i - 1]).norm();
+  const double total = arc.back();
+  auto at = [&](double s) {
+    s = std::clamp(s, 0.0, total);
+    const size_t i = static_cast<size_t>(
+        std::upper_bound(arc.begin(), arc.end(), s) - arc.begin());
+    if (i >= path.size()) return path.back();
+    if (i == 0) return path.front();
+    const double seg = arc[i] - arc[i - 1];
+    const double u = seg > 0 ? (s - arc[i - 1]) / seg : 0.0;
+    return Point2(path[i - 1] + u * (path[i] - path[i - 1]));
+  };
+  auto heading = [&](double s) {
+    const Point2 d = at(std::min(s + 0.15, total)) - at(std::max(s - 0.15, 0.0));
+    return std::atan2(d.y(), d.x());
+  };
+  const int n = static_cast<int>(std::floor(o.memory_s * o.scan_rate + 1e-9)) + 1;
+  const double ds = o.approach_speed / o.scan_rate;
+  std::vector<Pose2> poses;
+  for (int k = 0; k < n; ++k) {
+    const double s = std::max(0.0, total - (n - 1 - k) * ds);
+    const Point2 p = at(s);
+    poses.push_back({p.x(), p.y(), heading(s)});
+  }
+  const Point2 last = at(total) - at(total - 0.3);
+  poses.back() = {goal.x, goal.y, std::atan2(last.y(), last.x())};
+  return poses;
+}
+
+DatasetSample MakeHistorySample(const world::Map& map, int map_index,
+                                const sensing::SemanticLaser& laser,
+                                const std::vector<Pose2>& approach, const DatasetOptions& o,
+                                std::mt19937_64& rng) {
+  IMAGINAV_CHECK(!approach.empty(), "an approach needs at least one pose");
+  sensing::SemanticMemory memory(o.memory_s);
+  const int n = static_cast<int>(approach.size());
+  sensing::Scan scan;
+  for (int k = 0; k < n; ++k) {
+    scan = laser.Cast(approach[k], &rng);
+    memory.Insert(scan, -(n - 1 - k) / o.scan_rate, approach[k]);
+  }
+  const Pose2& pose = approach.back();
+  DatasetSample s;
+  s.map = map_index;
+  s.x = pose.x;
+  s.y = pose.y;
+  s.theta = pose.theta;
+  s.labels = sensing::ObservationGrid(scan, kIn).data();
+  s.scan100 = sensing::ObservationGrid(scan, kBig).data();
+  s.memory100 = memory.Render(pose, 0.0, kBig).data();
   s.gt60 = sensing::GroundTruth(map, pose.position(), kIn, false).data();
   s.gt60ext = sensing::GroundTruth(map, pose.position(), kIn, true).data();
   s.gt100 = sensing::GroundTruth(map, pose.position(), kBig, false).data();
@@ -131,9 +257,11 @@ std::vector<DatasetSample> GenerateDataset(const std::vector<const world::Map*>&
   std::vector<ObjectRef> objects;
   std::vector<double> weights;
   std::vector<sensing::SemanticLaser> lasers;
+  std::vector<Grid8> free;  // with history: where an approach may run
   lasers.reserve(maps.size());
   for (size_t m = 0; m < maps.size(); ++m) {
     lasers.emplace_back(*maps[m], options.laser);
+    if (options.memory_s > 0) free.push_back(ApproachFreeCells(*maps[m], options.robot_radius));
     for (const auto& o : maps[m]->objects()) {
       objects.push_back({static_cast<int>(m), o.index});
       weights.push_back(ObjectWeight(o, options));
@@ -159,10 +287,25 @@ std::vector<DatasetSample> GenerateDataset(const std::vector<const world::Map*>&
                           static_cast<unsigned>(options.seed >> 32),
                           static_cast<unsigned>(i & 0xffffffff), static_cast<unsigned>(i >> 32)};
         std::mt19937_64 rng(seq);
-        const ObjectRef ref = objects[pick(rng)];
-        const world::Map& map = *maps[ref.map];
-        const Pose2 pose = SamplePose(map, map.objects()[ref.object], options, rng);
-        out[i] = MakeSample(map, ref.map, lasers[ref.map], pose, rng);
+        ObjectRef ref = objects[pick(rng)];
+        if (options.memory_s > 0) {
+          std::vector<Pose2> approach;
+          for (int attempt = 0; approach.empty(); ++attempt) {
+            if (attempt > 0) ref = objects[pick(rng)];
+            if (attempt == 200)
+              throw ValidationError("dataset", "--memory-s", FormatValue(options.memory_s),
+                                    "no collision-free approach found for 200 drawn poses");
+            const world::Map& map = *maps[ref.map];
+            const Pose2 goal = SamplePose(map, map.objects()[ref.object], options, rng);
+            approach = ApproachPoses(free[ref.map], goal, options, rng);
+          }
+          out[i] = MakeHistorySample(*maps[ref.map], ref.map, lasers[ref.map], approach, options,
+                                     rng);
+        } else {
+          const world::Map& map = *maps[ref.map];
+          const Pose2 pose = SamplePose(map, map.objects()[ref.object], options, rng);
+          out[i] = MakeSample(map, ref.map, lasers[ref.map], pose, rng);
+        }
         ++done;
       }
     } catch (...) {

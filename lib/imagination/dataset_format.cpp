@@ -1,5 +1,6 @@
 #include "imagination/dataset_format.h"
 
+#include <cstdio>
 #include <cstring>
 
 #include "core/error.h"
@@ -33,8 +34,39 @@ std::vector<std::uint8_t> Unpack(const char* p, size_t n) {
 
 }  // namespace
 
-size_t DatasetRecordBytes() {
-  return sizeof(std::int32_t) + 3 * sizeof(double) + kIn * kIn + 2 * kPacked60 + 2 * kPacked100;
+size_t DatasetRecordBytes(std::uint32_t version) {
+  const size_t history = version >= kDatasetVersionHistory ? 2 * kBig * kBig : 0;
+  return sizeof(std::int32_t) + 3 * sizeof(double) + kIn * kIn + history + 2 * kPacked60 +
+         2 * kPacked100;
+}
+
+std::vector<std::uint8_t> DatasetSample::Observation(const sensing::ObservationSpec& spec,
+                                                     int window, double memory_s,
+                                                     const std::string& source) const {
+  using sensing::ObservationKind;
+  IMAGINAV_CHECK(spec.size <= window && (window == kIn || window == kBig), "bad window");
+  if (spec.kind == ObservationKind::kScan && spec.size == kIn)
+    return window == kIn ? labels : Input100();
+  const auto& full = spec.kind == ObservationKind::kScan ? scan100 : memory100;
+  if (full.empty())
+    throw ValidationError(source, "observation", spec.Describe(),
+                          "the dataset holds no history: make it with imaginav-dataset "
+                          "--memory-s");
+  if (spec.kind == ObservationKind::kMemory && spec.memory_s != memory_s) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%g s (the dataset: %g s)", spec.memory_s, memory_s);
+    throw ValidationError(source, "observation.memory_s", buf,
+                          "the dataset's memory is of another length");
+  }
+  if (spec.size == kBig) return full;
+  // The 60 x 60 observation: the centre of the 100 x 100 one, embedded again if the window is
+  // larger.
+  std::vector<std::uint8_t> out(static_cast<size_t>(window) * window, 0);
+  const int off = (kBig - kIn) / 2, put = (window - kIn) / 2;
+  for (int iy = 0; iy < kIn; ++iy)
+    for (int ix = 0; ix < kIn; ++ix)
+      out[(iy + put) * window + ix + put] = full[(iy + off) * kBig + ix + off];
+  return out;
 }
 
 std::vector<std::uint8_t> DatasetSample::Input100() const {
@@ -53,8 +85,11 @@ const std::vector<std::uint8_t>& DatasetSample::Truth(int size, bool extended) c
 
 void WriteDataset(const std::string& path, const DatasetHeader& header,
                   const std::vector<DatasetSample>& samples) {
+  const std::uint32_t version = header.version;
+  IMAGINAV_CHECK(version == kDatasetVersion || version == kDatasetVersionHistory,
+                 "unknown dataset version");
   std::string records;
-  records.reserve(samples.size() * DatasetRecordBytes());
+  records.reserve(samples.size() * DatasetRecordBytes(version));
   for (const auto& s : samples) {
     Put(records, s.map);
     Put(records, s.x);
@@ -62,27 +97,34 @@ void WriteDataset(const std::string& path, const DatasetHeader& header,
     Put(records, s.theta);
     IMAGINAV_CHECK(s.labels.size() == kIn * kIn, "labels have the wrong size");
     records.append(reinterpret_cast<const char*>(s.labels.data()), s.labels.size());
+    if (version == kDatasetVersionHistory) {
+      IMAGINAV_CHECK(s.scan100.size() == kBig * kBig && s.memory100.size() == kBig * kBig,
+                     "history labels have the wrong size");
+      records.append(reinterpret_cast<const char*>(s.scan100.data()), s.scan100.size());
+      records.append(reinterpret_cast<const char*>(s.memory100.data()), s.memory100.size());
+    }
     PutPacked(records, s.gt60, kIn * kIn);
     PutPacked(records, s.gt60ext, kIn * kIn);
     PutPacked(records, s.gt100, kBig * kBig);
     PutPacked(records, s.gt100ext, kBig * kBig);
   }
   std::string out(kDatasetMagic, 8);
-  Put(out, kDatasetVersion);
+  Put(out, version);
   Put(out, static_cast<std::uint32_t>(kIn));
   Put(out, static_cast<std::uint32_t>(kBig));
   Put(out, static_cast<std::uint32_t>(samples.size()));
   Put(out, static_cast<std::uint32_t>(header.maps.size()));
   Put(out, header.seed);
-  Put(out, static_cast<std::uint64_t>(DatasetRecordBytes()));
+  Put(out, static_cast<std::uint64_t>(DatasetRecordBytes(version)));
   Put(out, Fnv1a64(records.data(), records.size()));
+  if (version == kDatasetVersionHistory) Put(out, header.memory_s);
   for (const auto& m : header.maps) {
     Put(out, static_cast<std::uint32_t>(m.size()));
     out += m;
   }
   const std::uint64_t first = out.size() + samples.size() * sizeof(std::uint64_t);
   for (size_t i = 0; i < samples.size(); ++i)
-    Put(out, static_cast<std::uint64_t>(first + i * DatasetRecordBytes()));
+    Put(out, static_cast<std::uint64_t>(first + i * DatasetRecordBytes(version)));
   out += records;
   WriteFileAtomic(path, out);
 }
@@ -112,10 +154,10 @@ DatasetReader::DatasetReader(const std::string& path) : path_(path), data_(ReadF
     throw ParseError(path_, "magic", "", "not an imaginav dataset (wrong magic)");
   pos = 8;
   header_.version = get32("version");
-  if (header_.version != kDatasetVersion)
-    throw ParseError(
-        path_, "version", std::to_string(header_.version),
-        "unsupported dataset version (expected " + std::to_string(kDatasetVersion) + ")");
+  if (header_.version != kDatasetVersion && header_.version != kDatasetVersionHistory)
+    throw ParseError(path_, "version", std::to_string(header_.version),
+                     "unsupported dataset version (expected " + std::to_string(kDatasetVersion) +
+                         " or " + std::to_string(kDatasetVersionHistory) + ")");
   const std::uint32_t in = get32("input_size"), big = get32("large_size");
   if (in != kIn || big != kBig)
     throw ParseError(path_, "input_size", std::to_string(in) + "/" + std::to_string(big),
@@ -126,7 +168,14 @@ DatasetReader::DatasetReader(const std::string& path) : path_(path), data_(ReadF
   const std::uint64_t record = get64("record_bytes");
   const std::uint64_t checksum = get64("checksum");
   header_.checksum = checksum;
-  if (record != DatasetRecordBytes())
+  if (header_.version == kDatasetVersionHistory) {
+    const std::uint64_t bits = get64("memory_s");
+    std::memcpy(&header_.memory_s, &bits, 8);
+    if (!(header_.memory_s > 0.0 && header_.memory_s <= 60.0))
+      throw ParseError(path_, "memory_s", std::to_string(header_.memory_s),
+                       "must be in (0, 60]");
+  }
+  if (record != DatasetRecordBytes(header_.version))
     throw ParseError(path_, "record_bytes", std::to_string(record), "unexpected record size");
   if (header_.sample_count == 0) throw ParseError(path_, "sample_count", "0", "empty dataset");
   if (maps > 100000) throw ParseError(path_, "map_count", std::to_string(maps), "implausible");
@@ -164,6 +213,12 @@ DatasetSample DatasetReader::Get(size_t i) const {
   p += 28;
   s.labels.assign(p, p + kIn * kIn);
   p += kIn * kIn;
+  if (header_.version == kDatasetVersionHistory) {
+    s.scan100.assign(p, p + kBig * kBig);
+    p += kBig * kBig;
+    s.memory100.assign(p, p + kBig * kBig);
+    p += kBig * kBig;
+  }
   s.gt60 = Unpack(p, kIn * kIn);
   p += kPacked60;
   s.gt60ext = Unpack(p, kIn * kIn);

@@ -16,6 +16,14 @@
 //            u8 gt100[1250], gt100ext[1250]  ground truths 100 x 100, bit-packed alike
 // The 100 x 100 input is not stored: it is the 60 x 60 observation embedded in unknown cells
 // (Input100 rebuilds it).
+//
+// Version 2 (datasets with history, imaginav-dataset --memory-s): the header gains f64 memory_s
+// after the checksum, and each record after labels[60 * 60] gains
+//            u8 scan100[100 * 100]       the current scan alone, 100 x 100 (every return within
+//                                        2.5 m in the window)
+//            u8 memory100[100 * 100]     the semantic memory of the approach's last memory_s
+//                                        seconds (sensing/memory.h), 100 x 100
+// The 60 x 60 memory is the centre of memory100 (the windows share the robot cell).
 #pragma once
 
 #include <array>
@@ -23,10 +31,13 @@
 #include <string>
 #include <vector>
 
+#include "sensing/observation.h"
+
 namespace imaginav::imagination {
 
 constexpr char kDatasetMagic[8] = {'I', 'M', 'G', 'N', 'V', 'D', 'S', '\0'};
-constexpr std::uint32_t kDatasetVersion = 1;
+constexpr std::uint32_t kDatasetVersion = 1;         // without history
+constexpr std::uint32_t kDatasetVersionHistory = 2;  // with scan100 and memory100
 constexpr int kIn = 60;    // observed window [cells]
 constexpr int kBig = 100;  // large window [cells]
 
@@ -35,9 +46,16 @@ struct DatasetSample {
   double x = 0.0, y = 0.0, theta = 0.0;
   std::vector<std::uint8_t> labels;                          // kIn * kIn
   std::vector<std::uint8_t> gt60, gt60ext, gt100, gt100ext;  // 0/1 per cell, unpacked
+  std::vector<std::uint8_t> scan100, memory100;              // version 2 only, kBig * kBig
 
   // The 100 x 100 input labels (observation in the centre, unknown = 0 around it).
   std::vector<std::uint8_t> Input100() const;
+  // The labels a model sees, in its network window of `window` cells (60 or 100): `spec`'s
+  // observation, embedded in unknown cells where it is smaller than the window. Throws
+  // ValidationError naming `source` when the sample does not hold that observation (a memory or
+  // a 100 x 100 scan needs a dataset with history, of the same memory_s).
+  std::vector<std::uint8_t> Observation(const sensing::ObservationSpec& spec, int window,
+                                        double memory_s, const std::string& source) const;
   // Ground truth for a model's window size (60 or 100) and truth kind.
   const std::vector<std::uint8_t>& Truth(int size, bool extended) const;
 };
@@ -46,6 +64,7 @@ struct DatasetHeader {
   std::uint32_t version = kDatasetVersion;
   std::uint32_t sample_count = 0;
   std::uint64_t seed = 0;
+  double memory_s = 0.0;  // version 2: the seconds of history of memory100
   std::vector<std::string> maps;
   std::uint64_t checksum = 0;  // as read from a file (FNV-1a 64 of the records); unused by writes
 };
@@ -72,6 +91,6 @@ class DatasetReader {
   std::vector<std::uint64_t> offsets_;
 };
 
-size_t DatasetRecordBytes();
+size_t DatasetRecordBytes(std::uint32_t version = kDatasetVersion);
 
 }  // namespace imaginav::imagination

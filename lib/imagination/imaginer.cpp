@@ -62,7 +62,7 @@ Imaginer::Imaginer(const ModelFiles& files, ImaginerOptions options)
       net_(Network::FromBytes(files.weights, files.weights_path)) {
   options_.Validate();
   // The choice's threshold and mask, where the options leave them open.
-  double threshold = info_.threshold, sigma = info_.mask_sigma;
+  double threshold = info_.threshold, sigma = info_.mask_kernel == 0 ? NAN : info_.mask_sigma;
   int kernel = info_.mask_kernel;
   if (options_.postprocess == PostProcessing::kPaper) {
     threshold = 0.2, sigma = 5.0, kernel = 31;
@@ -112,24 +112,52 @@ Imagination Imaginer::PostProcess(const Grid8& labels, GridF raw) const {
   return out;
 }
 
+namespace {
+
+// The centred size x size part of a larger window (the same robot cell).
+template <typename T>
+Grid2D<T> CentreCrop(const Grid2D<T>& g, int size) {
+  if (g.width() == size) return g;
+  const int off = (g.width() - size) / 2;
+  Grid2D<T> out(size, size, g.resolution(),
+                g.origin() + Point2::Constant(off * g.resolution()), T{});
+  for (int iy = 0; iy < size; ++iy)
+    for (int ix = 0; ix < size; ++ix) out.at(ix, iy) = g.at(ix + off, iy + off);
+  return out;
+}
+
+}  // namespace
+
 Imagination Imaginer::Run(const Grid8& labels) const {
   const int size = info_.size;
   Grid8 input;
   if (labels.width() == size && labels.height() == size) {
     input = labels;
-  } else if (size == sensing::kLargeSize && labels.width() == sensing::kObservedSize &&
-             labels.height() == sensing::kObservedSize) {
+  } else if (labels.width() == info_.observation.size &&
+             labels.height() == info_.observation.size) {
     input = sensing::EmbedObservation(labels, size);
   } else {
-    throw ValidationError(ModelInfo::PathFor(path_), "size", std::to_string(size),
-                          "model expects a " + std::to_string(size) + "x" + std::to_string(size) +
-                              " input, got " + std::to_string(labels.width()) + "x" +
+    throw ValidationError(ModelInfo::PathFor(path_), "observation.size",
+                          std::to_string(info_.observation.size),
+                          "model " + info_.name + " expects a " +
+                              std::to_string(info_.observation.size) + "x" +
+                              std::to_string(info_.observation.size) + " observation, got " +
+                              std::to_string(labels.width()) + "x" +
                               std::to_string(labels.height()));
   }
   const std::vector<float> x = sensing::OneHot(input);
   GridF raw(size, size, input.resolution(), input.origin(), 0.f);
   raw.data() = net_.Predict(x.data(), 1, size);
-  return PostProcess(input, std::move(raw));
+  Imagination im = PostProcess(input, std::move(raw));
+  const int output = info_.OutputSize();
+  if (output == size) return im;
+  // A wide observation imagining the central window: the mask is made over the whole window
+  // (hits just outside the output still weigh in), then everything is cut to the output.
+  im.raw = CentreCrop(im.raw, output);
+  im.mask = CentreCrop(im.mask, output);
+  im.result = CentreCrop(im.result, output);
+  im.occupied = CentreCrop(im.occupied, output);
+  return im;
 }
 
 }  // namespace imaginav::imagination

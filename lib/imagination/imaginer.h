@@ -61,9 +61,9 @@ class Imaginer {
   int mask_kernel() const { return options_.mask_kernel; }   // 0: no mask
   PostProcessing postprocess() const { return options_.postprocess; }
   const std::string& path() const { return path_; }
-  // `labels`: the observation labels (sensing::Label) of the model's window size; a 100 model
-  // also accepts the 60 x 60 observation and embeds it. Throws ValidationError on a size the
-  // model was not trained for.
+  // `labels`: the observation labels (sensing::Label) the model declares (info().observation),
+  // or already embedded in the network's window; the result has the model's output size.
+  // Throws ValidationError naming the model and observation.size on another size.
   Imagination Run(const Grid8& labels) const;
   // Post-processing alone, on a given probability grid (shared with baselines and tests).
   Imagination PostProcess(const Grid8& labels, GridF raw) const;

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "core/error.h"
@@ -38,6 +39,14 @@ std::string ModelInfo::ToYaml() const {
   e << YAML::Key << "name" << YAML::Value << name;
   e << YAML::Key << "size" << YAML::Value << size;
   e << YAML::Key << "truth" << YAML::Value << (extended ? "ext" : "normal");
+  e << YAML::Key << "observation" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  e << YAML::Key << "kind" << YAML::Value << sensing::ObservationKindName(observation.kind);
+  e << YAML::Key << "size" << YAML::Value << observation.size;
+  if (observation.kind == sensing::ObservationKind::kMemory)
+    e << YAML::Key << "memory_s" << YAML::Value << observation.memory_s;
+  e << YAML::EndMap;
+  e << YAML::Key << "output" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  e << YAML::Key << "size" << YAML::Value << OutputSize() << YAML::EndMap;
   e << YAML::Key << "channels" << YAML::Value << YAML::Flow << channels;
   e << YAML::Key << "base" << YAML::Value << base;
   e << YAML::Key << "threshold" << YAML::Value << threshold;
@@ -105,6 +114,32 @@ ModelInfo ModelInfo::Parse(const std::string& text, const std::string& path) {
   const std::string truth = r["truth"].AsString();
   if (truth != "normal" && truth != "ext") r["truth"].Fail("must be normal or ext");
   m.extended = truth == "ext";
+  // The paper's models record neither: the current scan's 60 x 60 window, imagining `size`.
+  m.observation = {};
+  m.output = m.size;
+  if (r.Has("observation")) {
+    const YamlReader o = r["observation"];
+    o.RequireKnownKeys({"kind", "size", "memory_s"});
+    m.observation.kind = sensing::ParseObservationKind(o["kind"].AsString(), path,
+                                                       "observation.kind");
+    m.observation.size = o["size"].AsInt32();
+    if (o.Has("memory_s")) m.observation.memory_s = o["memory_s"].AsDouble();
+    m.observation.Validate(path, "observation");
+    if (m.observation.size > m.size)
+      o["size"].Fail("the observation is larger than the network's window (size " +
+                     std::to_string(m.size) + ")");
+  }
+  if (r.Has("output")) {
+    const YamlReader o = r["output"];
+    o.RequireKnownKeys({"size"});
+    m.output = o["size"].AsInt32();
+    if (m.output != 60 && m.output != 100) o["size"].Fail("must be 60 or 100");
+    if (m.output > m.size)
+      o["size"].Fail("the output is larger than the network's window (size " +
+                     std::to_string(m.size) + ")");
+  }
+  if (std::max(m.output, m.observation.size) != m.size)
+    r["size"].Fail("must be the larger of the observation's and the output's sizes");
   const YamlReader ch = r["channels"].RequireSequence();
   m.channels.clear();
   for (size_t i = 0; i < ch.size(); ++i) m.channels.push_back(ch[i].AsString());
@@ -115,15 +150,23 @@ ModelInfo ModelInfo::Parse(const std::string& text, const std::string& path) {
   m.base = r["base"].AsInt32();
   m.threshold = r["threshold"].AsDouble();
   if (!(m.threshold > 0.0 && m.threshold < 1.0)) r["threshold"].Fail("must be in (0, 1)");
-  if (r.Has("mask_sigma")) {
-    m.mask_sigma = r["mask_sigma"].AsDouble();
-    if (!(m.mask_sigma > 0.0 && m.mask_sigma <= 1000.0))
-      r["mask_sigma"].Fail("must be in (0, 1000]");
-  }
-  if (r.Has("mask_kernel")) {
-    m.mask_kernel = r["mask_kernel"].AsInt32();
-    if (m.mask_kernel < 1 || m.mask_kernel > 2001 || m.mask_kernel % 2 == 0)
-      r["mask_kernel"].Fail("must be odd and in [1, 2001]");
+  // mask_sigma 0 with mask_kernel 0: the calibration chose no mask.
+  const bool no_mask = r.Has("mask_sigma") && r.Has("mask_kernel") &&
+                       r["mask_sigma"].AsDouble() == 0.0 && r["mask_kernel"].AsInt32() == 0;
+  if (no_mask) {
+    m.mask_sigma = 0.0;
+    m.mask_kernel = 0;
+  } else {
+    if (r.Has("mask_sigma")) {
+      m.mask_sigma = r["mask_sigma"].AsDouble();
+      if (!(m.mask_sigma > 0.0 && m.mask_sigma <= 1000.0))
+        r["mask_sigma"].Fail("must be in (0, 1000], or 0 with mask_kernel 0 (no mask)");
+    }
+    if (r.Has("mask_kernel")) {
+      m.mask_kernel = r["mask_kernel"].AsInt32();
+      if (m.mask_kernel < 1 || m.mask_kernel > 2001 || m.mask_kernel % 2 == 0)
+        r["mask_kernel"].Fail("must be odd and in [1, 2001], or 0 with mask_sigma 0 (no mask)");
+    }
   }
   if (r.Has("dataset")) {
     const YamlReader d = r["dataset"];

@@ -5,16 +5,25 @@
 #include <string>
 #include <vector>
 
+#include "sensing/observation.h"
+
 namespace imaginav::imagination {
 
 struct ModelInfo {
   std::string name;
-  int size = 60;          // input window [cells]: 60 or 100
+  int size = 60;          // the network's window [cells]: 60 or 100, the larger of the two below
   bool extended = false;  // trained on the extended ground truth
+  // What it sees (`observation: {kind, size, memory_s}`; absent: the current scan, 60 x 60) and
+  // the window it imagines (`output: {size}`; absent: `size`). An observation smaller than the
+  // network's window is embedded in unknown cells; an output smaller than it is the window's
+  // centre.
+  sensing::ObservationSpec observation;
+  int output = 0;  // 0: `size`
+  int OutputSize() const { return output > 0 ? output : size; }
   std::vector<std::string> channels = {"unknown", "free", "wall", "chair", "table"};
   int base = 32;
   double threshold = 0.2;         // occupied where mask x probability > threshold
-  double mask_sigma = 5.0;        // Gaussian mask sigma [px] (the paper: 5)
+  double mask_sigma = 5.0;        // Gaussian mask sigma [px] (the paper: 5); 0 with kernel 0: no mask
   int mask_kernel = 31;           // Gaussian mask kernel size [px], odd (the paper: 31)
   std::string dataset;            // dataset file it was trained on
   std::vector<std::string> maps;  // maps of that dataset

@@ -382,6 +382,7 @@ void TrainOptions::Validate() const {
   const std::string o = "train options";
   if (size != 60 && size != 100)
     throw ValidationError(o, "size", std::to_string(size), "must be 60 or 100");
+  observation.Validate(o, "observation");
   RequireIntRange(o, "epochs", epochs, 1, 10000);
   RequireIntRange(o, "batch", batch, 1, 1024);
   RequireRange(o, "lr", lr, 1e-9, 1.0);
@@ -397,25 +398,35 @@ void TrainOptions::Validate() const {
 namespace {
 
 struct Tensors {
-  torch::Tensor labels;  // n x S x S, uint8
-  torch::Tensor truth;   // n x 1 x S x S, float
+  torch::Tensor labels;  // n x W x W, uint8 (W: the network's window)
+  torch::Tensor truth;   // n x 1 x S x S, float (S: the output)
 };
 
-Tensors LoadTensors(const DatasetReader& data, int size, bool extended,
+Tensors LoadTensors(const DatasetReader& data, const TrainOptions& o,
                     const std::vector<size_t>& which) {
   const int64_t n = static_cast<int64_t>(which.size());
-  Tensors t{torch::empty({n, size, size}, torch::kUInt8), torch::empty({n, 1, size, size})};
+  const int window = o.Window(), size = o.size;
+  Tensors t{torch::empty({n, window, window}, torch::kUInt8), torch::empty({n, 1, size, size})};
   auto* lab = t.labels.data_ptr<uint8_t>();
   auto* gt = t.truth.data_ptr<float>();
+  const size_t in_cells = static_cast<size_t>(window) * window;
   const size_t cells = static_cast<size_t>(size) * size;
   for (size_t j = 0; j < which.size(); ++j) {
     const DatasetSample s = data.Get(which[j]);
-    const auto in = size == kIn ? s.labels : s.Input100();
-    const auto& truth = s.Truth(size, extended);
-    std::copy(in.begin(), in.end(), lab + j * cells);
+    const auto in = s.Observation(o.observation, window, data.header().memory_s, o.data);
+    const auto& truth = s.Truth(size, o.extended);
+    std::copy(in.begin(), in.end(), lab + j * in_cells);
     for (size_t c = 0; c < cells; ++c) gt[j * cells + c] = truth[c];
   }
   return t;
+}
+
+// The centred size x size part of n x [C x] W x W (the output of a wider observation).
+torch::Tensor CentreCrop(const torch::Tensor& t, int64_t size) {
+  const int64_t w = t.size(-1);
+  if (w == size) return t;
+  const int64_t off = (w - size) / 2;
+  return t.slice(-2, off, off + size).slice(-1, off, off + size).contiguous();
 }
 
 // One-hot input (n x 5 x S x S) and observed object hits (labels chair = 3, table = 4).
@@ -585,8 +596,9 @@ std::pair<double, double> ValidationLossAndIoU(UNet& model, const Tensors& val, 
     const int64_t b1 = std::min<int64_t>(b0 + 64, nv);
     const auto labels = val.labels.slice(0, b0, b1);
     const auto gt = val.truth.slice(0, b0, b1);
-    const auto logits = Logits(model, labels, p);
-    val_loss += WAlphaLoss(logits, gt, Hits(labels), 31).item<double>();
+    const int64_t out = gt.size(-1);
+    const auto logits = CentreCrop(Logits(model, labels, p), out);
+    val_loss += WAlphaLoss(logits, gt, Hits(CentreCrop(labels, out)), 31).item<double>();
     const auto pred = logits > 0;
     const auto truth = gt > 0.5;
     inter += (pred & truth).sum().item<double>();
@@ -604,8 +616,8 @@ TrainResult Train(const TrainOptions& o, const std::function<void(long long, lon
   const DatasetReader data(o.data);
   const Split split = TrainValSplit(data, o);
   const size_t n_train = split.train.size();
-  const Tensors train = LoadTensors(data, o.size, o.extended, split.train);
-  const Tensors val = LoadTensors(data, o.size, o.extended, split.val);
+  const Tensors train = LoadTensors(data, o, split.train);
+  const Tensors val = LoadTensors(data, o, split.val);
 
   Network net(5, 32, o.seed);
   if (!o.init.empty()) net.CopyFrom(Network::Load(o.init));
@@ -637,8 +649,8 @@ TrainResult Train(const TrainOptions& o, const std::function<void(long long, lon
       const auto labels = Symmetry(train.labels.index_select(0, idx), k).contiguous();
       const auto gt = Symmetry(train.truth.index_select(0, idx), k).contiguous();
       opt.zero_grad();
-      const auto logits = Logits(model, labels, o.precision);
-      const auto loss = WAlphaLoss(logits, gt, Hits(labels), 31);
+      const auto logits = CentreCrop(Logits(model, labels, o.precision), o.size);
+      const auto loss = WAlphaLoss(logits, gt, Hits(CentreCrop(labels, o.size)), 31);
       loss.backward();
       opt.step();
       loss_sum += loss.item<double>();

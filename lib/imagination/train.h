@@ -5,18 +5,23 @@
 // weights on the same machine and thread count.
 #pragma once
 
+#include <algorithm>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "imagination/dataset_format.h"
 #include "imagination/network.h"
+#include "sensing/observation.h"
 
 namespace imaginav::imagination {
 
 struct TrainOptions {
   std::string data;           // dataset file
-  int size = 60;              // window: 60 or 100
+  int size = 60;              // output window (the truth's): 60 or 100
+  // What the network sees; the network runs on the larger of this and `size` (Window()).
+  sensing::ObservationSpec observation;
+  int Window() const { return std::max(size, observation.size); }
   bool extended = false;      // train on the extended ground truth
   int epochs = 8;             // [1, 10000]
   int batch = 16;             // [1, 1024]

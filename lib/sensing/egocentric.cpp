@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/distance.h"
+#include "sensing/traversal.h"
 #include "world/raster.h"
 
 namespace imaginav::sensing {
@@ -19,32 +20,23 @@ Grid8 MakeWindow(const Point2& robot, int size, unsigned char fill) {
 namespace {
 
 // Marks kFree in every cell the segment from `s` along unit `d` for length `len` (all in cell
-// units of the grid) crosses, stopping at the grid border (Amanatides & Woo traversal).
+// units of the grid) crosses, stopping at the grid border.
 void TraverseFree(Grid8& g, double sx, double sy, double dx, double dy, double len) {
-  int ix = static_cast<int>(std::floor(sx + kCellSnap));
-  int iy = static_cast<int>(std::floor(sy + kCellSnap));
-  const int stx = dx > 0 ? 1 : -1, sty = dy > 0 ? 1 : -1;
-  const double tdx = dx != 0 ? 1.0 / std::abs(dx) : HUGE_VAL;
-  const double tdy = dy != 0 ? 1.0 / std::abs(dy) : HUGE_VAL;
-  double tx = dx != 0 ? ((ix + (stx > 0)) - sx) / dx : HUGE_VAL;
-  double ty = dy != 0 ? ((iy + (sty > 0)) - sy) / dy : HUGE_VAL;
-  double t = 0.0;
-  while (t <= len && g.InBounds(ix, iy)) {
+  TraverseCells(sx, sy, dx, dy, len, [&g](int ix, int iy) {
+    if (!g.InBounds(ix, iy)) return false;
     unsigned char& c = g.at(ix, iy);
     if (c == kUnknown) c = kFree;
-    if (tx < ty) {
-      t = tx;
-      tx += tdx;
-      ix += stx;
-    } else {
-      t = ty;
-      ty += tdy;
-      iy += sty;
-    }
-  }
+    return true;
+  });
 }
 
 }  // namespace
+
+Label ReturnLabel(const Beam& b) {
+  return b.kind == HitKind::kWall              ? kWall
+         : b.cls == world::ObjectClass::kChair ? kChair
+                                               : kTable;
+}
 
 Grid8 ObservationGrid(const Scan& scan, int size) {
   Grid8 g = MakeWindow(scan.pose.position(), size, kUnknown);
@@ -63,9 +55,7 @@ Grid8 ObservationGrid(const Scan& scan, int size) {
     const Point2 hit = scan.pose.position() + b.range * Point2(std::cos(a), std::sin(a));
     const Eigen::Vector2i c = g.WorldToCell(hit);
     if (!g.InBounds(c.x(), c.y())) continue;
-    const Label l = b.kind == HitKind::kWall              ? kWall
-                    : b.cls == world::ObjectClass::kChair ? kChair
-                                                          : kTable;
+    const Label l = ReturnLabel(b);
     unsigned char& cell = g.at(c.x(), c.y());
     if (cell < kWall || l > cell) cell = l;
   }

@@ -44,6 +44,9 @@ constexpr int kExtendPixels = 5;  // extended ground truth dilation [cells]
 Point2 WindowOrigin(const Point2& robot, int size, double resolution = kEgoResolution);
 Grid8 MakeWindow(const Point2& robot, int size, unsigned char fill = 0);
 
+// The label of a beam's return (wall, chair or table); the beam must have one.
+Label ReturnLabel(const Beam& beam);
+
 // Labels (enum Label) of the observed window of `size` cells around scan.pose.
 Grid8 ObservationGrid(const Scan& scan, int size = kObservedSize);
 // The 60 x 60 observation embedded in a larger window of unknown cells (same robot cell).

@@ -125,6 +125,8 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
       laser_(map, o_.laser),
       rng_(o_.seed),
       fused_(o_.fused),
+      observation_(agent.observation()),
+      drift_rng_(o_.seed ^ 0x6f646f6d65747279ULL),
       robot_(start_, o_.robot),
       supervisor_(o_.supervisor, o_.robot, o_.control_rate),
       dt_(1.0 / o_.control_rate),
@@ -136,6 +138,10 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
                                                        o_.GlobalCostmap());
   local_ = std::make_unique<planning::ElasticBand>(o_.band);
   global_ = costmap_->walls();
+  if (observation_.kind == sensing::ObservationKind::kMemory) {
+    memory_ = std::make_unique<sensing::SemanticMemory>(observation_.memory_s);
+    drift_ = std::make_unique<sensing::OdometryDrift>(o_.pose_noise, start_, drift_rng_);
+  }
   res_.min_clearance = map.ObstacleDistance(robot_.pose().position()) - o_.robot.radius;
   clearance_ = res_.min_clearance;
   under_ = UnderObject(map, robot_.pose().position(), o_.robot.radius);
@@ -159,7 +165,7 @@ bool Episode::Step() {
   const Pose2 pose = robot_.pose();
   if (ReachedGoal(t)) return !ended_;  // a goal switch takes its cycle
   if (!CheckProgress(t, pose)) return false;
-  if (cycle % scan_every_ == 0) Sense(pose);
+  if (cycle % scan_every_ == 0) Sense(t, pose);
   if ((t - last_plan_ >= o_.replan_period || plan_.status != planning::PlanStatus::kOk) &&
       !PlanGlobal(t, pose))
     return false;
@@ -220,7 +226,7 @@ bool Episode::CheckProgress(double t, const Pose2& pose) {
   }
 }
 
-void Episode::Sense(const Pose2& pose) {
+void Episode::Sense(double t, const Pose2& pose) {
   std::optional<StageTimer> timer(std::in_place, profile_, StageProfile::kSense);
   const sensing::Scan scan = laser_.Cast(pose, &rng_);
   std::vector<Point2> hits, clear;
@@ -228,10 +234,17 @@ void Episode::Sense(const Pose2& pose) {
   timer.emplace(profile_, StageProfile::kFuse);
   fused_.InsertScan(pose.position(), hits, clear);
   supervisor_.AddScan(pose.position(), hits);
+  Pose2 believed = pose;
+  if (memory_) {
+    timer.emplace(profile_, StageProfile::kImagine);
+    believed = drift_->Update(pose);
+    memory_->Insert(scan, t, believed);
+  }
   if (agent_.imagines() && scans_++ % imagine_every_ == 0) {
     timer.emplace(profile_, StageProfile::kImagine);
     ++res_.imaginations;
-    const Grid8 obs = sensing::ObservationGrid(scan, sensing::kObservedSize);
+    const Grid8 obs = memory_ ? memory_->Render(pose, believed, t, observation_.size)
+                              : sensing::ObservationGrid(scan, observation_.size);
     const imagination::ImaginationWindow w = agent_.Imagine({&map_, pose, &scan, &obs});
     timer.emplace(profile_, StageProfile::kFuse);
     fused_.InsertImagination(w.occupied, w.mask);

@@ -23,6 +23,7 @@
 #include "mapping/layered_costmap.h"
 #include "planning/astar.h"
 #include "planning/local_planner.h"
+#include "sensing/memory.h"
 #include "sensing/semantic_laser.h"
 #include "sim/episode_options.h"
 #include "sim/metrics.h"
@@ -88,7 +89,7 @@ class Episode {
   void Sample(double t, double v, double w);
   bool ReachedGoal(double t);
   bool CheckProgress(double t, const Pose2& pose);
-  void Sense(const Pose2& pose);
+  void Sense(double t, const Pose2& pose);
   bool PlanGlobal(double t, const Pose2& pose);
   Command Control(const Pose2& pose);
   bool Move(double v, double w);  // true on a collision
@@ -101,6 +102,11 @@ class Episode {
   sensing::SemanticLaser laser_;
   std::mt19937_64 rng_;
   mapping::FusedMap fused_;
+  // The agent's observation; the memory and the drifting odometry only for a memory agent.
+  sensing::ObservationSpec observation_;
+  std::unique_ptr<sensing::SemanticMemory> memory_;
+  std::mt19937_64 drift_rng_;
+  std::unique_ptr<sensing::OdometryDrift> drift_;
   std::unique_ptr<mapping::LayeredCostmap> costmap_;
   std::unique_ptr<planning::LocalPlanner> local_;
   DiffDrive robot_;

@@ -39,6 +39,8 @@ std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o) {
         "start position jitter per axis, uniform in +-value, drawn from the seed [m]"),
       r("start_jitter_deg", o.start_jitter_deg,
         "start heading jitter, uniform in +-value, drawn from the seed [deg]"),
+      r("observation.pose_noise", o.pose_noise,
+        "memory agents: odometry drift [m and rad per m driven]"),
       s("precision", o.precision,
         "network arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units)"),
       s("postprocess", o.postprocess,

@@ -23,6 +23,7 @@ void EpisodeOptions::Validate() const {
   RequireNonNegative(o, "dilate_radius", agent.dilate_radius);
   RequireRange(o, "start_jitter_xy", start_jitter_xy, 0.0, 1.0);
   RequireRange(o, "start_jitter_deg", start_jitter_deg, 0.0, 180.0);
+  RequireRange(o, "observation.pose_noise", pose_noise, 0.0, 1.0);
   RequireOneOf(o, "precision", precision, {"fp32", "bf16", "auto"});
   imagination::ParsePostProcessing(postprocess, "postprocess");
   laser.Validate();

@@ -35,6 +35,10 @@ struct EpisodeOptions {
   unsigned long long seed = 1;
   double start_jitter_xy = 0.05;  // [m], [0, 1]
   double start_jitter_deg = 5.0;  // [deg], [0, 180]
+  // Memory agents: odometry drift of the poses the semantic memory is kept at, in metres and
+  // radians per metre driven (sensing::OdometryDrift; drawn from its own generator, so the
+  // laser noise and the start do not change with it). 0: exact odometry. [0, 1]
+  double pose_noise = 0.0;
   // The networks' arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units; on the dev
   // maps bf16 changes no model's IoU by more than 0.001). Resolve() turns auto into the choice.
   std::string precision = "auto";
