@@ -5,6 +5,7 @@
 #include "bin/common.h"
 #include "core/error.h"
 #include "core/io.h"
+#include "imagination/dataset.h"
 #include "imagination/figure.h"
 #include "imagination/imaginer.h"
 #include "sensing/egocentric.h"
@@ -26,7 +27,8 @@ Bytes ProbabilityPgm(const GridF& p) {
 
 int main(int argc, char** argv) {
   CLI::App app(
-      "Runs a trained U-Net at one pose and writes raw.pgm (the network's probability x 255),\n"
+      "Runs a trained U-Net at one pose (a model that sees a memory: at the end of a seeded\n"
+      "collision-free approach to it) and writes raw.pgm (the network's probability x 255),\n"
       "mask.pgm (the post-processing mask x 255), probability.pgm (raw x mask x 255), result.pgm\n"
       "(255 where probability > threshold: the imagination the agent fuses), gt.pgm (255 =\n"
       "object), figure.png and run.yaml (with the threshold and mask used).",
@@ -72,19 +74,49 @@ int main(int argc, char** argv) {
     const Imaginer imaginer(model, io);
     const sensing::SemanticLaser sensor(map, laser);
     std::mt19937_64 rng(seed);
-    const sensing::Scan scan = sensor.Cast(pose, &rng);
-    const int size = imaginer.info().size;
-    const Grid8 obs = sensing::EmbedObservation(sensing::ObservationGrid(scan), size);
-    // The laser panel shows every return in the window; the network sees only the central
-    // 60 x 60 (boxed in the 100 x 100 figure).
-    cv::Mat laser_panel = ScanPanel(sensing::ObservationGrid(scan, size));
-    if (size > sensing::kObservedSize) {
-      const int o = (size - sensing::kObservedSize) / 2;
-      cv::rectangle(laser_panel, cv::Rect(o, o, sensing::kObservedSize, sensing::kObservedSize),
-                    cv::Scalar(0, 0, 230));
+    const ModelInfo& info = imaginer.info();
+    const int size = info.size, output = info.OutputSize();
+    const sensing::ObservationSpec& spec = info.observation;
+    Grid8 obs, seen;  // what the model sees; the current scan's returns in its window
+    if (spec.kind == sensing::ObservationKind::kMemory) {
+      // What the robot saw on its way here: the dataset's approach (a shortest collision-free
+      // path from a start 2 to 4 m away, drawn from --seed), ending at --pose.
+      DatasetOptions d;
+      d.memory_s = spec.memory_s;
+      d.laser = laser;
+      auto approach = ApproachPoses(ApproachFreeCells(map, d.robot_radius), pose, d, rng);
+      if (approach.empty())
+        throw ValidationError("command line", "--pose", pose_text,
+                              "model " + info.name +
+                                  " sees a memory, and no collision-free approach of 2 to 4 m "
+                                  "ends at this pose");
+      approach.back().theta = pose.theta;  // the heading asked for
+      const DatasetSample s = MakeHistorySample(map, 0, sensor, approach, d, rng);
+      auto window = [&](const std::vector<std::uint8_t>& cells) {
+        Grid8 full = sensing::MakeWindow(pose.position(), sensing::kLargeSize);
+        full.data() = cells;
+        Grid8 g = sensing::MakeWindow(pose.position(), size);
+        const int off = (sensing::kLargeSize - size) / 2;
+        for (int iy = 0; iy < size; ++iy)
+          for (int ix = 0; ix < size; ++ix) g.at(ix, iy) = full.at(ix + off, iy + off);
+        return g;
+      };
+      obs = window(s.Observation(spec, sensing::kLargeSize, spec.memory_s, info.name));
+      seen = window(s.scan100);
+    } else {
+      const sensing::Scan scan = sensor.Cast(pose, &rng);
+      obs = sensing::EmbedObservation(sensing::ObservationGrid(scan, spec.size), size);
+      seen = sensing::ObservationGrid(scan, size);
+    }
+    // The laser panel shows every return in the window; a 60 x 60 observation is boxed in the
+    // 100 x 100 figure.
+    cv::Mat laser_panel = ScanPanel(seen);
+    if (size > spec.size) {
+      const int o = (size - spec.size) / 2;
+      cv::rectangle(laser_panel, cv::Rect(o, o, spec.size, spec.size), cv::Scalar(0, 0, 230));
     }
     const Imagination im = imaginer.Run(obs);
-    const Grid8 gt = sensing::GroundTruth(map, pose.position(), size, imaginer.info().extended);
+    const Grid8 gt = sensing::GroundTruth(map, pose.position(), output, info.extended);
 
     OutputSet out(out_dir);
     out.Add("raw.pgm", ProbabilityPgm(im.raw));
@@ -95,9 +127,10 @@ int main(int argc, char** argv) {
     out.Add("figure.png",
             EncodePng(FigureRow(
                 {{"ground truth", MaskPanel(gt)},
-                 {size > sensing::kObservedSize ? "laser scan (box: observed)" : "laser scan",
-                  laser_panel},
-                 {"semantic scan", LabelPanel(obs)},
+                 {size > spec.size ? "laser scan (box: observed)" : "laser scan", laser_panel},
+                 {spec.kind == sensing::ObservationKind::kMemory ? "semantic memory"
+                                                                 : "semantic scan",
+                  LabelPanel(obs)},
                  {"mask", ProbabilityPanel(im.mask)},
                  {"raw imagination", ProbabilityPanel(im.raw)},
                  {"result", MaskPanel(im.occupied)}},

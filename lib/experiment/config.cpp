@@ -116,45 +116,86 @@ void LoadPaths(const YamlReader& paths, ExperimentConfig& c) {
   if (selected == 0) paths.Fail("the selection holds no path");
 }
 
+// The model file of agent `a` (a built-in agent: ""), checked.
+std::string ModelOf(std::string& a, const YamlReader& where, const std::string& file,
+                    const ExperimentConfig& c) {
+  if (fs::path(a).extension() == ".pt") {
+    // A model file named by its path, relative to the experiment file: the agent is its stem.
+    const fs::path pt = fs::path(a).is_absolute()
+                            ? fs::path(a)
+                            : (fs::path(file).parent_path() / a).lexically_normal();
+    std::error_code ec;
+    if (!fs::is_regular_file(pt, ec)) where.Fail("no such model file " + pt.string());
+    fs::path meta = pt;
+    meta.replace_extension(".yaml");
+    if (!fs::is_regular_file(meta, ec))
+      where.Fail("model " + pt.string() + " has no metadata file " + meta.string());
+    a = pt.stem().string();
+    if (imagination::IsBuiltinAgent(a))
+      where.Fail("model file " + pt.string() + " is named like the built-in agent '" + a +
+                 "': its column would read as that agent; rename the file");
+    return pt.string();
+  }
+  if (imagination::IsBuiltinAgent(a)) return "";
+  try {
+    return imagination::ModelAgentFile(a, c.models, file, "agents");
+  } catch (const InputError& e) {
+    where.Fail(e.reason() + " (see 'models')");
+  }
+}
+
+// agents: each entry a name (a built-in agent, a model of `models`, or a model file), or
+// {name: COLUMN, agent: NAME, episode: {...}}: agent NAME under the column COLUMN, with its own
+// episode options over the experiment's.
 void LoadAgents(const YamlReader& agents, const std::string& file, ExperimentConfig& c) {
   agents.RequireSequence();
   if (agents.size() == 0) agents.Fail("no agents listed");
   for (size_t i = 0; i < agents.size(); ++i) {
-    std::string a = agents[i].AsString();
-    std::string model;
-    if (fs::path(a).extension() == ".pt") {
-      // A model file named by its path, relative to the experiment file: the agent is its stem.
-      const fs::path pt = fs::path(a).is_absolute()
-                              ? fs::path(a)
-                              : (fs::path(file).parent_path() / a).lexically_normal();
-      std::error_code ec;
-      if (!fs::is_regular_file(pt, ec)) agents[i].Fail("no such model file " + pt.string());
-      fs::path meta = pt;
-      meta.replace_extension(".yaml");
-      if (!fs::is_regular_file(meta, ec))
-        agents[i].Fail("model " + pt.string() + " has no metadata file " + meta.string());
-      model = pt.string();
-      a = pt.stem().string();
-    } else if (!imagination::IsBuiltinAgent(a)) {
-      try {
-        model = imagination::ModelAgentFile(a, c.models, file, "agents");
-      } catch (const InputError& e) {
-        agents[i].Fail(e.reason() + " (see 'models')");
+    const YamlReader entry = agents[i];
+    AgentEntry ae;
+    ae.episode = c.episode;
+    std::string column;
+    if (entry.node().IsMap()) {
+      entry.RequireKnownKeys({"name", "agent", "episode"});
+      column = entry["name"].AsString();
+      ae.agent = entry["agent"].AsString();
+      ae.model = ModelOf(ae.agent, entry["agent"], file, c);
+      if (!KeyName(column)) entry["name"].Fail(std::string("agent name ") + kKeyRule);
+      // A column never carries the name of another agent: it would be read as that agent.
+      if (column != ae.agent &&
+          (imagination::IsBuiltinAgent(column) ||
+           fs::is_regular_file(fs::path(c.models) / (column + ".pt"))))
+        entry["name"].Fail("names another agent (built in or a model in " + c.models +
+                           "); choose a column name of its own");
+      if (entry.Has("episode")) {
+        sim::ApplyEpisodeYaml(entry["episode"], ae.episode);
+        try {
+          ae.episode.Validate();
+        } catch (const InputError& e) {
+          throw ValidationError(file, "agents[" + std::to_string(i) + "].episode." + e.field(),
+                                e.value(), e.what());
+        }
+        ae.overrides = sim::EpisodeOptionsDiff(c.episode, ae.episode);
       }
+    } else {
+      ae.agent = entry.AsString();
+      ae.model = ModelOf(ae.agent, entry, file, c);
+      column = ae.agent;
+      if (!KeyName(column)) entry.Fail(std::string("agent name ") + kKeyRule);
     }
-    if (!KeyName(a)) agents[i].Fail(std::string("agent name ") + kKeyRule);
     for (const auto& prev : c.agents)
-      if (prev == a) agents[i].Fail("agent listed twice");
-    c.agents.push_back(a);
-    if (!model.empty()) {
+      if (prev == column) entry.Fail("agent listed twice");
+    c.agents.push_back(column);
+    if (!ae.model.empty()) {
       // Read once: the hash is of the bytes every worker's agent is built from.
       auto files =
-          std::make_shared<const imagination::ModelFiles>(imagination::ModelFiles::Read(model));
+          std::make_shared<const imagination::ModelFiles>(imagination::ModelFiles::Read(ae.model));
       const imagination::Imaginer check(*files);  // metadata against weights, now, not later
-      c.agent_costs[a] = check.info().size > 60 ? 2.4 : 1.6;
-      c.model_hashes[a] = files->Hash();
-      c.model_files[a] = std::move(files);
+      c.agent_costs[column] = check.info().size > 60 ? 2.4 : 1.6;
+      c.model_hashes[column] = files->Hash();
+      c.model_files[column] = std::move(files);
     }
+    c.entries[column] = std::move(ae);
   }
 }
 
@@ -172,6 +213,12 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
   LoadMaps(root["maps"], resolve, c);
   LoadPaths(root["paths"], c);
   c.models = root.Has("models") ? resolve(root["models"].AsString()) : resolve("../models");
+  if (root.Has("episode")) sim::ApplyEpisodeYaml(root["episode"], c.episode);
+  try {
+    c.episode.Validate();
+  } catch (const InputError& e) {
+    throw ValidationError(file, "episode." + e.field(), e.value(), e.what());
+  }
   LoadAgents(root["agents"], file, c);
   if (root.Has("seeds")) {
     const YamlReader seeds = root["seeds"].RequireSequence();
@@ -185,15 +232,10 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
     c.seeds = {1};
   }
 
-  if (root.Has("episode")) sim::ApplyEpisodeYaml(root["episode"], c.episode);
-  try {
-    c.episode.Validate();
-  } catch (const InputError& e) {
-    throw ValidationError(file, "episode." + e.field(), e.value(), e.what());
-  }
-  for (size_t m = 0; m < c.maps.size(); ++m)  // every start for this robot, before any episode
+  for (size_t m = 0; m < c.maps.size(); ++m)  // every start for every agent's robot, first
     for (const auto& p : c.paths[m])
-      sim::CheckEpisodeStart(c.maps[m], *c.maps[m].FindPath(p), c.episode);
+      for (const auto& a : c.agents)
+        sim::CheckEpisodeStart(c.maps[m], *c.maps[m].FindPath(p), c.entries.at(a).episode);
   if (root.Has("evaluation")) {
     const YamlReader ev = root["evaluation"];
     ev.RequireKnownKeys({"samples", "seed", "examples"});
@@ -245,6 +287,15 @@ std::string ExperimentConfig::Text(bool by_content) const {
   }
   t += "agents: [";
   for (size_t i = 0; i < agents.size(); ++i) t += (i ? ", " : "") + agents[i];
+  std::string own;  // the columns that run another agent or their own episode options
+  for (const auto& a : agents) {
+    const AgentEntry& e = entries.at(a);
+    if (e.agent == a && e.overrides.empty()) continue;
+    own += "  " + a + ": {agent: " + e.agent;
+    for (const auto& o : e.overrides) own += ", " + o;
+    own += "}\n";
+  }
+  if (!own.empty()) t += "]\nagent_options:\n" + own.substr(0, own.size() - 1);
   if (by_content) {
     t += "]\nmodels:\n";
     for (const auto& [agent, hash] : model_hashes) t += "  " + agent + ": " + hash + "\n";
@@ -265,19 +316,33 @@ std::string ExperimentConfig::Text(bool by_content) const {
   return t;
 }
 
-std::unique_ptr<imagination::Agent> ExperimentConfig::MakeAgent(const std::string& agent) const {
-  const auto files = model_files.find(agent);
+const sim::EpisodeOptions& ExperimentConfig::EpisodeFor(const std::string& column) const {
+  const auto it = entries.find(column);
+  return it == entries.end() ? episode : it->second.episode;
+}
+
+std::unique_ptr<imagination::Agent> ExperimentConfig::MakeAgent(const std::string& column) const {
+  const auto it = entries.find(column);
+  const std::string& agent = it == entries.end() ? column : it->second.agent;
+  const imagination::AgentOptions options = EpisodeFor(column).Resolve().agent;
+  const auto files = model_files.find(column);
   if (files == model_files.end())
-    return imagination::MakeAgent(agent, episode.Resolve().agent, models, file, "agents");
-  return imagination::MakeAgent(agent, episode.Resolve().agent, *files->second);
+    return imagination::MakeAgent(agent, options, models, file, "agents");
+  return imagination::MakeAgent(agent, options, *files->second);
 }
 
 std::string ExperimentConfig::EpisodeHash(const EpisodeSpec& e) const {
   // The code's revision too: results from other code are never reused.
   const auto model = model_hashes.find(e.agent);
+  const auto entry = entries.find(e.agent);
+  // A column that runs another agent names it too (a plain column hashes as before).
+  const std::string runs =
+      entry == entries.end() || entry->second.agent == e.agent ? "" : " as " + entry->second.agent;
   return HashHex(std::string(GitRevision()) + "\nmap: " + map_hashes[e.map] + "\npath: " + e.path +
-                 "\nagent: " + e.agent + " " + (model == model_hashes.end() ? "" : model->second) +
-                 "\nseed: " + std::to_string(e.seed) + "\n" + sim::EpisodeOptionsText(episode));
+                 "\nagent: " + e.agent + runs + " " +
+                 (model == model_hashes.end() ? "" : model->second) +
+                 "\nseed: " + std::to_string(e.seed) + "\n" +
+                 sim::EpisodeOptionsText(EpisodeFor(e.agent)));
 }
 
 }  // namespace imaginav::experiment

@@ -5,6 +5,10 @@
 //     maps: [../maps/test/scenario6.yaml, ...]
 //     paths: all                 # or {scenario6: [p1, p3], ...}
 //     agents: [none, unet60, unet60ext, unet100, unet100ext, dilate, oracle]
+//                                # an entry may also be a column of its own:
+//                                #   {name: unet60-paper, agent: unet60,
+//                                #    episode: {postprocess: paper}}
+//                                # its episode options are the experiment's with these over them
 //     models: ../models          # NAME.pt / NAME.yaml of the unet* agents
 //     seeds: [1]                 # one episode per (map, path, agent, seed)
 //     episode: {}                # overrides, e.g. {timeout: 300, band: {v_max: 0.2}}
@@ -34,12 +38,21 @@ struct EpisodeSpec {
   std::string Key(const std::vector<world::Map>& maps) const;
 };
 
+// One column of the experiment: the agent it runs and its episode options.
+struct AgentEntry {
+  std::string agent;                   // built-in name or model stem
+  std::string model;                   // the model file ("" for a built-in agent)
+  sim::EpisodeOptions episode;         // the experiment's, with the entry's overrides
+  std::vector<std::string> overrides;  // "name: value" of the options that differ
+};
+
 struct ExperimentConfig {
   std::string file, name;
   std::vector<std::string> map_files;  // resolved
   std::vector<world::Map> maps;
   std::vector<std::vector<std::string>> paths;  // per map, the selected path names
-  std::vector<std::string> agents;
+  std::vector<std::string> agents;  // the columns, in order
+  std::map<std::string, AgentEntry> entries;  // per column
   std::string models;  // resolved folder
   std::vector<unsigned long long> seeds;
   sim::EpisodeOptions episode;
@@ -68,8 +81,11 @@ struct ExperimentConfig {
   // catalog's bytes, the path, the agent (with its model's bytes), the seed and the resolved
   // episode options.
   std::string EpisodeHash(const EpisodeSpec& e) const;
-  // Builds `agent` with the episode options; a model agent from model_files, never from disk.
-  std::unique_ptr<imagination::Agent> MakeAgent(const std::string& agent) const;
+  // The episode options of a column (the experiment's for a column without its own).
+  const sim::EpisodeOptions& EpisodeFor(const std::string& column) const;
+  // Builds the agent of a column with its episode options; a model agent from model_files,
+  // never from disk.
+  std::unique_ptr<imagination::Agent> MakeAgent(const std::string& column) const;
 
  private:
   std::string Text(bool by_content) const;

@@ -25,9 +25,18 @@ imagination::Evaluation EvaluateModels(const ExperimentConfig& config) {
   std::vector<std::unique_ptr<imagination::Agent>> agents;
   std::vector<std::unique_ptr<imagination::Imaginer>> others;
   std::vector<const imagination::Imaginer*> models;
-  const imagination::ImaginerOptions io = config.episode.Resolve().agent.imaginer;
+  std::vector<std::string> seen;  // model hash and options of each column evaluated
   for (const auto& a : config.agents) {
-    if (imagination::IsBuiltinAgent(a)) continue;
+    if (config.model_files.find(a) == config.model_files.end()) continue;
+    const imagination::ImaginerOptions io = config.EpisodeFor(a).Resolve().agent.imaginer;
+    // Two columns of one model with the same imagination options are one column here.
+    const std::string key = config.model_hashes.at(a) + " " +
+                            imagination::PostProcessingName(io.postprocess) + " " +
+                            FormatValue(io.threshold) + " " + FormatValue(io.mask_sigma) + " " +
+                            std::to_string(io.mask_kernel) + " " +
+                            imagination::PrecisionName(io.precision);
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
+    seen.push_back(key);
     agents.push_back(config.MakeAgent(a));
     const imagination::Imaginer* used = agents.back()->model();
     models.push_back(used);
@@ -49,8 +58,7 @@ imagination::Evaluation EvaluateModels(const ExperimentConfig& config) {
 }
 
 bool UsesModels(const ExperimentConfig& config) {
-  return std::any_of(config.agents.begin(), config.agents.end(),
-                     [](const std::string& a) { return !imagination::IsBuiltinAgent(a); });
+  return !config.model_files.empty();
 }
 
 // Writes the results from whatever episodes are finished; lists the missing ones.

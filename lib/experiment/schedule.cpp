@@ -161,7 +161,7 @@ class SignalGuard {
 // stopped it.
 bool RunAndWrite(const ExperimentConfig& config, const ScheduledEpisode& e,
                  const imagination::Agent& agent) {
-  sim::EpisodeOptions o = config.episode;
+  sim::EpisodeOptions o = config.EpisodeFor(e.spec.agent);
   o.seed = e.spec.seed;
   const world::Map& map = config.maps[e.spec.map];
   sim::Episode episode(map, *map.FindPath(e.spec.path), agent, o);

@@ -59,14 +59,16 @@ cv::Mat OverlayPanel(const std::vector<std::uint8_t>& truth, const Grid8& imagin
   return img;
 }
 
-// The evaluation set: `samples` poses per map, each map with its own seed.
+// The evaluation set: `samples` poses per map, each map with its own seed; with history when
+// `memory_s` > 0 (a model sees a memory or a 100 x 100 scan).
 std::vector<DatasetSample> EvaluationSet(const std::vector<const world::Map*>& maps,
-                                         const EvaluationOptions& opt) {
+                                         const EvaluationOptions& opt, double memory_s) {
   std::vector<DatasetSample> set;
   for (size_t m = 0; m < maps.size(); ++m) {
     DatasetOptions o;
     o.samples = opt.samples;
     o.seed = opt.seed * 1000 + m;
+    o.memory_s = memory_s;
     auto part = GenerateDataset({maps[m]}, o);
     for (auto& s : part) s.map = static_cast<int>(m);
     set.insert(set.end(), part.begin(), part.end());
@@ -99,7 +101,7 @@ struct ModelRun {
   std::vector<cv::Mat> rows;
 };
 
-ModelRun RunModels(const std::vector<DatasetSample>& set, size_t maps,
+ModelRun RunModels(const std::vector<DatasetSample>& set, double memory_s, size_t maps,
                    const std::vector<const Imaginer*>& models, int examples, Progress* progress) {
   ModelRun run;
   run.per_map.resize(maps);
@@ -110,7 +112,7 @@ ModelRun RunModels(const std::vector<DatasetSample>& set, size_t maps,
                                    ? ""
                                    : std::string(":") + PostProcessingName(im.postprocess());
     run.cols.push_back({im.info().name + suffix,
-                        im.info().size,
+                        im.info().OutputSize(),
                         im.info().extended,
                         im.threshold(),
                         im.mask_kernel() == 0 ? NAN : im.mask_sigma(),
@@ -124,8 +126,9 @@ ModelRun RunModels(const std::vector<DatasetSample>& set, size_t maps,
     GridF raw;
     for (size_t k = 0; k < models.size(); ++k) {
       Column& c = run.cols[k];
-      Grid8 labels(c.size, c.size, 0.05, Point2(0, 0));
-      labels.data() = Input(s, c.size);
+      const ModelInfo& info = models[k]->info();
+      Grid8 labels(info.size, info.size, 0.05, Point2(0, 0));
+      labels.data() = s.Observation(info.observation, info.size, memory_s, info.name);
       // The same network as the column before (another post-processing): its probabilities.
       const bool same = k > 0 && models[k]->path() == models[k - 1]->path();
       const Imagination im = same ? models[k]->PostProcess(labels, raw) : models[k]->Run(labels);
@@ -148,8 +151,12 @@ ModelRun RunModels(const std::vector<DatasetSample>& set, size_t maps,
           static_cast<int>(run.rows.size()) < examples * static_cast<int>(models.size())) {
         Grid8 gt(c.size, c.size, 0.05, Point2(0, 0));
         gt.data() = s.Truth(c.size, c.extended);
+        Grid8 seen(c.size, c.size, 0.05, Point2(0, 0));  // the observation over the output
+        const int off = (labels.width() - c.size) / 2;
+        for (int iy = 0; iy < c.size; ++iy)
+          for (int ix = 0; ix < c.size; ++ix) seen.at(ix, iy) = labels.at(ix + off, iy + off);
         run.rows.push_back(FigureRow({{c.name + " truth", MaskPanel(gt)},
-                                      {"semantic scan", LabelPanel(labels)},
+                                      {"semantic scan", LabelPanel(seen)},
                                       {"mask", ProbabilityPanel(im.mask)},
                                       {"raw", ProbabilityPanel(im.raw)},
                                       {"result", MaskPanel(im.occupied)}},
@@ -289,8 +296,24 @@ Evaluation Evaluate(const std::vector<const world::Map*>& maps,
                     const std::vector<const Imaginer*>& models, const EvaluationOptions& opt,
                     Progress* progress) {
   opt.Validate();
-  const std::vector<DatasetSample> set = EvaluationSet(maps, opt);
-  ModelRun run = RunModels(set, maps.size(), models, opt.examples, progress);
+  // A model that sees a memory or the 100 x 100 scan needs poses with history: then every model
+  // and baseline is judged on those poses (one memory length for all).
+  double memory_s = 0.0;
+  bool history = false;
+  for (const Imaginer* m : models) {
+    const sensing::ObservationSpec& ob = m->info().observation;
+    if (ob.kind == sensing::ObservationKind::kScan && ob.size == kIn) continue;
+    history = true;
+    if (ob.kind != sensing::ObservationKind::kMemory) continue;
+    if (memory_s > 0 && ob.memory_s != memory_s)
+      throw ValidationError(m->info().name, "observation.memory_s", FormatValue(ob.memory_s),
+                            "one evaluation takes one memory length, and another model has " +
+                                FormatValue(memory_s) + " s");
+    memory_s = ob.memory_s;
+  }
+  if (history && memory_s == 0) memory_s = 4.0;  // 100 x 100 scans alone: any history holds them
+  const std::vector<DatasetSample> set = EvaluationSet(maps, opt, memory_s);
+  ModelRun run = RunModels(set, memory_s, maps.size(), models, opt.examples, progress);
   for (Column& c : Baselines(set, opt)) run.cols.push_back(std::move(c));
   Evaluation result;
   result.table_csv = TableCsv(run.cols, set.size(), opt.paper_columns);

@@ -131,4 +131,22 @@ std::string EpisodeOptionsText(const EpisodeOptions& o) {
   return text;
 }
 
+std::vector<std::string> EpisodeOptionsDiff(const EpisodeOptions& base, const EpisodeOptions& o) {
+  auto lines = [](const std::string& text) {
+    std::vector<std::string> out;
+    size_t start = 0;
+    while (start < text.size()) {
+      const size_t end = text.find('\n', start);
+      out.push_back(text.substr(start, end - start));
+      start = end + 1;
+    }
+    return out;
+  };
+  const std::vector<std::string> a = lines(EpisodeOptionsText(base)), b = lines(EpisodeOptionsText(o));
+  std::vector<std::string> diff;
+  for (size_t i = 0; i < b.size(); ++i)
+    if (i >= a.size() || a[i] != b[i]) diff.push_back(b[i]);
+  return diff;
+}
+
 }  // namespace imaginav::sim

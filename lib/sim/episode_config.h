@@ -30,4 +30,7 @@ void ApplyEpisodeYaml(const YamlReader& node, EpisodeOptions& o);
 // precision as resolved on this machine (auto -> fp32 or bf16).
 std::string EpisodeOptionsText(const EpisodeOptions& o);
 
+// The "name: value" lines of EpisodeOptionsText(o) that differ from `base`'s, in name order.
+std::vector<std::string> EpisodeOptionsDiff(const EpisodeOptions& base, const EpisodeOptions& o);
+
 }  // namespace imaginav::sim

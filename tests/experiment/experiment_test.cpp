@@ -80,6 +80,60 @@ TEST(ExperimentConfig, EpisodeOverridesAndHashes) {
   EXPECT_EQ(a.EpisodeHash(a.Episodes()[0]), a.EpisodeHash(a.Episodes()[0]));
 }
 
+// A column of its own: the same model under another name with its own episode options runs
+// beside the plain one, hashes apart from it, and the options show in the resolved text.
+TEST(ExperimentConfig, PerAgentSettingsMakeAColumnOfTheirOwn) {
+  TempDir tmp;
+  const std::string body =
+      "name: t\nmaps: [@/maps/test/scenario8.yaml]\npaths: {scenario8: [p4]}\n"
+      "agents: [unet60, {name: unet60-paper, agent: unet60, episode: {postprocess: paper}}]\n"
+      "models: @/models\nseeds: [1]\nepisode: {timeout: 6}\nevaluation: {samples: 2}\n";
+  const ExperimentConfig c = ExperimentConfig::Load(WriteConfig(tmp, body));
+  EXPECT_EQ(c.agents, (std::vector<std::string>{"unet60", "unet60-paper"}));
+  EXPECT_EQ(c.EpisodeFor("unet60").postprocess, "calibrated");
+  EXPECT_EQ(c.EpisodeFor("unet60-paper").postprocess, "paper");
+  EXPECT_DOUBLE_EQ(c.EpisodeFor("unet60-paper").timeout, 6.0);  // the experiment's, beneath
+  const auto episodes = c.Episodes();
+  ASSERT_EQ(episodes.size(), 2u);
+  EXPECT_NE(c.EpisodeHash(episodes[0]), c.EpisodeHash(episodes[1]));
+  EXPECT_NE(c.ResolvedText().find("unet60-paper: {agent: unet60, postprocess: paper}"),
+            std::string::npos)
+      << c.ResolvedText();
+  EXPECT_EQ(c.MakeAgent("unet60-paper")->model()->postprocess(),
+            imagination::PostProcessing::kPaper);
+  EXPECT_EQ(c.MakeAgent("unet60")->model()->postprocess(),
+            imagination::PostProcessing::kCalibrated);
+  RunOptions ro;
+  ro.jobs = 2;
+  ro.progress = false;
+  const std::string out = tmp.File("out");
+  ASSERT_TRUE(RunExperiment(c, out, ro).complete);
+  const std::string rows = ReadFile(out + "/episodes.csv");
+  EXPECT_NE(rows.find("scenario8,p4,unet60,1"), std::string::npos) << rows;
+  EXPECT_NE(rows.find("scenario8,p4,unet60-paper,1"), std::string::npos) << rows;
+  const std::string table = ReadFile(out + "/table_navigation.csv");
+  EXPECT_NE(table.find("unet60-paper"), std::string::npos) << table;
+  EXPECT_NE(ReadFile(out + "/summary.md").find("postprocess: paper"), std::string::npos);
+  // Errors: a column named like another agent, an unknown key, a bad override.
+  for (const auto& [entry, fragment] : std::vector<std::pair<std::string, std::string>>{
+           {"{name: oracle, agent: unet60}", "names another agent"},
+           {"{name: unet100, agent: unet60}", "names another agent"},
+           {"{name: x, agent: unet60, seed: 3}", "seed"},
+           {"{name: x, agent: unet60, episode: {timeout: -1}}", "agents[1].episode.timeout"},
+           {"{name: x, agent: nosuch}", "nosuch"},
+           {"{name: unet60, agent: unet60ext}", "names another agent"}}) {
+    const std::string bad =
+        "name: t\nmaps: [@/maps/test/scenario8.yaml]\npaths: all\nagents: [none, " +
+                            entry + "]\nmodels: @/models\n";
+    try {
+      ExperimentConfig::Load(WriteConfig(tmp, bad));
+      ADD_FAILURE() << entry;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << entry << ": " << e.what();
+    }
+  }
+}
+
 // A copy of scenario8 with its own catalog beside it, named `name` (and its first path `path`).
 std::string CopyScenario8(const TempDir& tmp, const std::string& dir, const std::string& name,
                           const std::string& path = "p1") {

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/io.h"
+#include "sensing/egocentric.h"
 #include "test_util.h"
 
 namespace imaginav::imagination {
@@ -72,6 +73,88 @@ TEST(Dataset, WriteReadRoundTrip) {
   EXPECT_EQ(in100[0], 0);
   EXPECT_EQ(in100[20 * 100 + 20], samples[0].labels[0]);
   EXPECT_EQ(in100[79 * 100 + 79], samples[0].labels[59 * 60 + 59]);
+}
+
+// A history: every pose of the approach is collision-free, consecutive poses are one scan
+// period apart at the approach speed, and the last is the sample's pose.
+TEST(DatasetHistory, ApproachesAreCollisionFreeAndEndAtTheSamplePose) {
+  const world::Map m = world::Map::Load(testing::SourcePath("maps/train/scenario1.yaml"));
+  DatasetOptions o;
+  o.memory_s = 2.0;
+  const Grid8 free = ApproachFreeCells(m, o.robot_radius);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> ux(m.bounds().min.x(), m.bounds().max.x());
+  std::uniform_real_distribution<double> uy(m.bounds().min.y(), m.bounds().max.y());
+  int found = 0;
+  const double step = o.approach_speed / o.scan_rate;
+  for (int trial = 0; trial < 200 && found < 25; ++trial) {
+    const Pose2 goal{ux(rng), uy(rng), 0.3};
+    const auto poses = ApproachPoses(free, goal, o, rng);
+    if (poses.empty()) continue;
+    ++found;
+    ASSERT_EQ(poses.size(), 11u);  // 2 s x 5 Hz + the current scan
+    EXPECT_EQ(poses.back().x, goal.x);
+    EXPECT_EQ(poses.back().y, goal.y);
+    for (size_t k = 0; k < poses.size(); ++k) {
+      const Point2 p = poses[k].position();
+      EXPECT_GT(m.ObstacleDistance(p), o.robot_radius) << trial << " " << k;
+      EXPECT_GT(m.TopDistance(p), o.robot_radius) << trial << " " << k;
+      if (k > 0) EXPECT_LE((p - poses[k - 1].position()).norm(), step + 1e-9);
+    }
+    // The approach is driven: the pose 2 s earlier is at least half the way away.
+    EXPECT_GT((poses.front().position() - goal.position()).norm(), 0.5 * 10 * step * 0.7);
+  }
+  EXPECT_GE(found, 20);
+}
+
+TEST(DatasetHistory, VersionTwoKeepsScanAndMemoryAndTheMemorySeesAtLeastTheScan) {
+  static const world::Map m = world::Map::Load(testing::SourcePath("maps/train/scenario1.yaml"));
+  DatasetOptions o;
+  o.samples = 12;
+  o.jobs = 2;
+  o.memory_s = 4.0;
+  const auto samples = GenerateDataset({&m}, o);
+  TempDir tmp;
+  DatasetHeader h;
+  h.version = kDatasetVersionHistory;
+  h.memory_s = 4.0;
+  h.maps = {"scenario1"};
+  WriteDataset(tmp.File("d.bin"), h, samples);
+  const DatasetReader r(tmp.File("d.bin"));
+  EXPECT_EQ(r.header().version, kDatasetVersionHistory);
+  EXPECT_EQ(r.header().memory_s, 4.0);
+  size_t more = 0;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const DatasetSample s = r.Get(i);
+    ASSERT_TRUE(Same(s, samples[i])) << i;
+    EXPECT_EQ(s.scan100, samples[i].scan100);
+    EXPECT_EQ(s.memory100, samples[i].memory100);
+    size_t scan_known = 0, memory_known = 0;
+    for (size_t c = 0; c < s.scan100.size(); ++c) {
+      scan_known += s.scan100[c] != sensing::kUnknown;
+      memory_known += s.memory100[c] != sensing::kUnknown;
+    }
+    EXPECT_GE(memory_known, scan_known) << i;
+    more += memory_known > scan_known;
+    // The 60 x 60 scan is the centre of the 100 x 100 one.
+    const auto c60 = s.Observation({sensing::ObservationKind::kScan, 100, 0}, 100, 4.0, "t");
+    EXPECT_EQ(c60[20 * 100 + 20], s.labels[0]);
+    // A memory of another length is refused naming the field.
+    try {
+      s.Observation({sensing::ObservationKind::kMemory, 60, 2.0}, 60, 4.0, "m.yaml");
+      ADD_FAILURE();
+    } catch (const ValidationError& e) {
+      EXPECT_NE(std::string(e.what()).find("observation.memory_s"), std::string::npos);
+    }
+  }
+  EXPECT_GT(more, samples.size() / 2);  // the memory has seen what the scan has not
+  // A dataset without history cannot feed a memory model.
+  try {
+    Generate(1, 1)[0].Observation({sensing::ObservationKind::kMemory, 60, 4.0}, 60, 0.0, "m.yaml");
+    ADD_FAILURE();
+  } catch (const ValidationError& e) {
+    EXPECT_NE(std::string(e.what()).find("history"), std::string::npos) << e.what();
+  }
 }
 
 class DatasetErrors : public ::testing::Test {

@@ -431,6 +431,48 @@ TEST(Imaginer, MetadataSizeMustMatchTheTrainedWindow) {
   EXPECT_EQ(Network::Load(p).trained_size(), 0);
 }
 
+// The observation and output a model declares: a wide observation imagines the central window,
+// a memory model refuses a grid of another size naming itself and the field, and metadata whose
+// sizes do not add up is refused.
+TEST(Imaginer, DeclaredObservationAndOutput) {
+  TempDir tmp;
+  const std::string p = tmp.File("wide.pt");
+  Network(5, 32, 1).Save(p, true, 100);
+  ModelInfo info;
+  info.name = "wide";
+  info.size = 100;
+  info.observation = {sensing::ObservationKind::kMemory, 100, 4.0};
+  info.output = 60;
+  WriteFileAtomic(ModelInfo::PathFor(p), info.ToYaml());
+  const Imaginer wide(p);
+  EXPECT_EQ(wide.info().observation, info.observation);
+  const Imagination im = wide.Run(Grid8(100, 100, 0.05, Point2(-2.5, -2.5), 0));
+  EXPECT_EQ(im.occupied.width(), 60);
+  EXPECT_EQ(im.raw.width(), 60);
+  EXPECT_NEAR(im.occupied.origin().x(), -1.5, 1e-12);  // the centre of the 100 x 100 window
+  try {
+    wide.Run(Grid8(60, 60, 0.05, Point2(0, 0), 0));
+    ADD_FAILURE() << "a 60 x 60 grid fed to a 100 x 100 memory model";
+  } catch (const ValidationError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("wide"), std::string::npos) << what;
+    EXPECT_NE(what.find("observation.size"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+  // The network's window is the larger of observation and output.
+  std::string text = ReadFile(ModelInfo::PathFor(p));
+  text.replace(text.find("size: 100\n"), 10, "size: 60\n");
+  EXPECT_THROW(ModelInfo::Parse(text, "bad.yaml"), ValidationError);
+  // A calibration that chose no mask.
+  info.mask_sigma = 0;
+  info.mask_kernel = 0;
+  WriteFileAtomic(ModelInfo::PathFor(p), info.ToYaml());
+  const Imaginer unmasked(p);
+  EXPECT_EQ(unmasked.mask_kernel(), 0);
+  EXPECT_EQ(unmasked.Run(Grid8(100, 100, 0.05, Point2(0, 0), 0)).mask.data(),
+            std::vector<float>(3600, 1.f));
+}
+
 // A model is built from the bytes read once: replacing the files afterwards changes nothing.
 TEST(Imaginer, BuiltFromTheBytesReadNotTheFileNow) {
   TempDir tmp;
