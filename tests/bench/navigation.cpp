@@ -153,6 +153,20 @@ BENCHMARK_CAPTURE(BM_ControlCycle, unet60ext, std::string("unet60ext"))
 BENCHMARK_CAPTURE(BM_ControlCycle, unet100ext, std::string("unet100ext"))
     ->Unit(benchmark::kMillisecond)
     ->Iterations(kEpisodeCycles);
+// The observation variants (docs/agents.md): a memory at 60 and 100, a 100 x 100 observation
+// imagining 60 x 60, and the 100 x 100 scan.
+BENCHMARK_CAPTURE(BM_ControlCycle, mem60ext, std::string("mem60ext"))
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(kEpisodeCycles);
+BENCHMARK_CAPTURE(BM_ControlCycle, wide60ext, std::string("wide60ext"))
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(kEpisodeCycles);
+BENCHMARK_CAPTURE(BM_ControlCycle, mem100ext, std::string("mem100ext"))
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(kEpisodeCycles);
+BENCHMARK_CAPTURE(BM_ControlCycle, scan100ext, std::string("scan100ext"))
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(kEpisodeCycles);
 BENCHMARK_CAPTURE(BM_ControlCycle, unet60ext_fp32, std::string("unet60ext"), std::string("fp32"))
     ->Unit(benchmark::kMillisecond)
     ->Iterations(kEpisodeCycles);

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "sensing/egocentric.h"
+#include "sensing/memory.h"
 #include "sensing/semantic_laser.h"
 
 namespace imaginav::sensing {
@@ -80,6 +81,80 @@ void BM_SemanticScanBruteForceNoiseless(benchmark::State& state) {
 }
 BENCHMARK(BM_SemanticScanNoiseless);
 BENCHMARK(BM_SemanticScanBruteForceNoiseless);
+
+// The semantic memory along a drive: 100 scans 0.044 m apart (0.2 s at 0.22 m/s) through the
+// room. BM_MemoryInsert: one scan into the memory; BM_MemoryRender/N: the N x N window at the
+// pose; BM_MemoryObservation/N: what one imagination step costs, two scans (5 Hz scans, 2.5 Hz
+// imagination) and one render.
+const std::vector<Scan>& DriveScans() {
+  static const std::vector<Scan> scans = [] {
+    const SemanticLaser laser(Scenario4());
+    const world::Map& m = Scenario4();
+    std::mt19937_64 rng(7);
+    std::vector<Scan> out;
+    const Point2 a = m.bounds().min + 0.3 * (m.bounds().max - m.bounds().min);
+    const Point2 b = m.bounds().min + 0.7 * (m.bounds().max - m.bounds().min);
+    const double heading = std::atan2(b.y() - a.y(), b.x() - a.x());
+    for (int i = 0; i < 100; ++i) {
+      const Point2 p = a + (0.044 * i / (b - a).norm()) * (b - a);
+      out.push_back(laser.Cast({p.x(), p.y(), heading}, &rng));
+    }
+    return out;
+  }();
+  return scans;
+}
+
+void BM_MemoryInsert(benchmark::State& state) {
+  SemanticMemory memory(4.0);
+  const auto& scans = DriveScans();
+  size_t i = 0;
+  double t = 0;
+  for (auto _ : state) {
+    const Scan& s = scans[i++ % scans.size()];
+    memory.Insert(s, t, s.pose);
+    t += 0.2;
+  }
+}
+BENCHMARK(BM_MemoryInsert)->Unit(benchmark::kMicrosecond);
+
+void BM_MemoryRender(benchmark::State& state) {
+  SemanticMemory memory(4.0);
+  const auto& scans = DriveScans();
+  for (int i = 0; i < 21; ++i) memory.Insert(scans[i], 0.2 * i, scans[i].pose);
+  for (auto _ : state) {
+    const Grid8 g = memory.Render(scans[20].pose, 4.0, static_cast<int>(state.range(0)));
+    benchmark::DoNotOptimize(g.data().data());
+  }
+}
+BENCHMARK(BM_MemoryRender)->Arg(60)->Arg(100)->Unit(benchmark::kMicrosecond);
+
+void BM_MemoryObservation(benchmark::State& state) {
+  SemanticMemory memory(4.0);
+  const auto& scans = DriveScans();
+  size_t i = 0;
+  double t = 0;
+  for (auto _ : state) {
+    for (int k = 0; k < 2; ++k, t += 0.2) {
+      const Scan& s = scans[i++ % scans.size()];
+      memory.Insert(s, t, s.pose);
+    }
+    const Grid8 g = memory.Render(scans[(i - 1) % scans.size()].pose, t - 0.2,
+                                  static_cast<int>(state.range(0)));
+    benchmark::DoNotOptimize(g.data().data());
+  }
+}
+BENCHMARK(BM_MemoryObservation)->Arg(60)->Arg(100)->Unit(benchmark::kMicrosecond);
+
+// The current scan's observation grid, the baseline of the memory's cost.
+void BM_ObservationGrid(benchmark::State& state) {
+  const auto& scans = DriveScans();
+  size_t i = 0;
+  for (auto _ : state) {
+    const Grid8 g = ObservationGrid(scans[i++ % scans.size()], static_cast<int>(state.range(0)));
+    benchmark::DoNotOptimize(g.data().data());
+  }
+}
+BENCHMARK(BM_ObservationGrid)->Arg(60)->Arg(100)->Unit(benchmark::kMicrosecond);
 
 // Scan plus the 60x60 observation and the four ground-truth windows: one dataset sample.
 void BM_EgocentricSample(benchmark::State& state) {

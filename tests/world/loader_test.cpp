@@ -17,7 +17,7 @@ struct Expected {
   size_t objects, tables, chairs, legs, paths;
 };
 
-// Counts from shared/scenarios/SOURCES.md.
+// Counts of the original layouts (docs/sources.md).
 const Expected kShipped[] = {{"maps/train/scenario1.yaml", 26, 4, 22, 93, 4},
                              {"maps/train/scenario2.yaml", 44, 7, 37, 170, 4},
                              {"maps/train/scenario3.yaml", 35, 13, 22, 140, 4},
