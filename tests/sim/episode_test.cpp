@@ -6,6 +6,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "sensing/egocentric.h"
 #include "test_util.h"
 
 namespace imaginav::sim {
@@ -44,6 +45,52 @@ TEST(Episode, NoneDrivesUnderTheTableOracleGoesAround) {
       RunEpisode(m, m.paths()[0], *imagination::MakeAgent("none", {}, ""), o);
   EXPECT_EQ(again.path_length, none.path_length);
   EXPECT_EQ(again.duration, none.duration);
+}
+
+// An agent that declares a memory observation and records what the episode gives it.
+class MemoryProbe : public imagination::Agent {
+ public:
+  explicit MemoryProbe(int size) : Agent("probe"), size_(size) {}
+  sensing::ObservationSpec observation() const override {
+    return {sensing::ObservationKind::kMemory, size_, 4.0};
+  }
+  imagination::ImaginationWindow Imagine(const imagination::AgentInput& in) const override {
+    const Grid8 scan = sensing::ObservationGrid(*in.scan, size_);
+    long seen = 0, scanned = 0, lost = 0;
+    for (size_t i = 0; i < scan.size(); ++i) {
+      seen += in.observation->data()[i] != sensing::kUnknown;
+      scanned += scan.data()[i] != sensing::kUnknown;
+      lost += scan.data()[i] != sensing::kUnknown && in.observation->data()[i] != scan.data()[i];
+    }
+    sizes.push_back(in.observation->width());
+    more += seen > scanned;
+    differs += lost > 0;
+    ++calls;
+    const Grid8& o = *in.observation;
+    return {Grid8(o.width(), o.height(), o.resolution(), o.origin(), 0),
+            GridF(o.width(), o.height(), o.resolution(), o.origin(), 0.f)};
+  }
+  mutable std::vector<int> sizes;
+  mutable int more = 0, differs = 0, calls = 0;
+
+ private:
+  int size_;
+};
+
+// An agent that declares a memory gets the memory, of its size, every imagination step: it holds
+// every cell of the current scan with the scan's label, and more once the robot has moved.
+TEST(Episode, AMemoryAgentGetsTheMemoryItDeclares) {
+  const world::Map m = TableRoom();
+  EpisodeOptions o;
+  o.timeout = 20.0;
+  for (int size : {60, 100}) {
+    const MemoryProbe probe(size);
+    RunEpisode(m, m.paths()[0], probe, o);
+    ASSERT_GT(probe.calls, 20);
+    for (int w : probe.sizes) EXPECT_EQ(w, size);
+    EXPECT_EQ(probe.differs, 0);            // the current scan is the newest memory
+    EXPECT_GT(probe.more, probe.calls / 2);  // and the memory knows more than it
+  }
 }
 
 TEST(Episode, UnreachableGoalEndsWithNoPath) {
