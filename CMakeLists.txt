@@ -168,6 +168,10 @@ add_dependencies(test_tools imaginav-scan imaginav-render imaginav-dataset imagi
 add_test(NAME Tutorial.EveryCommandRuns
          COMMAND bash ${CMAKE_SOURCE_DIR}/tests/docs/tutorial_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Tutorial.EveryCommandRuns PROPERTIES LABELS docs TIMEOUT 900)
+# The result tables of README.md and docs/ are generated from results/reference (make docs).
+add_test(NAME Docs.TablesAreWhatTheReferenceFilesGive
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/docs/docs_test.sh)
+set_tests_properties(Docs.TablesAreWhatTheReferenceFilesGive PROPERTIES LABELS docs TIMEOUT 120)
 
 # Fuzz targets (tests/fuzz/): with IMAGINAV_FUZZ (clang) libFuzzer binaries for `make fuzz`;
 # otherwise each harness is linked with a replay driver and ctest feeds it the regression inputs

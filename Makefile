@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: worlds heldout heldout2 dev memory-models reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: worlds heldout heldout2 dev memory-models docs reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -136,6 +136,11 @@ memory-models: build
 	$(HTRAIN100) --size 100 --observation scan --observation-size 100 \
 	  --out models/scan100ext.pt --seed 14; st=$$?; wait $$pid && test $$st -eq 0
 	rm -f models/mem60ext.ckpt models/wide60ext.ckpt models/mem100ext.ckpt models/scan100ext.ckpt
+
+# The result tables of README.md and docs/agents.md, from results/reference (scripts/docs.py);
+# the test suite checks that the committed text is what the files give.
+docs:
+	/usr/bin/python3 scripts/docs.py
 
 # The generated map sets (maps/README.md): fixed seeds, byte-identical on every run.
 worlds: build

@@ -5,7 +5,7 @@ set -euo pipefail
 PACKAGES=(build-essential cmake pkg-config ccache
   libeigen3-dev libcgal-dev liboctomap-dev libdynamicedt3d-dev libceres-dev libopencv-dev
   libtorch-dev libopenblas0-pthread libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
-  clang clang-format clang-tidy parallel gnuplot-nox)
+  clang clang-format clang-tidy parallel gnuplot-nox python3)
 missing=()
 for p in "${PACKAGES[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

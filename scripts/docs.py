@@ -1,0 +1,162 @@
+#!/usr/bin/python3
+"""Writes the result tables of README.md and docs/*.md from results/reference.
+
+A table is the text between a marker line
+
+    <!-- generated: KIND ARGS -->
+
+and the next `<!-- end generated -->` line. KINDS:
+
+    navigation DIR TITLE      success, collisions, time under objects and SPL with their 95 %
+                              intervals (stats.csv), length, fallback time and episodes, episodes
+                              with time under objects, stuck / timeout, cycle time (episodes.csv)
+                              of every agent of results/reference/DIR
+    imagination DIR TITLE     IoU against own truth, in-object share, IoU against the normal
+                              truth, threshold / mask of every model column of
+                              results/reference/DIR/table_imagination.csv
+
+TITLE may contain spaces and runs to the end of the marker. `scripts/docs.py` rewrites the files;
+`scripts/docs.py --check` exits 1 naming the first line that differs from what the files give
+(the test suite runs it); `--root DIR` works on another copy of the repository. Standard library
+only.
+"""
+import csv
+import os
+import re
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+if "--root" in sys.argv[1:]:  # another copy of the repository (the test edits one)
+    ROOT = os.path.abspath(sys.argv[sys.argv.index("--root") + 1])
+FILES = ["README.md", "docs/agents.md"]
+MARK = re.compile(r"^<!-- generated: (\w+) (\S+) (.*) -->$")
+END = "<!-- end generated -->"
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def agents_in_order(episodes):
+    seen = []
+    for r in episodes:
+        if r["agent"] not in seen:
+            seen.append(r["agent"])
+    return seen
+
+
+def navigation(folder, title):
+    base = os.path.join(ROOT, "results", "reference", folder)
+    episodes = rows(os.path.join(base, "episodes.csv"))
+    stats = {}
+    for r in rows(os.path.join(base, "stats.csv")):
+        if not r["vs"]:
+            stats[(r["metric"], r["agent"])] = r
+    # The experiment's order: the columns of table_navigation.csv that ran episodes.
+    with open(os.path.join(base, "table_navigation.csv"), newline="") as f:
+        header = next(csv.reader(f))[1:]
+    ran = set(agents_in_order(episodes))
+    agents = [a for a in header if a in ran]
+    by = {a: [r for r in episodes if r["agent"] == a] for a in agents}
+
+    def mean(a, col):
+        v = [float(r[col]) for r in by[a]]
+        return sum(v) / len(v)
+
+    def with_ci(a, metric, scale, digits, unit=""):
+        s = stats[(metric, a)]
+        f = lambda x: f"{float(x) * scale:.{digits}f}"
+        return f"{f(s['mean'])}{unit} [{f(s['ci_low'])}, {f(s['ci_high'])}]"
+
+    lines = [
+        ("success", lambda a: f"{100 * mean(a, 'success'):.1f} %"),
+        ("collisions", lambda a: str(sum(int(r["collisions"]) for r in by[a]))),
+        ("time under objects", lambda a: with_ci(a, "under_object_share", 100, 1, " %")),
+        ("SPL", lambda a: with_ci(a, "spl", 1, 2)),
+        ("length [m]", lambda a: f"{mean(a, 'path_length_m'):.2f}"),
+        ("time on a fallback plan [s]", lambda a: f"{mean(a, 'fallback_s'):.1f}"),
+        ("episodes with a fallback plan",
+         lambda a: str(sum(int(r["fallback_plans"]) > 0 for r in by[a]))),
+        ("episodes with time under objects",
+         lambda a: str(sum(float(r["under_object_s"]) > 0 for r in by[a]))),
+        ("stuck / timeout", lambda a: "%d / %d" % (sum(r["reason"] == "stuck" for r in by[a]),
+                                                    sum(r["reason"] == "timeout" for r in by[a]))),
+        ("control cycle [ms], mean", lambda a: f"{mean(a, 'cycle_ms_mean'):.1f}"),
+    ]
+    out = ["| " + title + " | " + " | ".join(agents) + " |",
+           "|---|" + "---|" * len(agents)]
+    for name, cell in lines:
+        out.append("| " + name + " | " + " | ".join(cell(a) for a in agents) + " |")
+    return out
+
+
+def imagination(folder, title):
+    path = os.path.join(ROOT, "results", "reference", folder, "table_imagination.csv")
+    table = rows(path)
+    cols = [c for c in table[0].keys() if c != "metric"]
+    get = {r["metric"]: r for r in table}
+    # Model columns: those with a threshold; baselines: dilate* and none*.
+    out = ["| " + title + " | " + " | ".join(cols) + " |", "|---|" + "---|" * len(cols)]
+    for metric, name in [("iou_own", "IoU against own truth"),
+                         ("in_object_share", "in-object share"),
+                         ("iou_normal", "IoU against the normal truth")]:
+        if metric in get:
+            out.append("| " + name + " | " +
+                       " | ".join(f"{float(get[metric][c]):.3f}" if get[metric][c] else ""
+                                  for c in cols) + " |")
+    return out
+
+
+KINDS = {"navigation": navigation, "imagination": imagination}
+
+
+def render(text, where):
+    lines = text.split("\n")
+    out, i = [], 0
+    while i < len(lines):
+        out.append(lines[i])
+        m = MARK.match(lines[i])
+        i += 1
+        if not m:
+            continue
+        kind, folder, title = m.groups()
+        if kind not in KINDS:
+            sys.exit(f"docs: {where}: unknown table kind '{kind}'")
+        j = i
+        while j < len(lines) and lines[j] != END:
+            j += 1
+        if j == len(lines):
+            sys.exit(f"docs: {where}: table '{kind} {folder}' has no '{END}' line")
+        out.extend(KINDS[kind](folder, title))
+        out.append(END)
+        i = j + 1
+    return "\n".join(out)
+
+
+def main():
+    check = "--check" in sys.argv[1:]
+    for name in FILES:
+        path = os.path.join(ROOT, name)
+        if not os.path.exists(path):
+            continue
+        with open(path) as f:
+            old = f.read()
+        new = render(old, name)
+        if new == old:
+            continue
+        if check:
+            a, b = old.split("\n"), new.split("\n")
+            k = next((k for k in range(min(len(a), len(b))) if a[k] != b[k]), min(len(a), len(b)))
+            print(f"docs: {name} line {k + 1} differs from results/reference "
+                  f"(run scripts/docs.py): {a[k] if k < len(a) else ''!r}", file=sys.stderr)
+            sys.exit(1)
+        tmp = path + ".tmp"
+        with open(tmp, "w") as f:
+            f.write(new)
+        os.replace(tmp, path)
+        print(f"docs: rewrote the tables of {name}")
+
+
+if __name__ == "__main__":
+    main()

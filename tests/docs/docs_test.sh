@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The result tables of README.md and docs/ are what scripts/docs.py makes from results/reference,
+# and its check fails when a number in them is edited.
+set -euo pipefail
+src="$(cd "$(dirname "$0")/../.." && pwd)"
+/usr/bin/python3 "$src/scripts/docs.py" --check
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+mkdir -p "$tmp/docs" "$tmp/results"
+cp "$src/README.md" "$tmp/"
+cp "$src/docs/agents.md" "$tmp/docs/"
+cp -r "$src/results/reference" "$tmp/results/"
+/usr/bin/python3 "$src/scripts/docs.py" --check --root "$tmp"
+# Edit the first number of the first generated table's SPL row.
+first=$(grep -n -m1 '^<!-- generated: navigation' "$tmp/README.md" | cut -d: -f1)
+line=$(awk -v f="$first" 'NR > f && /^\| SPL \|/ { print NR; exit }' "$tmp/README.md")
+sed -i "${line}s/| SPL | \([0-9]\)\./| SPL | 9./" "$tmp/README.md"
+if /usr/bin/python3 "$src/scripts/docs.py" --check --root "$tmp" 2> "$tmp/err"; then
+  echo "docs_test: an edited SPL passed the check" >&2
+  exit 1
+fi
+grep -q "README.md line $line differs" "$tmp/err" || { cat "$tmp/err" >&2; exit 1; }
+echo "docs_test: 2 passed, 0 failed"
