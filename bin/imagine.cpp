@@ -124,17 +124,17 @@ int main(int argc, char** argv) {
     out.Add("probability.pgm", ProbabilityPgm(im.result));
     out.Add("result.pgm", EncodePgm(im.occupied, true));
     out.Add("gt.pgm", EncodePgm(gt, true));
-    out.Add("figure.png",
-            EncodePng(FigureRow(
-                {{"ground truth", MaskPanel(gt)},
-                 {size > spec.size ? "laser scan (box: observed)" : "laser scan", laser_panel},
-                 {spec.kind == sensing::ObservationKind::kMemory ? "semantic memory"
-                                                                 : "semantic scan",
-                  LabelPanel(obs)},
-                 {"mask", ProbabilityPanel(im.mask)},
-                 {"raw imagination", ProbabilityPanel(im.raw)},
-                 {"result", MaskPanel(im.occupied)}},
-                size == 60 ? 4 : 3)));
+    out.Add(
+        "figure.png",
+        EncodePng(FigureRow(
+            {{"ground truth", MaskPanel(gt)},
+             {size > spec.size ? "laser scan (box: observed)" : "laser scan", laser_panel},
+             {spec.kind == sensing::ObservationKind::kMemory ? "semantic memory" : "semantic scan",
+              LabelPanel(obs)},
+             {"mask", ProbabilityPanel(im.mask)},
+             {"raw imagination", ProbabilityPanel(im.raw)},
+             {"result", MaskPanel(im.occupied)}},
+            size == 60 ? 4 : 3)));
     // The post-processing actually used (--postprocess's values unless overridden).
     const bool masked = imaginer.mask_kernel() != 0;
     out.Add("run.yaml",

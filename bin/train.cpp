@@ -114,8 +114,8 @@ CalibrationGrid Calibrate(const std::string& model, const DatasetReader& data,
     if (g.sigmas[best] != widest || widest * 2 > kMaxSigma) break;
     row(widest * 2);
   }
-  const size_t half =
-      static_cast<size_t>(std::find(kThresholds.begin(), kThresholds.end(), 0.5) - kThresholds.begin());
+  const size_t half = static_cast<size_t>(std::find(kThresholds.begin(), kThresholds.end(), 0.5) -
+                                          kThresholds.begin());
   g.none_iou = g.iou[0][half];
   return g;
 }
@@ -144,8 +144,7 @@ int main(int argc, char** argv) {
   app.add_option("--observation-size", observation_size,
                  "the observed window: 60 or 100 (60 in a 100 output is embedded in unknown "
                  "cells; 100 with a 60 output imagines the centre)");
-  app.add_option("--memory-s", o.observation.memory_s,
-                 "memory: seconds of scans (the dataset's)");
+  app.add_option("--memory-s", o.observation.memory_s, "memory: seconds of scans (the dataset's)");
   app.add_option("--truth", truth, "ground truth: normal or ext")->required();
   app.add_option("--out", out, "model file models/NAME.pt")->required();
   app.add_option("--epochs", o.epochs, "epochs");
@@ -182,7 +181,8 @@ int main(int argc, char** argv) {
     if (truth != "normal" && truth != "ext")
       throw ValidationError("command line", "--truth", truth, "must be normal or ext");
     o.extended = truth == "ext";
-    o.observation.kind = sensing::ParseObservationKind(observation, "command line", "--observation");
+    o.observation.kind =
+        sensing::ParseObservationKind(observation, "command line", "--observation");
     o.observation.size = observation_size;
     o.precision = ParsePrecision(precision, "--precision");
     if (std::filesystem::is_directory(o.data))

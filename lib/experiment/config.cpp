@@ -162,9 +162,8 @@ void LoadAgents(const YamlReader& agents, const std::string& file, ExperimentCon
       ae.model = ModelOf(ae.agent, entry["agent"], file, c);
       if (!KeyName(column)) entry["name"].Fail(std::string("agent name ") + kKeyRule);
       // A column never carries the name of another agent: it would be read as that agent.
-      if (column != ae.agent &&
-          (imagination::IsBuiltinAgent(column) ||
-           fs::is_regular_file(fs::path(c.models) / (column + ".pt"))))
+      if (column != ae.agent && (imagination::IsBuiltinAgent(column) ||
+                                 fs::is_regular_file(fs::path(c.models) / (column + ".pt"))))
         entry["name"].Fail("names another agent (built in or a model in " + c.models +
                            "); choose a column name of its own");
       if (entry.Has("episode")) {
@@ -338,11 +337,10 @@ std::string ExperimentConfig::EpisodeHash(const EpisodeSpec& e) const {
   // A column that runs another agent names it too (a plain column hashes as before).
   const std::string runs =
       entry == entries.end() || entry->second.agent == e.agent ? "" : " as " + entry->second.agent;
-  return HashHex(std::string(GitRevision()) + "\nmap: " + map_hashes[e.map] + "\npath: " + e.path +
-                 "\nagent: " + e.agent + runs + " " +
-                 (model == model_hashes.end() ? "" : model->second) +
-                 "\nseed: " + std::to_string(e.seed) + "\n" +
-                 sim::EpisodeOptionsText(EpisodeFor(e.agent)));
+  return HashHex(
+      std::string(GitRevision()) + "\nmap: " + map_hashes[e.map] + "\npath: " + e.path +
+      "\nagent: " + e.agent + runs + " " + (model == model_hashes.end() ? "" : model->second) +
+      "\nseed: " + std::to_string(e.seed) + "\n" + sim::EpisodeOptionsText(EpisodeFor(e.agent)));
 }
 
 }  // namespace imaginav::experiment

@@ -51,9 +51,9 @@ struct ExperimentConfig {
   std::vector<std::string> map_files;  // resolved
   std::vector<world::Map> maps;
   std::vector<std::vector<std::string>> paths;  // per map, the selected path names
-  std::vector<std::string> agents;  // the columns, in order
-  std::map<std::string, AgentEntry> entries;  // per column
-  std::string models;  // resolved folder
+  std::vector<std::string> agents;              // the columns, in order
+  std::map<std::string, AgentEntry> entries;    // per column
+  std::string models;                           // resolved folder
   std::vector<unsigned long long> seeds;
   sim::EpisodeOptions episode;
   imagination::EvaluationOptions evaluation;

@@ -114,8 +114,7 @@ std::vector<Pose2> ApproachPoses(const Grid8& free, const Pose2& goal, const Dat
   const double total = arc.back();
   auto at = [&](double s) {
     s = std::clamp(s, 0.0, total);
-    const size_t i = static_cast<size_t>(
-        std::upper_bound(arc.begin(), arc.end(), s) - arc.begin());
+    const size_t i = static_cast<size_t>(std::upper_bound(arc.begin(), arc.end(), s) - arc.begin());
     if (i >= path.size()) return path.back();
     if (i == 0) return path.front();
     const double seg = arc[i] - arc[i - 1];
@@ -299,8 +298,8 @@ std::vector<DatasetSample> GenerateDataset(const std::vector<const world::Map*>&
             const Pose2 goal = SamplePose(map, map.objects()[ref.object], options, rng);
             approach = ApproachPoses(free[ref.map], goal, options, rng);
           }
-          out[i] = MakeHistorySample(*maps[ref.map], ref.map, lasers[ref.map], approach, options,
-                                     rng);
+          out[i] =
+              MakeHistorySample(*maps[ref.map], ref.map, lasers[ref.map], approach, options, rng);
         } else {
           const world::Map& map = *maps[ref.map];
           const Pose2 pose = SamplePose(map, map.objects()[ref.object], options, rng);

@@ -48,10 +48,10 @@ struct DatasetOptions {
   double rotated_weight = 1.0;     // weight of rotated objects, >= 1
   sensing::LaserOptions laser;     // the sensor (noise included)
   // History (memory datasets); memory_s 0: none (dataset version 1).
-  double memory_s = 0.0;                              // [s], [0, 60]
-  double approach_min = 2.0, approach_max = 4.0;      // path length of the approach [m]
-  double approach_speed = RobotDescription{}.v_max;   // [m/s], > 0
-  double scan_rate = 5.0;                             // scans per second along it, > 0
+  double memory_s = 0.0;                             // [s], [0, 60]
+  double approach_min = 2.0, approach_max = 4.0;     // path length of the approach [m]
+  double approach_speed = RobotDescription{}.v_max;  // [m/s], > 0
+  double scan_rate = 5.0;                            // scans per second along it, > 0
 
   void Validate() const;
 };

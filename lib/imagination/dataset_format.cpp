@@ -172,8 +172,7 @@ DatasetReader::DatasetReader(const std::string& path) : path_(path), data_(ReadF
     const std::uint64_t bits = get64("memory_s");
     std::memcpy(&header_.memory_s, &bits, 8);
     if (!(header_.memory_s > 0.0 && header_.memory_s <= 60.0))
-      throw ParseError(path_, "memory_s", std::to_string(header_.memory_s),
-                       "must be in (0, 60]");
+      throw ParseError(path_, "memory_s", std::to_string(header_.memory_s), "must be in (0, 60]");
   }
   if (record != DatasetRecordBytes(header_.version))
     throw ParseError(path_, "record_bytes", std::to_string(record), "unexpected record size");

@@ -38,8 +38,8 @@ namespace imaginav::imagination {
 constexpr char kDatasetMagic[8] = {'I', 'M', 'G', 'N', 'V', 'D', 'S', '\0'};
 constexpr std::uint32_t kDatasetVersion = 1;         // without history
 constexpr std::uint32_t kDatasetVersionHistory = 2;  // with scan100 and memory100
-constexpr int kIn = 60;    // observed window [cells]
-constexpr int kBig = 100;  // large window [cells]
+constexpr int kIn = 60;                              // observed window [cells]
+constexpr int kBig = 100;                            // large window [cells]
 
 struct DatasetSample {
   std::int32_t map = 0;

@@ -119,8 +119,8 @@ template <typename T>
 Grid2D<T> CentreCrop(const Grid2D<T>& g, int size) {
   if (g.width() == size) return g;
   const int off = (g.width() - size) / 2;
-  Grid2D<T> out(size, size, g.resolution(),
-                g.origin() + Point2::Constant(off * g.resolution()), T{});
+  Grid2D<T> out(size, size, g.resolution(), g.origin() + Point2::Constant(off * g.resolution()),
+                T{});
   for (int iy = 0; iy < size; ++iy)
     for (int ix = 0; ix < size; ++ix) out.at(ix, iy) = g.at(ix + off, iy + off);
   return out;
@@ -137,13 +137,11 @@ Imagination Imaginer::Run(const Grid8& labels) const {
              labels.height() == info_.observation.size) {
     input = sensing::EmbedObservation(labels, size);
   } else {
-    throw ValidationError(ModelInfo::PathFor(path_), "observation.size",
-                          std::to_string(info_.observation.size),
-                          "model " + info_.name + " expects a " +
-                              std::to_string(info_.observation.size) + "x" +
-                              std::to_string(info_.observation.size) + " observation, got " +
-                              std::to_string(labels.width()) + "x" +
-                              std::to_string(labels.height()));
+    throw ValidationError(
+        ModelInfo::PathFor(path_), "observation.size", std::to_string(info_.observation.size),
+        "model " + info_.name + " expects a " + std::to_string(info_.observation.size) + "x" +
+            std::to_string(info_.observation.size) + " observation, got " +
+            std::to_string(labels.width()) + "x" + std::to_string(labels.height()));
   }
   const std::vector<float> x = sensing::OneHot(input);
   GridF raw(size, size, input.resolution(), input.origin(), 0.f);

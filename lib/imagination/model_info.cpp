@@ -120,8 +120,8 @@ ModelInfo ModelInfo::Parse(const std::string& text, const std::string& path) {
   if (r.Has("observation")) {
     const YamlReader o = r["observation"];
     o.RequireKnownKeys({"kind", "size", "memory_s"});
-    m.observation.kind = sensing::ParseObservationKind(o["kind"].AsString(), path,
-                                                       "observation.kind");
+    m.observation.kind =
+        sensing::ParseObservationKind(o["kind"].AsString(), path, "observation.kind");
     m.observation.size = o["size"].AsInt32();
     if (o.Has("memory_s")) m.observation.memory_s = o["memory_s"].AsDouble();
     m.observation.Validate(path, "observation");

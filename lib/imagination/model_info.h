@@ -22,10 +22,10 @@ struct ModelInfo {
   int OutputSize() const { return output > 0 ? output : size; }
   std::vector<std::string> channels = {"unknown", "free", "wall", "chair", "table"};
   int base = 32;
-  double threshold = 0.2;         // occupied where mask x probability > threshold
-  double mask_sigma = 5.0;        // Gaussian mask sigma [px] (the paper: 5); 0 with kernel 0: no mask
-  int mask_kernel = 31;           // Gaussian mask kernel size [px], odd (the paper: 31)
-  std::string dataset;            // dataset file it was trained on
+  double threshold = 0.2;   // occupied where mask x probability > threshold
+  double mask_sigma = 5.0;  // Gaussian mask sigma [px] (the paper: 5); 0 with kernel 0: no mask
+  int mask_kernel = 31;     // Gaussian mask kernel size [px], odd (the paper: 31)
+  std::string dataset;      // dataset file it was trained on
   std::vector<std::string> maps;  // maps of that dataset
   long long samples = 0;          // samples in the dataset
   unsigned long long seed = 0;    // dataset seed

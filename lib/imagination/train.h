@@ -17,8 +17,8 @@
 namespace imaginav::imagination {
 
 struct TrainOptions {
-  std::string data;           // dataset file
-  int size = 60;              // output window (the truth's): 60 or 100
+  std::string data;  // dataset file
+  int size = 60;     // output window (the truth's): 60 or 100
   // What the network sees; the network runs on the larger of this and `size` (Window()).
   sensing::ObservationSpec observation;
   int Window() const { return std::max(size, observation.size); }

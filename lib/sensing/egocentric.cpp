@@ -33,9 +33,7 @@ void TraverseFree(Grid8& g, double sx, double sy, double dx, double dy, double l
 }  // namespace
 
 Label ReturnLabel(const Beam& b) {
-  return b.kind == HitKind::kWall              ? kWall
-         : b.cls == world::ObjectClass::kChair ? kChair
-                                               : kTable;
+  return b.kind == HitKind::kWall ? kWall : b.cls == world::ObjectClass::kChair ? kChair : kTable;
 }
 
 Grid8 ObservationGrid(const Scan& scan, int size) {

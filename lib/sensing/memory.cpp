@@ -117,8 +117,8 @@ Grid8 SemanticMemory::Render(const Pose2& truth, const Pose2& odom, double t, in
     for (int ix = 0; ix < size; ++ix) {
       const Point2 p = g.CellCenter(ix, iy) - truth.position();
       const double ox = odom.x + c * p.x() - s * p.y(), oy = odom.y + s * p.x() + c * p.y();
-      g.at(ix, iy) = label(static_cast<int>(std::floor(ox / res)),
-                           static_cast<int>(std::floor(oy / res)));
+      g.at(ix, iy) =
+          label(static_cast<int>(std::floor(ox / res)), static_cast<int>(std::floor(oy / res)));
     }
   return g;
 }

@@ -142,7 +142,8 @@ std::vector<std::string> EpisodeOptionsDiff(const EpisodeOptions& base, const Ep
     }
     return out;
   };
-  const std::vector<std::string> a = lines(EpisodeOptionsText(base)), b = lines(EpisodeOptionsText(o));
+  const std::vector<std::string> a = lines(EpisodeOptionsText(base)),
+                                 b = lines(EpisodeOptionsText(o));
   std::vector<std::string> diff;
   for (size_t i = 0; i < b.size(); ++i)
     if (i >= a.size() || a[i] != b[i]) diff.push_back(b[i]);

@@ -123,13 +123,14 @@ TEST(ExperimentConfig, PerAgentSettingsMakeAColumnOfTheirOwn) {
            {"{name: x, agent: nosuch}", "nosuch"},
            {"{name: unet60, agent: unet60ext}", "names another agent"}}) {
     const std::string bad =
-        "name: t\nmaps: [@/maps/test/scenario8.yaml]\npaths: all\nagents: [none, " +
-                            entry + "]\nmodels: @/models\n";
+        "name: t\nmaps: [@/maps/test/scenario8.yaml]\npaths: all\nagents: [none, " + entry +
+        "]\nmodels: @/models\n";
     try {
       ExperimentConfig::Load(WriteConfig(tmp, bad));
       ADD_FAILURE() << entry;
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << entry << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos)
+          << entry << ": " << e.what();
     }
   }
 }

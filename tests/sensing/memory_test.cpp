@@ -72,9 +72,8 @@ TEST(SemanticMemory, WithinOneScanReturnsWinOverFreeAndTheLargerLabelWins) {
   const Pose2 p{0.025, 0.025, 0.0};
   // A beam ends on a wall in cell (10, 0); a second, longer beam at almost the same angle crosses
   // that cell as free, and a third ends there on a table.
-  memory.Insert(HandScan(p,
-                         {Return(0.0, 0.5, HitKind::kWall), Return(1e-4, 1.0, HitKind::kWall),
-                          Return(-1e-4, 0.51, HitKind::kObject, world::ObjectClass::kTable)}),
+  memory.Insert(HandScan(p, {Return(0.0, 0.5, HitKind::kWall), Return(1e-4, 1.0, HitKind::kWall),
+                             Return(-1e-4, 0.51, HitKind::kObject, world::ObjectClass::kTable)}),
                 0.0, p);
   const Grid8 g = memory.Render(p, 0.0, 60);
   EXPECT_EQ(g.at(40, 30), kTable);

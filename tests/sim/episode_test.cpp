@@ -88,7 +88,7 @@ TEST(Episode, AMemoryAgentGetsTheMemoryItDeclares) {
     RunEpisode(m, m.paths()[0], probe, o);
     ASSERT_GT(probe.calls, 20);
     for (int w : probe.sizes) EXPECT_EQ(w, size);
-    EXPECT_EQ(probe.differs, 0);            // the current scan is the newest memory
+    EXPECT_EQ(probe.differs, 0);             // the current scan is the newest memory
     EXPECT_GT(probe.more, probe.calls / 2);  // and the memory knows more than it
   }
 }
