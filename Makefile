@@ -63,7 +63,7 @@ BIN = $(BUILD)/bin
 TRAIN_MAPS = $(wildcard maps/train/*.yaml)
 TEST_MAPS = $(wildcard maps/test/*.yaml)
 TRAIN_THREADS ?= 1
-# Imagination v2 (docs/training.md). One dataset of 30,000 samples from the five original
+# The paper's four models (docs/training.md). One dataset of 30,000 samples from the five original
 # training maps and the 100 generated ones, half of its poses from the hard cases. Validation is
 # by map: the 60 models validate and calibrate on train0080-0089, the 100 models on
 # train0090-0099, and no model trains on either set. The 60 models train from scratch; the 100

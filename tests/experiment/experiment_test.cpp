@@ -334,7 +334,7 @@ TEST(Experiment, QuickResumesAfterACutAndEqualsAFullRunAndTheReference) {
   r = RunExperiment(c, full, ro);
   EXPECT_EQ(r.ran, 0u);
   EXPECT_EQ(r.skipped, 4u);
-  // The committed quick reference (`make quick-reference`).
+  // The committed quick reference (`make reference`).
   const CompareReport ref =
       CompareFolders(SourcePath("results/reference/quick"), full, CompareOptions::Defaults());
   std::string lines;
