@@ -107,6 +107,8 @@ void LoadPaths(const YamlReader& paths, ExperimentConfig& c) {
       for (size_t i = 0; i < list.size(); ++i) {
         const std::string p = list[i].AsString();
         if (!c.maps[m].FindPath(p)) list[i].Fail("no such path in map " + c.maps[m].name());
+        if (std::find(c.paths[m].begin(), c.paths[m].end(), p) != c.paths[m].end())
+          list[i].Fail("path listed twice: its episodes would run and count twice");
         c.paths[m].push_back(p);
       }
     }
@@ -225,6 +227,9 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
     for (size_t i = 0; i < seeds.size(); ++i) {
       const long long s = seeds[i].AsInt();
       if (s < 0) seeds[i].Fail("seeds are non-negative integers");
+      if (std::find(c.seeds.begin(), c.seeds.end(), static_cast<unsigned long long>(s)) !=
+          c.seeds.end())
+        seeds[i].Fail("seed listed twice: its episodes would run and count twice");
       c.seeds.push_back(static_cast<unsigned long long>(s));
     }
   } else {

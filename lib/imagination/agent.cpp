@@ -112,7 +112,9 @@ std::vector<std::string> ModelAgents(const std::string& models_dir) {
     if (p.extension() != ".pt") continue;
     fs::path meta = p;
     meta.replace_extension(".yaml");
-    if (fs::is_regular_file(p, ec) && fs::is_regular_file(meta, ec))
+    // A model named like a built-in agent is never listed: the name means the built-in.
+    if (fs::is_regular_file(p, ec) && fs::is_regular_file(meta, ec) &&
+        !IsBuiltinAgent(p.stem().string()))
       names.push_back(p.stem().string());
   }
   std::sort(names.begin(), names.end());
@@ -151,6 +153,10 @@ std::unique_ptr<Agent> MakeAgent(const std::string& name, const AgentOptions& op
     std::error_code ec;
     if (!fs::is_regular_file(as_path, ec))
       throw ValidationError(source, field, name, "no such model file");
+    if (IsBuiltinAgent(as_path.stem().string()))
+      throw ValidationError(source, field, name,
+                            "a model file named like a built-in agent would be labelled as it; "
+                            "rename the file");
     return MakeAgent(as_path.stem().string(), options, ModelFiles::Read(name));
   }
   return MakeAgent(name, options,

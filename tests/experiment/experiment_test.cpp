@@ -121,7 +121,8 @@ TEST(ExperimentConfig, PerAgentSettingsMakeAColumnOfTheirOwn) {
            {"{name: x, agent: unet60, seed: 3}", "seed"},
            {"{name: x, agent: unet60, episode: {timeout: -1}}", "agents[1].episode.timeout"},
            {"{name: x, agent: nosuch}", "nosuch"},
-           {"{name: unet60, agent: unet60ext}", "names another agent"}}) {
+           {"{name: unet60, agent: unet60ext}", "names another agent"},
+           {"unet60]\nseeds: [1, 2, 1", "seed listed twice"}}) {
     const std::string bad =
         "name: t\nmaps: [@/maps/test/scenario8.yaml]\npaths: all\nagents: [none, " + entry +
         "]\nmodels: @/models\n";
@@ -133,6 +134,21 @@ TEST(ExperimentConfig, PerAgentSettingsMakeAColumnOfTheirOwn) {
           << entry << ": " << e.what();
     }
   }
+  // A path listed twice, and a model file named like a built-in agent.
+  fs::copy_file(SourcePath("models/unet60.pt"), tmp.File("oracle.pt"));
+  fs::copy_file(SourcePath("models/unet60.yaml"), tmp.File("oracle.yaml"));
+  for (const auto& [body2, fragment] : std::vector<std::pair<std::string, std::string>>{
+           {"paths: {scenario8: [p4, p4]}\nagents: [none]\n", "path listed twice"},
+           {"paths: all\nagents: [oracle.pt]\n", "named like the built-in agent"}}) {
+    try {
+      ExperimentConfig::Load(WriteConfig(
+          tmp, "name: t\nmaps: [@/maps/test/scenario8.yaml]\n" + body2 + "models: @/models\n"));
+      ADD_FAILURE() << body2;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(imagination::MakeAgent(tmp.File("oracle.pt"), {}, ""), ValidationError);
 }
 
 // A copy of scenario8 with its own catalog beside it, named `name` (and its first path `path`).
