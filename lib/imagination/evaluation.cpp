@@ -129,8 +129,10 @@ ModelRun RunModels(const std::vector<DatasetSample>& set, double memory_s, size_
       const ModelInfo& info = models[k]->info();
       Grid8 labels(info.size, info.size, 0.05, Point2(0, 0));
       labels.data() = s.Observation(info.observation, info.size, memory_s, info.name);
-      // The same network as the column before (another post-processing): its probabilities.
-      const bool same = k > 0 && models[k]->path() == models[k - 1]->path();
+      // The same network as the column before (another post-processing): its probabilities,
+      // unless they are the centre of a wider window (the mask is made over the whole window).
+      const bool same =
+          k > 0 && models[k]->path() == models[k - 1]->path() && info.OutputSize() == info.size;
       const Imagination im = same ? models[k]->PostProcess(labels, raw) : models[k]->Run(labels);
       raw = im.raw;
       if (i == example[static_cast<size_t>(s.map)]) {

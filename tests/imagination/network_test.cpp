@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/io.h"
 #include "imagination/dataset.h"
+#include "imagination/evaluation.h"
 #include "imagination/imaginer.h"
 #include "imagination/train.h"
 #include "sensing/egocentric.h"
@@ -471,6 +472,32 @@ TEST(Imaginer, DeclaredObservationAndOutput) {
   EXPECT_EQ(unmasked.mask_kernel(), 0);
   EXPECT_EQ(unmasked.Run(Grid8(100, 100, 0.05, Point2(0, 0), 0)).mask.data(),
             std::vector<float>(3600, 1.f));
+}
+
+// The imagination table of a memory model imagining the centre of a wider window: evaluated on
+// poses with history, its output against the output's truth, both post-processings.
+TEST(Evaluation, AWideMemoryModelIsJudgedOnItsOutputWindow) {
+  TempDir tmp;
+  const std::string p = tmp.File("wide.pt");
+  Network(5, 32, 1).Save(p, true, 100);
+  ModelInfo info;
+  info.name = "wide";
+  info.size = 100;
+  info.observation = {sensing::ObservationKind::kMemory, 100, 4.0};
+  info.output = 60;
+  WriteFileAtomic(ModelInfo::PathFor(p), info.ToYaml());
+  const Imaginer calibrated(p);
+  ImaginerOptions po;
+  po.postprocess = PostProcessing::kPaper;
+  const Imaginer paper(p, po);
+  const world::Map m = world::Map::Load(testing::SourcePath("maps/train/scenario1.yaml"));
+  EvaluationOptions eo;
+  eo.samples = 3;
+  eo.examples = 1;
+  eo.paper_columns = false;
+  const Evaluation e = Evaluate({&m}, {&calibrated, &paper}, eo);
+  EXPECT_NE(e.table_csv.find("metric,wide,wide:paper,"), std::string::npos) << e.table_csv;
+  EXPECT_NE(e.table_csv.find("\nwindow,60,60,"), std::string::npos) << e.table_csv;
 }
 
 // A model is built from the bytes read once: replacing the files afterwards changes nothing.
