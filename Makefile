@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: worlds heldout heldout2 dev memory-models docs reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -156,6 +156,10 @@ heldout: build
 	$(BIN)/imaginav-experiment -e experiments/heldout.yaml --out results/heldout --jobs $(JOBS)
 heldout2: build
 	$(BIN)/imaginav-experiment -e experiments/heldout2.yaml --out results/heldout2 --jobs $(JOBS)
+# What the network sees, on maps/dev: the paper's models against the observation variants.
+dev-observation: build
+	$(BIN)/imaginav-experiment -e experiments/dev-observation.yaml --out results/dev-observation \
+	  --jobs $(JOBS)
 dev: build
 	$(BIN)/imaginav-experiment -e experiments/dev.yaml --out results/dev --jobs $(JOBS)
 
@@ -214,6 +218,21 @@ reference-heldout: heldout
 	mkdir -p results/reference/heldout/figures
 	cp results/heldout/figures/paths_heldout0004.png results/heldout/figures/box_*.png \
 	  results/reference/heldout/figures/
+
+# The references of maps/heldout2 and of the dev ablation of the observation variants, made like
+# the held-out one.
+reference-heldout2: heldout2
+	rm -rf results/reference/heldout2
+	mkdir -p results/reference/heldout2/figures
+	cp results/heldout2/*.csv results/heldout2/summary.md results/heldout2/run.yaml \
+	  results/reference/heldout2/
+	cp results/heldout2/figures/box_*.png results/reference/heldout2/figures/
+reference-dev-observation: dev-observation
+	rm -rf results/reference/dev-observation
+	mkdir -p results/reference/dev-observation/figures
+	cp results/dev-observation/*.csv results/dev-observation/summary.md \
+	  results/dev-observation/run.yaml results/reference/dev-observation/
+	cp results/dev-observation/figures/box_*.png results/reference/dev-observation/figures/
 
 # clang-tidy (.clang-tidy: bugprone, performance, a few modernize checks) over the project's
 # library and tool sources, from build/compile_commands.json; any finding fails. The headers the

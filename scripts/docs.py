@@ -7,13 +7,13 @@ A table is the text between a marker line
 
 and the next `<!-- end generated -->` line. KINDS:
 
-    navigation DIR TITLE      success, collisions, time under objects and SPL with their 95 %
+    navigation DIRS TITLE     success, collisions, time under objects and SPL with their 95 %
                               intervals (stats.csv), length, fallback time and episodes, episodes
                               with time under objects, stuck / timeout, cycle time (episodes.csv)
-                              of every agent of results/reference/DIR
-    imagination DIR TITLE     IoU against own truth, in-object share, IoU against the normal
-                              truth, threshold / mask of every model column of
-                              results/reference/DIR/table_imagination.csv
+                              of every agent of results/reference/DIR (DIRS: one folder, or
+                              several joined by '+', their agents side by side)
+    imagination DIRS TITLE    IoU against own truth, in-object share and IoU against the normal
+                              truth of every column of results/reference/DIR/table_imagination.csv
 
 TITLE may contain spaces and runs to the end of the marker. `scripts/docs.py` rewrites the files;
 `scripts/docs.py --check` exits 1 naming the first line that differs from what the files give
@@ -46,18 +46,21 @@ def agents_in_order(episodes):
     return seen
 
 
-def navigation(folder, title):
-    base = os.path.join(ROOT, "results", "reference", folder)
-    episodes = rows(os.path.join(base, "episodes.csv"))
-    stats = {}
-    for r in rows(os.path.join(base, "stats.csv")):
-        if not r["vs"]:
-            stats[(r["metric"], r["agent"])] = r
-    # The experiment's order: the columns of table_navigation.csv that ran episodes.
-    with open(os.path.join(base, "table_navigation.csv"), newline="") as f:
-        header = next(csv.reader(f))[1:]
-    ran = set(agents_in_order(episodes))
-    agents = [a for a in header if a in ran]
+def navigation(folders, title):
+    # FOLDERS: one results/reference folder, or several joined by '+' (their agents side by side).
+    episodes, stats, agents = [], {}, []
+    for folder in folders.split("+"):
+        base = os.path.join(ROOT, "results", "reference", folder)
+        ep = rows(os.path.join(base, "episodes.csv"))
+        episodes += ep
+        for r in rows(os.path.join(base, "stats.csv")):
+            if not r["vs"]:
+                stats[(r["metric"], r["agent"])] = r
+        # The experiment's order: the columns of table_navigation.csv that ran episodes.
+        with open(os.path.join(base, "table_navigation.csv"), newline="") as f:
+            header = next(csv.reader(f))[1:]
+        ran = set(agents_in_order(ep))
+        agents += [a for a in header if a in ran and a not in agents]
     by = {a: [r for r in episodes if r["agent"] == a] for a in agents}
 
     def mean(a, col):
@@ -91,19 +94,22 @@ def navigation(folder, title):
     return out
 
 
-def imagination(folder, title):
-    path = os.path.join(ROOT, "results", "reference", folder, "table_imagination.csv")
-    table = rows(path)
-    cols = [c for c in table[0].keys() if c != "metric"]
-    get = {r["metric"]: r for r in table}
-    # Model columns: those with a threshold; baselines: dilate* and none*.
+def imagination(folders, title):
+    cols, get = [], {}
+    for folder in folders.split("+"):
+        path = os.path.join(ROOT, "results", "reference", folder, "table_imagination.csv")
+        table = rows(path)
+        new = [c for c in table[0].keys() if c != "metric" and c not in cols]
+        cols += new
+        for r in table:
+            get.setdefault(r["metric"], {}).update({c: r[c] for c in new})
     out = ["| " + title + " | " + " | ".join(cols) + " |", "|---|" + "---|" * len(cols)]
     for metric, name in [("iou_own", "IoU against own truth"),
                          ("in_object_share", "in-object share"),
                          ("iou_normal", "IoU against the normal truth")]:
         if metric in get:
             out.append("| " + name + " | " +
-                       " | ".join(f"{float(get[metric][c]):.3f}" if get[metric][c] else ""
+                       " | ".join(f"{float(get[metric][c]):.3f}" if get[metric].get(c) else ""
                                   for c in cols) + " |")
     return out
 
