@@ -299,13 +299,14 @@ std::string ExperimentConfig::Text(bool by_content) const {
     for (const auto& o : e.overrides) own += ", " + o;
     own += "}\n";
   }
-  if (!own.empty()) t += "]\nagent_options:\n" + own.substr(0, own.size() - 1);
+  t += "]\n";
+  if (!own.empty()) t += "agent_options:\n" + own;
   if (by_content) {
-    t += "]\nmodels:\n";
+    t += "models:\n";
     for (const auto& [agent, hash] : model_hashes) t += "  " + agent + ": " + hash + "\n";
     t += "seeds: [";
   } else {
-    t += "]\nmodels: " + models + "\nseeds: [";
+    t += "models: " + models + "\nseeds: [";
   }
   for (size_t i = 0; i < seeds.size(); ++i) t += (i ? ", " : "") + std::to_string(seeds[i]);
   t += "]\nevaluation: {samples: " + std::to_string(evaluation.samples) +

@@ -96,7 +96,8 @@ TEST(ExperimentConfig, PerAgentSettingsMakeAColumnOfTheirOwn) {
   const auto episodes = c.Episodes();
   ASSERT_EQ(episodes.size(), 2u);
   EXPECT_NE(c.EpisodeHash(episodes[0]), c.EpisodeHash(episodes[1]));
-  EXPECT_NE(c.ResolvedText().find("unet60-paper: {agent: unet60, postprocess: paper}"),
+  EXPECT_NE(c.ResolvedText().find("agents: [unet60, unet60-paper]\nagent_options:\n"
+                                  "  unet60-paper: {agent: unet60, postprocess: paper}\nmodels: "),
             std::string::npos)
       << c.ResolvedText();
   EXPECT_EQ(c.MakeAgent("unet60-paper")->model()->postprocess(),
