@@ -9,7 +9,8 @@ and the next `<!-- end generated -->` line. KINDS:
 
     navigation DIRS TITLE     success, collisions, time under objects and SPL with their 95 %
                               intervals (stats.csv), length, fallback time and episodes, episodes
-                              with time under objects, stuck / timeout, cycle time (episodes.csv)
+                              with time under objects, stuck / timeout (episodes.csv; wall-clock columns are left out:
+                              they depend on what else ran, make bench measures speed)
                               of every agent of results/reference/DIR (DIRS: one folder, or
                               several joined by '+', their agents side by side)
     imagination DIRS TITLE    IoU against own truth, in-object share and IoU against the normal
@@ -85,7 +86,6 @@ def navigation(folders, title):
          lambda a: str(sum(float(r["under_object_s"]) > 0 for r in by[a]))),
         ("stuck / timeout", lambda a: "%d / %d" % (sum(r["reason"] == "stuck" for r in by[a]),
                                                     sum(r["reason"] == "timeout" for r in by[a]))),
-        ("control cycle [ms], mean", lambda a: f"{mean(a, 'cycle_ms_mean'):.1f}"),
     ]
     out = ["| " + title + " | " + " | ".join(agents) + " |",
            "|---|" + "---|" * len(agents)]
