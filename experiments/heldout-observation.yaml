@@ -1,0 +1,10 @@
+# The observation variant chosen on maps/dev (wide60ext) on maps/heldout (20 rooms x 3 paths, one
+# seed). The other agents are in results/reference/heldout.
+name: heldout-observation
+maps: [../maps/heldout]
+paths: all
+agents: [wide60ext]
+models: ../models
+seeds: [1]
+episode: {}
+evaluation: {samples: 30, seed: 7}  # 30 poses per map (with history): 600 poses
