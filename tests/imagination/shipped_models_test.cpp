@@ -21,6 +21,8 @@ bool Disjoint(const std::vector<std::string>& a, const std::vector<std::string>&
   });
 }
 
+std::string SourcePathOf(const std::string& p) { return imaginav::testing::SourcePath(p); }
+
 ModelInfo Shipped(const std::string& name) {
   return ModelInfo::Load(imaginav::testing::SourcePath("models/" + name + ".yaml"));
 }
@@ -28,7 +30,14 @@ ModelInfo Shipped(const std::string& name) {
 }  // namespace
 
 TEST(ShippedModels, MetadataIsCompleteAndNamesACommit) {
-  for (const char* name : {"unet60", "unet60ext", "unet100", "unet100ext"}) {
+  // The paper's four and the observation variants; any other model in models/ too.
+  std::vector<std::string> names = {"unet60",   "unet60ext", "unet100",   "unet100ext",
+                                    "mem60ext", "wide60ext", "mem100ext", "scan100ext"};
+  for (const auto& entry : std::filesystem::directory_iterator(SourcePathOf("models")))
+    if (entry.path().extension() == ".pt" &&
+        std::find(names.begin(), names.end(), entry.path().stem().string()) == names.end())
+      names.push_back(entry.path().stem().string());
+  for (const std::string& name : names) {
     SCOPED_TRACE(name);
     const ModelInfo m = Shipped(name);
     EXPECT_EQ(m.name, name);
@@ -67,12 +76,15 @@ TEST(ShippedModels, MetadataIsCompleteAndNamesACommit) {
     EXPECT_FALSE(m.calibration.thresholds.empty());
     EXPECT_GT(m.val_iou_post, 0);
     EXPECT_GT(m.calibration.paper_iou, 0);
-    // Nothing its initial weights trained on picked its threshold and mask.
-    if (!m.init.empty()) {
-      const std::string init = std::filesystem::path(m.init).stem().string();
-      const ModelInfo parent = Shipped(init);
-      EXPECT_TRUE(Disjoint(parent.training.maps, m.val_maps)) << init;
-      EXPECT_TRUE(Disjoint(parent.val_maps, m.val_maps)) << init;
+    // Nothing its initial weights, or theirs, trained on picked its threshold and mask. (A
+    // parent's validation maps only picked the parent's threshold: no weight was fit on them.)
+    for (std::string init = m.init; !init.empty();) {
+      const std::string stem = std::filesystem::path(init).stem().string();
+      const ModelInfo parent = Shipped(stem);
+      EXPECT_TRUE(Disjoint(parent.training.maps, m.val_maps)) << stem;
+      init = parent.init;
     }
+    // What it sees and imagines is recorded, and the network's window holds both.
+    EXPECT_EQ(m.size, std::max(m.observation.size, m.OutputSize()));
   }
 }
