@@ -432,19 +432,27 @@ TEST(Imaginer, MetadataSizeMustMatchTheTrainedWindow) {
   EXPECT_EQ(Network::Load(p).trained_size(), 0);
 }
 
-// The observation and output a model declares: a wide observation imagines the central window,
-// a memory model refuses a grid of another size naming itself and the field, and metadata whose
-// sizes do not add up is refused.
-TEST(Imaginer, DeclaredObservationAndOutput) {
-  TempDir tmp;
-  const std::string p = tmp.File("wide.pt");
-  Network(5, 32, 1).Save(p, true, 100);
+// An untrained model that sees the 100 x 100 memory and imagines the central 60 x 60, written to
+// tmp/wide.pt with its metadata.
+ModelInfo WriteWideModel(const TempDir& tmp, std::string* path) {
+  *path = tmp.File("wide.pt");
+  Network(5, 32, 1).Save(*path, true, 100);
   ModelInfo info;
   info.name = "wide";
   info.size = 100;
   info.observation = {sensing::ObservationKind::kMemory, 100, 4.0};
   info.output = 60;
-  WriteFileAtomic(ModelInfo::PathFor(p), info.ToYaml());
+  WriteFileAtomic(ModelInfo::PathFor(*path), info.ToYaml());
+  return info;
+}
+
+// The observation and output a model declares: a wide observation imagines the central window,
+// a memory model refuses a grid of another size naming itself and the field, and metadata whose
+// sizes do not add up is refused.
+TEST(Imaginer, DeclaredObservationAndOutput) {
+  TempDir tmp;
+  std::string p;
+  ModelInfo info = WriteWideModel(tmp, &p);
   const Imaginer wide(p);
   EXPECT_EQ(wide.info().observation, info.observation);
   const Imagination im = wide.Run(Grid8(100, 100, 0.05, Point2(-2.5, -2.5), 0));
@@ -478,14 +486,8 @@ TEST(Imaginer, DeclaredObservationAndOutput) {
 // poses with history, its output against the output's truth, both post-processings.
 TEST(Evaluation, AWideMemoryModelIsJudgedOnItsOutputWindow) {
   TempDir tmp;
-  const std::string p = tmp.File("wide.pt");
-  Network(5, 32, 1).Save(p, true, 100);
-  ModelInfo info;
-  info.name = "wide";
-  info.size = 100;
-  info.observation = {sensing::ObservationKind::kMemory, 100, 4.0};
-  info.output = 60;
-  WriteFileAtomic(ModelInfo::PathFor(p), info.ToYaml());
+  std::string p;
+  WriteWideModel(tmp, &p);
   const Imaginer calibrated(p);
   ImaginerOptions po;
   po.postprocess = PostProcessing::kPaper;
