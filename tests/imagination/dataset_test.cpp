@@ -99,7 +99,9 @@ TEST(DatasetHistory, ApproachesAreCollisionFreeAndEndAtTheSamplePose) {
       const Point2 p = poses[k].position();
       EXPECT_GT(m.ObstacleDistance(p), o.robot_radius) << trial << " " << k;
       EXPECT_GT(m.TopDistance(p), o.robot_radius) << trial << " " << k;
-      if (k > 0) EXPECT_LE((p - poses[k - 1].position()).norm(), step + 1e-9);
+      if (k > 0) {
+        EXPECT_LE((p - poses[k - 1].position()).norm(), step + 1e-9);
+      }
     }
     // The approach is driven: the pose 2 s earlier is at least half the way away.
     EXPECT_GT((poses.front().position() - goal.position()).norm(), 0.5 * 10 * step * 0.7);
