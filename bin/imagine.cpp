@@ -95,11 +95,7 @@ int main(int argc, char** argv) {
       auto window = [&](const std::vector<std::uint8_t>& cells) {
         Grid8 full = sensing::MakeWindow(pose.position(), sensing::kLargeSize);
         full.data() = cells;
-        Grid8 g = sensing::MakeWindow(pose.position(), size);
-        const int off = (sensing::kLargeSize - size) / 2;
-        for (int iy = 0; iy < size; ++iy)
-          for (int ix = 0; ix < size; ++ix) g.at(ix, iy) = full.at(ix + off, iy + off);
-        return g;
+        return sensing::CentreCrop(full, size);
       };
       obs = window(s.Observation(spec, sensing::kLargeSize, spec.memory_s, info.name));
       seen = window(s.scan100);

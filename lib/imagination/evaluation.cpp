@@ -153,12 +153,9 @@ ModelRun RunModels(const std::vector<DatasetSample>& set, double memory_s, size_
           static_cast<int>(run.rows.size()) < examples * static_cast<int>(models.size())) {
         Grid8 gt(c.size, c.size, 0.05, Point2(0, 0));
         gt.data() = s.Truth(c.size, c.extended);
-        Grid8 seen(c.size, c.size, 0.05, Point2(0, 0));  // the observation over the output
-        const int off = (labels.width() - c.size) / 2;
-        for (int iy = 0; iy < c.size; ++iy)
-          for (int ix = 0; ix < c.size; ++ix) seen.at(ix, iy) = labels.at(ix + off, iy + off);
         run.rows.push_back(FigureRow({{c.name + " truth", MaskPanel(gt)},
-                                      {"semantic scan", LabelPanel(seen)},
+                                      {"semantic scan",  // the observation over the output
+                                       LabelPanel(sensing::CentreCrop(labels, c.size))},
                                       {"mask", ProbabilityPanel(im.mask)},
                                       {"raw", ProbabilityPanel(im.raw)},
                                       {"result", MaskPanel(im.occupied)}},

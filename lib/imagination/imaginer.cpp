@@ -112,22 +112,6 @@ Imagination Imaginer::PostProcess(const Grid8& labels, GridF raw) const {
   return out;
 }
 
-namespace {
-
-// The centred size x size part of a larger window (the same robot cell).
-template <typename T>
-Grid2D<T> CentreCrop(const Grid2D<T>& g, int size) {
-  if (g.width() == size) return g;
-  const int off = (g.width() - size) / 2;
-  Grid2D<T> out(size, size, g.resolution(), g.origin() + Point2::Constant(off * g.resolution()),
-                T{});
-  for (int iy = 0; iy < size; ++iy)
-    for (int ix = 0; ix < size; ++ix) out.at(ix, iy) = g.at(ix + off, iy + off);
-  return out;
-}
-
-}  // namespace
-
 Imagination Imaginer::Run(const Grid8& labels) const {
   const int size = info_.size;
   Grid8 input;
@@ -151,10 +135,10 @@ Imagination Imaginer::Run(const Grid8& labels) const {
   if (output == size) return im;
   // A wide observation imagining the central window: the mask is made over the whole window
   // (hits just outside the output still weigh in), then everything is cut to the output.
-  im.raw = CentreCrop(im.raw, output);
-  im.mask = CentreCrop(im.mask, output);
-  im.result = CentreCrop(im.result, output);
-  im.occupied = CentreCrop(im.occupied, output);
+  im.raw = sensing::CentreCrop(im.raw, output);
+  im.mask = sensing::CentreCrop(im.mask, output);
+  im.result = sensing::CentreCrop(im.result, output);
+  im.occupied = sensing::CentreCrop(im.occupied, output);
   return im;
 }
 

@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/error.h"
 #include "core/grid2d.h"
 #include "sensing/semantic_laser.h"
 #include "world/map.h"
@@ -51,6 +52,19 @@ Label ReturnLabel(const Beam& beam);
 Grid8 ObservationGrid(const Scan& scan, int size = kObservedSize);
 // The 60 x 60 observation embedded in a larger window of unknown cells (same robot cell).
 Grid8 EmbedObservation(const Grid8& observed, int size = kLargeSize);
+// The inverse: the centred size x size part of a larger window (the same robot cell).
+template <typename T>
+Grid2D<T> CentreCrop(const Grid2D<T>& g, int size) {
+  if (g.width() == size) return g;
+  IMAGINAV_CHECK(size < g.width() && (g.width() - size) % 2 == 0,
+                 "window must shrink by an even number of cells");
+  const int off = (g.width() - size) / 2;
+  Grid2D<T> out(size, size, g.resolution(), g.origin() + Point2::Constant(off * g.resolution()),
+                T{});
+  for (int iy = 0; iy < size; ++iy)
+    for (int ix = 0; ix < size; ++ix) out.at(ix, iy) = g.at(ix + off, iy + off);
+  return out;
+}
 // 1 where the observation holds an object return (chair or table), else 0.
 Grid8 ObjectHits(const Grid8& labels);
 

@@ -52,14 +52,13 @@ void SemanticMemory::Clear() {
   last_t_ = -HUGE_VAL;
 }
 
-SemanticMemory::Slot& SemanticMemory::At(int gx, int gy) {
+size_t SemanticMemory::Index(int gx, int gy) const {
   const int sx = ((gx % side_) + side_) % side_, sy = ((gy % side_) + side_) % side_;
-  return slots_[static_cast<size_t>(sy) * side_ + sx];
+  return static_cast<size_t>(sy) * side_ + sx;
 }
 
 const SemanticMemory::Slot* SemanticMemory::Find(int gx, int gy) const {
-  const int sx = ((gx % side_) + side_) % side_, sy = ((gy % side_) + side_) % side_;
-  const Slot& s = slots_[static_cast<size_t>(sy) * side_ + sx];
+  const Slot& s = slots_[Index(gx, gy)];
   return s.scan >= 0 && s.gx == gx && s.gy == gy ? &s : nullptr;
 }
 

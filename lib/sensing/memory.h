@@ -53,7 +53,8 @@ class SemanticMemory {
     double t = 0.0;               // that scan's time
     std::uint8_t label = 0;
   };
-  Slot& At(int gx, int gy);
+  size_t Index(int gx, int gy) const;  // the slot of a lattice cell on the torus
+  Slot& At(int gx, int gy) { return slots_[Index(gx, gy)]; }
   const Slot* Find(int gx, int gy) const;
 
   double memory_s_;

@@ -126,7 +126,6 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
       rng_(o_.seed),
       fused_(o_.fused),
       observation_(agent.observation()),
-      drift_rng_(o_.seed ^ 0x6f646f6d65747279ULL),
       robot_(start_, o_.robot),
       supervisor_(o_.supervisor, o_.robot, o_.control_rate),
       dt_(1.0 / o_.control_rate),
@@ -140,7 +139,9 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
   global_ = costmap_->walls();
   if (observation_.kind == sensing::ObservationKind::kMemory) {
     memory_ = std::make_unique<sensing::SemanticMemory>(observation_.memory_s);
-    drift_ = std::make_unique<sensing::OdometryDrift>(o_.pose_noise, start_, drift_rng_);
+    // The drift's own generator: the laser noise and the start do not change with it.
+    std::mt19937_64 drift_rng(o_.seed ^ 0x6f646f6d65747279ULL);
+    drift_ = std::make_unique<sensing::OdometryDrift>(o_.pose_noise, start_, drift_rng);
   }
   res_.min_clearance = map.ObstacleDistance(robot_.pose().position()) - o_.robot.radius;
   clearance_ = res_.min_clearance;

@@ -105,7 +105,6 @@ class Episode {
   // The agent's observation; the memory and the drifting odometry only for a memory agent.
   sensing::ObservationSpec observation_;
   std::unique_ptr<sensing::SemanticMemory> memory_;
-  std::mt19937_64 drift_rng_;
   std::unique_ptr<sensing::OdometryDrift> drift_;
   std::unique_ptr<mapping::LayeredCostmap> costmap_;
   std::unique_ptr<planning::LocalPlanner> local_;
