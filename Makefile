@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: calibrate worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -136,6 +136,25 @@ memory-models: build
 	$(HTRAIN100) --size 100 --observation scan --observation-size 100 \
 	  --out models/scan100ext.pt --seed 14; st=$$?; wait $$pid && test $$st -eq 0
 	rm -f models/mem60ext.ckpt models/wide60ext.ckpt models/mem100ext.ckpt models/scan100ext.ckpt
+
+# Recalibrates every shipped model on its own validation maps with the calibration search of
+# imaginav-train (--calibrate-only: the same validation samples as the training run, the weights
+# untouched), and records in a model file that predates it the observation its metadata
+# declares. Needs data/train and data/history (the first step of `make models` and of
+# `make memory-models`).
+CALIBRATE = $(BIN)/imaginav-train --threads 2 --precision auto --calibrate-only
+calibrate: build
+	@for m in unet60:normal unet60ext:ext; do \
+	  $(CALIBRATE) --data data/train --size 60 --truth $${m#*:} --out models/$${m%%:*}.pt --max-val-samples 1500 \
+	    --exclude-maps $(VAL100_MAPS) || exit 1; done
+	@for m in unet100:normal unet100ext:ext; do \
+	  $(CALIBRATE) --data data/train --size 100 --truth $${m#*:} --out models/$${m%%:*}.pt --max-val-samples 1000 \
+	    --exclude-maps $(VAL60_MAPS) || exit 1; done
+	$(CALIBRATE) --data data/history --size 60 --truth ext --out models/mem60ext.pt --max-val-samples 1500 \
+	  --exclude-maps $(VAL100_MAPS)
+	@for m in wide60ext:60 mem100ext:100 scan100ext:100; do \
+	  $(CALIBRATE) --data data/history --size $${m#*:} --truth ext --out models/$${m%%:*}.pt --max-val-samples 1000 \
+	    --exclude-maps $(VAL60_MAPS) || exit 1; done
 
 # The result tables of README.md and docs/agents.md, from results/reference (scripts/docs.py);
 # the test suite checks that the committed text is what the files give.

@@ -48,6 +48,7 @@ struct CalibrationGrid {
   std::vector<double> sigmas;            // searched; 0 stands for no mask
   std::vector<std::vector<double>> iou;  // [sigma][threshold], pooled over the samples
   double none_iou = 0;                   // raw probability > 0.5, no mask
+  double paper_iou = 0;                  // the paper's post-processing (PaperMask, 0.2)
 };
 
 // Pooled IoU of the post-processed imagination on the validation samples for every sigma and
@@ -117,6 +118,18 @@ CalibrationGrid Calibrate(const std::string& model, const DatasetReader& data,
   const size_t half = static_cast<size_t>(std::find(kThresholds.begin(), kThresholds.end(), 0.5) -
                                           kThresholds.begin());
   g.none_iou = g.iou[0][half];
+  double inter = 0, uni = 0;
+  for (size_t j = 0; j < raws.size(); ++j) {
+    const GridF mask = PaperMask(hits[j]);
+    for (int iy = 0; iy < out; ++iy)
+      for (int ix = 0; ix < out; ++ix) {
+        const size_t c = static_cast<size_t>(iy) * out + ix;
+        const bool p = raws[j].data()[c] * mask.at(ix + off, iy + off) > 0.2;
+        inter += p && truths[j][c];
+        uni += p || truths[j][c];
+      }
+  }
+  g.paper_iou = uni > 0 ? inter / uni : 1.0;
   return g;
 }
 
@@ -208,6 +221,10 @@ int main(int argc, char** argv) {
       if (o.val_maps.empty()) o.val_maps = existing->val_maps;
       o.observation = existing->observation;  // the model's, whatever the flags say
       o.size = existing->OutputSize();
+      if (o.extended != existing->extended)
+        throw ValidationError("command line", "--truth", truth,
+                              ModelInfo::PathFor(out) + " was trained on the " +
+                                  (existing->extended ? "ext" : "normal") + " truth");
       if (o.val_maps.empty())
         throw ValidationError(ModelInfo::PathFor(out), "validation.maps", "",
                               "records no validation maps: give --val-maps");
@@ -240,15 +257,37 @@ int main(int argc, char** argv) {
       info.calibration.revision = GitRevision();
       info.calibration.sigmas = g.sigmas;
       info.calibration.thresholds = kThresholds;
-      const size_t paper_k = static_cast<size_t>(
-          std::find(kThresholds.begin(), kThresholds.end(), 0.2) - kThresholds.begin());
-      info.calibration.paper_iou = g.iou[1][paper_k];
+      info.calibration.paper_iou = g.paper_iou;
       info.calibration.none_iou = g.none_iou;
     };
     if (calibrate_only) {
       ModelInfo& info = *existing;
-      calibrate_into(out, info);
+      // A model file from before observations were recorded reads as a model of the current
+      // 60 x 60 scan; one whose metadata declares another observation gets it recorded here,
+      // beside the same weights, so that it loads.
+      const TrainedFor recorded = {info.size, true, info.observation, info.OutputSize()};
+      std::optional<Network> restamp;
+      {
+        Network net = Network::Load(out);
+        const TrainedFor& t = net.trained();
+        const TrainedFor legacy = TrainedFor::Legacy(t.size);
+        if (!t.has_observation && (t.size == 0 || recorded.observation != legacy.observation ||
+                                   recorded.output != legacy.output))
+          restamp = std::move(net);
+      }
+      const std::string tmp_model = (outp.parent_path() / ("." + name + ".new.pt")).string();
+      if (restamp) {
+        restamp->Save(tmp_model, true, recorded);
+        WriteFileAtomic(ModelInfo::PathFor(tmp_model), info.ToYaml());
+      }
+      calibrate_into(restamp ? tmp_model : out, info);
       WriteFileAtomic(ModelInfo::PathFor(out), info.ToYaml());
+      if (restamp) {
+        std::filesystem::rename(tmp_model, out);
+        std::filesystem::remove(ModelInfo::PathFor(tmp_model));
+        std::fprintf(stderr, "imaginav-train: recorded the %s observation in %s\n",
+                     info.observation.Describe().c_str(), out.c_str());
+      }
       std::fprintf(stderr,
                    "imaginav-train: recalibrated %s (sigma %.0f px, threshold %.3f, IoU %.4f)\n",
                    out.c_str(), info.mask_sigma, info.threshold, info.val_iou_post);
@@ -306,7 +345,7 @@ int main(int argc, char** argv) {
     info.revision = GitRevision();
     // Write under temporary names first: the model and metadata appear together.
     const std::string tmp_model = (outp.parent_path() / ("." + name + ".new.pt")).string();
-    r.network.Save(tmp_model, true, o.Window());
+    r.network.Save(tmp_model, true, {o.Window(), true, o.observation, o.size});
     WriteFileAtomic(ModelInfo::PathFor(tmp_model), info.ToYaml());
     if (calibrate) calibrate_into(tmp_model, info);
     WriteFileAtomic(log_path, LogCsv(r.log));

@@ -271,12 +271,25 @@ std::string PValue(double p) {
   return Fmt(p, 3);
 }
 
-// Means with their 95 % bootstrap intervals, and in words which paired differences against
-// `none` and `oracle` are significant at 0.05 (Wilcoxon signed-rank, two-sided, uncorrected).
+// Means with their 95 % path-clustered bootstrap intervals, and in words which paired
+// differences against `none` and `oracle` are significant at 0.05 (Wilcoxon signed-rank on the
+// per-path means, two-sided, uncorrected).
 std::string StatsSection(const ExperimentConfig& config, const std::vector<StatsRow>& stats) {
+  int paths = 0, episodes = 0;
+  for (const auto& r : stats)
+    if (r.metric == "success" && r.vs.empty()) {
+      paths = std::max(paths, r.paths);
+      episodes = std::max(episodes, r.n);
+    }
+  const size_t seeds = config.seeds.size();
   std::string md =
-      "Means with 95 % bootstrap confidence intervals over the episodes (stats.csv has every "
-      "metric, the standard deviations and the paired tests):\n\n|metric|";
+      "Means with 95 % confidence intervals by a cluster bootstrap over paths (the seeds of a "
+      "path are resampled together: they share the room, the start and the goal). Each agent's "
+      "figures rest on " +
+      std::to_string(paths) + " paths x " + std::to_string(seeds) + " seed" +
+      (seeds == 1 ? "" : "s") + " = " + std::to_string(episodes) +
+      " episodes (stats.csv has every metric, the standard deviations, the counts and the "
+      "paired tests):\n\n|metric|";
   for (const auto& a : config.agents) md += a + "|";
   md += "\n|---|";
   for (size_t i = 0; i < config.agents.size(); ++i) md += "---|";
@@ -319,12 +332,49 @@ std::string StatsSection(const ExperimentConfig& config, const std::vector<Stats
   }
   if (!words.empty())
     md +=
-        "\nWhich paired differences (agent minus baseline, over the episodes of the same map, "
-        "path and seed) are significant at p < 0.05 by Wilcoxon's signed-rank test "
-        "(two-sided, not corrected for the many comparisons; mean differences in "
-        "brackets):\n\n" +
+        "\nWhich paired differences (agent minus baseline, episode by episode of the same map, "
+        "path and seed, averaged per path) are significant at p < 0.05 by Wilcoxon's "
+        "signed-rank test on the " +
+        std::to_string(paths) +
+        " per-path means (two-sided, not corrected for the many comparisons; mean differences "
+        "in brackets):\n\n" +
         words;
   return md + "\n";
+}
+
+// The paths whose seeds disagree on an outcome: success, or any time under objects. Those are
+// where one seed's episode is not the path's result.
+std::string SeedSpreadSection(const ExperimentConfig& config, const std::vector<EpisodeRow>& rows) {
+  if (config.seeds.size() < 2) return "";
+  // agent -> path -> seed -> (success, under)
+  std::map<std::string, std::map<std::string, std::map<std::string, std::pair<int, int>>>> by;
+  for (const auto& r : rows)
+    by[r.cells[2]][r.PathKey()][r.cells[3]] = {r.Get("success") > 0.5 ? 1 : 0,
+                                               r.Get("under_object_share") > 0 ? 1 : 0};
+  std::string lines;
+  int count = 0;
+  for (const auto& a : config.agents)
+    for (const auto& [path, seeds] : by[a]) {
+      int success = 0, under = 0;
+      std::string values;
+      for (const auto& [seed, v] : seeds) {
+        success += v.first;
+        under += v.second;
+      }
+      const int n = static_cast<int>(seeds.size());
+      const bool split_success = success > 0 && success<n, split_under = under> 0 && under < n;
+      if (!split_success && !split_under) continue;
+      ++count;
+      for (const auto& [seed, v] : seeds)
+        values += (values.empty() ? "" : ", ") + std::string("seed ") + seed + ": " +
+                  (v.first ? "reached" : "failed") + (v.second ? ", under objects" : "");
+      lines += "- `" + a + "` " + path + " (" + values + ")\n";
+    }
+  if (count == 0)
+    return "Every path gives the same success and the same under-object outcome on all its "
+           "seeds, for every agent.\n\n";
+  return "Paths whose seeds disagree on success or on any time under objects (" +
+         std::to_string(count) + "):\n\n" + lines + "\n";
 }
 
 std::string ImaginationSection(const ExperimentConfig& config, const std::string& table_csv) {
@@ -352,9 +402,11 @@ std::string ImaginationSection(const ExperimentConfig& config, const std::string
          "at its best radius and `none` is the laser's hits alone.\n\n";
 }
 
-std::string Summary(const ExperimentConfig& config, const NavigationTable& nav, size_t rows,
-                    size_t missing, const imagination::Evaluation* evaluation,
+std::string Summary(const ExperimentConfig& config, const NavigationTable& nav,
+                    const std::vector<EpisodeRow>& episode_rows, size_t missing,
+                    const imagination::Evaluation* evaluation,
                     const std::vector<StatsRow>& episode_stats, const ReportStats& stats) {
+  const size_t rows = episode_rows.size();
   const double wall_s = SteadySeconds() - stats.start_s;
   std::string md = "# Experiment " + config.name + "\n\n";
   if (missing > 0)
@@ -367,7 +419,7 @@ std::string Summary(const ExperimentConfig& config, const NavigationTable& nav, 
         (config.OnPaperMaps() ? "; `paper:` columns are the paper's values"
                               : "; no `paper:` columns: these are not the paper's maps") +
         "):\n\n" + MarkdownTable(nav) + "\n" + NavigationWords(nav) +
-        StatsSection(config, episode_stats);
+        StatsSection(config, episode_stats) + SeedSpreadSection(config, episode_rows);
   if (evaluation) md += ImaginationSection(config, evaluation->table_csv);
   md += "Configuration (resolved):\n\n```yaml\n" + config.ResolvedText() + "```\n\n";
   md += "Git revision: " + std::string(GitRevision()) + "  \nMachine: " + Machine() +
@@ -419,8 +471,7 @@ void WriteReport(const ExperimentConfig& config, const Schedule& schedule,
   out.Add("stats.csv", StatsCsv(episode_stats));
   if (evaluation) out.Add("table_imagination.csv", evaluation->table_csv);
   AddFigures(out, config, f, evaluation);
-  out.Add("summary.md",
-          Summary(config, nav, f.rows.size(), f.missing, evaluation, episode_stats, stats));
+  out.Add("summary.md", Summary(config, nav, f.rows, f.missing, evaluation, episode_stats, stats));
   if (!stats.run_yaml.empty()) out.Add("run.yaml", stats.run_yaml);
   out.Commit();  // one set: a kill between its renames leaves INCOMPLETE (core/io.h)
   RemoveStaleReportFiles(out);

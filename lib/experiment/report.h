@@ -38,6 +38,8 @@ struct EpisodeRow {
   double Get(const std::string& column) const;  // NaN for an empty cell
   // map/path/seed: the episodes of two agents that are compared pairwise.
   std::string PairKey() const { return cells[0] + "/" + cells[1] + "/" + cells[3]; }
+  // map/path: the episodes that are one piece of evidence (a path's seeds).
+  std::string PathKey() const { return cells[0] + "/" + cells[1]; }
 };
 
 // Summarises episode rows per agent, as sim::EpisodeMetrics() says.

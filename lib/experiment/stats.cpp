@@ -36,6 +36,32 @@ Interval BootstrapMeanCi(const std::vector<double>& x, double level, int resampl
   return {Quantile(means, tail), Quantile(means, 1.0 - tail)};
 }
 
+Interval ClusterBootstrapMeanCi(const std::vector<std::vector<double>>& clusters, double level,
+                                int resamples, std::uint64_t seed) {
+  if (clusters.empty()) return {NAN, NAN};
+  std::vector<double> sums, counts;
+  for (const auto& c : clusters) {
+    double sum = 0.0;
+    for (double v : c) sum += v;
+    sums.push_back(sum);
+    counts.push_back(static_cast<double>(c.size()));
+  }
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<size_t> pick(0, clusters.size() - 1);
+  std::vector<double> means(static_cast<size_t>(std::max(1, resamples)));
+  for (double& m : means) {
+    double sum = 0.0, count = 0.0;
+    for (size_t i = 0; i < clusters.size(); ++i) {
+      const size_t c = pick(rng);
+      sum += sums[c];
+      count += counts[c];
+    }
+    m = count > 0 ? sum / count : NAN;
+  }
+  const double tail = 0.5 * (1.0 - level);
+  return {Quantile(means, tail), Quantile(means, 1.0 - tail)};
+}
+
 SignedRankTest WilcoxonSignedRank(const std::vector<double>& differences) {
   std::vector<double> d;
   for (double v : differences)
@@ -98,12 +124,23 @@ std::uint64_t RowSeed(const StatsOptions& o, const StatsRow& r) {
   return h;
 }
 
-void Describe(const std::vector<double>& x, const StatsOptions& o, StatsRow& r) {
+// Values grouped by path (map/path), each path's values in seed order.
+using ByPath = std::map<std::string, std::vector<double>>;
+
+void Describe(const ByPath& by_path, const StatsOptions& o, StatsRow& r) {
+  std::vector<double> x;
+  std::vector<std::vector<double>> clusters;
+  for (const auto& [path, values] : by_path) {
+    if (values.empty()) continue;
+    x.insert(x.end(), values.begin(), values.end());
+    clusters.push_back(values);
+  }
   r.n = static_cast<int>(x.size());
+  r.paths = static_cast<int>(clusters.size());
   if (x.empty()) return;
   r.mean = boost::math::statistics::mean(x);
   r.sd = x.size() > 1 ? std::sqrt(boost::math::statistics::sample_variance(x)) : 0.0;
-  const Interval ci = BootstrapMeanCi(x, o.level, o.resamples, RowSeed(o, r));
+  const Interval ci = ClusterBootstrapMeanCi(clusters, o.level, o.resamples, RowSeed(o, r));
   r.ci_low = ci.low;
   r.ci_high = ci.high;
   r.median = Quantile(x, 0.5);
@@ -119,15 +156,16 @@ std::vector<StatsRow> EpisodeStats(const std::vector<std::string>& agents,
     if (std::find(agents.begin(), agents.end(), b) != agents.end()) baselines.emplace_back(b);
   for (const auto& m : sim::EpisodeMetrics()) {
     if (m.kind == sim::Metric::Kind::kText || m.wall_clock) continue;
-    std::map<std::string, std::map<std::string, double>> by_agent;  // agent -> pair key -> value
-    for (const auto& r : rows) by_agent[r.cells[2]][r.PairKey()] = r.Get(m.column);
+    // agent -> pair key (map/path/seed) -> (path key, value)
+    std::map<std::string, std::map<std::string, std::pair<std::string, double>>> by_agent;
+    for (const auto& r : rows) by_agent[r.cells[2]][r.PairKey()] = {r.PathKey(), r.Get(m.column)};
     for (const auto& a : agents) {
       StatsRow own;
       own.metric = m.column;
       own.agent = a;
-      std::vector<double> x;
+      ByPath x;
       for (const auto& [key, v] : by_agent[a])
-        if (!std::isnan(v)) x.push_back(v);
+        if (!std::isnan(v.second)) x[v.first].push_back(v.second);
       Describe(x, o, own);
       out.push_back(own);
     }
@@ -138,15 +176,18 @@ std::vector<StatsRow> EpisodeStats(const std::vector<std::string>& agents,
         pair.metric = m.column;
         pair.agent = a;
         pair.vs = b;
-        std::vector<double> d;
+        ByPath d;
         const auto& base = by_agent[b];
         for (const auto& [key, v] : by_agent[a]) {
           const auto it = base.find(key);
-          if (it != base.end() && !std::isnan(v) && !std::isnan(it->second))
-            d.push_back(v - it->second);
+          if (it != base.end() && !std::isnan(v.second) && !std::isnan(it->second.second))
+            d[v.first].push_back(v.second - it->second.second);
         }
         Describe(d, o, pair);
-        pair.test = WilcoxonSignedRank(d);
+        std::vector<double> path_means;
+        for (const auto& [path, values] : d)
+          if (!values.empty()) path_means.push_back(boost::math::statistics::mean(values));
+        pair.test = WilcoxonSignedRank(path_means);
         out.push_back(pair);
       }
   }
@@ -154,11 +195,12 @@ std::vector<StatsRow> EpisodeStats(const std::vector<std::string>& agents,
 }
 
 std::string StatsCsv(const std::vector<StatsRow>& stats) {
-  CsvWriter csv({"metric", "agent", "vs", "n", "mean", "sd", "ci_low", "ci_high", "median",
+  CsvWriter csv({"metric", "agent", "vs", "n", "paths", "mean", "sd", "ci_low", "ci_high", "median",
                  "wilcoxon_w", "p_value"});
   auto num = [&](double v) { std::isnan(v) ? csv.Col("") : csv.Col(v); };
   for (const auto& r : stats) {
     csv.Col(r.metric).Col(r.agent).Col(r.vs).Col(static_cast<long long>(r.n));
+    csv.Col(static_cast<long long>(r.paths));
     for (double v : {r.mean, r.sd, r.ci_low, r.ci_high, r.median}) num(v);
     if (r.vs.empty()) {
       csv.Col("").Col("");

@@ -1,9 +1,12 @@
-// The statistics of an experiment's episodes (stats.csv): per agent and metric the mean, the
-// standard deviation and a 95 % percentile-bootstrap confidence interval of the mean over its
-// episodes; per agent, metric and baseline (`none`, `oracle`) the same of the paired differences
-// agent - baseline over the episodes of the same map, path and seed, with the two-sided p-value
-// of Wilcoxon's signed-rank test. The bootstrap is seeded per row from the row's names, so the
-// file is byte-identical for the same episodes whatever else the folder holds.
+// The statistics of an experiment's episodes (stats.csv). The seeds of one path are not
+// independent evidence (the same room, start and goal), so every interval and test is by path:
+// per agent and metric the mean and standard deviation over the episodes, and a 95 % cluster
+// bootstrap interval of the mean that resamples paths, their seeds together; per agent, metric
+// and baseline (`none`, `oracle`) the same of the paired differences agent - baseline over the
+// episodes of the same map, path and seed, with the two-sided p-value of Wilcoxon's signed-rank
+// test on the per-path mean differences. Each row says how many episodes and paths it rests on.
+// The bootstrap is seeded per row from the row's names, so the file is byte-identical for the
+// same episodes whatever else the folder holds.
 #pragma once
 
 #include <cmath>
@@ -29,6 +32,12 @@ double Quantile(std::vector<double> x, double q);
 Interval BootstrapMeanCi(const std::vector<double>& x, double level, int resamples,
                          std::uint64_t seed);
 
+// The same over clusters: each resample draws clusters with replacement, and its statistic is
+// the mean over all values of the drawn clusters. Clusters of identical values give the interval
+// of one value per cluster.
+Interval ClusterBootstrapMeanCi(const std::vector<std::vector<double>>& clusters, double level,
+                                int resamples, std::uint64_t seed);
+
 struct SignedRankTest {
   int n = 0;           // non-zero differences (zeros are dropped, Wilcoxon's method)
   double w_plus = 0;   // the sum of the ranks of the positive differences (mid-ranks for ties)
@@ -49,6 +58,7 @@ struct StatsOptions {
 struct StatsRow {
   std::string metric, agent, vs;  // vs: "" for the agent's own values, else the baseline
   int n = 0;                      // episodes, or pairs
+  int paths = 0;                  // the clusters they fall in (map and path)
   double mean = NAN, sd = NAN, ci_low = NAN, ci_high = NAN, median = NAN;
   SignedRankTest test;  // for paired rows
 };
@@ -58,7 +68,7 @@ struct StatsRow {
 std::vector<StatsRow> EpisodeStats(const std::vector<std::string>& agents,
                                    const std::vector<EpisodeRow>& rows,
                                    const StatsOptions& options = {});
-// stats.csv: metric, agent, vs, n, mean, sd, ci_low, ci_high, median, wilcoxon_w, p_value.
+// stats.csv: metric, agent, vs, n, paths, mean, sd, ci_low, ci_high, median, wilcoxon_w, p_value.
 std::string StatsCsv(const std::vector<StatsRow>& stats);
 
 }  // namespace imaginav::experiment

@@ -51,6 +51,19 @@ GridF GaussianHitMask(const Grid8& hits, int kernel, double sigma) {
   return mask;
 }
 
+GridF PaperMask(const Grid8& hits, int kernel, double sigma) {
+  cv::Mat src(hits.height(), hits.width(), CV_32F);
+  for (int iy = 0; iy < hits.height(); ++iy)
+    for (int ix = 0; ix < hits.width(); ++ix) src.at<float>(iy, ix) = hits.at(ix, iy) ? 1.f : 0.f;
+  cv::Mat dilated, blurred;
+  cv::dilate(src, dilated, cv::Mat::ones(6, 6, CV_8U));
+  cv::GaussianBlur(dilated, blurred, cv::Size(kernel, kernel), sigma, sigma);
+  GridF mask(hits.width(), hits.height(), hits.resolution(), hits.origin(), 0.f);
+  for (int iy = 0; iy < hits.height(); ++iy)
+    for (int ix = 0; ix < hits.width(); ++ix) mask.at(ix, iy) = blurred.at<float>(iy, ix);
+  return mask;
+}
+
 Imaginer::Imaginer(const std::string& model_path, ImaginerOptions options)
     : Imaginer(ModelFiles::Read(model_path), options) {}
 
@@ -87,11 +100,31 @@ Imaginer::Imaginer(const ModelFiles& files, ImaginerOptions options)
     throw ValidationError(meta, "base", std::to_string(info_.base),
                           "metadata does not match the network in " + path_ + ", whose base is " +
                               std::to_string(net_.base()));
-  if (net_.trained_size() != 0 && net_.trained_size() != info_.size)
+  const TrainedFor& t = net_.trained();
+  if (t.size != 0 && t.size != info_.size)
     throw ValidationError(meta, "size", std::to_string(info_.size),
                           "metadata does not match the network in " + path_ +
-                              ", which was trained at " + std::to_string(net_.trained_size()) +
-                              " x " + std::to_string(net_.trained_size()));
+                              ", which was trained at " + std::to_string(t.size) + " x " +
+                              std::to_string(t.size));
+  if (t.size != 0) {
+    const TrainedFor e = t.has_observation ? t : TrainedFor::Legacy(t.size);
+    const std::string trained = ", which was trained on the " + e.observation.Describe() +
+                                " observation imagining " + std::to_string(e.output) + " x " +
+                                std::to_string(e.output);
+    if (e.observation.kind != info_.observation.kind)
+      throw ValidationError(meta, "observation.kind",
+                            sensing::ObservationKindName(info_.observation.kind),
+                            "metadata does not match the network in " + path_ + trained);
+    if (e.observation.size != info_.observation.size)
+      throw ValidationError(meta, "observation.size", std::to_string(info_.observation.size),
+                            "metadata does not match the network in " + path_ + trained);
+    if (e.observation.memory_s != info_.observation.memory_s)
+      throw ValidationError(meta, "observation.memory_s", FormatValue(info_.observation.memory_s),
+                            "metadata does not match the network in " + path_ + trained);
+    if (e.output != info_.OutputSize())
+      throw ValidationError(meta, "output.size", std::to_string(info_.OutputSize()),
+                            "metadata does not match the network in " + path_ + trained);
+  }
   net_.PrepareInference(options_.threads, options_.fold_batch_norm, options_.precision);
 }
 
@@ -99,6 +132,8 @@ Imagination Imaginer::PostProcess(const Grid8& labels, GridF raw) const {
   Imagination out;
   if (options_.mask_kernel == 0)  // no mask
     out.mask = GridF(labels.width(), labels.height(), labels.resolution(), labels.origin(), 1.f);
+  else if (options_.postprocess == PostProcessing::kPaper)
+    out.mask = PaperMask(sensing::ObjectHits(labels), options_.mask_kernel, options_.mask_sigma);
   else
     out.mask =
         GaussianHitMask(sensing::ObjectHits(labels), options_.mask_kernel, options_.mask_sigma);

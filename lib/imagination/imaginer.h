@@ -19,7 +19,8 @@ namespace imaginav::imagination {
 // The post-processing of the network's probabilities:
 //   calibrated  the model's own mask and threshold, from its metadata (imaginav-train picks
 //               them on the model's validation maps)
-//   paper       the paper's: Gaussian mask of sigma 5 px with a 31 x 31 kernel, threshold 0.2
+//   paper       the original code's: the object hits dilated by a 6 x 6 square, convolved with
+//               a 31 x 31 Gaussian of sigma 5 px (PaperMask), threshold 0.2
 //   none        no mask (1 everywhere), threshold 0.5
 // A threshold, mask sigma or mask kernel given in ImaginerOptions overrides the choice's.
 enum class PostProcessing { kCalibrated, kPaper, kNone };
@@ -40,13 +41,18 @@ struct ImaginerOptions {
 
 struct Imagination {
   GridF raw;       // network probability per cell
-  GridF mask;      // Gaussian mask, peak 1 (all 0 without object hits)
+  GridF mask;      // the mask in [0, 1] (all 0 without object hits)
   GridF result;    // mask x raw
   Grid8 occupied;  // result > threshold (0/1)
 };
 
-// The Gaussian mask of the paper's post-processing over a 0/1 hit grid.
+// The calibrated masks: a 0/1 hit grid convolved with a Gaussian (zero outside the grid) and
+// scaled to peak 1.
 GridF GaussianHitMask(const Grid8& hits, int kernel = 31, double sigma = 5.0);
+// The paper's mask, as its code makes it: the hits dilated by a 6 x 6 square (OpenCV's anchor,
+// cells -2..+3 of each hit), then convolved with a normalised Gaussian (OpenCV's default
+// reflecting border), not rescaled: an isolated hit peaks near 0.2, a cluster of hits near 1.
+GridF PaperMask(const Grid8& hits, int kernel = 31, double sigma = 5.0);
 
 class Imaginer {
  public:

@@ -171,7 +171,7 @@ std::unique_lock<std::mutex> BlasLock() {
 struct Network::Impl {
   Impl(int in, int base) : in_channels(in), base(base), net(in, base) { SetUpBlas(); }
   int in_channels, base;
-  int trained_size = 0;
+  TrainedFor trained;
   UNet net;
   bool inference = false;
   bool channels_last = false;
@@ -207,7 +207,15 @@ Network& Network::operator=(Network&&) noexcept = default;
 
 int Network::in_channels() const { return impl_->in_channels; }
 int Network::base() const { return impl_->base; }
-int Network::trained_size() const { return impl_->trained_size; }
+const TrainedFor& Network::trained() const { return impl_->trained; }
+
+TrainedFor TrainedFor::Legacy(int size) {
+  TrainedFor t;
+  t.size = size;
+  t.observation = {};
+  t.output = size;
+  return t;
+}
 
 size_t Network::ParameterCount() const {
   size_t n = 0;
@@ -233,10 +241,19 @@ std::string TempBeside(const std::string& path) {
 
 }  // namespace
 
-void Network::Save(const std::string& path, bool half, int trained_size) const {
+void Network::Save(const std::string& path, bool half, const TrainedFor& trained) const {
   torch::serialize::OutputArchive ar;
-  ar.write("meta.in_channels", torch::tensor(static_cast<int64_t>(impl_->in_channels)));
-  if (trained_size > 0) ar.write("meta.size", torch::tensor(static_cast<int64_t>(trained_size)));
+  auto write_int = [&](const char* key, long long v) {
+    ar.write(key, torch::tensor(static_cast<int64_t>(v)));
+  };
+  write_int("meta.in_channels", impl_->in_channels);
+  if (trained.size > 0) write_int("meta.size", trained.size);
+  if (trained.size > 0 && trained.has_observation) {
+    write_int("meta.observation.kind", static_cast<int>(trained.observation.kind));
+    write_int("meta.observation.size", trained.observation.size);
+    write_int("meta.observation.memory_ms", std::llround(trained.observation.memory_s * 1000.0));
+    write_int("meta.output", trained.output);
+  }
   ar.write("meta.base", torch::tensor(static_cast<int64_t>(impl_->base)));
   for (auto& [name, t] : NamedState(impl_->net)) {
     const bool to_half = half && t.is_floating_point();
@@ -288,10 +305,28 @@ Network Network::FromBytes(const std::string& bytes, const std::string& path) {
   {
     torch::Tensor t;
     if (ar.try_read("meta.size", t)) {
-      impl->trained_size = static_cast<int>(t.item<int64_t>());
-      if (impl->trained_size != 60 && impl->trained_size != 100)
-        throw ParseError(path, "meta.size", std::to_string(impl->trained_size),
+      const int size = static_cast<int>(t.item<int64_t>());
+      if (size != 60 && size != 100)
+        throw ParseError(path, "meta.size", std::to_string(size),
                          "implausible trained window (60 or 100)");
+      impl->trained = TrainedFor::Legacy(size);
+      if (ar.try_read("meta.observation.kind", t)) {
+        TrainedFor& r = impl->trained;
+        r.has_observation = true;
+        const auto kind = t.item<int64_t>();
+        if (kind != 0 && kind != 1)
+          throw ParseError(path, "meta.observation.kind", std::to_string(kind),
+                           "unknown observation kind (0 scan, 1 memory)");
+        r.observation.kind =
+            kind == 0 ? sensing::ObservationKind::kScan : sensing::ObservationKind::kMemory;
+        r.observation.size = read_int("meta.observation.size");
+        r.observation.memory_s = read_int("meta.observation.memory_ms") / 1000.0;
+        r.output = read_int("meta.output");
+        for (const int s : {r.observation.size, r.output})
+          if ((s != 60 && s != 100) || s > size)
+            throw ParseError(path, "meta.observation", std::to_string(s),
+                             "implausible observation or output window");
+      }
     }
   }
   torch::NoGradGuard ng;

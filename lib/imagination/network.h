@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "sensing/observation.h"
+
 namespace imaginav::imagination {
 
 // Inference arithmetic. bf16 runs the folded convolutions in bfloat16 through oneDNN (AMX or
@@ -24,6 +26,19 @@ const char* PrecisionName(Precision p);
 Precision ParsePrecision(const std::string& text, const std::string& field);
 // Whether this CPU has bf16 matrix units (AMX-BF16 or AVX512-BF16), read with cpuid at run time.
 bool CpuHasFastBf16();
+
+// What a model file records beside its weights: the window the network was trained at and,
+// since observation kinds exist, what it saw and imagined there. A file with a window and no
+// observation is a model of the current 60 x 60 scan imagining that whole window (the only kind
+// there was before).
+struct TrainedFor {
+  int size = 0;                  // 60 or 100; 0: not recorded
+  bool has_observation = false;  // the next two recorded (else: Legacy(size))
+  sensing::ObservationSpec observation;
+  int output = 0;  // the window imagined [cells]
+  // What a file without an observation record holds (see above).
+  static TrainedFor Legacy(int size);
+};
 
 class Network {
  public:
@@ -37,13 +52,13 @@ class Network {
   static Network Load(const std::string& path);
   // The same from the file's bytes, already read (`path` names it in errors).
   static Network FromBytes(const std::string& bytes, const std::string& path);
-  // Writes the weights atomically; fp16 on disk when `half` (about 6.7 MB). `trained_size`
-  // (60 or 100; 0: not recorded) is stored beside the weights, so metadata that claims another
-  // window is caught when the model is loaded.
-  void Save(const std::string& path, bool half = true, int trained_size = 0) const;
-  // The window the weights were trained at, as Save recorded it; 0 for files written before it
-  // was recorded.
-  int trained_size() const;
+  // Writes the weights atomically; fp16 on disk when `half` (about 6.7 MB). `trained` is
+  // stored beside the weights, so metadata that claims another window or observation is caught
+  // when the model is loaded.
+  void Save(const std::string& path, bool half = true, const TrainedFor& trained = {}) const;
+  // What Save recorded.
+  const TrainedFor& trained() const;
+  int trained_size() const { return trained().size; }
   // Copies every weight from another network of the same shape (fine-tuning starts).
   void CopyFrom(const Network& other);
 

@@ -29,6 +29,33 @@ TEST(Bootstrap, IsDeterministicForASeedAndCoversTheMean) {
   EXPECT_DOUBLE_EQ(Quantile({1, 2, 3, 4}, 1.0), 4.0);
 }
 
+// Resampling whole paths: three identical seeds per path give the interval of one seed, and a
+// path's seeds move together (the interval is wider than one that treats them as independent).
+TEST(Bootstrap, ClusterBootstrapResamplesWholePaths) {
+  const std::vector<double> x = {3.1, 2.7, 4.4, 3.9, 2.2, 5.0, 3.3, 3.8, 4.1, 2.9};
+  std::vector<std::vector<double>> one, three;
+  std::vector<double> flat;
+  for (double v : x) {
+    one.push_back({v});
+    three.push_back({v, v, v});
+    flat.insert(flat.end(), {v, v, v});
+  }
+  const Interval a = ClusterBootstrapMeanCi(one, 0.95, 2000, 42);
+  const Interval b = BootstrapMeanCi(x, 0.95, 2000, 42);
+  EXPECT_DOUBLE_EQ(a.low, b.low);  // one value per cluster: the plain bootstrap
+  EXPECT_DOUBLE_EQ(a.high, b.high);
+  const Interval c = ClusterBootstrapMeanCi(three, 0.95, 2000, 42);
+  EXPECT_DOUBLE_EQ(c.low, a.low);
+  EXPECT_DOUBLE_EQ(c.high, a.high);
+  const Interval naive = BootstrapMeanCi(flat, 0.95, 2000, 42);
+  EXPECT_LT(naive.high - naive.low, 0.75 * (c.high - c.low));  // about 1 / sqrt(3) as wide
+  // Clusters of unequal sizes: the statistic is the mean over the drawn values.
+  const Interval d = ClusterBootstrapMeanCi({{1.0, 1.0, 1.0}, {4.0}}, 0.95, 4000, 1);
+  EXPECT_DOUBLE_EQ(d.low, 1.0);
+  EXPECT_DOUBLE_EQ(d.high, 4.0);
+  EXPECT_TRUE(std::isnan(ClusterBootstrapMeanCi({}, 0.95, 100, 1).low));
+}
+
 TEST(Wilcoxon, ExactSmallSamplesAndTheNormalApproximation) {
   // All of n positive: W+ = n(n+1)/2 and p = 2 / 2^n.
   SignedRankTest t = WilcoxonSignedRank({1, 2, 3, 4, 5});
@@ -56,13 +83,14 @@ TEST(Wilcoxon, ExactSmallSamplesAndTheNormalApproximation) {
   EXPECT_GT(t.p, 0.05);
 }
 
-EpisodeRow Row(const std::string& path, const std::string& agent, double length) {
+EpisodeRow Row(const std::string& path, const std::string& agent, double length,
+               const std::string& seed = "1") {
   EpisodeRow r;
   r.cells.assign(sim::EpisodeColumns().size(), "0");
   r.cells[0] = "m";
   r.cells[1] = path;
   r.cells[2] = agent;
-  r.cells[3] = "1";
+  r.cells[3] = seed;
   r.cells[5] = "goal_reached";
   const auto& c = sim::EpisodeColumns();
   r.cells[static_cast<size_t>(std::find(c.begin(), c.end(), "path_length_m") - c.begin())] =
@@ -98,6 +126,41 @@ TEST(EpisodeStats, PairsByMapPathAndSeedAndIsByteIdentical) {
       EXPECT_EQ(s.ci_low, paired->ci_low);
     }
   }
+}
+
+// Three seeds of a path are one piece of evidence: the paired test runs on the 8 per-path means,
+// and with the seeds identical every row equals the one-seed row but for its episode count.
+TEST(EpisodeStats, IntervalsAndTestsAreByPath) {
+  std::vector<EpisodeRow> one, three;
+  for (int p = 0; p < 8; ++p)
+    for (const char* seed : {"1", "2", "3"}) {
+      const std::string path = "p" + std::to_string(p);
+      for (auto* rows : {&three, std::string(seed) == "1" ? &one : nullptr}) {
+        if (!rows) continue;
+        rows->push_back(Row(path, "none", 10.0 + p, seed));
+        rows->push_back(Row(path, "mine", 11.0 + p + 0.01 * p, seed));
+      }
+    }
+  const auto a = EpisodeStats({"none", "mine"}, one), b = EpisodeStats({"none", "mine"}, three);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(b[i].n, 3 * a[i].n) << a[i].metric;
+    EXPECT_EQ(b[i].paths, a[i].paths) << a[i].metric;
+    if (std::isnan(a[i].mean)) continue;
+    EXPECT_DOUBLE_EQ(b[i].ci_low, a[i].ci_low) << a[i].metric;
+    EXPECT_DOUBLE_EQ(b[i].ci_high, a[i].ci_high) << a[i].metric;
+    if (!a[i].vs.empty()) {
+      EXPECT_EQ(b[i].test.n, a[i].test.n) << a[i].metric;
+    }
+  }
+  for (const auto& s : b) {
+    if (s.metric == "path_length_m" && s.agent == "mine" && s.vs == "none") {
+      EXPECT_EQ(s.paths, 8);
+      EXPECT_EQ(s.test.n, 8);                 // per-path means, not 24 episodes
+      EXPECT_DOUBLE_EQ(s.test.p, 2.0 / 256);  // the one-seed p, not 2 / 2^24
+    }
+  }
+  EXPECT_NE(StatsCsv(b).find("metric,agent,vs,n,paths,mean"), std::string::npos);
 }
 
 }  // namespace

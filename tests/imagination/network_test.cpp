@@ -310,6 +310,36 @@ TEST(PostProcessing, GaussianMaskEqualsOpenCvReference) {
             std::vector<float>(100, 0.f));
 }
 
+// The paper's mask by hand: one hit, dilated by OpenCV's 6 x 6 square (anchor 3: cells -2..+3),
+// convolved with the normalised 31-tap Gaussian of sigma 5 px, not rescaled. The mask at a cell
+// is the product of the kernel's sums over the dilated block's offsets in x and in y.
+TEST(PostProcessing, PaperMaskEqualsHandComputedValues) {
+  Grid8 hits(40, 40, 0.05, Point2(0, 0), 0);
+  hits.at(20, 20) = 1;
+  std::vector<double> k(31);
+  double ks = 0;
+  for (int i = 0; i < 31; ++i) ks += k[i] = std::exp(-(i - 15) * (i - 15) / (2.0 * 25.0));
+  auto sum = [&](int from, int to) {  // kernel weights at offsets from..to
+    double s = 0;
+    for (int d = from; d <= to; ++d)
+      if (std::abs(d) <= 15) s += k[d + 15] / ks;
+    return s;
+  };
+  const GridF mask = PaperMask(hits);
+  // At the hit the block spans offsets -3..+2 from the cell.
+  EXPECT_NEAR(mask.at(20, 20), sum(-3, 2) * sum(-3, 2), 1e-6);
+  EXPECT_NEAR(mask.at(20, 20), 0.2034, 1e-3);  // an isolated hit stays near theta
+  EXPECT_NEAR(mask.at(25, 20), sum(2, 7) * sum(-3, 2), 1e-6);
+  EXPECT_NEAR(mask.at(17, 24), sum(-6, -1) * sum(1, 6), 1e-6);
+  EXPECT_FLOAT_EQ(mask.at(20, 39), 0.f);  // beyond the kernel's reach of the block
+  // Six hits side by side: wider support, peak higher, still below 1 (not rescaled).
+  for (int x = 18; x < 24; ++x) hits.at(x, 20) = 1;
+  const GridF row = PaperMask(hits);
+  EXPECT_NEAR(row.at(20, 20), sum(-4, 6) * sum(-3, 2), 1e-6);
+  EXPECT_LT(row.at(20, 20), 1.f);
+  EXPECT_EQ(PaperMask(Grid8(10, 10, 0.05, Point2(0, 0), 0)).data(), std::vector<float>(100, 0.f));
+}
+
 // A model file with metadata for Imaginer tests.
 std::string WriteModel(const TempDir& tmp, int size, double threshold, int base = 32) {
   const std::string path = tmp.File("m" + std::to_string(size) + ".pt");
@@ -368,7 +398,8 @@ TEST(PostProcessing, PaperCalibratedAndNoneUseTheirMasksAndThresholds) {
   EXPECT_DOUBLE_EQ(none.threshold(), 0.5);
   EXPECT_EQ(none.mask_kernel(), 0);
   Grid8 labels(60, 60, 0.05, Point2(0, 0), sensing::kFree);
-  labels.at(30, 30) = sensing::kTable;
+  for (int y = 28; y < 34; ++y)  // a 6 x 6 block of returns: the paper's mask near 1 inside
+    for (int x = 28; x < 34; ++x) labels.at(x, y) = sensing::kTable;
   GridF raw(60, 60, 0.05, Point2(0, 0), 0.6f);
   raw.at(0, 0) = 0.4f;
   const Imagination n = none.PostProcess(labels, raw);
@@ -378,6 +409,7 @@ TEST(PostProcessing, PaperCalibratedAndNoneUseTheirMasksAndThresholds) {
   const Imagination p = paper.PostProcess(labels, raw);
   EXPECT_EQ(p.occupied.at(59, 59), 0);  // outside the paper's 31 x 31 mask
   EXPECT_EQ(p.occupied.at(30, 30), 1);
+  EXPECT_EQ(p.mask.data(), PaperMask(sensing::ObjectHits(labels)).data());
   // Overrides still win over the choice's values.
   o.postprocess = PostProcessing::kPaper;
   o.threshold = 0.7;
@@ -409,7 +441,7 @@ TEST(Imaginer, ChecksMetadataAgainstInputAndNetwork) {
 TEST(Imaginer, MetadataSizeMustMatchTheTrainedWindow) {
   TempDir tmp;
   const std::string p = tmp.File("w.pt");
-  Network(5, 32, 1).Save(p, true, 60);
+  Network(5, 32, 1).Save(p, true, TrainedFor::Legacy(60));
   EXPECT_EQ(Network::Load(p).trained_size(), 60);
   ModelInfo info;
   info.name = "w";
@@ -436,7 +468,8 @@ TEST(Imaginer, MetadataSizeMustMatchTheTrainedWindow) {
 // tmp/wide.pt with its metadata.
 ModelInfo WriteWideModel(const TempDir& tmp, std::string* path) {
   *path = tmp.File("wide.pt");
-  Network(5, 32, 1).Save(*path, true, 100);
+  Network(5, 32, 1).Save(*path, true,
+                         {100, true, {sensing::ObservationKind::kMemory, 100, 4.0}, 60});
   ModelInfo info;
   info.name = "wide";
   info.size = 100;
@@ -444,6 +477,55 @@ ModelInfo WriteWideModel(const TempDir& tmp, std::string* path) {
   info.output = 60;
   WriteFileAtomic(ModelInfo::PathFor(*path), info.ToYaml());
   return info;
+}
+
+// What a model file was trained on is recorded beside the weights; metadata that declares
+// another observation or output is refused naming the field. A file without the record is a
+// model of the 60 x 60 scan imagining its whole window.
+TEST(Imaginer, TheWeightsRecordTheirObservation) {
+  TempDir tmp;
+  std::string p;
+  ModelInfo info = WriteWideModel(tmp, &p);
+  const TrainedFor t = Network::Load(p).trained();
+  EXPECT_TRUE(t.has_observation);
+  EXPECT_EQ(t.observation, info.observation);
+  EXPECT_EQ(t.output, 60);
+  EXPECT_NO_THROW(Imaginer ok(p));
+  auto refused = [&](const ModelInfo& claim, const std::string& field) {
+    WriteFileAtomic(ModelInfo::PathFor(p), claim.ToYaml());
+    try {
+      Imaginer bad(p);
+      ADD_FAILURE() << field << " accepted";
+    } catch (const ValidationError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("wide.yaml: " + field), std::string::npos) << what;
+      EXPECT_NE(what.find("trained on the memory 100"), std::string::npos) << what;
+    }
+  };
+  ModelInfo scan = info;
+  scan.observation = {sensing::ObservationKind::kScan, 100, 0.0};
+  refused(scan, "observation.kind");
+  ModelInfo longer = info;
+  longer.observation.memory_s = 8.0;
+  refused(longer, "observation.memory_s");
+  ModelInfo whole = info;
+  whole.output = 100;
+  refused(whole, "output.size");
+  // A file from before the record: metadata declaring a memory is refused.
+  Network(5, 32, 1).Save(p, true, TrainedFor::Legacy(100));
+  EXPECT_FALSE(Network::Load(p).trained().has_observation);
+  WriteFileAtomic(ModelInfo::PathFor(p), info.ToYaml());
+  try {
+    Imaginer bad(p);
+    ADD_FAILURE() << "a memory model accepted on unrecorded weights";
+  } catch (const ValidationError& e) {
+    EXPECT_NE(std::string(e.what()).find("trained on the scan 60"), std::string::npos) << e.what();
+  }
+  ModelInfo paper;  // the paper's 100 model: the 60 scan in the 100 window
+  paper.name = "wide";
+  paper.size = 100;
+  WriteFileAtomic(ModelInfo::PathFor(p), paper.ToYaml());
+  EXPECT_NO_THROW(Imaginer legacy(p));
 }
 
 // The observation and output a model declares: a wide observation imagines the central window,
