@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: calibrate worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: calibrate experiment-faithful worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -192,6 +192,11 @@ eval: build
 EXPERIMENT_JOBS ?= $(JOBS)
 experiment: build
 	$(BIN)/imaginav-experiment -e experiments/paper.yaml --out results/paper --jobs $(EXPERIMENT_JOBS)
+
+# The paper's experiment as the paper and its code set it (experiments/paper-faithful.yaml).
+experiment-faithful: build
+	$(BIN)/imaginav-experiment -e experiments/paper-faithful.yaml --out results/paper-faithful \
+	  --jobs $(EXPERIMENT_JOBS)
 
 quick: build
 	$(BIN)/imaginav-experiment -e experiments/quick.yaml --out results/quick --jobs $(EXPERIMENT_JOBS)

@@ -1,10 +1,10 @@
 # The observation variant chosen on maps/dev (wide60ext) judged on the paper's test maps
-# scenario6-8 (every path, one seed). The other agents are in results/reference/paper (3 seeds).
+# scenario6-8 (every path, three seeds, as results/reference/paper has the other agents).
 name: test-observation
 maps: [../maps/test/scenario6.yaml, ../maps/test/scenario7.yaml, ../maps/test/scenario8.yaml]
 paths: all
 agents: [wide60ext]
 models: ../models
-seeds: [1]
+seeds: [1, 2, 3]
 episode: {}
 evaluation: {samples: 200, seed: 7}  # 200 poses per map (with history): 600 poses

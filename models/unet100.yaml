@@ -1,11 +1,13 @@
 name: unet100
 size: 100
 truth: normal
+observation: {kind: scan, size: 60}
+output: {size: 100}
 channels: [unknown, free, wall, chair, table]
 base: 32
-threshold: 0.40000000000000002
-mask_sigma: 40
-mask_kernel: 241
+threshold: 0.59999999999999998
+mask_sigma: 0
+mask_kernel: 0
 dataset:
   file: data/train/dataset.bin
   maps: [scenario1, scenario2, scenario3, scenario4, scenario5, train0000, train0001, train0002, train0003, train0004, train0005, train0006, train0007, train0008, train0009, train0010, train0011, train0012, train0013, train0014, train0015, train0016, train0017, train0018, train0019, train0020, train0021, train0022, train0023, train0024, train0025, train0026, train0027, train0028, train0029, train0030, train0031, train0032, train0033, train0034, train0035, train0036, train0037, train0038, train0039, train0040, train0041, train0042, train0043, train0044, train0045, train0046, train0047, train0048, train0049, train0050, train0051, train0052, train0053, train0054, train0055, train0056, train0057, train0058, train0059, train0060, train0061, train0062, train0063, train0064, train0065, train0066, train0067, train0068, train0069, train0070, train0071, train0072, train0073, train0074, train0075, train0076, train0077, train0078, train0079, train0080, train0081, train0082, train0083, train0084, train0085, train0086, train0087, train0088, train0089, train0090, train0091, train0092, train0093, train0094, train0095, train0096, train0097, train0098, train0099]
@@ -31,12 +33,12 @@ validation:
   samples: 1000
   loss: 0.88832823932170868
   iou_raw: 0.49616251736613448
-  iou: 0.51599590863754774
+  iou: 0.51608380382535091
 calibration:
-  revision: 871f889d38b2
-  sigmas: [5, 10, 20, 40]
+  revision: 48bfc2e41d96
+  sigmas: [0, 5, 10, 20, 40]
   thresholds: [0.0050000000000000001, 0.01, 0.02, 0.029999999999999999, 0.050000000000000003, 0.070000000000000007, 0.10000000000000001, 0.14999999999999999, 0.20000000000000001, 0.25, 0.29999999999999999, 0.34999999999999998, 0.40000000000000002, 0.45000000000000001, 0.5, 0.59999999999999998, 0.69999999999999996, 0.80000000000000004, 0.90000000000000002]
-  paper_iou: 0.20273092024635656
-  none_iou: 0.4962297773006441
+  paper_iou: 0.1711047268194778
+  none_iou: 0.4958820400099852
 train_seconds: 1646.555203824
 revision: 871f889d38b2

@@ -49,6 +49,8 @@ std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o) {
       r("safety_horizon", o.supervisor.safety_horizon, "command safety check horizon [s]"),
       r("safety_margin", o.supervisor.safety_margin, "command safety margin [m]"),
       i("laser.beams", o.laser.beams, "laser beams"),
+      r("laser.angle_min", o.laser.angle_min,
+        "angle of the first beam from the heading [rad] (the original Flatland laser: -pi/2)"),
       r("laser.range_max", o.laser.range_max,
         "laser maximum range, also the fused map's clearing range [m]"),
       r("laser.noise_sigma", o.laser.noise_sigma, "laser range noise [m]"),
