@@ -13,8 +13,13 @@ and the next `<!-- end generated -->` line. KINDS:
                               they depend on what else ran, make bench measures speed)
                               of every agent of results/reference/DIR (DIRS: one folder, or
                               several joined by '+', their agents side by side)
-    imagination DIRS TITLE    IoU against own truth, in-object share and IoU against the normal
-                              truth of every column of results/reference/DIR/table_imagination.csv
+    detail DIRS TITLE         the paper's Table III (trajectory length, duration, average
+                              velocity) and the rest of the key metrics (clearance, recoveries,
+                              keep-outs, jerk, curvature), each with its 95 % interval
+    imagination DIRS TITLE    the paper's Table II (imagination, in-object and out-of-object
+                              pixels), IoU against own truth, in-object share, IoU against the
+                              normal truth, F1 and the post-processing of every column of
+                              results/reference/DIR/table_imagination.csv
 
 TITLE may contain spaces and runs to the end of the marker. `scripts/docs.py` rewrites the files;
 `scripts/docs.py --check` exits 1 naming the first line that differs from what the files give
@@ -47,7 +52,7 @@ def agents_in_order(episodes):
     return seen
 
 
-def navigation(folders, title):
+def load(folders):
     # FOLDERS: one results/reference folder, or several joined by '+' (their agents side by side).
     episodes, stats, agents = [], {}, []
     for folder in folders.split("+"):
@@ -62,22 +67,56 @@ def navigation(folders, title):
             header = next(csv.reader(f))[1:]
         ran = set(agents_in_order(ep))
         agents += [a for a in header if a in ran and a not in agents]
+    return episodes, stats, agents
+
+
+def with_ci(stats, a, metric, scale, digits, unit=""):
+    s = stats[(metric, a)]
+    f = lambda x: f"{float(x) * scale:.{digits}f}"
+    return f"{f(s['mean'])}{unit} [{f(s['ci_low'])}, {f(s['ci_high'])}]"
+
+
+def table(title, agents, lines):
+    out = ["| " + title + " | " + " | ".join(agents) + " |",
+           "|---|" + "---|" * len(agents)]
+    for name, cell in lines:
+        out.append("| " + name + " | " + " | ".join(cell(a) for a in agents) + " |")
+    return out
+
+
+def detail(folders, title):
+    _, stats, agents = load(folders)
+    ci = lambda metric, scale, digits, unit="": (
+        lambda a: with_ci(stats, a, metric, scale, digits, unit))
+    return table(title, agents, [
+        ("trajectory length [m]", ci("path_length_m", 1, 2)),
+        ("duration [s]", ci("duration_s", 1, 1)),
+        ("average velocity [m/s]", ci("avg_velocity_mps", 1, 3)),
+        ("min. clearance [m]", ci("min_clearance_m", 1, 3)),
+        ("time with clearance < 0.1 m", ci("safety_share_0.1", 100, 1, " %")),
+        ("recoveries", ci("recoveries", 1, 2)),
+        ("keep-out zones", ci("keepouts", 1, 2)),
+        ("jerk RMS [m/s^3]", ci("jerk_rms", 1, 2)),
+        ("curvature [1/m]", ci("curvature_mean", 1, 2)),
+    ])
+
+
+def navigation(folders, title):
+    episodes, stats, agents = load(folders)
     by = {a: [r for r in episodes if r["agent"] == a] for a in agents}
 
     def mean(a, col):
         v = [float(r[col]) for r in by[a]]
         return sum(v) / len(v)
 
-    def with_ci(a, metric, scale, digits, unit=""):
-        s = stats[(metric, a)]
-        f = lambda x: f"{float(x) * scale:.{digits}f}"
-        return f"{f(s['mean'])}{unit} [{f(s['ci_low'])}, {f(s['ci_high'])}]"
+    def ci(a, metric, scale, digits, unit=""):
+        return with_ci(stats, a, metric, scale, digits, unit)
 
     lines = [
         ("success", lambda a: f"{100 * mean(a, 'success'):.1f} %"),
         ("collisions", lambda a: str(sum(int(r["collisions"]) for r in by[a]))),
-        ("time under objects", lambda a: with_ci(a, "under_object_share", 100, 1, " %")),
-        ("SPL", lambda a: with_ci(a, "spl", 1, 2)),
+        ("time under objects", lambda a: ci(a, "under_object_share", 100, 1, " %")),
+        ("SPL", lambda a: ci(a, "spl", 1, 2)),
         ("length [m]", lambda a: f"{mean(a, 'path_length_m'):.2f}"),
         ("time on a fallback plan [s]", lambda a: f"{mean(a, 'fallback_s'):.1f}"),
         ("episodes with a fallback plan",
@@ -87,11 +126,7 @@ def navigation(folders, title):
         ("stuck / timeout", lambda a: "%d / %d" % (sum(r["reason"] == "stuck" for r in by[a]),
                                                     sum(r["reason"] == "timeout" for r in by[a]))),
     ]
-    out = ["| " + title + " | " + " | ".join(agents) + " |",
-           "|---|" + "---|" * len(agents)]
-    for name, cell in lines:
-        out.append("| " + name + " | " + " | ".join(cell(a) for a in agents) + " |")
-    return out
+    return table(title, agents, lines)
 
 
 def imagination(folders, title):
@@ -104,17 +139,41 @@ def imagination(folders, title):
         for r in table:
             get.setdefault(r["metric"], {}).update({c: r[c] for c in new})
     out = ["| " + title + " | " + " | ".join(cols) + " |", "|---|" + "---|" * len(cols)]
-    for metric, name in [("iou_own", "IoU against own truth"),
-                         ("in_object_share", "in-object share"),
-                         ("iou_normal", "IoU against the normal truth")]:
+    def cell(metric, c, digits):
+        v = get.get(metric, {}).get(c, "")
+        return f"{float(v):.{digits}f}" if v else ""
+
+    for metric, name, digits in [("imagination_pixels", "imagination pixels", 0),
+                                 ("in_object_pixels", "in-object pixels", 0),
+                                 ("out_of_object_pixels", "out-of-object pixels", 0),
+                                 ("iou_own", "IoU against own truth", 3),
+                                 ("in_object_share", "in-object share", 3),
+                                 ("iou_normal", "IoU against the normal truth", 3),
+                                 ("f1_own", "F1 against own truth", 3)]:
         if metric in get:
-            out.append("| " + name + " | " +
-                       " | ".join(f"{float(get[metric][c]):.3f}" if get[metric].get(c) else ""
-                                  for c in cols) + " |")
+            out.append("| " + name + " | " + " | ".join(cell(metric, c, digits) for c in cols) +
+                       " |")
+
+    def post(c):  # the post-processing a column used: threshold / mask, or the dilate radius
+        t, sigma, radius = (get.get(m, {}).get(c, "") for m in
+                            ("threshold", "mask_sigma_px", "dilate_radius_px"))
+        if radius and float(radius) > 0:
+            return f"radius {float(radius):g} px"
+        if radius and float(radius) == 0:
+            return "the hits only"
+        if not t or c.endswith("_paper"):
+            return ""
+        if c.endswith(":paper"):
+            return "0.2 / paper mask"
+        return f"{float(t):g} / " + (f"{float(sigma):g} px" if sigma and float(sigma) > 0
+                                      else "no mask")
+
+    if "threshold" in get:
+        out.append("| threshold / mask | " + " | ".join(post(c) for c in cols) + " |")
     return out
 
 
-KINDS = {"navigation": navigation, "imagination": imagination}
+KINDS = {"navigation": navigation, "detail": detail, "imagination": imagination}
 
 
 def render(text, where):

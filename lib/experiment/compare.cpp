@@ -1,10 +1,13 @@
 #include "experiment/compare.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 #include <set>
 
 #include "core/io.h"
@@ -87,9 +90,8 @@ struct ColumnDiff {
   double max_abs = 0.0, max_rel = 0.0;
 };
 
-void CompareCsv(const std::string& name, const std::string& a, const std::string& b,
-                const CompareOptions& o, CompareReport& r) {
-  const CsvTable ta = ParseCsv(a, name + " (A)"), tb = ParseCsv(b, name + " (B)");
+void CompareTables(const std::string& name, const CsvTable& ta, const CsvTable& tb,
+                   const CompareOptions& o, CompareReport& r) {
   if (ta.header != tb.header) {
     ++r.differences;
     std::string only;
@@ -170,6 +172,119 @@ void CompareCsv(const std::string& name, const std::string& a, const std::string
   r.differences += diffs;
 }
 
+void CompareCsv(const std::string& name, const std::string& a, const std::string& b,
+                const CompareOptions& o, CompareReport& r) {
+  CompareTables(name, ParseCsv(a, name + " (A)"), ParseCsv(b, name + " (B)"), o, r);
+}
+
+// Two runs whose networks ran in different arithmetic (bf16 against fp32): the agents without a
+// network must still agree episode by episode; the model agents' episodes may not, so their
+// statistics agree when each run's mean lies within the other's 95 % interval, and the
+// imagination table agrees within looser bounds.
+struct CrossPrecision {
+  std::set<std::string> networked;  // the agents that run a network
+
+  bool Networked(const std::string& agent) const { return networked.count(agent) > 0; }
+
+  // The rows (or, for the navigation table, the columns) of the agents without a network.
+  CsvTable WithoutNetworks(const std::string& name, const CsvTable& t) const {
+    CsvTable out;
+    const int agent = t.Column("agent");
+    if (agent >= 0) {
+      out.header = t.header;
+      for (const auto& row : t.rows)
+        if (!Networked(row[static_cast<size_t>(agent)])) out.rows.push_back(row);
+      return out;
+    }
+    if (fs::path(name).filename() != "table_navigation.csv") return t;
+    std::vector<size_t> keep;
+    for (size_t j = 0; j < t.header.size(); ++j)
+      if (!Networked(t.header[j])) keep.push_back(j);
+    for (size_t j : keep) out.header.push_back(t.header[j]);
+    for (const auto& row : t.rows) {
+      out.rows.emplace_back();
+      for (size_t j : keep) out.rows.back().push_back(row[j]);
+    }
+    return out;
+  }
+
+  // stats.csv's rows of the networked agents: each run's mean within the other's interval.
+  void CompareIntervals(const CsvTable& ta, const CsvTable& tb, CompareReport& r) const {
+    const int agent = ta.Column("agent"), metric = ta.Column("metric"), vs = ta.Column("vs"),
+              mean = ta.Column("mean"), lo = ta.Column("ci_low"), hi = ta.Column("ci_high");
+    if (agent < 0 || metric < 0 || vs < 0 || mean < 0 || lo < 0 || hi < 0 || ta.header != tb.header)
+      return;  // the exact comparison reports the headers
+    auto cell = [](const std::vector<std::string>& row, int j) -> const std::string& {
+      return row[static_cast<size_t>(j)];
+    };
+    auto key = [&](const std::vector<std::string>& row) {
+      return cell(row, metric) + "/" + cell(row, agent) + "/" + cell(row, vs);
+    };
+    auto num = [&](const std::vector<std::string>& row, int j) {
+      return cell(row, j).empty() ? NAN : std::stod(cell(row, j));
+    };
+    std::map<std::string, const std::vector<std::string>*> in_b;
+    for (const auto& row : tb.rows)
+      if (Networked(cell(row, agent))) in_b[key(row)] = &row;
+    int listed = 0;
+    for (const auto& row : ta.rows) {
+      if (!Networked(cell(row, agent))) continue;
+      const auto it = in_b.find(key(row));
+      std::string line;
+      if (it == in_b.end()) {
+        line = "stats.csv: row metric/agent/vs = " + key(row) + " only in A";
+      } else {
+        const auto& rb = *it->second;
+        const double ma = num(row, mean), mb = num(rb, mean);
+        if (std::isnan(ma) && std::isnan(mb)) continue;
+        if (mb >= num(row, lo) && mb <= num(row, hi) && ma >= num(rb, lo) && ma <= num(rb, hi))
+          continue;
+        line = "stats.csv: metric/agent/vs = " + key(row) + ": mean " + cell(row, mean) + " [" +
+               cell(row, lo) + ", " + cell(row, hi) + "] vs " + cell(rb, mean) + " [" +
+               cell(rb, lo) + ", " + cell(rb, hi) +
+               "]: a mean outside the other run's 95 % interval";
+      }
+      ++r.differences;
+      if (++listed <= 10) r.lines.push_back(line);
+    }
+    if (listed > 10)
+      r.lines.push_back("stats.csv: ... " + std::to_string(listed - 10) + " more findings");
+  }
+};
+
+// The arithmetic a run's networks used, from run.yaml's resolved episode options; "" when the
+// folder does not record it.
+std::string RunPrecision(const std::string& dir) {
+  const fs::path p = fs::path(dir) / "run.yaml";
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) return "";
+  try {
+    const YAML::Node run = YAML::Load(ReadFile(p.string()));
+    if (!run["resolved"]) return "";
+    const YAML::Node resolved = YAML::Load(run["resolved"].as<std::string>());
+    const YAML::Node precision = resolved["episode"]["precision"];
+    return precision && precision.IsScalar() ? precision.as<std::string>() : "";
+  } catch (const YAML::Exception&) {
+    return "";
+  }
+}
+
+// The agents of a run that run a network: every one of episodes.csv but the built-in ones.
+std::set<std::string> NetworkedAgents(const std::string& dir) {
+  std::set<std::string> out;
+  const fs::path p = fs::path(dir) / "episodes.csv";
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) return out;
+  const CsvTable t = ParseCsv(ReadFile(p.string()), p.string());
+  const int agent = t.Column("agent");
+  if (agent < 0) return out;
+  for (const auto& row : t.rows) {
+    const std::string& a = row[static_cast<size_t>(agent)];
+    if (a != "none" && a != "dilate" && a != "oracle") out.insert(a);
+  }
+  return out;
+}
+
 void ComparePgm(const std::string& name, const std::string& pa, const std::string& pb,
                 const CompareOptions& o, CompareReport& r) {
   const cv::Mat a = cv::imread(pa, cv::IMREAD_UNCHANGED), b = cv::imread(pb, cv::IMREAD_UNCHANGED);
@@ -237,14 +352,40 @@ CompareReport CompareFolders(const std::string& a, const std::string& b, const C
       ++r.differences;
       r.lines.push_back(f + ": only in B");
     }
+  const std::string prec_a = RunPrecision(a), prec_b = RunPrecision(b);
+  std::optional<CrossPrecision> cross;
+  if (!prec_a.empty() && !prec_b.empty() && prec_a != prec_b) {
+    cross.emplace();
+    cross->networked = NetworkedAgents(a);
+    for (const auto& n : NetworkedAgents(b)) cross->networked.insert(n);
+    r.cross_precision = "A ran its networks in " + prec_a + ", B in " + prec_b +
+                        " (their CPUs differ): the agents without a network compare episode by "
+                        "episode, the model agents' statistics within their 95 % intervals and "
+                        "the imagination table within rel 0.01 (counts) and abs 0.005 (scores)";
+    r.lines.push_back(r.cross_precision);
+  }
+  CompareOptions loose = o;  // the imagination table across arithmetics
+  for (auto& [column, t] : loose.columns) {
+    if (t.ignore) continue;
+    if (t.rel > 0) t.rel = std::max(t.rel, 0.01);
+    if (t.abs > 0) t.abs = std::max(t.abs, 0.005);
+  }
   for (const auto& f : fa) {
     if (!fb.count(f)) continue;
     ++r.files_compared;
     const std::string pa = (fs::path(a) / f).string(), pb = (fs::path(b) / f).string();
-    if (fs::path(f).extension() == ".csv")
-      CompareCsv(f, ReadFile(pa), ReadFile(pb), o, r);
-    else
+    if (fs::path(f).extension() != ".csv") {
       ComparePgm(f, pa, pb, o, r);
+    } else if (!cross) {
+      CompareCsv(f, ReadFile(pa), ReadFile(pb), o, r);
+    } else {
+      const CsvTable ta = ParseCsv(ReadFile(pa), f + " (A)");
+      const CsvTable tb = ParseCsv(ReadFile(pb), f + " (B)");
+      const bool imagination = fs::path(f).filename() == "table_imagination.csv";
+      CompareTables(f, cross->WithoutNetworks(f, ta), cross->WithoutNetworks(f, tb),
+                    imagination ? loose : o, r);
+      if (fs::path(f).filename() == "stats.csv") cross->CompareIntervals(ta, tb, r);
+    }
   }
   return r;
 }

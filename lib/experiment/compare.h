@@ -39,7 +39,14 @@ struct CompareOptions {
   void LoadFile(const std::string& file);
 };
 
+// Two experiment folders whose run.yaml record different network arithmetic (`precision`
+// resolved to bf16 on one CPU, fp32 on another) cannot agree episode by episode for the model
+// agents. Then the report's first line says so, and: episodes.csv, stats.csv and the navigation
+// table compare exactly for the agents without a network (none, dilate, oracle); each stats.csv
+// row of a model agent agrees when each run's mean lies within the other's 95 % interval; the
+// imagination table compares within rel 0.01 / abs 0.005 where its tolerances are tighter.
 struct CompareReport {
+  std::string cross_precision;  // that first line, "" when the arithmetic is the same
   int files_compared = 0;
   int differences = 0;             // cells, images or files beyond tolerance
   std::vector<std::string> lines;  // a human-readable report, one line per finding

@@ -426,6 +426,49 @@ TEST(Compare, TheImaginationTablePassesAcrossCpusAndARegressionDoesNot) {
   EXPECT_EQ(compare_with(SetCell(ref, "iou_own", "unet60ext", add(-0.005, false))).differences, 1);
 }
 
+// Runs whose networks ran in different arithmetic (bf16 on one CPU, fp32 on another): the report
+// says so first; the model agents compare by their statistics' intervals, the agents without a
+// network still episode by episode.
+TEST(Compare, AcrossArithmeticsModelAgentsCompareByTheirIntervals) {
+  TempDir tmp;
+  const std::string a = tmp.File("a"), b = tmp.File("b");
+  std::filesystem::copy(SourcePath("results/reference/quick"), a,
+                        std::filesystem::copy_options::recursive);
+  std::filesystem::copy(a, b, std::filesystem::copy_options::recursive);
+  auto edit = [&](const std::string& file, const std::string& from, const std::string& to) {
+    std::string text = ReadFile(b + "/" + file);
+    const size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << file << ": " << from;
+    text.replace(at, from.size(), to);
+    WriteFileAtomic(b + "/" + file, text);
+  };
+  // A model episode of another length: a difference in the same arithmetic.
+  edit("episodes.csv", "unet60ext,1,1,goal_reached,11.", "unet60ext,1,1,goal_reached,12.");
+  EXPECT_GT(CompareFolders(a, b, CompareOptions::Defaults()).differences, 0);
+  // B ran in bf16: the model's episodes no longer compare; its statistics are unchanged.
+  edit("run.yaml", "precision: fp32", "precision: bf16");
+  CompareReport r = CompareFolders(a, b, CompareOptions::Defaults());
+  ASSERT_FALSE(r.lines.empty());
+  EXPECT_NE(r.lines[0].find("A ran its networks in fp32, B in bf16"), std::string::npos)
+      << r.lines[0];
+  EXPECT_EQ(r.differences, 0);
+  // A model mean outside both intervals is a difference; one inside them is not.
+  const std::string row = "path_length_m,unet60ext,,2,2,10.";
+  edit("stats.csv", row, "path_length_m,unet60ext,,2,2,11.");
+  EXPECT_EQ(CompareFolders(a, b, CompareOptions::Defaults()).differences, 0);
+  edit("stats.csv", "path_length_m,unet60ext,,2,2,11.", "path_length_m,unet60ext,,2,2,19.");
+  r = CompareFolders(a, b, CompareOptions::Defaults());
+  EXPECT_EQ(r.differences, 1);
+  std::string lines;
+  for (const auto& l : r.lines) lines += l + "\n";
+  EXPECT_NE(lines.find("mean outside the other run's 95 % interval"), std::string::npos) << lines;
+  // An agent without a network still compares episode by episode.
+  edit("stats.csv", "path_length_m,unet60ext,,2,2,19.", "path_length_m,unet60ext,,2,2,10.");
+  edit("episodes.csv", "scenario8,p2,none,1,1,goal_reached,10.",
+       "scenario8,p2,none,1,1,goal_reached,11.");
+  EXPECT_EQ(CompareFolders(a, b, CompareOptions::Defaults()).differences, 1);
+}
+
 TEST(Compare, RowsMatchByTheirKeyAndMissingOnesAreNamed) {
   testing::TempDir tmp;
   const std::string a = tmp.File("a"), b = tmp.File("b");
