@@ -56,8 +56,10 @@ bool ParseNumber(const std::string& s, double* v, bool* integer) {
   return true;
 }
 
+// Non-finite values are values: NaN equals only NaN, an infinity only the same infinity.
 bool Within(double a, double b, const Tolerance& t) {
-  if (std::isnan(a) && std::isnan(b)) return true;
+  if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
+  if (std::isinf(a) || std::isinf(b)) return a == b;
   const double d = std::abs(a - b);
   return d <= t.abs || d <= t.rel * std::max(std::abs(a), std::abs(b));
 }
@@ -108,7 +110,9 @@ void CompareTables(const std::string& name, const CsvTable& ta, const CsvTable& 
   std::string key_name;
   for (size_t i = 0; i < nk; ++i) key_name += (i ? "/" : "") + ta.header[i];
   std::map<std::string, size_t> rows_b;
-  for (size_t i = 0; i < tb.rows.size(); ++i) rows_b[RowKey(tb.rows[i], nk)] = i;
+  for (size_t i = 0; i < tb.rows.size(); ++i)
+    if (!rows_b.emplace(RowKey(tb.rows[i], nk), i).second)
+      throw ParseError(name + " (B)", key_name, RowKey(tb.rows[i], nk), "row listed twice");
   std::set<std::string> seen;
   int diffs = 0, listed = 0;
   auto finding = [&](const std::string& line) {
@@ -118,7 +122,8 @@ void CompareTables(const std::string& name, const CsvTable& ta, const CsvTable& 
   std::map<size_t, ColumnDiff> by_column;
   for (const auto& row_a : ta.rows) {
     const std::string key = RowKey(row_a, nk);
-    seen.insert(key);
+    if (!seen.insert(key).second)
+      throw ParseError(name + " (A)", key_name, key, "row listed twice");
     const auto it = rows_b.find(key);
     if (it == rows_b.end()) {
       finding(name + ": row " + key_name + " = " + key + " only in A");

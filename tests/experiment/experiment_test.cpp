@@ -469,6 +469,38 @@ TEST(Compare, AcrossArithmeticsModelAgentsCompareByTheirIntervals) {
   EXPECT_EQ(CompareFolders(a, b, CompareOptions::Defaults()).differences, 1);
 }
 
+// Non-finite cells are values: an infinity equals only itself, NaN only NaN; a key listed twice
+// is an error naming the file and the key, not a silent overwrite.
+TEST(Compare, NonFiniteValuesAndDuplicateKeys) {
+  TempDir tmp;
+  const std::string a = tmp.File("a"), b = tmp.File("b");
+  std::filesystem::create_directories(a);
+  std::filesystem::create_directories(b);
+  auto differences = [&](const std::string& va, const std::string& vb) {
+    WriteFileAtomic(a + "/t.csv", "metric,v\nx," + va + "\n");
+    WriteFileAtomic(b + "/t.csv", "metric,v\nx," + vb + "\n");
+    CompareOptions o = CompareOptions::Defaults();
+    o.numbers = {1e9, 1e9, false};  // any finite difference passes
+    return CompareFolders(a, b, o).differences;
+  };
+  EXPECT_EQ(differences("inf", "inf"), 0);
+  EXPECT_EQ(differences("-inf", "-inf"), 0);
+  EXPECT_EQ(differences("inf", "-inf"), 1);
+  EXPECT_EQ(differences("inf", "1e300"), 1);
+  EXPECT_EQ(differences("nan", "nan"), 0);
+  EXPECT_EQ(differences("nan", "1.5"), 1);
+  EXPECT_EQ(differences("2.5", "nan"), 1);
+  WriteFileAtomic(b + "/t.csv", "metric,v\nx,1.0\nx,2.0\n");
+  try {
+    CompareFolders(a, b, CompareOptions::Defaults());
+    ADD_FAILURE() << "a duplicated key was accepted";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.csv (B): metric = x: row listed twice"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Compare, RowsMatchByTheirKeyAndMissingOnesAreNamed) {
   testing::TempDir tmp;
   const std::string a = tmp.File("a"), b = tmp.File("b");
