@@ -107,6 +107,8 @@ class YamlConfig : public CLI::Config {
 
 }  // namespace
 
+constexpr std::uintmax_t kMaxConfigBytes = 1 << 20;
+
 int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
   const std::string name = app.get_name();
   const std::string config_file = ConfigFile(argc, argv);
@@ -123,6 +125,22 @@ int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<
       opt->default_str("");
     else if (opt->get_default_str().empty())
       opt->capture_default_str();
+  }
+  // CLI11 reads the --config file itself: refuse what it must not read (a FIFO blocks, a device
+  // never ends) and what is too large to be options, before it opens the file.
+  if (!config_file.empty()) {
+    std::error_code ec;
+    const char* why = nullptr;
+    if (std::filesystem::exists(config_file, ec) &&
+        !std::filesystem::is_regular_file(config_file, ec))
+      why = "not a regular file";
+    else if (std::filesystem::is_regular_file(config_file, ec) &&
+             std::filesystem::file_size(config_file, ec) > kMaxConfigBytes)
+      why = "larger than the 1 MiB limit of a --config file";
+    if (why) {
+      std::fprintf(stderr, "%s: error: %s: %s\n", name.c_str(), config_file.c_str(), why);
+      return 2;
+    }
   }
   try {
     app.parse(argc, argv);

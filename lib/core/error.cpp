@@ -7,11 +7,27 @@
 namespace imaginav {
 namespace {
 
+// A value as an error line shows it: on one line, and at most kShownValue characters of it.
+constexpr size_t kShownValue = 160;
+std::string Shown(const std::string& value) {
+  std::string out;
+  for (const char c : value.substr(0, kShownValue)) {
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '\r')
+      out += "\\r";
+    else
+      out += c;
+  }
+  if (value.size() > kShownValue) out += "... (" + std::to_string(value.size()) + " bytes)";
+  return out;
+}
+
 std::string Compose(const std::string& file, const std::string& field, const std::string& value,
                     const std::string& reason) {
   std::string out = file;
   if (!field.empty()) out += (out.empty() ? "" : ": ") + field;
-  if (!value.empty()) out += " = " + value;
+  if (!value.empty()) out += " = " + Shown(value);
   if (!reason.empty()) out += (out.empty() ? "" : ": ") + reason;
   return out;
 }

@@ -12,7 +12,8 @@
 namespace imaginav {
 
 // Base of every error caused by what a user gave us (files, options, flags).
-// what() reads "<file>: <field> = <value>: <reason>"; empty parts are left out.
+// what() reads "<file>: <field> = <value>: <reason>"; empty parts are left out, and the value is
+// shown on one line (newlines as \n) and cut after 160 characters, with its length.
 class InputError : public std::runtime_error {
  public:
   InputError(std::string file, std::string field, std::string value, const std::string& reason);

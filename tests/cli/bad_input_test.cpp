@@ -3,6 +3,7 @@
 // field, and nothing written to the output folder. Episode outcomes (an unreachable goal) are
 // rows with a reason instead.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -220,6 +221,20 @@ TEST(BadInputMatrix, ConfigFilesAreStrictAndNamesGetSuggestions) {
   ExpectBadInput("navigate", nav + "--config " + twice, tmp, out, {"twice.yaml", "timeout"});
   const std::string bomb = tmp.Write("bomb.yaml", "seed: [1, 2\n");
   ExpectBadInput("navigate", nav + "--config " + bomb, tmp, out, {"bomb.yaml"});
+  // A FIFO or a device as --config would block or never end; a huge file is no option list; a
+  // huge value is shown cut, on one line.
+  const std::string fifo = tmp.File("fifo.yaml");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  ExpectBadInput("navigate", nav + "--config " + fifo, tmp, out, {"fifo.yaml", "regular file"});
+  ExpectBadInput("navigate", nav + "--config /dev/zero", tmp, out, {"/dev/zero", "regular file"});
+  const std::string big =
+      tmp.Write("big.yaml", "timeout: 3\n# " + std::string(2 << 20, 'x') + "\n");
+  ExpectBadInput("navigate", nav + "--config " + big, tmp, out, {"big.yaml", "1 MiB"});
+  const std::string long_value =
+      tmp.Write("long.yaml", "postprocess: \"" + std::string(5 << 20, 'y') + "\"\n");
+  const testing::ToolRun lr = RunTool("navigate", nav + "--config " + long_value, tmp);
+  EXPECT_EQ(lr.status, 2) << lr.err.substr(0, 300);
+  EXPECT_LT(lr.err.size(), 1000u) << lr.err.substr(0, 300);
   ExpectBadInput("navigate", nav + "--agnet oracle", tmp, out,
                  {"--agnet", "did you mean '--agent'"});
   ExpectBadInput("navigate", nav + "--agent unet60xt", tmp, out,
