@@ -109,6 +109,17 @@ class YamlConfig : public CLI::Config {
 
 constexpr std::uintmax_t kMaxConfigBytes = 1 << 20;
 
+// A seed: a non-negative integer that fits a signed 64-bit integer, like an experiment's seeds.
+const CLI::Validator kSeed(
+    [](std::string& text) -> std::string {
+      if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
+        return "a seed is a non-negative integer, got '" + text + "'";
+      if (text.size() > 19 || (text.size() == 19 && text > "9223372036854775807"))
+        return "a seed is at most 9223372036854775807, got " + text;
+      return "";
+    },
+    "SEED");
+
 int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
   const std::string name = app.get_name();
   const std::string config_file = ConfigFile(argc, argv);
@@ -117,9 +128,12 @@ int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<
                                 : std::filesystem::path(config_file).parent_path().string()));
   app.set_config("--config", "", "read options from a YAML file (flags given too override it)");
   // Help shows each option's default, except where the tool named it in words ("model's") and
-  // for required options, whose initial value is no default.
+  // for required options, whose initial value is no default. Seeds are checked as experiment
+  // files check them, before CLI11 converts (and would saturate) them.
   for (CLI::Option* opt : app.get_options()) {
     const auto& long_names = opt->get_lnames();
+    if (std::find(long_names.begin(), long_names.end(), "seed") != long_names.end())
+      opt->check(kSeed);
     if (std::any_of(long_names.begin(), long_names.end(), IsPathOption)) opt->type_name("PATH");
     if (opt->get_required())
       opt->default_str("");

@@ -235,6 +235,11 @@ TEST(BadInputMatrix, ConfigFilesAreStrictAndNamesGetSuggestions) {
   const testing::ToolRun lr = RunTool("navigate", nav + "--config " + long_value, tmp);
   EXPECT_EQ(lr.status, 2) << lr.err.substr(0, 300);
   EXPECT_LT(lr.err.size(), 1000u) << lr.err.substr(0, 300);
+  // Seeds out of range are refused like an experiment's, not saturated.
+  ExpectBadInput("navigate", nav + "--seed -1", tmp, out, {"--seed", "non-negative"});
+  ExpectBadInput("navigate", nav + "--seed 99999999999999999999", tmp, out,
+                 {"--seed", "at most 9223372036854775807"});
+  ExpectBadInput("generate", "--seed 1.5 --count 1 --out " + out, tmp, out, {"--seed"});
   ExpectBadInput("navigate", nav + "--agnet oracle", tmp, out,
                  {"--agnet", "did you mean '--agent'"});
   ExpectBadInput("navigate", nav + "--agent unet60xt", tmp, out,
