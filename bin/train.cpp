@@ -230,6 +230,11 @@ int main(int argc, char** argv) {
                               "records no validation maps: give --val-maps");
     }
     const Split split = TrainValSplit(data, o);
+    if (o.val_maps.empty())
+      std::fprintf(stderr,
+                   "imaginav-train: warning: validating on the last %.0f %% of the samples, from "
+                   "the training maps themselves; --val-maps validates on maps of their own\n",
+                   100.0 * o.val_fraction);
     char hash[17];
     std::snprintf(hash, sizeof hash, "%016llx",
                   static_cast<unsigned long long>(data.header().checksum));

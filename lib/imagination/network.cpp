@@ -22,6 +22,7 @@
 #include "core/options.h"
 #include "imagination/dataset_format.h"
 #include "imagination/train.h"
+#include "sensing/egocentric.h"
 
 namespace imaginav::imagination {
 namespace {
@@ -446,9 +447,19 @@ Tensors LoadTensors(const DatasetReader& data, const TrainOptions& o,
   auto* gt = t.truth.data_ptr<float>();
   const size_t in_cells = static_cast<size_t>(window) * window;
   const size_t cells = static_cast<size_t>(size) * size;
+  const size_t n_maps = data.header().maps.size();
   for (size_t j = 0; j < which.size(); ++j) {
     const DatasetSample s = data.Get(which[j]);
+    const std::string sample = "sample " + std::to_string(which[j]);
+    if (s.map < 0 || static_cast<size_t>(s.map) >= n_maps)
+      throw ParseError(
+          o.data, sample + " map", std::to_string(s.map),
+          "is not an index into the dataset's " + std::to_string(n_maps) + " map names");
     const auto in = s.Observation(o.observation, window, data.header().memory_s, o.data);
+    for (const std::uint8_t v : in)
+      if (v >= sensing::kNumChannels)
+        throw ParseError(o.data, sample + " labels", std::to_string(v),
+                         "is not a cell label (0 unknown, 1 free, 2 wall, 3 chair, 4 table)");
     const auto& truth = s.Truth(size, o.extended);
     std::copy(in.begin(), in.end(), lab + j * in_cells);
     for (size_t c = 0; c < cells; ++c) gt[j * cells + c] = truth[c];
@@ -498,6 +509,9 @@ Split TrainValSplit(const DatasetReader& data, const TrainOptions& o) {
   for (const auto& m : o.val_maps)
     if (in(o.exclude_maps, m))
       throw ValidationError(o.data, "exclude_maps", m, "is also a validation map");
+  if (o.val_maps.empty() && !o.exclude_maps.empty())
+    throw ValidationError(o.data, "exclude_maps", o.exclude_maps[0],
+                          "needs val_maps: the split by fraction cannot leave maps out");
   Split split;
   if (o.val_maps.empty()) {
     size_t total = data.size();

@@ -231,6 +231,23 @@ TEST(Training, ValidationByMapKeepsTheValidationMapsOutOfTraining) {
   b.data = tmp.File("bad.bin");
   b.val_maps = {"only"};
   EXPECT_THROW(TrainValSplit(DatasetReader(b.data), b), ParseError);
+  // The same by fraction, and a label byte that is no class: refused naming the sample.
+  b.val_maps = {};
+  b.epochs = 1;
+  EXPECT_THROW(Train(b), ParseError);
+  bad.map = 0;
+  bad.labels[17] = 9;
+  WriteDataset(tmp.File("bad.bin"), h, {bad, bad, bad});
+  try {
+    Train(b);
+    ADD_FAILURE() << "a label of 9 trained";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("sample 0 labels = 9"), std::string::npos) << e.what();
+  }
+  // Maps left out without validation maps: the fraction split cannot honour it.
+  o.val_maps = {};
+  o.exclude_maps = {"scenario4"};
+  EXPECT_THROW(TrainValSplit(data, o), ValidationError);
 }
 
 TEST(Training, MixedPrecisionLowersTheLossWhereTheCpuHasBf16) {
