@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <mutex>
 #include <numeric>
@@ -559,12 +560,48 @@ namespace {
 
 // Resumes from o.checkpoint when asked and present: the weights, the optimiser and the log so
 // far. Returns the first epoch still to run.
-int LoadCheckpoint(const TrainOptions& o, UNet& model, torch::optim::Adam& opt,
-                   std::vector<EpochLog>& log) {
+// What a checkpoint must have been made with to be resumed: every option that shapes the
+// training, and the dataset's checksum.
+std::string CheckpointKey(const TrainOptions& o, std::uint64_t dataset_checksum) {
+  auto list = [](const std::vector<std::string>& v) {
+    std::string t;
+    for (const auto& s : v) t += (t.empty() ? "" : ",") + s;
+    return "[" + t + "]";
+  };
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(dataset_checksum));
+  return "size " + std::to_string(o.size) + ", observation " + o.observation.Describe() +
+         ", truth " + (o.extended ? "ext" : "normal") + ", epochs " + std::to_string(o.epochs) +
+         ", batch " + std::to_string(o.batch) + ", lr " + FormatValue(o.lr) + ", lr_min " +
+         FormatValue(o.lr_min) + ", val_fraction " + FormatValue(o.val_fraction) +
+         ", max_samples " + std::to_string(o.max_samples) + ", max_val_samples " +
+         std::to_string(o.max_val_samples) + ", val_maps " + list(o.val_maps) + ", exclude_maps " +
+         list(o.exclude_maps) + ", seed " + std::to_string(o.seed) + ", init " +
+         (o.init.empty() ? "-" : o.init) + ", precision " + PrecisionName(o.precision) +
+         ", dataset " + buf;
+}
+
+int LoadCheckpoint(const TrainOptions& o, const std::string& key, UNet& model,
+                   torch::optim::Adam& opt, std::vector<EpochLog>& log) {
   if (!o.resume || !std::filesystem::exists(o.checkpoint)) return 1;
   torch::serialize::InputArchive ar;
   try {
     ar.load_from(o.checkpoint);
+  } catch (const c10::Error&) {
+    throw ParseError(o.checkpoint, "", "", "not a readable checkpoint (delete it to restart)");
+  }
+  torch::Tensor k;
+  if (!ar.try_read("options", k))
+    throw ValidationError(o.checkpoint, "options", "",
+                          "records no training options, so it cannot be resumed safely (delete "
+                          "it to restart)");
+  const std::string made(reinterpret_cast<const char*>(k.data_ptr<uint8_t>()),
+                         static_cast<size_t>(k.numel()));
+  if (made != key)
+    throw ValidationError(o.checkpoint, "options", made,
+                          "made with other training options than these (" + key +
+                              "): delete it to restart, or train with those");
+  try {
     torch::Tensor ep, logs;
     ar.read("epoch", ep);
     ar.read("log", logs);
@@ -583,12 +620,15 @@ int LoadCheckpoint(const TrainOptions& o, UNet& model, torch::optim::Adam& opt,
 }
 
 // Writes the checkpoint after `epoch` atomically.
-void SaveCheckpoint(const TrainOptions& o, UNet& model, torch::optim::Adam& opt,
-                    const std::vector<EpochLog>& log, int epoch) {
+void SaveCheckpoint(const TrainOptions& o, const std::string& key, UNet& model,
+                    torch::optim::Adam& opt, const std::vector<EpochLog>& log, int epoch) {
   torch::serialize::OutputArchive ar, ma, oa;
   model->save(ma);
   opt.save(oa);
   ar.write("epoch", torch::tensor(static_cast<int64_t>(epoch)));
+  auto k = torch::empty({static_cast<int64_t>(key.size())}, torch::kUInt8);
+  std::memcpy(k.data_ptr<uint8_t>(), key.data(), key.size());
+  ar.write("options", k);
   auto logs = torch::empty({static_cast<int64_t>(log.size()), 6}, torch::kDouble);
   for (size_t i = 0; i < log.size(); ++i) {
     const auto& l = log[i];
@@ -674,7 +714,8 @@ TrainResult Train(const TrainOptions& o, const std::function<void(long long, lon
   torch::optim::Adam opt(model->parameters(), torch::optim::AdamOptions(o.lr));
 
   TrainResult result{std::move(net), {}, split};
-  const int first_epoch = LoadCheckpoint(o, model, opt, result.log);
+  const std::string key = CheckpointKey(o, data.header().checksum);
+  const int first_epoch = LoadCheckpoint(o, key, model, opt, result.log);
   const int64_t steps_per_epoch = (static_cast<int64_t>(n_train) + o.batch - 1) / o.batch;
   const int64_t total_steps = steps_per_epoch * o.epochs;
   for (int epoch = first_epoch; epoch <= o.epochs; ++epoch) {
@@ -714,7 +755,7 @@ TrainResult Train(const TrainOptions& o, const std::function<void(long long, lon
     log.val_iou = val_iou;
     log.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     result.log.push_back(log);
-    if (!o.checkpoint.empty()) SaveCheckpoint(o, model, opt, result.log, epoch);
+    if (!o.checkpoint.empty()) SaveCheckpoint(o, key, model, opt, result.log, epoch);
     if (on_epoch) on_epoch(log);
   }
   model->eval();

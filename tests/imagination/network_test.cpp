@@ -294,6 +294,18 @@ TEST(Training, ResumeFromCheckpointEqualsAnUninterruptedRun) {
   resumed.network.PrepareInference(1, false);
   const auto x = RandomOneHot(1, 60, 8);
   EXPECT_EQ(full.network.Predict(x.data(), 1, 60), resumed.network.Predict(x.data(), 1, 60));
+  // A checkpoint of other options (here: the truth) is refused, naming both.
+  o.extended = true;
+  try {
+    Train(o);
+    ADD_FAILURE() << "resumed a checkpoint of the normal truth with the extended one";
+  } catch (const ValidationError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("part.ckpt: options = size 60, observation scan 60, truth normal"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("truth ext"), std::string::npos) << what;
+  }
 }
 
 TEST(PostProcessing, GaussianMaskEqualsOpenCvReference) {
