@@ -41,6 +41,15 @@ inline std::string ModelsDir(const std::string& given) {
   return std::string(IMAGINAV_SOURCE_DIR) + "/models";
 }
 
+// The object catalog a tool uses: `given` when set; else maps/objects.yaml in the current folder
+// when there is one; else the repository's (so generate and import work from anywhere).
+inline std::string CatalogPath(const std::string& given) {
+  if (!given.empty()) return given;
+  std::error_code ec;
+  if (std::filesystem::is_regular_file("maps/objects.yaml", ec)) return "maps/objects.yaml";
+  return std::string(IMAGINAV_SOURCE_DIR) + "/maps/objects.yaml";
+}
+
 // Loads a map and prints its warnings (e.g. reversed clockwise polygons) to stderr.
 inline world::Map LoadMap(const std::string& path) {
   world::Map m = world::Map::Load(path);

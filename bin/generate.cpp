@@ -50,13 +50,14 @@ int main(int argc, char** argv) {
       "give byte-identical maps.");
   int count = 0;
   std::uint64_t seed = 1;
-  std::string out_dir, catalog = "maps/objects.yaml";
+  std::string out_dir, catalog;
   bool force = false;
   scenario::GeneratorOptions o;
   app.add_option("--count", count, "number of maps")->required();
   app.add_option("--seed", seed, "seed of the set (map i draws from seed and i)")->required();
   app.add_option("--out", out_dir, "output folder")->required();
-  app.add_option("--catalog", catalog, "object catalog; maps refer to it by a relative path");
+  app.add_option("--catalog", catalog, "object catalog; maps refer to it by a relative path")
+      ->default_str("maps/objects.yaml here, else the repository's");
   app.add_flag("--force", force, "replace the set of an earlier run in --out");
   app.add_option("--role", o.role, "role written into the maps: train, dev, test or heldout");
   app.add_option("--prefix", o.prefix, "map name prefix");
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
 
   return RunTool(app, argc, argv, [&] {
     RequireIntRange("command line", "--count", count, 1, 10000);
+    catalog = tools::CatalogPath(catalog);
     o.Validate("command line");
     CheckOutputDir(out_dir);
     CheckFolder(out_dir, force);

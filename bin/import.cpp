@@ -13,8 +13,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct Inputs {
-  std::string source, placements, paths, scenario, out, name, role, catalog = "maps/objects.yaml",
-                                                                    models;
+  std::string source, placements, paths, scenario, out, name, role, catalog, models;
   scenario::FlatlandOptions flatland;
 };
 
@@ -101,7 +100,8 @@ int main(int argc, char** argv) {
   Inputs in;
   auto* ms = app.add_subcommand("map-server", "a ROS map_server map: PGM or PNG + YAML");
   ms->add_option("map", in.source, "map_server YAML")->required();
-  ms->add_option("--catalog", in.catalog, "object catalog of the placements");
+  ms->add_option("--catalog", in.catalog, "object catalog of the placements")
+      ->default_str("maps/objects.yaml here, else the repository's");
   auto* fl = app.add_subcommand("flatland", "a Flatland world: map.world.yaml and model YAMLs");
   fl->add_option("world", in.source, "Flatland world YAML")->required();
   fl->add_option("--models", in.models, "folder of the model YAMLs (default: as the world says)");
@@ -116,6 +116,7 @@ int main(int argc, char** argv) {
     sub->add_option("--role", in.role, "map role: train, dev, test or heldout");
   }
   return RunTool(app, argc, argv, [&] {
+    in.catalog = tools::CatalogPath(in.catalog);
     if (!in.role.empty() && !world::IsMapRole(in.role))
       throw ValidationError("command line", "--role", in.role,
                             "expected train, dev, test or heldout");

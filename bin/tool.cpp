@@ -91,7 +91,8 @@ class YamlConfig : public CLI::Config {
         throw CLI::ConfigError("--config file: option '" + item.name +
                                "' must be a scalar or list");
       }
-      if (IsPathOption(item.name) && !config_dir_.empty())
+      const CLI::Option* opt = app_->get_option_no_throw("--" + item.name);
+      if (opt && opt->get_type_name() == "PATH" && !config_dir_.empty())
         for (auto& in : item.inputs)
           if (!in.empty() && std::filesystem::path(in).is_relative())
             in = (std::filesystem::path(config_dir_) / in).lexically_normal().string();
@@ -134,7 +135,9 @@ int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<
     const auto& long_names = opt->get_lnames();
     if (std::find(long_names.begin(), long_names.end(), "seed") != long_names.end())
       opt->check(kSeed);
-    if (std::any_of(long_names.begin(), long_names.end(), IsPathOption)) opt->type_name("PATH");
+    if (std::any_of(long_names.begin(), long_names.end(), IsPathOption) &&
+        opt->get_type_name() == "TEXT")
+      opt->type_name("PATH");
     if (opt->get_required())
       opt->default_str("");
     else if (opt->get_default_str().empty())

@@ -161,6 +161,20 @@ TEST(NavigateTool, FindsModelsByPathByFolderAndFromOutsideTheRepository) {
   EXPECT_FALSE(fs::exists(tmp.File("d")));
 }
 
+// generate and import find the object catalog from any folder, like the models; generate's
+// --paths is a count, not a path, also in a --config file (its own run.yaml's options).
+TEST(GenerateTool, WorksFromOutsideTheRepositoryAndReadsItsOwnOptions) {
+  TempDir tmp;
+  const std::string err = tmp.File("err.txt");
+  ASSERT_EQ(RunIn(tmp.path(), "generate", "--count 1 --seed 3 --paths 2 --out set", err), 0)
+      << ReadFile(err);
+  EXPECT_TRUE(fs::exists(tmp.File("set/manifest.csv")));
+  const std::string config = tmp.Write("gen.yaml", "count: 1\nseed: 3\npaths: 2\n");
+  ASSERT_EQ(RunIn(tmp.path(), "generate", "--config gen.yaml --out again", err), 0)
+      << ReadFile(err);
+  EXPECT_EQ(ReadFile(tmp.File("set/manifest.csv")), ReadFile(tmp.File("again/manifest.csv")));
+}
+
 TEST(ImagineTool, ResultIsTheThresholdedImaginationAndRunYamlRecordsWhatWasUsed) {
   TempDir tmp;
   const std::string out = tmp.File("im");
