@@ -71,6 +71,13 @@ int main(int argc, char** argv) {
     io.precision = ParsePrecision(precision, "--precision");
     io.mask_sigma = mask_sigma;
     io.mask_kernel = mask_kernel;
+    for (size_t i = 0; i < models.size(); ++i)
+      for (size_t j = 0; j < i; ++j)
+        if (std::filesystem::path(models[i]).stem() == std::filesystem::path(models[j]).stem())
+          throw ValidationError("command line", "--models", models[i],
+                                "names the model " +
+                                    std::filesystem::path(models[i]).stem().string() +
+                                    " twice: its columns would repeat");
     std::vector<PostProcessing> pps;
     for (const auto& p : postprocess) {
       const PostProcessing pp = ParsePostProcessing(p, "--postprocess");

@@ -61,6 +61,9 @@ int main(int argc, char** argv) {
 
   return RunToolWithStatus(app, argc, argv, [&] {
     RequireIntRange("command line", "--jobs", ro.jobs, 0, 1024);
+    if (ro.max_episodes < -1)
+      throw ValidationError("command line", "--max-episodes", std::to_string(ro.max_episodes),
+                            "expected a count of episodes (-1, the default: no limit)");
     ro.shard = experiment::ParseShard(shard_text, "--shard");
     if (ro.report_only && ro.shard.count > 1)
       throw ValidationError("command line", "--report-only", "",

@@ -150,6 +150,7 @@ void OutputSet::Add(const std::string& name, const Bytes& data) {
 }
 
 void CheckOutputDir(const std::string& dir) {
+  if (dir.empty()) throw ValidationError("command line", "--out", "", "names no folder");
   std::error_code ec;
   if (fs::is_symlink(fs::symlink_status(dir, ec)) && !fs::exists(dir, ec))
     throw IoError(dir, "--out", "", "is a symbolic link to nothing (a dangling link)");

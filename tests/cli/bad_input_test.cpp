@@ -235,6 +235,15 @@ TEST(BadInputMatrix, ConfigFilesAreStrictAndNamesGetSuggestions) {
   const testing::ToolRun lr = RunTool("navigate", nav + "--config " + long_value, tmp);
   EXPECT_EQ(lr.status, 2) << lr.err.substr(0, 300);
   EXPECT_LT(lr.err.size(), 1000u) << lr.err.substr(0, 300);
+  // A count that means nothing, an empty --out, a model listed twice.
+  ExpectBadInput("navigate", "--map " + f.good + " --path p1 --out ''", tmp, out,
+                 {"--out", "names no folder"});
+  ExpectBadInput(
+      "eval",
+      "--models models/unet60.pt models/unet60.pt --maps " + f.good + " --samples 2 --out " + out,
+      tmp, out, {"--models", "unet60 twice"});
+  ExpectBadInput("experiment", "-e experiments/quick.yaml --max-episodes -5 --out " + out, tmp, out,
+                 {"--max-episodes", "-5"});
   // Seeds out of range are refused like an experiment's, not saturated.
   ExpectBadInput("navigate", nav + "--seed -1", tmp, out, {"--seed", "non-negative"});
   ExpectBadInput("navigate", nav + "--seed 99999999999999999999", tmp, out,
