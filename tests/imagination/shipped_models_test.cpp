@@ -46,7 +46,12 @@ TEST(ShippedModels, MetadataIsCompleteAndNamesACommit) {
     const std::string git = "git -C " + imaginav::testing::SourcePath("") + " cat-file -e " +
                             m.revision + "^{commit} 2>/dev/null";
     EXPECT_EQ(std::system(git.c_str()), 0) << m.revision << " is not a commit here";
-    EXPECT_EQ(m.calibration.revision, m.revision);
+    // The calibration names a commit too: the training run's, or a later `make calibrate`.
+    const std::string cal = "git -C " + imaginav::testing::SourcePath("") + " cat-file -e " +
+                            m.calibration.revision + "^{commit} 2>/dev/null";
+    EXPECT_TRUE(std::regex_match(m.calibration.revision, std::regex("[0-9a-f]{12}")))
+        << m.calibration.revision;
+    EXPECT_EQ(std::system(cal.c_str()), 0) << m.calibration.revision << " is not a commit here";
     EXPECT_FALSE(m.dataset.empty());
     EXPECT_TRUE(std::regex_match(m.dataset_hash, std::regex("[0-9a-f]{16}"))) << m.dataset_hash;
     EXPECT_GT(m.samples, 0);
