@@ -200,9 +200,10 @@ TEST(ImagineTool, ResultIsTheThresholdedImaginationAndRunYamlRecordsWhatWasUsed)
   const std::string meta = ReadFile(SourcePath("models/unet100ext.yaml"));
   const size_t sigma = meta.find("\nmask_sigma: ");
   ASSERT_NE(sigma, std::string::npos);
-  EXPECT_NE(
-      run.find("mask_sigma: " + meta.substr(sigma + 13, meta.find('\n', sigma + 1) - sigma - 13)),
-      std::string::npos)
+  // The model's calibrated mask, or "none" where its calibration chose no mask (sigma 0).
+  const std::string model_sigma = meta.substr(sigma + 13, meta.find('\n', sigma + 1) - sigma - 13);
+  EXPECT_NE(run.find("mask_sigma: " + (model_sigma == "0" ? std::string("none") : model_sigma)),
+            std::string::npos)
       << run;
   int set = 0;
   for (int y = 0; y < result.rows; ++y)
