@@ -16,6 +16,9 @@ and the next `<!-- end generated -->` line. KINDS:
     detail DIRS TITLE         the paper's Table III (trajectory length, duration, average
                               velocity) and the rest of the key metrics (clearance, recoveries,
                               keep-outs, jerk, curvature), each with its 95 % interval
+    run DIRS TITLE            how each reference was made (summary.md and run.yaml): the
+                              revision, the machine, the arithmetic, the episodes run by the
+                              last invocation and taken from an earlier one, and its wall time
     imagination DIRS TITLE    the paper's Table II (imagination, in-object and out-of-object
                               pixels), IoU against own truth, in-object share, IoU against the
                               normal truth, F1 and the post-processing of every column of
@@ -173,7 +176,29 @@ def imagination(folders, title):
     return out
 
 
-KINDS = {"navigation": navigation, "detail": detail, "imagination": imagination}
+def run(folders, title):
+    names, facts = folders.split("+"), []
+    for folder in names:
+        base = os.path.join(ROOT, "results", "reference", folder)
+        with open(os.path.join(base, "summary.md")) as f:
+            text = f.read()
+        with open(os.path.join(base, "run.yaml")) as f:
+            run_yaml = f.read()
+        grab = lambda pattern, where=text: (re.search(pattern, where, re.M) or [None, ""])[1]
+        facts.append({
+            "revision": grab(r"^Git revision: (\S+)"),
+            "machine": grab(r"^Machine: (.*?)\s*$"),
+            "arithmetic": grab(r"^\s+precision: (\S+)", run_yaml),
+            "episodes": grab(r"^Episodes: (\d+ \(.*?\))"),
+            "wall time of that run [s]": grab(r"^Wall time of this run: ([\d.]+) s"),
+        })
+    out = ["| " + title + " | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
+    for key in ["revision", "machine", "arithmetic", "episodes", "wall time of that run [s]"]:
+        out.append("| " + key + " | " + " | ".join(f[key] for f in facts) + " |")
+    return out
+
+
+KINDS = {"navigation": navigation, "detail": detail, "imagination": imagination, "run": run}
 
 
 def render(text, where):

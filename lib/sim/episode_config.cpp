@@ -44,8 +44,9 @@ std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o) {
       s("precision", o.precision,
         "network arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units)"),
       s("postprocess", o.postprocess,
-        "model agents' post-processing: calibrated (the model's), paper (sigma 5 px, 31 x 31, "
-        "threshold 0.2) or none (no mask, threshold 0.5)"),
+        "model agents' post-processing: calibrated (the model's), paper (the original code's: "
+        "the object returns dilated 6 x 6, a 31 x 31 Gaussian of sigma 5 px, threshold 0.2; "
+        "docs/training.md) or none (no mask, threshold 0.5)"),
       r("safety_horizon", o.supervisor.safety_horizon, "command safety check horizon [s]"),
       r("safety_margin", o.supervisor.safety_margin, "command safety margin [m]"),
       i("laser.beams", o.laser.beams, "laser beams"),

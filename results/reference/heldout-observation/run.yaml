@@ -1,9 +1,9 @@
 tool: imaginav-experiment
-revision: 669fe2802f72
+revision: c1b1907312c7
 options:
   experiment: experiments/heldout-observation.yaml
-  out: /work/runs/heldout-observation
-  jobs: 1
+  out: results/heldout-observation
+  jobs: 2
   max-episodes: -1
   shard: 0/1
   report-only: ~
@@ -71,6 +71,7 @@ resolved: |
     fused.imagination_miss: 0.4
     goal_tolerance: 0.2
     imagination_rate: 2.5
+    laser.angle_min: 0
     laser.beams: 360
     laser.noise_sigma: 0.01
     laser.range_max: 3.5

@@ -1,5 +1,5 @@
 tool: imaginav-eval
-revision: 13d21e8c0dcb
+revision: c1b1907312c7
 options:
   models: [models/unet60.pt, models/unet60ext.pt, models/unet100.pt, models/unet100ext.pt]
   maps: [maps/test/scenario6.yaml, maps/test/scenario7.yaml, maps/test/scenario8.yaml]

@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: 05c3d007a887
+revision: c1b1907312c7
 options:
   experiment: experiments/quick.yaml
   out: results/quick
@@ -33,6 +33,7 @@ resolved: |
     fused.imagination_miss: 0.4
     goal_tolerance: 0.2
     imagination_rate: 2.5
+    laser.angle_min: 0
     laser.beams: 360
     laser.noise_sigma: 0.01
     laser.range_max: 3.5
@@ -40,6 +41,7 @@ resolved: |
     lookahead: 2
     max_avoids: 4
     no_path_timeout: 20
+    observation.pose_noise: 0
     postprocess: calibrated
     precision: fp32
     progress_timeout: 60

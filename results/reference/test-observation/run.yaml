@@ -1,9 +1,9 @@
 tool: imaginav-experiment
-revision: 669fe2802f72
+revision: c1b1907312c7
 options:
   experiment: experiments/test-observation.yaml
-  out: /work/runs/test-observation
-  jobs: 1
+  out: results/test-observation
+  jobs: 2
   max-episodes: -1
   shard: 0/1
   report-only: ~
@@ -19,7 +19,7 @@ resolved: |
       paths: [p1, p2, p3, p4, p5, p6, p7]
   agents: [wide60ext]
   models: models
-  seeds: [1]
+  seeds: [1, 2, 3]
   evaluation: {samples: 200, seed: 7}
   episode:
     astar.cost_weight: 2
@@ -37,6 +37,7 @@ resolved: |
     fused.imagination_miss: 0.4
     goal_tolerance: 0.2
     imagination_rate: 2.5
+    laser.angle_min: 0
     laser.beams: 360
     laser.noise_sigma: 0.01
     laser.range_max: 3.5
