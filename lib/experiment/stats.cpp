@@ -21,21 +21,6 @@ double Quantile(std::vector<double> x, double q) {
   return x[lo] + (h - static_cast<double>(lo)) * (x[hi] - x[lo]);
 }
 
-Interval BootstrapMeanCi(const std::vector<double>& x, double level, int resamples,
-                         std::uint64_t seed) {
-  if (x.empty()) return {NAN, NAN};
-  std::mt19937_64 rng(seed);
-  std::uniform_int_distribution<size_t> pick(0, x.size() - 1);
-  std::vector<double> means(static_cast<size_t>(std::max(1, resamples)));
-  for (double& m : means) {
-    double sum = 0.0;
-    for (size_t i = 0; i < x.size(); ++i) sum += x[pick(rng)];
-    m = sum / static_cast<double>(x.size());
-  }
-  const double tail = 0.5 * (1.0 - level);
-  return {Quantile(means, tail), Quantile(means, 1.0 - tail)};
-}
-
 Interval ClusterBootstrapMeanCi(const std::vector<std::vector<double>>& clusters, double level,
                                 int resamples, std::uint64_t seed) {
   if (clusters.empty()) return {NAN, NAN};
@@ -60,6 +45,14 @@ Interval ClusterBootstrapMeanCi(const std::vector<std::vector<double>>& clusters
   }
   const double tail = 0.5 * (1.0 - level);
   return {Quantile(means, tail), Quantile(means, 1.0 - tail)};
+}
+
+Interval BootstrapMeanCi(const std::vector<double>& x, double level, int resamples,
+                         std::uint64_t seed) {
+  std::vector<std::vector<double>> singletons;
+  singletons.reserve(x.size());
+  for (double v : x) singletons.push_back({v});
+  return ClusterBootstrapMeanCi(singletons, level, resamples, seed);
 }
 
 SignedRankTest WilcoxonSignedRank(const std::vector<double>& differences) {

@@ -35,33 +35,42 @@ PostProcessing ParsePostProcessing(const std::string& text, const std::string& f
   throw ValidationError("options", field, text, "expected calibrated, paper or none");
 }
 
-GridF GaussianHitMask(const Grid8& hits, int kernel, double sigma) {
+namespace {
+
+// A 0/1 hit grid as a float image (row iy, column ix), and a float image back as a mask grid,
+// each value divided by `divisor`.
+cv::Mat HitImage(const Grid8& hits) {
   cv::Mat src(hits.height(), hits.width(), CV_32F);
   for (int iy = 0; iy < hits.height(); ++iy)
     for (int ix = 0; ix < hits.width(); ++ix) src.at<float>(iy, ix) = hits.at(ix, iy) ? 1.f : 0.f;
-  cv::Mat blurred;
-  cv::GaussianBlur(src, blurred, cv::Size(kernel, kernel), sigma, sigma, cv::BORDER_CONSTANT);
-  double peak = 0.0;
-  cv::minMaxLoc(blurred, nullptr, &peak);
-  GridF mask(hits.width(), hits.height(), hits.resolution(), hits.origin(), 0.f);
-  if (peak <= 0.0) return mask;
-  for (int iy = 0; iy < hits.height(); ++iy)
-    for (int ix = 0; ix < hits.width(); ++ix)
-      mask.at(ix, iy) = static_cast<float>(blurred.at<float>(iy, ix) / peak);
+  return src;
+}
+
+GridF MaskGrid(const Grid8& like, const cv::Mat& image, double divisor) {
+  GridF mask(like.width(), like.height(), like.resolution(), like.origin(), 0.f);
+  for (int iy = 0; iy < like.height(); ++iy)
+    for (int ix = 0; ix < like.width(); ++ix)
+      mask.at(ix, iy) = static_cast<float>(image.at<float>(iy, ix) / divisor);
   return mask;
 }
 
+}  // namespace
+
+GridF GaussianHitMask(const Grid8& hits, int kernel, double sigma) {
+  cv::Mat blurred;
+  cv::GaussianBlur(HitImage(hits), blurred, cv::Size(kernel, kernel), sigma, sigma,
+                   cv::BORDER_CONSTANT);
+  double peak = 0.0;
+  cv::minMaxLoc(blurred, nullptr, &peak);
+  if (peak <= 0.0) return GridF(hits.width(), hits.height(), hits.resolution(), hits.origin(), 0.f);
+  return MaskGrid(hits, blurred, peak);
+}
+
 GridF PaperMask(const Grid8& hits, int kernel, double sigma) {
-  cv::Mat src(hits.height(), hits.width(), CV_32F);
-  for (int iy = 0; iy < hits.height(); ++iy)
-    for (int ix = 0; ix < hits.width(); ++ix) src.at<float>(iy, ix) = hits.at(ix, iy) ? 1.f : 0.f;
   cv::Mat dilated, blurred;
-  cv::dilate(src, dilated, cv::Mat::ones(6, 6, CV_8U));
+  cv::dilate(HitImage(hits), dilated, cv::Mat::ones(6, 6, CV_8U));
   cv::GaussianBlur(dilated, blurred, cv::Size(kernel, kernel), sigma, sigma);
-  GridF mask(hits.width(), hits.height(), hits.resolution(), hits.origin(), 0.f);
-  for (int iy = 0; iy < hits.height(); ++iy)
-    for (int ix = 0; ix < hits.width(); ++ix) mask.at(ix, iy) = blurred.at<float>(iy, ix);
-  return mask;
+  return MaskGrid(hits, blurred, 1.0);
 }
 
 Imaginer::Imaginer(const std::string& model_path, ImaginerOptions options)
