@@ -88,7 +88,8 @@ add_library(imaginav_mapping lib/mapping/fused_map.cpp lib/mapping/costmap.cpp
 target_link_libraries(imaginav_mapping PUBLIC imaginav_core opencv_imgproc PRIVATE ${OCTOMAP_LIBRARIES})
 target_include_directories(imaginav_mapping PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 
-add_library(imaginav_planning lib/planning/astar.cpp lib/planning/elastic_band.cpp)
+add_library(imaginav_planning lib/planning/astar.cpp lib/planning/dwa.cpp lib/planning/elastic_band.cpp
+            lib/planning/planners.cpp)
 target_link_libraries(imaginav_planning PUBLIC imaginav_mapping PRIVATE Ceres::ceres)
 
 add_library(imaginav_scenario lib/scenario/generator.cpp lib/scenario/interchange.cpp)

@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: calibrate experiment-faithful worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -159,7 +159,7 @@ calibrate: build
 # The result tables of README.md and docs/agents.md, from results/reference (scripts/docs.py);
 # the test suite checks that the committed text is what the files give.
 docs:
-	/usr/bin/python3 scripts/docs.py
+	/usr/bin/python3 scripts/docs.py --bin $(BIN)
 
 # The generated map sets (maps/README.md): fixed seeds, byte-identical on every run.
 worlds: build
@@ -196,6 +196,14 @@ experiment: build
 # The paper's experiment as the paper and its code set it (experiments/paper-faithful.yaml).
 experiment-faithful: build
 	$(BIN)/imaginav-experiment -e experiments/paper-faithful.yaml --out results/paper-faithful \
+	  --jobs $(EXPERIMENT_JOBS)
+
+# The original system's planners (Dijkstra and DWA) on the test maps (experiments/planners.yaml);
+# `make experiment-planners-dev` is the same on maps/dev, where DWA's settings were chosen.
+experiment-planners: build
+	$(BIN)/imaginav-experiment -e experiments/planners.yaml --out results/planners --jobs $(EXPERIMENT_JOBS)
+experiment-planners-dev: build
+	$(BIN)/imaginav-experiment -e experiments/planners-dev.yaml --out results/planners-dev \
 	  --jobs $(EXPERIMENT_JOBS)
 
 quick: build

@@ -17,6 +17,8 @@ inline void AddEpisodeFlags(CLI::App& app, sim::EpisodeOptions& o) {
     if (f.real) app.add_option(flag, *f.real, f.help)->group("Episode options");
     if (f.integer) app.add_option(flag, *f.integer, f.help)->group("Episode options");
     if (f.text) app.add_option(flag, *f.text, f.help)->group("Episode options");
+    if (f.boolean)
+      app.add_option(flag, *f.boolean, f.help + " (true or false)")->group("Episode options");
   }
 }
 

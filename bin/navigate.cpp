@@ -10,8 +10,9 @@ using namespace imaginav;
 
 int main(int argc, char** argv) {
   CLI::App app(
-      "Runs one navigation episode (scan, imagination, OctoMap fusion, A*, Ceres elastic\n"
-      "band, diff-drive robot) and writes episode.csv, trajectory.csv, trajectory.png and\n"
+      "Runs one navigation episode (scan, imagination, OctoMap fusion, A* or Dijkstra, the\n"
+      "Ceres elastic band or DWA, diff-drive robot) and writes episode.csv, trajectory.csv, "
+      "trajectory.png and\n"
       "costmap.pgm/.yaml (the final global costmap). An episode that fails is a row with its\n"
       "reason (collision, timeout, no_path, stuck), not an error.",
       "imaginav-navigate");
@@ -35,7 +36,15 @@ int main(int argc, char** argv) {
   bool profile = false;
   app.add_flag("--profile", profile,
                "write profile.csv: wall-clock ms per control cycle of each stage (sense, fuse, "
-               "imagine, plan, costmap, band, safety, step)");
+               "imagine, plan, costmap, local, safety, step)");
+  app.add_flag_callback(
+      "--options-table",
+      [] {
+        std::cout << sim::EpisodeOptionsTable();
+        throw CLI::Success();
+      },
+      "print every episode option (key, flag, type, default, meaning) as the Markdown table of "
+      "docs/options.md, and exit");
 
   return RunTool(app, argc, argv, [&] {
     o.Validate();
@@ -70,7 +79,7 @@ int main(int argc, char** argv) {
     out.Add("episode.csv", episode.str());
     out.Add("trajectory.csv", sim::TrajectoryCsv(r.trajectory));
     out.Add("trajectory.png", EncodePng(sim::EpisodeFigure(map, *path, r)));
-    AddMapServerRaw(out, "costmap", r.global_costmap);
+    AddMapServerCosts(out, "costmap", r.global_costmap);
     out.Add("run.yaml", RunMetadataYaml(app));
     out.Commit();  // the summary after it: an error is then the only line
     out.RemoveOtherOutputs({"profile.csv"});

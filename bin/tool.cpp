@@ -165,6 +165,8 @@ int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::Success& e) {  // a flag that prints and exits (e.g. --options-table)
+    return app.exit(e);
   } catch (const CLI::ConfigError& e) {
     // Name the --config file: the formatter only sees its text.
     std::fprintf(stderr, "%s: error: %s%s\n", name.c_str(),

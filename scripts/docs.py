@@ -12,7 +12,8 @@ and the next `<!-- end generated -->` line. KINDS:
                               with time under objects, stuck / timeout (episodes.csv; wall-clock columns are left out:
                               they depend on what else ran, make bench measures speed)
                               of every agent of results/reference/DIR (DIRS: one folder, or
-                              several joined by '+', their agents side by side)
+                              several joined by '+', their agents side by side; DIR:A,B,...
+                              takes only the agents A, B, ... of DIR)
     detail DIRS TITLE         the paper's Table III (trajectory length, duration, average
                               velocity) and the rest of the key metrics (clearance, recoveries,
                               keep-outs, jerk, curvature), each with its 95 % interval
@@ -23,6 +24,10 @@ and the next `<!-- end generated -->` line. KINDS:
                               pixels), IoU against own truth, in-object share, IoU against the
                               normal truth, F1 and the post-processing of every column of
                               results/reference/DIR/table_imagination.csv
+    options TOOL FLAG         what `TOOL FLAG` prints (the episode options' table of
+                              docs/options.md, from imaginav-navigate --options-table); the
+                              tool is looked for in --bin DIR (default build/bin); without it
+                              the table is left as it is (the C++ tests check that one)
 
 TITLE may contain spaces and runs to the end of the marker. `scripts/docs.py` rewrites the files;
 `scripts/docs.py --check` exits 1 naming the first line that differs from what the files give
@@ -32,12 +37,16 @@ only.
 import csv
 import os
 import re
+import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 if "--root" in sys.argv[1:]:  # another copy of the repository (the test edits one)
     ROOT = os.path.abspath(sys.argv[sys.argv.index("--root") + 1])
-FILES = ["README.md", "docs/agents.md"]
+BIN = os.path.join(ROOT, "build", "bin")
+if "--bin" in sys.argv[1:]:
+    BIN = os.path.abspath(sys.argv[sys.argv.index("--bin") + 1])
+FILES = ["README.md", "docs/agents.md", "docs/options.md"]
 MARK = re.compile(r"^<!-- generated: (\w+) (\S+) (.*) -->$")
 END = "<!-- end generated -->"
 
@@ -58,7 +67,8 @@ def agents_in_order(episodes):
 def load(folders):
     # FOLDERS: one results/reference folder, or several joined by '+' (their agents side by side).
     episodes, stats, agents = [], {}, []
-    for folder in folders.split("+"):
+    for spec in folders.split("+"):
+        folder, _, pick = spec.partition(":")
         base = os.path.join(ROOT, "results", "reference", folder)
         ep = rows(os.path.join(base, "episodes.csv"))
         episodes += ep
@@ -69,6 +79,11 @@ def load(folders):
         with open(os.path.join(base, "table_navigation.csv"), newline="") as f:
             header = next(csv.reader(f))[1:]
         ran = set(agents_in_order(ep))
+        if pick:
+            missing = [a for a in pick.split(",") if a not in ran]
+            if missing:
+                sys.exit(f"docs: results/reference/{folder} has no agent {missing[0]}")
+            ran = set(pick.split(","))
         agents += [a for a in header if a in ran and a not in agents]
     return episodes, stats, agents
 
@@ -198,7 +213,16 @@ def run(folders, title):
     return out
 
 
-KINDS = {"navigation": navigation, "detail": detail, "imagination": imagination, "run": run}
+def options(tool, flag):
+    exe = os.path.join(BIN, tool)
+    if not os.access(exe, os.X_OK):
+        return None
+    out = subprocess.run([exe, flag.strip()], check=True, capture_output=True, text=True).stdout
+    return out.rstrip("\n").split("\n")
+
+
+KINDS = {"navigation": navigation, "detail": detail, "imagination": imagination, "run": run,
+         "options": options}
 
 
 def render(text, where):
@@ -218,7 +242,8 @@ def render(text, where):
             j += 1
         if j == len(lines):
             sys.exit(f"docs: {where}: table '{kind} {folder}' has no '{END}' line")
-        out.extend(KINDS[kind](folder, title))
+        made = KINDS[kind](folder, title)
+        out.extend(lines[i:j] if made is None else made)
         out.append(END)
         i = j + 1
     return "\n".join(out)

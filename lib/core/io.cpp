@@ -292,6 +292,7 @@ std::string MapServerYaml(const MapServerInfo& info) {
     << "negate: " << info.negate << "\n"
     << "occupied_thresh: " << FormatDouble(info.occupied_thresh) << "\n"
     << "free_thresh: " << FormatDouble(info.free_thresh) << "\n";
+  if (info.mode != "trinary") s << "mode: " << info.mode << "\n";
   return s.str();
 }
 
@@ -303,6 +304,20 @@ void AddMapServerRaw(OutputSet& out, const std::string& stem, const Grid8& pixel
   info.resolution = pixels.resolution();
   info.origin = pixels.origin();
   out.Add(stem + ".pgm", EncodePgm(pixels));
+  out.Add(stem + ".yaml", MapServerYaml(info));
+}
+
+void AddMapServerCosts(OutputSet& out, const std::string& stem, const Grid8& costs) {
+  MapServerInfo info;
+  info.image = stem + ".pgm";
+  info.resolution = costs.resolution();
+  info.origin = costs.origin();
+  info.mode = "scale";
+  info.occupied_thresh = kCostOccupiedThresh;
+  info.free_thresh = kCostFreeThresh;
+  Grid8 pix(costs.width(), costs.height(), costs.resolution(), costs.origin());
+  for (size_t i = 0; i < pix.size(); ++i) pix.data()[i] = 255 - costs.data()[i];
+  out.Add(stem + ".pgm", EncodePgm(pix));
   out.Add(stem + ".yaml", MapServerYaml(info));
 }
 

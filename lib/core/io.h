@@ -99,7 +99,15 @@ struct MapServerInfo {
 
 // Adds <stem>.pgm and <stem>.yaml to the set; `occupancy` holds kOcc* values.
 void AddMapServer(OutputSet& out, const std::string& stem, const Grid8& occupancy);
-// Adds <stem>.pgm (raw 8-bit pixels, e.g. costs 0..255) and its map_server YAML.
+// Adds <stem>.pgm and <stem>.yaml holding a costmap (ROS costs: 0 free, 1..252 inflated, 253
+// inscribed, 254 lethal) as map_server reads it: pixel 255 - cost, mode scale, thresholds
+// between the cost classes, so free cells load free (0), inscribed and lethal cells occupied
+// (100) and inflated cells as 1..99 in order of cost.
+constexpr double kCostOccupiedThresh = 0.99;  // 252/255 < 0.99 < 253/255
+constexpr double kCostFreeThresh = 0.002;     // 0 < 0.002 < 1/255
+void AddMapServerCosts(OutputSet& out, const std::string& stem, const Grid8& costs);
+// Adds <stem>.pgm (raw 8-bit pixels) and its map_server YAML (trinary, negate 0): the pixels as
+// they are, for images that are already map_server's convention.
 void AddMapServerRaw(OutputSet& out, const std::string& stem, const Grid8& pixels);
 // Reads a map_server YAML + image into occupancy values (kOcc*, and 1..99 in scale mode) as ROS
 // map_server does: the mean of the colour channels, `negate`, the thresholds and `mode`

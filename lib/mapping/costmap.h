@@ -21,6 +21,8 @@ struct CostmapOptions {
   double inflation_radius = 0.35;                       // [m], >= inscribed_radius
   double cost_scaling = 8.0;                            // k [1/m], > 0
   void Validate() const;
+  // The inscribed radius is the robot's.
+  void ApplyRobot(const RobotDescription& robot) { inscribed_radius = robot.radius; }
 };
 
 // Cost of a cell at distance d [m] from the nearest lethal cell.

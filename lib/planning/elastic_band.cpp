@@ -12,6 +12,14 @@ namespace imaginav::planning {
 
 using namespace band_terms;
 
+void ElasticBandOptions::ApplyRobot(const RobotDescription& robot) {
+  v_max = robot.v_max;
+  w_max = robot.w_max;
+  a_max = robot.a_max;
+  alpha_max = robot.alpha_max;
+  robot_radius = robot.radius;
+}
+
 void ElasticBandOptions::Validate() const {
   const std::string o = "elastic band options";
   RequirePositive(o, "dt_ref", dt_ref);

@@ -59,6 +59,8 @@ struct ElasticBandOptions {
   int feasibility_poses = 5;                        // poses checked against the costmap, [1, 100]
   double robot_radius = RobotDescription{}.radius;  // for the feasibility check [m]
   void Validate() const;
+  // Takes the robot's limits and radius.
+  void ApplyRobot(const RobotDescription& robot);
 };
 
 struct BandState {

@@ -1,6 +1,6 @@
 // The local planner interface (after Nav2's Controller and TEB's PlannerInterface): given the
 // local costmap as a distance field, the robot's pose, a target on the global path and the path
-// itself, it computes the velocity command of one control cycle. ElasticBand implements it;
+// itself, it computes the velocity command of one control cycle. ElasticBand and Dwa implement it;
 // another local planner is another implementation, and the episode loop does not change.
 #pragma once
 
@@ -23,6 +23,9 @@ class LocalPlanner {
   virtual void SetCostmap(const GridF& distance) = 0;
   virtual VelocityCommand Compute(const Pose2& pose, const Pose2& target,
                                   const std::vector<Point2>& path) = 0;
+  // The robot's current velocities [m/s], [rad/s] from odometry, before each Compute; a planner
+  // that plans from its own last command ignores them.
+  virtual void SetVelocity(double /*v*/, double /*w*/) {}
   // Forgets any warm start (a new goal, a recovery).
   virtual void Reset() = 0;
 };

@@ -6,7 +6,6 @@
 #include <optional>
 
 #include "mapping/costmap.h"
-#include "planning/elastic_band.h"
 #include "sensing/egocentric.h"
 #include "world/raster.h"
 
@@ -116,7 +115,8 @@ double ShortestPathLength(const world::Map& map, const Point2& start,
 }
 
 Episode::Episode(const world::Map& map, const world::MapPath& path, const imagination::Agent& agent,
-                 const EpisodeOptions& options)
+                 const EpisodeOptions& options,
+                 std::unique_ptr<planning::LocalPlanner> local_planner)
     : map_(map),
       path_(path),
       agent_(agent),
@@ -135,7 +135,12 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
   fused_.SetExtent(Reach(map, o_.laser));
   costmap_ = std::make_unique<mapping::LayeredCostmap>(WallGrid(map, o_.fused.resolution), fused_,
                                                        o_.GlobalCostmap());
-  local_ = std::make_unique<planning::ElasticBand>(o_.band);
+  global_planner_ = planning::MakeGlobalPlanner(
+      planning::ParseGlobalPlanner(o_.global_planner, "global_planner"), o_.astar);
+  local_ = local_planner ? std::move(local_planner)
+                         : planning::MakeLocalPlanner(
+                               planning::ParseLocalPlanner(o_.local_planner, "local_planner"),
+                               o_.band, o_.dwa);
   global_ = costmap_->walls();
   if (observation_.kind == sensing::ObservationKind::kMemory) {
     memory_ = std::make_unique<sensing::SemanticMemory>(observation_.memory_s);
@@ -151,8 +156,8 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
 Episode::~Episode() = default;
 
 const char* StageProfile::Name(int stage) {
-  static const char* const kNames[kStages] = {"sense",   "fuse", "imagine", "plan",
-                                              "costmap", "band", "safety",  "step"};
+  static const char* const kNames[kStages] = {"sense",   "fuse",  "imagine", "plan",
+                                              "costmap", "local", "safety",  "step"};
   return stage >= 0 && stage < kStages ? kNames[stage] : "?";
 }
 
@@ -260,7 +265,7 @@ bool Episode::PlanGlobal(double t, const Pose2& pose) {
   // The robot's own cell is never blocked for planning (it may sit near an obstacle).
   auto plan_on = [&](Grid8& costs) {
     if (costs.InBounds(rc.x(), rc.y())) costs.at(rc.x(), rc.y()) = 0;
-    return planning::PlanPath(costs, pose.position(), goal, o_.astar);
+    return global_planner_->MakePlan(costs, pose.position(), goal);
   };
   const bool keep_out = supervisor_.progress().keepouts_this_goal() > 0;
   if (keep_out) {
@@ -299,8 +304,9 @@ bool Episode::PlanGlobal(double t, const Pose2& pose) {
 Episode::Command Episode::Control(const Pose2& pose) {
   std::optional<StageTimer> timer(std::in_place, profile_, StageProfile::kCostmap);
   const GridF dist = costmap_->LocalDistance(pose.position(), o_.local_size, !soft_imagination_);
-  timer.emplace(profile_, StageProfile::kBand);
+  timer.emplace(profile_, StageProfile::kLocal);
   local_->SetCostmap(dist);
+  local_->SetVelocity(robot_.v(), robot_.w());
   for (const Point2& p : plan_.path) {
     const Eigen::Vector2i c = dist.WorldToCell(p);
     if (dist.InBounds(c.x(), c.y()) && dist.at(c.x(), c.y()) < o_.costmap.inscribed_radius) {

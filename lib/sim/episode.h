@@ -5,10 +5,12 @@
 //             of the FusedMap and its near returns go to the supervisor's safety filter
 //   imagine   every k-th scan the Agent turns the 60 x 60 observation into an imagination window,
 //   fuse      fused into the imagination slice
-//   plan      A* on the LayeredCostmap's inflated global costmap (walls, laser, imagination as
+//   plan      the global planner (A* or Dijkstra) on the LayeredCostmap's inflated global costmap
+//   (walls, laser, imagination as
 //             lethal, keep-out zones), periodically and when the path is blocked; with no way
 //             around the imagination, a fallback plan treats imagined cells as costly instead
-//   local     the LocalPlanner (the Ceres elastic band) on the local window's distance field
+//   local     the LocalPlanner (the Ceres elastic band or DWA) on the local window's distance
+//             field
 //   safety    the Supervisor passes, cuts or overrides the command (safety filter, recovery)
 //   step      the differential drive integrates the command in substeps, checking contacts
 //
@@ -23,6 +25,7 @@
 #include "mapping/layered_costmap.h"
 #include "planning/astar.h"
 #include "planning/local_planner.h"
+#include "planning/planners.h"
 #include "sensing/memory.h"
 #include "sensing/semantic_laser.h"
 #include "sim/episode_options.h"
@@ -35,8 +38,8 @@ namespace imaginav::sim {
 
 // Wall-clock time of the stages of the control cycles run so far: where a cycle's time goes.
 struct StageProfile {
-  enum Stage { kSense, kFuse, kImagine, kPlan, kCostmap, kBand, kSafety, kStep, kStages };
-  static const char* Name(int stage);  // sense, fuse, imagine, plan, costmap, band, safety, step
+  enum Stage { kSense, kFuse, kImagine, kPlan, kCostmap, kLocal, kSafety, kStep, kStages };
+  static const char* Name(int stage);  // sense, fuse, imagine, plan, costmap, local, safety, step
   double ms[kStages] = {};             // summed over the cycles [ms]
   long cycles = 0;
   double PerCycle(int stage) const { return cycles ? ms[stage] / static_cast<double>(cycles) : 0; }
@@ -63,8 +66,10 @@ double ShortestPathLength(const world::Map& map, const Point2& start,
 class Episode {
  public:
   // `map`, `path` and `agent` must outlive the episode. Throws ValidationError for bad options.
+  // The planners are built from the options (global_planner, local_planner) unless given.
   Episode(const world::Map& map, const world::MapPath& path, const imagination::Agent& agent,
-          const EpisodeOptions& options);
+          const EpisodeOptions& options,
+          std::unique_ptr<planning::LocalPlanner> local_planner = nullptr);
   ~Episode();
   Episode(const Episode&) = delete;
   Episode& operator=(const Episode&) = delete;
@@ -107,6 +112,7 @@ class Episode {
   std::unique_ptr<sensing::SemanticMemory> memory_;
   std::unique_ptr<sensing::OdometryDrift> drift_;
   std::unique_ptr<mapping::LayeredCostmap> costmap_;
+  std::unique_ptr<planning::GlobalPlanner> global_planner_;
   std::unique_ptr<planning::LocalPlanner> local_;
   DiffDrive robot_;
   Supervisor supervisor_;

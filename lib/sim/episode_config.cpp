@@ -9,13 +9,16 @@ namespace imaginav::sim {
 
 std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o) {
   auto r = [](std::string n, double& v, std::string h) {
-    return EpisodeField{std::move(n), &v, nullptr, nullptr, std::move(h)};
+    return EpisodeField{std::move(n), &v, nullptr, nullptr, nullptr, std::move(h)};
   };
   auto i = [](std::string n, int& v, std::string h) {
-    return EpisodeField{std::move(n), nullptr, &v, nullptr, std::move(h)};
+    return EpisodeField{std::move(n), nullptr, &v, nullptr, nullptr, std::move(h)};
   };
   auto s = [](std::string n, std::string& v, std::string h) {
-    return EpisodeField{std::move(n), nullptr, nullptr, &v, std::move(h)};
+    return EpisodeField{std::move(n), nullptr, nullptr, &v, nullptr, std::move(h)};
+  };
+  auto b = [](std::string n, bool& v, std::string h) {
+    return EpisodeField{std::move(n), nullptr, nullptr, nullptr, &v, std::move(h)};
   };
   return {
       r("scan_rate", o.scan_rate, "scans per second"),
@@ -33,14 +36,15 @@ std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o) {
       r("avoid_radius", o.supervisor.avoid_radius, "radius of a keep-out zone [m]"),
       i("max_avoids", o.supervisor.max_avoids, "keep-out zones per goal"),
       r("local_size", o.local_size, "local costmap side [m]"),
-      r("lookahead", o.lookahead, "elastic band goal distance along the path [m]"),
+      r("lookahead", o.lookahead, "local planner target distance along the global path [m]"),
       r("dilate_radius", o.agent.dilate_radius, "radius of the dilate agent [m]"),
       r("start_jitter_xy", o.start_jitter_xy,
         "start position jitter per axis, uniform in +-value, drawn from the seed [m]"),
       r("start_jitter_deg", o.start_jitter_deg,
         "start heading jitter, uniform in +-value, drawn from the seed [deg]"),
       r("observation.pose_noise", o.pose_noise,
-        "memory agents: odometry drift [m and rad per m driven]"),
+        "memory agents: odometry drift of the poses the semantic memory is kept at, in metres and "
+        "radians per metre driven (docs/agents.md); 0: exact odometry"),
       s("precision", o.precision,
         "network arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units)"),
       s("postprocess", o.postprocess,
@@ -66,7 +70,44 @@ std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o) {
       r("fused.imagination_miss", o.fused.imagination_miss, "P(occ | imagined free)"),
       r("costmap.inflation_radius", o.costmap.inflation_radius, "inflation radius [m]"),
       r("costmap.cost_scaling", o.costmap.cost_scaling, "inflation decay k [1/m]"),
+      s("global_planner", o.global_planner,
+        "global planner: astar (octile heuristic) or dijkstra (no heuristic, as move_base's "
+        "NavFn)"),
+      s("local_planner", o.local_planner,
+        "local planner: band (timed elastic band) or dwa (dynamic window approach)"),
       r("astar.cost_weight", o.astar.cost_weight, "A* cost weight w"),
+      b("astar.heuristic", o.astar.heuristic, "A* octile heuristic (false: Dijkstra)"),
+      b("astar.smooth", o.astar.smooth,
+        "shortcut the global path where the straight line is as cheap"),
+      r("band.dt_ref", o.band.dt_ref, "band reference time step [s]"),
+      r("band.dt_hysteresis", o.band.dt_hysteresis, "band time step hysteresis [s]"),
+      i("band.min_poses", o.band.min_poses, "band poses at least"),
+      i("band.max_poses", o.band.max_poses, "band poses at most"),
+      r("band.w_velocity", o.band.w_velocity, "band weight: velocity limit"),
+      r("band.w_angular_velocity", o.band.w_angular_velocity,
+        "band weight: angular velocity limit"),
+      r("band.w_acceleration", o.band.w_acceleration, "band weight: acceleration limit"),
+      r("band.w_angular_acceleration", o.band.w_angular_acceleration,
+        "band weight: angular acceleration limit"),
+      r("band.w_nonholonomic", o.band.w_nonholonomic, "band weight: non-holonomic kinematics"),
+      r("band.w_forward", o.band.w_forward, "band weight: forward drive"),
+      r("band.w_obstacle", o.band.w_obstacle, "band weight: minimum obstacle distance"),
+      r("band.w_inflation", o.band.w_inflation, "band weight: inflation distance"),
+      r("band.w_path", o.band.w_path, "band weight: following the global path"),
+      r("band.w_time", o.band.w_time, "band weight: time optimality"),
+      i("band.feasibility_poses", o.band.feasibility_poses,
+        "band poses checked against the costmap"),
+      r("dwa.sim_time", o.dwa.sim_time, "DWA: trajectory simulation time [s]"),
+      r("dwa.sim_granularity", o.dwa.sim_granularity, "DWA: simulation step at most [m]"),
+      i("dwa.vx_samples", o.dwa.vx_samples, "DWA: linear velocity samples"),
+      i("dwa.vth_samples", o.dwa.vth_samples, "DWA: angular velocity samples"),
+      r("dwa.path_distance_bias", o.dwa.path_distance_bias,
+        "DWA weight: distance to the global path [1/m]"),
+      r("dwa.goal_distance_bias", o.dwa.goal_distance_bias,
+        "DWA weight: distance to the local goal [1/m]"),
+      r("dwa.occdist_scale", o.dwa.occdist_scale, "DWA weight: inflated obstacle cost"),
+      r("dwa.forward_point_distance", o.dwa.forward_point_distance,
+        "DWA: the scored point ahead of a trajectory's end [m]"),
       r("band.min_obstacle_dist", o.band.min_obstacle_dist, "band obstacle distance [m]"),
       r("band.inflation_dist", o.band.inflation_dist, "band inflation distance [m]"),
       i("band.outer_iterations", o.band.outer_iterations, "band outer iterations"),
@@ -89,11 +130,12 @@ void Apply(const YamlReader& node, const std::string& prefix, std::vector<Episod
     const std::string key = dot == std::string::npos ? rest : rest.substr(0, dot);
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) allowed.push_back(key);
     groups[key] = dot != std::string::npos;
+    if (dot != std::string::npos) allowed.push_back(rest);  // a dotted key: "band.w_path"
   }
   node.RequireKnownKeys(allowed);
   for (const std::string& key : node.Keys()) {
     const YamlReader v = node[key];
-    if (groups[key]) {
+    if (key.find('.') == std::string::npos && groups[key]) {
       Apply(v.RequireMap(), prefix + key + ".", fields);
       continue;
     }
@@ -101,6 +143,7 @@ void Apply(const YamlReader& node, const std::string& prefix, std::vector<Episod
       if (f.name == prefix + key) {
         if (f.real) *f.real = v.AsDouble();
         if (f.text) *f.text = v.AsString();
+        if (f.boolean) *f.boolean = v.AsBool();
         if (f.integer) {
           const long long x = v.AsInt();
           if (x < -1000000000LL || x > 1000000000LL) v.Fail("integer out of range");
@@ -125,13 +168,32 @@ std::string EpisodeOptionsText(const EpisodeOptions& o) {
   std::sort(fields.begin(), fields.end(),
             [](const EpisodeField& a, const EpisodeField& b) { return a.name < b.name; });
   std::string text;
-  for (const auto& f : fields)
-    text += f.name + ": " +
-            (f.real   ? FormatDouble(*f.real)
-             : f.text ? *f.text
-                      : std::to_string(static_cast<long long>(*f.integer))) +
-            "\n";
+  for (const auto& f : fields) text += f.name + ": " + FieldText(f) + "\n";
   return text;
+}
+
+std::string EpisodeOptionsTable() {
+  EpisodeOptions o;
+  std::string table =
+      "| experiment key (`episode:`) | flag | type | default | meaning |\n|---|---|---|---|---|\n";
+  for (const auto& f : EpisodeFields(o)) {
+    std::string flag = "--" + f.name;
+    std::replace(flag.begin() + 2, flag.end(), '_', '-');
+    std::replace(flag.begin() + 2, flag.end(), '.', '-');
+    const char* type = f.real ? "float" : f.integer ? "int" : f.boolean ? "bool" : "text";
+    std::string value = f.real ? FormatValue(*f.real) : FieldText(f), help;
+    for (char c : f.help) help += c == '|' ? std::string("\\|") : std::string(1, c);
+    table +=
+        "| `" + f.name + "` | `" + flag + "` | " + type + " | " + value + " | " + help + " |\n";
+  }
+  return table;
+}
+
+std::string FieldText(const EpisodeField& f) {
+  if (f.real) return FormatDouble(*f.real);
+  if (f.text) return *f.text;
+  if (f.boolean) return *f.boolean ? "true" : "false";
+  return std::to_string(static_cast<long long>(*f.integer));
 }
 
 std::vector<std::string> EpisodeOptionsDiff(const EpisodeOptions& base, const EpisodeOptions& o) {

@@ -14,13 +14,21 @@ namespace imaginav::sim {
 
 struct EpisodeField {
   std::string name;
-  double* real = nullptr;  // exactly one of real, integer, text is set
+  double* real = nullptr;  // exactly one of real, integer, text, boolean is set
   int* integer = nullptr;
   std::string* text = nullptr;
+  bool* boolean = nullptr;
   std::string help;
 };
 
 std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o);
+
+// The Markdown table of every field of docs/options.md: experiment key, flag, type (float, int,
+// text, bool), default and meaning, one row per field in the table's order.
+std::string EpisodeOptionsTable();
+
+// A field's value as text: FormatDouble for numbers, true/false for booleans.
+std::string FieldText(const EpisodeField& f);
 
 // Applies a YAML mapping of overrides (nested maps or dotted keys); unknown keys fail naming
 // them. Validate() afterwards.

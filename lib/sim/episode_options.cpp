@@ -26,6 +26,8 @@ void EpisodeOptions::Validate() const {
   RequireRange(o, "observation.pose_noise", pose_noise, 0.0, 1.0);
   RequireOneOf(o, "precision", precision, {"fp32", "bf16", "auto"});
   imagination::ParsePostProcessing(postprocess, "postprocess");
+  planning::ParseGlobalPlanner(global_planner, "global_planner");
+  planning::ParseLocalPlanner(local_planner, "local_planner");
   laser.Validate();
   robot.Validate();
   Resolve();
@@ -33,12 +35,12 @@ void EpisodeOptions::Validate() const {
 
 EpisodeOptions EpisodeOptions::Resolve() const {
   EpisodeOptions r = *this;
-  r.costmap.inscribed_radius = robot.radius;
-  r.band.v_max = robot.v_max;
-  r.band.w_max = robot.w_max;
-  r.band.a_max = robot.a_max;
-  r.band.alpha_max = robot.alpha_max;
-  r.band.robot_radius = robot.radius;
+  r.costmap.ApplyRobot(robot);
+  r.band.ApplyRobot(robot);
+  r.dwa.ApplyRobot(robot);
+  r.dwa.sim_period = 1.0 / control_rate;
+  r.dwa.inflation_radius = std::max(costmap.inflation_radius, robot.radius);
+  r.dwa.cost_scaling = costmap.cost_scaling;
   r.fused.max_range = laser.range_max;
   r.agent.imaginer.precision = imagination::ParsePrecision(precision, "precision");
   r.precision = imagination::PrecisionName(r.agent.imaginer.precision);
@@ -48,6 +50,7 @@ EpisodeOptions EpisodeOptions::Resolve() const {
   r.costmap.Validate();
   r.astar.Validate();
   r.band.Validate();
+  r.dwa.Validate();
   return r;
 }
 

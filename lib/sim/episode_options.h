@@ -10,6 +10,7 @@
 #include "mapping/fused_map.h"
 #include "planning/astar.h"
 #include "planning/elastic_band.h"
+#include "planning/planners.h"
 #include "sensing/semantic_laser.h"
 #include "sim/supervisor.h"
 
@@ -51,14 +52,21 @@ struct EpisodeOptions {
   SupervisorOptions supervisor;
   mapping::FusedMapOptions fused;
   mapping::CostmapOptions costmap;  // inscribed_radius comes from the robot
+  // The planners, by name (planning/planners.h): global astar or dijkstra, local band or dwa.
+  // Each reads its own group; the defaults are the paper's A* and timed elastic band.
+  std::string global_planner = "astar";
+  std::string local_planner = "band";
   planning::AStarOptions astar;
   planning::ElasticBandOptions band;  // limits and robot_radius come from the robot
+  planning::DwaOptions dwa;           // limits, radius, period and inflation come from the robot
 
   // Checks every field and the resolved parts; throws ValidationError naming the field.
   void Validate() const;
   // A copy with the derived fields set from the robot and the laser:
   //   costmap.inscribed_radius = robot.radius
   //   band.v_max, w_max, a_max, alpha_max = the robot's; band.robot_radius = robot.radius
+  //   dwa: the same limits and radius, sim_period = 1 / control_rate, and the costmap's
+  //        inflation_radius and cost_scaling
   //   fused.max_range = laser.range_max
   //   precision (auto -> fp32 or bf16) and agent.imaginer.precision
   //   agent.imaginer.postprocess from postprocess

@@ -115,24 +115,62 @@ TEST(Precision, AutoResolvesToTheMachinesChoiceAndIsHashedResolved) {
 namespace imaginav::sim {
 namespace {
 
-TEST(EpisodeFields, EveryOptionIsInTheDocsWithItsFlagAndDefault) {
+TEST(EpisodeFields, TheDocsTableIsTheOneTheDeclarationsGive) {
   const std::string doc = testing::ReadSource("docs/options.md");
   ASSERT_FALSE(doc.empty());
+  const std::string marker = "<!-- generated: options imaginav-navigate --options-table -->\n";
+  const size_t at = doc.find(marker);
+  ASSERT_NE(at, std::string::npos);
+  const size_t end = doc.find("<!-- end generated -->", at);
+  ASSERT_NE(end, std::string::npos);
+  EXPECT_EQ(doc.substr(at + marker.size(), end - at - marker.size()), EpisodeOptionsTable())
+      << "docs/options.md is stale: run make docs";
+  // Every field is in it, with its flag and its default.
   EpisodeOptions o;
+  const std::string table = EpisodeOptionsTable();
   for (const auto& f : EpisodeFields(o)) {
     std::string flag = "--" + f.name;
     std::replace(flag.begin() + 2, flag.end(), '_', '-');
     std::replace(flag.begin() + 2, flag.end(), '.', '-');
-    const std::string value = f.real      ? FormatValue(*f.real)
-                              : f.integer ? std::to_string(*f.integer)
-                                          : *f.text;
-    const std::string row = "| `" + f.name + "` | `" + flag + "` | ";
-    const size_t at = doc.find(row);
-    ASSERT_NE(at, std::string::npos) << f.name;
-    const std::string line = doc.substr(at, doc.find('\n', at) - at);
-    EXPECT_NE(line.find("| " + value + " |"), std::string::npos)
-        << line << " (default " << value << ")";
+    const std::string value = f.real ? FormatValue(*f.real) : FieldText(f);
+    EXPECT_NE(table.find("| `" + f.name + "` | `" + flag + "` | "), std::string::npos) << f.name;
+    EXPECT_NE(table.find(" | " + value + " | "), std::string::npos) << f.name;
   }
+}
+
+TEST(EpisodeFields, BooleansAndPlannersAreSettableAndChecked) {
+  EpisodeOptions o;
+  ApplyEpisodeYaml(YamlReader("test.yaml", YAML::Load("{astar: {heuristic: false}, "
+                                                      "local_planner: dwa, global_planner: "
+                                                      "dijkstra, dwa.vth_samples: 7, "
+                                                      "band: {w_path: 2.5}}")),
+                   o);
+  EXPECT_FALSE(o.astar.heuristic);
+  EXPECT_EQ(o.local_planner, "dwa");
+  EXPECT_EQ(o.global_planner, "dijkstra");
+  EXPECT_EQ(o.dwa.vth_samples, 7);
+  EXPECT_DOUBLE_EQ(o.band.w_path, 2.5);
+  EXPECT_NO_THROW(o.Validate());
+  EXPECT_NE(EpisodeOptionsText(o).find("astar.heuristic: false\n"), std::string::npos);
+  EXPECT_THROW(ApplyEpisodeYaml(YamlReader("t.yaml", YAML::Load("{astar: {heuristic: maybe}}")), o),
+               InputError);
+  o.local_planner = "teb";
+  try {
+    o.Validate();
+    FAIL();
+  } catch (const ValidationError& e) {
+    EXPECT_NE(std::string(e.what()).find("local_planner"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("band or dwa"), std::string::npos) << e.what();
+  }
+  o.local_planner = "dwa";
+  o.dwa.sim_time = 0.0;
+  EXPECT_THROW(o.Validate(), ValidationError);
+  // The robot reaches the DWA's limits, and the control rate its period.
+  o = EpisodeOptions{};
+  o.robot.v_max = 0.3;
+  o.control_rate = 20.0;
+  EXPECT_DOUBLE_EQ(o.Resolve().dwa.v_max, 0.3);
+  EXPECT_DOUBLE_EQ(o.Resolve().dwa.sim_period, 0.05);
 }
 
 }  // namespace

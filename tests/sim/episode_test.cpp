@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -93,6 +94,74 @@ TEST(Episode, AMemoryAgentGetsTheMemoryItDeclares) {
   }
 }
 
+// A local planner that steers straight at its target and fails on the cycles [fail_from,
+// fail_to): what the episode's supervisor does with a planner that fails.
+class FailingPlanner : public planning::LocalPlanner {
+ public:
+  FailingPlanner(int fail_from, int fail_to, int* calls, int* resets)
+      : from_(fail_from), to_(fail_to), calls_(calls), resets_(resets) {}
+  void SetCostmap(const GridF&) override {}
+  planning::VelocityCommand Compute(const Pose2& pose, const Pose2& target,
+                                    const std::vector<Point2>&) override {
+    const int k = (*calls_)++;
+    if (k >= from_ && k < to_) return {0.0, 0.0, false};
+    const double heading =
+        NormalizeAngle(std::atan2(target.y - pose.y, target.x - pose.x) - pose.theta);
+    return {0.15, std::clamp(2.0 * heading, -1.0, 1.0), true};
+  }
+  void Reset() override { ++*resets_; }
+
+ private:
+  int from_, to_;
+  int* calls_;
+  int* resets_;
+};
+
+TEST(Episode, AFailingLocalPlannerStartsARecoveryAndTheEpisodeGoesOn) {
+  const world::Map m = TableRoom();
+  EpisodeOptions o;
+  o.timeout = 120.0;
+  const auto none = imagination::MakeAgent("none", {}, "");
+  int calls = 0, resets = 0;
+  Episode e(m, m.paths()[0], *none, o, std::make_unique<FailingPlanner>(20, 23, &calls, &resets));
+  while (e.Step()) {
+  }
+  const EpisodeResult r = e.Finish();
+  EXPECT_GT(calls, 23);  // the episode drove with the planner it was given
+  EXPECT_TRUE(r.success) << EndReasonName(r.reason);
+  EXPECT_EQ(r.recoveries, 1);  // one failure, one recovery (the next failures fall inside it)
+  EXPECT_GE(resets, 1);        // the recovery resets the planner and asks for a new plan
+  // The command of the failing cycle is a turn in place, not the planner's output.
+  ASSERT_GT(r.trajectory.size(), 21u);
+  int turning = 0;
+  for (size_t k = 20; k < 30 && k < r.trajectory.size(); ++k)
+    turning += r.trajectory[k].v == 0.0 && r.trajectory[k].w != 0.0;
+  EXPECT_GE(turning, 5);
+  // Without failures: no recovery.
+  calls = resets = 0;
+  const EpisodeResult clean = [&] {
+    Episode ok(m, m.paths()[0], *none, o, std::make_unique<FailingPlanner>(0, 0, &calls, &resets));
+    while (ok.Step()) {
+    }
+    return ok.Finish();
+  }();
+  EXPECT_TRUE(clean.success);
+  EXPECT_EQ(clean.recoveries, 0);
+}
+
+// The DWA local planner drives the table room as the band does: every goal, no collision.
+TEST(Episode, DwaAndDijkstraDriveTheRoom) {
+  const world::Map m = TableRoom();
+  EpisodeOptions o;
+  o.timeout = 120.0;
+  o.local_planner = "dwa";
+  o.global_planner = "dijkstra";
+  const EpisodeResult r = RunEpisode(m, m.paths()[0], *imagination::MakeAgent("oracle", {}, ""), o);
+  EXPECT_TRUE(r.success) << EndReasonName(r.reason);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_EQ(r.time_under_objects, 0.0);
+}
+
 TEST(Episode, UnreachableGoalEndsWithNoPath) {
   const world::Catalog cat = world::Catalog::Load(testing::SourcePath("maps/objects.yaml"));
   // A wall splits the room; the goal lies behind it.
@@ -129,9 +198,9 @@ TEST(Episode, ProfileCountsEveryCycleAndTimesTheStages) {
   EXPECT_GE(p.cycles, steps - 1);
   EXPECT_LE(p.cycles, steps + 1);
   for (const int s : {StageProfile::kSense, StageProfile::kFuse, StageProfile::kImagine,
-                      StageProfile::kPlan, StageProfile::kBand, StageProfile::kStep})
+                      StageProfile::kPlan, StageProfile::kLocal, StageProfile::kStep})
     EXPECT_GT(p.ms[s], 0.0) << StageProfile::Name(s);
-  EXPECT_STREQ(StageProfile::Name(StageProfile::kBand), "band");
+  EXPECT_STREQ(StageProfile::Name(StageProfile::kLocal), "local");
 }
 
 }  // namespace

@@ -313,10 +313,29 @@ TEST(NavigateTool, WritesTheEpisodeFiles) {
   int rows = 0;
   while (std::getline(traj, line)) ++rows;
   EXPECT_EQ(rows, 80);
+  // The costmap loads as map_server reads it: free space free, walls and legs occupied (before,
+  // raw costs under negate 0 loaded free space as occupied).
   MapServerInfo info;
-  const Grid8 cost = ReadMapServer(out + "/costmap.yaml", &info);
+  const Grid8 occ = ReadMapServer(out + "/costmap.yaml", &info);
   EXPECT_DOUBLE_EQ(info.resolution, 0.05);
-  EXPECT_GT(cost.width(), 0);
+  EXPECT_EQ(info.mode, "scale");
+  ASSERT_GT(occ.width(), 0);
+  long free = 0, occupied = 0, unknown = 0;
+  for (unsigned char v : occ.data()) {
+    free += v == kOccFree;
+    occupied += v == kOccOccupied;
+    unknown += v == kOccUnknown;
+  }
+  EXPECT_GT(free, occupied);
+  EXPECT_GT(occupied, 0);
+  EXPECT_EQ(unknown, 0);
+  const Eigen::Vector2i wall = occ.WorldToCell({-5.0, 5.0});  // scenario8's west wall
+  EXPECT_EQ(occ.at(wall.x(), wall.y()), kOccOccupied);
+  // And this project's own map_server importer reads it as a map with walls.
+  const ToolRun imported =
+      RunTool("import", "map-server " + out + "/costmap.yaml --out " + tmp.File("costs.yaml"), tmp);
+  EXPECT_EQ(imported.status, 0) << imported.err;
+  EXPECT_TRUE(fs::exists(tmp.File("costs.yaml")));
 }
 
 TEST(PlanTool, PlansAndRejectsBlockedOrUnreachableQueries) {

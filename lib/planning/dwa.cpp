@@ -1,0 +1,141 @@
+#include "planning/dwa.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/options.h"
+
+namespace imaginav::planning {
+
+void DwaOptions::ApplyRobot(const RobotDescription& robot) {
+  v_max = robot.v_max;
+  w_max = robot.w_max;
+  a_max = robot.a_max;
+  alpha_max = robot.alpha_max;
+  robot_radius = robot.radius;
+}
+
+void DwaOptions::Validate() const {
+  const std::string o = "dwa options";
+  RequireRange(o, "sim_time", sim_time, 1e-3, 10.0);
+  RequireRange(o, "sim_granularity", sim_granularity, 1e-3, 1.0);
+  RequireIntRange(o, "vx_samples", vx_samples, 1, 100);
+  RequireIntRange(o, "vth_samples", vth_samples, 1, 200);
+  RequireRange(o, "path_distance_bias", path_distance_bias, 0.0, 1e6);
+  RequireRange(o, "goal_distance_bias", goal_distance_bias, 0.0, 1e6);
+  RequireRange(o, "occdist_scale", occdist_scale, 0.0, 1e6);
+  RequireRange(o, "forward_point_distance", forward_point_distance, 0.0, 5.0);
+  RequirePositive(o, "v_max", v_max);
+  RequirePositive(o, "w_max", w_max);
+  RequirePositive(o, "a_max", a_max);
+  RequirePositive(o, "alpha_max", alpha_max);
+  RequirePositive(o, "robot_radius", robot_radius);
+  RequirePositive(o, "sim_period", sim_period);
+  RequireRange(o, "inflation_radius", inflation_radius, robot_radius, 100.0);
+  RequirePositive(o, "cost_scaling", cost_scaling);
+}
+
+Dwa::Dwa(DwaOptions options) : options_(options) { options_.Validate(); }
+
+double Dwa::Distance(const Point2& p) const {
+  const Eigen::Vector2i c = distance_.WorldToCell(p);
+  return distance_.InBounds(c.x(), c.y()) ? distance_.at(c.x(), c.y()) : -1.0;  // outside
+}
+
+namespace {
+
+// `n` values spread evenly over [lo, hi], both ends included (hi alone for n = 1).
+std::vector<double> Spread(double lo, double hi, int n) {
+  if (n == 1 || hi - lo < 1e-12) return {hi};
+  std::vector<double> out(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) out[static_cast<size_t>(i)] = lo + (hi - lo) * i / (n - 1);
+  return out;
+}
+
+Pose2 Arc(const Pose2& p, double v, double w, double dt) {
+  if (std::abs(w) < 1e-9)
+    return {p.x + v * dt * std::cos(p.theta), p.y + v * dt * std::sin(p.theta), p.theta};
+  const double th = p.theta + w * dt;
+  return {p.x + v / w * (std::sin(th) - std::sin(p.theta)),
+          p.y - v / w * (std::cos(th) - std::cos(p.theta)), NormalizeAngle(th)};
+}
+
+}  // namespace
+
+void Dwa::Score(DwaTrajectory& t, const Point2& robot, const Pose2& target,
+                const std::vector<Point2>& path) const {
+  const DwaOptions& o = options_;
+  double occ = 0.0;
+  // A pose closer than the robot radius rejects the trajectory, unless the robot already stands
+  // that close (the field is quantised to cells) and the pose is no closer than the start.
+  const double start = Distance(t.poses.front().position());
+  for (const Pose2& p : t.poses) {
+    const double d = Distance(p.position());
+    if (d < 0.0 || (d < o.robot_radius && d < start)) return;  // t.valid stays false
+    if (d < o.inflation_radius)
+      occ = std::max(occ, 252.0 * std::exp(-o.cost_scaling * (d - o.robot_radius)));
+  }
+  const Pose2& end = t.poses.back();
+  const Point2 front =
+      end.position() + o.forward_point_distance * Point2(std::cos(end.theta), std::sin(end.theta));
+  const Box2 window = distance_.Extent();
+  double path_end = HUGE_VAL, path_front = HUGE_VAL;
+  for (const Point2& q : path) {
+    if (q.x() < window.min.x() || q.y() < window.min.y() || q.x() > window.max.x() ||
+        q.y() > window.max.y())
+      continue;  // DWA scores against the part of the path inside the local costmap
+    path_end = std::min(path_end, (q - end.position()).squaredNorm());
+    path_front = std::min(path_front, (q - front).squaredNorm());
+  }
+  if (path_end == HUGE_VAL) path_end = path_front = 0.0;  // no path in view: the goal alone
+  // The nose is drawn to a point forward_point_distance beyond the target, seen from the robot,
+  // and kept on the path only while the robot is farther than that from the target (nearer,
+  // it destabilises the approach; base_local_planner does the same).
+  const Point2 to_target = target.position() - robot;
+  const double target_distance = to_target.norm();
+  const Point2 front_target =
+      target.position() + (target_distance > 1e-9
+                               ? Point2(o.forward_point_distance * to_target / target_distance)
+                               : Point2(0.0, 0.0));
+  const double goal_end = (target.position() - end.position()).norm();
+  const double goal_front = (front_target - front).norm();
+  const double align = target_distance > o.forward_point_distance ? std::sqrt(path_front) : 0.0;
+  t.cost = 0.5 * o.path_distance_bias * (std::sqrt(path_end) + align) +
+           0.5 * o.goal_distance_bias * (goal_end + goal_front) + o.occdist_scale * occ;
+  t.valid = true;
+}
+
+VelocityCommand Dwa::Compute(const Pose2& pose, const Pose2& target,
+                             const std::vector<Point2>& path) {
+  const DwaOptions& o = options_;
+  const double v_lo = std::max(0.0, std::min(o.v_max, v0_) - o.a_max * o.sim_period);
+  const double v_hi = std::min(o.v_max, std::max(0.0, v0_) + o.a_max * o.sim_period);
+  const double w_lo = std::max(-o.w_max, std::min(o.w_max, w0_) - o.alpha_max * o.sim_period);
+  const double w_hi = std::min(o.w_max, std::max(-o.w_max, w0_) + o.alpha_max * o.sim_period);
+  trajectories_.clear();
+  const DwaTrajectory* best = nullptr;
+  for (double v : Spread(v_lo, v_hi, o.vx_samples))
+    for (double w : Spread(w_lo, w_hi, o.vth_samples)) {
+      DwaTrajectory t{v, w, {}, false, 0.0};
+      const int steps =
+          std::max(1, static_cast<int>(std::ceil(std::max(v * o.sim_time / o.sim_granularity,
+                                                          std::abs(w) * o.sim_time / 0.1))));
+      const double dt = o.sim_time / steps;
+      t.poses.reserve(static_cast<size_t>(steps) + 1);
+      t.poses.push_back(pose);
+      for (int s = 1; s <= steps; ++s) t.poses.push_back(Arc(pose, v, w, dt * s));
+      Score(t, pose.position(), target, path);
+      trajectories_.push_back(std::move(t));
+    }
+  for (const DwaTrajectory& t : trajectories_)  // standing still is no candidate
+    if (t.valid && (t.v != 0.0 || t.w != 0.0) && (!best || t.cost < best->cost)) best = &t;
+  if (!best) {
+    v0_ = w0_ = 0.0;
+    return {0.0, 0.0, false};
+  }
+  v0_ = best->v;
+  w0_ = best->w;
+  return {best->v, best->w, true};
+}
+
+}  // namespace imaginav::planning

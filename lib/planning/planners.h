@@ -1,0 +1,43 @@
+// The planners an episode can be built with, chosen by name (after Ceres' strategy factories):
+//   global   astar     A* with the octile heuristic (planning/astar.h)
+//            dijkstra  the same search without a heuristic, as move_base's NavFn plans: the same
+//                      costmap and step costs, so the same optimal cost, more cells expanded
+//   local    band      the timed elastic band on Ceres (planning/elastic_band.h)
+//            dwa       the dynamic window approach (planning/dwa.h)
+// Each planner keeps its own options group; the factories read only the chosen one.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "planning/astar.h"
+#include "planning/dwa.h"
+#include "planning/elastic_band.h"
+#include "planning/local_planner.h"
+
+namespace imaginav::planning {
+
+enum class GlobalPlannerKind { kAStar, kDijkstra };
+enum class LocalPlannerKind { kBand, kDwa };
+
+// Names and parsing; a bad name throws ValidationError naming `field`, the value and the choices.
+const char* GlobalPlannerName(GlobalPlannerKind kind);
+const char* LocalPlannerName(LocalPlannerKind kind);
+GlobalPlannerKind ParseGlobalPlanner(const std::string& name, const std::string& field);
+LocalPlannerKind ParseLocalPlanner(const std::string& name, const std::string& field);
+std::vector<std::string> GlobalPlannerNames();
+std::vector<std::string> LocalPlannerNames();
+
+class GlobalPlanner {
+ public:
+  virtual ~GlobalPlanner() = default;
+  virtual Plan MakePlan(const Grid8& costmap, const Point2& start, const Point2& goal) const = 0;
+};
+
+std::unique_ptr<GlobalPlanner> MakeGlobalPlanner(GlobalPlannerKind kind, const AStarOptions& astar);
+std::unique_ptr<LocalPlanner> MakeLocalPlanner(LocalPlannerKind kind,
+                                               const ElasticBandOptions& band,
+                                               const DwaOptions& dwa);
+
+}  // namespace imaginav::planning
