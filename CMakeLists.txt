@@ -103,7 +103,8 @@ target_link_libraries(imaginav_sim PUBLIC imaginav_imagination imaginav_planning
 add_library(imaginav_experiment lib/experiment/config.cpp lib/experiment/schedule.cpp
   lib/experiment/folder.cpp
             lib/experiment/report.cpp lib/experiment/runner.cpp
-            lib/experiment/compare.cpp lib/experiment/stats.cpp lib/experiment/figures.cpp)
+            lib/experiment/compare.cpp lib/experiment/stats.cpp lib/experiment/figures.cpp
+            lib/experiment/html_report.cpp)
 target_link_libraries(imaginav_experiment PUBLIC imaginav_sim)
 
 # Tools: build/bin/imaginav-<stage>. Only the tools' shared frame (bin/tool.cpp) sees CLI11.

@@ -2,7 +2,7 @@
 # Installs the Debian packages imaginav needs, only those missing. As root it runs apt-get;
 # otherwise it prints the exact command and exits non-zero.
 set -euo pipefail
-PACKAGES=(build-essential cmake pkg-config ccache
+PACKAGES=(build-essential cmake pkg-config ccache chromium
   libeigen3-dev libcgal-dev liboctomap-dev libdynamicedt3d-dev libceres-dev libopencv-dev
   libtorch-dev libopenblas0-pthread libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
   clang clang-format clang-tidy parallel gnuplot-nox python3)

@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,49 @@ inline ToolRun RunTool(const std::string& tool, const std::string& args, const T
   const int raw = std::system(cmd.c_str());
   ToolRun r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ReadFile(err_file)};
   std::filesystem::remove(err_file);
+  return r;
+}
+
+// A page rendered by Debian's headless Chromium: what its #report-status element says after the
+// page loaded (--dump-dom), the console messages it logged at error level or as uncaught
+// exceptions, and whether the PNG and the PDF were written.
+struct BrowserRun {
+  int status = -1;
+  std::string report_status, console_errors;
+  bool png = false, pdf = false;
+};
+
+inline BrowserRun RenderInChromium(const std::string& html, const std::string& png,
+                                   const std::string& pdf, const TempDir& tmp) {
+  // The flags keep Chromium off the network (the machine has none) and out of the user's profile.
+  const std::string base =
+      "chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+      "--disable-background-networking --disable-component-update --disable-sync "
+      "--allow-file-access-from-files --user-data-dir=" +
+      tmp.File("chromium-profile") + " --window-size=1200,2400 ";
+  const std::string url = "file://" + std::filesystem::absolute(html).string();
+  BrowserRun r;
+  const std::string dom = tmp.File("dom.html"), log = tmp.File("chromium.log");
+  int raw = std::system(
+      (base + "--enable-logging=stderr --v=0 --dump-dom '" + url + "' > " + dom + " 2> " + log)
+          .c_str());
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  const std::string text = ReadFile(dom);
+  const size_t at = text.find("id=\"report-status\">");
+  if (at != std::string::npos) {
+    const size_t start = text.find('>', at) + 1;
+    r.report_status = text.substr(start, text.find('<', start) - start);
+  }
+  std::istringstream lines(ReadFile(log));
+  for (std::string line; std::getline(lines, line);)
+    if (line.find("CONSOLE") != std::string::npos &&
+        (line.find("ERROR") != std::string::npos || line.find("Uncaught") != std::string::npos))
+      r.console_errors += line + "\n";
+  raw = std::system((base + "--screenshot=" + png + " '" + url + "' > /dev/null 2>&1").c_str());
+  raw |= std::system((base + "--print-to-pdf=" + pdf + " '" + url + "' > /dev/null 2>&1").c_str());
+  r.png = std::filesystem::exists(png) && std::filesystem::file_size(png) > 1000;
+  r.pdf = std::filesystem::exists(pdf) && std::filesystem::file_size(pdf) > 1000;
+  if (raw != 0 && r.status == 0) r.status = 1;
   return r;
 }
 

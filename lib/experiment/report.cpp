@@ -13,6 +13,7 @@
 #include "core/paper.h"
 #include "core/version.h"
 #include "experiment/figures.h"
+#include "experiment/html_report.h"
 #include "experiment/stats.h"
 #include "sim/metrics.h"
 
@@ -155,6 +156,8 @@ Finished ReadFinished(const ExperimentConfig& config, const Schedule& schedule) 
       ++f.missing;  // a report-only run over unfinished episodes
       continue;
     }
+    row.row_file = e.row_file;
+    row.trajectory_file = e.trajectory_file;
     f.rows.push_back(std::move(row));
     f.trajectories[config.maps[e.spec.map].name()].push_back(
         {e.spec.agent, e.spec.path, e.spec.seed,
@@ -271,6 +274,39 @@ std::string PValue(double p) {
   return Fmt(p, 3);
 }
 
+// In words, which paired differences against `none` and `oracle` are significant at 0.05
+// (Wilcoxon signed-rank on the per-path means, two-sided, uncorrected): one sentence per agent
+// and baseline.
+std::vector<std::string> Significance(const ExperimentConfig& config,
+                                      const std::vector<StatsRow>& stats) {
+  std::vector<std::string> sentences;
+  for (const char* vs : {"none", "oracle"}) {
+    for (const auto& a : config.agents) {
+      if (a == vs) continue;
+      std::vector<std::string> sig, not_sig;
+      for (const auto& m : KeyMetrics()) {
+        const StatsRow* r = FindStats(stats, m, a, vs);
+        if (!r || r->n == 0) continue;
+        if (r->test.p < 0.05)
+          sig.push_back(m + " (" + (r->mean > 0 ? "+" : "") + Fmt(r->mean, 3) + ", p " +
+                        PValue(r->test.p) + ")");
+        else
+          not_sig.push_back(
+              m + (std::isnan(r->test.p) ? " (no difference)" : " (p " + PValue(r->test.p) + ")"));
+      }
+      if (sig.empty() && not_sig.empty()) continue;
+      auto join = [](const std::vector<std::string>& v) {
+        std::string t;
+        for (size_t i = 0; i < v.size(); ++i) t += (i ? ", " : "") + v[i];
+        return t.empty() ? std::string("no metric") : t;
+      };
+      sentences.push_back("`" + a + "` against `" + vs + "`: significant in " + join(sig) +
+                          "; not significant in " + join(not_sig) + ".");
+    }
+  }
+  return sentences;
+}
+
 // Means with their 95 % path-clustered bootstrap intervals, and in words which paired
 // differences against `none` and `oracle` are significant at 0.05 (Wilcoxon signed-rank on the
 // per-path means, two-sided, uncorrected).
@@ -306,30 +342,7 @@ std::string StatsSection(const ExperimentConfig& config, const std::vector<Stats
     md += "\n";
   }
   std::string words;
-  for (const char* vs : {"none", "oracle"}) {
-    for (const auto& a : config.agents) {
-      if (a == vs) continue;
-      std::vector<std::string> sig, not_sig;
-      for (const auto& m : KeyMetrics()) {
-        const StatsRow* r = FindStats(stats, m, a, vs);
-        if (!r || r->n == 0) continue;
-        if (r->test.p < 0.05)
-          sig.push_back(m + " (" + (r->mean > 0 ? "+" : "") + Fmt(r->mean, 3) + ", p " +
-                        PValue(r->test.p) + ")");
-        else
-          not_sig.push_back(
-              m + (std::isnan(r->test.p) ? " (no difference)" : " (p " + PValue(r->test.p) + ")"));
-      }
-      if (sig.empty() && not_sig.empty()) continue;
-      auto join = [](const std::vector<std::string>& v) {
-        std::string t;
-        for (size_t i = 0; i < v.size(); ++i) t += (i ? ", " : "") + v[i];
-        return t.empty() ? std::string("no metric") : t;
-      };
-      words += "- `" + a + "` against `" + vs + "`: significant in " + join(sig) +
-               "; not significant in " + join(not_sig) + ".\n";
-    }
-  }
+  for (const auto& sentence : Significance(config, stats)) words += "- " + sentence + "\n";
   if (!words.empty())
     md +=
         "\nWhich paired differences (agent minus baseline, episode by episode of the same map, "
@@ -421,6 +434,13 @@ std::string Summary(const ExperimentConfig& config, const NavigationTable& nav,
         "):\n\n" + MarkdownTable(nav) + "\n" + NavigationWords(nav) +
         StatsSection(config, episode_stats) + SeedSpreadSection(config, episode_rows);
   if (evaluation) md += ImaginationSection(config, evaluation->table_csv);
+  md += "Figures (figures/; report.html shows each with its caption, a per-path table and the "
+        "failed and under-object episodes): the box plots `box_<metric>.png` of ";
+  for (size_t i = 0; i < BoxPlotMetrics().size(); ++i)
+    md += (i ? ", " : "") + BoxPlotMetrics()[i];
+  md += "; every agent's trajectories per map, `paths_<map>.png`";
+  if (evaluation) md += "; the imagination windows per map, `imagination_<map>.png`";
+  md += ".\n\n";
   md += "Configuration (resolved):\n\n```yaml\n" + config.ResolvedText() + "```\n\n";
   md += "Git revision: " + std::string(GitRevision()) + "  \nMachine: " + Machine() +
         "  \nEpisodes: " + std::to_string(stats.total) + " (" + std::to_string(stats.ran) +
@@ -428,6 +448,119 @@ std::string Summary(const ExperimentConfig& config, const NavigationTable& nav,
         std::to_string(stats.jobs) + " at a time  \nWall time of this run: " + Fmt(wall_s, 1) +
         " s\n";
   return md;
+}
+
+// report.html's content: the summary's facts and key table, every figure the set holds with
+// a caption, the per-path table and the gallery of failed and under-object episodes.
+HtmlReportInput HtmlInput(const ExperimentConfig& config, const Finished& f,
+                          const std::vector<StatsRow>& episode_stats, const OutputSet& out,
+                          const ReportStats& stats) {
+  namespace fs = std::filesystem;
+  HtmlReportInput in;
+  in.name = config.name;
+  const size_t seeds = config.seeds.size();
+  const size_t per_agent = f.rows.size() / std::max<size_t>(1, config.agents.size());
+  if (f.missing > 0)
+    in.facts.push_back("Incomplete: " + std::to_string(f.missing) + " of " +
+                       std::to_string(stats.total) + " episodes have not finished");
+  in.facts.push_back("revision " + std::string(GitRevision()) + ", machine " + Machine());
+  in.facts.push_back(std::to_string(stats.total) + " episodes (" + std::to_string(stats.ran) +
+                     " run now, " + std::to_string(stats.skipped) + " from an earlier run), " +
+                     std::to_string(stats.jobs) + " at a time; wall time of this run " +
+                     Fmt(SteadySeconds() - stats.start_s, 1) + " s");
+  in.facts.push_back(std::to_string(config.maps.size()) + " maps, " +
+                     std::to_string(config.agents.size()) + " agents, " + std::to_string(seeds) +
+                     " seed" + (seeds == 1 ? "" : "s") +
+                     "; the tables: `table_navigation.csv`, `stats.csv`, `episodes.csv`, "
+                     "`summary.md`");
+  in.agents = config.agents;
+  int paths = 0;
+  for (const auto& r : episode_stats)
+    if (r.metric == "success" && r.vs.empty()) paths = std::max(paths, r.paths);
+  in.cells_note = "Means with 95 % intervals by a cluster bootstrap over paths (the seeds of a "
+                  "path resampled together), on " +
+                  std::to_string(paths) + " paths x " + std::to_string(seeds) + " seed" +
+                  (seeds == 1 ? "" : "s") + " per agent.";
+  for (const auto& m : KeyMetrics()) {
+    in.metrics.push_back(m);
+    std::vector<std::string> row;
+    for (const auto& a : config.agents) {
+      const StatsRow* r = FindStats(episode_stats, m, a, "");
+      row.push_back(r && r->n > 0 ? Fmt(r->mean, 3) + " [" + Fmt(r->ci_low, 3) + ", " +
+                                        Fmt(r->ci_high, 3) + "]"
+                                  : std::string());
+    }
+    in.cells.push_back(std::move(row));
+  }
+  in.significance = Significance(config, episode_stats);
+
+  for (const auto& m : BoxPlotMetrics()) {
+    const std::string file = "figures/box_" + m + ".png";
+    if (out.Has(file))
+      in.figures.push_back({file, "`" + m + "` over each agent's " + std::to_string(per_agent) +
+                                      " episodes, one box per agent"});
+  }
+  for (const auto& m : config.maps) {
+    const std::string file = "figures/paths_" + m.name() + ".png";
+    if (out.Has(file))
+      in.figures.push_back(
+          {file, "Every agent's trajectories on " + m.name() + " (the first seed of " +
+                     std::to_string(seeds) +
+                     "), with start and goal marks and the stretches driven under an object"});
+    const std::string imagination = "figures/imagination_" + m.name() + ".png";
+    if (out.Has(imagination))
+      in.figures.push_back({imagination, "The evaluation's imagination windows on " + m.name() +
+                                             ", one per model, over the true footprints"});
+  }
+
+  // Per path: rows are sorted by map, path, agent, seed.
+  std::map<std::string, size_t> column;
+  for (size_t a = 0; a < config.agents.size(); ++a) column[config.agents[a]] = a;
+  for (size_t i = 0; i < f.rows.size();) {
+    const std::string key = f.rows[i].PathKey();
+    HtmlPathRow p{f.rows[i].cells[0], f.rows[i].cells[1], {}, {}, {}};
+    const size_t n = config.agents.size();
+    std::vector<double> succ(n, 0), under(n, 0), spl(n, 0), count(n, 0);
+    for (; i < f.rows.size() && f.rows[i].PathKey() == key; ++i) {
+      const auto it = column.find(f.rows[i].cells[2]);
+      if (it == column.end()) continue;
+      succ[it->second] += f.rows[i].Get("success");
+      under[it->second] += f.rows[i].Get("under_object_share");
+      spl[it->second] += f.rows[i].Get("spl");
+      count[it->second] += 1;
+    }
+    for (size_t a = 0; a < n; ++a) {
+      p.success.push_back(count[a] > 0 ? succ[a] / count[a] : NAN);
+      p.under.push_back(count[a] > 0 ? under[a] / count[a] : NAN);
+      p.spl.push_back(count[a] > 0 ? spl[a] / count[a] : NAN);
+    }
+    in.paths.push_back(std::move(p));
+  }
+
+  std::error_code ec;
+  auto relative = [&](const std::string& file) {
+    const fs::path r = fs::relative(file, out.dir(), ec);
+    return ec ? file : r.generic_string();
+  };
+  for (const auto& r : f.rows) {
+    if (r.Get("success") > 0.5 && !(r.Get("under_object_share") > 0)) continue;
+    HtmlEpisode e;
+    e.map = r.cells[0];
+    e.path = r.cells[1];
+    e.agent = r.cells[2];
+    e.seed = r.cells[3];
+    e.reason = r.cells[5];
+    e.under_share = r.Get("under_object_share");
+    e.recoveries = static_cast<int>(r.Get("recoveries"));
+    e.keepouts = static_cast<int>(r.Get("keepouts"));
+    e.fallback_plans = static_cast<int>(r.Get("fallback_plans"));
+    e.figure = "figures/paths_" + e.map + ".png";
+    e.files = relative(r.row_file);
+    e.trajectory = relative(r.trajectory_file);
+    in.gallery.push_back(std::move(e));
+  }
+  in.configuration = config.ResolvedText();
+  return in;
 }
 
 // A report's files that an earlier report wrote and this one did not (figures of a map or a
@@ -472,6 +605,7 @@ void WriteReport(const ExperimentConfig& config, const Schedule& schedule,
   if (evaluation) out.Add("table_imagination.csv", evaluation->table_csv);
   AddFigures(out, config, f, evaluation);
   out.Add("summary.md", Summary(config, nav, f.rows, f.missing, evaluation, episode_stats, stats));
+  out.Add("report.html", HtmlReport(HtmlInput(config, f, episode_stats, out, stats)));
   if (!stats.run_yaml.empty()) out.Add("run.yaml", stats.run_yaml);
   out.Commit();  // one set: a kill between its renames leaves INCOMPLETE (core/io.h)
   RemoveStaleReportFiles(out);

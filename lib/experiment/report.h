@@ -7,6 +7,8 @@
 //   trajectories_<map>.png every agent's trajectories (the paper's Fig. 8)
 //   imagination_<map>.png  one window per model, imagination over the truth (Fig. 6)
 //   summary.md
+//   report.html            the same as one static page with every figure, a per-path table and
+//                          a gallery of the failed and under-object episodes
 #pragma once
 
 #include <string>
@@ -35,6 +37,7 @@ struct NavigationTable {
 // An episode row of episodes.csv (the columns of sim::EpisodeColumns()).
 struct EpisodeRow {
   std::vector<std::string> cells;
+  std::string row_file, trajectory_file;  // where the row was read from ("" when not from files)
   double Get(const std::string& column) const;  // NaN for an empty cell
   // map/path/seed: the episodes of two agents that are compared pairwise.
   std::string PairKey() const { return cells[0] + "/" + cells[1] + "/" + cells[3]; }

@@ -6,6 +6,7 @@
 #include <functional>
 #include <opencv2/imgcodecs.hpp>
 
+#include "cli_util.h"
 #include "core/error.h"
 #include "core/io.h"
 #include "episodes_util.h"
@@ -357,6 +358,25 @@ TEST(Experiment, QuickResumesAfterACutAndEqualsAFullRunAndTheReference) {
   std::string lines;
   for (const auto& l : ref.lines) lines += l + "\n";
   EXPECT_EQ(ref.differences, 0) << lines;
+  // report.html in a real browser: every figure loads, no script error, a PNG and a PDF.
+  ASSERT_TRUE(fs::exists(full + "/report.html"));
+  const std::string html = ReadFile(full + "/report.html");
+  for (const char* part : {"<h2>Key metrics</h2>", "figures/box_spl.png", "paths_scenario8.png",
+                           "class=\"sortable\"", "Configuration (resolved)"})
+    EXPECT_NE(html.find(part), std::string::npos) << part;
+  const testing::BrowserRun b = testing::RenderInChromium(
+      full + "/report.html", tmp.File("report.png"), tmp.File("report.pdf"), tmp);
+  EXPECT_EQ(b.status, 0);
+  EXPECT_EQ(b.report_status.rfind("images: all ", 0), 0u) << b.report_status;
+  EXPECT_EQ(b.console_errors, "");
+  EXPECT_TRUE(b.png);
+  EXPECT_TRUE(b.pdf);
+  // A missing figure is reported by the page itself: the check can fail.
+  fs::remove(full + "/figures/box_spl.png");
+  const testing::BrowserRun broken = testing::RenderInChromium(
+      full + "/report.html", tmp.File("broken.png"), tmp.File("broken.pdf"), tmp);
+  EXPECT_NE(broken.report_status.find("did not load: figures/box_spl.png"), std::string::npos)
+      << broken.report_status;
 }
 
 }  // namespace

@@ -135,6 +135,10 @@ TEST(FolderLock, ChangedLinesPairsKeysAndCountsTheRest) {
   EXPECT_EQ(ChangedLines("a: 1\nb: 1\nc: 1\n", "a: 2\nb: 2\nc: 2\n", 2),
             "a: 1 -> 2; b: 1 -> 2; and 1 more");
   EXPECT_TRUE(IsExperimentOutput("trajectories_scenario8.png"));
+  // Everything a report writes is the experiment's: --force clears it, and another run's
+  // statistics and figures cannot stay beside new episodes.
+  for (const char* name : {"stats.csv", "figures", "report.html", "summary.md"})
+    EXPECT_TRUE(IsExperimentOutput(name)) << name;
   EXPECT_FALSE(IsExperimentOutput("notes.txt"));
 }
 

@@ -1,0 +1,185 @@
+#include "experiment/html_report.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace imaginav::experiment {
+
+namespace {
+
+std::string Escape(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string Number(double v, int digits) {
+  if (std::isnan(v)) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+// A percentage cell with its value for sorting.
+std::string Cell(double v, double scale, int digits, const char* unit) {
+  if (std::isnan(v)) return "<td data-v=\"\"></td>";
+  return "<td data-v=\"" + Number(v, 6) + "\">" + Number(v * scale, digits) + unit + "</td>";
+}
+
+const char* const kStyle = R"(<style>
+body { font-family: sans-serif; max-width: 1200px; margin: 0 auto; padding: 1em; color: #222; }
+h1 { font-size: 1.5em; } h2 { font-size: 1.2em; margin-top: 1.5em; }
+table { border-collapse: collapse; margin: 0.5em 0; font-size: 0.9em; }
+th, td { border: 1px solid #bbb; padding: 2px 6px; text-align: right; }
+th { background: #eee; } td:first-child, th:first-child { text-align: left; }
+table.sortable th { cursor: pointer; }
+figure { display: inline-block; vertical-align: top; width: 46%; margin: 0.5em 1%; }
+figure img { width: 100%; border: 1px solid #ddd; }
+figcaption { font-size: 0.85em; }
+.gallery figure { width: 30%; }
+pre { background: #f6f6f6; padding: 0.5em; font-size: 0.8em; overflow-x: auto; }
+code { background: #f0f0f0; padding: 0 2px; }
+@media print { figure, tr { page-break-inside: avoid; } table.sortable th { cursor: auto; } }
+</style>
+)";
+
+// Sorts a table by the clicked column (numbers by data-v), and reports whether every image
+// loaded in #report-status.
+const char* const kScript = R"(<script>
+document.querySelectorAll("table.sortable th").forEach(function (th, col) {
+  th.addEventListener("click", function () {
+    var body = th.closest("table").tBodies[0], rows = Array.from(body.rows);
+    var up = th.dataset.dir !== "up"; th.dataset.dir = up ? "up" : "down";
+    rows.sort(function (a, b) {
+      var x = a.cells[col], y = b.cells[col];
+      var u = x.dataset.v !== undefined ? parseFloat(x.dataset.v) : x.textContent;
+      var v = y.dataset.v !== undefined ? parseFloat(y.dataset.v) : y.textContent;
+      if (typeof u === "number" && isNaN(u)) u = -Infinity;
+      if (typeof v === "number" && isNaN(v)) v = -Infinity;
+      return (u < v ? -1 : u > v ? 1 : 0) * (up ? 1 : -1);
+    });
+    rows.forEach(function (r) { body.appendChild(r); });
+  });
+});
+window.addEventListener("load", function () {
+  var images = Array.from(document.images);
+  var broken = images.filter(function (i) { return !i.complete || i.naturalWidth === 0; });
+  document.getElementById("report-status").textContent = broken.length === 0
+      ? "images: all " + images.length + " loaded"
+      : "images: " + broken.length + " of " + images.length + " did not load: " +
+        broken.map(function (i) { return i.getAttribute("src"); }).join(", ");
+});
+</script>
+)";
+
+}  // namespace
+
+std::string HtmlText(const std::string& text) {
+  std::string out;
+  bool code = false;
+  size_t start = 0;
+  for (size_t i = text.find('`'); i != std::string::npos; i = text.find('`', start)) {
+    out += Escape(text.substr(start, i - start)) + (code ? "</code>" : "<code>");
+    code = !code;
+    start = i + 1;
+  }
+  out += Escape(text.substr(start));
+  if (code) out += "</code>";  // an unmatched backtick: close the span
+  return out;
+}
+
+std::string HtmlReport(const HtmlReportInput& in) {
+  std::string h = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
+                  Escape("Experiment " + in.name) + "</title>\n" + kStyle + "</head>\n<body>\n";
+  h += "<h1>" + Escape("Experiment " + in.name) + "</h1>\n<ul>\n";
+  for (const auto& f : in.facts) h += "<li>" + HtmlText(f) + "</li>\n";
+  h += "</ul>\n";
+
+  h += "<h2>Key metrics</h2>\n<p>" + HtmlText(in.cells_note) + "</p>\n<table>\n<tr><th>metric</th>";
+  for (const auto& a : in.agents) h += "<th>" + Escape(a) + "</th>";
+  h += "</tr>\n";
+  for (size_t m = 0; m < in.metrics.size(); ++m) {
+    h += "<tr><td>" + Escape(in.metrics[m]) + "</td>";
+    for (size_t a = 0; a < in.agents.size(); ++a)
+      h += "<td>" + Escape(m < in.cells.size() && a < in.cells[m].size() ? in.cells[m][a] : "") +
+           "</td>";
+    h += "</tr>\n";
+  }
+  h += "</table>\n";
+  if (!in.significance.empty()) {
+    h += "<p>Which paired differences are significant at p &lt; 0.05 (Wilcoxon's signed-rank test "
+         "on the per-path means, two-sided, not corrected for the many comparisons):</p>\n<ul>\n";
+    for (const auto& s : in.significance) h += "<li>" + HtmlText(s) + "</li>\n";
+    h += "</ul>\n";
+  }
+
+  h += "<h2>Figures</h2>\n";
+  for (const auto& f : in.figures)
+    h += "<figure><a href=\"" + Escape(f.file) + "\"><img src=\"" + Escape(f.file) + "\" alt=\"" +
+         Escape(f.caption) + "\"></a><figcaption>" + HtmlText(f.caption) +
+         "</figcaption></figure>\n";
+
+  h += "<h2>Per path</h2>\n<p>One row per map path; per agent the share of its seeds that "
+       "reached the goal, the mean share of time under objects and the mean SPL. Click a column "
+       "to sort.</p>\n<table class=\"sortable\">\n<thead><tr><th>map</th><th>path</th>";
+  for (const auto& a : in.agents)
+    h += "<th>" + Escape(a) + " success</th><th>" + Escape(a) + " under</th><th>" + Escape(a) +
+         " SPL</th>";
+  h += "</tr></thead>\n<tbody>\n";
+  for (const auto& r : in.paths) {
+    h += "<tr><td>" + Escape(r.map) + "</td><td>" + Escape(r.path) + "</td>";
+    for (size_t a = 0; a < in.agents.size(); ++a)
+      h += Cell(a < r.success.size() ? r.success[a] : NAN, 100, 0, " %") +
+           Cell(a < r.under.size() ? r.under[a] : NAN, 100, 1, " %") +
+           Cell(a < r.spl.size() ? r.spl[a] : NAN, 1, 2, "");
+    h += "</tr>\n";
+  }
+  h += "</tbody>\n</table>\n";
+
+  h += "<h2>Failed or under-object episodes (" + std::to_string(in.gallery.size()) + ")</h2>\n";
+  if (in.gallery.empty()) h += "<p>None: every episode reached its goal and stayed clear.</p>\n";
+  if (!in.gallery.empty())
+    h += "<p>Each with its end reason, time under objects and interventions; the figure is its "
+         "map's path figure (every agent's trajectories of that map).</p>\n";
+  h += "<div class=\"gallery\">\n";
+  for (const auto& e : in.gallery) {
+    h += "<figure><a href=\"" + Escape(e.figure) + "\"><img src=\"" + Escape(e.figure) +
+         "\" alt=\"" + Escape(e.map + " " + e.path) + "\"></a><figcaption><b>" +
+         Escape(e.map + " " + e.path + ", " + e.agent + ", seed " + e.seed) +
+         "</b>: " + Escape(e.reason) + ", " + Number(100.0 * e.under_share, 1) +
+         " % under objects, " + std::to_string(e.recoveries) + " recoveries, " +
+         std::to_string(e.keepouts) + " keep-out zones, " + std::to_string(e.fallback_plans) +
+         " fallback plans. <a href=\"" + Escape(e.files) + "\">row</a>, <a href=\"" +
+         Escape(e.trajectory) + "\">trajectory</a></figcaption></figure>\n";
+  }
+  h += "</div>\n";
+
+  h += "<h2>Configuration (resolved)</h2>\n<pre>" + Escape(in.configuration) + "</pre>\n";
+  h += "<p id=\"report-status\">images: not checked (the page's script did not run)</p>\n";
+  h += kScript;
+  h += "</body>\n</html>\n";
+  return h;
+}
+
+}  // namespace imaginav::experiment
