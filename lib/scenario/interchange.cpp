@@ -303,10 +303,23 @@ world::ObjectType ReadFlatlandModel(const std::string& path, const FlatlandOptio
   return t;
 }
 
+namespace {
+
+// `text` as one double-quoted YAML scalar (quotes, backslashes and control characters escaped
+// by yaml-cpp's emitter), so a layer name can neither break the file nor add keys to it.
+std::string Quoted(const std::string& text) {
+  YAML::Emitter e;
+  e << YAML::DoubleQuoted << text;
+  return e.c_str();
+}
+
+}  // namespace
+
 std::string FlatlandModelYaml(const world::ObjectType& t, const FlatlandOptions& o) {
   std::string out = "# imaginav catalog type " + t.name + " (" + world::ClassName(t.cls) + ", id " +
-                    std::to_string(t.id) + "): the top on layer " + o.top_layer +
-                    " (sensor), the legs on the laser's layer " + o.laser_layer + "\nbodies:\n";
+                    std::to_string(t.id) + "): the top on layer " + Quoted(o.top_layer) +
+                    " (sensor), the legs on the laser's layer " + Quoted(o.laser_layer) +
+                    "\nbodies:\n";
   auto footprint = [&](const Shape& s, const std::string& layer, bool sensor) {
     std::string f =
         "      - type: " + std::string(s.kind == Shape::Kind::kCircle ? "circle" : "polygon") +
@@ -320,8 +333,8 @@ std::string FlatlandModelYaml(const world::ObjectType& t, const FlatlandOptions&
         f += (i ? ", [" : "[") + Num(s.vertices[i].x()) + ", " + Num(s.vertices[i].y()) + "]";
       f += "]\n";
     }
-    f += "        density: 1\n        layers: [\"" + layer +
-         "\"]\n        collision: " + (sensor ? "false" : "true") +
+    f += "        density: 1\n        layers: [" + Quoted(layer) +
+         "]\n        collision: " + (sensor ? "false" : "true") +
          "\n        sensor: " + (sensor ? "true" : "false") + "\n";
     return f;
   };
@@ -363,8 +376,8 @@ void ExportFlatland(const world::Map& map, const FlatlandOptions& o, OutputSet& 
   std::string world =
       "# " + map.name() + " exported by imaginav-export for Flatland / arena-rosnav\n";
   world += "properties:\n  velocity_iterations: 10\n  position_iterations: 10\n";
-  world += "layers:\n  - name: [\"static\", \"" + o.laser_layer + "\", \"" + o.top_layer +
-           "\"]\n    map: \"map.yaml\"\n    color: [0.0, 1.0, 0.0, 1.0]\n";
+  world += "layers:\n  - name: [\"static\", " + Quoted(o.laser_layer) + ", " +
+           Quoted(o.top_layer) + "]\n    map: \"map.yaml\"\n    color: [0.0, 1.0, 0.0, 1.0]\n";
   world += "models:\n";
   for (const auto& [name, t] : map.catalog().types)
     out.Add("models/" + ModelFileName(t), FlatlandModelYaml(t, o));

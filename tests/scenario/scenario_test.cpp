@@ -1,6 +1,7 @@
 // The scenario module: the room generator's rules and determinism, the committed generated sets,
 // and the map_server / Flatland import and export round trips.
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <filesystem>
@@ -217,6 +218,39 @@ TEST(Flatland, CatalogRoundTripsThroughModelFiles) {
     for (size_t i = 0; i < t.legs.size(); ++i)
       EXPECT_TRUE(SameShape(t.legs[i], back.legs[i])) << name;
   }
+}
+
+// Layer names are quoted by the YAML emitter: a quote, a backslash or a newline with a key
+// after it stays inside the name, in the world file and in every model file, and the export
+// imports back with the same layers.
+TEST(Flatland, LayerNamesAreQuotedNotPasted) {
+  TempDir tmp;
+  const world::Map original = world::Map::Load(SourcePath("maps/test/scenario7.yaml"));
+  scenario::FlatlandOptions o;
+  o.laser_layer = "legs\"], injected: [\"x";
+  o.top_layer = "tops\\\nevil: 1";
+  OutputSet out(tmp.File("fl"));
+  scenario::ExportFlatland(original, o, out);
+  out.Commit();
+  const YAML::Node world = YAML::LoadFile(tmp.File("fl/map.world.yaml"));
+  ASSERT_TRUE(world["layers"].IsSequence());
+  EXPECT_FALSE(world["injected"]);
+  EXPECT_FALSE(world["evil"]);
+  const YAML::Node names = world["layers"][0]["name"];
+  ASSERT_EQ(names.size(), 3u);
+  EXPECT_EQ(names[1].as<std::string>(), o.laser_layer);
+  EXPECT_EQ(names[2].as<std::string>(), o.top_layer);
+  for (const auto& entry : fs::directory_iterator(tmp.File("fl/models"))) {
+    const YAML::Node model = YAML::LoadFile(entry.path().string());
+    EXPECT_FALSE(model["evil"]) << entry.path();
+    for (const auto& body : model["bodies"])
+      for (const auto& f : body["footprints"]) {
+        const std::string layer = f["layers"][0].as<std::string>();
+        EXPECT_TRUE(layer == o.laser_layer || layer == o.top_layer) << layer;
+      }
+  }
+  const auto in = scenario::ImportFlatland(tmp.File("fl/map.world.yaml"), "", o);
+  EXPECT_EQ(in.objects.size(), original.objects().size());
 }
 
 // render -> map_server import (with the placements) -> render: under 1 % of the cells differ.
