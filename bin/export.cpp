@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
     OutputSet out(out_dir);
     scenario::ExportFlatland(map, o, out);
     out.Add("run.yaml", RunMetadataYaml(app));
+    out.RefuseOverwriting({map.file(), map.catalog_file()}, "--out");
     out.Commit();
     std::fprintf(stderr, "imaginav-export: wrote %s\n", out_dir.c_str());
   });

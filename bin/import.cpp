@@ -37,6 +37,7 @@ void Write(const Inputs& in, const world::MapSpec& spec, const world::Catalog& c
                                                        : fs::path(in.out).parent_path().string());
   out.Add(fs::path(in.out).filename().string(), text);
   if (!catalog_text.empty()) out.Add(fs::path(spec.catalog).filename().string(), catalog_text);
+  out.RefuseOverwriting({in.source, in.placements, in.paths, in.scenario, in.catalog}, "--out");
   out.Commit();
   std::fprintf(stderr, "imaginav-import: wrote %s: %zu walls, %zu objects, %zu paths\n",
                in.out.c_str(), map.walls().size(), map.objects().size(), map.paths().size());

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
     img = world::WithLegend(img, legend);
     out.Add("map.png", EncodePng(img));
     out.Add("run.yaml", RunMetadataYaml(app));
+    out.RefuseOverwriting({map.file(), map.catalog_file()}, "--out");
     out.Commit();
     std::fprintf(stderr, "imaginav-render: wrote %s\n", out_dir.c_str());
   });

@@ -173,6 +173,21 @@ void OutputSet::RemoveOtherOutputs(const std::vector<std::string>& outputs) cons
     if (!files_.count(name)) fs::remove(fs::path(dir_) / name, ec);
 }
 
+void OutputSet::RefuseOverwriting(const std::vector<std::string>& inputs,
+                                  const std::string& field) const {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const auto& [name, data] : files_) {
+    const fs::path target = fs::path(dir_) / name;
+    if (!fs::exists(target, ec)) continue;
+    for (const std::string& input : inputs)
+      if (!input.empty() && fs::equivalent(target, input, ec))
+        throw ValidationError("command line", field, dir_,
+                              "would overwrite the tool's own input " + input +
+                                  " (its " + name + "); write elsewhere");
+  }
+}
+
 void OutputSet::Commit() const {
   CheckOutputDir(dir_);
   std::error_code ec;

@@ -51,6 +51,10 @@ class OutputSet {
   bool Has(const std::string& name) const { return files_.count(name) > 0; }
   // Creates the folder when needed and writes every file. Throws IoError naming the folder.
   void Commit() const;
+  // Throws ValidationError naming `field` and the input when a file of the set would replace
+  // one of `inputs` (the same file under any name; "" entries are skipped): a tool never writes
+  // over what it reads.
+  void RefuseOverwriting(const std::vector<std::string>& inputs, const std::string& field) const;
   const std::string& dir() const { return dir_; }
   // After Commit: removes the files among `outputs` (names a tool writes into the folder) that
   // this set did not write, so that no earlier run's output stays beside this run's

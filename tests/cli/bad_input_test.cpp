@@ -416,3 +416,39 @@ TEST(BadInputMatrix, UnreachableGoalIsARow) {
 
 }  // namespace
 }  // namespace imaginav
+
+namespace imaginav::testing {
+namespace {
+
+// No tool writes over what it reads: render, export and import refuse an --out that would
+// replace their input map (exit 2, one line naming it), and the input stays as it was.
+TEST(BadInputMatrix, NoToolWritesOverItsOwnInput) {
+  TempDir tmp;
+  namespace fs = std::filesystem;
+  fs::create_directories(tmp.File("room"));
+  fs::copy_file(SourcePath("maps/objects.yaml"), tmp.File("objects.yaml"));
+  fs::copy_file(SourcePath("maps/test/scenario7.yaml"), tmp.File("room/map.yaml"));
+  const std::string map = tmp.File("room/map.yaml"), before = ReadFile(map);
+  for (const std::string& run :
+       {std::string("render --map ") + map + " --out " + tmp.File("room"),
+        std::string("export flatland ") + map + " --out " + tmp.File("room")}) {
+    const std::string tool = run.substr(0, run.find(' '));
+    const ToolRun r = RunTool(tool, run.substr(run.find(' ') + 1), tmp);
+    EXPECT_EQ(r.status, 2) << run << "\n" << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("own input " + map), std::string::npos) << r.err;
+    EXPECT_EQ(ReadFile(map), before) << run;
+  }
+  // A map_server map imported onto its own YAML.
+  ASSERT_EQ(RunTool("render", "--map " + map + " --out " + tmp.File("ms"), tmp).status, 0);
+  const std::string ms = tmp.File("ms/map.yaml"), ms_before = ReadFile(ms);
+  const ToolRun r = RunTool("import", "map-server " + ms + " --out " + ms, tmp);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("own input"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadFile(ms), ms_before);
+  // Elsewhere, the same runs work.
+  EXPECT_EQ(RunTool("render", "--map " + map + " --out " + tmp.File("r2"), tmp).status, 0);
+}
+
+}  // namespace
+}  // namespace imaginav::testing
