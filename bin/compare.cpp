@@ -12,7 +12,9 @@ using namespace imaginav;
 
 int main(int argc, char** argv) {
   CLI::App app(
-      "Compares two result folders: CSV tables cell by cell (numeric tolerance per column,\n"
+      "Compares two result folders: first what differs in their configurations (run.yaml) and\n"
+      "each agent's paired differences B - A over the shared episodes with their intervals,\n"
+      "then the CSV tables cell by cell (numeric tolerance per column,\n"
       "counts exact, wall-clock cycle times ignored by default) and PGM images pixel by\n"
       "pixel. Exit status 0: they agree; 3: something differs beyond tolerance; 2: bad input;\n"
       "1: internal error.",

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
@@ -12,6 +13,7 @@
 
 #include "core/io.h"
 #include "core/yaml_reader.h"
+#include "experiment/stats.h"
 #include "sim/metrics.h"
 
 namespace imaginav::experiment {
@@ -340,12 +342,167 @@ void CompareOptions::LoadFile(const std::string& file) {
   }
 }
 
+namespace {
+
+// run.yaml's revision and its resolved configuration as "path: value" lines (nested keys
+// joined by '.'), "" when a folder has no run.yaml.
+std::map<std::string, std::string> RunLines(const std::string& dir) {
+  std::map<std::string, std::string> lines;
+  const fs::path p = fs::path(dir) / "run.yaml";
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) return lines;
+  const YAML::Node run = LoadYamlFile(p.string());
+  if (run["revision"]) lines["revision"] = run["revision"].as<std::string>();
+  if (!run["resolved"]) return lines;
+  std::function<void(const YAML::Node&, const std::string&)> flatten =
+      [&](const YAML::Node& n, const std::string& prefix) {
+        if (n.IsMap()) {
+          for (const auto& kv : n)
+            flatten(kv.second, (prefix.empty() ? "" : prefix + ".") + kv.first.as<std::string>());
+        } else if (n.IsSequence()) {
+          YAML::Emitter e;
+          e << YAML::Flow << n;
+          lines[prefix] = e.c_str();
+        } else {
+          lines[prefix] = n.IsNull() ? "~" : n.as<std::string>();
+        }
+      };
+  flatten(YAML::Load(run["resolved"].as<std::string>()), "");
+  return lines;
+}
+
+std::vector<std::string> ConfigurationDiff(const std::string& a, const std::string& b) {
+  const auto la = RunLines(a), lb = RunLines(b);
+  std::vector<std::string> out;
+  if (la.empty() || lb.empty()) {
+    if (la.empty() != lb.empty())
+      out.push_back("configuration: only " + std::string(la.empty() ? "B" : "A") +
+                    " has a run.yaml");
+    return out;
+  }
+  for (const auto& [key, va] : la) {
+    const auto it = lb.find(key);
+    if (it == lb.end())
+      out.push_back("configuration: " + key + ": " + va + " (only in A)");
+    else if (it->second != va)
+      out.push_back("configuration: " + key + ": " + va + " -> " + it->second);
+  }
+  for (const auto& [key, vb] : lb)
+    if (!la.count(key)) out.push_back("configuration: " + key + ": " + vb + " (only in B)");
+  return out;
+}
+
+// The key metrics of the paired table.
+const std::vector<std::string>& PairedMetrics() {
+  static const std::vector<std::string> m = {"success", "spl", "under_object_share",
+                                             "path_length_m", "recoveries"};
+  return m;
+}
+
+std::vector<PairedRow> PairedTable(const std::string& a, const std::string& b) {
+  std::vector<PairedRow> out;
+  const fs::path pa = fs::path(a) / "episodes.csv", pb = fs::path(b) / "episodes.csv";
+  std::error_code ec;
+  if (!fs::is_regular_file(pa, ec) || !fs::is_regular_file(pb, ec)) return out;
+  const CsvTable ta = ParseCsv(ReadFile(pa.string()), pa.string());
+  const CsvTable tb = ParseCsv(ReadFile(pb.string()), pb.string());
+  const int map = ta.Column("map"), path = ta.Column("path"), agent = ta.Column("agent"),
+            seed = ta.Column("seed");
+  if (map < 0 || path < 0 || agent < 0 || seed < 0 || ta.header != tb.header) return out;
+  auto key = [&](const std::vector<std::string>& r) {
+    return r[static_cast<size_t>(map)] + "/" + r[static_cast<size_t>(path)] + "/" +
+           r[static_cast<size_t>(seed)];
+  };
+  // agent -> episode key -> row
+  std::map<std::string, std::map<std::string, const std::vector<std::string>*>> rows_b;
+  for (const auto& r : tb.rows) rows_b[r[static_cast<size_t>(agent)]][key(r)] = &r;
+  std::vector<std::string> agents;
+  for (const auto& r : ta.rows)
+    if (std::find(agents.begin(), agents.end(), r[static_cast<size_t>(agent)]) == agents.end() &&
+        rows_b.count(r[static_cast<size_t>(agent)]))
+      agents.push_back(r[static_cast<size_t>(agent)]);
+  for (const auto& ag : agents)
+    for (const auto& metric : PairedMetrics()) {
+      const int c = ta.Column(metric);
+      if (c < 0) continue;
+      std::map<std::string, std::vector<double>> by_path;  // map/path -> differences
+      int n = 0;
+      for (const auto& r : ta.rows) {
+        if (r[static_cast<size_t>(agent)] != ag) continue;
+        const auto it = rows_b[ag].find(key(r));
+        if (it == rows_b[ag].end()) continue;
+        char* end = nullptr;
+        const double va = std::strtod(r[static_cast<size_t>(c)].c_str(), &end);
+        const double vb = std::strtod((*it->second)[static_cast<size_t>(c)].c_str(), &end);
+        if (!std::isfinite(va) || !std::isfinite(vb)) continue;
+        by_path[r[static_cast<size_t>(map)] + "/" + r[static_cast<size_t>(path)]].push_back(vb -
+                                                                                            va);
+        ++n;
+      }
+      if (n == 0) continue;
+      PairedRow row{ag, metric, n, static_cast<int>(by_path.size())};
+      std::vector<std::vector<double>> clusters;
+      std::vector<double> path_means;
+      double sum = 0;
+      for (const auto& [p, d] : by_path) {
+        clusters.push_back(d);
+        double m = 0;
+        for (double x : d) m += x;
+        sum += m;
+        path_means.push_back(m / static_cast<double>(d.size()));
+      }
+      row.mean = sum / n;
+      const Interval ci = ClusterBootstrapMeanCi(clusters, 0.95, 2000, 0x636f6d70617265ULL);
+      row.low = ci.low;
+      row.high = ci.high;
+      row.p = WilcoxonSignedRank(path_means).p;
+      out.push_back(row);
+    }
+  return out;
+}
+
+std::string Number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%+.4g", v);
+  return buf;
+}
+
+std::string PText(double p) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", p);
+  return buf;
+}
+
+}  // namespace
+
 CompareReport CompareFolders(const std::string& a, const std::string& b, const CompareOptions& o) {
   for (const auto& d : {a, b}) {
     if (!fs::is_directory(d)) throw IoError(d, "", "", "not a result folder");
     RequireCommitted(d);  // an interrupted commit may mix two runs' files
   }
   CompareReport r;
+  r.configuration = ConfigurationDiff(a, b);
+  if (r.configuration.empty() && fs::exists(fs::path(a) / "run.yaml") &&
+      fs::exists(fs::path(b) / "run.yaml"))
+    r.lines.push_back("configuration: the same (code and run.yaml)");
+  for (size_t i = 0; i < r.configuration.size() && i < 40; ++i)
+    r.lines.push_back(r.configuration[i]);
+  if (r.configuration.size() > 40)
+    r.lines.push_back("configuration: ... and " + std::to_string(r.configuration.size() - 40) +
+                      " more differences");
+  r.paired = PairedTable(a, b);
+  for (const auto& p : r.paired)
+    if (p.metric == PairedMetrics().front()) {
+      std::string line = "paired B - A, " + p.agent + " (" + std::to_string(p.episodes) +
+                         " shared episodes on " + std::to_string(p.paths) + " paths):";
+      for (const auto& q : r.paired)
+        if (q.agent == p.agent)
+          line += " " + q.metric + " " + Number(q.mean) + " [" + Number(q.low) + ", " +
+                  Number(q.high) + "]" + (std::isnan(q.p) ? std::string() : " p " + PText(q.p)) +
+                  ";";
+      line.pop_back();
+      r.lines.push_back(line);
+    }
   const std::set<std::string> fa = ListFiles(a), fb = ListFiles(b);
   for (const auto& f : fa)
     if (!fb.count(f)) {

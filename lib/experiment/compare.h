@@ -10,6 +10,7 @@
 // within a share of differing pixels (0 by default).
 #pragma once
 
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -45,7 +46,21 @@ struct CompareOptions {
 // table compare exactly for the agents without a network (none, dilate, oracle); each stats.csv
 // row of a model agent agrees when each run's mean lies within the other's 95 % interval; the
 // imagination table compares within rel 0.01 / abs 0.005 where its tolerances are tighter.
+// Before the cells, a report says what differs between the runs and what it does to each agent:
+//   configuration  the code revisions and every line of the resolved configurations (run.yaml)
+//                  that differs ("episode.timeout: 600 -> 300", "only in A: ...")
+//   paired         per agent of both runs, over the episodes both ran (the same map, path and
+//                  seed), the mean of B - A of the key metrics with a 95 % interval by a
+//                  cluster bootstrap over paths, and Wilcoxon's p on the per-path means
+struct PairedRow {
+  std::string agent, metric;
+  int episodes = 0, paths = 0;
+  double mean = NAN, low = NAN, high = NAN, p = NAN;
+};
+
 struct CompareReport {
+  std::vector<std::string> configuration;  // one line per difference; empty: the same
+  std::vector<PairedRow> paired;
   std::string cross_precision;  // that first line, "" when the arithmetic is the same
   int files_compared = 0;
   int differences = 0;             // cells, images or files beyond tolerance

@@ -469,8 +469,31 @@ TEST(Compare, AcrossArithmeticsModelAgentsCompareByTheirIntervals) {
   edit("run.yaml", "precision: fp32", "precision: bf16");
   CompareReport r = CompareFolders(a, b, CompareOptions::Defaults());
   ASSERT_FALSE(r.lines.empty());
-  EXPECT_NE(r.lines[0].find("A ran its networks in fp32, B in bf16"), std::string::npos)
-      << r.lines[0];
+  std::string report;
+  for (const auto& l : r.lines) report += l + "\n";
+  EXPECT_NE(report.find("A ran its networks in fp32, B in bf16"), std::string::npos) << report;
+  // The report starts with what differs in the configuration, then the paired table: the one
+  // longer episode of unet60ext's two moves its mean length by half its change.
+  ASSERT_EQ(r.configuration.size(), 1u) << report;
+  EXPECT_EQ(r.configuration[0], "configuration: episode.precision: fp32 -> bf16");
+  EXPECT_EQ(r.lines[0], r.configuration[0]);
+  bool found = false;
+  for (const auto& p : r.paired) {
+    if (p.agent == "none") {
+      EXPECT_EQ(p.mean, 0.0) << p.metric;
+    }
+    if (p.agent != "unet60ext" || p.metric != "path_length_m") continue;
+    found = true;
+    EXPECT_EQ(p.episodes, 2);
+    EXPECT_EQ(p.paths, 2);
+    EXPECT_NEAR(p.mean, 0.5, 1e-9);
+    EXPECT_LE(p.low, p.mean);
+    EXPECT_GE(p.high, p.mean);
+  }
+  EXPECT_TRUE(found) << report;
+  EXPECT_NE(report.find("paired B - A, unet60ext (2 shared episodes on 2 paths)"),
+            std::string::npos)
+      << report;
   EXPECT_EQ(r.differences, 0);
   // A model mean outside both intervals is a difference; one inside them is not.
   const std::string row = "path_length_m,unet60ext,,2,2,10.";
