@@ -1,0 +1,111 @@
+tool: imaginav-experiment
+revision: f259b77fcb18
+options:
+  experiment: experiments/planners-dev-tuning.yaml
+  out: /work/refruns2/planners-dev-tuning
+  jobs: 2
+  max-episodes: -1
+  shard: 0/1
+  report-only: ~
+  force: ~
+resolved: |
+  name: planners-dev-tuning
+  maps:
+    - file: maps/dev/dev0000.yaml
+      paths: [p1, p2, p3]
+    - file: maps/dev/dev0001.yaml
+      paths: [p1, p2, p3]
+    - file: maps/dev/dev0002.yaml
+      paths: [p1, p2, p3]
+    - file: maps/dev/dev0003.yaml
+      paths: [p1, p2, p3]
+    - file: maps/dev/dev0004.yaml
+      paths: [p1, p2, p3]
+    - file: maps/dev/dev0005.yaml
+      paths: [p1, p2, p3]
+    - file: maps/dev/dev0006.yaml
+      paths: [p1, p2, p3]
+    - file: maps/dev/dev0007.yaml
+      paths: [p1, p2, p3]
+    - file: maps/dev/dev0008.yaml
+      paths: [p1, p2, p3]
+    - file: maps/dev/dev0009.yaml
+      paths: [p1, p2, p3]
+  agents: [oracle-dwa-occ1, oracle-dwa-occ2, oracle-dwa-occ5, oracle-dwa-occ10]
+  agent_options:
+    oracle-dwa-occ1: {agent: oracle, dwa.occdist_scale: 0.01, global_planner: dijkstra, local_planner: dwa}
+    oracle-dwa-occ2: {agent: oracle, global_planner: dijkstra, local_planner: dwa}
+    oracle-dwa-occ5: {agent: oracle, dwa.occdist_scale: 0.05, global_planner: dijkstra, local_planner: dwa}
+    oracle-dwa-occ10: {agent: oracle, dwa.occdist_scale: 0.1, global_planner: dijkstra, local_planner: dwa}
+  models: models
+  seeds: [1]
+  evaluation: {samples: 1, seed: 7}
+  episode:
+    astar.cost_weight: 2
+    astar.heuristic: true
+    astar.smooth: false
+    avoid_radius: 0.3
+    band.dt_hysteresis: 0.1
+    band.dt_ref: 0.3
+    band.feasibility_poses: 5
+    band.inflation_dist: 0.35
+    band.inner_iterations: 5
+    band.line_search: bisection
+    band.max_poses: 60
+    band.min_obstacle_dist: 0.15
+    band.min_poses: 3
+    band.outer_iterations: 2
+    band.w_acceleration: 1
+    band.w_angular_acceleration: 1
+    band.w_angular_velocity: 10
+    band.w_forward: 100
+    band.w_inflation: 0.1
+    band.w_nonholonomic: 1000
+    band.w_obstacle: 50
+    band.w_path: 1
+    band.w_time: 1
+    band.w_velocity: 50
+    control_rate: 10
+    costmap.cost_scaling: 8
+    costmap.inflation_radius: 0.35
+    dilate_radius: 0.35
+    dwa.forward_point_distance: 0.325
+    dwa.goal_distance_bias: 24
+    dwa.occdist_scale: 0.02
+    dwa.path_distance_bias: 32
+    dwa.sim_granularity: 0.025
+    dwa.sim_time: 1.7
+    dwa.vth_samples: 20
+    dwa.vx_samples: 6
+    fused.imagination_hit: 0.7
+    fused.imagination_miss: 0.4
+    global_planner: astar
+    goal_tolerance: 0.2
+    imagination_rate: 2.5
+    laser.angle_min: 0
+    laser.beams: 360
+    laser.noise_sigma: 0.01
+    laser.range_max: 3.5
+    local_planner: band
+    local_size: 5
+    lookahead: 2
+    max_avoids: 4
+    no_path_timeout: 20
+    observation.pose_noise: 0
+    postprocess: calibrated
+    precision: fp32
+    progress_timeout: 60
+    replan_period: 1
+    robot.a_max: 2.5
+    robot.alpha_max: 3.2
+    robot.radius: 0.105
+    robot.v_max: 0.22
+    robot.w_max: 2.84
+    safety_horizon: 0.2
+    safety_margin: 0.01
+    scan_rate: 5
+    stall_timeout: 15
+    start_jitter_deg: 5
+    start_jitter_xy: 0.05
+    substeps: 5
+    timeout: 600
