@@ -183,8 +183,8 @@ void OutputSet::RefuseOverwriting(const std::vector<std::string>& inputs,
     for (const std::string& input : inputs)
       if (!input.empty() && fs::equivalent(target, input, ec))
         throw ValidationError("command line", field, dir_,
-                              "would overwrite the tool's own input " + input +
-                                  " (its " + name + "); write elsewhere");
+                              "would overwrite the tool's own input " + input + " (its " + name +
+                                  "); write elsewhere");
   }
 }
 
@@ -288,8 +288,51 @@ Bytes EncodePng(const cv::Mat& image) {
   return buf;
 }
 
+void CheckImageHeader(const std::string& path, const std::string& data) {
+  long long w = -1, h = -1, maxval = 255;
+  if (data.size() >= 24 && data.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0) {
+    auto be32 = [&](size_t at) {
+      long long v = 0;
+      for (size_t i = 0; i < 4; ++i) v = v * 256 + static_cast<unsigned char>(data[at + i]);
+      return v;
+    };
+    w = be32(16);
+    h = be32(20);
+  } else if (data.size() >= 2 && data[0] == 'P' && (data[1] == '5' || data[1] == '2')) {
+    long long* fields[] = {&w, &h, &maxval};
+    size_t i = 2;
+    for (long long* f : fields) {
+      while (i < data.size() &&
+             (std::isspace(static_cast<unsigned char>(data[i])) || data[i] == '#')) {
+        if (data[i] == '#')
+          while (i < data.size() && data[i] != '\n') ++i;
+        else
+          ++i;
+      }
+      long long v = 0;
+      size_t digits = 0;
+      for (; i < data.size() && std::isdigit(static_cast<unsigned char>(data[i])) && digits < 12;
+           ++i, ++digits)
+        v = v * 10 + (data[i] - '0');
+      if (digits == 0)
+        throw ParseError(path, "", "", "not a readable PGM/PNG image (bad PGM header)");
+      *f = v;
+    }
+    if (maxval > 255)
+      throw ParseError(path, "maxval", std::to_string(maxval),
+                       "a 16-bit PGM; only 8-bit images are read");
+  } else {
+    return;  // not PGM or PNG: the decoder refuses it below
+  }
+  if (w <= 0 || h <= 0 || w > kMaxImageSide || h > kMaxImageSide || w * h > kMaxImagePixels)
+    throw ParseError(path, "size", std::to_string(w) + " x " + std::to_string(h),
+                     "beyond the image limit (" + std::to_string(kMaxImagePixels) + " pixels, " +
+                         std::to_string(kMaxImageSide) + " per side)");
+}
+
 cv::Mat DecodeImageFile(const std::string& path) {
   const std::string data = ReadFile(path);
+  CheckImageHeader(path, data);
   const cv::Mat raw(1, static_cast<int>(data.size()), CV_8UC1, const_cast<char*>(data.data()));
   cv::Mat img = data.empty() ? cv::Mat() : cv::imdecode(raw, cv::IMREAD_GRAYSCALE);
   if (img.empty()) throw ParseError(path, "", "", "not a readable PGM/PNG image");
@@ -407,6 +450,7 @@ Grid8 ReadMapServer(const std::string& yaml_path, MapServerInfo* info_out) {
   const MapServerInfo info = ReadMapServerYaml(yaml_path);
   const std::string img_path = (fs::path(yaml_path).parent_path() / info.image).string();
   const std::string data = ReadFile(img_path);
+  CheckImageHeader(img_path, data);
   const cv::Mat raw(1, static_cast<int>(data.size()), CV_8UC1, const_cast<char*>(data.data()));
   const cv::Mat decoded = data.empty() ? cv::Mat() : cv::imdecode(raw, cv::IMREAD_UNCHANGED);
   if (decoded.empty() || decoded.depth() != CV_8U)

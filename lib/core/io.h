@@ -83,6 +83,13 @@ Grid8 ImageToGrid(const cv::Mat& image, double resolution, const Point2& origin)
 Bytes EncodePgm(const Grid8& grid, bool scale_mask = false);
 Bytes EncodePng(const cv::Mat& image);
 // Decodes a PGM/PNG file to a single-channel 8-bit image; throws ParseError naming the file.
+// The header's size is checked before decoding: at most kMaxImagePixels (the map limit of 16 M
+// cells) and kMaxImageSide per side; a 16-bit PGM is refused.
+constexpr long long kMaxImagePixels = 16LL * 1024 * 1024;
+constexpr long long kMaxImageSide = 32768;
+// The header check alone, on a file's bytes (map_server images, compared images): the size a
+// PGM (P2/P5) or PNG header declares and the PGM's maxval; other formats pass to the decoder.
+void CheckImageHeader(const std::string& path, const std::string& data);
 cv::Mat DecodeImageFile(const std::string& path);
 
 // Occupancy values as in ROS nav_msgs/OccupancyGrid.

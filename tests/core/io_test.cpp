@@ -38,6 +38,36 @@ TEST(Pgm, RowZeroIsTopOfGrid) {
   EXPECT_EQ(back.data(), g.data());
 }
 
+// An image's size is checked from its header before anything is decoded: a PGM or PNG claiming
+// 100000 x 100000 pixels is an input error naming the file and the size (before, OpenCV's
+// allocation failed as an internal error), and a 16-bit PGM is refused by name.
+TEST(Pgm, HeaderSizesAreCheckedBeforeDecoding) {
+  testing::TempDir tmp;
+  auto refused = [&](const std::string& name, const std::string& bytes, const std::string& why) {
+    const std::string file = tmp.Write(name, bytes);
+    try {
+      DecodeImageFile(file);
+      ADD_FAILURE() << name << " decoded";
+    } catch (const ParseError& e) {
+      EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  refused("huge.pgm", "P5\n100000 100000\n255\n" + std::string(64, '\0'), "100000 x 100000");
+  refused("comment.pgm", "P5 # a comment\n5000 # width\n5000\n255\n" + std::string(64, '\0'),
+          "beyond the image limit");
+  std::string png = "\x89PNG\r\n\x1a\n";
+  png += std::string("\0\0\0\x0dIHDR", 8);
+  png += std::string("\x00\x01\x86\xa0\x00\x01\x86\xa0", 8);  // 100000 x 100000
+  png += std::string(32, '\0');
+  refused("huge.png", png, "100000 x 100000");
+  refused("deep.pgm", "P5\n4 4\n65535\n" + std::string(32, '\0'), "16-bit");
+  // A small 8-bit image still decodes.
+  const cv::Mat ok = DecodeImageFile(tmp.Write("ok.pgm", "P5\n3 2\n255\n" + std::string(6, 'x')));
+  EXPECT_EQ(ok.cols, 3);
+  EXPECT_EQ(ok.rows, 2);
+}
+
 TEST(MapServer, RoundTripKeepsOccupancyResolutionAndOrigin) {
   TempDir tmp;
   Grid8 occ(7, 5, 0.05, Point2(-6.0, -6.0), kOccFree);
