@@ -486,7 +486,7 @@ CompareReport CompareFolders(const std::string& a, const std::string& b, const C
   r.configuration = ConfigurationDiff(a, b);
   if (r.configuration.empty() && fs::exists(fs::path(a) / "run.yaml") &&
       fs::exists(fs::path(b) / "run.yaml"))
-    r.lines.push_back("configuration: the same (code and run.yaml)");
+    r.lines.emplace_back("configuration: the same (code and run.yaml)");
   for (size_t i = 0; i < r.configuration.size() && i < 40; ++i)
     r.lines.push_back(r.configuration[i]);
   if (r.configuration.size() > 40)

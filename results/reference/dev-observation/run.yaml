@@ -1,9 +1,9 @@
 tool: imaginav-experiment
-revision: b7be5459a9d7
+revision: c1b1907312c7
 options:
-  experiment: /tmp/devobs.yaml
-  out: /work/runs/devobs
-  jobs: 1
+  experiment: experiments/dev-observation.yaml
+  out: results/dev-observation
+  jobs: 2
   max-episodes: -1
   shard: 0/1
   report-only: ~
@@ -11,29 +11,29 @@ options:
 resolved: |
   name: dev-observation
   maps:
-    - file: /work/main/maps/dev/dev0000.yaml
+    - file: maps/dev/dev0000.yaml
       paths: [p1, p2, p3]
-    - file: /work/main/maps/dev/dev0001.yaml
+    - file: maps/dev/dev0001.yaml
       paths: [p1, p2, p3]
-    - file: /work/main/maps/dev/dev0002.yaml
+    - file: maps/dev/dev0002.yaml
       paths: [p1, p2, p3]
-    - file: /work/main/maps/dev/dev0003.yaml
+    - file: maps/dev/dev0003.yaml
       paths: [p1, p2, p3]
-    - file: /work/main/maps/dev/dev0004.yaml
+    - file: maps/dev/dev0004.yaml
       paths: [p1, p2, p3]
-    - file: /work/main/maps/dev/dev0005.yaml
+    - file: maps/dev/dev0005.yaml
       paths: [p1, p2, p3]
-    - file: /work/main/maps/dev/dev0006.yaml
+    - file: maps/dev/dev0006.yaml
       paths: [p1, p2, p3]
-    - file: /work/main/maps/dev/dev0007.yaml
+    - file: maps/dev/dev0007.yaml
       paths: [p1, p2, p3]
-    - file: /work/main/maps/dev/dev0008.yaml
+    - file: maps/dev/dev0008.yaml
       paths: [p1, p2, p3]
-    - file: /work/main/maps/dev/dev0009.yaml
+    - file: maps/dev/dev0009.yaml
       paths: [p1, p2, p3]
-  agents: [none, unet60, unet60ext, unet100, unet100ext, mem60ext, dilate, oracle]
-  models: /work/main/models
-  seeds: [1]
+  agents: [none, unet60, unet60ext, unet100, unet100ext, mem60ext, wide60ext, mem100ext, scan100ext, dilate, oracle]
+  models: models
+  seeds: [1, 2, 3]
   evaluation: {samples: 60, seed: 7}
   episode:
     astar.cost_weight: 2
@@ -51,6 +51,7 @@ resolved: |
     fused.imagination_miss: 0.4
     goal_tolerance: 0.2
     imagination_rate: 2.5
+    laser.angle_min: 0
     laser.beams: 360
     laser.noise_sigma: 0.01
     laser.range_max: 3.5
