@@ -70,7 +70,8 @@ bool IsExperimentOutput(const std::string& name) {
            name.compare(name.size() - s.size(), s.size(), s) == 0;
   };
   return name == "episodes" || name == "episodes.csv" || name == "summary.md" ||
-         name == "report.html" || name == "stats.csv" || name == "figures" || name == "run.yaml" || name == "INCOMPLETE" || name == kLockFile || has("table_", ".csv") ||
+         name == "report.html" || name == "stats.csv" || name == "figures" || name == "run.yaml" ||
+         name == "INCOMPLETE" || name == kLockFile || has("table_", ".csv") ||
          has("trajectories_", ".png") || has("imagination_", ".png");
 }
 

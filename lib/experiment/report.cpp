@@ -434,10 +434,10 @@ std::string Summary(const ExperimentConfig& config, const NavigationTable& nav,
         "):\n\n" + MarkdownTable(nav) + "\n" + NavigationWords(nav) +
         StatsSection(config, episode_stats) + SeedSpreadSection(config, episode_rows);
   if (evaluation) md += ImaginationSection(config, evaluation->table_csv);
-  md += "Figures (figures/; report.html shows each with its caption, a per-path table and the "
-        "failed and under-object episodes): the box plots `box_<metric>.png` of ";
-  for (size_t i = 0; i < BoxPlotMetrics().size(); ++i)
-    md += (i ? ", " : "") + BoxPlotMetrics()[i];
+  md +=
+      "Figures (figures/; report.html shows each with its caption, a per-path table and the "
+      "failed and under-object episodes): the box plots `box_<metric>.png` of ";
+  for (size_t i = 0; i < BoxPlotMetrics().size(); ++i) md += (i ? ", " : "") + BoxPlotMetrics()[i];
   md += "; every agent's trajectories per map, `paths_<map>.png`";
   if (evaluation) md += "; the imagination windows per map, `imagination_<map>.png`";
   md += ".\n\n";
@@ -477,10 +477,11 @@ HtmlReportInput HtmlInput(const ExperimentConfig& config, const Finished& f,
   int paths = 0;
   for (const auto& r : episode_stats)
     if (r.metric == "success" && r.vs.empty()) paths = std::max(paths, r.paths);
-  in.cells_note = "Means with 95 % intervals by a cluster bootstrap over paths (the seeds of a "
-                  "path resampled together), on " +
-                  std::to_string(paths) + " paths x " + std::to_string(seeds) + " seed" +
-                  (seeds == 1 ? "" : "s") + " per agent.";
+  in.cells_note =
+      "Means with 95 % intervals by a cluster bootstrap over paths (the seeds of a "
+      "path resampled together), on " +
+      std::to_string(paths) + " paths x " + std::to_string(seeds) + " seed" +
+      (seeds == 1 ? "" : "s") + " per agent.";
   for (const auto& m : KeyMetrics()) {
     in.metrics.push_back(m);
     std::vector<std::string> row;

@@ -376,8 +376,8 @@ void ExportFlatland(const world::Map& map, const FlatlandOptions& o, OutputSet& 
   std::string world =
       "# " + map.name() + " exported by imaginav-export for Flatland / arena-rosnav\n";
   world += "properties:\n  velocity_iterations: 10\n  position_iterations: 10\n";
-  world += "layers:\n  - name: [\"static\", " + Quoted(o.laser_layer) + ", " +
-           Quoted(o.top_layer) + "]\n    map: \"map.yaml\"\n    color: [0.0, 1.0, 0.0, 1.0]\n";
+  world += "layers:\n  - name: [\"static\", " + Quoted(o.laser_layer) + ", " + Quoted(o.top_layer) +
+           "]\n    map: \"map.yaml\"\n    color: [0.0, 1.0, 0.0, 1.0]\n";
   world += "models:\n";
   for (const auto& [name, t] : map.catalog().types)
     out.Add("models/" + ModelFileName(t), FlatlandModelYaml(t, o));
