@@ -3,6 +3,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <filesystem>
 
 #include "core/error.h"
@@ -94,10 +96,73 @@ std::string ModelInfo::ToYaml() const {
 
 ModelInfo ModelInfo::Load(const std::string& path) { return Parse(ReadFile(path), path); }
 
+namespace {
+
+std::uint32_t Crc32(const char* data, size_t n) {
+  static const auto kTable = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      std::uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1U) ? 0xEDB88320U ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  std::uint32_t c = 0xFFFFFFFFU;
+  for (size_t i = 0; i < n; ++i)
+    c = kTable[(c ^ static_cast<unsigned char>(data[i])) & 0xFFU] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFU;
+}
+
+// Checks every stored entry of a model archive (a zip, as libtorch writes it) against the CRC-32
+// its central directory records, so that a file with corrupted weights is refused instead of
+// loaded (libtorch's reader does not check). Entries it cannot check (compressed, zip64) and
+// files that are not a zip pass on to libtorch, which reports what it finds.
+void VerifyArchive(const std::string& z, const std::string& path) {
+  auto u16 = [&](size_t at) {
+    return static_cast<std::uint32_t>(static_cast<unsigned char>(z[at])) |
+           static_cast<std::uint32_t>(static_cast<unsigned char>(z[at + 1])) << 8;
+  };
+  auto u32 = [&](size_t at) { return u16(at) | u16(at + 2) << 16; };
+  if (z.size() < 22) return;
+  size_t eocd = std::string::npos;
+  for (size_t i = z.size() - 22;; --i) {
+    if (z.compare(i, 4, "PK\x05\x06") == 0) {
+      eocd = i;
+      break;
+    }
+    if (i == 0 || z.size() - i > 65557) break;
+  }
+  if (eocd == std::string::npos) return;
+  const std::uint32_t entries = u16(eocd + 10), cd = u32(eocd + 16);
+  size_t at = cd;
+  for (std::uint32_t e = 0; e < entries; ++e) {
+    if (at + 46 > z.size() || z.compare(at, 4, "PK\x01\x02") != 0) return;
+    const std::uint32_t method = u16(at + 10), crc = u32(at + 16), csize = u32(at + 20),
+                        usize = u32(at + 24), nlen = u16(at + 28), elen = u16(at + 30),
+                        clen = u16(at + 32), local = u32(at + 42);
+    if (at + 46 + nlen > z.size()) return;
+    const std::string name = z.substr(at + 46, nlen);
+    at += 46 + nlen + elen + clen;
+    if (method != 0 || csize != usize || csize == 0xFFFFFFFFU || local == 0xFFFFFFFFU) continue;
+    if (static_cast<size_t>(local) + 30 > z.size() || z.compare(local, 4, "PK\x03\x04") != 0)
+      throw ParseError(path, name, "", "a corrupted model archive (no entry where its index says)");
+    const size_t data = local + 30 + u16(local + 26) + u16(local + 28);
+    if (data + csize > z.size()) throw ParseError(path, name, "", "a truncated model archive");
+    if (Crc32(z.data() + data, csize) != crc)
+      throw ParseError(path, name, "",
+                       "a corrupted model archive: the entry's checksum does not match (replace "
+                       "the file, e.g. from git)");
+  }
+}
+
+}  // namespace
+
 ModelFiles ModelFiles::Read(const std::string& weights_path) {
   ModelFiles f;
   f.weights_path = weights_path;
   f.weights = ReadFile(weights_path);
+  VerifyArchive(f.weights, weights_path);
   f.metadata = ReadFile(f.metadata_path());
   return f;
 }

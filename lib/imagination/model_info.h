@@ -75,7 +75,8 @@ struct ModelFiles {
   std::string weights_path;  // NAME.pt
   std::string weights;       // its bytes
   std::string metadata;      // the text of NAME.yaml
-  // Reads both; throws InputError naming the missing or unreadable file.
+  // Reads both; throws InputError naming the missing or unreadable file, and ParseError naming
+  // the entry when an entry of the weights archive fails its CRC-32 (corrupted weights).
   static ModelFiles Read(const std::string& weights_path);
   std::string metadata_path() const { return ModelInfo::PathFor(weights_path); }
   std::string Hash() const;  // of both files' bytes

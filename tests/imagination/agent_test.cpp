@@ -6,6 +6,8 @@
 #include <random>
 
 #include "core/error.h"
+#include "core/io.h"
+#include "imagination/model_info.h"
 #include "sensing/egocentric.h"
 #include "test_util.h"
 
@@ -120,6 +122,37 @@ TEST(Agent, UnknownNamesListWhatIsThere) {
   AgentOptions bad;
   bad.dilate_radius = -1;
   EXPECT_THROW(MakeAgent("dilate", bad, models), ValidationError);
+}
+
+}  // namespace
+}  // namespace imaginav::imagination
+
+namespace imaginav::imagination {
+namespace {
+
+// A model file with 100 corrupted bytes inside its weights is refused when it is read, naming
+// the file and the archive entry (before, it loaded and imagined something else); the intact
+// file still reads.
+TEST(Agent, ACorruptedModelArchiveIsRefused) {
+  testing::TempDir tmp;
+  namespace fs = std::filesystem;
+  fs::copy_file(testing::SourcePath("models/unet60.pt"), tmp.File("m.pt"));
+  fs::copy_file(testing::SourcePath("models/unet60.yaml"), tmp.File("m.yaml"));
+  EXPECT_NO_THROW(ModelFiles::Read(tmp.File("m.pt")));
+  std::string bytes = ReadFile(tmp.File("m.pt"));
+  ASSERT_GT(bytes.size(), 100000u);
+  for (size_t i = 0; i < 100; ++i) bytes[bytes.size() / 2 + i] ^= 0x5a;  // inside the weights
+  WriteFileAtomic(tmp.File("m.pt"), bytes);
+  try {
+    ModelFiles::Read(tmp.File("m.pt"));
+    FAIL() << "a corrupted archive was read";
+  } catch (const ParseError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(tmp.File("m.pt")), std::string::npos) << what;
+    EXPECT_NE(what.find("checksum"), std::string::npos) << what;
+    EXPECT_NE(what.find("data/"), std::string::npos) << what;  // the entry of the weights
+  }
+  EXPECT_THROW(MakeAgent(tmp.File("m.pt"), {}, ""), ParseError);
 }
 
 }  // namespace
