@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
     }
     out.Add("episode.csv", episode.str());
     out.Add("trajectory.csv", sim::TrajectoryCsv(r.trajectory));
-    out.Add("trajectory.png", EncodePng(sim::EpisodeFigure(map, *path, r)));
+    out.Add("trajectory.png", EncodePng(sim::EpisodeFigure(map, *path, r, agent->name())));
     AddMapServerCosts(out, "costmap", r.global_costmap);
     out.Add("run.yaml", RunMetadataYaml(app));
     out.Commit();  // the summary after it: an error is then the only line

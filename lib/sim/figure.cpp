@@ -1,6 +1,8 @@
 #include "sim/figure.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 
 namespace imaginav::sim {
@@ -44,7 +46,19 @@ void DrawCells(cv::Mat& img, const world::View& view, const Grid8& cells, const 
   cv::addWeighted(layer, alpha, img, 1.0 - alpha, 0.0, img);
 }
 
-cv::Mat EpisodeFigure(const world::Map& map, const world::MapPath& path, const EpisodeResult& r) {
+std::string EpisodeTitle(const std::string& map, const std::string& path, const std::string& agent,
+                         const EpisodeResult& r) {
+  std::string reason = EndReasonName(r.reason);
+  std::replace(reason.begin(), reason.end(), '_', ' ');
+  const Pose2 end = r.trajectory.empty() ? r.start : r.trajectory.back().pose;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%s after %.1f s; final pose (%.2f, %.2f, %.0f deg)",
+                reason.c_str(), r.duration, end.x, end.y, end.theta * 180.0 / M_PI);
+  return map + " " + path + (agent.empty() ? "" : ", " + agent) + ": " + buf;
+}
+
+cv::Mat EpisodeFigure(const world::Map& map, const world::MapPath& path, const EpisodeResult& r,
+                      const std::string& agent) {
   const world::View view{map.extent(), 40.0};
   cv::Mat img = world::RenderMap(map, view, false);
   const cv::Scalar imagination(200, 120, 255), trajectory(200, 60, 0);
@@ -71,7 +85,12 @@ cv::Mat EpisodeFigure(const world::Map& map, const world::MapPath& path, const E
   legend.push_back({"goal", world::kGoalColor, world::LegendMark::kDisc});
   for (auto& row : world::MapLegend(map)) legend.push_back(row);
   world::DrawScaleBar(img, view);
-  return world::WithLegend(img, legend);
+  const cv::Mat figure = world::WithLegend(img, legend);
+  cv::Mat titled(figure.rows + 34, figure.cols, figure.type(), cv::Scalar(255, 255, 255));
+  figure.copyTo(titled(cv::Rect(0, 34, figure.cols, figure.rows)));
+  cv::putText(titled, EpisodeTitle(map.name(), path.name, agent, r), {8, 23},
+              cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
+  return titled;
 }
 
 }  // namespace imaginav::sim

@@ -22,8 +22,16 @@ void DrawTrajectory(cv::Mat& img, const world::View& view,
 void DrawCells(cv::Mat& img, const world::View& view, const Grid8& cells, const cv::Scalar& color,
                double alpha);
 
-// One episode: the map, the imagination slice at the end, the last global path, the start and
-// goals (world/render.h marks), the trajectory (blue, red under objects), a legend and a scale.
-cv::Mat EpisodeFigure(const world::Map& map, const world::MapPath& path, const EpisodeResult& r);
+// The title of an episode's figure: map, path and agent, the outcome in words (goal reached,
+// collision, timeout, no path, stuck) with the simulated time, and the final pose, e.g.
+// "scenario8 p1, oracle: timeout after 8.0 s; final pose (1.23, 4.56, 90 deg)".
+std::string EpisodeTitle(const std::string& map, const std::string& path, const std::string& agent,
+                         const EpisodeResult& r);
+
+// One episode: its title (EpisodeTitle) above the map, the imagination slice at the end, the last
+// global path, the start and goals (world/render.h marks), the trajectory (blue, red under
+// objects), a legend and a scale.
+cv::Mat EpisodeFigure(const world::Map& map, const world::MapPath& path, const EpisodeResult& r,
+                      const std::string& agent = "");
 
 }  // namespace imaginav::sim

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "sim/figure.h"
 #include "test_util.h"
 
 namespace imaginav::sim {
@@ -146,6 +147,30 @@ TEST(MetricTable, EveryColumnIsDefinedInTheDocs) {
   }
   for (const auto& c : TrajectoryColumns())
     EXPECT_NE(doc.find("`" + c.name + "`"), std::string::npos) << c.name;
+}
+
+}  // namespace
+}  // namespace imaginav::sim
+
+namespace imaginav::sim {
+namespace {
+
+// An episode figure's title says how it ended and where the robot stopped: a timeout does not
+// look like a success.
+TEST(EpisodeFigure, TheTitleNamesTheOutcomeAndTheFinalPose) {
+  EpisodeResult r;
+  r.reason = EndReason::kTimeout;
+  r.duration = 8.0;
+  r.start = {1.0, 2.0, 0.0};
+  EXPECT_EQ(EpisodeTitle("scenario8", "p1", "oracle", r),
+            "scenario8 p1, oracle: timeout after 8.0 s; final pose (1.00, 2.00, 0 deg)");
+  r.reason = EndReason::kGoalReached;
+  r.trajectory.push_back({51.1, {3.25, -1.5, M_PI / 2}, 0.0, 0.0, false, 0.2});
+  r.duration = 51.1;
+  EXPECT_EQ(EpisodeTitle("room", "p2", "", r),
+            "room p2: goal reached after 51.1 s; final pose (3.25, -1.50, 90 deg)");
+  r.reason = EndReason::kNoPath;
+  EXPECT_NE(EpisodeTitle("room", "p2", "none", r).find("no path after"), std::string::npos);
 }
 
 }  // namespace
