@@ -2,8 +2,6 @@
 // --band-w-path, the same option as the experiment file's `episode: {band: {w_path: ...}}`.
 #pragma once
 
-#include <algorithm>
-
 #include "bin/tool.h"
 #include "sim/episode_config.h"
 
@@ -11,9 +9,7 @@ namespace imaginav::tools {
 
 inline void AddEpisodeFlags(CLI::App& app, sim::EpisodeOptions& o) {
   for (auto& f : sim::EpisodeFields(o)) {
-    std::string flag = "--" + f.name;
-    std::replace(flag.begin() + 2, flag.end(), '_', '-');
-    std::replace(flag.begin() + 2, flag.end(), '.', '-');
+    const std::string flag = sim::FlagName(f);
     if (f.real) app.add_option(flag, *f.real, f.help)->group("Episode options");
     if (f.integer) app.add_option(flag, *f.integer, f.help)->group("Episode options");
     if (f.text) app.add_option(flag, *f.text, f.help)->group("Episode options");

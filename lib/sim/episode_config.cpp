@@ -177,9 +177,7 @@ std::string EpisodeOptionsTable() {
   std::string table =
       "| experiment key (`episode:`) | flag | type | default | meaning |\n|---|---|---|---|---|\n";
   for (const auto& f : EpisodeFields(o)) {
-    std::string flag = "--" + f.name;
-    std::replace(flag.begin() + 2, flag.end(), '_', '-');
-    std::replace(flag.begin() + 2, flag.end(), '.', '-');
+    const std::string flag = FlagName(f);
     const char* type = f.real ? "float" : f.integer ? "int" : f.boolean ? "bool" : "text";
     std::string value = f.real ? FormatValue(*f.real) : FieldText(f), help;
     for (char c : f.help) help += c == '|' ? std::string("\\|") : std::string(1, c);
@@ -187,6 +185,13 @@ std::string EpisodeOptionsTable() {
         "| `" + f.name + "` | `" + flag + "` | " + type + " | " + value + " | " + help + " |\n";
   }
   return table;
+}
+
+std::string FlagName(const EpisodeField& f) {
+  std::string flag = "--" + f.name;
+  std::replace(flag.begin() + 2, flag.end(), '_', '-');
+  std::replace(flag.begin() + 2, flag.end(), '.', '-');
+  return flag;
 }
 
 std::string FieldText(const EpisodeField& f) {

@@ -27,6 +27,9 @@ std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o);
 // text, bool), default and meaning, one row per field in the table's order.
 std::string EpisodeOptionsTable();
 
+// A field's flag: "--" and its name with '.' and '_' as '-' ("band.w_path" -> --band-w-path).
+std::string FlagName(const EpisodeField& f);
+
 // A field's value as text: FormatDouble for numbers, true/false for booleans.
 std::string FieldText(const EpisodeField& f);
 

@@ -129,9 +129,7 @@ TEST(EpisodeFields, TheDocsTableIsTheOneTheDeclarationsGive) {
   EpisodeOptions o;
   const std::string table = EpisodeOptionsTable();
   for (const auto& f : EpisodeFields(o)) {
-    std::string flag = "--" + f.name;
-    std::replace(flag.begin() + 2, flag.end(), '_', '-');
-    std::replace(flag.begin() + 2, flag.end(), '.', '-');
+    const std::string flag = FlagName(f);
     const std::string value = f.real ? FormatValue(*f.real) : FieldText(f);
     EXPECT_NE(table.find("| `" + f.name + "` | `" + flag + "` | "), std::string::npos) << f.name;
     EXPECT_NE(table.find(" | " + value + " | "), std::string::npos) << f.name;
