@@ -62,44 +62,54 @@ Pose2 Arc(const Pose2& p, double v, double w, double dt) {
 
 }  // namespace
 
-void Dwa::Score(DwaTrajectory& t, const Point2& robot, const Pose2& target,
-                const std::vector<Point2>& path) const {
+Dwa::Cycle Dwa::MakeCycle(const Pose2& pose, const Pose2& target,
+                          const std::vector<Point2>& path) const {
+  const DwaOptions& o = options_;
+  Cycle c;
+  c.start = Distance(pose.position());
+  c.target = target.position();
+  // DWA scores against the part of the path inside the local costmap.
+  const Box2 window = distance_.Extent();
+  for (const Point2& q : path)
+    if (!(q.x() < window.min.x() || q.y() < window.min.y() || q.x() > window.max.x() ||
+          q.y() > window.max.y()))
+      c.path.push_back(q);
+  // The nose is drawn to a point forward_point_distance beyond the target, seen from the robot,
+  // and kept on the path only while the robot is farther than that from the target (nearer,
+  // it destabilises the approach; base_local_planner does the same).
+  const Point2 to_target = target.position() - pose.position();
+  const double target_distance = to_target.norm();
+  c.front_target =
+      target.position() + (target_distance > 1e-9
+                               ? Point2(o.forward_point_distance * to_target / target_distance)
+                               : Point2(0.0, 0.0));
+  c.align = target_distance > o.forward_point_distance;
+  return c;
+}
+
+void Dwa::Score(DwaTrajectory& t, const Cycle& c) const {
   const DwaOptions& o = options_;
   double occ = 0.0;
   // A pose closer than the robot radius rejects the trajectory, unless the robot already stands
   // that close (the field is quantised to cells) and the pose is no closer than the start.
-  const double start = Distance(t.poses.front().position());
   for (const Pose2& p : t.poses) {
     const double d = Distance(p.position());
-    if (d < 0.0 || (d < o.robot_radius && d < start)) return;  // t.valid stays false
+    if (d < 0.0 || (d < o.robot_radius && d < c.start)) return;  // t.valid stays false
     if (d < o.inflation_radius)
       occ = std::max(occ, 252.0 * std::exp(-o.cost_scaling * (d - o.robot_radius)));
   }
   const Pose2& end = t.poses.back();
   const Point2 front =
       end.position() + o.forward_point_distance * Point2(std::cos(end.theta), std::sin(end.theta));
-  const Box2 window = distance_.Extent();
   double path_end = HUGE_VAL, path_front = HUGE_VAL;
-  for (const Point2& q : path) {
-    if (q.x() < window.min.x() || q.y() < window.min.y() || q.x() > window.max.x() ||
-        q.y() > window.max.y())
-      continue;  // DWA scores against the part of the path inside the local costmap
+  for (const Point2& q : c.path) {
     path_end = std::min(path_end, (q - end.position()).squaredNorm());
     path_front = std::min(path_front, (q - front).squaredNorm());
   }
-  if (path_end == HUGE_VAL) path_end = path_front = 0.0;  // no path in view: the goal alone
-  // The nose is drawn to a point forward_point_distance beyond the target, seen from the robot,
-  // and kept on the path only while the robot is farther than that from the target (nearer,
-  // it destabilises the approach; base_local_planner does the same).
-  const Point2 to_target = target.position() - robot;
-  const double target_distance = to_target.norm();
-  const Point2 front_target =
-      target.position() + (target_distance > 1e-9
-                               ? Point2(o.forward_point_distance * to_target / target_distance)
-                               : Point2(0.0, 0.0));
-  const double goal_end = (target.position() - end.position()).norm();
-  const double goal_front = (front_target - front).norm();
-  const double align = target_distance > o.forward_point_distance ? std::sqrt(path_front) : 0.0;
+  if (c.path.empty()) path_end = path_front = 0.0;  // no path in view: the goal alone
+  const double goal_end = (c.target - end.position()).norm();
+  const double goal_front = (c.front_target - front).norm();
+  const double align = c.align ? std::sqrt(path_front) : 0.0;
   t.cost = 0.5 * o.path_distance_bias * (std::sqrt(path_end) + align) +
            0.5 * o.goal_distance_bias * (goal_end + goal_front) + o.occdist_scale * occ;
   t.valid = true;
@@ -113,6 +123,7 @@ VelocityCommand Dwa::Compute(const Pose2& pose, const Pose2& target,
   const double w_lo = std::max(-o.w_max, std::min(o.w_max, w0_) - o.alpha_max * o.sim_period);
   const double w_hi = std::min(o.w_max, std::max(-o.w_max, w0_) + o.alpha_max * o.sim_period);
   trajectories_.clear();
+  const Cycle cycle = MakeCycle(pose, target, path);
   const DwaTrajectory* best = nullptr;
   for (double v : Spread(v_lo, v_hi, o.vx_samples))
     for (double w : Spread(w_lo, w_hi, o.vth_samples)) {
@@ -124,7 +135,7 @@ VelocityCommand Dwa::Compute(const Pose2& pose, const Pose2& target,
       t.poses.reserve(static_cast<size_t>(steps) + 1);
       t.poses.push_back(pose);
       for (int s = 1; s <= steps; ++s) t.poses.push_back(Arc(pose, v, w, dt * s));
-      Score(t, pose.position(), target, path);
+      Score(t, cycle);
       trajectories_.push_back(std::move(t));
     }
   for (const DwaTrajectory& t : trajectories_)  // standing still is no candidate

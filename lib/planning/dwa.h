@@ -84,8 +84,15 @@ class Dwa : public LocalPlanner {
 
  private:
   double Distance(const Point2& p) const;
-  void Score(DwaTrajectory& t, const Point2& robot, const Pose2& target,
-             const std::vector<Point2>& path) const;
+  // What every trajectory of one cycle is scored against, computed once per cycle.
+  struct Cycle {
+    double start = 0.0;           // the field's distance at the robot
+    Point2 target, front_target;  // the target, and the nose's target beyond it
+    bool align = false;           // the alignment term applies (far enough from the target)
+    std::vector<Point2> path;     // the global path's points inside the local costmap
+  };
+  Cycle MakeCycle(const Pose2& pose, const Pose2& target, const std::vector<Point2>& path) const;
+  void Score(DwaTrajectory& t, const Cycle& c) const;
   DwaOptions options_;
   GridF distance_;
   double v0_ = 0.0, w0_ = 0.0;
