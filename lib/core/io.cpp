@@ -330,11 +330,15 @@ void CheckImageHeader(const std::string& path, const std::string& data) {
                          std::to_string(kMaxImageSide) + " per side)");
 }
 
-cv::Mat DecodeImageFile(const std::string& path) {
-  const std::string data = ReadFile(path);
+cv::Mat DecodeImageBytes(const std::string& path, const std::string& data, int flags) {
   CheckImageHeader(path, data);
+  if (data.empty()) return {};
   const cv::Mat raw(1, static_cast<int>(data.size()), CV_8UC1, const_cast<char*>(data.data()));
-  cv::Mat img = data.empty() ? cv::Mat() : cv::imdecode(raw, cv::IMREAD_GRAYSCALE);
+  return cv::imdecode(raw, flags);
+}
+
+cv::Mat DecodeImageFile(const std::string& path) {
+  cv::Mat img = DecodeImageBytes(path, ReadFile(path), cv::IMREAD_GRAYSCALE);
   if (img.empty()) throw ParseError(path, "", "", "not a readable PGM/PNG image");
   return img;
 }
@@ -449,10 +453,7 @@ cv::Mat MeanOfChannels(const cv::Mat& img, bool* has_alpha) {
 Grid8 ReadMapServer(const std::string& yaml_path, MapServerInfo* info_out) {
   const MapServerInfo info = ReadMapServerYaml(yaml_path);
   const std::string img_path = (fs::path(yaml_path).parent_path() / info.image).string();
-  const std::string data = ReadFile(img_path);
-  CheckImageHeader(img_path, data);
-  const cv::Mat raw(1, static_cast<int>(data.size()), CV_8UC1, const_cast<char*>(data.data()));
-  const cv::Mat decoded = data.empty() ? cv::Mat() : cv::imdecode(raw, cv::IMREAD_UNCHANGED);
+  const cv::Mat decoded = DecodeImageBytes(img_path, ReadFile(img_path), cv::IMREAD_UNCHANGED);
   if (decoded.empty() || decoded.depth() != CV_8U)
     throw ParseError(img_path, "", "", "not a readable 8-bit PGM/PNG image");
   bool has_alpha = false;

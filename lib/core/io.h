@@ -90,6 +90,9 @@ constexpr long long kMaxImageSide = 32768;
 // The header check alone, on a file's bytes (map_server images, compared images): the size a
 // PGM (P2/P5) or PNG header declares and the PGM's maxval; other formats pass to the decoder.
 void CheckImageHeader(const std::string& path, const std::string& data);
+// The header check, then OpenCV's decoder on the bytes with `flags` (cv::IMREAD_*); an empty
+// image when they do not decode (the caller names what it expected).
+cv::Mat DecodeImageBytes(const std::string& path, const std::string& data, int flags);
 cv::Mat DecodeImageFile(const std::string& path);
 
 // Occupancy values as in ROS nav_msgs/OccupancyGrid.

@@ -294,9 +294,8 @@ std::set<std::string> NetworkedAgents(const std::string& dir) {
 
 void ComparePgm(const std::string& name, const std::string& pa, const std::string& pb,
                 const CompareOptions& o, CompareReport& r) {
-  CheckImageHeader(pa, ReadFile(pa));
-  CheckImageHeader(pb, ReadFile(pb));
-  const cv::Mat a = cv::imread(pa, cv::IMREAD_UNCHANGED), b = cv::imread(pb, cv::IMREAD_UNCHANGED);
+  const cv::Mat a = DecodeImageBytes(pa, ReadFile(pa), cv::IMREAD_UNCHANGED);
+  const cv::Mat b = DecodeImageBytes(pb, ReadFile(pb), cv::IMREAD_UNCHANGED);
   if (a.empty() || b.empty()) throw ParseError(a.empty() ? pa : pb, "", "", "not a readable PGM");
   if (a.size() != b.size() || a.type() != b.type()) {
     ++r.differences;
