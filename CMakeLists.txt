@@ -97,8 +97,10 @@ target_link_libraries(imaginav_scenario PUBLIC imaginav_planning imaginav_world)
 
 add_library(imaginav_sim lib/sim/robot.cpp lib/sim/supervisor.cpp lib/sim/metrics.cpp
             lib/sim/episode_options.cpp lib/sim/episode.cpp lib/sim/episode_config.cpp
-            lib/sim/figure.cpp)
+            lib/sim/figure.cpp lib/sim/bag_recorder.cpp)
 target_link_libraries(imaginav_sim PUBLIC imaginav_imagination imaginav_planning)
+# Where the bag recorder finds its writer (python/imaginav/rosbag_writer.py).
+target_compile_definitions(imaginav_sim PRIVATE IMAGINAV_PYTHON_DIR="${CMAKE_SOURCE_DIR}/python")
 
 add_library(imaginav_experiment lib/experiment/config.cpp lib/experiment/schedule.cpp
   lib/experiment/folder.cpp
@@ -131,6 +133,23 @@ imaginav_tool(compare imaginav_experiment)
 imaginav_tool(generate imaginav_scenario)
 imaginav_tool(import imaginav_scenario)
 imaginav_tool(export imaginav_scenario)
+
+# ROS 1 (optional, `make ros`): the imagination node and the simulation bridge, built against
+# Debian's roscpp and message packages. Nothing else depends on them.
+option(IMAGINAV_ROS "build the ROS 1 programs (imaginav-ros-imagination, imaginav-ros-sim)" OFF)
+if(IMAGINAV_ROS)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(ROS REQUIRED IMPORTED_TARGET roscpp tf2_ros sensor_msgs nav_msgs
+                    geometry_msgs tf2_msgs rosgraph_msgs)
+  foreach(program imagination sim)
+    add_executable(imaginav-ros-${program} ros/${program}_node.cpp)
+    target_link_libraries(imaginav-ros-${program} PRIVATE ${IMAGINAV_BLAS_FIRST} imaginav_sim
+                          PkgConfig::ROS)
+    target_include_directories(imaginav-ros-${program} PRIVATE ${CMAKE_SOURCE_DIR})
+    target_compile_definitions(imaginav-ros-${program} PRIVATE
+                               IMAGINAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  endforeach()
+endif()
 
 # Tests: one GoogleTest binary per module, discovered by ctest.
 enable_testing()

@@ -61,6 +61,11 @@ int main(int argc, char** argv) {
   app.add_option("--precision", precision,
                  "network arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units)");
   tools::AddLaserFlags(app, laser);
+  std::string scan_file;
+  app.add_option("--scan", scan_file,
+                 "imagine this scan instead of casting one: a sensor_msgs/LaserScan as YAML, as "
+                 "`rostopic echo -n 1 /scan` prints it (class codes in intensities: 0 none, 1 "
+                 "wall, 2 chair, 3 table), taken at --pose; for single-scan models");
 
   return RunTool(app, argc, argv, [&] {
     io.precision = imagination::ParsePrecision(precision, "--precision");
@@ -78,7 +83,16 @@ int main(int argc, char** argv) {
     const int size = info.size, output = info.OutputSize();
     const sensing::ObservationSpec& spec = info.observation;
     Grid8 obs, seen;  // what the model sees; the current scan's returns in its window
-    if (spec.kind == sensing::ObservationKind::kMemory) {
+    if (!scan_file.empty()) {
+      if (spec.kind == sensing::ObservationKind::kMemory)
+        throw ValidationError("command line", "--scan", scan_file,
+                              "gives one scan; model " + info.name + " sees a " + spec.Describe() +
+                                  " (observation.kind)");
+      const sensing::Scan scan =
+          sensing::ScanFromLaserScan(sensing::ReadLaserScanYaml(scan_file), pose, scan_file);
+      obs = sensing::EmbedObservation(sensing::ObservationGrid(scan, spec.size), size);
+      seen = sensing::ObservationGrid(scan, size);
+    } else if (spec.kind == sensing::ObservationKind::kMemory) {
       // What the robot saw on its way here: the dataset's approach (a shortest collision-free
       // path from a start 2 to 4 m away, drawn from --seed), ending at --pose.
       DatasetOptions d;

@@ -3,6 +3,7 @@
 #include "bin/common.h"
 #include "bin/episode_flags.h"
 #include "core/io.h"
+#include "sim/bag_recorder.h"
 #include "sim/episode.h"
 #include "sim/figure.h"
 
@@ -33,6 +34,11 @@ int main(int argc, char** argv) {
       "--seed", o.seed,
       "seed of the laser noise and the start jitter (--start-jitter-xy, --start-jitter-deg)");
   tools::AddEpisodeFlags(app, o);
+  std::string bag;
+  app.add_option("--bag", bag,
+                 "also write the episode as a ROS 1 bag FILE in simulated time (scan, odom, tf, "
+                 "map, fused_map, imagination, plans, cmd_vel, markers; docs/ros.md), with "
+                 "Debian's python3-rosbag (`make ros` installs it)");
   bool profile = false;
   app.add_flag("--profile", profile,
                "write profile.csv: wall-clock ms per control cycle of each stage (sense, fuse, "
@@ -60,9 +66,19 @@ int main(int argc, char** argv) {
     const auto agent = imagination::MakeAgent(agent_name, o.Resolve().agent,
                                               tools::ModelsDir(models), "command line", "--agent");
     sim::Episode run(map, *path, *agent, o);
+    std::unique_ptr<sim::BagRecorder> recorder;
+    if (!bag.empty()) {
+      std::error_code ec;
+      if (std::filesystem::exists(bag, ec) && std::filesystem::equivalent(bag, map_path, ec))
+        throw ValidationError("command line", "--bag", bag,
+                              "would overwrite the tool's own input " + map_path);
+      recorder = std::make_unique<sim::BagRecorder>(bag);
+      run.SetObserver(recorder.get());
+    }
     while (run.Step()) {
     }
     const sim::EpisodeResult r = run.Finish();
+    if (recorder) recorder->Finish();
 
     CsvWriter episode(sim::EpisodeColumns());
     sim::AddEpisodeCells(episode, map.name(), path->name, agent->name(), o.seed, r);

@@ -69,20 +69,6 @@ std::string HostName() {
 
 namespace {
 
-std::string TempName(const std::string& path) {
-  static std::mt19937_64 rng(std::random_device{}());
-  static std::mutex mu;
-  unsigned long long r = 0;
-  {
-    const std::lock_guard<std::mutex> lock(mu);
-    r = rng() & 0xffffffffULL;
-  }
-  const fs::path p(path);
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "~%d~%08llx", static_cast<int>(getpid()), r);
-  return (p.parent_path() / ("." + p.filename().string() + ".tmp~" + HostName() + buf)).string();
-}
-
 // The writer's host and pid of a temporary's file name; pid -1 when the name is not a
 // temporary's.
 struct TempOwner {
@@ -133,6 +119,20 @@ void WriteRaw(const std::string& path, const std::string& data) {
 }
 
 }  // namespace
+
+std::string TempName(const std::string& path) {
+  static std::mt19937_64 rng(std::random_device{}());
+  static std::mutex mu;
+  unsigned long long r = 0;
+  {
+    const std::lock_guard<std::mutex> lock(mu);
+    r = rng() & 0xffffffffULL;
+  }
+  const fs::path p(path);
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "~%d~%08llx", static_cast<int>(getpid()), r);
+  return (p.parent_path() / ("." + p.filename().string() + ".tmp~" + HostName() + buf)).string();
+}
 
 void WriteFileAtomic(const std::string& path, const std::string& data) {
   const std::string tmp = TempName(path);

@@ -25,6 +25,9 @@ constexpr unsigned long long kMaxInputBytes = 4ULL << 30;
 // Writes data to a temporary name beside path, then renames it into place, so that a reader
 // never sees a partial file. Throws IoError.
 void WriteFileAtomic(const std::string& path, const std::string& data);
+// A temporary name beside `path` (hidden, with the host, the process and a random part), for a
+// file renamed into place when complete.
+std::string TempName(const std::string& path);
 
 // Temporaries are hidden siblings named ".<name>.tmp~<host>~<pid>~<8 hex digits>", so that
 // several processes, also on several hosts sharing a network file system, can write into one

@@ -214,7 +214,16 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
   LoadMaps(root["maps"], resolve, c);
   LoadPaths(root["paths"], c);
   c.models = root.Has("models") ? resolve(root["models"].AsString()) : resolve("../models");
-  if (root.Has("episode")) sim::ApplyEpisodeYaml(root["episode"], c.episode);
+  if (root.Has("episode")) {
+    // `bag` records each episode; it changes no result, so it is not an episode option.
+    const YamlReader episode = root["episode"].RequireMap();
+    YAML::Node options = YAML::Clone(episode.node());
+    if (episode.Has("bag")) {
+      c.bag = episode["bag"].AsBool();
+      options.remove("bag");
+    }
+    sim::ApplyEpisodeYaml(YamlReader(file, options, "episode"), c.episode);
+  }
   try {
     c.episode.Validate();
   } catch (const InputError& e) {

@@ -56,6 +56,9 @@ struct ExperimentConfig {
   std::string models;                           // resolved folder
   std::vector<unsigned long long> seeds;
   sim::EpisodeOptions episode;
+  // `episode: {bag: true}`: each episode also writes a ROS 1 bag beside its trajectory
+  // (episodes/KEY.bag, sim/bag_recorder.h). Results do not depend on it.
+  bool bag = false;
   imagination::EvaluationOptions evaluation;
   // Content hashes, read once at load: per map file, and per model agent (.pt and .yaml).
   std::vector<std::string> map_hashes;

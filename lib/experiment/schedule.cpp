@@ -15,6 +15,7 @@
 #include "core/io.h"
 #include "core/progress.h"
 #include "imagination/agent.h"
+#include "sim/bag_recorder.h"
 #include "sim/episode.h"
 
 namespace imaginav::experiment {
@@ -25,6 +26,7 @@ const char* const kHashColumn = "config_hash";
 
 bool EpisodeDone(const ScheduledEpisode& e, std::vector<std::string>* row) {
   if (!fs::exists(e.row_file) || !fs::exists(e.trajectory_file)) return false;
+  if (!e.bag_file.empty() && !fs::exists(e.bag_file)) return false;
   try {
     const CsvTable t = ParseCsv(ReadFile(e.row_file), e.row_file);
     const int h = t.Column(kHashColumn);
@@ -112,6 +114,7 @@ Schedule MakeSchedule(const ExperimentConfig& config, const std::string& out_dir
     const std::string base = (fs::path(s.episodes_dir) / e.key).string();
     e.row_file = base + ".csv";
     e.trajectory_file = base + ".trajectory.csv";
+    if (config.bag) e.bag_file = base + ".bag";
     costs.push_back(e.cost);
     s.episodes.push_back(std::move(e));
   }
@@ -165,9 +168,15 @@ bool RunAndWrite(const ExperimentConfig& config, const ScheduledEpisode& e,
   o.seed = e.spec.seed;
   const world::Map& map = config.maps[e.spec.map];
   sim::Episode episode(map, *map.FindPath(e.spec.path), agent, o);
+  std::unique_ptr<sim::BagRecorder> bag;
+  if (config.bag) {
+    bag = std::make_unique<sim::BagRecorder>(e.bag_file);
+    episode.SetObserver(bag.get());
+  }
   while (episode.Step())
-    if (g_signal != 0) return false;
+    if (g_signal != 0) return false;  // the recorder removes its partial bag
   const sim::EpisodeResult r = episode.Finish();
+  if (bag) bag->Finish();
   std::vector<std::string> header = sim::EpisodeColumns();
   header.emplace_back(kHashColumn);
   CsvWriter row(header);

@@ -11,6 +11,13 @@
 
 namespace imaginav::imagination {
 
+std::vector<signed char> ImaginationOccupancy(const ImaginationWindow& w) {
+  std::vector<signed char> v(w.occupied.size());
+  for (size_t i = 0; i < v.size(); ++i)
+    v[i] = w.occupied.data()[i] ? 100 : w.mask.data()[i] > 0.f ? 0 : -1;
+  return v;
+}
+
 namespace fs = std::filesystem;
 
 void AgentOptions::Validate() const {

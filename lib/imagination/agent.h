@@ -42,6 +42,10 @@ struct ImaginationWindow {
   GridF mask;
 };
 
+// A window as ROS occupancy (nav_msgs/OccupancyGrid, row 0 at the bottom): 100 imagined, 0 free
+// under the mask, -1 where the mask is 0 (unknown).
+std::vector<signed char> ImaginationOccupancy(const ImaginationWindow& window);
+
 struct AgentOptions {
   // `dilate`: radius around object returns [m], >= 0; 0.35 m = 7 px, the radius chosen on the
   // dev maps for the 60 x 60 window and the normal truth (imagination/evaluation.h).

@@ -304,6 +304,37 @@ void FusedMap::Rasterize(Grid8& grid, bool laser, bool imagination) const {
   }
 }
 
+std::vector<signed char> FusedMap::Occupancy(const Grid8& geometry) const {
+  Grid8 occupied = geometry;
+  Rasterize(occupied, true, true);
+  std::vector<signed char> v(occupied.size(), -1);
+  const Impl& m = *impl_;
+  const bool dense = m.mirrored && !m.outside && std::abs(geometry.resolution() - m.res) < 1e-12;
+  for (int iy = 0; iy < occupied.height(); ++iy) {
+    const long j = m.Lattice(occupied.CellCenter(0, iy).y()) - m.my0;
+    for (int ix = 0; ix < occupied.width(); ++ix) {
+      const size_t k = static_cast<size_t>(iy) * occupied.width() + ix;
+      if (occupied.data()[k]) {
+        v[k] = 100;
+        continue;
+      }
+      bool known = false;
+      if (dense) {
+        const long i = m.Lattice(occupied.CellCenter(ix, 0).x()) - m.mx0;
+        if (i >= 0 && i < m.mw && j >= 0 && j < m.mh) {
+          const size_t c = static_cast<size_t>(j * m.mw + i);
+          known = m.mirror[0][c] != 0.f || m.mirror[1][c] != 0.f;
+        }
+      } else {
+        const Point2 p = occupied.CellCenter(ix, iy);
+        known = Known(Slice::kLaser, p) || Known(Slice::kImagination, p);
+      }
+      if (known) v[k] = 0;
+    }
+  }
+  return v;
+}
+
 size_t FusedMap::NodeCount() const { return impl_->tree.size(); }
 
 }  // namespace imaginav::mapping

@@ -93,6 +93,7 @@ class ElasticBand : public LocalPlanner {
   VelocityCommand Compute(const Pose2& pose, const Pose2& target,
                           const std::vector<Point2>& path) override;
   void Reset() override { state_ = {}; }
+  std::vector<Pose2> LocalPlan() const override { return state_.poses; }
   // Distance field value at p (bicubic), for tests.
   double Distance(const Point2& p) const;
 

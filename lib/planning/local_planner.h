@@ -28,6 +28,8 @@ class LocalPlanner {
   virtual void SetVelocity(double /*v*/, double /*w*/) {}
   // Forgets any warm start (a new goal, a recovery).
   virtual void Reset() = 0;
+  // The motion the last Compute chose, as robot poses ahead (for recorders; may be empty).
+  virtual std::vector<Pose2> LocalPlan() const { return {}; }
 };
 
 }  // namespace imaginav::planning

@@ -122,6 +122,24 @@ Grid8 SemanticMemory::Render(const Pose2& truth, const Pose2& odom, double t, in
   return g;
 }
 
+ObservationBuilder::ObservationBuilder(const ObservationSpec& spec) : spec_(spec) {
+  if (spec_.kind == ObservationKind::kMemory)
+    memory_ = std::make_unique<SemanticMemory>(spec_.memory_s);
+}
+
+void ObservationBuilder::Add(const Scan& scan, double t, const Pose2& odom) {
+  if (memory_) memory_->Insert(scan, t, odom);
+}
+
+Grid8 ObservationBuilder::Observe(const Scan& scan, const Pose2& truth, const Pose2& odom,
+                                  double t) const {
+  return memory_ ? memory_->Render(truth, odom, t, spec_.size) : ObservationGrid(scan, spec_.size);
+}
+
+void ObservationBuilder::Clear() {
+  if (memory_) memory_->Clear();
+}
+
 OdometryDrift::OdometryDrift(double rate, const Pose2& start, std::mt19937_64& rng)
     : rate_(rate), last_truth_(start), believed_(start) {
   IMAGINAV_CHECK(rate >= 0.0, "drift rate must be >= 0");

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -62,6 +63,26 @@ class SemanticMemory {
   std::vector<Slot> slots_;
   std::int32_t scans_ = 0;
   double last_t_ = -HUGE_VAL;
+};
+
+// What a model sees, built from the scans as they arrive: the current scan's window for the kind
+// `scan`, the semantic memory rendered at the pose for `memory`. The episode and the ROS node feed
+// their agents through this one class, so both build the same observation from the same scans.
+class ObservationBuilder {
+ public:
+  explicit ObservationBuilder(const ObservationSpec& spec);
+  const ObservationSpec& spec() const { return spec_; }
+  // Adds `scan`, taken at time `t` [s] from the believed pose `odom`. Times must not decrease.
+  // A scan-kind builder keeps nothing.
+  void Add(const Scan& scan, double t, const Pose2& odom);
+  // The observation at `truth` (believed `odom`) at time `t`; `scan` is the last one added.
+  Grid8 Observe(const Scan& scan, const Pose2& truth, const Pose2& odom, double t) const;
+  Grid8 Observe(const Scan& scan, double t) const { return Observe(scan, scan.pose, scan.pose, t); }
+  void Clear();
+
+ private:
+  ObservationSpec spec_;
+  std::unique_ptr<SemanticMemory> memory_;  // kind memory only
 };
 
 // Odometry drift: the pose the robot believes it is at, drifting by `rate` metres and radians per

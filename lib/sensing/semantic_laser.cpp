@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/options.h"
+#include "core/yaml_reader.h"
 
 namespace imaginav::sensing {
 
@@ -27,6 +28,106 @@ void LaserOptions::Validate() const {
   if (!(range_min < range_max))
     throw ValidationError(o, "range_min", FormatValue(range_min), "must be < range_max");
   RequireRange(o, "noise_sigma", noise_sigma, 0.0, 1.0);
+}
+
+int BeamClassCode(const Beam& b) {
+  if (b.kind == HitKind::kNone) return kClassCodeNone;
+  if (b.kind == HitKind::kWall) return kClassCodeWall;
+  return b.cls == world::ObjectClass::kChair ? kClassCodeChair : kClassCodeTable;
+}
+
+LaserScanFields ToLaserScanFields(const Scan& scan) {
+  LaserScanFields f;
+  f.angle_min = scan.options.angle_min;
+  f.angle_increment = scan.options.Increment();
+  f.range_min = scan.options.range_min;
+  f.range_max = scan.options.range_max;
+  f.ranges.reserve(scan.beams.size());
+  f.intensities.reserve(scan.beams.size());
+  for (const Beam& b : scan.beams) {
+    f.ranges.push_back(static_cast<float>(b.range));
+    f.intensities.push_back(static_cast<float>(BeamClassCode(b)));
+  }
+  return f;
+}
+
+Scan ScanFromLaserScan(const LaserScanFields& f, const Pose2& pose, const std::string& source) {
+  const size_t n = f.ranges.size();
+  if (n == 0) throw ValidationError(source, "ranges", "[]", "the scan has no beams");
+  if (f.intensities.size() != n)
+    throw ValidationError(source, "intensities", std::to_string(f.intensities.size()) + " values",
+                          "must hold one class code per range (" + std::to_string(n) + ")");
+  if (!(std::isfinite(f.range_max) && f.range_max > 0.0))
+    throw ValidationError(source, "range_max", FormatValue(f.range_max), "must be > 0");
+  if (!(std::isfinite(f.range_min) && f.range_min >= 0.0 && f.range_min < f.range_max))
+    throw ValidationError(source, "range_min", FormatValue(f.range_min),
+                          "must be in [0, range_max)");
+  if (!std::isfinite(f.angle_min) || !std::isfinite(f.angle_increment))
+    throw ValidationError(source, "angle_increment", FormatValue(f.angle_increment),
+                          "angles must be finite");
+  Scan scan;
+  scan.pose = pose;
+  scan.options.beams = static_cast<int>(n);
+  scan.options.angle_min = f.angle_min;
+  scan.options.range_min = f.range_min;
+  scan.options.range_max = f.range_max;
+  scan.options.noise_sigma = 0.0;
+  // The field of view that gives this increment (a full circle has no beam at 2 pi).
+  const double full = static_cast<double>(n) * std::fabs(f.angle_increment);
+  scan.options.fov =
+      std::fabs(full - 2.0 * M_PI) < 1e-5 || n == 1
+          ? 2.0 * M_PI
+          : std::min(2.0 * M_PI, static_cast<double>(n - 1) * std::fabs(f.angle_increment));
+  scan.beams.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const float code = f.intensities[i];
+    if (!(code == kClassCodeNone || code == kClassCodeWall || code == kClassCodeChair ||
+          code == kClassCodeTable))
+      throw ValidationError(source, "intensities[" + std::to_string(i) + "]", FormatValue(code),
+                            "must be a class code: 0 no return, 1 wall, 2 chair, 3 table");
+    Beam& b = scan.beams[i];
+    b.angle = f.angle_min + static_cast<double>(i) * f.angle_increment;
+    const double r = f.ranges[i];
+    b.range = std::isnan(r) || r < f.range_min ? -HUGE_VAL : r > f.range_max ? HUGE_VAL : r;
+    if (code == kClassCodeNone) {
+      if (std::isfinite(b.range))
+        throw ValidationError(source, "intensities[" + std::to_string(i) + "]", "0",
+                              "a return (range " + FormatValue(r) + ") needs a class code 1 to 3");
+      continue;
+    }
+    if (b.range == HUGE_VAL) continue;  // no return: the code is ignored
+    b.kind = code == kClassCodeWall ? HitKind::kWall : HitKind::kObject;
+    b.cls = code == kClassCodeChair ? world::ObjectClass::kChair : world::ObjectClass::kTable;
+  }
+  return scan;
+}
+
+LaserScanFields ReadLaserScanYaml(const std::string& file) {
+  const YamlReader root = YamlReader(file, LoadYamlFile(file)).RequireMap();
+  auto number = [&](const YamlReader& node) {
+    const std::string text = node.node().IsScalar() ? node.node().Scalar() : node.ValueText();
+    if (text == "inf" || text == ".inf" || text == "+inf") return HUGE_VAL;
+    if (text == "-inf" || text == "-.inf") return -HUGE_VAL;
+    if (text == "nan" || text == ".nan") return std::nan("");
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0') node.FailValue(text, "is not a number");
+    return v;
+  };
+  auto list = [&](const char* key) {
+    const YamlReader seq = root[key].RequireSequence();
+    std::vector<float> v(seq.size());
+    for (size_t i = 0; i < seq.size(); ++i) v[i] = static_cast<float>(number(seq[i]));
+    return v;
+  };
+  LaserScanFields f;
+  f.angle_min = root["angle_min"].AsDouble();
+  f.angle_increment = root["angle_increment"].AsDouble();
+  f.range_min = root["range_min"].AsDouble();
+  f.range_max = root["range_max"].AsDouble();
+  f.ranges = list("ranges");
+  f.intensities = list("intensities");
+  return f;
 }
 
 std::string Beam::HitName() const {

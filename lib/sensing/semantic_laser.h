@@ -68,6 +68,28 @@ struct Scan {
 // range_max in `clear`; returns nearer than range_min are left out.
 void ScanPoints(const Scan& scan, std::vector<Point2>* hits, std::vector<Point2>* clear);
 
+// A scan as a ROS sensor_msgs/LaserScan carries it: angles in the laser's frame (the robot's),
+// ranges in single precision, and the class of each beam's return in `intensities` as a code:
+// 0 no return, 1 wall, 2 chair, 3 table. Returns nearer than range_min are -Inf, beams without a
+// return +Inf (REP 117).
+struct LaserScanFields {
+  double angle_min = 0.0, angle_increment = 0.0, range_min = 0.0, range_max = 0.0;
+  std::vector<float> ranges, intensities;
+};
+constexpr int kClassCodeNone = 0, kClassCodeWall = 1, kClassCodeChair = 2, kClassCodeTable = 3;
+int BeamClassCode(const Beam& beam);
+LaserScanFields ToLaserScanFields(const Scan& scan);
+// The scan back, taken at `pose`: beam i at angle_min + i * angle_increment. A range beyond
+// range_max is no return, one below range_min or NaN is -Inf (too close, no free ray). Throws
+// ValidationError naming `source` and the field for ranges and intensities of different lengths,
+// an empty scan, a code that is not 0 to 3, a return with code 0 and bad limits.
+Scan ScanFromLaserScan(const LaserScanFields& fields, const Pose2& pose, const std::string& source);
+
+// A LaserScan message as YAML, as `rostopic echo -n 1 /scan` prints it (angle_min,
+// angle_increment, range_min, range_max, ranges, intensities; other keys are ignored; inf, -inf
+// and nan as rostopic writes them). Throws ParseError / ValidationError naming the file and key.
+LaserScanFields ReadLaserScanYaml(const std::string& file);
+
 // Nearest intersection of one ray with the visible geometry.
 struct RayHit {
   double t = HUGE_VAL;  // distance along the unit direction [m]; HUGE_VAL: none

@@ -142,8 +142,7 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
                                planning::ParseLocalPlanner(o_.local_planner, "local_planner"),
                                o_.band, o_.dwa);
   global_ = costmap_->walls();
-  if (observation_.kind == sensing::ObservationKind::kMemory) {
-    memory_ = std::make_unique<sensing::SemanticMemory>(observation_.memory_s);
+  if (observation_.spec().kind == sensing::ObservationKind::kMemory) {
     // The drift's own generator: the laser noise and the start do not change with it.
     std::mt19937_64 drift_rng(o_.seed ^ 0x6f646f6d65747279ULL);
     drift_ = std::make_unique<sensing::OdometryDrift>(o_.pose_noise, start_, drift_rng);
@@ -154,6 +153,12 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
 }
 
 Episode::~Episode() = default;
+
+void Episode::SetObserver(EpisodeObserver* observer) {
+  IMAGINAV_CHECK(cycle_ == 0, "an observer is set before the first cycle");
+  observer_ = observer;
+  if (observer_) observer_->OnStart(map_, costmap_->walls());
+}
 
 const char* StageProfile::Name(int stage) {
   static const char* const kNames[kStages] = {"sense",   "fuse",  "imagine", "plan",
@@ -178,6 +183,11 @@ bool Episode::Step() {
   const Command c = plan_.status == planning::PlanStatus::kOk ? Control(pose) : Command{};
   if (soft_imagination_ && plan_.status == planning::PlanStatus::kOk) res_.fallback_time += dt_;
   Sample(t, c.v, c.w);
+  if (observer_) {
+    const std::vector<Pose2> local = local_->LocalPlan();
+    const Pose2 odom = drift_ ? drift_->believed() : pose;
+    observer_->OnCycle(t, {pose, odom, robot_.v(), robot_.w(), c.v, c.w, &local, under_});
+  }
   compute_ms_.push_back(Millis(t0));
   ++profile_.cycles;
   if (Move(c.v, c.w)) {
@@ -189,6 +199,7 @@ bool Episode::Step() {
 
 bool Episode::End(EndReason reason, double duration) {
   ended_ = true;
+  if (observer_) observer_->OnEnd(duration, reason, robot_.pose());
   res_.reason = reason;
   res_.success = reason == EndReason::kGoalReached;
   res_.duration = duration;
@@ -240,20 +251,27 @@ void Episode::Sense(double t, const Pose2& pose) {
   timer.emplace(profile_, StageProfile::kFuse);
   fused_.InsertScan(pose.position(), hits, clear);
   supervisor_.AddScan(pose.position(), hits);
+  if (observer_) {
+    observer_->OnScan(t, scan);
+    observer_->OnFused(t, fused_);
+  }
   Pose2 believed = pose;
-  if (memory_) {
+  if (drift_) {
     timer.emplace(profile_, StageProfile::kImagine);
     believed = drift_->Update(pose);
-    memory_->Insert(scan, t, believed);
+    observation_.Add(scan, t, believed);
   }
   if (agent_.imagines() && scans_++ % imagine_every_ == 0) {
     timer.emplace(profile_, StageProfile::kImagine);
     ++res_.imaginations;
-    const Grid8 obs = memory_ ? memory_->Render(pose, believed, t, observation_.size)
-                              : sensing::ObservationGrid(scan, observation_.size);
+    const Grid8 obs = observation_.Observe(scan, pose, believed, t);
     const imagination::ImaginationWindow w = agent_.Imagine({&map_, pose, &scan, &obs});
     timer.emplace(profile_, StageProfile::kFuse);
     fused_.InsertImagination(w.occupied, w.mask);
+    if (observer_) {
+      observer_->OnImagination(t, w);
+      observer_->OnFused(t, fused_);
+    }
   }
 }
 
@@ -293,6 +311,8 @@ bool Episode::PlanGlobal(double t, const Pose2& pose) {
   }
   last_plan_ = t;
   ++res_.replans;
+  if (observer_ && plan_.status == planning::PlanStatus::kOk)
+    observer_->OnGlobalPlan(t, plan_.path, soft_imagination_);
   if (plan_.status == planning::PlanStatus::kOk) {
     no_path_since_ = -1.0;
     return true;

@@ -63,6 +63,35 @@ Pose2 JitteredStart(const world::Map& map, const world::MapPath& path,
 double ShortestPathLength(const world::Map& map, const Point2& start,
                           const std::vector<Point2>& goals, const EpisodeOptions& options);
 
+// One control cycle as an observer sees it.
+struct CycleRecord {
+  Pose2 pose;                       // the true pose at the start of the cycle
+  Pose2 odom;                       // the pose the robot believes (odometry; equal without drift)
+  double v = 0.0, w = 0.0;          // the robot's velocities [m/s, rad/s]
+  double cmd_v = 0.0, cmd_w = 0.0;  // the command of this cycle
+  const std::vector<Pose2>* local_plan = nullptr;  // the local planner's motion (may be empty)
+  bool under_object = false;                       // the robot's footprint overlaps an object's top
+};
+
+// What an episode reports while it runs, for recorders (a rosbag, a live ROS bridge). Times are
+// simulated seconds since the start; each default does nothing. An observer changes nothing of
+// the episode: results are the same with and without one.
+class EpisodeObserver {
+ public:
+  virtual ~EpisodeObserver() = default;
+  // Before the first cycle: the true map and the global costmap's geometry.
+  virtual void OnStart(const world::Map& /*map*/, const Grid8& /*walls*/) {}
+  virtual void OnScan(double /*t*/, const sensing::Scan& /*scan*/) {}
+  // After each scan is fused, and after each imagination step with its window.
+  virtual void OnFused(double /*t*/, const mapping::FusedMap& /*fused*/) {}
+  virtual void OnImagination(double /*t*/, const imagination::ImaginationWindow& /*window*/) {}
+  // Each global plan that found a path (`fallback`: imagined cells were costly, not lethal).
+  virtual void OnGlobalPlan(double /*t*/, const std::vector<Point2>& /*path*/, bool /*fallback*/) {}
+  virtual void OnCycle(double /*t*/, const CycleRecord& /*cycle*/) {}
+  // Once, when the episode ends, with its reason and where the robot is.
+  virtual void OnEnd(double /*t*/, EndReason /*reason*/, const Pose2& /*pose*/) {}
+};
+
 class Episode {
  public:
   // `map`, `path` and `agent` must outlive the episode. Throws ValidationError for bad options.
@@ -74,6 +103,8 @@ class Episode {
   Episode(const Episode&) = delete;
   Episode& operator=(const Episode&) = delete;
 
+  // Reports what happens to `observer` (which must outlive the episode); before the first Step.
+  void SetObserver(EpisodeObserver* observer);
   // Runs one control cycle. Returns false once the episode has ended (and from then on).
   bool Step();
   bool done() const { return ended_; }
@@ -107,9 +138,8 @@ class Episode {
   sensing::SemanticLaser laser_;
   std::mt19937_64 rng_;
   mapping::FusedMap fused_;
-  // The agent's observation; the memory and the drifting odometry only for a memory agent.
-  sensing::ObservationSpec observation_;
-  std::unique_ptr<sensing::SemanticMemory> memory_;
+  // The agent's observation; the drifting odometry only for a memory agent.
+  sensing::ObservationBuilder observation_;
   std::unique_ptr<sensing::OdometryDrift> drift_;
   std::unique_ptr<mapping::LayeredCostmap> costmap_;
   std::unique_ptr<planning::GlobalPlanner> global_planner_;
@@ -130,6 +160,7 @@ class Episode {
   StageProfile profile_;
   bool ended_ = false;
   EpisodeResult res_;
+  EpisodeObserver* observer_ = nullptr;
 };
 
 // Runs an episode to its end.

@@ -1,0 +1,1 @@
+"""imaginav's Python side: the rosbag writer behind `imaginav-navigate --bag`."""

@@ -1,0 +1,99 @@
+// What the two ROS programs share: typed private parameters that fail with one line naming the
+// parameter, and the project's grids as nav_msgs/OccupancyGrid messages.
+#pragma once
+
+#include <nav_msgs/OccupancyGrid.h>
+#include <ros/ros.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "core/error.h"
+#include "core/grid2d.h"
+#include "imagination/agent.h"
+
+namespace imaginav::rosutil {
+
+// Reads private parameter `name` into `value` when it is set; leaves `value` otherwise. Throws
+// ValidationError naming ~name when it has another type (a double also takes an integer).
+template <typename T>
+void Param(const ros::NodeHandle& nh, const std::string& name, T& value) {
+  if (!nh.hasParam(name)) return;
+  XmlRpc::XmlRpcValue v;
+  nh.getParam(name, v);
+  const auto type = v.getType();
+  auto fail = [&](const char* what) {
+    std::string text;
+    switch (type) {
+      case XmlRpc::XmlRpcValue::TypeInt:
+        text = std::to_string(static_cast<int>(v));
+        break;
+      case XmlRpc::XmlRpcValue::TypeDouble:
+        text = FormatValue(static_cast<double>(v));
+        break;
+      case XmlRpc::XmlRpcValue::TypeBoolean:
+        text = static_cast<bool>(v) ? "true" : "false";
+        break;
+      case XmlRpc::XmlRpcValue::TypeString:
+        text = static_cast<std::string>(v);
+        break;
+      default:
+        text = v.toXml();
+    }
+    throw ValidationError("parameter", "~" + name, text, std::string("must be ") + what);
+  };
+  if constexpr (std::is_same_v<T, std::string>) {
+    if (type != XmlRpc::XmlRpcValue::TypeString) fail("a string");
+    value = static_cast<std::string>(v);
+  } else if constexpr (std::is_same_v<T, bool>) {
+    if (type != XmlRpc::XmlRpcValue::TypeBoolean) fail("true or false");
+    value = static_cast<bool>(v);
+  } else if constexpr (std::is_integral_v<T>) {
+    if (type != XmlRpc::XmlRpcValue::TypeInt) fail("an integer");
+    value = static_cast<int>(v);
+  } else {
+    if (type == XmlRpc::XmlRpcValue::TypeInt)
+      value = static_cast<int>(v);
+    else if (type == XmlRpc::XmlRpcValue::TypeDouble)
+      value = static_cast<double>(v);
+    else
+      fail("a number");
+  }
+}
+
+// An occupancy message over `geometry`'s cells (row 0 at the bottom, as the grids), in `frame`.
+inline nav_msgs::OccupancyGrid OccupancyMsg(const Grid8& geometry, std::vector<signed char> cells,
+                                            const ros::Time& stamp, const std::string& frame) {
+  nav_msgs::OccupancyGrid g;
+  g.header.stamp = stamp;
+  g.header.frame_id = frame;
+  g.info.map_load_time = stamp;
+  g.info.resolution = static_cast<float>(geometry.resolution());
+  g.info.width = static_cast<unsigned>(geometry.width());
+  g.info.height = static_cast<unsigned>(geometry.height());
+  g.info.origin.position.x = geometry.origin().x();
+  g.info.origin.position.y = geometry.origin().y();
+  g.info.origin.orientation.w = 1.0;
+  g.data.assign(cells.begin(), cells.end());
+  return g;
+}
+
+// The imagination window: 100 imagined, 0 free under the mask, -1 where the mask is 0.
+inline nav_msgs::OccupancyGrid ImaginationGrid(const imagination::ImaginationWindow& w,
+                                               const ros::Time& stamp, const std::string& frame) {
+  return OccupancyMsg(w.occupied, imagination::ImaginationOccupancy(w), stamp, frame);
+}
+
+// The mask, 0 to 100.
+inline nav_msgs::OccupancyGrid MaskGrid(const imagination::ImaginationWindow& w,
+                                        const ros::Time& stamp, const std::string& frame) {
+  std::vector<signed char> v(w.mask.size());
+  for (size_t i = 0; i < v.size(); ++i)
+    v[i] = static_cast<signed char>(std::lround(100.0 * std::clamp(w.mask.data()[i], 0.f, 1.f)));
+  return OccupancyMsg(w.occupied, std::move(v), stamp, frame);
+}
+
+}  // namespace imaginav::rosutil
