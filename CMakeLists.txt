@@ -149,6 +149,26 @@ if(IMAGINAV_ROS)
     target_compile_definitions(imaginav-ros-${program} PRIVATE
                                IMAGINAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endforeach()
+  # build/ros/imaginav: a ROS package (package.xml, the programs, the launch files), so that
+  # `ROS_PACKAGE_PATH=build/ros roslaunch imaginav imagination.launch` finds them.
+  set(ROS_PACKAGE_DIR ${CMAKE_BINARY_DIR}/ros/imaginav)
+  file(MAKE_DIRECTORY ${ROS_PACKAGE_DIR})
+  configure_file(ros/package.xml ${ROS_PACKAGE_DIR}/package.xml COPYONLY)
+  file(CREATE_LINK ${CMAKE_SOURCE_DIR}/ros/launch ${ROS_PACKAGE_DIR}/launch SYMBOLIC)
+  file(CREATE_LINK ${CMAKE_SOURCE_DIR}/ros/imaginav.rviz ${ROS_PACKAGE_DIR}/imaginav.rviz SYMBOLIC)
+  foreach(program imagination sim)
+    file(CREATE_LINK ${CMAKE_BINARY_DIR}/bin/imaginav-ros-${program}
+         ${ROS_PACKAGE_DIR}/imaginav-ros-${program} SYMBOLIC)
+  endforeach()
+  # With a master of their own (tests/ros/ros_test.py); labelled `ros` (`make test-ros`).
+  foreach(t bag bad_params replay latency)
+    add_test(NAME ros_${t} COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/ros/ros_test.py
+             ${CMAKE_BINARY_DIR}/bin ${t})
+    set_tests_properties(ros_${t} PROPERTIES LABELS ros RUN_SERIAL TRUE)
+  endforeach()
+  add_test(NAME ros_docs COMMAND bash ${CMAKE_SOURCE_DIR}/tests/docs/ros_docs_test.sh
+           ${CMAKE_BINARY_DIR}/bin)
+  set_tests_properties(ros_docs PROPERTIES LABELS ros RUN_SERIAL TRUE)
 endif()
 
 # Tests: one GoogleTest binary per module, discovered by ctest.

@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -227,6 +227,20 @@ experiment-parallel: build
 # The sharded runner on a real single-node Slurm started on this machine (root; stops it after).
 test-slurm: build
 	tests/slurm/slurm_test.sh $(BIN)
+
+# ROS 1 (optional; docs/ros.md): installs Debian's ROS packages (scripts/deps.sh --ros lists
+# them), then builds the node, the simulation bridge and the tools their tests use, in $(BUILD).
+# The core build and `make test` need none of it.
+ros: deps
+	@./scripts/deps.sh --ros
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DIMAGINAV_ROS=ON $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j$(JOBS) --target imaginav-ros-imagination imaginav-ros-sim \
+	  imaginav-navigate imaginav-imagine
+
+# The ROS tests against a real master: the bag, the node's parameters, a bag replayed into the
+# node against imaginav-imagine, the latency, and docs/ros.md's commands as written.
+test-ros: ros
+	cd $(BUILD) && ctest --output-on-failure -L ros
 
 compare: build
 	@test -n "$(A)" -a -n "$(B)" || { echo "usage: make compare A=DIR B=DIR [TOL=FILE]" >&2; exit 2; }

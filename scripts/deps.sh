@@ -1,11 +1,24 @@
 #!/usr/bin/env bash
 # Installs the Debian packages imaginav needs, only those missing. As root it runs apt-get;
 # otherwise it prints the exact command and exits non-zero.
+# `deps.sh --ros` installs Debian's ROS 1 packages as well (`make ros`): roscpp, tf2_ros, the
+# standard messages and their Python twins, the master, rostopic, rosbag and roslaunch.
 set -euo pipefail
 PACKAGES=(build-essential cmake pkg-config ccache chromium
   libeigen3-dev libcgal-dev liboctomap-dev libdynamicedt3d-dev libceres-dev libopencv-dev
   libtorch-dev libopenblas0-pthread libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
   clang clang-format clang-tidy parallel gnuplot-nox python3)
+ROS_PACKAGES=(libroscpp-dev libtf2-ros-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
+  libtf2-msgs-dev libvisualization-msgs-dev libstd-msgs-dev libros-rosgraph-msgs-dev
+  python3-rosmaster python3-rostopic python3-rosbag python3-rosnode python3-rosparam
+  python3-roslaunch python3-rospy python3-sensor-msgs python3-nav-msgs python3-geometry-msgs
+  python3-tf2-msgs python3-visualization-msgs python3-std-msgs python3-rosgraph-msgs)
+if [[ ${1:-} == --ros ]]; then
+  PACKAGES+=("${ROS_PACKAGES[@]}")
+elif [[ -n ${1:-} ]]; then
+  echo "deps: unknown option $1 (usage: deps.sh [--ros])" >&2
+  exit 2
+fi
 missing=()
 for p in "${PACKAGES[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -310,6 +310,37 @@ TEST(BadInputMatrix, OptionsAndOutputs) {
                  {"malformed.yaml"});
 }
 
+// The ROS-facing inputs: a bag where none can be written, a recorded scan that is not one, and a
+// single scan for a model that sees a memory.
+TEST(BadInputMatrix, BagsAndRecordedScans) {
+  TempDir tmp;
+  const Files f = MakeFiles(tmp);
+  const std::string out = tmp.File("out");
+  const std::string map = " --map " + f.good;
+  ExpectBadInput("navigate", map + " --path p1 --out " + out + " --bag " + tmp.File("no/dir/e.bag"),
+                 tmp, out, {"--bag", "folder does not exist"});
+  ExpectBadInput("navigate", map + " --path p1 --out " + out + " --bag " + f.good, tmp, out,
+                 {"--bag", "own input"});
+  const std::string s8 = testing::SourcePath("maps/test/scenario8.yaml");
+  const std::string imagine = " --map " + s8 + " --pose 14.9789,12.711,0 --out " + out;
+  const std::string scan =
+      tmp.Write("scan.yaml",
+                "angle_min: 0.0\nangle_increment: 0.1\nrange_min: 0.1\nrange_max: 3.5\n"
+                "ranges: [1.0, inf, 2.0]\nintensities: [1.0, 0.0, 7.0]\n");
+  const std::string model = testing::SourcePath("models/unet60ext.pt");
+  ExpectBadInput("imagine", " --model " + model + imagine + " --scan " + scan, tmp, out,
+                 {"scan.yaml", "intensities[2]", "class code"});
+  const std::string no_ranges = tmp.Write("no_ranges.yaml",
+                                          "angle_min: 0.0\nangle_increment: 0.1\n"
+                                          "range_min: 0.1\nrange_max: 3.5\n");
+  ExpectBadInput("imagine", " --model " + model + imagine + " --scan " + no_ranges, tmp, out,
+                 {"no_ranges.yaml", "ranges"});
+  ExpectBadInput(
+      "imagine",
+      " --model " + testing::SourcePath("models/mem60ext.pt") + imagine + " --scan " + scan, tmp,
+      out, {"--scan", "mem60ext", "memory"});
+}
+
 TEST(BadInputMatrix, ModelsAndDatasets) {
   TempDir tmp;
   const Files f = MakeFiles(tmp);

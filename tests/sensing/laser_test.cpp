@@ -3,6 +3,7 @@
 #include <random>
 
 #include "core/error.h"
+#include "sensing/egocentric.h"
 #include "sensing/semantic_laser.h"
 #include "test_util.h"
 
@@ -203,6 +204,88 @@ TEST(SemanticLaser, OptionsAreValidated) {
   o = {};
   o.noise_sigma = NAN;
   EXPECT_THROW(SemanticLaser laser(m, o), ValidationError);
+}
+
+}  // namespace
+}  // namespace imaginav::sensing
+
+namespace imaginav::sensing {
+namespace {
+
+// The ROS LaserScan form of a scan (single-precision ranges, class codes) gives the same
+// observation as the scan itself, on 200 poses near objects.
+TEST(LaserScanFields, TheRoundTripKeepsTheObservation) {
+  const world::Map m = world::Map::Load(testing::SourcePath("maps/test/scenario8.yaml"));
+  const SemanticLaser laser(m);
+  std::mt19937_64 rng(3);
+  int returns = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Pose2 pose = RandomPoseNearObject(m, rng);
+    const Scan scan = laser.Cast(pose, &rng);
+    const LaserScanFields f = ToLaserScanFields(scan);
+    ASSERT_EQ(f.ranges.size(), scan.beams.size());
+    for (size_t i = 0; i < f.ranges.size(); ++i) {
+      const Beam& b = scan.beams[i];
+      EXPECT_EQ(f.intensities[i], b.kind == HitKind::kNone              ? 0.f
+                                  : b.kind == HitKind::kWall            ? 1.f
+                                  : b.cls == world::ObjectClass::kChair ? 2.f
+                                                                        : 3.f);
+      returns += b.valid();
+    }
+    const Scan back = ScanFromLaserScan(f, pose, "test");
+    for (size_t i = 0; i < back.beams.size(); ++i) {
+      EXPECT_NEAR(back.beams[i].angle, scan.beams[i].angle, 1e-6);
+      EXPECT_EQ(back.beams[i].kind, scan.beams[i].kind);
+    }
+    const Grid8 a = ObservationGrid(scan), b = ObservationGrid(back);
+    int differ = 0;
+    for (size_t i = 0; i < a.size(); ++i) differ += a.data()[i] != b.data()[i];
+    EXPECT_EQ(differ, 0) << "pose " << k;
+  }
+  EXPECT_GT(returns, 200 * 50);  // most beams return near objects
+}
+
+TEST(LaserScanFields, BadScansAreRefusedNamingTheField) {
+  LaserScanFields f;
+  f.angle_increment = 0.1;
+  f.range_min = 0.1;
+  f.range_max = 3.5;
+  f.ranges = {1.0f, INFINITY, 2.0f};
+  f.intensities = {1.f, 0.f, 3.f};
+  EXPECT_NO_THROW(ScanFromLaserScan(f, {}, "scan"));
+  auto refused = [&](LaserScanFields g, const std::string& field) {
+    try {
+      ScanFromLaserScan(g, {}, "scan");
+      ADD_FAILURE() << "accepted a scan with a bad " << field;
+    } catch (const ValidationError& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
+    }
+  };
+  LaserScanFields g = f;
+  g.intensities.pop_back();
+  refused(g, "intensities");
+  g = f;
+  g.intensities[2] = 7.f;
+  refused(g, "intensities[2]");
+  g = f;
+  g.intensities[0] = 0.f;  // a return without a class
+  refused(g, "intensities[0]");
+  g = f;
+  g.ranges.clear();
+  g.intensities.clear();
+  refused(g, "ranges");
+  g = f;
+  g.range_max = 0.0;
+  refused(g, "range_max");
+  // Beyond range_max is no return; below range_min and NaN are too close (no free ray).
+  g = f;
+  g.ranges = {9.0f, 0.05f, NAN};
+  g.intensities = {1.f, 2.f, 3.f};
+  const Scan s = ScanFromLaserScan(g, {}, "scan");
+  EXPECT_EQ(s.beams[0].range, HUGE_VAL);
+  EXPECT_EQ(s.beams[0].kind, HitKind::kNone);
+  EXPECT_EQ(s.beams[1].range, -HUGE_VAL);
+  EXPECT_EQ(s.beams[2].range, -HUGE_VAL);
 }
 
 }  // namespace

@@ -137,6 +137,34 @@ TEST(OdometryDrift, GrowsWithTheDistanceDrivenAndIsExactWithoutNoise) {
   EXPECT_LT(err, 0.05);
 }
 
+// The builder the episode and the ROS node share: the kind scan is the current scan's window,
+// the kind memory the memory of every scan added, rendered at the pose.
+TEST(ObservationBuilder, BuildsTheObservationItsSpecNames) {
+  const Pose2 a{0.025, 0.025, 0.0}, b{0.525, 0.025, 0.0};
+  const Scan first = HandScan(a, {Return(0.0, 1.0, HitKind::kObject)});
+  Scan empty = HandScan(b, {Return(M_PI, HUGE_VAL, HitKind::kNone)});
+  empty.options.range_max = 0.2;
+  ObservationSpec scan_spec;
+  scan_spec.size = 100;
+  ObservationBuilder scan(scan_spec);
+  scan.Add(first, 0.0, a);
+  scan.Add(empty, 3.0, b);
+  EXPECT_EQ(scan.Observe(empty, 3.0).data(), ObservationGrid(empty, 100).data());
+  ObservationSpec memory_spec{ObservationKind::kMemory, 60, 4.0};
+  ObservationBuilder memory(memory_spec);
+  SemanticMemory reference(4.0);
+  for (auto [s, t] : {std::pair<const Scan*, double>{&first, 0.0}, {&empty, 3.0}}) {
+    memory.Add(*s, t, s->pose);
+    reference.Insert(*s, t, s->pose);
+  }
+  const Grid8 g = memory.Observe(empty, 3.0);
+  EXPECT_EQ(g.data(), reference.Render(b, 3.0, 60).data());
+  EXPECT_EQ(g.width(), 60);
+  EXPECT_EQ(g.at(40, 30), kChair);  // seen 3 s ago, 1 m ahead of the first pose
+  memory.Clear();
+  EXPECT_EQ(memory.Observe(empty, 3.0).at(40, 30), kUnknown);
+}
+
 TEST(ObservationSpec, ValidatesItsFields) {
   ObservationSpec s;
   EXPECT_NO_THROW(s.Validate("m.yaml", "observation"));

@@ -94,6 +94,71 @@ TEST(Episode, AMemoryAgentGetsTheMemoryItDeclares) {
   }
 }
 
+// Counts what an episode reports.
+struct CountingObserver : EpisodeObserver {
+  int starts = 0, scans = 0, fused = 0, imaginations = 0, plans = 0, cycles = 0, ends = 0,
+      under = 0, local_poses = 0;
+  double last_t = -1.0;
+  bool ordered = true;
+  void OnStart(const world::Map&, const Grid8&) override { ++starts; }
+  void OnScan(double t, const sensing::Scan&) override {
+    ++scans;
+    Time(t);
+  }
+  void OnFused(double, const mapping::FusedMap&) override { ++fused; }
+  void OnImagination(double t, const imagination::ImaginationWindow& w) override {
+    ++imaginations;
+    Time(t);
+    EXPECT_EQ(w.occupied.width(), 60);
+  }
+  void OnGlobalPlan(double t, const std::vector<Point2>& path, bool) override {
+    ++plans;
+    Time(t);
+    EXPECT_FALSE(path.empty());
+  }
+  void OnCycle(double t, const CycleRecord& c) override {
+    ++cycles;
+    Time(t);
+    under += c.under_object;
+    local_poses += c.local_plan ? static_cast<int>(c.local_plan->size()) : 0;
+  }
+  void OnEnd(double, EndReason, const Pose2&) override { ++ends; }
+  void Time(double t) {
+    ordered = ordered && t >= last_t;
+    last_t = t;
+  }
+};
+
+// An observer sees every scan, imagination, plan and cycle, and changes nothing.
+TEST(Episode, AnObserverSeesEveryStepAndChangesNothing) {
+  const world::Map m = TableRoom();
+  EpisodeOptions o;
+  o.timeout = 60.0;
+  const auto agent = imagination::MakeAgent("oracle", {}, "");
+  const EpisodeResult plain = RunEpisode(m, m.paths()[0], *agent, o);
+  Episode episode(m, m.paths()[0], *agent, o);
+  CountingObserver seen;
+  episode.SetObserver(&seen);
+  while (episode.Step()) {
+  }
+  const EpisodeResult r = episode.Finish();
+  EXPECT_EQ(r.path_length, plain.path_length);
+  EXPECT_EQ(r.duration, plain.duration);
+  ASSERT_TRUE(r.success);
+  const int cycles = static_cast<int>(r.trajectory.size()) - 1;  // the goal adds a last sample
+  EXPECT_EQ(seen.starts, 1);
+  EXPECT_EQ(seen.ends, 1);
+  EXPECT_EQ(seen.cycles, cycles);
+  EXPECT_EQ(seen.scans, (cycles + 1) / 2);  // 5 Hz scans at 10 Hz control
+  EXPECT_EQ(seen.imaginations, r.imaginations);
+  EXPECT_EQ(seen.fused, seen.scans + seen.imaginations);
+  EXPECT_GE(seen.plans, 1);
+  EXPECT_LE(seen.plans, r.replans);
+  EXPECT_GT(seen.local_poses, cycles);  // the band's poses ahead
+  EXPECT_EQ(seen.under, 0);             // oracle goes around the table
+  EXPECT_TRUE(seen.ordered);
+}
+
 // A local planner that steers straight at its target and fails on the cycles [fail_from,
 // fail_to): what the episode's supervisor does with a planner that fails.
 class FailingPlanner : public planning::LocalPlanner {
