@@ -67,6 +67,7 @@ BagRecorder::BagRecorder(std::string bag_path, BagOptions options)
   for (char** e = environ; *e; ++e)
     if (std::strncmp(*e, "PYTHONPATH=", 11) != 0) env_text.emplace_back(*e);
   std::vector<char*> env;
+  env.reserve(env_text.size() + 1);
   for (std::string& e : env_text) env.push_back(e.data());
   env.push_back(nullptr);
   const std::string module = "imaginav.rosbag_writer";
