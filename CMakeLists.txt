@@ -161,7 +161,7 @@ if(IMAGINAV_ROS)
          ${ROS_PACKAGE_DIR}/imaginav-ros-${program} SYMBOLIC)
   endforeach()
   # With a master of their own (tests/ros/ros_test.py); labelled `ros` (`make test-ros`).
-  foreach(t bag bad_params replay latency)
+  foreach(t bag sim bad_params replay latency)
     add_test(NAME ros_${t} COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/ros/ros_test.py
              ${CMAKE_BINARY_DIR}/bin ${t})
     set_tests_properties(ros_${t} PROPERTIES LABELS ros RUN_SERIAL TRUE)

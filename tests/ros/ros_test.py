@@ -1,7 +1,7 @@
 """The ROS programs against a real master (Debian's rosmaster), not mocks.
 
 Usage: /usr/bin/python3 tests/ros/ros_test.py BIN_DIR [TEST ...]
-Tests: bag, bad_params, replay, latency (all by default, each in a process of its own). Each starts its own master on a free
+Tests: bag, sim, bad_params, replay, latency (all by default, each in a process of its own). Each starts its own master on a free
 port with its own ROS_MASTER_URI and stops everything it started, by pid. Exit status 0 when all
 pass; the latency table is printed (and written to $IMAGINAV_ROS_LATENCY when set).
 """
@@ -305,7 +305,56 @@ def test_latency(tmp):
             f.write("\n".join(table) + "\n")
 
 
-TESTS = {"bag": test_bag, "bad_params": test_bad_params, "replay": test_replay,
+def test_sim(tmp):
+    """imaginav-ros-sim: driven by cmd_vel the robot moves and scans at 5 Hz; along a path the
+    episode ends at its goal; a bad parameter is one line and exit status 2."""
+    import rospy
+    from geometry_msgs.msg import Twist
+    from nav_msgs.msg import Odometry
+    from sensor_msgs.msg import LaserScan
+    sim = os.path.join(BIN, "imaginav-ros-sim")
+    with Master() as m:
+        os.environ["ROS_MASTER_URI"] = m.env["ROS_MASTER_URI"]
+        r = m.run([sim, MAP, "_drive:=fly"])
+        lines = [l for l in (r.stdout + r.stderr).splitlines() if l.strip()]
+        check(r.returncode == 2 and len(lines) == 1 and "~drive" in lines[0],
+              "a bad ~drive: status %d, %s" % (r.returncode, lines))
+        node = m.start([sim, MAP, "_drive:=cmd_vel", "_path:=p2"])
+        rospy.init_node("imaginav_sim_test", anonymous=True, disable_signals=True)
+        odom, scans = [], []
+        rospy.Subscriber("/odom", Odometry, odom.append, queue_size=200)
+        rospy.Subscriber("/scan", LaserScan, scans.append, queue_size=200)
+        cmd = rospy.Publisher("/cmd_vel", Twist, queue_size=5)
+        for _ in range(100):
+            if odom and cmd.get_num_connections() > 0:
+                break
+            time.sleep(0.1)
+        check(odom, "no odometry from imaginav-ros-sim")
+        y0 = odom[-1].pose.pose.position.y
+        twist = Twist()
+        twist.linear.x = 0.2
+        start = time.time()
+        scans.clear()
+        while time.time() - start < 3.0:
+            cmd.publish(twist)
+            time.sleep(0.1)
+        moved = math.hypot(odom[-1].pose.pose.position.x - odom[0].pose.pose.position.x,
+                           odom[-1].pose.pose.position.y - y0)
+        check(moved > 0.2, "the robot moved %.2f m in 3 s at 0.2 m/s" % moved)
+        check(12 <= len(scans) <= 18, "%d scans in 3 s, expected about 15 (5 Hz)" % len(scans))
+        codes = set(c for s in scans for c in s.intensities)
+        check(codes <= {0.0, 1.0, 2.0, 3.0} and max(codes) > 0, "class codes %s" % codes)
+        node.send_signal(signal.SIGINT)
+        node.wait(10)
+        path = m.start([sim, MAP, "_drive:=path", "_path:=p4", "_speed:=8"])
+        path.wait(120)
+        path.log.seek(0)
+        log = path.log.read()
+        check(path.returncode == 0 and "goal_reached" in log, "along p4: " + log[-300:])
+    print("sim: moved %.2f m on cmd_vel, %d scans in 3 s; p4 driven to its goal" % (moved, len(scans)))
+
+
+TESTS = {"bag": test_bag, "sim": test_sim, "bad_params": test_bad_params, "replay": test_replay,
          "latency": test_latency}
 
 
