@@ -63,6 +63,7 @@ add_custom_target(imaginav_version_file
 add_library(imaginav_core
   lib/core/error.cpp lib/core/io.cpp lib/core/options.cpp lib/core/yaml_reader.cpp
   lib/core/progress.cpp lib/core/paper.cpp lib/core/distance.cpp lib/core/gnuplot.cpp
+  lib/core/npz.cpp
   ${VERSION_CPP})
 add_dependencies(imaginav_core imaginav_version_file)
 target_include_directories(imaginav_core PUBLIC ${CMAKE_SOURCE_DIR}/lib)
@@ -125,6 +126,7 @@ imaginav_tool(render imaginav_world)
 imaginav_tool(dataset imaginav_imagination)
 imaginav_tool(train imaginav_imagination)
 imaginav_tool(imagine imaginav_imagination)
+imaginav_tool(model imaginav_imagination)
 imaginav_tool(eval imaginav_imagination)
 imaginav_tool(navigate imaginav_sim)
 imaginav_tool(plan imaginav_sim)

@@ -18,12 +18,20 @@ int main(int argc, char** argv) {
       "imaginav-dataset");
   app.footer(
       "Example: imaginav-dataset --maps maps/train/*.yaml --out data/train --samples 10000 --seed "
-      "1 --jobs 2");
+      "1 --jobs 2\n         imaginav-dataset --from data/train --format npz --out data/npz");
   std::vector<std::string> map_paths;
   std::string out_dir;
   int dump = 0;
   imagination::DatasetOptions o;
-  app.add_option("--maps", map_paths, "map files (YAML)")->required();
+  std::string format = "bin", from;
+  auto* maps_opt = app.add_option("--maps", map_paths, "map files (YAML)");
+  app.add_option("--format", format,
+                 "bin (DIR/dataset.bin, what imaginav-train reads), npz (DIR/dataset.npz: the same "
+                 "samples as NumPy arrays, docs/pytorch.md) or both");
+  app.add_option("--from", from,
+                 "convert this existing dataset.bin (or its folder) to DIR/dataset.npz instead of "
+                 "generating one")
+      ->excludes(maps_opt);
   app.add_option("--out", out_dir, "output folder")->required();
   app.add_option("--samples", o.samples, "number of samples");
   app.add_option("--seed", o.seed, "seed");
@@ -50,6 +58,35 @@ int main(int argc, char** argv) {
   tools::AddLaserFlags(app, o.laser);
 
   return RunTool(app, argc, argv, [&] {
+    if (format != "bin" && format != "npz" && format != "both")
+      throw ValidationError("command line", "--format", format, "expected bin, npz or both");
+    const std::string npz_path = (std::filesystem::path(out_dir) / "dataset.npz").string();
+    if (!from.empty()) {
+      if (format == "bin")
+        throw ValidationError("command line", "--format", format,
+                              "--from converts to npz: give --format npz");
+      if (std::filesystem::is_directory(from))
+        from = (std::filesystem::path(from) / "dataset.bin").string();
+      const imagination::DatasetReader data(from);
+      std::vector<imagination::DatasetSample> samples;
+      samples.reserve(data.size());
+      Progress progress("imaginav-dataset " + from, static_cast<long long>(data.size()));
+      for (size_t i = 0; i < data.size(); ++i) {
+        samples.push_back(data.Get(i));
+        progress.Update(static_cast<long long>(i) + 1);
+      }
+      progress.Finish();
+      OutputSet out(out_dir);
+      out.Add("dataset.npz", imagination::DatasetNpz(data.header(), samples));
+      out.Add("run.yaml", RunMetadataYaml(app));
+      out.RefuseOverwriting({from}, "--out");
+      out.Commit();
+      std::fprintf(stderr, "imaginav-dataset: wrote %s (%zu samples of %s)\n", npz_path.c_str(),
+                   samples.size(), from.c_str());
+      return;
+    }
+    if (map_paths.empty())
+      throw ValidationError("command line", "--maps", "", "give the map files (or --from)");
     o.Validate();
     o.jobs = tools::CapJobs(o.jobs, "--jobs");
     // The samples are held in memory and the file is built there too: refuse what cannot fit.
@@ -116,6 +153,13 @@ int main(int argc, char** argv) {
       out.Add(std::string(stem) + "gt100ext.pgm", EncodePgm(grid(s.gt100ext, 100), true));
     }
     out.Add("run.yaml", RunMetadataYaml(app));
+    if (format != "bin") out.Add("dataset.npz", imagination::DatasetNpz(header, samples));
+    if (format == "npz") {
+      out.Commit();
+      std::fprintf(stderr, "imaginav-dataset: wrote %s (%zu samples)\n", npz_path.c_str(),
+                   samples.size());
+      return;
+    }
     // The dataset is written atomically on its own (it is large), and first: if it fails (a
     // full disk), nothing else is written; if the rest fails, it is removed again.
     const std::string dataset = (std::filesystem::path(out_dir) / "dataset.bin").string();

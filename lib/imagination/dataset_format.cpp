@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/io.h"
+#include "core/npz.h"
 
 namespace imaginav::imagination {
 namespace {
@@ -67,6 +68,51 @@ std::vector<std::uint8_t> DatasetSample::Observation(const sensing::ObservationS
     for (int ix = 0; ix < kIn; ++ix)
       out[(iy + put) * window + ix + put] = full[(iy + off) * kBig + ix + off];
   return out;
+}
+
+std::string DatasetNpz(const DatasetHeader& header, const std::vector<DatasetSample>& samples) {
+  NpzWriter npz;
+  const size_t n = samples.size();
+  auto cells = [&](const char* name, int side, auto member) {
+    std::string data;
+    data.reserve(n * side * side);
+    for (const DatasetSample& s : samples) {
+      const std::vector<std::uint8_t>& v = s.*member;
+      IMAGINAV_CHECK(v.size() == static_cast<size_t>(side) * side, "sample window size");
+      data.append(reinterpret_cast<const char*>(v.data()), v.size());
+    }
+    npz.Add(name, "|u1", {n, static_cast<size_t>(side), static_cast<size_t>(side)},
+            std::move(data));
+  };
+  cells("labels", kIn, &DatasetSample::labels);
+  const bool history = !samples.empty() && !samples[0].scan100.empty();
+  if (history) {
+    cells("scan100", kBig, &DatasetSample::scan100);
+    cells("memory100", kBig, &DatasetSample::memory100);
+  }
+  cells("gt60", kIn, &DatasetSample::gt60);
+  cells("gt60ext", kIn, &DatasetSample::gt60ext);
+  cells("gt100", kBig, &DatasetSample::gt100);
+  cells("gt100ext", kBig, &DatasetSample::gt100ext);
+  std::string pose, map;
+  for (const DatasetSample& s : samples) {
+    for (double v : {s.x, s.y, s.theta}) pose.append(reinterpret_cast<const char*>(&v), 8);
+    map.append(reinterpret_cast<const char*>(&s.map), 4);
+  }
+  npz.Add("pose", "<f8", {n, 3}, std::move(pose));
+  npz.Add("map", "<i4", {n}, std::move(map));
+  size_t longest = 1;
+  for (const auto& m : header.maps) longest = std::max(longest, m.size());
+  std::string names;  // UTF-32LE, fixed width (the names are ASCII)
+  for (const auto& m : header.maps)
+    for (size_t i = 0; i < longest; ++i) {
+      const std::uint32_t c = i < m.size() ? static_cast<unsigned char>(m[i]) : 0;
+      names.append(reinterpret_cast<const char*>(&c), 4);
+    }
+  npz.Add("maps", "<U" + std::to_string(longest), {header.maps.size()}, std::move(names));
+  npz.Add("memory_s", "<f8", {}, std::string(reinterpret_cast<const char*>(&header.memory_s), 8));
+  npz.Add("seed", "<u8", {}, std::string(reinterpret_cast<const char*>(&header.seed), 8));
+  return npz.bytes();
 }
 
 std::vector<std::uint8_t> DatasetSample::Input100() const {

@@ -73,6 +73,17 @@ struct DatasetHeader {
 void WriteDataset(const std::string& path, const DatasetHeader& header,
                   const std::vector<DatasetSample>& samples);
 
+// The dataset as NumPy arrays (numpy.load reads the bytes as an .npz), sample for sample:
+//   labels  uint8 [N, 60, 60]      the current scan's observation (sensing::Label)
+//   scan100, memory100  uint8 [N, 100, 100]  with history only: the 100 x 100 scan and memory
+//   gt60, gt60ext  uint8 [N, 60, 60];  gt100, gt100ext  uint8 [N, 100, 100]  truths, 0/1
+//   pose    float64 [N, 3]         x, y, theta of the robot [m, m, rad]
+//   map     int32 [N]              index into `maps`
+//   maps    unicode [M]            the map names
+//   memory_s float64 [], seed uint64 []
+// Rows of every window are y upward from the window's origin, columns x (as the grids).
+std::string DatasetNpz(const DatasetHeader& header, const std::vector<DatasetSample>& samples);
+
 // Reads and checks a dataset file (magic, version, sizes, index, checksum). Throws ParseError
 // naming the file and what is wrong (wrong magic, unsupported version, truncated, corrupted,
 // empty) or IoError.

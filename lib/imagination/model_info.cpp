@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/io.h"
+#include "core/npz.h"
 #include "core/yaml_reader.h"
 #include "sensing/egocentric.h"
 
@@ -90,6 +91,11 @@ std::string ModelInfo::ToYaml() const {
   e << YAML::Key << "none_iou" << YAML::Value << c.none_iou << YAML::EndMap;
   e << YAML::Key << "train_seconds" << YAML::Value << train_seconds;
   e << YAML::Key << "revision" << YAML::Value << revision;
+  if (!provenance.empty()) {
+    e << YAML::Key << "provenance" << YAML::Value << YAML::BeginMap;
+    for (const auto& [k, v] : provenance) e << YAML::Key << k << YAML::Value << v;
+    e << YAML::EndMap;
+  }
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }
@@ -97,22 +103,6 @@ std::string ModelInfo::ToYaml() const {
 ModelInfo ModelInfo::Load(const std::string& path) { return Parse(ReadFile(path), path); }
 
 namespace {
-
-std::uint32_t Crc32(const char* data, size_t n) {
-  static const auto kTable = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1U) ? 0xEDB88320U ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  std::uint32_t c = 0xFFFFFFFFU;
-  for (size_t i = 0; i < n; ++i)
-    c = kTable[(c ^ static_cast<unsigned char>(data[i])) & 0xFFU] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFU;
-}
 
 // Checks every stored entry of a model archive (a zip, as libtorch writes it) against the CRC-32
 // its central directory records, so that a file with corrupted weights is refused instead of
@@ -264,6 +254,10 @@ ModelInfo ModelInfo::Parse(const std::string& text, const std::string& path) {
     if (c.Has("thresholds")) o.thresholds = Doubles(c["thresholds"]);
     if (c.Has("paper_iou")) o.paper_iou = c["paper_iou"].AsDouble();
     if (c.Has("none_iou")) o.none_iou = c["none_iou"].AsDouble();
+  }
+  if (r.Has("provenance")) {
+    const YamlReader p = r["provenance"].RequireMap();
+    for (const std::string& k : p.Keys()) m.provenance[k] = p[k].AsString();
   }
   if (r.Has("epochs")) m.epochs = r["epochs"].AsInt32();
   if (r.Has("init")) m.init = r["init"].AsString();

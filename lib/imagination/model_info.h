@@ -2,6 +2,7 @@
 // the Imaginer against the input it is given.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,10 @@ struct ModelInfo {
   } calibration;
   double train_seconds = 0;
   std::string revision;
+  // Where and by what a model made elsewhere was trained (`provenance:` in NAME.yaml, text
+  // values; e.g. trainer: python/train.py, host, device, dataset), kept as given; empty for the
+  // models imaginav-train makes.
+  std::map<std::string, std::string> provenance;
 
   std::string ToYaml() const;
   // Throws InputError naming the file and field.

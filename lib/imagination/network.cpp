@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <numeric>
 #include <random>
@@ -344,6 +345,73 @@ Network Network::FromBytes(const std::string& bytes, const std::string& path) {
     t.copy_(v.to(t.dtype()));
     if (t.is_floating_point() && !torch::isfinite(t).all().item<bool>())
       throw ParseError(path, name, "", "tensor holds non-finite values");
+  }
+  return Network(std::move(impl));
+}
+
+std::string Network::StateDict() const {
+  c10::Dict<std::string, torch::Tensor> dict;
+  for (auto& [name, t] : NamedState(impl_->net))
+    dict.insert(name, t.detach().is_floating_point() ? t.detach().to(torch::kFloat).contiguous()
+                                                     : t.detach().contiguous());
+  const std::vector<char> bytes = torch::pickle_save(c10::IValue(dict));
+  return std::string(bytes.begin(), bytes.end());
+}
+
+namespace {
+
+std::string Shape(const torch::IntArrayRef& sizes) {
+  std::string s = "[";
+  for (size_t i = 0; i < sizes.size(); ++i) s += (i ? ", " : "") + std::to_string(sizes[i]);
+  return s + "]";
+}
+
+}  // namespace
+
+Network Network::FromStateDict(const std::string& bytes, const std::string& path, int in_channels,
+                               int base) {
+  if (in_channels < 1 || in_channels > 64 || base < 1 || base > 512)
+    throw ValidationError(path, "base", std::to_string(base), "implausible network shape");
+  c10::IValue value;
+  try {
+    value = torch::pickle_load(std::vector<char>(bytes.begin(), bytes.end()));
+  } catch (const c10::Error&) {
+    throw ParseError(path, "", "",
+                     "not readable as a dict of tensors: save a plain dict in "
+                     "torch.save's default format, torch.save(dict(model.state_dict()),"
+                     " FILE)");
+  }
+  if (!value.isGenericDict())
+    throw ParseError(path, "", "", "holds no dict of tensors (torch.save(model.state_dict()))");
+  std::map<std::string, torch::Tensor> given;
+  for (const auto& item : value.toGenericDict()) {
+    if (!item.key().isString() || !item.value().isTensor())
+      throw ParseError(path, "", "", "holds no dict of name -> tensor");
+    given[item.key().toStringRef()] = item.value().toTensor();
+  }
+  auto impl = std::make_unique<Impl>(in_channels, base);
+  torch::NoGradGuard ng;
+  const auto state = NamedState(impl->net);
+  for (auto& [name, t] : state) {
+    const auto it = given.find(name);
+    if (it == given.end())
+      throw ValidationError(path, name, "", "tensor missing from the state dict");
+    const torch::Tensor& v = it->second;
+    if (v.sizes() != t.sizes())
+      throw ValidationError(path, name, Shape(v.sizes()),
+                            "has the wrong shape: this network's is " + Shape(t.sizes()));
+    const auto want = t.is_floating_point() ? torch::kFloat : t.scalar_type();
+    if (v.scalar_type() != want)
+      throw ValidationError(path, name, std::string(c10::toString(v.scalar_type())),
+                            std::string("has the wrong dtype: expected ") + c10::toString(want));
+    if (v.is_floating_point() && !torch::isfinite(v).all().item<bool>())
+      throw ValidationError(path, name, "", "holds non-finite values");
+    t.copy_(v);
+  }
+  for (const auto& [name, v] : given) {
+    bool known = false;
+    for (const auto& s : state) known = known || s.first == name;
+    if (!known) throw ValidationError(path, name, "", "is not a tensor of this network");
   }
   return Network(std::move(impl));
 }

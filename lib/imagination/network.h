@@ -59,6 +59,16 @@ class Network {
   // What Save recorded.
   const TrainedFor& trained() const;
   int trained_size() const { return trained().size; }
+  // Every weight and batch-norm statistic by name ("inc.c1.weight", "d1.b2.running_mean", ...)
+  // as fp32 tensors (int64 for the batch counts), pickled as torch.save writes a dict, so that
+  // Python's torch.load reads it.
+  std::string StateDict() const;
+  // A network of `in_channels` and `base` with the weights of such a dict (from StateDict or
+  // from Python's torch.save of a state_dict). Throws ValidationError naming `path` and the
+  // tensor, one line each, for a missing or unexpected tensor, a shape (giving both) or a dtype
+  // other than this network's, and non-finite values; ParseError for bytes that are no dict.
+  static Network FromStateDict(const std::string& bytes, const std::string& path, int in_channels,
+                               int base);
   // Copies every weight from another network of the same shape (fine-tuning starts).
   void CopyFrom(const Network& other);
 
