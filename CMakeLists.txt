@@ -173,6 +173,21 @@ if(IMAGINAV_ROS)
   set_tests_properties(ros_docs PROPERTIES LABELS ros RUN_SERIAL TRUE)
 endif()
 
+# PyTorch interchange tests (optional, `make python`: Debian's python3-torch, numpy, opencv and
+# yaml for /usr/bin/python3); labelled `python` (`make test-python`).
+option(IMAGINAV_PYTHON "register the PyTorch interchange tests (tests/python)" OFF)
+if(IMAGINAV_PYTHON)
+  foreach(t export import tampered train npz)
+    add_test(NAME python_${t} COMMAND /usr/bin/python3
+             ${CMAKE_SOURCE_DIR}/tests/python/pytorch_test.py ${CMAKE_BINARY_DIR}/bin ${t})
+    set_tests_properties(python_${t} PROPERTIES LABELS python
+                         ENVIRONMENT PYTHONPATH=${CMAKE_SOURCE_DIR}/python)
+  endforeach()
+  add_test(NAME python_docs COMMAND bash ${CMAKE_SOURCE_DIR}/tests/docs/pytorch_docs_test.sh
+           ${CMAKE_BINARY_DIR}/bin)
+  set_tests_properties(python_docs PROPERTIES LABELS python)
+endif()
+
 # Tests: one GoogleTest binary per module, discovered by ctest.
 enable_testing()
 include(GoogleTest)

@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -227,6 +227,19 @@ experiment-parallel: build
 # The sharded runner on a real single-node Slurm started on this machine (root; stops it after).
 test-slurm: build
 	tests/slurm/slurm_test.sh $(BIN)
+
+# PyTorch interchange (optional; docs/pytorch.md): installs Debian's python3-torch, numpy, opencv
+# and yaml for /usr/bin/python3 (scripts/deps.sh --python), then builds the tools it uses.
+python: deps
+	@./scripts/deps.sh --python
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DIMAGINAV_PYTHON=ON $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j$(JOBS) --target imaginav-model imaginav-dataset imaginav-train \
+	  imaginav-navigate imaginav-experiment
+
+# Export of every shipped model against the C++ network, the import round trip, tampered state
+# dicts, python/train.py into an experiment, the npz export, and docs/pytorch.md as written.
+test-python: python
+	cd $(BUILD) && ctest --output-on-failure -L python -j$(JOBS)
 
 # ROS 1 (optional; docs/ros.md): installs Debian's ROS packages (scripts/deps.sh --ros lists
 # them), then builds the node, the simulation bridge and the tools their tests use, in $(BUILD).

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages imaginav needs, only those missing. As root it runs apt-get;
 # otherwise it prints the exact command and exits non-zero.
+# `deps.sh --python` installs Debian's python3-torch (the libtorch version the project links),
+# numpy, opencv and yaml as well (`make python`, for the PyTorch interchange and its tests).
 # `deps.sh --ros` installs Debian's ROS 1 packages as well (`make ros`): roscpp, tf2_ros, the
 # standard messages and their Python twins, the master, rostopic, rosbag and roslaunch.
 set -euo pipefail
@@ -13,10 +15,13 @@ ROS_PACKAGES=(libroscpp-dev libtf2-ros-dev libsensor-msgs-dev libnav-msgs-dev li
   python3-rosmaster python3-rostopic python3-rosbag python3-rosnode python3-rosparam
   python3-roslaunch python3-rospy python3-sensor-msgs python3-nav-msgs python3-geometry-msgs
   python3-tf2-msgs python3-visualization-msgs python3-std-msgs python3-rosgraph-msgs)
+PYTHON_PACKAGES=(python3-torch python3-numpy python3-opencv python3-yaml)
 if [[ ${1:-} == --ros ]]; then
   PACKAGES+=("${ROS_PACKAGES[@]}")
+elif [[ ${1:-} == --python ]]; then
+  PACKAGES+=("${PYTHON_PACKAGES[@]}")
 elif [[ -n ${1:-} ]]; then
-  echo "deps: unknown option $1 (usage: deps.sh [--ros])" >&2
+  echo "deps: unknown option $1 (usage: deps.sh [--ros | --python])" >&2
   exit 2
 fi
 missing=()
