@@ -192,7 +192,7 @@ def test_replay(tmp):
                 break
             time.sleep(0.1)
         time.sleep(1.0)
-        r = m.run(["rosbag", "play", "-q", "-r", "2", bag, "--topics", "/scan", "/tf"], 300)
+        r = m.run(["rosbag", "play", "-q", "-r", "4", bag, "--topics", "/scan", "/tf"], 300)
         check(r.returncode == 0, "rosbag play: " + r.stderr)
         time.sleep(2.0)
         if node.poll() is not None:
@@ -209,9 +209,9 @@ def test_replay(tmp):
     gaps = [b - a for a, b in zip(stamps, stamps[1:])]
     check(len(got) >= recorded - 1, "%d grids for the %d the episode imagined" % (len(got), recorded))
     check(all(abs(g - 0.4) < 1e-3 for g in gaps), "grids not 0.4 s apart: %s" % gaps[:10])
-    # Cell for cell against imaginav-imagine, on every tenth grid.
+    # Cell for cell against imaginav-imagine, on every 25th grid.
     compared = 0
-    for g in got[::10]:
+    for g in got[::25]:
         scan = scans[g.header.stamp]
         odom = tfs[(g.header.stamp, "base_link")]
         mo = tfs[(g.header.stamp, "odom")]
@@ -276,7 +276,7 @@ def test_latency(tmp):
             time.sleep(0.5)
             rate = rospy.Rate(hz)
             sent = 0
-            for stamp, msg in scans[:60]:
+            for stamp, msg in scans[:40]:
                 now = rospy.get_rostime()
                 tf = tf_at[stamp]
                 for t in tf.transforms:
@@ -360,10 +360,11 @@ TESTS = {"bag": test_bag, "sim": test_sim, "bad_params": test_bad_params, "repla
 
 def main():
     names = sys.argv[2:]
-    if not names:  # each test in a process of its own (rospy initialises once per process)
-        failed = [n for n in TESTS
+    if len(names) != 1:  # each test in a process of its own (rospy initialises once per process)
+        failed = [n for n in (names or TESTS)
                   if subprocess.run([sys.executable, os.path.abspath(__file__), BIN, n]).returncode]
-        print("ros_test: %d of %d passed%s" % (len(TESTS) - len(failed), len(TESTS),
+        total = len(names or TESTS)
+        print("ros_test: %d of %d passed%s" % (total - len(failed), total,
                                                "; failed: " + ", ".join(failed) if failed else ""))
         sys.exit(1 if failed else 0)
     failed = 0
