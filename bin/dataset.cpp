@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
       progress.Finish();
       OutputSet out(out_dir);
       out.Add("dataset.npz", imagination::DatasetNpz(data.header(), samples));
+      out.Add("dataset.npz.md", imagination::DatasetNpzReadme());
       out.Add("run.yaml", RunMetadataYaml(app));
       out.RefuseOverwriting({from}, "--out");
       out.Commit();
@@ -153,7 +154,10 @@ int main(int argc, char** argv) {
       out.Add(std::string(stem) + "gt100ext.pgm", EncodePgm(grid(s.gt100ext, 100), true));
     }
     out.Add("run.yaml", RunMetadataYaml(app));
-    if (format != "bin") out.Add("dataset.npz", imagination::DatasetNpz(header, samples));
+    if (format != "bin") {
+      out.Add("dataset.npz", imagination::DatasetNpz(header, samples));
+      out.Add("dataset.npz.md", imagination::DatasetNpzReadme());
+    }
     if (format == "npz") {
       out.Commit();
       std::fprintf(stderr, "imaginav-dataset: wrote %s (%zu samples)\n", npz_path.c_str(),

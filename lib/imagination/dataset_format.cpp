@@ -115,6 +115,25 @@ std::string DatasetNpz(const DatasetHeader& header, const std::vector<DatasetSam
   return npz.bytes();
 }
 
+std::string DatasetNpzReadme() {
+  return "# dataset.npz\n\n"
+         "The samples of an imaginav dataset as NumPy arrays (`numpy.load`), sample i in row i:\n\n"
+         "| array | type | shape | what |\n|---|---|---|---|\n"
+         "| labels | uint8 | N x 60 x 60 | the current scan's observation: 0 unknown, 1 free, 2 "
+         "wall, 3 chair, 4 table |\n"
+         "| scan100, memory100 | uint8 | N x 100 x 100 | with history only: the 100 x 100 scan "
+         "and the semantic memory of memory_s seconds |\n"
+         "| gt60, gt60ext | uint8 | N x 60 x 60 | the normal and extended truths, 0/1 |\n"
+         "| gt100, gt100ext | uint8 | N x 100 x 100 | the same for the 100 x 100 window |\n"
+         "| pose | float64 | N x 3 | x, y, theta of the robot [m, m, rad] |\n"
+         "| map | int32 | N | index into maps |\n"
+         "| maps | unicode | M | the map names |\n"
+         "| memory_s, seed | float64, uint64 | scalar | the memory's seconds, the seed |\n\n"
+         "Windows are map-aligned and centred on the robot's cell, 0.05 m per cell; row 0 is "
+         "the lowest y, column 0 the lowest x. python/imaginav/model.py builds a model's input "
+         "from them; docs/pytorch.md in the repository has the round trip.\n";
+}
+
 std::vector<std::uint8_t> DatasetSample::Input100() const {
   std::vector<std::uint8_t> out(kBig * kBig, 0);
   const int off = (kBig - kIn) / 2;

@@ -83,6 +83,8 @@ void WriteDataset(const std::string& path, const DatasetHeader& header,
 //   memory_s float64 [], seed uint64 []
 // Rows of every window are y upward from the window's origin, columns x (as the grids).
 std::string DatasetNpz(const DatasetHeader& header, const std::vector<DatasetSample>& samples);
+// The layout above as a short Markdown note, written beside dataset.npz (dataset.npz.md).
+std::string DatasetNpzReadme();
 
 // Reads and checks a dataset file (magic, version, sizes, index, checksum). Throws ParseError
 // naming the file and what is wrong (wrong magic, unsupported version, truncated, corrupted,

@@ -183,6 +183,8 @@ def test_npz(tmp):
          "--samples", "12", "--seed", "9", "--memory-s", "4", "--format", "both", "--dump-pgm",
          "12")
     d = np.load(os.path.join(out, "dataset.npz"))
+    note = open(os.path.join(out, "dataset.npz.md")).read()
+    check("memory100" in note and "| pose |" in note, "dataset.npz.md lacks the layout")
     check(d["labels"].shape == (12, 60, 60) and d["memory100"].shape == (12, 100, 100),
           "shapes %s" % {k: d[k].shape for k in d.files})
     for i in range(12):
