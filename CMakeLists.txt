@@ -216,7 +216,7 @@ add_dependencies(test_scenario imaginav-import imaginav-export imaginav-generate
 imaginav_test(cli imaginav_core)
 add_dependencies(test_cli imaginav-scan imaginav-render imaginav-dataset imaginav-train
                  imaginav-imagine imaginav-eval imaginav-navigate imaginav-plan
-                 imaginav-experiment imaginav-compare)
+                 imaginav-experiment imaginav-compare imaginav-model)
 imaginav_test(tools imaginav_core)
 add_dependencies(test_tools imaginav-scan imaginav-render imaginav-dataset imaginav-train
                  imaginav-imagine imaginav-eval imaginav-navigate imaginav-plan

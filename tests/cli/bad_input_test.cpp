@@ -341,6 +341,38 @@ TEST(BadInputMatrix, BagsAndRecordedScans) {
       out, {"--scan", "mem60ext", "memory"});
 }
 
+// The PyTorch interchange without Python: a model exported and imported back runs; what is no
+// state dict, no model or no .pt is refused in one line, and nothing is written.
+TEST(BadInputMatrix, ModelExportAndImport) {
+  TempDir tmp;
+  const std::string model = testing::SourcePath("models/unet60.pt");
+  const std::string out = tmp.File("exported");
+  const testing::ToolRun e =
+      testing::RunTool("model", "export --to pytorch " + model + " " + out, tmp);
+  ASSERT_EQ(e.status, 0) << e.err;
+  const std::string back = tmp.File("models/back.pt");
+  const std::string meta = out + "/meta.yaml";
+  const testing::ToolRun i = testing::RunTool(
+      "model", "import --from pytorch " + out + "/state_dict.pt --meta " + meta + " --out " + back,
+      tmp);
+  ASSERT_EQ(i.status, 0) << i.err;
+  EXPECT_TRUE(fs::exists(tmp.File("models/back.yaml")));
+  const std::string not_dict = tmp.Write("not_a_dict.pt", "PK\x03\x04 this is no archive");
+  const std::string target = tmp.File("models2/x.pt");
+  ExpectBadInput("model",
+                 "import --from pytorch " + not_dict + " --meta " + meta + " --out " + target, tmp,
+                 tmp.File("models2"), {"not_a_dict.pt", "dict of tensors"});
+  ExpectBadInput("model",
+                 "import --from pytorch " + out + "/state_dict.pt --meta " + meta + " --out " +
+                     tmp.File("models2/x.bin"),
+                 tmp, tmp.File("models2"), {"--out", "must end in .pt"});
+  ExpectBadInput("model",
+                 "import --from onnx " + out + "/state_dict.pt --meta " + meta + " --out " + target,
+                 tmp, tmp.File("models2"), {"--from", "onnx"});
+  ExpectBadInput("model", "export --to pytorch " + tmp.File("none.pt") + " " + tmp.File("o2"), tmp,
+                 tmp.File("o2"), {"none.pt"});
+}
+
 TEST(BadInputMatrix, ModelsAndDatasets) {
   TempDir tmp;
   const Files f = MakeFiles(tmp);
