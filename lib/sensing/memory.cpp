@@ -42,7 +42,10 @@ void ObservationSpec::Validate(const std::string& source, const std::string& fie
 }
 
 SemanticMemory::SemanticMemory(double memory_s, int side)
-    : memory_s_(memory_s), side_(side), slots_(static_cast<size_t>(side) * side) {
+    : memory_s_(memory_s),
+      side_(side),
+      mask_((side & (side - 1)) == 0 ? side - 1 : -1),
+      slots_(static_cast<size_t>(side) * side) {
   IMAGINAV_CHECK(memory_s >= 0.0 && side >= 8, "memory needs memory_s >= 0 and a side >= 8");
 }
 
@@ -53,6 +56,8 @@ void SemanticMemory::Clear() {
 }
 
 size_t SemanticMemory::Index(int gx, int gy) const {
+  if (mask_ >= 0)  // a power-of-two side: the low bits are the positive remainder
+    return static_cast<size_t>(gy & mask_) * side_ + static_cast<size_t>(gx & mask_);
   const int sx = ((gx % side_) + side_) % side_, sy = ((gy % side_) + side_) % side_;
   return static_cast<size_t>(sy) * side_ + sx;
 }

@@ -60,6 +60,7 @@ class SemanticMemory {
 
   double memory_s_;
   int side_;
+  int mask_;  // side - 1 for a power-of-two side, else -1
   std::vector<Slot> slots_;
   std::int32_t scans_ = 0;
   double last_t_ = -HUGE_VAL;

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "sensing/egocentric.h"
+#include "sensing/semantic_laser.h"
 #include "test_util.h"
 
 namespace imaginav::sensing {
@@ -110,6 +113,28 @@ TEST(SemanticMemory, CellsThatAliasOnTheTorusNeverReadAsEachOther) {
   memory.Insert(HandScan(b, {Return(0.0, 1.0, HitKind::kWall)}), 1.0, b);
   EXPECT_EQ(memory.Render(b, 1.0, 60).at(50, 30), kWall);
   EXPECT_EQ(memory.Render(a, 1.0, 60).at(50, 30), kUnknown);  // overwritten, not misread
+}
+
+// The torus index by bit mask (a power-of-two side) and by remainder (any other side) hold the
+// same cells: a drive through a real room renders the same either way.
+TEST(SemanticMemory, APowerOfTwoSideRendersAsAnyOtherSide) {
+  const world::Map m = world::Map::Load(testing::SourcePath("maps/train/scenario4.yaml"));
+  const SemanticLaser laser(m);
+  std::mt19937_64 rng(7);
+  SemanticMemory two(4.0, 256), other(4.0, 250);
+  const Point2 a = m.bounds().min + 0.3 * (m.bounds().max - m.bounds().min);
+  const Point2 b = m.bounds().min + 0.7 * (m.bounds().max - m.bounds().min);
+  const double heading = std::atan2(b.y() - a.y(), b.x() - a.x());
+  for (int i = 0; i < 40; ++i) {
+    const Point2 p = a + (0.044 * i / (b - a).norm()) * (b - a);
+    const Scan s = laser.Cast({p.x(), p.y(), heading}, &rng);
+    two.Insert(s, 0.2 * i, s.pose);
+    other.Insert(s, 0.2 * i, s.pose);
+    for (int size : {60, 100})
+      ASSERT_EQ(two.Render(s.pose, 0.2 * i, size).data(),
+                other.Render(s.pose, 0.2 * i, size).data())
+          << "scan " << i << ", window " << size;
+  }
 }
 
 TEST(SemanticMemory, ADriftingPoseShiftsTheRememberedCells) {
