@@ -89,7 +89,7 @@ void Import(const std::string& state_dict, const std::string& meta, const std::s
                               "would overwrite the tool's own input " + input);
   }
   // Both files under temporary names, then renamed: a failure leaves neither.
-  const std::string tmp = (outp.parent_path() / ("." + info.name + ".import.pt")).string();
+  const std::string tmp = TempName(out);
   net.Save(tmp, true, {info.size, true, info.observation, info.OutputSize()});
   try {
     WriteFileAtomic(ModelInfo::PathFor(out), info.ToYaml());

@@ -236,12 +236,6 @@ std::vector<std::pair<std::string, torch::Tensor>> NamedState(UNet& net) {
   return out;
 }
 
-std::string TempBeside(const std::string& path) {
-  const std::filesystem::path p(path);
-  return (p.parent_path() / ("." + p.filename().string() + ".tmp" + std::to_string(getpid())))
-      .string();
-}
-
 }  // namespace
 
 void Network::Save(const std::string& path, bool half, const TrainedFor& trained) const {
@@ -262,7 +256,7 @@ void Network::Save(const std::string& path, bool half, const TrainedFor& trained
     const bool to_half = half && t.is_floating_point();
     ar.write(name, to_half ? t.detach().to(torch::kHalf) : t.detach());
   }
-  const std::string tmp = TempBeside(path);
+  const std::string tmp = TempName(path);
   try {
     ar.save_to(tmp);
   } catch (const c10::Error& e) {
@@ -707,7 +701,7 @@ void SaveCheckpoint(const TrainOptions& o, const std::string& key, UNet& model,
   ar.write("log", logs);
   ar.write("model", ma);
   ar.write("optimizer", oa);
-  const std::string tmp = TempBeside(o.checkpoint);
+  const std::string tmp = TempName(o.checkpoint);
   ar.save_to(tmp);
   std::filesystem::rename(tmp, o.checkpoint);
 }
