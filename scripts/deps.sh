@@ -16,10 +16,14 @@ ROS_PACKAGES=(libroscpp-dev libtf2-ros-dev libsensor-msgs-dev libnav-msgs-dev li
   python3-roslaunch python3-rospy python3-sensor-msgs python3-nav-msgs python3-geometry-msgs
   python3-tf2-msgs python3-visualization-msgs python3-std-msgs python3-rosgraph-msgs)
 PYTHON_PACKAGES=(python3-torch python3-numpy python3-opencv python3-yaml)
+# The optional sets come without their recommendations (what the programs need is a dependency).
+apt_flags=""
 if [[ ${1:-} == --ros ]]; then
   PACKAGES+=("${ROS_PACKAGES[@]}")
+  apt_flags="--no-install-recommends"
 elif [[ ${1:-} == --python ]]; then
   PACKAGES+=("${PYTHON_PACKAGES[@]}")
+  apt_flags="--no-install-recommends"
 elif [[ -n ${1:-} ]]; then
   echo "deps: unknown option $1 (usage: deps.sh [--ros | --python])" >&2
   exit 2
@@ -34,7 +38,7 @@ if ((${#missing[@]} == 0)); then
   echo "deps: all ${#PACKAGES[@]} packages installed"
   exit 0
 fi
-cmd="apt-get install -y ${missing[*]}"
+cmd="apt-get install -y $apt_flags ${missing[*]}"
 if [[ $(id -u) -ne 0 ]]; then
   echo "deps: missing packages: ${missing[*]}" >&2
   echo "deps: run as root:  apt-get update && $cmd" >&2
