@@ -1,6 +1,6 @@
 # How the memory holds up when odometry drifts: the observation variant chosen on maps/dev
 # (wide60ext) with its poses drifting by 1 % and 3 % of the distance driven (metres and radians per
-# metre; docs/agents.md). Drift 0 is the dev-observation run.
+# metre; docs/agents.md), three seeds like it. Drift 0 is the dev-observation run.
 name: dev-drift
 maps: [../maps/dev]
 paths: all
@@ -8,6 +8,6 @@ agents:
   - {name: wide60ext-drift1, agent: wide60ext, episode: {observation: {pose_noise: 0.01}}}
   - {name: wide60ext-drift3, agent: wide60ext, episode: {observation: {pose_noise: 0.03}}}
 models: ../models
-seeds: [1]
+seeds: [1, 2, 3]
 episode: {}
 evaluation: {samples: 1, examples: 0}  # the imagination table is dev-observation's
