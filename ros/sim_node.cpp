@@ -25,6 +25,7 @@
 #include "imagination/agent.h"
 #include "ros/ros_util.h"
 #include "sensing/semantic_laser.h"
+#include "sim/bag_recorder.h"
 #include "sim/episode.h"
 #include "sim/robot.h"
 #include "world/map.h"
@@ -68,12 +69,7 @@ class Publisher : public sim::EpisodeObserver {
   void SetStart(ros::Time start) { start_ = start; }
 
   void OnStart(const world::Map& map, const Grid8& walls) override {
-    Grid8 truth(walls.width(), walls.height(), walls.resolution(), walls.origin(), 0);
-    world::RasteriseLayer(map, world::Layer::kWalls, truth, 1);
-    world::RasteriseLayer(map, world::Layer::kFootprints, truth, 1);
-    std::vector<signed char> v(truth.size());
-    for (size_t i = 0; i < v.size(); ++i) v[i] = truth.data()[i] ? 100 : 0;
-    map_.publish(rosutil::OccupancyMsg(truth, std::move(v), start_, "map"));
+    map_.publish(rosutil::OccupancyMsg(walls, sim::TrueOccupancy(map, walls), start_, "map"));
   }
   void OnScan(double t, const sensing::Scan& scan) override {
     const sensing::LaserScanFields f = sensing::ToLaserScanFields(scan);
@@ -92,26 +88,20 @@ class Publisher : public sim::EpisodeObserver {
     scan_.publish(m);
   }
   void OnGlobalPlan(double t, const std::vector<Point2>& path, bool /*fallback*/) override {
-    nav_msgs::Path p;
-    p.header.stamp = Stamp(t);
-    p.header.frame_id = "map";
-    for (const Point2& q : path) {
-      geometry_msgs::PoseStamped s;
-      s.header = p.header;
-      s.pose.position.x = q.x();
-      s.pose.position.y = q.y();
-      s.pose.orientation.w = 1.0;
-      p.poses.push_back(s);
-    }
-    global_.publish(p);
+    std::vector<Pose2> poses;
+    poses.reserve(path.size());
+    for (const Point2& q : path) poses.push_back({q.x(), q.y(), 0.0});
+    global_.publish(PathMsg(t, poses));
   }
   void OnCycle(double t, const sim::CycleRecord& c) override {
     Pose(t, c.pose, c.odom, c.v, c.w);
-    if (!c.local_plan) return;
+    if (c.local_plan) local_.publish(PathMsg(t, *c.local_plan));
+  }
+  nav_msgs::Path PathMsg(double t, const std::vector<Pose2>& poses) const {
     nav_msgs::Path p;
     p.header.stamp = Stamp(t);
     p.header.frame_id = "map";
-    for (const Pose2& q : *c.local_plan) {
+    for (const Pose2& q : poses) {
       geometry_msgs::PoseStamped s;
       s.header = p.header;
       s.pose.position.x = q.x;
@@ -119,7 +109,7 @@ class Publisher : public sim::EpisodeObserver {
       s.pose.orientation = Yaw(q.theta);
       p.poses.push_back(s);
     }
-    local_.publish(p);
+    return p;
   }
   // map -> odom -> base_link (odom the believed pose) and the odometry, unless already sent
   // for this instant.

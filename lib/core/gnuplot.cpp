@@ -89,13 +89,7 @@ std::string RenderGnuplot(const GnuplotFigure& figure) {
       throw IoError("gnuplot", "", "",
                     "not found on PATH; `make deps` installs it (Debian package gnuplot-nox)");
     // gnuplot ends its report with `"NAME.gp" line N: what went wrong`.
-    std::string last;
-    if (fs::exists(err_file)) {
-      std::string text = ReadFile(err_file);
-      while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
-      last = text.substr(
-          text.find_last_of('\n') == std::string::npos ? 0 : text.find_last_of('\n') + 1);
-    }
+    const std::string last = LastLineOf(err_file);
     throw IoError("gnuplot", figure.name + ".gp", "",
                   "failed" + (last.empty() ? std::string() : ": " + last));
   }

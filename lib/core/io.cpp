@@ -134,6 +134,15 @@ std::string TempName(const std::string& path) {
   return (p.parent_path() / ("." + p.filename().string() + ".tmp~" + HostName() + buf)).string();
 }
 
+std::string LastLineOf(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return "";
+  std::string text = ReadFile(path);
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  const size_t nl = text.find_last_of('\n');
+  return nl == std::string::npos ? text : text.substr(nl + 1);
+}
+
 void WriteFileAtomic(const std::string& path, const std::string& data) {
   const std::string tmp = TempName(path);
   WriteRaw(tmp, data);

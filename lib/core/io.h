@@ -19,6 +19,9 @@ std::string HashHex(const std::string& data);
 
 // Reads a whole file; throws IoError naming the file when it is missing or unreadable.
 std::string ReadFile(const std::string& path);
+// The last non-empty line of a file (a program's error report), trailing blanks cut; "" when
+// the file is missing or empty.
+std::string LastLineOf(const std::string& path);
 // The largest file ReadFile reads (datasets included) [bytes].
 constexpr unsigned long long kMaxInputBytes = 4ULL << 30;
 

@@ -140,14 +140,14 @@ VelocityCommand Dwa::Compute(const Pose2& pose, const Pose2& target,
     }
   for (const DwaTrajectory& t : trajectories_)  // standing still is no candidate
     if (t.valid && (t.v != 0.0 || t.w != 0.0) && (!best || t.cost < best->cost)) best = &t;
-  chosen_.clear();
+  chosen_ = -1;
   if (!best) {
     v0_ = w0_ = 0.0;
     return {0.0, 0.0, false};
   }
   v0_ = best->v;
   w0_ = best->w;
-  chosen_ = best->poses;
+  chosen_ = static_cast<int>(best - trajectories_.data());
   return {best->v, best->w, true};
 }
 

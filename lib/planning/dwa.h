@@ -78,7 +78,9 @@ class Dwa : public LocalPlanner {
   VelocityCommand Compute(const Pose2& pose, const Pose2& target,
                           const std::vector<Point2>& path) override;
   void Reset() override { v0_ = w0_ = 0.0; }
-  std::vector<Pose2> LocalPlan() const override { return chosen_; }
+  std::vector<Pose2> LocalPlan() const override {
+    return chosen_ < 0 ? std::vector<Pose2>() : trajectories_[static_cast<size_t>(chosen_)].poses;
+  }
 
   // Every sampled trajectory of the last Compute, in sampling order.
   const std::vector<DwaTrajectory>& trajectories() const { return trajectories_; }
@@ -98,7 +100,7 @@ class Dwa : public LocalPlanner {
   GridF distance_;
   double v0_ = 0.0, w0_ = 0.0;
   std::vector<DwaTrajectory> trajectories_;
-  std::vector<Pose2> chosen_;  // the last Compute's chosen trajectory
+  int chosen_ = -1;  // the index of the last Compute's chosen trajectory (-1: none)
 };
 
 }  // namespace imaginav::planning

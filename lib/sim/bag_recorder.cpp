@@ -26,15 +26,6 @@ constexpr const char* kMagic = "imaginav-episode-stream 1\n";
 enum Kind : unsigned char { kMap = 1, kScan = 2, kCycle = 3, kGrid = 4, kPlan = 5, kEnd = 6 };
 constexpr size_t kFlushBytes = 1 << 18;
 
-std::string LastLine(const std::string& file) {
-  std::error_code ec;
-  if (!fs::exists(file, ec)) return "";
-  std::string text = ReadFile(file);
-  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
-  const size_t nl = text.find_last_of('\n');
-  return nl == std::string::npos ? text : text.substr(nl + 1);
-}
-
 }  // namespace
 
 void BagOptions::Validate() const {
@@ -98,31 +89,30 @@ BagRecorder::~BagRecorder() {
   if (!finished_) Stop();
 }
 
-void BagRecorder::Stop() {
-  if (ready_fd_ >= 0) ::close(ready_fd_);
-  ready_fd_ = -1;
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
+int BagRecorder::Reap(bool kill) {
+  for (int* fd : {&ready_fd_, &fd_}) {
+    if (*fd >= 0) ::close(*fd);  // the writer then reads the end of its stream
+    *fd = -1;
+  }
+  int status = 0;
   if (pid_ > 0) {
-    ::kill(pid_, SIGTERM);
-    int status = 0;
+    if (kill) ::kill(pid_, SIGTERM);
     while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
     }
   }
   pid_ = -1;
+  return status;
+}
+
+void BagRecorder::Stop() {
+  Reap(true);
   ::unlink(partial_.c_str());
   ::unlink(err_file_.c_str());
 }
 
 void BagRecorder::Fail(const std::string& what) {
-  if (ready_fd_ >= 0) ::close(ready_fd_);
-  ready_fd_ = -1;
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
-  int status = 0;
-  if (pid_ > 0) ::waitpid(pid_, &status, 0);
-  pid_ = -1;
-  const std::string why = LastLine(err_file_);
+  Reap(false);
+  const std::string why = LastLineOf(err_file_);
   finished_ = true;
   ::unlink(partial_.c_str());
   ::unlink(err_file_.c_str());
@@ -139,10 +129,7 @@ void BagRecorder::AwaitReady() {
   ::close(ready_fd_);
   ready_fd_ = -1;
   if (got >= 5 && std::strncmp(buf, "ready", 5) == 0) return;
-  int status = 0;
-  while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
-  }
-  pid_ = -1;
+  const int status = Reap(false);
   if (WIFEXITED(status) && WEXITSTATUS(status) == 127) {
     Stop();
     finished_ = true;
@@ -184,15 +171,19 @@ void BagRecorder::PutGrid(const Grid8& cells, const std::vector<signed char>& va
   Put(values.data(), values.size());
 }
 
-void BagRecorder::OnStart(const world::Map& map, const Grid8& walls) {
-  geometry_ = Grid8(walls.width(), walls.height(), walls.resolution(), walls.origin(), 0);
-  Grid8 truth = geometry_;
+std::vector<signed char> TrueOccupancy(const world::Map& map, const Grid8& geometry) {
+  Grid8 truth(geometry.width(), geometry.height(), geometry.resolution(), geometry.origin(), 0);
   world::RasteriseLayer(map, world::Layer::kWalls, truth, 1);
   world::RasteriseLayer(map, world::Layer::kFootprints, truth, 1);
   std::vector<signed char> v(truth.size());
   for (size_t i = 0; i < v.size(); ++i) v[i] = truth.data()[i] ? 100 : 0;
+  return v;
+}
+
+void BagRecorder::OnStart(const world::Map& map, const Grid8& walls) {
+  geometry_ = Grid8(walls.width(), walls.height(), walls.resolution(), walls.origin(), 0);
   Head(kMap, 0.0);
-  PutGrid(truth, v);
+  PutGrid(geometry_, TrueOccupancy(map, geometry_));
 }
 
 void BagRecorder::OnScan(double t, const sensing::Scan& scan) {
@@ -263,13 +254,7 @@ void BagRecorder::OnEnd(double t, EndReason reason, const Pose2& pose) {
 void BagRecorder::Finish() {
   IMAGINAV_CHECK(!finished_, "a bag is finished once");
   Flush();
-  ::shutdown(fd_, SHUT_WR);
-  ::close(fd_);
-  fd_ = -1;
-  int status = 0;
-  while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
-  }
-  pid_ = -1;
+  const int status = Reap(false);
   if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) Fail("the bag writer failed");
   finished_ = true;
   ::unlink(err_file_.c_str());

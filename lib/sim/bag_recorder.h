@@ -23,6 +23,10 @@ struct BagOptions {
   void Validate() const;
 };
 
+// The true map as ROS occupancy over `geometry`'s cells: 100 on walls and every object's whole
+// footprint, 0 elsewhere (the bag's and the simulation bridge's /map).
+std::vector<signed char> TrueOccupancy(const world::Map& map, const Grid8& geometry);
+
 class BagRecorder : public EpisodeObserver {
  public:
   // Starts the writer for `bag_path`; it imports its packages while the episode begins. Throws
@@ -61,6 +65,8 @@ class BagRecorder : public EpisodeObserver {
   void Flush();
   void AwaitReady();
   [[noreturn]] void Fail(const std::string& what);
+  // Closes both streams, stops the writer when `kill` (else waits for it) and returns its status.
+  int Reap(bool kill);
   void Stop();
 
   std::string path_, partial_, err_file_;
