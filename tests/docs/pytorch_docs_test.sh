@@ -3,16 +3,13 @@
 # PyTorch round trip must work as written. Usage: pytorch_docs_test.sh BIN_DIR
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+# shellcheck source=tests/docs/sh_blocks.sh
+source tests/docs/sh_blocks.sh
 bin=$(cd "$1" && pwd)
 scratch=$(mktemp -d "${TMPDIR:-/tmp}/imaginav_pytorch_docs_XXXXXX")
 trap 'rm -rf "$scratch"' EXIT
 script="$scratch/pytorch.sh"
-awk '/^```sh$/ {on = 1; next} /^```$/ {on = 0; next} on {print}' docs/pytorch.md > "$script"
-blocks=$(grep -c '^```sh$' docs/pytorch.md)
-if [[ $blocks -lt 6 || ! -s "$script" ]]; then
-  echo "pytorch_docs_test: found $blocks sh blocks in docs/pytorch.md, expected at least 6" >&2
-  exit 1
-fi
+blocks=$(sh_blocks docs/pytorch.md 6 "$script")
 T="$scratch/t" B="$bin" bash -euo pipefail "$script"
 # What the page says the reader will find.
 for f in data/dataset.npz unet60ext/state_dict.pt mine/state_dict.pt mine/meta.yaml \

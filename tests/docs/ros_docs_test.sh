@@ -4,15 +4,12 @@
 # guide started if it fails half-way. Usage: ros_docs_test.sh BIN_DIR
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+# shellcheck source=tests/docs/sh_blocks.sh
+source tests/docs/sh_blocks.sh
 bin=$(cd "$1" && pwd)
 scratch=$(mktemp -d "${TMPDIR:-/tmp}/imaginav_ros_docs_XXXXXX")
 script="$scratch/ros.sh"
-awk '/^```sh$/ {on = 1; next} /^```$/ {on = 0; next} on {print}' docs/ros.md > "$script"
-blocks=$(grep -c '^```sh$' docs/ros.md)
-if [[ $blocks -lt 4 || ! -s "$script" ]]; then
-  echo "ros_docs_test: found $blocks sh blocks in docs/ros.md, expected at least 4" >&2
-  exit 1
-fi
+blocks=$(sh_blocks docs/ros.md 4 "$script")
 port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 cleanup() {
   pkill -f -- "-p $port" 2>/dev/null || true  # the guide's master, if the guide stopped early

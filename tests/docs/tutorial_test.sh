@@ -3,16 +3,13 @@
 # the tutorial's commands must work as written. Usage: tutorial_test.sh BIN_DIR
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+# shellcheck source=tests/docs/sh_blocks.sh
+source tests/docs/sh_blocks.sh
 bin=$(cd "$1" && pwd)
 scratch=$(mktemp -d "${TMPDIR:-/tmp}/imaginav_tutorial_XXXXXX")
 trap 'rm -rf "$scratch"' EXIT
 script="$scratch/tutorial.sh"
-awk '/^```sh$/ {on = 1; next} /^```$/ {on = 0; next} on {print}' docs/tutorial.md > "$script"
-blocks=$(grep -c '^```sh$' docs/tutorial.md)
-if [[ $blocks -lt 5 || ! -s "$script" ]]; then
-  echo "tutorial_test: found $blocks sh blocks in docs/tutorial.md, expected at least 5" >&2
-  exit 1
-fi
+blocks=$(sh_blocks docs/tutorial.md 5 "$script")
 T="$scratch/t" B="$bin" bash -euo pipefail "$script"
 # What the tutorial says the reader will find.
 for f in render/map.png none/episode.csv oracle/trajectory.png models/tiny.pt models/tiny.yaml \
