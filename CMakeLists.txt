@@ -63,7 +63,7 @@ add_custom_target(imaginav_version_file
 add_library(imaginav_core
   lib/core/error.cpp lib/core/io.cpp lib/core/options.cpp lib/core/yaml_reader.cpp
   lib/core/progress.cpp lib/core/paper.cpp lib/core/distance.cpp lib/core/gnuplot.cpp
-  lib/core/npz.cpp
+  lib/core/npz.cpp lib/core/apng.cpp
   ${VERSION_CPP})
 add_dependencies(imaginav_core imaginav_version_file)
 target_include_directories(imaginav_core PUBLIC ${CMAKE_SOURCE_DIR}/lib)
@@ -98,7 +98,7 @@ target_link_libraries(imaginav_scenario PUBLIC imaginav_planning imaginav_world)
 
 add_library(imaginav_sim lib/sim/robot.cpp lib/sim/supervisor.cpp lib/sim/metrics.cpp
             lib/sim/episode_options.cpp lib/sim/episode.cpp lib/sim/episode_config.cpp
-            lib/sim/figure.cpp lib/sim/bag_recorder.cpp)
+            lib/sim/figure.cpp lib/sim/bag_recorder.cpp lib/sim/record.cpp lib/sim/replay.cpp)
 target_link_libraries(imaginav_sim PUBLIC imaginav_imagination imaginav_planning)
 # Where the bag recorder finds its writer (python/imaginav/rosbag_writer.py).
 target_compile_definitions(imaginav_sim PRIVATE IMAGINAV_PYTHON_DIR="${CMAKE_SOURCE_DIR}/python")
@@ -107,7 +107,7 @@ add_library(imaginav_experiment lib/experiment/config.cpp lib/experiment/schedul
   lib/experiment/folder.cpp
             lib/experiment/report.cpp lib/experiment/runner.cpp
             lib/experiment/compare.cpp lib/experiment/stats.cpp lib/experiment/figures.cpp
-            lib/experiment/html_report.cpp)
+            lib/experiment/html_report.cpp lib/experiment/compare_report.cpp)
 target_link_libraries(imaginav_experiment PUBLIC imaginav_sim)
 
 # Tools: build/bin/imaginav-<stage>. Only the tools' shared frame (bin/tool.cpp) sees CLI11.
@@ -130,6 +130,7 @@ imaginav_tool(model imaginav_imagination)
 imaginav_tool(eval imaginav_imagination)
 imaginav_tool(navigate imaginav_sim)
 imaginav_tool(plan imaginav_sim)
+imaginav_tool(replay imaginav_sim)
 imaginav_tool(experiment imaginav_experiment)
 imaginav_tool(compare imaginav_experiment)
 imaginav_tool(generate imaginav_scenario)
@@ -220,7 +221,7 @@ add_dependencies(test_cli imaginav-scan imaginav-render imaginav-dataset imagina
 imaginav_test(tools imaginav_core)
 add_dependencies(test_tools imaginav-scan imaginav-render imaginav-dataset imaginav-train
                  imaginav-imagine imaginav-eval imaginav-navigate imaginav-plan
-                 imaginav-experiment imaginav-compare)
+                 imaginav-experiment imaginav-compare imaginav-replay)
 
 # The tutorial (docs/tutorial.md): every command in it, run as written.
 add_test(NAME Tutorial.EveryCommandRuns

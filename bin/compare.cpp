@@ -7,6 +7,8 @@
 #include <cstdio>
 
 #include "bin/tool.h"
+#include "core/io.h"
+#include "experiment/compare_report.h"
 
 using namespace imaginav;
 
@@ -23,12 +25,20 @@ int main(int argc, char** argv) {
   app.add_option("A", a, "first result folder")->required();
   app.add_option("B", b, "second result folder")->required();
   app.add_option("--tol", tol, "tolerance file (YAML: numbers, columns, pixel_share)");
-  app.footer("Example: imaginav-compare results/reference/paper results/paper");
+  std::string report;
+  app.add_option("--report", report,
+                 "also write DIR/compare.html: the configuration diff, the paired table, A's and "
+                 "B's trajectories over one map and their box plots side by side (PNG and PDF "
+                 "under DIR/figures)");
+  app.footer(
+      "Example: imaginav-compare results/reference/paper results/paper --report /tmp/compare");
   int status = 0;
   const int rc = RunTool(app, argc, argv, [&] {
     experiment::CompareOptions o = experiment::CompareOptions::Defaults();
     if (!tol.empty()) o.LoadFile(tol);
+    if (!report.empty()) CheckOutputDir(report);
     const experiment::CompareReport r = experiment::CompareFolders(a, b, o);
+    if (!report.empty()) experiment::WriteCompareReport(a, b, r, report);
     for (const auto& l : r.lines) std::printf("%s\n", l.c_str());
     std::printf("%d files compared, %d differences beyond tolerance\n", r.files_compared,
                 r.differences);

@@ -6,6 +6,7 @@
 #include "sim/bag_recorder.h"
 #include "sim/episode.h"
 #include "sim/figure.h"
+#include "sim/record.h"
 
 using namespace imaginav;
 
@@ -14,7 +15,8 @@ int main(int argc, char** argv) {
       "Runs one navigation episode (scan, imagination, OctoMap fusion, A* or Dijkstra, the\n"
       "Ceres elastic band or DWA, diff-drive robot) and writes episode.csv, trajectory.csv, "
       "trajectory.png and\n"
-      "costmap.pgm/.yaml (the final global costmap). An episode that fails is a row with its\n"
+      "costmap.pgm/.yaml (the final global costmap), with --record also record/. An episode that "
+      "fails is a row with its\n"
       "reason (collision, timeout, no_path, stuck), not an error.",
       "imaginav-navigate");
   app.footer(
@@ -39,6 +41,15 @@ int main(int argc, char** argv) {
                  "also write the episode as a ROS 1 bag FILE in simulated time (scan, odom, tf, "
                  "map, fused_map, imagination, plans, cmd_vel, markers; docs/ros.md), with "
                  "Debian's python3-rosbag (`make ros` installs it)");
+  bool record = false;
+  sim::RecordOptions record_options;
+  app.add_flag("--record", record,
+               "also write record/: the episode over time (every cycle's pose, command, band and "
+               "stage times, every scan's returns, every imagination window, every global plan, "
+               "the fused map every --record-period s, and the events); imaginav-replay turns it "
+               "into an animation");
+  app.add_option("--record-period", record_options.fused_period,
+                 "simulated seconds between two fused-map images of the record");
   bool profile = false;
   app.add_flag("--profile", profile,
                "write profile.csv: wall-clock ms per control cycle of each stage (sense, fuse, "
@@ -54,6 +65,7 @@ int main(int argc, char** argv) {
 
   return RunTool(app, argc, argv, [&] {
     o.Validate();
+    record_options.Validate();
     CheckOutputDir(out_dir);
     const world::Map map = tools::LoadMap(map_path);
     const world::MapPath* path = map.FindPath(path_name);
@@ -73,7 +85,16 @@ int main(int argc, char** argv) {
         throw ValidationError("command line", "--bag", bag,
                               "would overwrite the tool's own input " + map_path);
       recorder = std::make_unique<sim::BagRecorder>(bag);
-      run.SetObserver(recorder.get());
+      run.AddObserver(recorder.get());
+    }
+    std::unique_ptr<sim::EpisodeRecorder> recording;
+    if (record) {
+      const sim::EpisodeOptions resolved = o.Resolve();
+      recording = std::make_unique<sim::EpisodeRecorder>(
+          sim::RecordHeader{map_path, path->name, agent->name(), o.seed, resolved.control_rate,
+                            resolved.robot.radius},
+          record_options);
+      run.AddObserver(recording.get());
     }
     while (run.Step()) {
     }
@@ -96,9 +117,19 @@ int main(int argc, char** argv) {
     out.Add("trajectory.csv", sim::TrajectoryCsv(r.trajectory));
     out.Add("trajectory.png", EncodePng(sim::EpisodeFigure(map, *path, r, agent->name())));
     AddMapServerCosts(out, "costmap", r.global_costmap);
+    if (recording) recording->AddTo(out, "record");
     out.Add("run.yaml", RunMetadataYaml(app));
+    // An earlier run's record is not this run's: what of it this run does not replace goes.
+    std::vector<std::string> earlier = {"profile.csv"};
+    std::error_code ec;
+    const std::filesystem::path record_dir = std::filesystem::path(out_dir) / "record";
+    if (std::filesystem::is_directory(record_dir, ec))
+      for (const auto& e : std::filesystem::recursive_directory_iterator(record_dir, ec))
+        if (e.is_regular_file())
+          earlier.push_back(std::filesystem::relative(e.path(), out_dir).generic_string());
     out.Commit();  // the summary after it: an error is then the only line
-    out.RemoveOtherOutputs({"profile.csv"});
+    out.RemoveOtherOutputs(earlier);
+    if (!recording) std::filesystem::remove_all(record_dir, ec);
     std::fprintf(stderr, "%s %s %s: %s after %.1f s, %.2f m, under objects %.1f%%\n",
                  map.name().c_str(), path->name.c_str(), agent_name.c_str(),
                  sim::EndReasonName(r.reason), r.duration, r.path_length,

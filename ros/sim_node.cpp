@@ -167,7 +167,7 @@ int DrivePath(ros::NodeHandle& nh, const SimOptions& o, const world::Map& map,
   ros::Duration(0.5).sleep();  // let subscribers connect before the first scan
   const ros::WallTime start = ros::WallTime::now();
   pub.SetStart(ros::Time::now());
-  episode.SetObserver(&pub);
+  episode.AddObserver(&pub);
   const double dt = 1.0 / episode.options().control_rate;
   long cycle = 0;
   while (ros::ok() && episode.Step()) {

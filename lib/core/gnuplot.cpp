@@ -16,16 +16,33 @@ namespace imaginav {
 namespace fs = std::filesystem;
 
 std::string GnuplotFigure::FullScript() const {
-  return "# " + name + ".png, drawn by imaginav; run `gnuplot " + name +
-         ".gp` here to redraw it.\nset terminal pngcairo size " + std::to_string(width) + "," +
+  // The PDF at 100 px to the inch, its fonts at the PNG's size relative to the figure.
+  char inches[64];
+  std::snprintf(inches, sizeof inches, "%.2fin,%.2fin", width / 100.0, height / 100.0);
+  return "# " + name + ".png and " + name + ".pdf, drawn by imaginav; run `gnuplot " + name +
+         ".gp` here to redraw them.\nset terminal pngcairo size " + std::to_string(width) + "," +
          std::to_string(height) + " font 'sans,10' noenhanced\nset output " +
-         GnuplotQuote(name + ".png") + "\n" + script;
+         GnuplotQuote(name + ".png") + "\n" + script + "\nset terminal pdfcairo size " + inches +
+         " font 'sans,7' noenhanced\nset output " + GnuplotQuote(name + ".pdf") +
+         "\nreplot\nunset output\n";
 }
 
 std::string GnuplotQuote(const std::string& text) {
   std::string q = "'";
   for (char c : text) q += c == '\'' ? std::string("''") : std::string(1, c);
   return q + "'";
+}
+
+std::string GnuplotLines(const std::vector<std::string>& lines) {
+  std::string q = "\"";
+  for (size_t i = 0; i < lines.size(); ++i) {
+    if (i) q += "\\n";
+    for (char c : lines[i]) {
+      if (c == '\\' || c == '"') q += '\\';
+      q += c == '\n' ? ' ' : c;
+    }
+  }
+  return q + "\"";
 }
 
 std::string GnuplotColor(double b, double g, double r) {
@@ -60,7 +77,7 @@ class ScratchDir {
 
 }  // namespace
 
-std::string RenderGnuplot(const GnuplotFigure& figure) {
+RenderedFigure RenderGnuplot(const GnuplotFigure& figure) {
   const ScratchDir dir;
   const std::string script = figure.name + ".gp";
   WriteFileAtomic((fs::path(dir.path()) / script).string(), figure.FullScript());
@@ -83,7 +100,9 @@ std::string RenderGnuplot(const GnuplotFigure& figure) {
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   const std::string png = (fs::path(dir.path()) / (figure.name + ".png")).string();
-  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(png);
+  const std::string pdf = (fs::path(dir.path()) / (figure.name + ".pdf")).string();
+  const bool ok =
+      WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(png) && fs::exists(pdf);
   if (!ok) {
     if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
       throw IoError("gnuplot", "", "",
@@ -93,12 +112,14 @@ std::string RenderGnuplot(const GnuplotFigure& figure) {
     throw IoError("gnuplot", figure.name + ".gp", "",
                   "failed" + (last.empty() ? std::string() : ": " + last));
   }
-  return ReadFile(png);
+  return {ReadFile(png), ReadFile(pdf)};
 }
 
 void AddGnuplotFigure(OutputSet& out, const std::string& folder, const GnuplotFigure& figure) {
   const std::string prefix = folder.empty() ? "" : folder + "/";
-  out.Add(prefix + figure.name + ".png", RenderGnuplot(figure));
+  RenderedFigure r = RenderGnuplot(figure);
+  out.Add(prefix + figure.name + ".png", std::move(r.png));
+  out.Add(prefix + figure.name + ".pdf", std::move(r.pdf));
   out.Add(prefix + figure.name + ".gp", figure.FullScript());
   for (const auto& [file, contents] : figure.data) out.Add(prefix + file, contents);
 }

@@ -1,33 +1,42 @@
 // Figures drawn by gnuplot (Debian's gnuplot-nox, installed by `make deps`). A figure is its
-// script and its data files; the script reads the data by bare file names and writes NAME.png,
+// script and its data files; the script reads the data by bare file names and writes NAME.png
+// and NAME.pdf,
 // so a user can restyle it and run `gnuplot NAME.gp` in the folder that holds them.
 #pragma once
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "core/io.h"
 
 namespace imaginav {
 
 struct GnuplotFigure {
-  std::string name;                         // NAME: NAME.gp, NAME.png
+  std::string name;                         // NAME: NAME.gp, NAME.png, NAME.pdf
   std::string script;                       // gnuplot commands, without terminal and output
   std::map<std::string, std::string> data;  // file name -> contents, beside the script
   int width = 900, height = 540;            // [px]
-  // The script as written: terminal, output NAME.png, then `script`.
+  // The script as written: terminal, output NAME.png, `script`, then the PDF by `replot`.
   std::string FullScript() const;
 };
 
-// Renders the figure in a scratch folder and returns the PNG bytes. Throws IoError naming
-// gnuplot and its first line of error output when it is missing or fails.
-std::string RenderGnuplot(const GnuplotFigure& figure);
+// Renders the figure in a scratch folder: the PNG (pngcairo) and the vector PDF (pdfcairo) of
+// the same plot. Throws IoError naming gnuplot and its last line of error output when it is
+// missing or fails.
+struct RenderedFigure {
+  std::string png, pdf;
+};
+RenderedFigure RenderGnuplot(const GnuplotFigure& figure);
 
-// Adds NAME.gp, the data files and NAME.png (rendered now) under `folder` of the set.
+// Adds NAME.gp, the data files, NAME.png and NAME.pdf (rendered now) under `folder` of the set.
 void AddGnuplotFigure(OutputSet& out, const std::string& folder, const GnuplotFigure& figure);
 
 // A gnuplot string literal: single-quoted, with quotes doubled.
 std::string GnuplotQuote(const std::string& text);
+// A double-quoted literal of several lines (a title over two lines), backslashes and quotes
+// escaped.
+std::string GnuplotLines(const std::vector<std::string>& lines);
 // "#rrggbb" of a BGR triple as OpenCV holds colours.
 std::string GnuplotColor(double b, double g, double r);
 

@@ -597,8 +597,8 @@ bool IsStaleTemporary(const std::string& filename) {
 void RemoveStaleTemporaries(const std::string& dir) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
-    if (!e.is_regular_file(ec)) continue;
-    if (IsStaleTemporary(e.path().filename().string())) fs::remove(e.path(), ec);
+    if (!e.is_regular_file(ec) && !e.is_directory(ec)) continue;
+    if (IsStaleTemporary(e.path().filename().string())) fs::remove_all(e.path(), ec);
   }
 }
 

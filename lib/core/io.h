@@ -35,7 +35,8 @@ std::string TempName(const std::string& path);
 // Temporaries are hidden siblings named ".<name>.tmp~<host>~<pid>~<8 hex digits>", so that
 // several processes, also on several hosts sharing a network file system, can write into one
 // folder. A stale one is a temporary of this host whose writing process is gone;
-// RemoveStaleTemporaries deletes exactly those in `dir` (not recursive) and leaves every other
+// RemoveStaleTemporaries deletes exactly those in `dir` (not recursive; a temporary folder with
+// what it holds) and leaves every other
 // file: a live process's temporaries and every other host's.
 bool IsStaleTemporary(const std::string& filename);
 // This host's name as temporaries carry it.

@@ -215,12 +215,17 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
   LoadPaths(root["paths"], c);
   c.models = root.Has("models") ? resolve(root["models"].AsString()) : resolve("../models");
   if (root.Has("episode")) {
-    // `bag` records each episode; it changes no result, so it is not an episode option.
+    // `bag` and `record` record each episode; they change no result, so they are not episode
+    // options.
     const YamlReader episode = root["episode"].RequireMap();
     YAML::Node options = YAML::Clone(episode.node());
     if (episode.Has("bag")) {
       c.bag = episode["bag"].AsBool();
       options.remove("bag");
+    }
+    if (episode.Has("record")) {  // likewise
+      c.record = episode["record"].AsBool();
+      options.remove("record");
     }
     sim::ApplyEpisodeYaml(YamlReader(file, options, "episode"), c.episode);
   }

@@ -59,6 +59,9 @@ struct ExperimentConfig {
   // `episode: {bag: true}`: each episode also writes a ROS 1 bag beside its trajectory
   // (episodes/KEY.bag, sim/bag_recorder.h). Results do not depend on it.
   bool bag = false;
+  // `episode: {record: true}`: each episode also writes its record (episodes/KEY.record/,
+  // sim/record.h) for imaginav-replay. Results do not depend on it.
+  bool record = false;
   imagination::EvaluationOptions evaluation;
   // Content hashes, read once at load: per map file, and per model agent (.pt and .yaml).
   std::vector<std::string> map_hashes;

@@ -1,10 +1,13 @@
 #include "experiment/figures.h"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "core/gnuplot.h"
 #include "experiment/report.h"
+#include "experiment/stats.h"
 #include "imagination/figure.h"
 #include "sim/figure.h"
 #include "world/render.h"
@@ -13,16 +16,8 @@ namespace imaginav::experiment {
 
 namespace {
 
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-std::string AgentColorText(const std::string& agent) {
-  const cv::Scalar c = sim::AgentColor(agent);
-  return GnuplotColor(c[0], c[1], c[2]);
-}
+std::string Num(double v) { return FigureNumber(v); }
+std::string AgentColorText(const std::string& agent) { return AgentGnuplotColor(agent); }
 
 const sim::Metric* FindMetric(const std::string& column) {
   for (const auto& m : sim::EpisodeMetrics())
@@ -31,6 +26,22 @@ const sim::Metric* FindMetric(const std::string& column) {
 }
 
 }  // namespace
+
+std::string FigureNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string AgentGnuplotColor(const std::string& agent) {
+  const cv::Scalar c = sim::AgentColor(agent);
+  return GnuplotColor(c[0], c[1], c[2]);
+}
+
+std::string MapImageLine(const std::string& image, const Point2& origin, double pixel) {
+  return "# map image " + image + ": origin " + Num(origin.x()) + " " + Num(origin.y()) +
+         ", pixel " + Num(pixel) + " m\n";
+}
 
 const std::vector<std::string>& BoxPlotMetrics() {
   static const std::vector<std::string> metrics = {
@@ -41,16 +52,40 @@ const std::vector<std::string>& BoxPlotMetrics() {
   return metrics;
 }
 
+std::string MetricAxisLabel(const std::string& column) {
+  static const std::map<std::string, std::string> kLabels = {
+      {"path_length_m", "path length"},
+      {"duration_s", "duration"},
+      {"avg_velocity_mps", "average velocity"},
+      {"under_object_share", "share of the time under an object"},
+      {"spl", "SPL (success weighted by path length)"},
+      {"min_clearance_m", "smallest clearance to legs and walls"},
+      {"safety_share_0.1", "share of the time within 0.1 m of legs or walls"},
+      {"jerk_rms", "jerk, root mean square"},
+      {"curvature_mean", "mean curvature of the trajectory"},
+      {"fallback_s", "time on a fallback plan"}};
+  const auto it = kLabels.find(column);
+  const std::string text = it == kLabels.end() ? column : it->second;
+  const sim::Metric* m = FindMetric(column);
+  const bool unit = m && !m->unit.empty() && m->unit != "0/1" && m->unit != "1";
+  return text + (unit ? " [" + m->unit + "]" : "");
+}
+
 void AddBoxPlots(OutputSet& out, const std::vector<std::string>& agents,
-                 const std::vector<EpisodeRow>& rows) {
+                 const std::vector<EpisodeRow>& rows, const std::vector<StatsRow>& stats) {
   for (const auto& column : BoxPlotMetrics()) {
     const sim::Metric* m = FindMetric(column);
     if (!m) continue;
     GnuplotFigure f;
     f.name = "box_" + column;
-    std::string data = "# " + column + " per episode, one block per agent (gnuplot index " + "0.." +
+    // Block i (gnuplot index i): agent i's episodes as x (the agent's slot, jittered), value.
+    std::string data = "# " + column +
+                       " per episode: x (agent slot + jitter), value; one block "
+                       "per agent (gnuplot index 0.." +
                        std::to_string(agents.size() - 1) + ")\n";
-    size_t most = 0;
+    std::string means =
+        "# agent slot (beside its box), mean, 95 % path-clustered interval low, high, n\n";
+    std::vector<size_t> counts;
     for (size_t i = 0; i < agents.size(); ++i) {
       data += (i ? "\n\n" : "") + std::string("# ") + agents[i] + "\n";
       size_t n = 0;
@@ -58,28 +93,47 @@ void AddBoxPlots(OutputSet& out, const std::vector<std::string>& agents,
         if (r.cells[2] == agents[i]) {
           const double v = r.Get(column);
           if (std::isnan(v)) continue;
-          data += Num(v) + "\n";
+          // A fixed jitter from the episode's key: the same figure for the same episodes.
+          std::uint64_t h = 1469598103934665603ULL;
+          for (size_t c = 0; c < 4 && c < r.cells.size(); ++c)
+            h = Fnv1a64(r.cells[c].data(), r.cells[c].size(), h);
+          const double jitter = (static_cast<double>(h % 1000) / 999.0 - 0.5) * 0.36;
+          data += Num(static_cast<double>(i + 1) + jitter) + " " + Num(v) + "\n";
           ++n;
         }
-      most = std::max(most, n);
+      counts.push_back(n);
+      for (const auto& st : stats)
+        if (st.metric == column && st.agent == agents[i] && st.vs.empty() && std::isfinite(st.mean))
+          means += Num(static_cast<double>(i + 1) + 0.34) + " " + Num(st.mean) + " " +
+                   Num(std::isfinite(st.ci_low) ? st.ci_low : st.mean) + " " +
+                   Num(std::isfinite(st.ci_high) ? st.ci_high : st.mean) + " " +
+                   std::to_string(st.n) + "\n";
     }
     f.data[f.name + ".dat"] = data;
-    const std::string unit = m->unit.empty() || m->unit == "0/1" ? "" : " [" + m->unit + "]";
+    f.data[f.name + "_mean.dat"] = means;
     std::string s =
         "set title " +
-        GnuplotQuote(column + " per episode (" + std::to_string(most) + " episodes per agent)") +
-        "\nset ylabel " + GnuplotQuote(column + unit) +
-        "\nset style fill solid 0.35 border -1\nset style boxplot outliers "
-        "pointtype 7\nset pointsize 0.5\nset boxwidth 0.5\nset grid ytics\nunset key\n"
-        "set xrange [0.4:" +
+        GnuplotLines({MetricAxisLabel(column) + " per episode",
+                      "box: quartiles; dots: episodes; diamond and bar: the mean and its 95 % "
+                      "interval (resampling paths)"}) +
+        "\nset ylabel " + GnuplotQuote(MetricAxisLabel(column)) +
+        "\nset style fill solid 0.25 border -1\nset style boxplot nooutliers\nset boxwidth "
+        "0.5\nset grid ytics\nunset key\nset xrange [0.4:" +
         Num(static_cast<double>(agents.size()) + 0.6) + "]\nset xtics (";
     for (size_t i = 0; i < agents.size(); ++i)
-      s += (i ? ", " : "") + GnuplotQuote(agents[i]) + " " + std::to_string(i + 1);
+      s += (i ? ", " : "") + GnuplotQuote(agents[i] + " (n " + std::to_string(counts[i]) + ")") +
+           " " + std::to_string(i + 1);
     s += ") rotate by -30\nplot \\\n";
-    for (size_t i = 0; i < agents.size(); ++i)
-      s += "  " + GnuplotQuote(f.name + ".dat") + " index " + std::to_string(i) + " using (" +
-           std::to_string(i + 1) + "):1 with boxplot lc rgb " +
-           GnuplotQuote(AgentColorText(agents[i])) + (i + 1 < agents.size() ? ", \\\n" : "\n");
+    for (size_t i = 0; i < agents.size(); ++i) {
+      if (counts[i] == 0) continue;
+      const std::string color = GnuplotQuote(AgentColorText(agents[i]));
+      const std::string block = GnuplotQuote(f.name + ".dat") + " index " + std::to_string(i);
+      s += "  " + block + " using (" + std::to_string(i + 1) + "):2 with boxplot lc rgb " + color +
+           ", \\\n  " + block + " using 1:2 with points pt " +
+           std::to_string(sim::AgentMarker(agents[i])) + " ps 0.5 lc rgb " + color + ", \\\n";
+    }
+    s += "  " + GnuplotQuote(f.name + "_mean.dat") +
+         " using 1:2:3:4 with yerrorbars pt 12 ps 1.6 lw 1.5 lc rgb '#000000'\n";
     f.script = s;
     f.width = 800;
     f.height = 480;
@@ -98,84 +152,130 @@ void AddPathFigure(OutputSet& out, const world::Map& map, const std::vector<std:
     const Bytes png = EncodePng(world::RenderMap(map, view, false));
     return std::string(png.begin(), png.end());
   }();
-  unsigned long long seed = 0;
-  for (const auto& t : trajectories) seed = seed == 0 ? t.seed : std::min(seed, t.seed);
+  unsigned long long first = 0;  // the smallest seed: drawn bold
+  for (const auto& t : trajectories) first = first == 0 ? t.seed : std::min(first, t.seed);
   // Positions every 10 cm of travel (and wherever the robot goes under or out from an object):
-  // x, y, under; one blank line between episodes, two between agents (gnuplot index).
-  std::string paths = "# x [m], y [m], under an object (0/1); seed " + std::to_string(seed) +
-                      "; one block per agent, one blank line between paths\n";
-  std::string under = "# x [m], y [m] of the stretches driven under an object\n";
-  std::vector<std::string> drawn;
+  // x, y; one blank line between episodes, two between agents (gnuplot index). The first seed's
+  // episodes in NAME.dat, the other seeds' in NAME_seeds.dat, the stretches under an object of
+  // every episode in NAME_under.dat.
+  const double d = 1.0 / ppm;
+  const Box2& full = map.extent();
+  std::string bold = "# x [m], y [m]; seed " + std::to_string(first) +
+                     "; one block per agent, one blank line between paths\n" +
+                     MapImageLine(name + "_map.png", full.min + Point2(d / 2, d / 2), d);
+  std::string thin = "# x [m], y [m]; the other seeds; one block per agent\n";
+  std::string under = "# x [m], y [m] of the stretches driven under an object, every seed\n";
+  Box2 box{Point2(HUGE_VAL, HUGE_VAL), Point2(-HUGE_VAL, -HUGE_VAL)};
+  auto grow = [&](const Point2& p) {
+    box.min = box.min.cwiseMin(p);
+    box.max = box.max.cwiseMax(p);
+  };
+  struct Drawn {
+    std::string agent;
+    size_t episodes = 0, under = 0;
+  };
+  std::vector<Drawn> drawn;
   for (const auto& a : agents) {
-    bool any = false;
-    for (const auto& t : trajectories) {
-      if (t.agent != a || t.seed != seed || t.samples.empty()) continue;
-      if (!any) paths += (drawn.empty() ? "" : "\n\n") + std::string("# ") + a + "\n";
-      any = true;
+    Drawn d{a};
+    std::string b, t;
+    for (const auto& tr : trajectories) {
+      if (tr.agent != a || tr.samples.empty()) continue;
+      ++d.episodes;
+      std::string& dst = tr.seed == first ? b : t;
       Point2 last(HUGE_VAL, HUGE_VAL);
-      bool was_under = false;
-      for (size_t i = 0; i < t.samples.size(); ++i) {
-        const auto& s = t.samples[i];
-        const bool keep = i == 0 || i + 1 == t.samples.size() ||
+      bool was_under = false, any_under = false;
+      for (size_t i = 0; i < tr.samples.size(); ++i) {
+        const auto& s = tr.samples[i];
+        grow(s.pose.position());
+        const bool keep = i == 0 || i + 1 == tr.samples.size() ||
                           (s.pose.position() - last).norm() >= 0.1 || s.under_object != was_under;
         if (s.under_object) under += Num(s.pose.x) + " " + Num(s.pose.y) + "\n";
         if (!s.under_object && was_under) under += "\n";
+        any_under = any_under || s.under_object;
         was_under = s.under_object;
         if (!keep) continue;
         last = s.pose.position();
-        paths += Num(s.pose.x) + " " + Num(s.pose.y) + " " + (s.under_object ? "1" : "0") + "\n";
+        dst += Num(s.pose.x) + " " + Num(s.pose.y) + "\n";
       }
-      paths += "\n";
+      dst += "\n";
       under += "\n";
+      d.under += any_under ? 1 : 0;
     }
-    if (any) drawn.push_back(a);
+    if (d.episodes == 0) continue;
+    const bool sep = !drawn.empty();
+    bold += (sep ? "\n\n" : "") + std::string("# ") + a + "\n" + (b.empty() ? "\n" : b);
+    thin += (sep ? "\n\n" : "") + std::string("# ") + a + "\n" + (t.empty() ? "\n" : t);
+    drawn.push_back(d);
   }
-  f.data[name + ".dat"] = paths;
+  f.data[name + ".dat"] = bold;
+  f.data[name + "_seeds.dat"] = thin;
   f.data[name + "_under.dat"] = under + "0 0\n";  // never empty: gnuplot refuses an empty file
-  // The marks of the paths drawn (every path of the map when none ran yet).
+  // The marks of the paths drawn (every path of the map when none ran yet), start labelled.
   std::set<std::string> ran;
   for (const auto& t : trajectories) ran.insert(t.path);
   std::string marks = "# x [m], y [m], path; block 0 the starts, block 1 the goals\n";
+  std::string labels;
   for (const auto& p : map.paths())
-    if (ran.empty() || ran.count(p.name))
+    if (ran.empty() || ran.count(p.name)) {
       marks += Num(p.start.x) + " " + Num(p.start.y) + " " + p.name + "\n";
+      grow(p.start.position());
+      labels += "set label " + GnuplotQuote(p.name) + " at " + Num(p.start.x) + "," +
+                Num(p.start.y) + " offset char 0.8,0.8 front font ',11'\n";
+    }
   marks += "\n\n";
   for (const auto& p : map.paths())
     if (ran.empty() || ran.count(p.name))
-      for (const auto& g : p.goals) marks += Num(g.x()) + " " + Num(g.y()) + " " + p.name + "\n";
+      for (const auto& g : p.goals) {
+        marks += Num(g.x()) + " " + Num(g.y()) + " " + p.name + "\n";
+        grow(g);
+      }
   f.data[name + "_marks.dat"] = marks;
-  const Box2& box = map.extent();
-  const double d = 1.0 / ppm;
+  // The plot shows what was driven and marked, 0.8 m around it, within the map.
+  const Box2& extent = map.extent();
+  if (!(box.max.x() > box.min.x() && box.max.y() > box.min.y())) box = extent;
+  box.min = (box.min - Point2(0.8, 0.8)).cwiseMax(extent.min);
+  box.max = (box.max + Point2(0.8, 0.8)).cwiseMin(extent.max);
   std::string s =
       "set title " +
-      GnuplotQuote(map.name() + ": the trajectories of seed " + std::to_string(seed) +
-                   " (red: under an object)") +
+      GnuplotLines({map.name() + ": every trajectory of every agent",
+                    "seed " + std::to_string(first) +
+                        " bold with the agent's marker, the other seeds thin; highlighted where "
+                        "the robot was under an object"}) +
       "\nset size ratio -1\nset xrange [" + Num(box.min.x()) + ":" + Num(box.max.x()) +
       "]\nset yrange [" + Num(box.min.y()) + ":" + Num(box.max.y()) +
-      "]\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset key outside right top box opaque\n"
-      "set grid front lc rgb '#bbbbbb'\nplot " +
-      GnuplotQuote(name + "_map.png") + " binary filetype=png dx=" + Num(d) + " dy=" + Num(d) +
-      " origin=(" + Num(box.min.x() + d / 2) + "," + Num(box.min.y() + d / 2) +
+      "]\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset key outside top center horizontal box "
+      "opaque maxrows 3\n"
+      "set grid front lc rgb '#bbbbbb'\n" +
+      labels + "plot " + GnuplotQuote(name + "_map.png") + " binary filetype=png dx=" + Num(d) +
+      " dy=" + Num(d) + " origin=(" + Num(full.min.x() + d / 2) + "," + Num(full.min.y() + d / 2) +
       ") with rgbimage notitle, \\\n  " + GnuplotQuote(name + "_under.dat") +
       " using 1:2 every ::0::0 with points pt -1 notitle, \\\n  " +
       GnuplotQuote(name + "_under.dat") +
-      " using 1:2 with lines lw 6 lc rgb '#e60000' title 'under an object'";
-  for (size_t i = 0; i < drawn.size(); ++i)
-    s += ", \\\n  " + GnuplotQuote(name + ".dat") + " index " + std::to_string(i) +
-         " using 1:2 with lines lw 1.5 lc rgb " + GnuplotQuote(AgentColorText(drawn[i])) +
-         " title " + GnuplotQuote(drawn[i]);
+      " using 1:2 with lines lw 9 lc rgb '#60F0E442' title 'under an object'";
+  for (size_t i = 0; i < drawn.size(); ++i) {
+    const std::string color = GnuplotQuote(AgentColorText(drawn[i].agent));
+    const std::string index = " index " + std::to_string(i);
+    s += ", \\\n  " + GnuplotQuote(name + "_seeds.dat") + index +
+         " using 1:2 with lines lw 0.6 lc rgb " + color + " notitle";
+    s += ", \\\n  " + GnuplotQuote(name + ".dat") + index + " using 1:2 with linespoints lw 2 pt " +
+         std::to_string(sim::AgentMarker(drawn[i].agent)) + " pi 12 ps 0.9 lc rgb " + color +
+         " title " +
+         GnuplotQuote(drawn[i].agent + " (under an object in " + std::to_string(drawn[i].under) +
+                      " of " + std::to_string(drawn[i].episodes) + ")");
+  }
   s += ", \\\n  " + GnuplotQuote(name + "_marks.dat") +
-       " index 0 using 1:2 with points pt 5 ps 1.4 lc rgb '#000000' title 'start', \\\n  " +
+       " index 0 using 1:2 with points pt 4 ps 1.6 lw 2 lc rgb '#000000' title 'start', \\\n  " +
        GnuplotQuote(name + "_marks.dat") +
-       " index 1 using 1:2 with points pt 7 ps 1.4 lc rgb '#d08000' title 'goal'\n";
+       " index 1 using 1:2 with points pt 7 ps 1.4 lc rgb '#E69F00' title 'goal'\n";
   f.script = s;
   const double aspect = (box.max.y() - box.min.y()) / std::max(1e-9, box.max.x() - box.min.x());
-  f.width = 1100;
-  f.height = std::max(400, static_cast<int>(std::lround(800 * aspect)) + 120);
+  f.width = 900;
+  f.height = std::clamp(static_cast<int>(std::lround(760 * aspect)) + 220, 420, 1400);
   AddGnuplotFigure(out, "figures", f);
 }
 
-void AddImaginationFigure(OutputSet& out, const std::string& map, const cv::Mat& panels) {
+void AddImaginationFigure(OutputSet& out, const std::string& map, const cv::Mat& panels,
+                          const std::string& pose) {
   if (panels.empty()) return;
   GnuplotFigure f;
   f.name = "imagination_" + map;
@@ -183,7 +283,9 @@ void AddImaginationFigure(OutputSet& out, const std::string& map, const cv::Mat&
   f.data[f.name + "_panels.png"] = std::string(png.begin(), png.end());
   auto color = [](const cv::Vec3b& c) { return GnuplotQuote(GnuplotColor(c[0], c[1], c[2])); };
   f.script = "set title " +
-             GnuplotQuote(map + ": each model's imagination over its own truth, one pose") +
+             GnuplotLines({map + ": each model's imagination over its own truth",
+                           "at one " + (pose.empty() ? std::string("pose") : pose) +
+                               ", the robot in orange"}) +
              "\nset size ratio -1\nunset xtics\nunset ytics\nunset border\nset xrange [0:" +
              std::to_string(panels.cols) + "]\nset yrange [0:" + std::to_string(panels.rows) +
              "]\nset key below horizontal\nset style fill solid 1.0\nplot " +

@@ -95,6 +95,27 @@ window.addEventListener("load", function () {
 
 }  // namespace
 
+std::string HtmlText(const std::string& text);
+
+namespace {
+
+// A figure with its caption and, for a gnuplot PNG, links to its PDF and script beside it.
+std::string FigureHtml(const HtmlFigure& f) {
+  std::string links;
+  const std::string png = ".png";
+  if (f.file.size() > png.size() &&
+      f.file.compare(f.file.size() - png.size(), png.size(), png) == 0) {
+    const std::string stem = f.file.substr(0, f.file.size() - png.size());
+    links = " (<a href=\"" + Escape(stem + ".pdf") + "\">PDF</a>, <a href=\"" +
+            Escape(stem + ".gp") + "\">script</a>)";
+  }
+  return "<figure><a href=\"" + Escape(f.file) + "\"><img src=\"" + Escape(f.file) + "\" alt=\"" +
+         Escape(f.caption) + "\"></a><figcaption>" + HtmlText(f.caption) + links +
+         "</figcaption></figure>\n";
+}
+
+}  // namespace
+
 std::string HtmlText(const std::string& text) {
   std::string out;
   bool code = false;
@@ -135,10 +156,7 @@ std::string HtmlReport(const HtmlReportInput& in) {
   }
 
   h += "<h2>Figures</h2>\n";
-  for (const auto& f : in.figures)
-    h += "<figure><a href=\"" + Escape(f.file) + "\"><img src=\"" + Escape(f.file) + "\" alt=\"" +
-         Escape(f.caption) + "\"></a><figcaption>" + HtmlText(f.caption) +
-         "</figcaption></figure>\n";
+  for (const auto& f : in.figures) h += FigureHtml(f);
 
   h += "<h2>Per path</h2>\n<p>One row per map path; per agent the share of its seeds that "
        "reached the goal, the mean share of time under objects and the mean SPL. Click a column "
@@ -177,6 +195,51 @@ std::string HtmlReport(const HtmlReportInput& in) {
 
   h += "<h2>Configuration (resolved)</h2>\n<pre>" + Escape(in.configuration) + "</pre>\n";
   h += "<p id=\"report-status\">images: not checked (the page's script did not run)</p>\n";
+  h += kScript;
+  h += "</body>\n</html>\n";
+  return h;
+}
+
+std::string HtmlComparePage(const HtmlCompareInput& in) {
+  std::string h =
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>A against "
+      "B</title>\n" +
+      std::string(kStyle) + "</head>\n<body>\n<h1>A against B</h1>\n<ul>\n<li>A: <code>" +
+      Escape(in.a) + "</code></li>\n<li>B: <code>" + Escape(in.b) + "</code></li>\n<li>" +
+      std::to_string(in.files_compared) + " files compared, " + std::to_string(in.differences) +
+      " differences beyond tolerance</li>\n</ul>\n";
+  h += "<h2>What differs in the configuration</h2>\n";
+  if (in.configuration.empty()) {
+    h += "<p>Nothing: the same code and the same resolved configuration (run.yaml).</p>\n";
+  } else {
+    h += "<ul>\n";
+    for (const auto& l : in.configuration) h += "<li>" + HtmlText(l) + "</li>\n";
+    h += "</ul>\n";
+  }
+  h += "<h2>Paired differences B - A</h2>\n";
+  if (in.paired.empty()) {
+    h += "<p>No episode (map, path, agent, seed) is in both folders.</p>\n";
+  } else {
+    h += "<p>Per agent over the episodes both folders ran: the mean of B - A with its 95 % "
+         "interval (resampling paths), and the two-sided p-value of Wilcoxon's signed-rank test "
+         "on the per-path mean differences.</p>\n<table class=\"sortable\">\n<thead><tr>"
+         "<th>agent</th><th>metric</th><th>episodes</th><th>paths</th><th>mean B - A</th>"
+         "<th>95 % interval</th><th>p</th></tr></thead>\n<tbody>\n";
+    for (const auto& p : in.paired)
+      h += "<tr><td>" + Escape(p.agent) + "</td><td>" + Escape(p.metric) + "</td><td>" +
+           std::to_string(p.episodes) + "</td><td>" + std::to_string(p.paths) + "</td>" +
+           Cell(p.mean, 1, 4, "") + "<td>" +
+           (std::isnan(p.low) ? "" : "[" + Number(p.low, 4) + ", " + Number(p.high, 4) + "]") +
+           "</td>" + Cell(p.p, 1, 3, "") + "</tr>\n";
+    h += "</tbody>\n</table>\n";
+  }
+  h += "<h2>Figures</h2>\n";
+  if (in.figures.empty()) h += "<p>Neither folder has episodes to draw.</p>\n";
+  for (const auto& f : in.figures) h += FigureHtml(f);
+  h += "<h2>Every finding</h2>\n<pre>";
+  for (const auto& l : in.lines) h += Escape(l) + "\n";
+  h += "</pre>\n<p id=\"report-status\">images: not checked (the page's script did not "
+       "run)</p>\n";
   h += kScript;
   h += "</body>\n</html>\n";
   return h;

@@ -47,6 +47,22 @@ struct HtmlReportInput {
 
 std::string HtmlReport(const HtmlReportInput& in);
 
+// compare.html (experiment/compare_report.h): two folders A and B.
+struct HtmlComparePaired {
+  std::string agent, metric;
+  int episodes = 0, paths = 0;
+  double mean = 0, low = 0, high = 0, p = 0;  // NaN where not defined
+};
+struct HtmlCompareInput {
+  std::string a, b;                        // the folders
+  std::vector<std::string> configuration;  // one line per difference; empty: the same
+  std::vector<HtmlComparePaired> paired;
+  std::vector<std::string> lines;  // the text report, every finding
+  int differences = 0, files_compared = 0;
+  std::vector<HtmlFigure> figures;
+};
+std::string HtmlComparePage(const HtmlCompareInput& in);
+
 // Text as HTML: &, <, > and quotes escaped; `code` spans as <code>.
 std::string HtmlText(const std::string& text);
 

@@ -179,8 +179,8 @@ std::string EpisodesCsv(const std::vector<EpisodeRow>& rows) {
 }
 
 void AddFigures(OutputSet& out, const ExperimentConfig& config, const Finished& f,
-                const imagination::Evaluation* evaluation) {
-  AddBoxPlots(out, config.agents, f.rows);
+                const imagination::Evaluation* evaluation, const std::vector<StatsRow>& stats) {
+  AddBoxPlots(out, config.agents, f.rows, stats);
   static const std::vector<AgentTrajectory> kNone;
   for (const auto& m : config.maps) {
     const auto it = f.trajectories.find(m.name());
@@ -188,7 +188,8 @@ void AddFigures(OutputSet& out, const ExperimentConfig& config, const Finished& 
   }
   if (evaluation)
     for (size_t i = 0; i < config.maps.size() && i < evaluation->per_map.size(); ++i)
-      AddImaginationFigure(out, config.maps[i].name(), evaluation->per_map[i]);
+      AddImaginationFigure(out, config.maps[i].name(), evaluation->per_map[i],
+                           i < evaluation->per_map_pose.size() ? evaluation->per_map_pose[i] : "");
 }
 
 std::string MarkdownTable(const NavigationTable& t) {
@@ -604,7 +605,7 @@ void WriteReport(const ExperimentConfig& config, const Schedule& schedule,
   const std::vector<StatsRow> episode_stats = EpisodeStats(config.agents, f.rows);
   out.Add("stats.csv", StatsCsv(episode_stats));
   if (evaluation) out.Add("table_imagination.csv", evaluation->table_csv);
-  AddFigures(out, config, f, evaluation);
+  AddFigures(out, config, f, evaluation, episode_stats);
   out.Add("summary.md", Summary(config, nav, f.rows, f.missing, evaluation, episode_stats, stats));
   out.Add("report.html", HtmlReport(HtmlInput(config, f, episode_stats, out, stats)));
   if (!stats.run_yaml.empty()) out.Add("run.yaml", stats.run_yaml);

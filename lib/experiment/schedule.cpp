@@ -17,6 +17,7 @@
 #include "imagination/agent.h"
 #include "sim/bag_recorder.h"
 #include "sim/episode.h"
+#include "sim/record.h"
 
 namespace imaginav::experiment {
 
@@ -27,6 +28,7 @@ const char* const kHashColumn = "config_hash";
 bool EpisodeDone(const ScheduledEpisode& e, std::vector<std::string>* row) {
   if (!fs::exists(e.row_file) || !fs::exists(e.trajectory_file)) return false;
   if (!e.bag_file.empty() && !fs::exists(e.bag_file)) return false;
+  if (!e.record_dir.empty() && !fs::exists(fs::path(e.record_dir) / "record.yaml")) return false;
   try {
     const CsvTable t = ParseCsv(ReadFile(e.row_file), e.row_file);
     const int h = t.Column(kHashColumn);
@@ -115,6 +117,7 @@ Schedule MakeSchedule(const ExperimentConfig& config, const std::string& out_dir
     e.row_file = base + ".csv";
     e.trajectory_file = base + ".trajectory.csv";
     if (config.bag) e.bag_file = base + ".bag";
+    if (config.record) e.record_dir = base + ".record";
     costs.push_back(e.cost);
     s.episodes.push_back(std::move(e));
   }
@@ -171,12 +174,21 @@ bool RunAndWrite(const ExperimentConfig& config, const ScheduledEpisode& e,
   std::unique_ptr<sim::BagRecorder> bag;
   if (config.bag) {
     bag = std::make_unique<sim::BagRecorder>(e.bag_file);
-    episode.SetObserver(bag.get());
+    episode.AddObserver(bag.get());
+  }
+  std::unique_ptr<sim::EpisodeRecorder> record;
+  if (config.record) {
+    const sim::EpisodeOptions resolved = o.Resolve();
+    record = std::make_unique<sim::EpisodeRecorder>(
+        sim::RecordHeader{map.file(), e.spec.path, e.spec.agent, e.spec.seed, resolved.control_rate,
+                          resolved.robot.radius});
+    episode.AddObserver(record.get());
   }
   while (episode.Step())
     if (g_signal != 0) return false;  // the recorder removes its partial bag
   const sim::EpisodeResult r = episode.Finish();
   if (bag) bag->Finish();
+  if (record) record->WriteFolder(e.record_dir);
   std::vector<std::string> header = sim::EpisodeColumns();
   header.emplace_back(kHashColumn);
   CsvWriter row(header);

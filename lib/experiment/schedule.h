@@ -19,9 +19,10 @@ struct ScheduledEpisode {
   EpisodeSpec spec;
   std::string key, hash;
   std::string row_file, trajectory_file;
-  std::string bag_file;  // with `episode: {bag: true}`; "" otherwise
-  double cost = 1.0;     // estimated (EpisodeCost)
-  int shard = 0;         // the shard that runs it
+  std::string bag_file;    // with `episode: {bag: true}`; "" otherwise
+  std::string record_dir;  // with `episode: {record: true}`; "" otherwise
+  double cost = 1.0;       // estimated (EpisodeCost)
+  int shard = 0;           // the shard that runs it
 };
 
 // A share of an experiment's episodes: shard `index` of `count`, index in [0, count).

@@ -98,13 +98,26 @@ std::vector<size_t> ExamplePoses(const std::vector<DatasetSample>& set, size_t m
 struct ModelRun {
   std::vector<Column> cols;
   std::vector<std::vector<std::pair<std::string, cv::Mat>>> per_map;
+  std::vector<const DatasetSample*> per_map_sample;  // the pose the panels show
   std::vector<cv::Mat> rows;
 };
+
+// IoU of an imagination against a truth (1 when both are empty).
+double PanelIou(const Grid8& occupied, const std::vector<std::uint8_t>& truth) {
+  long both = 0, either = 0;
+  for (size_t k = 0; k < truth.size(); ++k) {
+    const bool a = occupied.data()[k] != 0, b = truth[k] != 0;
+    both += a && b;
+    either += a || b;
+  }
+  return either == 0 ? 1.0 : static_cast<double>(both) / static_cast<double>(either);
+}
 
 ModelRun RunModels(const std::vector<DatasetSample>& set, double memory_s, size_t maps,
                    const std::vector<const Imaginer*>& models, int examples, Progress* progress) {
   ModelRun run;
   run.per_map.resize(maps);
+  run.per_map_sample.assign(maps, nullptr);
   const std::vector<size_t> example = ExamplePoses(set, maps);
   for (const Imaginer* imp : models) {
     const Imaginer& im = *imp;
@@ -141,8 +154,12 @@ ModelRun RunModels(const std::vector<DatasetSample>& set, double memory_s, size_
           Grid8 scan(kBig, kBig, 0.05, Point2(0, 0));
           scan.data() = s.Input100();
           panels.emplace_back("semantic scan", LabelPanel(scan));
+          run.per_map_sample[static_cast<size_t>(s.map)] = &s;
         }
-        panels.emplace_back(c.name, OverlayPanel(s.Truth(c.size, c.extended), im.occupied));
+        char iou[32];
+        std::snprintf(iou, sizeof iou, " IoU %.2f",
+                      PanelIou(im.occupied, s.Truth(c.size, c.extended)));
+        panels.emplace_back(c.name + iou, OverlayPanel(s.Truth(c.size, c.extended), im.occupied));
       }
       c.own.Add(im.occupied.data(), s.Truth(c.size, c.extended));
       c.normal.Add(im.occupied.data(), s.Truth(c.size, false));
@@ -317,8 +334,16 @@ Evaluation Evaluate(const std::vector<const world::Map*>& maps,
   Evaluation result;
   result.table_csv = TableCsv(run.cols, set.size(), opt.paper_columns);
   if (!run.rows.empty()) result.examples = StackRows(run.rows);
-  for (auto& panels : run.per_map)
-    result.per_map.push_back(panels.empty() ? cv::Mat() : FigureRow(panels, 3));
+  for (size_t m = 0; m < run.per_map.size(); ++m) {
+    const auto& panels = run.per_map[m];
+    const DatasetSample* s = run.per_map_sample[m];
+    result.per_map.push_back(panels.empty() ? cv::Mat() : FigureGrid(panels, 3, 180, s->theta));
+    char pose[96] = "";
+    if (s)
+      std::snprintf(pose, sizeof pose, "pose (%.2f m, %.2f m, %.0f deg)", s->x, s->y,
+                    s->theta * 180.0 / M_PI);
+    result.per_map_pose.emplace_back(pose);
+  }
   return result;
 }
 

@@ -37,7 +37,9 @@ struct EvaluationOptions {
 struct Evaluation {
   std::string table_csv;         // table_imagination.csv
   cv::Mat examples;              // rows of truth, scan, mask, raw, result (empty when examples = 0)
-  std::vector<cv::Mat> per_map;  // per map: one window per model, imagination over the truth
+  std::vector<cv::Mat> per_map;  // per map: one window per model, imagination over the truth,
+                                 // with its IoU, in a grid three panels wide
+  std::vector<std::string> per_map_pose;  // per map: the pose those panels show, in words
 };
 
 Evaluation Evaluate(const std::vector<const world::Map*>& maps,

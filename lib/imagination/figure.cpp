@@ -1,6 +1,7 @@
 #include "imagination/figure.h"
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "core/io.h"
@@ -59,6 +60,48 @@ cv::Mat FigureRow(const std::vector<std::pair<std::string, cv::Mat>>& panels, in
     x += big.cols + gap;
   }
   return out;
+}
+
+cv::Mat FigureGrid(const std::vector<std::pair<std::string, cv::Mat>>& panels, int columns,
+                   int panel_px, double robot_theta) {
+  IMAGINAV_CHECK(columns > 0 && panel_px > 0, "a grid has columns and a panel size");
+  const int title = 22, gap = 10;
+  std::vector<cv::Mat> rows;
+  for (size_t first = 0; first < panels.size(); first += static_cast<size_t>(columns)) {
+    const size_t last = std::min(panels.size(), first + static_cast<size_t>(columns));
+    int height = 0;
+    std::vector<cv::Mat> big;
+    for (size_t i = first; i < last; ++i) {
+      const cv::Mat& img = panels[i].second;
+      const int scale = std::max(1, static_cast<int>(std::lround(panel_px / double(img.cols))));
+      cv::Mat b;
+      cv::resize(img, b, cv::Size(img.cols * scale, img.rows * scale), 0, 0, cv::INTER_NEAREST);
+      if (std::isfinite(robot_theta)) {
+        const int n = img.cols;  // the robot's cell: (n/2, n/2), row 0 at the top
+        const cv::Point2d c((n / 2 + 0.5) * scale, (img.rows - 1 - n / 2 + 0.5) * scale);
+        const double r = 0.105 / 0.05 * scale;  // the robot's radius in cells
+        cv::circle(b, c, static_cast<int>(std::lround(r)), cv::Scalar(0, 140, 255), 2, cv::LINE_AA);
+        cv::line(b, c, c + cv::Point2d(std::cos(robot_theta), -std::sin(robot_theta)) * (2.2 * r),
+                 cv::Scalar(0, 140, 255), 2, cv::LINE_AA);
+      }
+      height = std::max(height, b.rows);
+      big.push_back(b);
+    }
+    int width = gap;
+    for (const auto& b : big) width += b.cols + gap;
+    cv::Mat row(height + title + gap, width, CV_8UC3, cv::Scalar(255, 255, 255));
+    int x = gap;
+    for (size_t k = 0; k < big.size(); ++k) {
+      big[k].copyTo(row(cv::Rect(x, title, big[k].cols, big[k].rows)));
+      cv::rectangle(row, cv::Rect(x - 1, title - 1, big[k].cols + 2, big[k].rows + 2),
+                    cv::Scalar(0, 0, 0));
+      cv::putText(row, panels[first + k].first, cv::Point(x, title - 6), cv::FONT_HERSHEY_SIMPLEX,
+                  0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+      x += big[k].cols + gap;
+    }
+    rows.push_back(row);
+  }
+  return StackRows(rows);
 }
 
 cv::Mat StackRows(const std::vector<cv::Mat>& rows) {

@@ -26,6 +26,12 @@ cv::Mat ScanPanel(const Grid8& labels);
 
 // Scales every panel by `scale` (nearest), titles it, and lays the panels out in one row.
 cv::Mat FigureRow(const std::vector<std::pair<std::string, cv::Mat>>& panels, int scale = 4);
+// The panels in rows of `columns`, each scaled (nearest) to a whole multiple of its cells near
+// `panel_px` wide and titled; with the robot (a disc on the window's centre cell, where the
+// egocentric windows put it, and a line along its map-frame heading) when `robot_theta` is
+// finite.
+cv::Mat FigureGrid(const std::vector<std::pair<std::string, cv::Mat>>& panels, int columns,
+                   int panel_px, double robot_theta);
 // Stacks rows of possibly different widths (padded white).
 cv::Mat StackRows(const std::vector<cv::Mat>& rows);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 
 #include "mapping/costmap.h"
@@ -154,10 +155,33 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
 
 Episode::~Episode() = default;
 
-void Episode::SetObserver(EpisodeObserver* observer) {
-  IMAGINAV_CHECK(cycle_ == 0, "an observer is set before the first cycle");
-  observer_ = observer;
-  if (observer_) observer_->OnStart(map_, costmap_->walls());
+void Episode::AddObserver(EpisodeObserver* observer) {
+  IMAGINAV_CHECK(cycle_ == 0, "an observer is added before the first cycle");
+  if (!observer) return;
+  observers_.push_back(observer);
+  observer->OnStart(map_, costmap_->walls());
+}
+
+const char* EpisodeEventName(EpisodeEvent e) {
+  switch (e) {
+    case EpisodeEvent::kGoal:
+      return "goal";
+    case EpisodeEvent::kFallback:
+      return "fallback";
+    case EpisodeEvent::kKeepOut:
+      return "keep_out";
+    case EpisodeEvent::kRecovery:
+      return "recovery";
+    case EpisodeEvent::kSafety:
+      return "safety";
+    case EpisodeEvent::kNoPath:
+      return "no_path";
+  }
+  return "?";
+}
+
+void Episode::Event(double t, EpisodeEvent e, const std::string& detail) {
+  Notify([&](EpisodeObserver& o) { o.OnEvent(t, e, detail); });
 }
 
 const char* StageProfile::Name(int stage) {
@@ -173,6 +197,8 @@ bool Episode::Step() {
   // Simulated time is cycle * dt, so durations do not accumulate rounding.
   const double t = static_cast<double>(cycle) / o_.control_rate;
   const auto t0 = std::chrono::steady_clock::now();
+  double before[StageProfile::kStages];
+  std::copy(std::begin(profile_.ms), std::end(profile_.ms), before);
   const Pose2 pose = robot_.pose();
   if (ReachedGoal(t)) return !ended_;  // a goal switch takes its cycle
   if (!CheckProgress(t, pose)) return false;
@@ -180,13 +206,16 @@ bool Episode::Step() {
   if ((t - last_plan_ >= o_.replan_period || plan_.status != planning::PlanStatus::kOk) &&
       !PlanGlobal(t, pose))
     return false;
-  const Command c = plan_.status == planning::PlanStatus::kOk ? Control(pose) : Command{};
+  const Command c = plan_.status == planning::PlanStatus::kOk ? Control(t, pose) : Command{};
   if (soft_imagination_ && plan_.status == planning::PlanStatus::kOk) res_.fallback_time += dt_;
   Sample(t, c.v, c.w);
-  if (observer_) {
+  if (!observers_.empty()) {
     const std::vector<Pose2> local = local_->LocalPlan();
-    const Pose2 odom = drift_ ? drift_->believed() : pose;
-    observer_->OnCycle(t, {pose, odom, robot_.v(), robot_.w(), c.v, c.w, &local, under_});
+    CycleRecord record{
+        pose, drift_ ? drift_->believed() : pose, robot_.v(), robot_.w(), c.v, c.w, &local, under_};
+    for (int st = 0; st < StageProfile::kStep; ++st)
+      record.stage_ms[st] = profile_.ms[st] - before[st];
+    Notify([&](EpisodeObserver& o) { o.OnCycle(t, record); });
   }
   compute_ms_.push_back(Millis(t0));
   ++profile_.cycles;
@@ -199,7 +228,7 @@ bool Episode::Step() {
 
 bool Episode::End(EndReason reason, double duration) {
   ended_ = true;
-  if (observer_) observer_->OnEnd(duration, reason, robot_.pose());
+  Notify([&](EpisodeObserver& o) { o.OnEnd(duration, reason, robot_.pose()); });
   res_.reason = reason;
   res_.success = reason == EndReason::kGoalReached;
   res_.duration = duration;
@@ -213,6 +242,7 @@ void Episode::Sample(double t, double v, double w) {
 bool Episode::ReachedGoal(double t) {
   if ((robot_.pose().position() - path_.goals[goal_]).norm() >= o_.goal_tolerance) return false;
   ++res_.goals_reached;
+  Event(t, EpisodeEvent::kGoal, std::to_string(goal_ + 1));
   if (++goal_ == path_.goals.size()) {
     Sample(t, 0.0, 0.0);
     End(EndReason::kGoalReached, t);
@@ -230,7 +260,13 @@ bool Episode::CheckProgress(double t, const Pose2& pose) {
     case ProgressMonitor::Verdict::kKeepOut: {
       // Stalled: the way ahead is too tight for the band. Plan around the gap ahead of the robot.
       const double r = o_.supervisor.avoid_radius;
-      costmap_->AddKeepOut(LookAhead(plan_.path, pose.position(), r + 0.25).position(), r);
+      const Point2 centre = LookAhead(plan_.path, pose.position(), r + 0.25).position();
+      costmap_->AddKeepOut(centre, r);
+      if (!observers_.empty()) {
+        char where[64];
+        std::snprintf(where, sizeof where, "(%.2f, %.2f) r %.2f m", centre.x(), centre.y(), r);
+        Event(t, EpisodeEvent::kKeepOut, where);
+      }
       last_plan_ = -HUGE_VAL;
       local_->Reset();
       return true;
@@ -251,10 +287,10 @@ void Episode::Sense(double t, const Pose2& pose) {
   timer.emplace(profile_, StageProfile::kFuse);
   fused_.InsertScan(pose.position(), hits, clear);
   supervisor_.AddScan(pose.position(), hits);
-  if (observer_) {
-    observer_->OnScan(t, scan);
-    observer_->OnFused(t, fused_);
-  }
+  Notify([&](EpisodeObserver& o) {
+    o.OnScan(t, scan);
+    o.OnFused(t, fused_);
+  });
   Pose2 believed = pose;
   if (drift_) {
     timer.emplace(profile_, StageProfile::kImagine);
@@ -268,10 +304,10 @@ void Episode::Sense(double t, const Pose2& pose) {
     const imagination::ImaginationWindow w = agent_.Imagine({&map_, pose, &scan, &obs});
     timer.emplace(profile_, StageProfile::kFuse);
     fused_.InsertImagination(w.occupied, w.mask);
-    if (observer_) {
-      observer_->OnImagination(t, w);
-      observer_->OnFused(t, fused_);
-    }
+    Notify([&](EpisodeObserver& o) {
+      o.OnImagination(t, w);
+      o.OnFused(t, fused_);
+    });
   }
 }
 
@@ -311,8 +347,12 @@ bool Episode::PlanGlobal(double t, const Pose2& pose) {
   }
   last_plan_ = t;
   ++res_.replans;
-  if (observer_ && plan_.status == planning::PlanStatus::kOk)
-    observer_->OnGlobalPlan(t, plan_.path, soft_imagination_);
+  if (plan_.status == planning::PlanStatus::kOk) {
+    Notify([&](EpisodeObserver& o) { o.OnGlobalPlan(t, plan_.path, soft_imagination_); });
+    if (soft_imagination_) Event(t, EpisodeEvent::kFallback);
+  } else if (no_path_since_ < 0) {
+    Event(t, EpisodeEvent::kNoPath, planning::StatusName(plan_.status));
+  }
   if (plan_.status == planning::PlanStatus::kOk) {
     no_path_since_ = -1.0;
     return true;
@@ -321,7 +361,7 @@ bool Episode::PlanGlobal(double t, const Pose2& pose) {
   return t - no_path_since_ > o_.no_path_timeout ? End(EndReason::kNoPath, t) : true;
 }
 
-Episode::Command Episode::Control(const Pose2& pose) {
+Episode::Command Episode::Control(double t, const Pose2& pose) {
   std::optional<StageTimer> timer(std::in_place, profile_, StageProfile::kCostmap);
   const GridF dist = costmap_->LocalDistance(pose.position(), o_.local_size, !soft_imagination_);
   timer.emplace(profile_, StageProfile::kLocal);
@@ -337,7 +377,10 @@ Episode::Command Episode::Control(const Pose2& pose) {
   const Pose2 target = LookAhead(plan_.path, pose.position(), o_.lookahead);
   const planning::VelocityCommand local = local_->Compute(pose, target, plan_.path);
   timer.emplace(profile_, StageProfile::kSafety);
+  const int recoveries = supervisor_.recoveries(), stops = supervisor_.safety_stops();
   const Supervisor::Command s = supervisor_.Supervise(pose, target, local);
+  if (supervisor_.recoveries() > recoveries) Event(t, EpisodeEvent::kRecovery);
+  if (supervisor_.safety_stops() > stops) Event(t, EpisodeEvent::kSafety);
   if (s.replan) {
     last_plan_ = -HUGE_VAL;
     local_->Reset();

@@ -71,7 +71,21 @@ struct CycleRecord {
   double cmd_v = 0.0, cmd_w = 0.0;  // the command of this cycle
   const std::vector<Pose2>* local_plan = nullptr;  // the local planner's motion (may be empty)
   bool under_object = false;                       // the robot's footprint overlaps an object's top
+  // Wall-clock time of this cycle's stages before the robot moves (StageProfile's order, the
+  // step excluded) [ms].
+  double stage_ms[7] = {};
 };
+
+// What happened to the robot besides driving, as an observer's timeline sees it.
+enum class EpisodeEvent {
+  kGoal,      // a goal reached (detail: its number, from 1)
+  kFallback,  // a fallback plan: no way around the imagination, imagined cells made costly
+  kKeepOut,   // stalled: a keep-out zone placed on the way ahead (detail: its centre)
+  kRecovery,  // the supervisor began a recovery (backing off and turning)
+  kSafety,    // the safety filter cut or stopped the command
+  kNoPath,    // the global planner found no path
+};
+const char* EpisodeEventName(EpisodeEvent e);  // goal, fallback, keep_out, recovery, ...
 
 // What an episode reports while it runs, for recorders (a rosbag, a live ROS bridge). Times are
 // simulated seconds since the start; each default does nothing. An observer changes nothing of
@@ -88,6 +102,7 @@ class EpisodeObserver {
   // Each global plan that found a path (`fallback`: imagined cells were costly, not lethal).
   virtual void OnGlobalPlan(double /*t*/, const std::vector<Point2>& /*path*/, bool /*fallback*/) {}
   virtual void OnCycle(double /*t*/, const CycleRecord& /*cycle*/) {}
+  virtual void OnEvent(double /*t*/, EpisodeEvent /*event*/, const std::string& /*detail*/) {}
   // Once, when the episode ends, with its reason and where the robot is.
   virtual void OnEnd(double /*t*/, EndReason /*reason*/, const Pose2& /*pose*/) {}
 };
@@ -103,8 +118,9 @@ class Episode {
   Episode(const Episode&) = delete;
   Episode& operator=(const Episode&) = delete;
 
-  // Reports what happens to `observer` (which must outlive the episode); before the first Step.
-  void SetObserver(EpisodeObserver* observer);
+  // Reports what happens to `observer` (which must outlive the episode) beside any observer
+  // added before; before the first Step.
+  void AddObserver(EpisodeObserver* observer);
   // Runs one control cycle. Returns false once the episode has ended (and from then on).
   bool Step();
   bool done() const { return ended_; }
@@ -127,7 +143,7 @@ class Episode {
   bool CheckProgress(double t, const Pose2& pose);
   void Sense(double t, const Pose2& pose);
   bool PlanGlobal(double t, const Pose2& pose);
-  Command Control(const Pose2& pose);
+  Command Control(double t, const Pose2& pose);
   bool Move(double v, double w);  // true on a collision
 
   const world::Map& map_;
@@ -160,7 +176,12 @@ class Episode {
   StageProfile profile_;
   bool ended_ = false;
   EpisodeResult res_;
-  EpisodeObserver* observer_ = nullptr;
+  std::vector<EpisodeObserver*> observers_;
+  template <typename F>
+  void Notify(F&& f) {
+    for (EpisodeObserver* o : observers_) f(*o);
+  }
+  void Event(double t, EpisodeEvent e, const std::string& detail = "");
 };
 
 // Runs an episode to its end.

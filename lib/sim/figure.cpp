@@ -7,19 +7,42 @@
 
 namespace imaginav::sim {
 
-cv::Scalar AgentColor(const std::string& agent) {
-  if (agent == "none") return {200, 60, 0};
-  if (agent == "oracle") return {0, 160, 0};
-  if (agent == "dilate") return {160, 0, 160};
-  if (agent == "unet60") return {0, 140, 255};
-  if (agent == "unet60ext") return {0, 200, 200};
-  if (agent == "unet100") return {255, 120, 120};
-  if (agent == "unet100ext") return {120, 60, 200};
-  // Any other name: a colour derived from its characters.
+namespace {
+
+// The agents every experiment knows, in the order of the palette and markers below.
+int KnownAgent(const std::string& agent) {
+  static const char* const kKnown[] = {"none",      "oracle",  "dilate",    "unet60",
+                                       "unet60ext", "unet100", "unet100ext"};
+  for (int i = 0; i < 7; ++i)
+    if (agent == kKnown[i]) return i;
+  return -1;
+}
+
+unsigned NameHash(const std::string& agent) {
   unsigned h = 2166136261u;
   for (char c : agent) h = (h ^ static_cast<unsigned char>(c)) * 16777619u;
-  return {static_cast<double>(h & 0xff), static_cast<double>((h >> 8) & 0xff),
-          static_cast<double>((h >> 16) & 0x7f)};
+  return h;
+}
+
+}  // namespace
+
+cv::Scalar AgentColor(const std::string& agent) {
+  // Okabe and Ito's palette (BGR): black, bluish green, reddish purple, orange, vermillion, sky
+  // blue, blue; distinguishable with the common colour-vision deficiencies.
+  static const cv::Scalar kPalette[] = {{0, 0, 0},     {115, 158, 0}, {167, 121, 204},
+                                        {0, 159, 230}, {0, 94, 213},  {233, 180, 86},
+                                        {178, 114, 0}};
+  const int k = KnownAgent(agent);
+  // Any other name: a palette colour derived from its characters (its marker tells it apart).
+  return kPalette[k >= 0 ? k : static_cast<int>(NameHash(agent) % 7)];
+}
+
+int AgentMarker(const std::string& agent) {
+  // gnuplot point types: open circle, filled circle, open square, open triangle, filled
+  // triangle, open diamond, filled diamond; then the crosses and the inverted triangles.
+  static const int kMarkers[] = {6, 7, 4, 8, 9, 12, 13, 1, 2, 10, 11, 3, 5};
+  const int k = KnownAgent(agent);
+  return kMarkers[k >= 0 ? k : 7 + static_cast<int>(NameHash(agent) % 6)];
 }
 
 void DrawTrajectory(cv::Mat& img, const world::View& view,

@@ -11,8 +11,11 @@
 
 namespace imaginav::sim {
 
-// Colour of an agent's trajectory in multi-agent figures (fixed per agent name).
+// Colour of an agent in multi-agent figures (fixed per agent name, from a colour-blind-safe
+// palette), and its marker (a gnuplot point type). The shipped agents each have their own;
+// another name takes a colour and a marker derived from its characters.
 cv::Scalar AgentColor(const std::string& agent);
+int AgentMarker(const std::string& agent);
 
 // Draws a trajectory in `color`; stretches under an object are drawn thicker in red.
 void DrawTrajectory(cv::Mat& img, const world::View& view,

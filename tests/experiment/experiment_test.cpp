@@ -11,8 +11,10 @@
 #include "core/io.h"
 #include "episodes_util.h"
 #include "experiment/compare.h"
+#include "experiment/compare_report.h"
 #include "experiment/config.h"
 #include "experiment/runner.h"
+#include "sim/record.h"
 #include "test_util.h"
 
 namespace imaginav::experiment {
@@ -42,6 +44,31 @@ TEST(ExperimentConfig, LoadsTheQuickExperiment) {
   EXPECT_EQ(c.agents, (std::vector<std::string>{"none", "unet60ext"}));
   EXPECT_EQ(c.Episodes().size(), 4u);
   EXPECT_EQ(c.Episodes()[1].Key(c.maps), "scenario8__p2__unet60ext__1");
+}
+
+// `episode: {record: true}` writes each episode's record beside its row; it is no episode
+// option (same hash), and an episode whose record is missing runs again.
+TEST(Experiment, RecordsEachEpisodeForReplay) {
+  TempDir tmp;
+  const std::string body =
+      "name: rec\nmaps: [@/maps/test/scenario8.yaml]\npaths: {scenario8: [p2]}\n"
+      "agents: [none]\nepisode: {timeout: 6";
+  const ExperimentConfig plain = ExperimentConfig::Load(WriteConfig(tmp, body + "}\n"));
+  const ExperimentConfig c = ExperimentConfig::Load(WriteConfig(tmp, body + ", record: true}\n"));
+  EXPECT_TRUE(c.record);
+  EXPECT_EQ(c.EpisodeHash(c.Episodes()[0]), plain.EpisodeHash(plain.Episodes()[0]));
+  RunOptions ro;
+  ro.progress = false;
+  EXPECT_EQ(RunExperiment(c, tmp.File("out"), ro).ran, 1u);
+  const std::string rec = tmp.File("out/episodes/scenario8__p2__none__1.record");
+  const sim::EpisodeRecord r = sim::EpisodeRecord::Load(rec);
+  EXPECT_EQ(r.cycles.size(), 60u);
+  EXPECT_EQ(r.agent, "none");
+  EXPECT_EQ(r.map_file, fs::absolute(SourcePath("maps/test/scenario8.yaml")).lexically_normal());
+  EXPECT_EQ(RunExperiment(c, tmp.File("out"), ro).ran, 0u);
+  fs::remove_all(rec);
+  EXPECT_EQ(RunExperiment(c, tmp.File("out"), ro).ran, 1u);
+  EXPECT_TRUE(fs::exists(rec + "/record.yaml"));
 }
 
 TEST(ExperimentConfig, AFolderEntryStandsForTheMapsItsManifestLists) {
@@ -495,6 +522,23 @@ TEST(Compare, AcrossArithmeticsModelAgentsCompareByTheirIntervals) {
             std::string::npos)
       << report;
   EXPECT_EQ(r.differences, 0);
+  // compare.html: the configuration diff, the paired table, A's and B's paths over one map and
+  // their box plots side by side, every image loading in a real browser.
+  WriteCompareReport(a, b, r, tmp.File("cmp"));
+  const std::string html = ReadFile(tmp.File("cmp/compare.html"));
+  for (const char* part :
+       {"<h2>What differs in the configuration</h2>", "episode.precision: fp32 -&gt; bf16",
+        "<h2>Paired differences B - A</h2>",
+        "<td>unet60ext</td><td>path_length_m</td><td>2</td><td>2</td>",
+        "figures/compare_paths_scenario8.png", "figures/compare_box_path_length_m.png"})
+    EXPECT_NE(html.find(part), std::string::npos) << part;
+  for (const char* f : {"compare_paths_scenario8.pdf", "compare_paths_scenario8.gp",
+                        "compare_box_spl.pdf", "compare_box_spl.dat"})
+    EXPECT_TRUE(fs::exists(tmp.File(std::string("cmp/figures/") + f))) << f;
+  const testing::BrowserRun page = testing::RenderInChromium(
+      tmp.File("cmp/compare.html"), tmp.File("cmp.png"), tmp.File("cmp.pdf"), tmp);
+  EXPECT_EQ(page.report_status.rfind("images: all ", 0), 0u) << page.report_status;
+  EXPECT_EQ(page.console_errors, "");
   // A model mean outside both intervals is a difference; one inside them is not.
   const std::string row = "path_length_m,unet60ext,,2,2,10.";
   edit("stats.csv", row, "path_length_m,unet60ext,,2,2,11.");

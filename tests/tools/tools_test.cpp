@@ -450,10 +450,46 @@ TEST(TrainTool, ValidatesByMapAndRecalibratesOnTheRecordedValidationMaps) {
       tmp, models + "/n.pt", {"val_maps", "scenario9"});
 }
 
+// An episode recorded by navigate --record turns into an animation and a contact sheet; a rerun
+// without --record leaves no record behind; bad input to the replay is one line and exit 2.
+TEST(ReplayTool, RecordsAnEpisodeAndReplaysIt) {
+  TempDir tmp;
+  const std::string out = tmp.File("nav");
+  const std::string base =
+      "--map maps/test/scenario8.yaml --path p4 --agent dilate --timeout 12 --out " + out;
+  ToolRun r = RunTool("navigate", base + " --record", tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"record.yaml", "cycles.csv", "band.csv", "plans.csv", "scans.csv",
+                        "imagination.csv", "events.csv", "fused.csv", "fused/00000.png"})
+    EXPECT_TRUE(fs::exists(out + "/record/" + f)) << f;
+  // From another folder: the record names its map by an absolute path.
+  const std::string cmd = "cd " + tmp.path() + " && " + std::string(IMAGINAV_BIN_DIR) +
+                          "/imaginav-replay nav --fps 5 --frame-period 1 > /dev/null 2> " +
+                          tmp.File("replay.err");
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << ReadFile(tmp.File("replay.err"));
+  const std::string apng = ReadFile(out + "/replay/replay.png");
+  EXPECT_NE(apng.find("acTL"), std::string::npos);  // animated
+  EXPECT_NE(apng.find("fdAT"), std::string::npos);
+  const cv::Mat sheet = cv::imread(out + "/replay/contact_sheet.png");
+  EXPECT_GT(sheet.cols, 600);
+  const cv::Mat first = cv::imread(out + "/replay/replay.png");  // the first frame
+  EXPECT_EQ(first.cols, 720);
+  ExpectBadInput("replay", out + " --fps 0 --out " + tmp.File("r1"), tmp, tmp.File("r1"),
+                 {"--fps", "0"});
+  ExpectBadInput("replay", tmp.path() + " --out " + tmp.File("r2"), tmp, tmp.File("r2"),
+                 {"record.yaml"});
+  ExpectBadInput("replay", out + " --map maps/test/scenario6.yaml --out " + tmp.File("r3"), tmp,
+                 tmp.File("r3"), {"record.yaml", "map", "scenario8"});
+  // A rerun without --record: no record of the earlier run stays.
+  r = RunTool("navigate", base, tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out + "/record"));
+}
+
 TEST(Tools, HelpExitsZeroWithAnExampleAndNoDefaultOnARequiredOption) {
   TempDir tmp;
   for (const char* t : {"scan", "render", "dataset", "train", "imagine", "eval", "navigate", "plan",
-                        "experiment", "compare", "generate", "import", "export"}) {
+                        "experiment", "compare", "generate", "import", "export", "replay"}) {
     EXPECT_EQ(RunTool(t, "--help", tmp).status, 0) << t;
     const std::string file = tmp.File(std::string(t) + ".help");
     ASSERT_EQ(std::system(

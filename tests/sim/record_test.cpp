@@ -1,0 +1,139 @@
+#include "sim/record.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/apng.h"
+#include "core/error.h"
+#include "sim/replay.h"
+#include "sim/table_room.h"
+#include "test_util.h"
+
+namespace imaginav::sim {
+namespace {
+
+using testing_rooms::TableRoom;
+
+struct Recorded {
+  EpisodeResult plain, recorded;
+  EpisodeRecord record;
+};
+
+Recorded RecordEpisode(const world::Map& m, const std::string& dir) {
+  EpisodeOptions o;
+  o.timeout = 60.0;
+  const auto agent = imagination::MakeAgent("dilate", {}, "");
+  Recorded out;
+  out.plain = RunEpisode(m, m.paths()[0], *agent, o);
+  Episode episode(m, m.paths()[0], *agent, o);
+  EpisodeRecorder recorder({"", "p1", "dilate", o.seed, o.control_rate, o.robot.radius});
+  episode.AddObserver(&recorder);
+  while (episode.Step()) {
+  }
+  out.recorded = episode.Finish();
+  recorder.WriteFolder(dir);
+  out.record = EpisodeRecord::Load(dir);
+  return out;
+}
+
+// The record holds every cycle, scan, imagination step and plan, its events end with the goal,
+// and recording changes nothing of the episode.
+TEST(Record, HoldsEveryStepAndChangesNothing) {
+  const testing::TempDir tmp;
+  const world::Map m = TableRoom();
+  const Recorded r = RecordEpisode(m, tmp.File("rec"));
+  EXPECT_EQ(r.recorded.path_length, r.plain.path_length);
+  EXPECT_EQ(r.recorded.duration, r.plain.duration);
+  ASSERT_TRUE(r.recorded.success);
+  const EpisodeRecord& rec = r.record;
+  const size_t cycles = r.recorded.trajectory.size() - 1;  // the goal adds a last sample
+  EXPECT_EQ(rec.cycles.size(), cycles);
+  EXPECT_EQ(rec.scans.size(), (cycles + 1) / 2);  // 5 Hz scans at 10 Hz control
+  EXPECT_EQ(rec.windows.size(), static_cast<size_t>(r.recorded.imaginations));
+  EXPECT_GE(rec.plans.size(), 1u);
+  EXPECT_EQ(rec.end_reason, "goal_reached");
+  EXPECT_DOUBLE_EQ(rec.end_t, r.recorded.duration);
+  ASSERT_FALSE(rec.events.empty());
+  EXPECT_EQ(rec.events.back().kind, "goal");
+  EXPECT_NEAR(rec.events.back().t, rec.end_t, 1e-9);
+  for (size_t i = 0; i < cycles; ++i)
+    EXPECT_NEAR(rec.cycles[i].pose.x, r.recorded.trajectory[i].pose.x, 1e-4);
+  size_t with_band = 0;
+  for (const auto& c : rec.cycles) with_band += c.band.empty() ? 0 : 1;
+  EXPECT_GT(with_band, cycles / 2);
+  // dilate imagines around the legs it sees: some window cells are occupied.
+  size_t imagined = 0;
+  for (const auto& w : rec.windows)
+    for (unsigned char c : w.cells.data()) imagined += c == 1;
+  EXPECT_GT(imagined, 0u);
+  // A fused image every 0.5 s of scans (the first at t = 0).
+  EXPECT_EQ(rec.fused.size(), static_cast<size_t>(std::floor(rec.scans.back().t / 0.5)) + 1);
+  EXPECT_FALSE(rec.FusedAt(1.0).empty());
+  EXPECT_TRUE(rec.FusedAt(-1.0).empty());
+}
+
+// The replay draws frames of one size over the whole episode; they make a valid animation.
+TEST(Record, ReplaysAsFramesOfOneSize) {
+  const testing::TempDir tmp;
+  const world::Map m = TableRoom();
+  const Recorded r = RecordEpisode(m, tmp.File("rec"));
+  ReplayOptions o;
+  o.frame_period = 2.0;
+  o.width = 400;
+  CheckRecordMap(r.record, m, "table_room");
+  const Replayer replayer(m, r.record, o);
+  const std::vector<double> times = FrameTimes(r.record, o);
+  ASSERT_GE(times.size(), 2u);
+  EXPECT_EQ(times.front(), 0.0);
+  EXPECT_DOUBLE_EQ(times.back(), r.record.end_t);
+  std::vector<cv::Mat> frames;
+  for (double t : times) frames.push_back(replayer.Frame(t));
+  for (const auto& f : frames) {
+    EXPECT_EQ(f.cols, 400);
+    EXPECT_EQ(f.size(), frames[0].size());
+  }
+  EXPECT_GT(cv::norm(frames.front(), frames.back(), cv::NORM_L1), 0.0);  // the robot moved
+  const ApngInfo info = InspectApng(EncodeApng(frames, 100), "replay");
+  EXPECT_EQ(info.frames, static_cast<int>(frames.size()));
+  EXPECT_EQ(info.delay_ms, 100);
+  const cv::Mat sheet = ContactSheet(frames, times, o);
+  EXPECT_GT(sheet.cols, frames[0].cols);
+  o.fps = 0;
+  EXPECT_THROW(o.Validate(), ValidationError);
+}
+
+// A broken record is refused naming the file and the field.
+TEST(Record, RefusesABrokenRecord) {
+  const testing::TempDir tmp;
+  const world::Map m = TableRoom();
+  const std::string dir = tmp.File("rec");
+  RecordEpisode(m, dir);
+  const std::string steps = dir + "/imagination.csv";
+  const std::string good = ReadFile(steps);
+  std::string bad = good;
+  bad.insert(bad.find('\n', bad.find('\n') + 1), "1");  // one cell too many in the first step
+  WriteFileAtomic(steps, bad);
+  try {
+    EpisodeRecord::Load(dir);
+    FAIL() << "a window of the wrong size loaded";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("imagination.csv"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cells (line 2)"), std::string::npos) << e.what();
+  }
+  WriteFileAtomic(steps, good);
+  const std::string band = ReadFile(dir + "/band.csv");
+  std::filesystem::remove(dir + "/band.csv");
+  EXPECT_THROW(EpisodeRecord::Load(dir), IoError);
+  WriteFileAtomic(dir + "/band.csv", band);
+  EXPECT_THROW(EpisodeRecord::Load(tmp.File("none")), IoError);
+  // Another map than the recorded one.
+  const EpisodeRecord rec = EpisodeRecord::Load(dir);
+  const world::Map other =
+      world::Map::FromParts("other_room", m.extent(), {}, m.catalog(), {}, m.paths());
+  EXPECT_THROW(CheckRecordMap(rec, other, "other.yaml"), ValidationError);
+  EXPECT_NO_THROW(CheckRecordMap(rec, m, "table_room"));
+}
+
+}  // namespace
+}  // namespace imaginav::sim
