@@ -158,6 +158,7 @@ bool AddOverlay(OutputSet& out, const std::string& map, const std::string& a,
   std::string data = "# x [m], y [m]; blocks: A agent 0, B agent 0, A agent 1, ...\n", plot;
   int block = 0;
   std::vector<std::string> agents;
+  agents.reserve(ba.size() + bb.size());
   for (const auto& [agent, body] : ba) agents.push_back(agent);
   for (const auto& [agent, body] : bb)
     if (!ba.count(agent)) agents.push_back(agent);

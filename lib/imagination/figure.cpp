@@ -77,8 +77,8 @@ cv::Mat FigureGrid(const std::vector<std::pair<std::string, cv::Mat>>& panels, i
       cv::Mat b;
       cv::resize(img, b, cv::Size(img.cols * scale, img.rows * scale), 0, 0, cv::INTER_NEAREST);
       if (std::isfinite(robot_theta)) {
-        const int n = img.cols;  // the robot's cell: (n/2, n/2), row 0 at the top
-        const cv::Point2d c((n / 2 + 0.5) * scale, (img.rows - 1 - n / 2 + 0.5) * scale);
+        const int half = img.cols / 2;  // the robot's cell: (n/2, n/2), row 0 at the top
+        const cv::Point2d c((half + 0.5) * scale, (img.rows - 1 - half + 0.5) * scale);
         const double r = 0.105 / 0.05 * scale;  // the robot's radius in cells
         cv::circle(b, c, static_cast<int>(std::lround(r)), cv::Scalar(0, 140, 255), 2, cv::LINE_AA);
         cv::line(b, c, c + cv::Point2d(std::cos(robot_theta), -std::sin(robot_theta)) * (2.2 * r),
