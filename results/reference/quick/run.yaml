@@ -1,9 +1,9 @@
 tool: imaginav-experiment
-revision: c1b1907312c7
+revision: 9d796995c0e7
 options:
   experiment: experiments/quick.yaml
   out: results/quick
-  jobs: 2
+  jobs: 0
   max-episodes: -1
   shard: 0/1
   report-only: ~
@@ -19,24 +19,51 @@ resolved: |
   evaluation: {samples: 40, seed: 7}
   episode:
     astar.cost_weight: 2
+    astar.heuristic: true
+    astar.smooth: false
     avoid_radius: 0.3
+    band.dt_hysteresis: 0.1
+    band.dt_ref: 0.3
+    band.feasibility_poses: 5
     band.inflation_dist: 0.35
     band.inner_iterations: 5
     band.line_search: bisection
+    band.max_poses: 60
     band.min_obstacle_dist: 0.15
+    band.min_poses: 3
     band.outer_iterations: 2
+    band.w_acceleration: 1
+    band.w_angular_acceleration: 1
+    band.w_angular_velocity: 10
+    band.w_forward: 100
+    band.w_inflation: 0.1
+    band.w_nonholonomic: 1000
+    band.w_obstacle: 50
+    band.w_path: 1
+    band.w_time: 1
+    band.w_velocity: 50
     control_rate: 10
     costmap.cost_scaling: 8
     costmap.inflation_radius: 0.35
     dilate_radius: 0.35
+    dwa.forward_point_distance: 0.325
+    dwa.goal_distance_bias: 24
+    dwa.occdist_scale: 0.02
+    dwa.path_distance_bias: 32
+    dwa.sim_granularity: 0.025
+    dwa.sim_time: 1.7
+    dwa.vth_samples: 20
+    dwa.vx_samples: 6
     fused.imagination_hit: 0.7
     fused.imagination_miss: 0.4
+    global_planner: astar
     goal_tolerance: 0.2
     imagination_rate: 2.5
     laser.angle_min: 0
     laser.beams: 360
     laser.noise_sigma: 0.01
     laser.range_max: 3.5
+    local_planner: band
     local_size: 5
     lookahead: 2
     max_avoids: 4

@@ -1,16 +1,23 @@
-# box_safety_share_0.1.png, drawn by imaginav; run `gnuplot box_safety_share_0.1.gp` here to redraw it.
+# box_safety_share_0.1.png and box_safety_share_0.1.pdf, drawn by imaginav; run `gnuplot box_safety_share_0.1.gp` here to redraw them.
 set terminal pngcairo size 800,480 font 'sans,10' noenhanced
 set output 'box_safety_share_0.1.png'
-set title 'safety_share_0.1 per episode (2 episodes per agent)'
-set ylabel 'safety_share_0.1'
-set style fill solid 0.35 border -1
-set style boxplot outliers pointtype 7
-set pointsize 0.5
+set title "share of the time within 0.1 m of legs or walls per episode\nbox: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)"
+set ylabel 'share of the time within 0.1 m of legs or walls'
+set style fill solid 0.25 border -1
+set style boxplot nooutliers
 set boxwidth 0.5
 set grid ytics
 unset key
 set xrange [0.4:2.6]
-set xtics ('none' 1, 'unet60ext' 2) rotate by -30
+set xtics ('none (n 2)' 1, 'unet60ext (n 2)' 2) rotate by -30
 plot \
-  'box_safety_share_0.1.dat' index 0 using (1):1 with boxplot lc rgb '#003cc8', \
-  'box_safety_share_0.1.dat' index 1 using (2):1 with boxplot lc rgb '#c8c800'
+  'box_safety_share_0.1.dat' index 0 using (1):2 with boxplot lc rgb '#000000', \
+  'box_safety_share_0.1.dat' index 0 using 1:2 with points pt 6 ps 0.5 lc rgb '#000000', \
+  'box_safety_share_0.1.dat' index 1 using (2):2 with boxplot lc rgb '#d55e00', \
+  'box_safety_share_0.1.dat' index 1 using 1:2 with points pt 9 ps 0.5 lc rgb '#d55e00', \
+  'box_safety_share_0.1_mean.dat' using 1:2:3:4 with yerrorbars pt 12 ps 1.6 lw 1.5 lc rgb '#000000'
+
+set terminal pdfcairo size 8.00in,4.80in font 'sans,7' noenhanced
+set output 'box_safety_share_0.1.pdf'
+replot
+unset output
