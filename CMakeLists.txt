@@ -212,6 +212,13 @@ imaginav_test(sim imaginav_sim)
 imaginav_test(experiment imaginav_experiment)
 add_dependencies(test_experiment imaginav-experiment imaginav-compare)
 imaginav_test(scenario imaginav_scenario)
+# The map_server tracing's work guard: a grid of single occupied cells within a time limit.
+add_test(NAME MapServer.TracingWorkGuard
+         COMMAND test_scenario --gtest_also_run_disabled_tests
+                 --gtest_filter=MapServer.DISABLED_TracingGrowsWithTheCellsNotCellsTimesBlobs
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(MapServer.TracingWorkGuard PROPERTIES
+                     LABELS scenario TIMEOUT 60)
 add_dependencies(test_scenario imaginav-import imaginav-export imaginav-generate imaginav-render
                  imaginav-plan)
 imaginav_test(cli imaginav_core)
@@ -235,7 +242,7 @@ set_tests_properties(Docs.TablesAreWhatTheReferenceFilesGive PROPERTIES LABELS d
 # Fuzz targets (tests/fuzz/): with IMAGINAV_FUZZ (clang) libFuzzer binaries for `make fuzz`;
 # otherwise each harness is linked with a replay driver and ctest feeds it the regression inputs
 # of past findings (tests/fuzz/regressions/<target>/).
-foreach(target map experiment dataset model_info)
+foreach(target map experiment dataset model_info compare map_server flatland)
   if(IMAGINAV_FUZZ)
     add_executable(fuzz_${target} tests/fuzz/${target}_fuzz.cpp)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
@@ -245,7 +252,8 @@ foreach(target map experiment dataset model_info)
              COMMAND fuzz_${target} ${CMAKE_SOURCE_DIR}/tests/fuzz/regressions/${target})
     set_tests_properties(fuzz_replay_${target} PROPERTIES LABELS fuzz)
   endif()
-  target_link_libraries(fuzz_${target} PRIVATE ${IMAGINAV_BLAS_FIRST} imaginav_experiment)
+  target_link_libraries(fuzz_${target} PRIVATE ${IMAGINAV_BLAS_FIRST} imaginav_experiment
+                        imaginav_scenario)
   target_include_directories(fuzz_${target} PRIVATE ${CMAKE_SOURCE_DIR})
   target_compile_definitions(fuzz_${target} PRIVATE IMAGINAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endforeach()

@@ -24,7 +24,9 @@ std::vector<world::MapPath> ReadPaths(const Inputs& in) {
 }
 
 std::string RelativeTo(const std::string& target, const std::string& from_file) {
-  return fs::relative(fs::absolute(target), fs::absolute(fs::path(from_file)).parent_path())
+  // Through the real folders: a symlinked --out must not make the path resolve elsewhere.
+  return fs::relative(fs::weakly_canonical(fs::absolute(target)),
+                      fs::weakly_canonical(fs::absolute(fs::path(from_file)).parent_path()))
       .generic_string();
 }
 
@@ -43,6 +45,14 @@ void Write(const Inputs& in, const world::MapSpec& spec, const world::Catalog& c
                in.out.c_str(), map.walls().size(), map.objects().size(), map.paths().size());
 }
 
+// The map's name (--name, or the --out file's stem) follows the name rule before any work.
+void CheckName(const Inputs& in) {
+  const std::string name = in.name.empty() ? fs::path(in.out).stem().string() : in.name;
+  if (!world::IsSafeName(name))
+    throw ValidationError("command line", in.name.empty() ? "--out" : "--name", name,
+                          std::string("the map's name ") + world::kSafeNameRule);
+}
+
 world::MapSpec BaseSpec(const Inputs& in, const scenario::WallsImport& walls) {
   world::MapSpec spec;
   spec.name = in.name.empty() ? fs::path(in.out).stem().string() : in.name;
@@ -53,6 +63,7 @@ world::MapSpec BaseSpec(const Inputs& in, const scenario::WallsImport& walls) {
 }
 
 void ImportMapServer(const Inputs& in) {
+  CheckName(in);
   const world::Catalog catalog = world::Catalog::Load(in.catalog);
   const scenario::Placements placed = in.placements.empty()
                                           ? scenario::Placements{}
@@ -74,6 +85,7 @@ void ImportMapServer(const Inputs& in) {
 }
 
 void ImportFlatland(const Inputs& in) {
+  CheckName(in);
   scenario::FlatlandImport f = scenario::ImportFlatland(in.source, in.models, in.flatland);
   world::Catalog catalog;
   for (const auto& t : f.types) catalog.types[t.name] = t;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs every libFuzzer target of a fuzz build: usage scripts/fuzz.sh BUILD RUNS SECONDS
-# [TARGET ...] (default: all four). Each input is limited to FUZZ_INPUT_SECONDS (10 s) and every
+# [TARGET ...] (default: all seven). Each input is limited to FUZZ_INPUT_SECONDS (10 s) and every
 # run to FUZZ_MEMORY_MB (2048 MB resident, and no single allocation above it): a slow or
 # memory-hungry input is a finding like a crash.
 # The seed corpus is made from the shipped files; findings land in BUILD/artifacts/<target>/ and
@@ -8,11 +8,11 @@
 set -euo pipefail
 build=$1 runs=$2 seconds=$3
 shift 3
-targets=${*:-map experiment dataset model_info}
+targets=${*:-map experiment dataset model_info compare map_server flatland}
 input_seconds=${FUZZ_INPUT_SECONDS:-10} memory_mb=${FUZZ_MEMORY_MB:-2048}
 cd "$(dirname "$0")/.."
 corpus=$build/corpus
-rm -rf "$corpus" && mkdir -p "$corpus"/{map,experiment,dataset,model_info}
+rm -rf "$corpus" && mkdir -p "$corpus"/{map,experiment,dataset,model_info,compare,map_server,flatland}
 for m in maps/train/*.yaml maps/test/*.yaml; do
   { printf '\0'; cat "$m"; } > "$corpus/map/$(basename "$m")"
 done
@@ -22,6 +22,23 @@ cp models/*.yaml "$corpus/model_info/"
 "$build/bin/imaginav-dataset" --maps maps/test/scenario8.yaml --samples 2 --seed 1 \
   --out "$build/corpus-dataset" 2>/dev/null
 cp "$build/corpus-dataset/dataset.bin" "$corpus/dataset/two.bin"
+# compare: each file of the quick reference, behind the byte that picks it.
+k=0
+for f in episodes.csv stats.csv table_navigation.csv table_imagination.csv run.yaml; do
+  { printf "\\$(printf '%03o' $k)"; cat "results/reference/quick/$f"; } > "$corpus/compare/$f"
+  k=$((k + 1))
+done
+# map_server and flatland: a map as imaginav-render and imaginav-export write it.
+"$build/bin/imaginav-render" --map maps/test/scenario8.yaml --out "$build/corpus-render" \
+  2>/dev/null
+{ printf '\0'; cat "$build/corpus-render/map.yaml"; } > "$corpus/map_server/map.yaml"
+{ printf '\1'; cat "$build/corpus-render/map.pgm"; } > "$corpus/map_server/map.pgm"
+"$build/bin/imaginav-export" flatland maps/test/scenario8.yaml --out "$build/corpus-flatland" \
+  2>/dev/null
+{ printf '\0'; cat "$build/corpus-flatland/map.world.yaml"; } > "$corpus/flatland/world.yaml"
+for m in "$build"/corpus-flatland/models/*.yaml; do
+  { printf '\1'; cat "$m"; } > "$corpus/flatland/$(basename "$m")"
+done
 status=0
 for t in $targets; do
   mkdir -p "$build/artifacts/$t"

@@ -23,19 +23,10 @@ std::string EpisodeSpec::Key(const std::vector<world::Map>& maps) const {
 
 namespace {
 
-// Names become the episode files' keys <map>__<path>__<agent>__<seed>: they must stay inside
-// the episodes folder and never collide.
-const char* const kKeyRule =
-    "must be letters, digits, '_', '-' or '.', not start with '.' and not contain '__' (it "
-    "names the experiment's episode files)";
-
-bool KeyName(const std::string& n) {
-  return !n.empty() && n.size() <= 100 && n[0] != '.' && n.find("__") == std::string::npos &&
-         std::all_of(n.begin(), n.end(), [](char ch) {
-           return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' ||
-                  ch == '.';
-         });
-}
+// Names become the episode files' keys <map>__<path>__<agent>__<seed>: agents follow the rule
+// maps, paths and catalog types follow at every reader (world/map.h).
+const char* const kKeyRule = world::kSafeNameRule;
+bool KeyName(const std::string& n) { return world::IsSafeName(n); }
 
 std::vector<std::string> MapFilesOf(const std::string& entry, const YamlReader& where);
 void AddMap(const std::string& p, const YamlReader& where, ExperimentConfig& c);

@@ -446,7 +446,10 @@ std::vector<world::MapPath> DrawPaths(const Map& map, const GeneratorOptions& o,
 }
 
 std::string Relative(const std::string& target, const std::string& from_dir) {
-  return fs::relative(fs::absolute(target), fs::absolute(from_dir)).generic_string();
+  // Through the real folders: a symlinked --out must not make the path resolve elsewhere.
+  return fs::relative(fs::weakly_canonical(fs::absolute(target)),
+                      fs::weakly_canonical(fs::absolute(from_dir)))
+      .generic_string();
 }
 
 }  // namespace

@@ -26,17 +26,17 @@ Point2 Micro(const Point2& p) { return {Micro(p.x()), Micro(p.y())}; }
 Point2 Centre(const Grid8& g, const cv::Point& p) { return Micro(g.CellCenter(p.x, p.y)); }
 
 // Boxes of whole cells covering the mask exactly: runs of a row, merged with the identical runs
-// of the rows above.
-void AddBoxes(const cv::Mat& mask, const Grid8& g, std::vector<Shape>& out) {
+// of the rows above. The mask's pixel (x, y) is the grid's cell (x, y) + `at`.
+void AddBoxes(const cv::Mat& mask, const cv::Point& at, const Grid8& g, std::vector<Shape>& out) {
   struct Open {
     int x0, x1, y0;
   };
   std::vector<Open> open;
   const double r = g.resolution();
   auto close = [&](const Open& o, int y1) {
-    out.push_back(Shape::Box(Micro(g.origin().x() + o.x0 * r), Micro(g.origin().y() + o.y0 * r),
-                             Micro(g.origin().x() + (o.x1 + 1) * r),
-                             Micro(g.origin().y() + y1 * r)));
+    out.push_back(Shape::Box(
+        Micro(g.origin().x() + (o.x0 + at.x) * r), Micro(g.origin().y() + (o.y0 + at.y) * r),
+        Micro(g.origin().x() + (o.x1 + 1 + at.x) * r), Micro(g.origin().y() + (y1 + at.y) * r)));
   };
   for (int y = 0; y <= mask.rows; ++y) {
     std::vector<Open> runs;
@@ -66,8 +66,9 @@ void AddBoxes(const cv::Mat& mask, const Grid8& g, std::vector<Shape>& out) {
 }
 
 // One blob: its contour simplified to within one cell when that is a simple polygon of the
-// blob without holes, else exact boxes.
-void AddBlob(const cv::Mat& blob, const Grid8& g, std::vector<Shape>& out) {
+// blob without holes, else exact boxes. `blob` is the blob's bounding box with a border of one
+// empty pixel; its pixel (x, y) is the grid's cell (x, y) + `at`.
+void AddBlob(const cv::Mat& blob, const cv::Point& at, const Grid8& g, std::vector<Shape>& out) {
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Vec4i> hierarchy;
   cv::findContours(blob.clone(), contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
@@ -76,23 +77,32 @@ void AddBlob(const cv::Mat& blob, const Grid8& g, std::vector<Shape>& out) {
     cv::approxPolyDP(contours[0], approx, 1.0, true);
     std::vector<Point2> v;
     v.reserve(approx.size());
-    for (const auto& p : approx) v.push_back(Centre(g, p));
+    for (const auto& p : approx) v.push_back(Centre(g, p + at));
     if (v.size() >= 3 && world::IsSimplePolygon(v) && std::abs(world::SignedArea(v)) > 1e-12) {
       if (world::SignedArea(v) < 0) std::reverse(v.begin(), v.end());
       out.push_back(Shape::Polygon(std::move(v)));
       return;
     }
   }
-  AddBoxes(blob, g, out);
+  AddBoxes(blob, at, g, out);
 }
 
+// Each blob is traced within its own bounding box, so the work grows with the cells, not with
+// the cells times the blobs (a grid of single occupied pixels took minutes).
 std::vector<Shape> TraceWalls(const Grid8& occupied) {
   cv::Mat mask(occupied.height(), occupied.width(), CV_8U,
                const_cast<unsigned char*>(occupied.data().data()));
-  cv::Mat labels;
-  const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
   std::vector<Shape> walls;
-  for (int label = 1; label < n; ++label) AddBlob(labels == label, occupied, walls);
+  for (int label = 1; label < n; ++label) {
+    const cv::Rect box(
+        stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
+        stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
+    cv::Mat blob;
+    cv::copyMakeBorder(labels(box) == label, blob, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
+    AddBlob(blob, box.tl() - cv::Point(1, 1), occupied, walls);
+  }
   return walls;
 }
 
@@ -258,6 +268,13 @@ world::ObjectType ReadFlatlandModel(const std::string& path, const FlatlandOptio
   t.id = numbered ? std::stoi(first) : 0;
   const std::string rest = numbered ? stem.substr(us + 1) : stem;
   t.name = rest.substr(0, rest.find('_'));
+  if (!world::IsSafeName(t.name))
+    throw ValidationError(path, "file name", fs::path(path).filename().string(),
+                          "the type name it gives ('" + t.name + "') " + world::kSafeNameRule);
+  if (t.id > 250)
+    throw ValidationError(
+        path, "file name", fs::path(path).filename().string(),
+        "the type id it gives (" + std::to_string(t.id) + ") must be in [1, 250]");
   t.cls = t.name.rfind("chair", 0) == 0 ? world::ObjectClass::kChair : world::ObjectClass::kTable;
   const YamlReader root(path, LoadYamlFile(path));
   root.RequireMap();
@@ -305,6 +322,8 @@ world::ObjectType ReadFlatlandModel(const std::string& path, const FlatlandOptio
 
 namespace {
 
+constexpr size_t kBox2dMaxVertices = 8;  // b2_maxPolygonVertices
+
 // `text` as one double-quoted YAML scalar (quotes, backslashes and control characters escaped
 // by yaml-cpp's emitter), so a layer name can neither break the file nor add keys to it.
 std::string Quoted(const std::string& text) {
@@ -320,22 +339,22 @@ std::string FlatlandModelYaml(const world::ObjectType& t, const FlatlandOptions&
                     std::to_string(t.id) + "): the top on layer " + Quoted(o.top_layer) +
                     " (sensor), the legs on the laser's layer " + Quoted(o.laser_layer) +
                     "\nbodies:\n";
+  // A polygon footprint as Box2D holds it: convex, at most 8 vertices. Any other polygon (an
+  // L-shaped top, a round one of many vertices) goes as convex pieces of the same union.
   auto footprint = [&](const Shape& s, const std::string& layer, bool sensor) {
-    std::string f =
-        "      - type: " + std::string(s.kind == Shape::Kind::kCircle ? "circle" : "polygon") +
-        "\n";
-    if (s.kind == Shape::Kind::kCircle) {
-      f += "        center: [" + Num(s.center.x()) + ", " + Num(s.center.y()) + "]\n";
-      f += "        radius: " + Num(s.radius) + "\n";
-    } else {
-      f += "        points: [";
-      for (size_t i = 0; i < s.vertices.size(); ++i)
-        f += (i ? ", [" : "[") + Num(s.vertices[i].x()) + ", " + Num(s.vertices[i].y()) + "]";
-      f += "]\n";
+    const std::string tail = "        density: 1\n        layers: [" + Quoted(layer) +
+                             "]\n        collision: " + (sensor ? "false" : "true") +
+                             "\n        sensor: " + (sensor ? "true" : "false") + "\n";
+    if (s.kind == Shape::Kind::kCircle)
+      return "      - type: circle\n        center: [" + Num(s.center.x()) + ", " +
+             Num(s.center.y()) + "]\n        radius: " + Num(s.radius) + "\n" + tail;
+    std::string f;
+    for (const auto& piece : world::ConvexPieces(s.vertices, kBox2dMaxVertices)) {
+      f += "      - type: polygon\n        points: [";
+      for (size_t i = 0; i < piece.size(); ++i)
+        f += (i ? ", [" : "[") + Num(piece[i].x()) + ", " + Num(piece[i].y()) + "]";
+      f += "]\n" + tail;
     }
-    f += "        density: 1\n        layers: [" + Quoted(layer) +
-         "]\n        collision: " + (sensor ? "false" : "true") +
-         "\n        sensor: " + (sensor ? "true" : "false") + "\n";
     return f;
   };
   if (!t.top.empty()) {
@@ -416,20 +435,24 @@ FlatlandImport ImportFlatland(const std::string& world_path, const std::string& 
     in.objects.emplace_back(in.types[by_file[file]].name,
                             m.Has("pose") ? PoseOf(m["pose"], false) : Pose2{});
   }
-  // Unnumbered or clashing model files get the next free ids; names must be unique.
+  // Unnumbered model files get the next free ids; names and ids must be unique.
   world::Catalog catalog;
   catalog.file = world_path;
-  std::set<int> ids;
+  std::map<int, std::string> ids;
   for (auto& t : in.types) {
     if (catalog.types.count(t.name))
       root["models"].Fail("two model files give the type name '" + t.name + "'");
-    if (t.id <= 0 || ids.count(t.id)) t.id = 0;
-    if (t.id) ids.insert(t.id);
+    if (t.id > 0 && ids.count(t.id))
+      root["models"].Fail("two model files give the type id " + std::to_string(t.id) + " ('" +
+                          ids[t.id] + "' and '" + t.name + "')");
+    if (t.id > 0) ids[t.id] = t.name;
     catalog.types[t.name] = t;
   }
   for (auto& t : in.types)
-    for (int id = 1; t.id == 0; ++id)
-      if (!ids.count(id)) ids.insert(t.id = id);
+    for (int id = 1; t.id == 0; ++id) {
+      if (id > 250) root["models"].Fail("more than 250 model types (ids are 1 .. 250)");
+      if (!ids.count(id)) ids[t.id = id] = t.name;
+    }
   for (const auto& t : in.types) catalog.types[t.name].id = t.id;
   std::sort(in.types.begin(), in.types.end(),
             [](const world::ObjectType& a, const world::ObjectType& b) { return a.id < b.id; });

@@ -109,6 +109,18 @@ Object MakeObject(int index, const ObjectType& type, const Pose2& pose) {
 
 }  // namespace
 
+const char* const kSafeNameRule =
+    "must be letters, digits, '_', '-' or '.', not start with '.', not contain '__' and be at "
+    "most 100 characters (names become file names and episode keys)";
+
+bool IsSafeName(const std::string& n) {
+  return !n.empty() && n.size() <= 100 && n[0] != '.' && n.find("__") == std::string::npos &&
+         std::all_of(n.begin(), n.end(), [](char ch) {
+           return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' ||
+                  ch == '.';
+         });
+}
+
 Catalog Catalog::Load(const std::string& path, std::vector<std::string>* warnings) {
   Catalog cat;
   cat.file = path;
@@ -118,6 +130,8 @@ Catalog Catalog::Load(const std::string& path, std::vector<std::string>* warning
   for (const auto& kv : root.node()) {
     const std::string name = root.KeyText(kv.first);
     const YamlReader t = root[name];
+    if (!IsSafeName(name))
+      throw ValidationError(path, "catalog type", name, std::string("type name ") + kSafeNameRule);
     t.RequireKnownKeys({"class", "id", "top", "legs"});
     ObjectType type;
     type.name = name;
@@ -277,13 +291,26 @@ Map Map::Parse(const std::string& text, const std::string& path, const Catalog* 
   const YamlReader root(path, ParseYamlText(text, path));
   root.RequireKnownKeys({"name", "role", "catalog", "bounds", "walls", "objects", "paths"});
   m.name_ = root.Has("name") ? root["name"].AsString() : fs::path(path).stem().string();
+  if (!IsSafeName(m.name_)) {
+    if (root.Has("name")) root["name"].Fail(std::string("map name ") + kSafeNameRule);
+    throw ValidationError(
+        path, "name", m.name_,
+        std::string("the map's name (the file's stem) ") + kSafeNameRule + "; give a `name:`");
+  }
   m.role_ = root.Has("role") ? root["role"].AsString() : "";
   if (!m.role_.empty() && !IsMapRole(m.role_))
     root["role"].Fail("unknown role (expected train, dev, test or heldout)");
 
   const YamlReader cat_entry = root["catalog"];
-  const std::string cat_path =
-      (fs::path(path).parent_path() / cat_entry.AsString()).lexically_normal().string();
+  // Relative to the folder the map file really is in, so that a map written through a
+  // symlinked folder finds its catalog by whichever path it is loaded.
+  fs::path dir = fs::path(path).parent_path();
+  std::error_code ec;
+  if (!dir.empty() && fs::is_directory(dir, ec)) {
+    const fs::path real = fs::weakly_canonical(dir, ec);
+    if (!ec && real != fs::absolute(dir).lexically_normal()) dir = real;
+  }
+  const std::string cat_path = (dir / cat_entry.AsString()).lexically_normal().string();
   if (!catalog && !fs::exists(cat_path))
     cat_entry.FailValue("'" + cat_entry.AsString() + "'",
                         "catalog file not found (resolved to " + cat_path + ")");
@@ -322,6 +349,7 @@ Map Map::Parse(const std::string& text, const std::string& path, const Catalog* 
       pr.RequireKnownKeys({"name", "start", "goals"});
       MapPath p;
       p.name = pr["name"].AsString();
+      if (!IsSafeName(p.name)) pr["name"].Fail(std::string("path name ") + kSafeNameRule);
       if (m.FindPath(p.name)) pr["name"].Fail("duplicate path name");
       p.start = ParsePose(pr["start"]);
       const YamlReader goals = pr["goals"].RequireSequence();
@@ -345,6 +373,13 @@ Map Map::FromParts(std::string name, const Box2& bounds, std::vector<Shape> wall
                    const Catalog& catalog,
                    const std::vector<std::pair<std::string, Pose2>>& objects,
                    std::vector<MapPath> paths) {
+  if (!IsSafeName(name))
+    throw ValidationError("(generated map)", "name", name,
+                          std::string("map name ") + kSafeNameRule);
+  for (const auto& p : paths)
+    if (!IsSafeName(p.name))
+      throw ValidationError("(generated " + name + ")", "paths", p.name,
+                            std::string("path name ") + kSafeNameRule);
   Map m;
   m.file_ = "(generated " + name + ")";
   m.name_ = std::move(name);

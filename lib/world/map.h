@@ -15,6 +15,13 @@
 
 namespace imaginav::world {
 
+// The rule for every name a map gives (the map's, its paths') and every catalog type name, at
+// every reader and writer: letters, digits, '_', '-' or '.', not starting with '.', without
+// '__', 1 to 100 characters. Names become file names (the Flatland models, the experiments'
+// episode files <map>__<path>__<agent>__<seed>), so they can neither leave a folder nor collide.
+bool IsSafeName(const std::string& name);
+extern const char* const kSafeNameRule;  // the rule in words, for error lines
+
 enum class ObjectClass { kTable, kChair };
 const char* ClassName(ObjectClass c);
 // Map roles: train (training data), dev (the only maps settings are tuned on), test and heldout

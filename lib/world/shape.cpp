@@ -1,11 +1,15 @@
 #include "world/shape.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Partition_traits_2.h>
 #include <CGAL/Polygon_2_algorithms.h>
 #include <CGAL/convex_hull_2.h>
+#include <CGAL/partition_2.h>
 
 #include <algorithm>
 #include <cmath>
+
+#include "core/error.h"
 
 namespace imaginav::world {
 namespace {
@@ -128,6 +132,45 @@ std::vector<Point2> ConvexHull(const std::vector<Point2>& points) {
   std::vector<Point2> out;
   out.reserve(hull.size());
   for (const auto& p : hull) out.emplace_back(p.x(), p.y());
+  return out;
+}
+
+std::vector<std::vector<Point2>> ConvexPieces(const std::vector<Point2>& polygon,
+                                              size_t max_vertices) {
+  IMAGINAV_CHECK(max_vertices >= 3, "a convex piece has at least 3 vertices");
+  std::vector<Point2> ccw = polygon;
+  if (SignedArea(ccw) < 0) std::reverse(ccw.begin(), ccw.end());
+  std::vector<std::vector<Point2>> convex;
+  if (ConvexHull(ccw).size() == ccw.size()) {
+    convex.push_back(ccw);
+  } else {
+    // CGAL's optimal convex partition: the fewest convex pieces whose union is the polygon.
+    using Traits = CGAL::Partition_traits_2<K>;
+    std::vector<Traits::Point_2> in;
+    in.reserve(ccw.size());
+    for (const auto& p : ccw) in.emplace_back(p.x(), p.y());
+    std::vector<Traits::Polygon_2> parts;
+    CGAL::optimal_convex_partition_2(in.begin(), in.end(), std::back_inserter(parts), Traits());
+    for (const auto& part : parts) {
+      std::vector<Point2> v;
+      for (auto it = part.vertices_begin(); it != part.vertices_end(); ++it)
+        v.emplace_back(it->x(), it->y());
+      convex.push_back(std::move(v));
+    }
+  }
+  // A convex piece with too many vertices: a fan of pieces from its first vertex.
+  std::vector<std::vector<Point2>> out;
+  for (const auto& v : convex) {
+    if (v.size() <= max_vertices) {
+      out.push_back(v);
+      continue;
+    }
+    for (size_t a = 1; a + 1 < v.size(); a += max_vertices - 2) {
+      std::vector<Point2> piece = {v[0]};
+      for (size_t k = a; k < v.size() && k <= a + max_vertices - 2; ++k) piece.push_back(v[k]);
+      if (piece.size() >= 3) out.push_back(std::move(piece));
+    }
+  }
   return out;
 }
 

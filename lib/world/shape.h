@@ -43,6 +43,12 @@ double ShapeDistance(const Shape& a, const Shape& b);
 // all on one line.
 std::vector<Point2> ConvexHull(const std::vector<Point2>& points);
 
+// A simple polygon as convex pieces of at most `max_vertices` vertices each (>= 3), counter-
+// clockwise, whose union is the polygon (CGAL's optimal convex partition, then fans): how a
+// footprint is given to a physics engine that takes only small convex polygons (Box2D: 8).
+std::vector<std::vector<Point2>> ConvexPieces(const std::vector<Point2>& polygon,
+                                              size_t max_vertices);
+
 // Polygon checks used by the loader (CGAL predicates).
 bool IsSimplePolygon(const std::vector<Point2>& v);
 double SignedArea(const std::vector<Point2>& v);  // > 0 when counter-clockwise

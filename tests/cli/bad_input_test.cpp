@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 
 #include "cli_util.h"
 #include "core/io.h"
@@ -511,6 +512,104 @@ TEST(BadInputMatrix, NoToolWritesOverItsOwnInput) {
   EXPECT_EQ(ReadFile(ms), ms_before);
   // Elsewhere, the same runs work.
   EXPECT_EQ(RunTool("render", "--map " + map + " --out " + tmp.File("r2"), tmp).status, 0);
+}
+
+// Names follow one rule at every reader (world/map.h): before, `--name ../evil`, path names with
+// spaces and catalog types named `../../X` or with a newline passed import, render and export,
+// and failed only in an experiment (or wrote outside --out); Flatland model ids over 250 and
+// duplicate ids were taken or renumbered silently.
+TEST(BadInputMatrix, NamesFollowOneRuleAtEveryReader) {
+  TempDir tmp;
+  namespace fs = std::filesystem;
+  ASSERT_EQ(RunTool("render", "--map maps/test/scenario7.yaml --out " + tmp.File("ms"), tmp).status,
+            0);
+  const std::string ms = tmp.File("ms/map.yaml");
+  ExpectBadInput("import", "map-server " + ms + " --name ../evil --out " + tmp.File("i/a.yaml"),
+                 tmp, tmp.File("i"), {"--name", "../evil", "letters, digits"});
+  ExpectBadInput("import", "map-server " + ms + " --out '" + tmp.File("j/two words.yaml") + "'",
+                 tmp, tmp.File("j"), {"--out", "two words"});
+  // A path name with a space, in a map file: every tool that reads the map refuses it.
+  std::string text = ReadFile(SourcePath("maps/test/scenario7.yaml"));
+  const size_t at = text.find("name: p1");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 8, "name: 'p 1'");
+  text = std::regex_replace(text, std::regex("catalog: [^\n]*"),
+                            "catalog: " + SourcePath("maps/objects.yaml"));
+  const std::string spaced = tmp.Write("spaced.yaml", text);
+  ExpectBadInput("render", "--map " + spaced + " --out " + tmp.File("r"), tmp, tmp.File("r"),
+                 {"spaced.yaml", "name", "path name"});
+  ExpectBadInput("export", "flatland " + spaced + " --out " + tmp.File("e"), tmp, tmp.File("e"),
+                 {"spaced.yaml", "path name"});
+  // A catalog type named to climb out of the export folder, one with a newline.
+  std::string catalog = ReadFile(SourcePath("maps/objects.yaml"));
+  for (const std::string& bad : {std::string("\"../../../../X\""), std::string("\"a\\nb\"")}) {
+    std::string c = catalog;
+    const size_t t1 = c.find("\ntable1:");
+    ASSERT_NE(t1, std::string::npos);
+    c.replace(t1, 8, "\n" + bad + ":");
+    tmp.Write("cat/objects.yaml", c);
+    std::string m = ReadFile(SourcePath("maps/test/scenario7.yaml"));
+    m = std::regex_replace(m, std::regex("catalog: [^\n]*"), "catalog: objects.yaml");
+    const std::string map = tmp.Write("cat/map.yaml", m);
+    ExpectBadInput("export", "flatland " + map + " --out " + tmp.File("x"), tmp, tmp.File("x"),
+                   {"objects.yaml", "type name"});
+  }
+  EXPECT_FALSE(fs::exists(tmp.File("X")));
+  // Flatland model files: an id over 250, and two files with one id.
+  ASSERT_EQ(
+      RunTool("export", "flatland maps/test/scenario7.yaml --out " + tmp.File("fl"), tmp).status,
+      0);
+  std::string world = ReadFile(tmp.File("fl/map.world.yaml"));
+  const size_t placed = world.find("models/");  // the first model the world places
+  ASSERT_NE(placed, std::string::npos);
+  const std::string first = world.substr(placed + 7, world.find('"', placed) - placed - 7);
+  const std::string type = first.substr(first.find('_') + 1);
+  fs::copy_file(tmp.File("fl/models/" + first), tmp.File("fl/models/300_" + type));
+  const std::string with_300 =
+      std::regex_replace(world, std::regex("models/" + first), "models/300_" + type);
+  tmp.Write("fl/w300.world.yaml", with_300);
+  ExpectBadInput("import",
+                 "flatland " + tmp.File("fl/w300.world.yaml") + " --out " + tmp.File("o1/m.yaml"),
+                 tmp, tmp.File("o1"), {"300_", "[1, 250]"});
+  // The same id under another type name, for one of the world's objects.
+  const std::string id = first.substr(0, first.find('_'));
+  fs::copy_file(tmp.File("fl/models/" + first), tmp.File("fl/models/" + id + "_zother.model.yaml"));
+  const size_t use = world.find("models/" + first);
+  ASSERT_NE(use, std::string::npos);
+  world.replace(use, 7 + first.size(), "models/" + id + "_zother.model.yaml");
+  tmp.Write("fl/dup.world.yaml", world);
+  ExpectBadInput("import",
+                 "flatland " + tmp.File("fl/dup.world.yaml") + " --out " + tmp.File("o2/m.yaml"),
+                 tmp, tmp.File("o2"), {"dup.world.yaml", "type id " + id});
+}
+
+// A map written through a symlinked folder (import, generate) names its catalog so that it loads
+// by the link's path and by the real one (before, the catalog path was worked out from the link's
+// path, and a load through the real folder, one level deeper, did not find it).
+TEST(BadInputMatrix, MapsWrittenThroughASymlinkedFolderLoadByEitherPath) {
+  TempDir tmp;
+  namespace fs = std::filesystem;
+  fs::create_directories(tmp.File("real/deeper"));
+  fs::create_directory_symlink(tmp.File("real/deeper"), tmp.File("link"));
+  ASSERT_EQ(RunTool("render", "--map maps/test/scenario7.yaml --out " + tmp.File("ms"), tmp).status,
+            0);
+  ToolRun r = RunTool(
+      "import",
+      "map-server " + tmp.File("ms/map.yaml") + " --out " + tmp.File("link/imported.yaml"), tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = RunTool("generate", "--count 1 --seed 3 --out " + tmp.File("link/gen"), tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::string generated;
+  for (const auto& e : fs::directory_iterator(tmp.File("real/deeper/gen")))
+    if (e.path().extension() == ".yaml" && e.path().filename() != "run.yaml")
+      generated = e.path().filename().string();
+  ASSERT_FALSE(generated.empty());
+  for (const std::string& map :
+       {tmp.File("link/imported.yaml"), tmp.File("real/deeper/imported.yaml"),
+        tmp.File("link/gen/" + generated), tmp.File("real/deeper/gen/" + generated)}) {
+    r = RunTool("render", "--map " + map + " --out " + tmp.File("out"), tmp);
+    EXPECT_EQ(r.status, 0) << map << "\n" << r.err;
+  }
 }
 
 }  // namespace

@@ -220,6 +220,64 @@ TEST(Flatland, CatalogRoundTripsThroughModelFiles) {
   }
 }
 
+// A grid of single occupied cells traces in work that grows with the cells: 1000 x 1000 pixels,
+// 249 001 blobs. Before, each blob was cut from the whole image (800 x 800 took 53 s and
+// 330 MB); ctest runs it as MapServer.TracingWorkGuard with a 60 s timeout (CMakeLists.txt).
+TEST(MapServer, DISABLED_TracingGrowsWithTheCellsNotCellsTimesBlobs) {
+  TempDir tmp;
+  const int n = 1000;
+  std::string pgm = "P5\n" + std::to_string(n) + " " + std::to_string(n) + "\n255\n";
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const bool dot = x >= 2 && y >= 2 && x < n - 2 && y < n - 2 && x % 2 == 0 && y % 2 == 0;
+      pgm += static_cast<char>(dot ? 0 : 254);
+    }
+  tmp.Write("dots.pgm", pgm);
+  const std::string yaml =
+      tmp.Write("dots.yaml",
+                "image: dots.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: "
+                "0.65\nfree_thresh: 0.196\n");
+  const world::Catalog cat = world::Catalog::Load(SourcePath("maps/objects.yaml"));
+  const scenario::WallsImport w = scenario::ImportMapServerWalls(yaml, {}, cat);
+  EXPECT_EQ(w.walls.size(), 498u * 498u);
+  EXPECT_EQ(w.occupied_cells, 498 * 498);
+}
+
+// Box2D holds convex polygons of at most 8 vertices: an L-shaped top and a 12-gon go out as
+// convex pieces of the same area (before, the L came back as its convex hull, 3.0 -> 3.5 m2, and
+// the 12-gon as one polygon Box2D cannot take).
+TEST(Flatland, APolygonBox2dCannotHoldGoesAsConvexPiecesOfTheSameArea) {
+  TempDir tmp;
+  world::ObjectType t;
+  t.name = "ltable";
+  t.id = 42;
+  t.top.push_back(world::Shape::Polygon({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}));
+  std::vector<Point2> round;
+  for (int k = 0; k < 12; ++k)
+    round.emplace_back(4 + std::cos(k * M_PI / 6), std::sin(k * M_PI / 6));
+  t.top.push_back(world::Shape::Polygon(round));
+  t.legs.push_back(world::Shape::Circle({0.1, 0.1}, 0.03));
+  const double round_area = world::SignedArea(round);
+  const std::string yaml = scenario::FlatlandModelYaml(t, {});
+  const YAML::Node root = YAML::Load(yaml);
+  int polygons = 0;
+  for (const auto& body : root["bodies"])
+    for (const auto& fp : body["footprints"]) {
+      if (fp["type"].as<std::string>() != "polygon") continue;
+      ++polygons;
+      std::vector<Point2> v;
+      for (const auto& p : fp["points"]) v.emplace_back(p[0].as<double>(), p[1].as<double>());
+      EXPECT_LE(v.size(), 8u);
+      EXPECT_EQ(world::ConvexHull(v).size(), v.size()) << "a piece is not convex";
+    }
+  EXPECT_GE(polygons, 4);  // the L in two, the 12-gon in two
+  const world::ObjectType back =
+      scenario::ReadFlatlandModel(tmp.Write("42_ltable.model.yaml", yaml), {});
+  double area = 0;
+  for (const auto& s : back.top) area += s.Area();
+  EXPECT_NEAR(area, 3.0 + round_area, 1e-9);
+}
+
 // Layer names are quoted by the YAML emitter: a quote, a backslash or a newline with a key
 // after it stays inside the name, in the world file and in every model file, and the export
 // imports back with the same layers.
