@@ -67,7 +67,16 @@ class YamlConfig : public CLI::Config {
     if (root.IsNull()) return items;
     const std::vector<std::string> names = OptionNames(*app_);
     if (!root.IsMap()) throw CLI::ConfigError("--config file: expected a mapping of options");
-    for (const auto& kv : root) {
+    // A run.yaml this tool wrote: its options again (flags given win). Unset options and values
+    // that are the option's default (a default in words among them) are left to the defaults.
+    const bool run_yaml = root["tool"] && root["options"] && root["tool"].IsScalar();
+    if (run_yaml && root["tool"].Scalar() != app_->get_name())
+      throw CLI::ConfigError("a run.yaml of " + root["tool"].Scalar() + ", not of " +
+                             app_->get_name());
+    if (run_yaml && !root["options"].IsMap())
+      throw CLI::ConfigError("run.yaml: options: expected a mapping of options");
+    const YAML::Node options = run_yaml ? root["options"] : root;
+    for (const auto& kv : options) {
       CLI::ConfigItem item;
       if (!kv.first.IsScalar()) throw CLI::ConfigError("--config file: option names must be plain");
       item.name = kv.first.Scalar();
@@ -79,6 +88,11 @@ class YamlConfig : public CLI::Config {
                                "; the keys are the long flag names: " + valid);
       }
       const YAML::Node& v = kv.second;
+      if (run_yaml) {
+        const CLI::Option* given = app_->get_option_no_throw("--" + item.name);
+        if (v.IsNull() || (given && v.IsScalar() && v.Scalar() == given->get_default_str()))
+          continue;
+      }
       if (v.IsScalar()) {
         item.inputs = {v.Scalar()};
       } else if (v.IsSequence()) {
@@ -156,6 +170,30 @@ int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<
       why = "larger than the 1 MiB limit of a --config file";
     if (why) {
       std::fprintf(stderr, "%s: error: %s: %s\n", name.c_str(), config_file.c_str(), why);
+      return 2;
+    }
+  }
+  // An unknown flag is the error to report first, with the nearest known one, even when a
+  // required flag is missing too (CLI11 reports the missing one and never reaches the extras).
+  {
+    std::vector<std::string> known = {"help", "config"};
+    std::vector<const CLI::App*> apps = {&app};
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+      apps.push_back(sub);
+    for (const CLI::App* a : apps)
+      for (const auto& n : OptionNames(*a)) known.push_back(n);
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "--") break;
+      if (arg.rfind("--", 0) != 0 || arg.size() == 2) continue;
+      const std::string flag =
+          arg.substr(2, arg.find('=') == std::string::npos ? std::string::npos : arg.find('=') - 2);
+      if (std::find(known.begin(), known.end(), flag) != known.end()) continue;
+      std::vector<std::string> dashed;
+      dashed.reserve(known.size());
+      for (const auto& n : known) dashed.push_back("--" + n);
+      std::fprintf(stderr, "%s: error: unknown flag --%s%s\n", name.c_str(), flag.c_str(),
+                   DidYouMean("--" + flag, dashed).c_str());
       return 2;
     }
   }

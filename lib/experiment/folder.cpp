@@ -107,6 +107,15 @@ FolderLock::FolderLock(const ExperimentConfig& config, const std::string& out_di
   fs::create_directories(out_dir, ec);
   if (ec) throw IoError(out_dir, "--out", "", "cannot create folder: " + ec.message());
   const std::string file = (fs::path(out_dir) / kLockFile).string();
+  const bool had_lock = fs::exists(file, ec);
+  // The experiment file itself among what the run writes (-e DIR/run.yaml --out DIR).
+  for (const auto& e : fs::directory_iterator(out_dir, ec))
+    if (IsExperimentOutput(e.path().filename().string()) && e.is_regular_file(ec) &&
+        fs::equivalent(e.path(), config.file, ec))
+      throw ValidationError(config.file, "--out", out_dir,
+                            "the experiment file is one of the files the run writes there (" +
+                                e.path().filename().string() +
+                                "); keep experiment files outside their output folder");
   fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0)
     throw IoError(file, "--out", "", std::string("cannot open: ") + std::strerror(errno));
@@ -134,6 +143,19 @@ FolderLock::FolderLock(const ExperimentConfig& config, const std::string& out_di
     }
     previous_ = ReadAll(fd_);
     const std::string held_name = HeldName(out_dir, previous_);
+    if (held_name.empty() && previous_.empty() && !force) {
+      // No experiment wrote here: what has an output's name is the user's, not ours to replace.
+      for (const auto& e : fs::directory_iterator(out_dir, ec)) {
+        const std::string name = e.path().filename().string();
+        if (name == kLockFile || !IsExperimentOutput(name)) continue;
+        if (!had_lock) ::unlink(file.c_str());
+        throw ValidationError(out_dir, "--out", "",
+                              "holds " + name +
+                                  ", which no experiment wrote there (the folder has no "
+                                  "experiment.lock); choose another folder, or add --force to "
+                                  "replace it");
+      }
+    }
     if (!held_name.empty() && held_name != config.name) {
       if (!force)
         throw ValidationError(out_dir, "--out", "",

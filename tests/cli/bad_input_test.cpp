@@ -252,6 +252,12 @@ TEST(BadInputMatrix, ConfigFilesAreStrictAndNamesGetSuggestions) {
   ExpectBadInput("generate", "--seed 1.5 --count 1 --out " + out, tmp, out, {"--seed"});
   ExpectBadInput("navigate", nav + "--agnet oracle", tmp, out,
                  {"--agnet", "did you mean '--agent'"});
+  // The mistyped flag is named even when a required flag is missing (it was "--map is
+  // required", the typo unmentioned), for subcommands too.
+  ExpectBadInput("render", "--mapp maps/test/scenario8.yaml --out " + out, tmp, out,
+                 {"unknown flag --mapp", "did you mean '--map'"});
+  ExpectBadInput("import", "map-server x.yaml --outt " + out, tmp, out,
+                 {"unknown flag --outt", "did you mean '--out'"});
   ExpectBadInput("navigate", nav + "--agent unet60xt", tmp, out,
                  {"unet60xt", "did you mean 'unet60ext'"});
   // An angle in degrees by mistake: accepted, with a warning naming radians.

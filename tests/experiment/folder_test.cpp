@@ -129,6 +129,37 @@ TEST(FolderLock, AFileOfAnotherConfigurationIsAnErrorNamingIt) {
   }
 }
 
+// A folder no experiment wrote: its figures/ and summary.md are the user's, kept (before, the
+// report deleted the figures and replaced the summary) unless --force; an experiment file inside
+// its own output folder under an output's name is refused (it was overwritten by run.yaml).
+TEST(FolderLock, WhatNoExperimentWroteIsNotReplacedWithoutForce) {
+  TempDir tmp;
+  const std::string out = tmp.File("mine");
+  tmp.Write("mine/figures/my_plot.png", "mine");
+  tmp.Write("mine/summary.md", "my notes\n");
+  testing::ExpectBadInput("experiment", "-e " + Other(tmp, "{timeout: 3}") + " --out " + out, tmp,
+                          tmp.File("nothing"), {"holds", "no experiment wrote", "--force"});
+  EXPECT_EQ(ReadFile(out + "/figures/my_plot.png"), "mine");
+  EXPECT_EQ(ReadFile(out + "/summary.md"), "my notes\n");
+  EXPECT_FALSE(fs::exists(out + "/experiment.lock"));
+  const testing::ToolRun forced =
+      RunTool("experiment", "-e " + Other(tmp, "{timeout: 3}") + " --out " + out + " --force", tmp);
+  EXPECT_EQ(forced.status, 0) << forced.err;
+  EXPECT_FALSE(fs::exists(out + "/figures/my_plot.png"));
+  // The experiment file as the run.yaml of its own output folder.
+  const std::string inside = tmp.File("inside");
+  fs::create_directories(inside);
+  fs::copy_file(Other(tmp, "{timeout: 3}"), inside + "/run.yaml");
+  const std::string before = ReadFile(inside + "/run.yaml");
+  const testing::ToolRun own =
+      RunTool("experiment", "-e " + inside + "/run.yaml --out " + inside, tmp);
+  EXPECT_EQ(own.status, 2) << own.err;
+  EXPECT_NE(own.err.find("the experiment file is one of the files the run writes"),
+            std::string::npos)
+      << own.err;
+  EXPECT_EQ(ReadFile(inside + "/run.yaml"), before);
+}
+
 TEST(FolderLock, ChangedLinesPairsKeysAndCountsTheRest) {
   EXPECT_EQ(ChangedLines("a: 1\nb: 2\n", "a: 1\nb: 3\n"), "b: 2 -> 3");
   EXPECT_EQ(ChangedLines("a: 1\n", "a: 1\nc: 4\n"), "c: 4 (new)");

@@ -450,6 +450,25 @@ TEST(TrainTool, ValidatesByMapAndRecalibratesOnTheRecordedValidationMaps) {
       tmp, models + "/n.pt", {"val_maps", "scenario9"});
 }
 
+// A tool's own run.yaml is a --config: the same options again (before, generate refused it:
+// "unknown key 'tool'"); another tool's run.yaml is refused naming both tools.
+TEST(GenerateTool, ItsOwnRunYamlReproducesTheSet) {
+  TempDir tmp;
+  ToolRun r = RunTool("generate", "--count 2 --seed 5 --density 0.2 --out " + tmp.File("a"), tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = RunTool("generate", "--config " + tmp.File("a/run.yaml") + " --out " + tmp.File("b"), tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const auto& e : fs::directory_iterator(tmp.File("a"))) {
+    const std::string name = e.path().filename().string();
+    if (name == "run.yaml" || !e.is_regular_file()) continue;
+    EXPECT_EQ(ReadFile(e.path().string()), ReadFile(tmp.File("b/" + name))) << name;
+  }
+  ExpectBadInput("render",
+                 "--config " + tmp.File("a/run.yaml") + " --map maps/test/scenario8.yaml --out " +
+                     tmp.File("c"),
+                 tmp, tmp.File("c"), {"run.yaml of imaginav-generate, not of imaginav-render"});
+}
+
 // An episode recorded by navigate --record turns into an animation and a contact sheet; a rerun
 // without --record leaves no record behind; bad input to the replay is one line and exit 2.
 TEST(ReplayTool, RecordsAnEpisodeAndReplaysIt) {
