@@ -25,11 +25,13 @@ int main(int argc, char** argv) {
                             "needs a name other than --top-layer");
     CheckOutputDir(out_dir);
     const world::Map map = tools::LoadMap(map_path);
+    WriterLock lock(out_dir, "imaginav-export");
     OutputSet out(out_dir);
     scenario::ExportFlatland(map, o, out);
     out.Add("run.yaml", RunMetadataYaml(app));
     out.RefuseOverwriting({map.file(), map.catalog_file()}, "--out");
     out.Commit();
+    lock.Replace(out);  // an earlier export's files the new one lacks (another map's models)
     std::fprintf(stderr, "imaginav-export: wrote %s\n", out_dir.c_str());
   });
 }

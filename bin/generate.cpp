@@ -11,19 +11,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The map files of an earlier set in `dir`, from its manifest.csv.
-std::vector<std::string> PreviousSet(const std::string& dir) {
-  const fs::path manifest = fs::path(dir) / "manifest.csv";
-  if (!fs::exists(manifest)) return {};
-  const CsvTable t = ParseCsv(ReadFile(manifest.string()), manifest.string());
-  const int col = t.Column("file");
-  std::vector<std::string> files;
-  for (const auto& r : t.rows)
-    if (col >= 0 && !r[col].empty() && r[col].find('/') == std::string::npos)
-      files.push_back(r[col]);
-  return files;
-}
-
 void CheckFolder(const std::string& dir, bool force) {
   if (!fs::is_directory(dir)) return;
   for (const auto& e : fs::directory_iterator(dir)) {
@@ -31,8 +18,8 @@ void CheckFolder(const std::string& dir, bool force) {
     const bool ours = e.path().extension() == ".yaml" || name == "manifest.csv";
     if (ours && !force)
       throw ValidationError(dir, "--out", name,
-                            "the folder holds maps already; use --force to replace the set "
-                            "listed in its manifest.csv");
+                            "the folder holds maps already; use --force to replace the set an "
+                            "earlier imaginav-generate wrote there");
   }
 }
 
@@ -86,6 +73,7 @@ int main(int argc, char** argv) {
     catalog = tools::CatalogPath(catalog);
     o.Validate("command line");
     CheckOutputDir(out_dir);
+    WriterLock lock(out_dir, "imaginav-generate");
     CheckFolder(out_dir, force);
     std::vector<scenario::ManifestRow> rows;
     OutputSet out(out_dir);
@@ -99,10 +87,8 @@ int main(int argc, char** argv) {
     progress.Finish();
     out.Add("manifest.csv", scenario::ManifestCsv(rows));
     out.Add("run.yaml", RunMetadataYaml(app));
-    const std::vector<std::string> previous = PreviousSet(out_dir);
     out.Commit();
-    for (const auto& old : previous)  // maps of the replaced set that the new one lacks
-      if (!out.Has(old)) fs::remove(fs::path(out_dir) / old);
+    lock.Replace(out);  // what the replaced set wrote that the new one lacks, nothing else
     std::fprintf(stderr, "imaginav-generate: wrote %d maps to %s\n", count, out_dir.c_str());
   });
 }

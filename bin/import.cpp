@@ -64,6 +64,11 @@ world::MapSpec BaseSpec(const Inputs& in, const scenario::WallsImport& walls) {
 
 void ImportMapServer(const Inputs& in) {
   CheckName(in);
+  // One writer at a time in the folder of --out (the list of what it wrote is not kept: several
+  // imports into one maps folder are each their own file).
+  const std::string folder =
+      fs::path(in.out).parent_path().empty() ? "." : fs::path(in.out).parent_path().string();
+  const WriterLock lock(folder, "imaginav-import");
   const world::Catalog catalog = world::Catalog::Load(in.catalog);
   const scenario::Placements placed = in.placements.empty()
                                           ? scenario::Placements{}
@@ -86,6 +91,11 @@ void ImportMapServer(const Inputs& in) {
 
 void ImportFlatland(const Inputs& in) {
   CheckName(in);
+  // One writer at a time in the folder of --out (the list of what it wrote is not kept: several
+  // imports into one maps folder are each their own file).
+  const std::string folder =
+      fs::path(in.out).parent_path().empty() ? "." : fs::path(in.out).parent_path().string();
+  const WriterLock lock(folder, "imaginav-import");
   scenario::FlatlandImport f = scenario::ImportFlatland(in.source, in.models, in.flatland);
   world::Catalog catalog;
   for (const auto& t : f.types) catalog.types[t.name] = t;

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
@@ -195,6 +196,64 @@ void OutputSet::RefuseOverwriting(const std::vector<std::string>& inputs,
                               "would overwrite the tool's own input " + input + " (its " + name +
                                   "); write elsewhere");
   }
+}
+
+std::vector<std::string> OutputSet::Names() const {
+  std::vector<std::string> names;
+  names.reserve(files_.size());
+  for (const auto& [name, data] : files_) names.push_back(name);
+  return names;
+}
+
+WriterLock::WriterLock(const std::string& dir, const std::string& tool) : dir_(dir), tool_(tool) {
+  std::error_code ec;
+  created_dir_ = !fs::exists(dir, ec);
+  fs::create_directories(dir, ec);
+  if (ec) throw IoError(dir, "--out", "", "cannot create folder: " + ec.message());
+  const std::string file = (fs::path(dir) / ".imaginav-written").string();
+  created_file_ = !fs::exists(file, ec);
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0)
+    throw IoError(file, "--out", "", std::string("cannot open: ") + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    fd_ = -1;
+    created_file_ = created_dir_ = false;  // the other writer's
+    throw ValidationError(dir, "--out", "",
+                          "another imaginav tool is writing into this folder now; wait for it or "
+                          "choose another folder");
+  }
+  std::string text;
+  char buf[4096];
+  for (ssize_t n; (n = ::read(fd_, buf, sizeof buf)) > 0;) text.append(buf, static_cast<size_t>(n));
+  std::istringstream in(text);
+  std::string line;
+  if (std::getline(in, line) && line == "# " + tool_)
+    while (std::getline(in, line))
+      // Only plain names inside the folder: a hand-edited list cannot reach outside it.
+      if (!line.empty() && line.find("..") == std::string::npos && line[0] != '/')
+        written_.push_back(line);
+}
+
+WriterLock::~WriterLock() {
+  std::error_code ec;
+  if (!replaced_ && created_file_) fs::remove(fs::path(dir_) / ".imaginav-written", ec);
+  if (fd_ >= 0) ::close(fd_);
+  if (!replaced_ && created_dir_ && fs::is_empty(dir_, ec)) fs::remove(dir_, ec);
+}
+
+void WriterLock::Replace(const OutputSet& out) {
+  std::error_code ec;
+  for (const auto& old : written_)
+    if (!out.Has(old)) fs::remove(fs::path(dir_) / old, ec);
+  std::string text = "# " + tool_ + "\n";
+  for (const auto& name : out.Names()) text += name + "\n";
+  if (::ftruncate(fd_, 0) != 0 ||
+      ::pwrite(fd_, text.data(), text.size(), 0) != static_cast<ssize_t>(text.size()))
+    throw IoError((fs::path(dir_) / ".imaginav-written").string(), "", "",
+                  std::string("cannot write: ") + std::strerror(errno));
+  written_ = out.Names();
+  replaced_ = true;
 }
 
 void OutputSet::Commit() const {

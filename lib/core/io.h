@@ -63,6 +63,7 @@ class OutputSet {
   // over what it reads.
   void RefuseOverwriting(const std::vector<std::string>& inputs, const std::string& field) const;
   const std::string& dir() const { return dir_; }
+  std::vector<std::string> Names() const;  // the files of the set, relative to dir()
   // After Commit: removes the files among `outputs` (names a tool writes into the folder) that
   // this set did not write, so that no earlier run's output stays beside this run's
   // (imaginav-navigate's profile.csv of a run with --profile, for one).
@@ -71,6 +72,34 @@ class OutputSet {
  private:
   std::string dir_;
   std::map<std::string, std::string> files_;
+};
+
+// The folder a tool writes a whole set into (imaginav-generate, -export, -import), held while
+// the tool runs: DIR/.imaginav-written is flock()ed exclusively, so a second writer into the
+// same folder is refused (exit 2) instead of racing it (two generate runs used to both exit 0
+// with one set left). The file lists what the tool's last run wrote there ("# imaginav-TOOL",
+// then one name per line); Replace removes exactly those of them the new set lacks, and nothing
+// a user put beside them.
+class WriterLock {
+ public:
+  // Creates `dir` when needed. Throws ValidationError naming the folder when another writer holds
+  // it, IoError when the lock cannot be made. Without Replace (a tool that failed, or one that
+  // keeps no list) it leaves nothing it created: the list file, the folder if it is empty.
+  WriterLock(const std::string& dir, const std::string& tool);
+  ~WriterLock();
+  WriterLock(const WriterLock&) = delete;
+  WriterLock& operator=(const WriterLock&) = delete;
+  // What the last run of the same tool wrote into the folder (empty when none, or another tool's).
+  const std::vector<std::string>& written() const { return written_; }
+  // After out.Commit(): removes the files of written() that `out` does not hold and records
+  // `out`'s files as what this tool wrote.
+  void Replace(const OutputSet& out);
+
+ private:
+  std::string dir_, tool_;
+  int fd_ = -1;
+  std::vector<std::string> written_;
+  bool created_dir_ = false, created_file_ = false, replaced_ = false;
 };
 
 // The marker of a set being renamed into place (see OutputSet).

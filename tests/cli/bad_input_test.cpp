@@ -2,7 +2,9 @@
 // folders. Each case expects exit status 2, exactly one error line naming the file and the
 // field, and nothing written to the output folder. Episode outcomes (an unreachable goal) are
 // rows with a reason instead.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -587,6 +589,75 @@ TEST(BadInputMatrix, NamesFollowOneRuleAtEveryReader) {
   ExpectBadInput("import",
                  "flatland " + tmp.File("fl/dup.world.yaml") + " --out " + tmp.File("o2/m.yaml"),
                  tmp, tmp.File("o2"), {"dup.world.yaml", "type id " + id});
+}
+
+// Tools that write a set (generate, export, import) hold their folder while they write, and
+// replace only what their last run wrote. Before, two generate runs both exited 0 with one set
+// left, --force deleted whatever a hand-edited manifest.csv named, and a second export left the
+// first's model files (two with one id) beside its own.
+TEST(BadInputMatrix, SetWritersHoldTheirFolderAndReplaceOnlyWhatTheyWrote) {
+  TempDir tmp;
+  namespace fs = std::filesystem;
+  const std::string gen = tmp.File("gen");
+  ToolRun r = RunTool("generate", "--count 3 --seed 4 --out " + gen, tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  {  // Another writer holds the folder: refused, nothing changed.
+    const int fd = ::open((gen + "/.imaginav-written").c_str(), O_RDWR);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+    const std::string before = ReadFile(gen + "/manifest.csv");
+    r = RunTool("generate", "--count 2 --seed 5 --force --out " + gen, tmp);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("another imaginav tool is writing into this folder"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(ReadFile(gen + "/manifest.csv"), before);
+    r = RunTool("export", "flatland maps/test/scenario7.yaml --out " + gen, tmp);
+    EXPECT_EQ(r.status, 2) << r.err;
+    ::close(fd);
+  }
+  // A user's note named in manifest.csv survives --force; the earlier set's third map goes.
+  tmp.Write("gen/notes.txt", "mine\n");
+  std::string manifest = ReadFile(gen + "/manifest.csv");
+  const std::string header = manifest.substr(0, manifest.find('\n'));
+  std::string row = manifest.substr(manifest.find('\n') + 1);
+  row = row.substr(0, row.find('\n'));
+  const std::string first_map = row.substr(0, row.find(','));
+  ASSERT_EQ(header.substr(0, 4), "file");
+  manifest += "notes.txt" + row.substr(row.find(',')) + "\n";
+  tmp.Write("gen/manifest.csv", manifest);
+  std::vector<std::string> earlier;
+  for (const auto& e : fs::directory_iterator(gen))
+    if (e.path().extension() == ".yaml" && e.path().filename() != "run.yaml")
+      earlier.push_back(e.path().filename().string());
+  ASSERT_EQ(earlier.size(), 3u);
+  r = RunTool("generate", "--count 2 --seed 5 --force --out " + gen, tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(ReadFile(gen + "/notes.txt"), "mine\n");
+  size_t maps = 0;
+  for (const auto& e : fs::directory_iterator(gen))
+    maps += e.path().extension() == ".yaml" && e.path().filename() != "run.yaml";
+  EXPECT_EQ(maps, 2u);
+  // Two exports into one folder: the second's files only, each model id once.
+  const std::string fl = tmp.File("fl");
+  ASSERT_EQ(RunTool("export", "flatland maps/test/scenario8.yaml --out " + fl, tmp).status, 0);
+  const std::string one_type = tmp.Write("one/objects.yaml", [] {
+    const std::string cat = ReadFile(SourcePath("maps/objects.yaml"));
+    return cat.substr(0, cat.find("\ntable2:")) + "\n";
+  }());
+  std::string small = ReadFile(SourcePath("maps/test/scenario8.yaml"));
+  small = std::regex_replace(small, std::regex("catalog: [^\n]*"), "catalog: objects.yaml");
+  small =
+      small.substr(0, small.find("\nobjects:")) + "\n" + small.substr(small.find("\npaths:") + 1);
+  const std::string small_map = tmp.Write("one/small.yaml", small);
+  (void)one_type;
+  r = RunTool("export", "flatland " + small_map + " --out " + fl, tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<std::string> models;
+  for (const auto& e : fs::directory_iterator(fl + "/models"))
+    models.push_back(e.path().filename().string());
+  ASSERT_EQ(models.size(), 1u);
+  EXPECT_EQ(models[0], "1_table1.model.yaml");
+  (void)first_map;
 }
 
 // A map written through a symlinked folder (import, generate) names its catalog so that it loads
