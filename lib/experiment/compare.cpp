@@ -266,12 +266,15 @@ std::string RunPrecision(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_regular_file(p, ec)) return "";
   try {
-    const YAML::Node run = YAML::Load(ReadFile(p.string()));
-    if (!run["resolved"]) return "";
-    const YAML::Node resolved = YAML::Load(run["resolved"].as<std::string>());
+    const YAML::Node run = LoadYamlFile(p.string());
+    if (!run.IsMap() || !run["resolved"] || !run["resolved"].IsScalar()) return "";
+    const YAML::Node resolved = ParseYamlText(run["resolved"].Scalar(), p.string());
+    if (!resolved.IsMap() || !resolved["episode"] || !resolved["episode"].IsMap()) return "";
     const YAML::Node precision = resolved["episode"]["precision"];
-    return precision && precision.IsScalar() ? precision.as<std::string>() : "";
+    return precision && precision.IsScalar() ? precision.Scalar() : "";
   } catch (const YAML::Exception&) {
+    return "";
+  } catch (const InputError&) {
     return "";
   }
 }
@@ -352,23 +355,29 @@ std::map<std::string, std::string> RunLines(const std::string& dir) {
   const fs::path p = fs::path(dir) / "run.yaml";
   std::error_code ec;
   if (!fs::is_regular_file(p, ec)) return lines;
-  const YAML::Node run = LoadYamlFile(p.string());
-  if (run["revision"]) lines["revision"] = run["revision"].as<std::string>();
-  if (!run["resolved"]) return lines;
+  // A folder's run.yaml as this project writes it; anything else is a ParseError naming it.
+  const YamlReader run(p.string(), LoadYamlFile(p.string()));
+  run.RequireMap();
+  if (run.Has("revision")) lines["revision"] = run["revision"].AsString();
+  if (!run.Has("resolved")) return lines;
+  const std::string resolved = run["resolved"].AsString();
   std::function<void(const YAML::Node&, const std::string&)> flatten =
       [&](const YAML::Node& n, const std::string& prefix) {
         if (n.IsMap()) {
-          for (const auto& kv : n)
-            flatten(kv.second, (prefix.empty() ? "" : prefix + ".") + kv.first.as<std::string>());
+          for (const auto& kv : n) {
+            if (!kv.first.IsScalar())
+              throw ParseError(p.string(), "resolved", prefix, "a key that is not a plain name");
+            flatten(kv.second, (prefix.empty() ? "" : prefix + ".") + kv.first.Scalar());
+          }
         } else if (n.IsSequence()) {
           YAML::Emitter e;
           e << YAML::Flow << n;
           lines[prefix] = e.c_str();
         } else {
-          lines[prefix] = n.IsNull() ? "~" : n.as<std::string>();
+          lines[prefix] = n.IsNull() ? "~" : n.Scalar();
         }
       };
-  flatten(YAML::Load(run["resolved"].as<std::string>()), "");
+  flatten(ParseYamlText(resolved, p.string() + " (resolved)"), "");
   return lines;
 }
 

@@ -588,6 +588,25 @@ TEST(Compare, NonFiniteValuesAndDuplicateKeys) {
   }
 }
 
+// A run.yaml that is not this project's (a scalar, a map as revision, broken resolved text) is
+// a ParseError naming it (found by the compare fuzz target: it was an internal error, exit 1).
+TEST(Compare, AMalformedRunYamlIsAnInputErrorNamingIt) {
+  TempDir tmp;
+  const std::string a = tmp.File("a"), b = tmp.File("b");
+  fs::copy(SourcePath("results/reference/quick"), a, fs::copy_options::recursive);
+  fs::copy(a, b, fs::copy_options::recursive);
+  for (const char* text : {"just a scalar\n", "revision: {a: 1}\n", "resolved: [1, 2]\n",
+                           "resolved: \"x: [1\"\n", "resolved: \"{[1]: 2}\"\n"}) {
+    WriteFileAtomic(b + "/run.yaml", text);
+    try {
+      CompareFolders(a, b, CompareOptions::Defaults());
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("run.yaml"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Compare, RowsMatchByTheirKeyAndMissingOnesAreNamed) {
   testing::TempDir tmp;
   const std::string a = tmp.File("a"), b = tmp.File("b");
