@@ -86,6 +86,7 @@ void AddBoxPlots(OutputSet& out, const std::vector<std::string>& agents,
     std::string means =
         "# agent slot (beside its box), mean, 95 % path-clustered interval low, high, n\n";
     std::vector<size_t> counts;
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
     for (size_t i = 0; i < agents.size(); ++i) {
       data += (i ? "\n\n" : "") + std::string("# ") + agents[i] + "\n";
       size_t n = 0;
@@ -99,6 +100,8 @@ void AddBoxPlots(OutputSet& out, const std::vector<std::string>& agents,
             h = Fnv1a64(r.cells[c].data(), r.cells[c].size(), h);
           const double jitter = (static_cast<double>(h % 1000) / 999.0 - 0.5) * 0.36;
           data += Num(static_cast<double>(i + 1) + jitter) + " " + Num(v) + "\n";
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
           ++n;
         }
       counts.push_back(n);
@@ -118,8 +121,10 @@ void AddBoxPlots(OutputSet& out, const std::vector<std::string>& agents,
                       "interval (resampling paths)"}) +
         "\nset ylabel " + GnuplotQuote(MetricAxisLabel(column)) +
         "\nset style fill solid 0.25 border -1\nset style boxplot nooutliers\nset boxwidth "
-        "0.5\nset grid ytics\nunset key\nset xrange [0.4:" +
-        Num(static_cast<double>(agents.size()) + 0.6) + "]\nset xtics (";
+        "0.5\nset grid ytics\nunset key\n" +
+        // One value everywhere (a metric at 0 for every episode): a range around it.
+        (lo == hi ? "set yrange [" + Num(lo - 1) + ":" + Num(hi + 1) + "]\n" : std::string()) +
+        "set xrange [0.4:" + Num(static_cast<double>(agents.size()) + 0.6) + "]\nset xtics (";
     for (size_t i = 0; i < agents.size(); ++i)
       s += (i ? ", " : "") + GnuplotQuote(agents[i] + " (n " + std::to_string(counts[i]) + ")") +
            " " + std::to_string(i + 1);
@@ -173,6 +178,7 @@ void AddPathFigure(OutputSet& out, const world::Map& map, const std::vector<std:
   struct Drawn {
     std::string agent;
     size_t episodes = 0, under = 0;
+    bool other_seeds = false;  // NAME_seeds.dat has points of this agent
   };
   std::vector<Drawn> drawn;
   for (const auto& a : agents) {
@@ -202,6 +208,7 @@ void AddPathFigure(OutputSet& out, const world::Map& map, const std::vector<std:
       d.under += any_under ? 1 : 0;
     }
     if (d.episodes == 0) continue;
+    d.other_seeds = !t.empty();
     const bool sep = !drawn.empty();
     bold += (sep ? "\n\n" : "") + std::string("# ") + a + "\n" + (b.empty() ? "\n" : b);
     thin += (sep ? "\n\n" : "") + std::string("# ") + a + "\n" + (t.empty() ? "\n" : t);
@@ -255,8 +262,9 @@ void AddPathFigure(OutputSet& out, const world::Map& map, const std::vector<std:
   for (size_t i = 0; i < drawn.size(); ++i) {
     const std::string color = GnuplotQuote(AgentColorText(drawn[i].agent));
     const std::string index = " index " + std::to_string(i);
-    s += ", \\\n  " + GnuplotQuote(name + "_seeds.dat") + index +
-         " using 1:2 with lines lw 0.6 lc rgb " + color + " notitle";
+    if (drawn[i].other_seeds)
+      s += ", \\\n  " + GnuplotQuote(name + "_seeds.dat") + index +
+           " using 1:2 with lines lw 0.6 lc rgb " + color + " notitle";
     s += ", \\\n  " + GnuplotQuote(name + ".dat") + index + " using 1:2 with linespoints lw 2 pt " +
          std::to_string(sim::AgentMarker(drawn[i].agent)) + " pi 12 ps 0.9 lc rgb " + color +
          " title " +
