@@ -112,7 +112,14 @@ RenderedFigure RenderGnuplot(const GnuplotFigure& figure) {
     throw IoError("gnuplot", figure.name + ".gp", "",
                   "failed" + (last.empty() ? std::string() : ": " + last));
   }
-  return {ReadFile(png), ReadFile(pdf)};
+  // cairo stamps the PDF with the time it was drawn; a fixed stamp of the same length keeps the
+  // file's offsets and makes the same figure the same bytes.
+  std::string pdf_bytes = ReadFile(pdf);
+  const std::string stamp = "/CreationDate (D:";
+  const size_t at = pdf_bytes.find(stamp);
+  if (at != std::string::npos && at + stamp.size() + 14 <= pdf_bytes.size())
+    pdf_bytes.replace(at + stamp.size(), 14, "19700101000000");
+  return {ReadFile(png), std::move(pdf_bytes)};
 }
 
 void AddGnuplotFigure(OutputSet& out, const std::string& folder, const GnuplotFigure& figure) {
