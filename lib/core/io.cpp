@@ -390,7 +390,9 @@ void CheckImageHeader(const std::string& path, const std::string& data) {
       throw ParseError(path, "maxval", std::to_string(maxval),
                        "a 16-bit PGM; only 8-bit images are read");
   } else {
-    return;  // not PGM or PNG: the decoder refuses it below
+    // Only PGM and PNG are read: the decoder would take other formats (a PPM, a BMP, a TIFF)
+    // without the size check above, and OpenCV throws on the ones it finds too large.
+    throw ParseError(path, "", "", "not a PGM or PNG image");
   }
   if (w <= 0 || h <= 0 || w > kMaxImageSide || h > kMaxImageSide || w * h > kMaxImagePixels)
     throw ParseError(path, "size", std::to_string(w) + " x " + std::to_string(h),
@@ -399,10 +401,14 @@ void CheckImageHeader(const std::string& path, const std::string& data) {
 }
 
 cv::Mat DecodeImageBytes(const std::string& path, const std::string& data, int flags) {
-  CheckImageHeader(path, data);
   if (data.empty()) return {};
+  CheckImageHeader(path, data);
   const cv::Mat raw(1, static_cast<int>(data.size()), CV_8UC1, const_cast<char*>(data.data()));
-  return cv::imdecode(raw, flags);
+  try {
+    return cv::imdecode(raw, flags);
+  } catch (const cv::Exception& e) {
+    throw ParseError(path, "", "", "not a readable PGM/PNG image (" + e.msg + ")");
+  }
 }
 
 cv::Mat DecodeImageFile(const std::string& path) {

@@ -62,6 +62,10 @@ TEST(Pgm, HeaderSizesAreCheckedBeforeDecoding) {
   png += std::string(32, '\0');
   refused("huge.png", png, "100000 x 100000");
   refused("deep.pgm", "P5\n4 4\n65535\n" + std::string(32, '\0'), "16-bit");
+  // Other formats OpenCV would decode without the size check (a colour PPM of 100000 x 100000
+  // made OpenCV throw its own exception: found by the compare fuzz target).
+  refused("huge.ppm", "P6\n100000 100000\n255\n", "not a PGM or PNG image");
+  refused("image.bmp", "BM" + std::string(64, '\0'), "not a PGM or PNG image");
   // A small 8-bit image still decodes.
   const cv::Mat ok = DecodeImageFile(tmp.Write("ok.pgm", "P5\n3 2\n255\n" + std::string(6, 'x')));
   EXPECT_EQ(ok.cols, 3);

@@ -258,7 +258,7 @@ TEST(ExperimentConfig, NamesThatWouldCollideOrEscapeAreRefused) {
       ExperimentConfig::Load(exp);
       ADD_FAILURE() << "accepted map " << name << " path " << path;
     } catch (const ValidationError& e) {
-      EXPECT_NE(std::string(e.what()).find("episode files"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("episode keys"), std::string::npos) << e.what();
     }
   }
 }
