@@ -10,7 +10,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 
 #include "cli_util.h"
 #include "core/io.h"
@@ -522,6 +521,20 @@ TEST(BadInputMatrix, NoToolWritesOverItsOwnInput) {
   EXPECT_EQ(RunTool("render", "--map " + map + " --out " + tmp.File("r2"), tmp).status, 0);
 }
 
+// `text` with the line that starts with `key` (after spaces) replaced by `line`.
+std::string WithLine(std::string text, const std::string& key, const std::string& line) {
+  const size_t at = text.find(key);
+  if (at == std::string::npos) return text;
+  return text.replace(at, text.find('\n', at) - at, line);
+}
+
+// `text` with every `from` replaced by `to`.
+std::string Replaced(std::string text, const std::string& from, const std::string& to) {
+  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
+}
+
 // Names follow one rule at every reader (world/map.h): before, `--name ../evil`, path names with
 // spaces and catalog types named `../../X` or with a newline passed import, render and export,
 // and failed only in an experiment (or wrote outside --out); Flatland model ids over 250 and
@@ -541,8 +554,7 @@ TEST(BadInputMatrix, NamesFollowOneRuleAtEveryReader) {
   const size_t at = text.find("name: p1");
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 8, "name: 'p 1'");
-  text = std::regex_replace(text, std::regex("catalog: [^\n]*"),
-                            "catalog: " + SourcePath("maps/objects.yaml"));
+  text = WithLine(text, "catalog: ", "catalog: " + SourcePath("maps/objects.yaml"));
   const std::string spaced = tmp.Write("spaced.yaml", text);
   ExpectBadInput("render", "--map " + spaced + " --out " + tmp.File("r"), tmp, tmp.File("r"),
                  {"spaced.yaml", "name", "path name"});
@@ -557,7 +569,7 @@ TEST(BadInputMatrix, NamesFollowOneRuleAtEveryReader) {
     c.replace(t1, 8, "\n" + bad + ":");
     tmp.Write("cat/objects.yaml", c);
     std::string m = ReadFile(SourcePath("maps/test/scenario7.yaml"));
-    m = std::regex_replace(m, std::regex("catalog: [^\n]*"), "catalog: objects.yaml");
+    m = WithLine(m, "catalog: ", "catalog: objects.yaml");
     const std::string map = tmp.Write("cat/map.yaml", m);
     ExpectBadInput("export", "flatland " + map + " --out " + tmp.File("x"), tmp, tmp.File("x"),
                    {"objects.yaml", "type name"});
@@ -573,8 +585,7 @@ TEST(BadInputMatrix, NamesFollowOneRuleAtEveryReader) {
   const std::string first = world.substr(placed + 7, world.find('"', placed) - placed - 7);
   const std::string type = first.substr(first.find('_') + 1);
   fs::copy_file(tmp.File("fl/models/" + first), tmp.File("fl/models/300_" + type));
-  const std::string with_300 =
-      std::regex_replace(world, std::regex("models/" + first), "models/300_" + type);
+  const std::string with_300 = Replaced(world, "models/" + first, "models/300_" + type);
   tmp.Write("fl/w300.world.yaml", with_300);
   ExpectBadInput("import",
                  "flatland " + tmp.File("fl/w300.world.yaml") + " --out " + tmp.File("o1/m.yaml"),
@@ -645,7 +656,7 @@ TEST(BadInputMatrix, SetWritersHoldTheirFolderAndReplaceOnlyWhatTheyWrote) {
     return cat.substr(0, cat.find("\ntable2:")) + "\n";
   }());
   std::string small = ReadFile(SourcePath("maps/test/scenario8.yaml"));
-  small = std::regex_replace(small, std::regex("catalog: [^\n]*"), "catalog: objects.yaml");
+  small = WithLine(small, "catalog: ", "catalog: objects.yaml");
   small =
       small.substr(0, small.find("\nobjects:")) + "\n" + small.substr(small.find("\npaths:") + 1);
   const std::string small_map = tmp.Write("one/small.yaml", small);
