@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: 9d796995c0e7
+revision: d6dd6c3d01a6
 options:
   experiment: experiments/quick.yaml
   out: results/quick

@@ -8,6 +8,7 @@ set style boxplot nooutliers
 set boxwidth 0.5
 set grid ytics
 unset key
+set yrange [-1:1]
 set xrange [0.4:2.6]
 set xtics ('none (n 2)' 1, 'unet60ext (n 2)' 2) rotate by -30
 plot \

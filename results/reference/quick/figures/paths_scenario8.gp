@@ -14,9 +14,7 @@ set label 'p6' at 6,0.5 offset char 0.8,0.8 front font ',11'
 plot 'paths_scenario8_map.png' binary filetype=png dx=0.05 dy=0.05 origin=(-5.975,-5.975) with rgbimage notitle, \
   'paths_scenario8_under.dat' using 1:2 every ::0::0 with points pt -1 notitle, \
   'paths_scenario8_under.dat' using 1:2 with lines lw 9 lc rgb '#60F0E442' title 'under an object', \
-  'paths_scenario8_seeds.dat' index 0 using 1:2 with lines lw 0.6 lc rgb '#000000' notitle, \
   'paths_scenario8.dat' index 0 using 1:2 with linespoints lw 2 pt 6 pi 12 ps 0.9 lc rgb '#000000' title 'none (under an object in 2 of 2)', \
-  'paths_scenario8_seeds.dat' index 1 using 1:2 with lines lw 0.6 lc rgb '#d55e00' notitle, \
   'paths_scenario8.dat' index 1 using 1:2 with linespoints lw 2 pt 9 pi 12 ps 0.9 lc rgb '#d55e00' title 'unet60ext (under an object in 0 of 2)', \
   'paths_scenario8_marks.dat' index 0 using 1:2 with points pt 4 ps 1.6 lw 2 lc rgb '#000000' title 'start', \
   'paths_scenario8_marks.dat' index 1 using 1:2 with points pt 7 ps 1.4 lc rgb '#E69F00' title 'goal'
