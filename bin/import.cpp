@@ -23,13 +23,6 @@ std::vector<world::MapPath> ReadPaths(const Inputs& in) {
   return {};
 }
 
-std::string RelativeTo(const std::string& target, const std::string& from_file) {
-  // Through the real folders: a symlinked --out must not make the path resolve elsewhere.
-  return fs::relative(fs::weakly_canonical(fs::absolute(target)),
-                      fs::weakly_canonical(fs::absolute(fs::path(from_file)).parent_path()))
-      .generic_string();
-}
-
 // Validates the map text like a hand-written map, then writes it (and a catalog) as one set.
 void Write(const Inputs& in, const world::MapSpec& spec, const world::Catalog& catalog,
            const std::string& catalog_text) {
@@ -45,9 +38,14 @@ void Write(const Inputs& in, const world::MapSpec& spec, const world::Catalog& c
                in.out.c_str(), map.walls().size(), map.objects().size(), map.paths().size());
 }
 
-// The map's name (--name, or the --out file's stem) follows the name rule before any work.
+// The map's name: --name, or the --out file's stem.
+std::string MapName(const Inputs& in) {
+  return in.name.empty() ? fs::path(in.out).stem().string() : in.name;
+}
+
+// The map's name follows the name rule, before any work.
 void CheckName(const Inputs& in) {
-  const std::string name = in.name.empty() ? fs::path(in.out).stem().string() : in.name;
+  const std::string name = MapName(in);
   if (!world::IsSafeName(name))
     throw ValidationError("command line", in.name.empty() ? "--out" : "--name", name,
                           std::string("the map's name ") + world::kSafeNameRule);
@@ -55,7 +53,7 @@ void CheckName(const Inputs& in) {
 
 world::MapSpec BaseSpec(const Inputs& in, const scenario::WallsImport& walls) {
   world::MapSpec spec;
-  spec.name = in.name.empty() ? fs::path(in.out).stem().string() : in.name;
+  spec.name = MapName(in);
   spec.role = in.role;
   spec.bounds = walls.bounds;
   spec.walls = walls.walls;
@@ -74,7 +72,7 @@ void ImportMapServer(const Inputs& in) {
                                           ? scenario::Placements{}
                                           : scenario::ReadPlacements(in.placements, catalog);
   world::MapSpec spec = BaseSpec(in, scenario::ImportMapServerWalls(in.source, placed, catalog));
-  spec.catalog = RelativeTo(in.catalog, in.out);
+  spec.catalog = RelativePath(in.catalog, fs::absolute(in.out).parent_path().string());
   spec.objects = placed;
   spec.paths = ReadPaths(in);
   spec.comments = {"imported by imaginav-import from the map_server map " + in.source};

@@ -89,11 +89,8 @@ int main(int argc, char** argv) {
     }
     std::unique_ptr<sim::EpisodeRecorder> recording;
     if (record) {
-      const sim::EpisodeOptions resolved = o.Resolve();
       recording = std::make_unique<sim::EpisodeRecorder>(
-          sim::RecordHeader{map_path, path->name, agent->name(), o.seed, resolved.control_rate,
-                            resolved.robot.radius},
-          record_options);
+          sim::RecordHeader::Of(run, map_path, path->name, agent->name()), record_options);
       run.AddObserver(recording.get());
     }
     while (run.Step()) {

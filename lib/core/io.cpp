@@ -121,6 +121,12 @@ void WriteRaw(const std::string& path, const std::string& data) {
 
 }  // namespace
 
+std::string RelativePath(const std::string& target, const std::string& from_dir) {
+  return fs::relative(fs::weakly_canonical(fs::absolute(target)),
+                      fs::weakly_canonical(fs::absolute(from_dir)))
+      .generic_string();
+}
+
 std::string TempName(const std::string& path) {
   static std::mt19937_64 rng(std::random_device{}());
   static std::mutex mu;

@@ -31,6 +31,10 @@ void WriteFileAtomic(const std::string& path, const std::string& data);
 // A temporary name beside `path` (hidden, with the host, the process and a random part), for a
 // file renamed into place when complete.
 std::string TempName(const std::string& path);
+// `target` relative to the folder `from_dir`, both through their real folders (symlinks
+// resolved), as a map file names its catalog: a map written through a symlinked folder finds it
+// by whichever path it is loaded (the map loader resolves from the real folder too).
+std::string RelativePath(const std::string& target, const std::string& from_dir);
 
 // Temporaries are hidden siblings named ".<name>.tmp~<host>~<pid>~<8 hex digits>", so that
 // several processes, also on several hosts sharing a network file system, can write into one

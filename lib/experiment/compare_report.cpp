@@ -62,11 +62,12 @@ bool AddSideBySide(OutputSet& out, const std::string& column, const Episodes& a,
   const int cols[2] = {ca, cb};
   std::string plot;
   int block = 0;
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
   for (size_t i = 0; i < agents.size(); ++i)
     for (int s = 0; s < 2; ++s) {
       const double slot = static_cast<double>(i + 1) + (s == 0 ? -0.2 : 0.2);
       data += (block ? "\n\n" : "") + std::string("# ") + (s == 0 ? "A " : "B ") + agents[i] + "\n";
-      size_t n = 0, k = 0;
+      size_t n = 0;
       if (cols[s] >= 0)
         for (const auto& r : sides[s]->table.rows) {
           if (r[static_cast<size_t>(sides[s]->agent)] != agents[i]) continue;
@@ -74,8 +75,9 @@ bool AddSideBySide(OutputSet& out, const std::string& column, const Episodes& a,
           const std::string& cell = r[static_cast<size_t>(cols[s])];
           const double v = std::strtod(cell.c_str(), &end);
           if (cell.empty() || *end != '\0' || std::isnan(v)) continue;
-          const double jitter = (static_cast<double>((k++ * 7919) % 1000) / 999.0 - 0.5) * 0.2;
-          data += Num(slot + jitter) + " " + Num(v) + "\n";
+          data += Num(slot + EpisodeJitter(r, 0.2)) + " " + Num(v) + "\n";
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
           ++n;
         }
       if (n == 0) data += "\n";  // an empty block keeps the numbering
@@ -91,18 +93,11 @@ bool AddSideBySide(OutputSet& out, const std::string& column, const Episodes& a,
   if (plot.empty()) return false;
   plot.resize(plot.size() - 4);  // the last ", \\\n"
   f.data[f.name + ".dat"] = data;
-  std::string s = "set title " +
-                  GnuplotLines({MetricAxisLabel(column) + " per episode, A and B",
-                                "per agent A on the left (filled), B on the right (hatched); "
-                                "dots: episodes"}) +
-                  "\nset ylabel " + GnuplotQuote(MetricAxisLabel(column)) +
-                  "\nset style boxplot nooutliers\nset boxwidth 0.35\nset grid ytics\nunset "
-                  "key\nset xrange [0.4:" +
-                  Num(static_cast<double>(agents.size()) + 0.6) + "]\nset xtics (";
-  for (size_t i = 0; i < agents.size(); ++i)
-    s += (i ? ", " : "") + GnuplotQuote(agents[i]) + " " + std::to_string(i + 1);
-  s += ") rotate by -30\nplot \\\n" + plot + "\n";
-  f.script = s;
+  f.script = BoxAxes(column,
+                     "A and B per agent: A on the left (filled), B on the right (hatched); dots: "
+                     "episodes",
+                     agents, 0.35, lo, hi) +
+             "plot \\\n" + plot + "\n";
   f.width = 800;
   f.height = 480;
   AddGnuplotFigure(out, "figures", f);

@@ -24,10 +24,7 @@ std::string EpisodeSpec::Key(const std::vector<world::Map>& maps) const {
 namespace {
 
 // Names become the episode files' keys <map>__<path>__<agent>__<seed>: agents follow the rule
-// maps, paths and catalog types follow at every reader (world/map.h).
-const char* const kKeyRule = world::kSafeNameRule;
-bool KeyName(const std::string& n) { return world::IsSafeName(n); }
-
+// the map loader applies to maps and paths (world::IsSafeName).
 std::vector<std::string> MapFilesOf(const std::string& entry, const YamlReader& where);
 void AddMap(const std::string& p, const YamlReader& where, ExperimentConfig& c);
 
@@ -73,10 +70,6 @@ void AddMap(const std::string& p, const YamlReader& maps, ExperimentConfig& c) {
   // What an episode reads of the map: the map file and the catalog it names.
   c.map_hashes.push_back(
       HashHex(ReadFile(p) + "\ncatalog:\n" + ReadFile(c.maps.back().catalog_file())));
-  if (!KeyName(c.maps.back().name()))
-    maps.Fail("map name '" + c.maps.back().name() + "' " + kKeyRule);
-  for (const auto& path : c.maps.back().paths())
-    if (!KeyName(path.name)) maps.Fail("path name '" + path.name + "' " + kKeyRule);
   for (size_t j = 0; j + 1 < c.maps.size(); ++j)
     if (c.maps[j].name() == c.maps.back().name())
       maps.Fail("map '" + c.maps.back().name() + "' listed twice");
@@ -153,7 +146,8 @@ void LoadAgents(const YamlReader& agents, const std::string& file, ExperimentCon
       column = entry["name"].AsString();
       ae.agent = entry["agent"].AsString();
       ae.model = ModelOf(ae.agent, entry["agent"], file, c);
-      if (!KeyName(column)) entry["name"].Fail(std::string("agent name ") + kKeyRule);
+      if (!world::IsSafeName(column))
+        entry["name"].Fail(std::string("agent name ") + world::kSafeNameRule);
       // A column never carries the name of another agent: it would be read as that agent.
       if (column != ae.agent && (imagination::IsBuiltinAgent(column) ||
                                  fs::is_regular_file(fs::path(c.models) / (column + ".pt"))))
@@ -173,7 +167,7 @@ void LoadAgents(const YamlReader& agents, const std::string& file, ExperimentCon
       ae.agent = entry.AsString();
       ae.model = ModelOf(ae.agent, entry, file, c);
       column = ae.agent;
-      if (!KeyName(column)) entry.Fail(std::string("agent name ") + kKeyRule);
+      if (!world::IsSafeName(column)) entry.Fail(std::string("agent name ") + world::kSafeNameRule);
     }
     for (const auto& prev : c.agents)
       if (prev == column) entry.Fail("agent listed twice");

@@ -43,6 +43,27 @@ std::string MapImageLine(const std::string& image, const Point2& origin, double 
          ", pixel " + Num(pixel) + " m\n";
 }
 
+double EpisodeJitter(const std::vector<std::string>& key, double width) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (size_t c = 0; c < 4 && c < key.size(); ++c) h = Fnv1a64(key[c].data(), key[c].size(), h);
+  return (static_cast<double>(h % 1000) / 999.0 - 0.5) * width;
+}
+
+std::string BoxAxes(const std::string& column, const std::string& subtitle,
+                    const std::vector<std::string>& slots, double box_width, double lo, double hi) {
+  std::string s =
+      "set title " + GnuplotLines({MetricAxisLabel(column) + " per episode", subtitle}) +
+      "\nset ylabel " + GnuplotQuote(MetricAxisLabel(column)) +
+      "\nset style boxplot nooutliers\nset boxwidth " + Num(box_width) +
+      "\nset grid ytics\nunset key\n" +
+      // One value everywhere (a metric at 0 for every episode): a range around it.
+      (lo == hi ? "set yrange [" + Num(lo - 1) + ":" + Num(hi + 1) + "]\n" : "") +
+      "set xrange [0.4:" + Num(static_cast<double>(slots.size()) + 0.6) + "]\nset xtics (";
+  for (size_t i = 0; i < slots.size(); ++i)
+    s += (i ? ", " : "") + GnuplotQuote(slots[i]) + " " + std::to_string(i + 1);
+  return s + ") rotate by -30\n";
+}
+
 const std::vector<std::string>& BoxPlotMetrics() {
   static const std::vector<std::string> metrics = {
       "path_length_m",      "duration_s", "avg_velocity_mps",
@@ -94,11 +115,7 @@ void AddBoxPlots(OutputSet& out, const std::vector<std::string>& agents,
         if (r.cells[2] == agents[i]) {
           const double v = r.Get(column);
           if (std::isnan(v)) continue;
-          // A fixed jitter from the episode's key: the same figure for the same episodes.
-          std::uint64_t h = 1469598103934665603ULL;
-          for (size_t c = 0; c < 4 && c < r.cells.size(); ++c)
-            h = Fnv1a64(r.cells[c].data(), r.cells[c].size(), h);
-          const double jitter = (static_cast<double>(h % 1000) / 999.0 - 0.5) * 0.36;
+          const double jitter = EpisodeJitter(r.cells, 0.36);
           data += Num(static_cast<double>(i + 1) + jitter) + " " + Num(v) + "\n";
           lo = std::min(lo, v);
           hi = std::max(hi, v);
@@ -114,21 +131,16 @@ void AddBoxPlots(OutputSet& out, const std::vector<std::string>& agents,
     }
     f.data[f.name + ".dat"] = data;
     f.data[f.name + "_mean.dat"] = means;
-    std::string s =
-        "set title " +
-        GnuplotLines({MetricAxisLabel(column) + " per episode",
-                      "box: quartiles; dots: episodes; diamond and bar: the mean and its 95 % "
-                      "interval (resampling paths)"}) +
-        "\nset ylabel " + GnuplotQuote(MetricAxisLabel(column)) +
-        "\nset style fill solid 0.25 border -1\nset style boxplot nooutliers\nset boxwidth "
-        "0.5\nset grid ytics\nunset key\n" +
-        // One value everywhere (a metric at 0 for every episode): a range around it.
-        (lo == hi ? "set yrange [" + Num(lo - 1) + ":" + Num(hi + 1) + "]\n" : std::string()) +
-        "set xrange [0.4:" + Num(static_cast<double>(agents.size()) + 0.6) + "]\nset xtics (";
+    std::vector<std::string> slots;
     for (size_t i = 0; i < agents.size(); ++i)
-      s += (i ? ", " : "") + GnuplotQuote(agents[i] + " (n " + std::to_string(counts[i]) + ")") +
-           " " + std::to_string(i + 1);
-    s += ") rotate by -30\nplot \\\n";
+      slots.push_back(agents[i] + " (n " + std::to_string(counts[i]) + ")");
+    std::string s =
+        "set style fill solid 0.25 border -1\n" +
+        BoxAxes(column,
+                "box: quartiles; dots: episodes; diamond and bar: the mean and its 95 % "
+                "interval (resampling paths)",
+                slots, 0.5, lo, hi) +
+        "plot \\\n";
     for (size_t i = 0; i < agents.size(); ++i) {
       if (counts[i] == 0) continue;
       const std::string color = GnuplotQuote(AgentColorText(agents[i]));

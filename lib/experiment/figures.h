@@ -32,6 +32,15 @@ std::string AgentGnuplotColor(const std::string& agent);
 // tools (imaginav-compare --report) can draw over the same image.
 std::string MapImageLine(const std::string& image, const Point2& origin, double pixel);
 
+// A fixed sideways jitter in [-width/2, width/2] from an episode's key (its first cells: map,
+// path, agent, seed): the same figure for the same episodes.
+double EpisodeJitter(const std::vector<std::string>& key, double width);
+// The axes of a box-plot figure of a metric: the two-line title, the metric's axis label, the
+// box style and width, one x slot per label (1, 2, ...), and a y range around the values when
+// they are one value everywhere (lo == hi).
+std::string BoxAxes(const std::string& column, const std::string& subtitle,
+                    const std::vector<std::string>& slots, double box_width, double lo, double hi);
+
 // The metrics that get a box plot.
 const std::vector<std::string>& BoxPlotMetrics();
 

@@ -93,12 +93,6 @@ window.addEventListener("load", function () {
 </script>
 )";
 
-}  // namespace
-
-std::string HtmlText(const std::string& text);
-
-namespace {
-
 // A figure with its caption and, for a gnuplot PNG, links to its PDF and script beside it.
 std::string FigureHtml(const HtmlFigure& f) {
   std::string links;

@@ -178,10 +178,8 @@ bool RunAndWrite(const ExperimentConfig& config, const ScheduledEpisode& e,
   }
   std::unique_ptr<sim::EpisodeRecorder> record;
   if (config.record) {
-    const sim::EpisodeOptions resolved = o.Resolve();
     record = std::make_unique<sim::EpisodeRecorder>(
-        sim::RecordHeader{map.file(), e.spec.path, e.spec.agent, e.spec.seed, resolved.control_rate,
-                          resolved.robot.radius});
+        sim::RecordHeader::Of(episode, map.file(), e.spec.path, e.spec.agent));
     episode.AddObserver(record.get());
   }
   while (episode.Step())

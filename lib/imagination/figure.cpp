@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/io.h"
+#include "core/robot.h"
 #include "sensing/egocentric.h"
 
 namespace imaginav::imagination {
@@ -79,7 +80,7 @@ cv::Mat FigureGrid(const std::vector<std::pair<std::string, cv::Mat>>& panels, i
       if (std::isfinite(robot_theta)) {
         const int half = img.cols / 2;  // the robot's cell: (n/2, n/2), row 0 at the top
         const cv::Point2d c((half + 0.5) * scale, (img.rows - 1 - half + 0.5) * scale);
-        const double r = 0.105 / 0.05 * scale;  // the robot's radius in cells
+        const double r = RobotDescription{}.radius / sensing::kEgoResolution * scale;
         cv::circle(b, c, static_cast<int>(std::lround(r)), cv::Scalar(0, 140, 255), 2, cv::LINE_AA);
         cv::line(b, c, c + cv::Point2d(std::cos(robot_theta), -std::sin(robot_theta)) * (2.2 * r),
                  cv::Scalar(0, 140, 255), 2, cv::LINE_AA);

@@ -32,12 +32,13 @@ std::string Hex(std::uint64_t h) {
   return buf;
 }
 
-int ClassCode(const sensing::Beam& b) {
-  if (b.kind == sensing::HitKind::kWall) return 1;
-  return b.cls == world::ObjectClass::kChair ? 2 : 3;
-}
-
 }  // namespace
+
+RecordHeader RecordHeader::Of(const Episode& episode, const std::string& map_file,
+                              const std::string& path, const std::string& agent) {
+  const EpisodeOptions& o = episode.options();  // resolved
+  return {map_file, path, agent, o.seed, o.control_rate, o.robot.radius};
+}
 
 void RecordOptions::Validate() const {
   if (!(fused_period > 0.0) || !std::isfinite(fused_period))
@@ -60,7 +61,6 @@ EpisodeRecorder::EpisodeRecorder(RecordHeader header, RecordOptions options)
   plans_ = "plan,t,fallback,i,x,y\n";
   scans_ = "scan,t,x,y,theta,angle_rad,range_m,class\n";
   imagination_ = "step,t,origin_x,origin_y,resolution,width,height,cells\n";
-  events_ = "t,event,detail\n";
   fused_index_ = "index,t,file\n";
 }
 
@@ -75,7 +75,7 @@ void EpisodeRecorder::OnScan(double t, const sensing::Scan& scan) {
   for (const auto& b : scan.beams) {
     if (!b.valid() || b.kind == sensing::HitKind::kNone) continue;
     Row(scans_, "%ld,%.3f,%.4f,%.4f,%.5f,%.5f,%.4f,%d\n", n_scans_, t, p.x, p.y, p.theta, b.angle,
-        b.range, ClassCode(b));
+        b.range, sensing::BeamClassCode(b));
   }
   ++n_scans_;
 }
@@ -133,9 +133,7 @@ void EpisodeRecorder::OnCycle(double t, const CycleRecord& c) {
 }
 
 void EpisodeRecorder::OnEvent(double t, EpisodeEvent event, const std::string& detail) {
-  CsvWriter row({"t", "event", "detail"});
-  row.Col(t).Col(EpisodeEventName(event)).Col(detail).EndRow();
-  events_ += row.str().substr(row.str().find('\n') + 1);
+  events_.Col(t).Col(EpisodeEventName(event)).Col(detail).EndRow();
   ++n_events_;
 }
 
@@ -189,7 +187,7 @@ std::vector<std::pair<std::string, std::string>> EpisodeRecorder::Files() const 
       {"plans.csv", plans_},
       {"scans.csv", scans_},
       {"imagination.csv", imagination_},
-      {"events.csv", events_},
+      {"events.csv", events_.str()},
       {"fused.csv", fused_index_}};
   for (size_t i = 0; i < fused_.size(); ++i) {
     char name[32];

@@ -40,6 +40,9 @@ struct RecordHeader {
   unsigned long long seed = 0;
   double control_rate = 10.0;   // [Hz]
   double robot_radius = 0.105;  // [m]
+  // The header of `episode`'s record (its resolved options give seed, rate and robot).
+  static RecordHeader Of(const Episode& episode, const std::string& map_file,
+                         const std::string& path, const std::string& agent);
 };
 
 class EpisodeRecorder : public EpisodeObserver {
@@ -68,7 +71,8 @@ class EpisodeRecorder : public EpisodeObserver {
   RecordOptions options_;
   std::string map_name_, map_hash_;
   Grid8 geometry_;
-  std::string cycles_, band_, plans_, scans_, imagination_, events_, fused_index_;
+  std::string cycles_, band_, plans_, scans_, imagination_, fused_index_;
+  CsvWriter events_{{"t", "event", "detail"}};
   std::vector<Bytes> fused_;
   long n_cycles_ = 0, n_plans_ = 0, n_scans_ = 0, n_steps_ = 0, n_events_ = 0;
   long last_slot_ = -1;  // the period of the last fused image

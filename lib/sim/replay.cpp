@@ -214,9 +214,9 @@ cv::Mat Replayer::Frame(double t) const {
     for (size_t i = 0; i < scan->points.size(); ++i) {
       const int c = scan->classes[i];
       cv::circle(panel, view_.ToPixel(scan->points[i]), 2,
-                 c == 1   ? world::kWallHitColor
-                 : c == 2 ? world::kChairHitColor
-                          : world::kTableHitColor,
+                 c == sensing::kClassCodeWall    ? world::kWallHitColor
+                 : c == sensing::kClassCodeChair ? world::kChairHitColor
+                                                 : world::kTableHitColor,
                  cv::FILLED, cv::LINE_AA);
     }
   Pose2 pose = now ? now->pose : r.end_pose;
