@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "bin/common.h"
+#include "bin/episode_flags.h"
 #include "core/io.h"
 #include "scenario/generator.h"
 
@@ -34,7 +35,8 @@ int main(int argc, char** argv) {
   app.footer(
       "Example: imaginav-generate --count 10 --seed 202 --role dev --prefix dev --out maps/dev\n"
       "Writes <prefix>NNNN.yaml per map, manifest.csv and run.yaml. The same options and seed\n"
-      "give byte-identical maps.");
+      "give byte-identical maps. Every path is planned with the global costmap and planner of an\n"
+      "episode with the episode options given (--robot-radius 0.2, --global-planner dijkstra).");
   int count = 0;
   std::uint64_t seed = 1;
   std::string out_dir, catalog;
@@ -67,10 +69,16 @@ int main(int argc, char** argv) {
   app.add_option("--robot-clearance", o.robot_clearance,
                  "start and goal keep this from walls, legs and tops [m]");
   app.add_option("--attempts", o.attempts, "rooms drawn per map before giving up");
+  // The paths are checked with the global costmap and planner of the episodes that will drive
+  // them; the episode options that shape those (robot radius, inflation, planner) are flags here.
+  sim::EpisodeOptions episode;
+  tools::AddEpisodeFlags(app, episode);
 
   return RunTool(app, argc, argv, [&] {
     RequireIntRange("command line", "--count", count, 1, 10000);
     catalog = tools::CatalogPath(catalog);
+    episode.Validate();
+    o.planning = episode.Resolve().GlobalPlanning();
     o.Validate("command line");
     CheckOutputDir(out_dir);
     WriterLock lock(out_dir, "imaginav-generate");

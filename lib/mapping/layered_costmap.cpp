@@ -3,6 +3,8 @@
 #include <cmath>
 #include <vector>
 
+#include "core/error.h"
+
 namespace imaginav::mapping {
 
 namespace {
@@ -29,56 +31,87 @@ void OrInto(Grid8& dst, const Grid8& src) {
 
 }  // namespace
 
-LayeredCostmap::LayeredCostmap(Grid8 walls, const FusedMap& fused, CostmapOptions global)
-    : walls_(std::move(walls)), fused_(&fused), global_(global), keep_out_(walls_) {
-  global_.Validate();
-  keep_out_.Fill(0);
+void GridLayer::Mark(Grid8& grid) const { OrInto(grid, cells_); }
+
+void FusedLayer::Mark(Grid8& grid) const {
+  Grid8 slice = grid;
+  fused_->Rasterize(slice, slice_ == Slice::kLaser, slice_ == Slice::kImagination);
+  for (size_t i = 0; i < grid.size(); ++i) grid.data()[i] |= slice.data()[i];
 }
 
-void LayeredCostmap::AddKeepOut(const Point2& center, double radius) {
-  const int r = static_cast<int>(std::ceil(radius / keep_out_.resolution()));
-  const Eigen::Vector2i c = keep_out_.WorldToCell(center);
-  for (int dy = -r; dy <= r; ++dy)
-    for (int dx = -r; dx <= r; ++dx)
-      if (keep_out_.InBounds(c.x() + dx, c.y() + dy) &&
-          (keep_out_.CellCenter(c.x() + dx, c.y() + dy) - center).norm() <= radius)
-        keep_out_.at(c.x() + dx, c.y() + dy) = 1;
-}
-
-void LayeredCostmap::ClearKeepOuts() { keep_out_.Fill(0); }
-
-Grid8 LayeredCostmap::Obstacles(bool imagination) const {
-  Grid8 g = walls_;
-  fused_->Rasterize(g, true, imagination);
-  for (size_t i = 0; i < g.size(); ++i) g.data()[i] |= walls_.data()[i];
-  return g;
-}
-
-Grid8 LayeredCostmap::ImaginationSlice() const {
-  Grid8 g = walls_;
-  fused_->Rasterize(g, false, true);
-  return g;
-}
-
-Grid8 LayeredCostmap::Global(Imagination imagination, bool keep_out) const {
-  if (imagination == Imagination::kSoft) {
-    Grid8 soft = Inflate(Obstacles(false), global_);
-    const Grid8 imagined = ImaginationSlice();
-    for (size_t i = 0; i < soft.size(); ++i)
-      if (imagined.data()[i] && soft.data()[i] < kMaxNonLethalCost)
-        soft.data()[i] = kMaxNonLethalCost;
-    return soft;
+void KeepOutLayer::Mark(Grid8& grid) const {
+  for (const Disk& d : disks_) {
+    const int r = static_cast<int>(std::ceil(d.radius / grid.resolution()));
+    const Eigen::Vector2i c = grid.WorldToCell(d.center);
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx)
+        if (grid.InBounds(c.x() + dx, c.y() + dy) &&
+            (grid.CellCenter(c.x() + dx, c.y() + dy) - d.center).norm() <= d.radius)
+          grid.at(c.x() + dx, c.y() + dy) = 1;
   }
-  Grid8 blocked = Obstacles(imagination == Imagination::kLethal);
-  if (keep_out)
-    for (size_t i = 0; i < blocked.size(); ++i) blocked.data()[i] |= keep_out_.data()[i];
-  return Inflate(blocked, global_);
 }
 
-GridF LayeredCostmap::LocalDistance(const Point2& center, double size_m, bool imagination) const {
-  Grid8 local = WindowAround(center, size_m, walls_.resolution());
-  fused_->Rasterize(local, true, imagination);
-  OrInto(local, walls_);
+LayeredCostmap::LayeredCostmap(const Grid8& lattice, CostmapOptions global)
+    : lattice_(lattice.width(), lattice.height(), lattice.resolution(), lattice.origin(), 0),
+      global_(global) {
+  global_.Validate();
+}
+
+void LayeredCostmap::AddLayer(std::unique_ptr<CostmapLayer> layer, LayerMode mode) {
+  IMAGINAV_CHECK(layer != nullptr, "a costmap layer is given");
+  for (const auto& l : layers_)
+    IMAGINAV_CHECK(l->name() != layer->name(), "costmap layer names are unique");
+  layers_.push_back(std::move(layer));
+  modes_.push_back(mode);
+}
+
+size_t LayeredCostmap::Index(const std::string& name) const {
+  for (size_t i = 0; i < layers_.size(); ++i)
+    if (layers_[i]->name() == name) return i;
+  IMAGINAV_CHECK(false, "the costmap has a layer '" + name + "'");
+  return 0;
+}
+
+void LayeredCostmap::SetMode(const std::string& layer, LayerMode mode) {
+  modes_[Index(layer)] = mode;
+}
+
+LayerMode LayeredCostmap::mode(const std::string& layer) const { return modes_[Index(layer)]; }
+
+const CostmapLayer& LayeredCostmap::layer(const std::string& name) const {
+  return *layers_[Index(name)];
+}
+
+Grid8 LayeredCostmap::Obstacles() const {
+  Grid8 g = lattice_;
+  for (size_t i = 0; i < layers_.size(); ++i)
+    if (modes_[i] == LayerMode::kLethal) layers_[i]->Mark(g);
+  return g;
+}
+
+Grid8 LayeredCostmap::Cells(const std::string& layer) const {
+  Grid8 g = lattice_;
+  layers_[Index(layer)]->Mark(g);
+  return g;
+}
+
+Grid8 LayeredCostmap::Global() const {
+  Grid8 costs = Inflate(Obstacles(), global_);
+  for (size_t i = 0; i < layers_.size(); ++i) {
+    if (modes_[i] != LayerMode::kSoft) continue;
+    Grid8 soft = lattice_;
+    layers_[i]->Mark(soft);
+    for (size_t k = 0; k < costs.size(); ++k)
+      if (soft.data()[k] && costs.data()[k] < kMaxNonLethalCost)
+        costs.data()[k] = kMaxNonLethalCost;
+  }
+  return costs;
+}
+
+GridF LayeredCostmap::LocalDistance(const Point2& center, double size_m) const {
+  Grid8 local = WindowAround(center, size_m, lattice_.resolution());
+  for (size_t i = 0; i < layers_.size(); ++i)
+    if (modes_[i] == LayerMode::kLethal && layers_[i]->local()) layers_[i]->Mark(local);
   return DistanceField(local);
 }
 

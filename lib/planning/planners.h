@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "mapping/costmap.h"
 #include "planning/astar.h"
 #include "planning/dwa.h"
 #include "planning/elastic_band.h"
@@ -36,6 +37,21 @@ class GlobalPlanner {
 };
 
 std::unique_ptr<GlobalPlanner> MakeGlobalPlanner(GlobalPlannerKind kind, const AStarOptions& astar);
+
+// How an episode plans globally: the global costmap's lattice and inflation and the planner.
+// sim::EpisodeOptions::GlobalPlanning() gives an episode's; the generator checks its paths with
+// the same. The defaults are those of the default episode.
+struct GlobalPlanningOptions {
+  double resolution = 0.05;  // the global costmap's cell size [m]
+  mapping::CostmapOptions costmap = [] {
+    mapping::CostmapOptions c;
+    c.inscribed_radius = 0.15;  // the elastic band's minimum obstacle distance
+    return c;
+  }();
+  GlobalPlannerKind planner = GlobalPlannerKind::kAStar;
+  AStarOptions astar;
+  std::unique_ptr<GlobalPlanner> MakePlanner() const { return MakeGlobalPlanner(planner, astar); }
+};
 std::unique_ptr<LocalPlanner> MakeLocalPlanner(LocalPlannerKind kind,
                                                const ElasticBandOptions& band,
                                                const DwaOptions& dwa);

@@ -9,8 +9,8 @@
 #include "core/error.h"
 #include "core/io.h"
 #include "core/options.h"
-#include "mapping/costmap.h"
-#include "planning/astar.h"
+#include "mapping/layered_costmap.h"
+#include "planning/planners.h"
 #include "world/map_writer.h"
 #include "world/raster.h"
 
@@ -45,7 +45,9 @@ void GeneratorOptions::Validate(const std::string& owner) const {
   RequireRange(owner, "crossing-share", crossing_share, 0.0, 1.0);
   RequireRange(owner, "robot-clearance", robot_clearance, 0.0, 2.0);
   RequireRange(owner, "resolution", resolution, 0.01, 0.5);
-  RequireRange(owner, "plan-inscribed-radius", plan_inscribed_radius, 0.0, 2.0);
+  RequireRange(owner, "planning.resolution", planning.resolution, 0.01, 0.5);
+  planning.costmap.Validate();
+  planning.astar.Validate();
   RequireIntRange(owner, "attempts", attempts, 1, 10000);
 }
 
@@ -357,20 +359,25 @@ void Furnish(const Catalog& cat, const GeneratorOptions& o, Rng& rng, Room& room
   }
 }
 
-// The two costmaps of the path checks: the laser's view (walls and legs) and the truth (tops
-// too), inflated as the global costmap is.
-struct PathChecker {
-  PathChecker(const Map& map, const GeneratorOptions& o) : map_(map), o_(o) {
-    Grid8 laser = world::MapGrid(map, o.resolution);
-    world::RasteriseLayer(map, world::Layer::kWalls, laser, 1);
-    world::RasteriseLayer(map, world::Layer::kLegs, laser, 1);
-    Grid8 truth = laser;
-    world::RasteriseLayer(map, world::Layer::kTops, truth, 1);
-    mapping::CostmapOptions c;
-    c.inscribed_radius = o.plan_inscribed_radius;
-    c.inflation_radius = std::max(c.inflation_radius, c.inscribed_radius);
-    laser_ = mapping::Inflate(laser, c);
-    truth_ = mapping::Inflate(truth, c);
+// The path checks plan as an episode does (GlobalPlanningOptions): the global costmap's layers
+// are the true walls, legs and tops, and the laser's view is the same costmap with the tops off.
+class PathChecker {
+ public:
+  PathChecker(const Map& map, const GeneratorOptions& o)
+      : map_(map),
+        o_(o),
+        costmap_(world::MapGrid(map, o.planning.resolution), o.planning.costmap),
+        planner_(o.planning.MakePlanner()) {
+    for (const world::Layer layer :
+         {world::Layer::kWalls, world::Layer::kLegs, world::Layer::kTops}) {
+      Grid8 cells = costmap_.lattice();
+      world::RasteriseLayer(map, layer, cells, 1);
+      costmap_.Add(std::make_unique<mapping::GridLayer>(LayerName(layer), std::move(cells)),
+                   mapping::LayerMode::kLethal);
+    }
+    truth_ = costmap_.Global();
+    costmap_.SetMode(LayerName(world::Layer::kTops), mapping::LayerMode::kOff);
+    laser_ = costmap_.Global();
   }
   bool FreePoint(const Point2& p) const {
     const Box2 inner{map_.bounds().min + Point2::Constant(o_.robot_clearance),
@@ -378,18 +385,23 @@ struct PathChecker {
     return inner.Contains(p) && map_.Blocker(p, o_.robot_clearance, true).empty();
   }
   bool Reachable(const Point2& a, const Point2& b) const {
-    return planning::PlanPath(truth_, a, b).status == planning::PlanStatus::kOk;
+    return planner_->MakePlan(truth_, a, b).status == planning::PlanStatus::kOk;
   }
   bool LaserCrossesTop(const Point2& a, const Point2& b) const {
-    const planning::Plan plan = planning::PlanPath(laser_, a, b);
+    const planning::Plan plan = planner_->MakePlan(laser_, a, b);
     if (plan.status != planning::PlanStatus::kOk) return false;
     return std::any_of(plan.path.begin(), plan.path.end(),
                        [&](const Point2& p) { return map_.InsideTop(p); });
   }
 
  private:
+  static std::string LayerName(world::Layer layer) {
+    return layer == world::Layer::kWalls ? "walls" : layer == world::Layer::kLegs ? "legs" : "tops";
+  }
   const Map& map_;
   const GeneratorOptions& o_;
+  mapping::LayeredCostmap costmap_;
+  std::unique_ptr<planning::GlobalPlanner> planner_;
   Grid8 laser_, truth_;
 };
 
@@ -446,6 +458,11 @@ std::vector<world::MapPath> DrawPaths(const Map& map, const GeneratorOptions& o,
 }
 
 }  // namespace
+
+bool PathReachable(const Map& map, const Point2& start, const Point2& goal,
+                   const GeneratorOptions& options) {
+  return PathChecker(map, options).Reachable(start, goal);
+}
 
 bool LaserPlanCrossesTop(const Map& map, const Point2& start, const Point2& goal,
                          const GeneratorOptions& options) {

@@ -2,7 +2,8 @@
 // furniture groups from the catalog (tables with chairs facing them, rows of joined tables,
 // chair rows, free-standing pieces) at any orientation. Every map is checked like a hand-written
 // one (it is written, parsed and validated by world::Map), its objects never overlap (exact
-// shape distances), and its paths are reachable on the true footprints, with at least
+// shape distances), and its paths are reachable on the true footprints by the global costmap and
+// planner an episode uses (GeneratorOptions::planning), with at least
 // `crossing_share` of them such that the shortest laser-only plan passes under a top.
 // The same options, seed and index give byte-identical map text.
 #pragma once
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "planning/planners.h"
 #include "world/map.h"
 
 namespace imaginav::scenario {
@@ -33,8 +35,10 @@ struct GeneratorOptions {
   double min_path_distance = 3.0;  // start to goal, straight line [m]
   double crossing_share = 0.5;     // least share of paths whose laser-only plan passes under a top
   double robot_clearance = 0.25;   // start and goal: free of walls, legs and tops within [m]
-  double resolution = 0.05;        // grid of the path checks [m]
-  double plan_inscribed_radius = 0.15;  // the path checks' blocked radius [m]
+  double resolution = 0.05;        // grid of the manifest's areas [m]
+  // The global costmap and planner of the episodes that will drive the paths: every path is
+  // planned with them on the true footprints, and the laser-only plan on walls and legs.
+  planning::GlobalPlanningOptions planning;
   int attempts = 40;  // rooms tried for one map before the options are unsatisfiable
 
   // Throws ValidationError naming `owner`, the field and the rule.
@@ -71,6 +75,11 @@ std::string ManifestCsv(const std::vector<ManifestRow>& rows);
 
 // The manifest figures of a map (paths: whether each laser-only plan passes under a top).
 ManifestRow DescribeMap(const world::Map& map, const GeneratorOptions& options);
+
+// Whether the episode's global planner (options.planning) finds a plan from `start` to `goal` on
+// the global costmap of the true walls, legs and tops: the generator's reachability check.
+bool PathReachable(const world::Map& map, const Point2& start, const Point2& goal,
+                   const GeneratorOptions& options);
 
 // Whether the shortest plan around walls and legs only (what a laser sees) from `start` to `goal`
 // passes under an object top; false when there is no such plan.

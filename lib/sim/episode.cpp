@@ -28,6 +28,10 @@ Pose2 LookAhead(const std::vector<Point2>& path, const Point2& p, double ahead) 
   return {b.x(), b.y(), th};
 }
 
+// The episode's costmap layers.
+constexpr char kWalls[] = "walls", kLaser[] = "laser", kImagination[] = "imagination",
+               kKeepOut[] = "keep_out";
+
 // The walls, known in advance like a static map, on the fused map's lattice.
 Grid8 WallGrid(const world::Map& map, double resolution) {
   Grid8 walls = world::MapGrid(map, resolution);
@@ -134,15 +138,23 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
       imagine_every_(
           std::max(1L, static_cast<long>(std::lround(o_.scan_rate / o_.imagination_rate)))) {
   fused_.SetExtent(Reach(map, o_.laser));
-  costmap_ = std::make_unique<mapping::LayeredCostmap>(WallGrid(map, o_.fused.resolution), fused_,
-                                                       o_.GlobalCostmap());
-  global_planner_ = planning::MakeGlobalPlanner(
-      planning::ParseGlobalPlanner(o_.global_planner, "global_planner"), o_.astar);
+  using mapping::LayerMode;
+  const planning::GlobalPlanningOptions planning = o_.GlobalPlanning();
+  const Grid8 walls = WallGrid(map, planning.resolution);
+  costmap_ = std::make_unique<mapping::LayeredCostmap>(walls, planning.costmap);
+  walls_ = &costmap_->Add(std::make_unique<mapping::GridLayer>(kWalls, walls), LayerMode::kLethal);
+  using Slice = mapping::FusedLayer::Slice;
+  costmap_->Add(std::make_unique<mapping::FusedLayer>(kLaser, fused_, Slice::kLaser),
+                LayerMode::kLethal);
+  costmap_->Add(std::make_unique<mapping::FusedLayer>(kImagination, fused_, Slice::kImagination),
+                LayerMode::kLethal);
+  keep_out_ = &costmap_->Add(std::make_unique<mapping::KeepOutLayer>(kKeepOut), LayerMode::kOff);
+  global_planner_ = planning.MakePlanner();
   local_ = local_planner ? std::move(local_planner)
                          : planning::MakeLocalPlanner(
                                planning::ParseLocalPlanner(o_.local_planner, "local_planner"),
                                o_.band, o_.dwa);
-  global_ = costmap_->walls();
+  global_ = walls_->cells();
   if (observation_.spec().kind == sensing::ObservationKind::kMemory) {
     // The drift's own generator: the laser noise and the start do not change with it.
     std::mt19937_64 drift_rng(o_.seed ^ 0x6f646f6d65747279ULL);
@@ -159,7 +171,7 @@ void Episode::AddObserver(EpisodeObserver* observer) {
   IMAGINAV_CHECK(cycle_ == 0, "an observer is added before the first cycle");
   if (!observer) return;
   observers_.push_back(observer);
-  observer->OnStart(map_, costmap_->walls());
+  observer->OnStart(map_, walls_->cells());
 }
 
 const char* EpisodeEventName(EpisodeEvent e) {
@@ -261,7 +273,7 @@ bool Episode::CheckProgress(double t, const Pose2& pose) {
       // Stalled: the way ahead is too tight for the band. Plan around the gap ahead of the robot.
       const double r = o_.supervisor.avoid_radius;
       const Point2 centre = LookAhead(plan_.path, pose.position(), r + 0.25).position();
-      costmap_->AddKeepOut(centre, r);
+      keep_out_->Add(centre, r);
       if (!observers_.empty()) {
         char where[64];
         std::snprintf(where, sizeof where, "(%.2f, %.2f) r %.2f m", centre.x(), centre.y(), r);
@@ -313,36 +325,45 @@ void Episode::Sense(double t, const Pose2& pose) {
 
 bool Episode::PlanGlobal(double t, const Pose2& pose) {
   const StageTimer timer(profile_, StageProfile::kPlan);
-  using Layer = mapping::LayeredCostmap::Imagination;
+  using mapping::LayerMode;
   const Point2 goal = path_.goals[goal_];
-  const Eigen::Vector2i rc = costmap_->walls().WorldToCell(pose.position());
-  // The robot's own cell is never blocked for planning (it may sit near an obstacle).
-  auto plan_on = [&](Grid8& costs) {
+  const Eigen::Vector2i rc = costmap_->lattice().WorldToCell(pose.position());
+  // Plans on the global costmap of the layers' modes. The robot's own cell is never blocked for
+  // planning (it may sit near an obstacle).
+  auto plan_with = [&](LayerMode imagination, LayerMode keep_out) {
+    costmap_->SetMode(kImagination, imagination);
+    costmap_->SetMode(kKeepOut, keep_out);
+    Grid8 costs = costmap_->Global();
     if (costs.InBounds(rc.x(), rc.y())) costs.at(rc.x(), rc.y()) = 0;
-    return global_planner_->MakePlan(costs, pose.position(), goal);
+    return std::make_pair(global_planner_->MakePlan(costs, pose.position(), goal),
+                          std::move(costs));
   };
+  auto use = [&](std::pair<planning::Plan, Grid8> attempt) {
+    plan_ = std::move(attempt.first);
+    global_ = std::move(attempt.second);
+  };
+  // Around the keep-out zones while the supervisor has set any for this goal; when that fails
+  // they are cleared (the only way on).
   const bool keep_out = supervisor_.progress().keepouts_this_goal() > 0;
   if (keep_out) {
-    global_ = costmap_->Global(Layer::kLethal, true);
-    plan_ = plan_on(global_);
-    if (plan_.status != planning::PlanStatus::kOk) costmap_->ClearKeepOuts();  // the only way
+    use(plan_with(LayerMode::kLethal, LayerMode::kLethal));
+    if (plan_.status != planning::PlanStatus::kOk) keep_out_->Clear();
   }
-  if (!keep_out || plan_.status != planning::PlanStatus::kOk) {
-    global_ = costmap_->Global(Layer::kLethal, false);
-    plan_ = plan_on(global_);
-  }
+  if (!keep_out || plan_.status != planning::PlanStatus::kOk)
+    use(plan_with(LayerMode::kLethal, LayerMode::kOff));
   soft_imagination_ = false;
   if (plan_.status != planning::PlanStatus::kOk &&
       plan_.status != planning::PlanStatus::kOutOfMap && agent_.imagines()) {
     // No way around the imagination: plan on the laser's evidence, with imagined cells at the
-    // highest non-blocking cost, so the robot crosses as little imagination as it must.
-    Grid8 soft = costmap_->Global(Layer::kSoft, false);
-    planning::Plan fallback = plan_on(soft);
-    if (fallback.status == planning::PlanStatus::kOk) {
-      plan_ = std::move(fallback);
-      global_ = std::move(soft);
+    // highest non-blocking cost, so the robot crosses as little imagination as it must. The local
+    // window then sees no imagination either.
+    auto fallback = plan_with(LayerMode::kSoft, LayerMode::kOff);
+    if (fallback.first.status == planning::PlanStatus::kOk) {
+      use(std::move(fallback));
       soft_imagination_ = true;
       ++res_.fallback_plans;
+    } else {
+      costmap_->SetMode(kImagination, LayerMode::kLethal);
     }
   }
   last_plan_ = t;
@@ -363,7 +384,7 @@ bool Episode::PlanGlobal(double t, const Pose2& pose) {
 
 Episode::Command Episode::Control(double t, const Pose2& pose) {
   std::optional<StageTimer> timer(std::in_place, profile_, StageProfile::kCostmap);
-  const GridF dist = costmap_->LocalDistance(pose.position(), o_.local_size, !soft_imagination_);
+  const GridF dist = costmap_->LocalDistance(pose.position(), o_.local_size);
   timer.emplace(profile_, StageProfile::kLocal);
   local_->SetCostmap(dist);
   local_->SetVelocity(robot_.v(), robot_.w());
@@ -408,7 +429,7 @@ EpisodeResult Episode::Finish() {
   EpisodeResult r = std::move(res_);
   r.global_costmap = global_;
   r.global_path = plan_.path;
-  r.imagination = costmap_->ImaginationSlice();
+  r.imagination = costmap_->Cells(kImagination);
   r.recoveries = supervisor_.recoveries();
   r.keepouts = supervisor_.progress().keepouts();
   r.safety_stops = supervisor_.safety_stops();

@@ -6,9 +6,9 @@
 //   imagine   every k-th scan the Agent turns the 60 x 60 observation into an imagination window,
 //   fuse      fused into the imagination slice
 //   plan      the global planner (A* or Dijkstra) on the LayeredCostmap's inflated global costmap
-//   (walls, laser, imagination as
-//             lethal, keep-out zones), periodically and when the path is blocked; with no way
-//             around the imagination, a fallback plan treats imagined cells as costly instead
+//             (layers walls, laser, imagination lethal, keep-out zones), periodically and when
+//             the path is blocked; with no way around the imagination, a fallback plan treats
+//             the imagination layer as soft (costly, not lethal)
 //   local     the LocalPlanner (the Ceres elastic band or DWA) on the local window's distance
 //             field
 //   safety    the Supervisor passes, cuts or overrides the command (safety filter, recovery)
@@ -158,6 +158,8 @@ class Episode {
   sensing::ObservationBuilder observation_;
   std::unique_ptr<sensing::OdometryDrift> drift_;
   std::unique_ptr<mapping::LayeredCostmap> costmap_;
+  const mapping::GridLayer* walls_ = nullptr;  // layers of costmap_
+  mapping::KeepOutLayer* keep_out_ = nullptr;
   std::unique_ptr<planning::GlobalPlanner> global_planner_;
   std::unique_ptr<planning::LocalPlanner> local_;
   DiffDrive robot_;

@@ -61,4 +61,13 @@ mapping::CostmapOptions EpisodeOptions::GlobalCostmap() const {
   return c;
 }
 
+planning::GlobalPlanningOptions EpisodeOptions::GlobalPlanning() const {
+  planning::GlobalPlanningOptions g;
+  g.resolution = fused.resolution;
+  g.costmap = GlobalCostmap();
+  g.planner = planning::ParseGlobalPlanner(global_planner, "global_planner");
+  g.astar = astar;
+  return g;
+}
+
 }  // namespace imaginav::sim

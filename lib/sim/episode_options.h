@@ -75,6 +75,9 @@ struct EpisodeOptions {
   // The global costmap A* plans on: inscribed at least the band's minimum obstacle distance, so
   // that A* never routes through a gap the band refuses (of resolved options).
   mapping::CostmapOptions GlobalCostmap() const;
+  // The global costmap's lattice (the fused map's), its inflation and the global planner (of
+  // resolved options).
+  planning::GlobalPlanningOptions GlobalPlanning() const;
 };
 
 }  // namespace imaginav::sim

@@ -27,11 +27,26 @@ void ImagineSquare(FusedMap& fused) {
   for (int k = 0; k < 3; ++k) fused.InsertImagination(occ, mask);
 }
 
+// The episode's four layers: walls, the fused map's two slices, keep-out zones (off).
+struct Layers {
+  explicit Layers(const FusedMap& fused) : c(Walls(), CostmapOptions{}) {
+    c.Add(std::make_unique<GridLayer>("walls", Walls()), LayerMode::kLethal);
+    c.Add(std::make_unique<FusedLayer>("laser", fused, FusedLayer::Slice::kLaser),
+          LayerMode::kLethal);
+    c.Add(std::make_unique<FusedLayer>("imagination", fused, FusedLayer::Slice::kImagination),
+          LayerMode::kLethal);
+    keep_out = &c.Add(std::make_unique<KeepOutLayer>("keep_out"), LayerMode::kOff);
+  }
+  LayeredCostmap c;
+  KeepOutLayer* keep_out;
+};
+
 TEST(LayeredCostmap, StaticLayerInflatesWithRosCosts) {
   FusedMap fused;
-  const LayeredCostmap c(Walls(), fused, CostmapOptions{});
-  EXPECT_EQ(c.Obstacles(true).data(), Walls().data());
-  const Grid8 g = c.Global(LayeredCostmap::Imagination::kLethal, false);
+  const Layers layers(fused);
+  const LayeredCostmap& c = layers.c;
+  EXPECT_EQ(c.Obstacles().data(), Walls().data());
+  const Grid8 g = c.Global();
   EXPECT_EQ(CostAt(g, 1.05, 2.0), kLethalCost);
   EXPECT_EQ(CostAt(g, 1.175, 2.0), kInscribedCost);  // within the 0.105 m inscribed radius
   const unsigned char mid = CostAt(g, 1.325, 2.0);
@@ -40,39 +55,50 @@ TEST(LayeredCostmap, StaticLayerInflatesWithRosCosts) {
   EXPECT_EQ(CostAt(g, 3.0, 2.0), kFreeCost);
 }
 
-TEST(LayeredCostmap, ImaginationIsLethalSoftOrIgnored) {
+TEST(LayeredCostmap, ALayerIsLethalSoftOrOff) {
   FusedMap fused;
   ImagineSquare(fused);
-  const LayeredCostmap c(Walls(), fused, CostmapOptions{});
-  using I = LayeredCostmap::Imagination;
-  EXPECT_EQ(CostAt(c.Global(I::kLethal, false), 3.0, 2.0), kLethalCost);
-  EXPECT_EQ(CostAt(c.Global(I::kIgnore, false), 3.0, 2.0), kFreeCost);
-  const Grid8 soft = c.Global(I::kSoft, false);
+  Layers layers(fused);
+  LayeredCostmap& c = layers.c;
+  EXPECT_EQ(CostAt(c.Global(), 3.0, 2.0), kLethalCost);
+  EXPECT_EQ(c.Obstacles().at(60, 40), 1);
+  c.SetMode("imagination", LayerMode::kOff);
+  EXPECT_EQ(CostAt(c.Global(), 3.0, 2.0), kFreeCost);
+  c.SetMode("imagination", LayerMode::kSoft);
+  EXPECT_EQ(c.mode("imagination"), LayerMode::kSoft);
+  const Grid8 soft = c.Global();
   EXPECT_EQ(CostAt(soft, 3.0, 2.0), kMaxNonLethalCost);  // crossable, at the highest cost
   EXPECT_EQ(CostAt(soft, 1.05, 2.0), kLethalCost);       // walls stay lethal
-  EXPECT_EQ(c.ImaginationSlice().at(60, 40), 1);
-  EXPECT_EQ(c.Obstacles(false).at(60, 40), 0);
-  EXPECT_EQ(c.Obstacles(true).at(60, 40), 1);
+  EXPECT_EQ(c.Cells("imagination").at(60, 40), 1);       // whatever the mode
+  EXPECT_EQ(c.Obstacles().at(60, 40), 0);
+  EXPECT_DEATH_IF_SUPPORTED(c.SetMode("nothing", LayerMode::kOff), "layer");
 }
 
-TEST(LayeredCostmap, KeepOutZonesBlockOnlyWhenAskedAndClear) {
+TEST(LayeredCostmap, KeepOutZonesBlockOnlyWhenOnAndClear) {
   FusedMap fused;
-  LayeredCostmap c(Walls(), fused, CostmapOptions{});
-  using I = LayeredCostmap::Imagination;
-  c.AddKeepOut(Point2(3.0, 3.0), 0.3);
-  EXPECT_EQ(CostAt(c.Global(I::kLethal, true), 3.0, 3.0), kLethalCost);
-  EXPECT_EQ(CostAt(c.Global(I::kLethal, true), 3.0, 3.28), kLethalCost);
-  EXPECT_EQ(CostAt(c.Global(I::kLethal, false), 3.0, 3.0), kFreeCost);
-  c.ClearKeepOuts();
-  EXPECT_EQ(CostAt(c.Global(I::kLethal, true), 3.0, 3.0), kFreeCost);
+  Layers layers(fused);
+  LayeredCostmap& c = layers.c;
+  layers.keep_out->Add(Point2(3.0, 3.0), 0.3);
+  EXPECT_EQ(CostAt(c.Global(), 3.0, 3.0), kFreeCost);
+  c.SetMode("keep_out", LayerMode::kLethal);
+  EXPECT_EQ(CostAt(c.Global(), 3.0, 3.0), kLethalCost);
+  EXPECT_EQ(CostAt(c.Global(), 3.0, 3.28), kLethalCost);
+  // The local window does not see keep-out zones.
+  const GridF local = c.LocalDistance(Point2(3.0, 3.0), 1.0);
+  const Eigen::Vector2i p = local.WorldToCell(Point2(3.01, 3.01));
+  EXPECT_GT(local.at(p.x(), p.y()), 0.3);
+  layers.keep_out->Clear();
+  EXPECT_EQ(CostAt(c.Global(), 3.0, 3.0), kFreeCost);
 }
 
 TEST(LayeredCostmap, LocalWindowDistanceField) {
   FusedMap fused;
   ImagineSquare(fused);
-  const LayeredCostmap c(Walls(), fused, CostmapOptions{});
-  const GridF with = c.LocalDistance(Point2(2.0, 2.0), 2.0, true);
-  const GridF without = c.LocalDistance(Point2(2.0, 2.0), 2.0, false);
+  Layers layers(fused);
+  LayeredCostmap& c = layers.c;
+  const GridF with = c.LocalDistance(Point2(2.0, 2.0), 2.0);
+  c.SetMode("imagination", LayerMode::kSoft);  // a soft layer is not an obstacle locally
+  const GridF without = c.LocalDistance(Point2(2.0, 2.0), 2.0);
   EXPECT_EQ(with.width(), 40);
   const Eigen::Vector2i p = with.WorldToCell(Point2(2.51, 2.01));
   const double x = with.CellCenter(p.x(), p.y()).x();
