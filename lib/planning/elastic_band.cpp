@@ -217,25 +217,25 @@ BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
     w_obs *= 2.0;
   }
   // Feasibility: the first poses keep the robot disk off obstacles.
-  result.feasible = true;
+  result.command.feasible = true;
   if (field_)
     for (int i = 1; i < std::min<int>(o.feasibility_poses + 1, b.poses.size()); ++i)
-      if (Distance(b.poses[i].position()) < o.robot_radius) result.feasible = false;
+      if (Distance(b.poses[i].position()) < o.robot_radius) result.command.feasible = false;
   // Command from the first segment, saturated to the limits.
   const Pose2& a = b.poses[0];
   const Pose2& c = b.poses[1];
   const double dx = c.x - a.x, dy = c.y - a.y;
   const double dir = dx * std::cos(a.theta) + dy * std::sin(a.theta);
-  result.v = std::clamp((dir >= 0 ? 1.0 : -1.0) * std::hypot(dx, dy) / b.dts[0], -o.v_max, o.v_max);
-  result.w = std::clamp(NormalizeAngle(c.theta - a.theta) / b.dts[0], -o.w_max, o.w_max);
+  result.command.v =
+      std::clamp((dir >= 0 ? 1.0 : -1.0) * std::hypot(dx, dy) / b.dts[0], -o.v_max, o.v_max);
+  result.command.w = std::clamp(NormalizeAngle(c.theta - a.theta) / b.dts[0], -o.w_max, o.w_max);
   result.band = b;
   return result;
 }
 
 VelocityCommand ElasticBand::Compute(const Pose2& pose, const Pose2& target,
                                      const std::vector<Point2>& path) {
-  const BandResult r = Optimize(pose, target, path);
-  return {r.v, r.w, r.feasible};
+  return Optimize(pose, target, path).command;
 }
 
 }  // namespace imaginav::planning

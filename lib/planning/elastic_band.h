@@ -69,8 +69,7 @@ struct BandState {
 };
 
 struct BandResult {
-  bool feasible = false;
-  double v = 0.0, w = 0.0;  // command from the first segment, saturated
+  VelocityCommand command;  // from the first segment, saturated; feasible: the first poses are free
   BandState band;
   double final_cost = 0.0;
 };

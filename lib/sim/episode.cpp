@@ -218,7 +218,8 @@ bool Episode::Step() {
   if ((t - last_plan_ >= o_.replan_period || plan_.status != planning::PlanStatus::kOk) &&
       !PlanGlobal(t, pose))
     return false;
-  const Command c = plan_.status == planning::PlanStatus::kOk ? Control(t, pose) : Command{};
+  const planning::VelocityCommand c =
+      plan_.status == planning::PlanStatus::kOk ? Control(t, pose) : planning::VelocityCommand{};
   if (soft_imagination_ && plan_.status == planning::PlanStatus::kOk) res_.fallback_time += dt_;
   Sample(t, c.v, c.w);
   if (!observers_.empty()) {
@@ -382,7 +383,7 @@ bool Episode::PlanGlobal(double t, const Pose2& pose) {
   return t - no_path_since_ > o_.no_path_timeout ? End(EndReason::kNoPath, t) : true;
 }
 
-Episode::Command Episode::Control(double t, const Pose2& pose) {
+planning::VelocityCommand Episode::Control(double t, const Pose2& pose) {
   std::optional<StageTimer> timer(std::in_place, profile_, StageProfile::kCostmap);
   const GridF dist = costmap_->LocalDistance(pose.position(), o_.local_size);
   timer.emplace(profile_, StageProfile::kLocal);
@@ -399,14 +400,14 @@ Episode::Command Episode::Control(double t, const Pose2& pose) {
   const planning::VelocityCommand local = local_->Compute(pose, target, plan_.path);
   timer.emplace(profile_, StageProfile::kSafety);
   const int recoveries = supervisor_.recoveries(), stops = supervisor_.safety_stops();
-  const Supervisor::Command s = supervisor_.Supervise(pose, target, local);
+  const Supervisor::Supervision s = supervisor_.Supervise(pose, target, local);
   if (supervisor_.recoveries() > recoveries) Event(t, EpisodeEvent::kRecovery);
   if (supervisor_.safety_stops() > stops) Event(t, EpisodeEvent::kSafety);
   if (s.replan) {
     last_plan_ = -HUGE_VAL;
     local_->Reset();
   }
-  return {s.v, s.w};
+  return s.command;
 }
 
 bool Episode::Move(double v, double w) {

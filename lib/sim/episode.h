@@ -134,16 +134,13 @@ class Episode {
   const StageProfile& profile() const { return profile_; }
 
  private:
-  struct Command {
-    double v = 0.0, w = 0.0;
-  };
   bool End(EndReason reason, double duration);
   void Sample(double t, double v, double w);
   bool ReachedGoal(double t);
   bool CheckProgress(double t, const Pose2& pose);
   void Sense(double t, const Pose2& pose);
   bool PlanGlobal(double t, const Pose2& pose);
-  Command Control(double t, const Pose2& pose);
+  planning::VelocityCommand Control(double t, const Pose2& pose);
   bool Move(double v, double w);  // true on a collision
 
   const world::Map& map_;

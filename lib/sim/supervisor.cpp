@@ -88,22 +88,21 @@ Supervisor::Supervisor(const SupervisorOptions& options, const RobotDescription&
   o_.Validate();
 }
 
-Supervisor::Command Supervisor::Supervise(const Pose2& pose, const Pose2& target,
-                                          const planning::VelocityCommand& local) {
-  Command out;
+Supervisor::Supervision Supervisor::Supervise(const Pose2& pose, const Pose2& target,
+                                              const planning::VelocityCommand& local) {
+  Supervision s;
+  planning::VelocityCommand& out = s.command;
   const bool usable = local.feasible && (local.v >= 0.0 || robot_.allow_reverse);
   if (usable && !recovery_.active()) {
-    out.v = local.v;
-    out.w = local.w;
+    out = local;
   } else {
     if (!recovery_.active()) {
       recovery_.Start();
-      out.replan = true;
+      s.replan = true;
     }
-    const planning::VelocityCommand turn = recovery_.Turn(pose, target, robot_.w_max);
-    out.v = turn.v;
-    out.w = turn.w;
+    out = recovery_.Turn(pose, target, robot_.w_max);
   }
+  out.feasible = true;
   // Turning in place cannot collide; only forward motion is filtered.
   if (out.v > 0.0 && o_.safety_horizon > 0.0 && !safety_.recent().empty()) {
     if (safety_.Unsafe(pose, out.v, out.w)) {
@@ -112,12 +111,12 @@ Supervisor::Command Supervisor::Supervise(const Pose2& pose, const Pose2& target
     }
     if (out.v == 0.0 && ++stalled_ >= cycles_per_second_ && !recovery_.active()) {
       recovery_.Start();
-      out.replan = true;
+      s.replan = true;
       stalled_ = 0;
     }
     if (out.v > 0.0) stalled_ = 0;
   }
-  return out;
+  return s;
 }
 
 }  // namespace imaginav::sim

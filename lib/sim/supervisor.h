@@ -80,9 +80,11 @@ class Recovery {
 
 class Supervisor {
  public:
-  struct Command {
-    double v = 0.0, w = 0.0;
-    bool replan = false;  // a recovery began: reset the local planner and plan again
+  // The command to drive (feasible set) and whether a recovery began with it: then reset the
+  // local planner and plan again.
+  struct Supervision {
+    planning::VelocityCommand command;
+    bool replan = false;
   };
   Supervisor(const SupervisorOptions& options, const RobotDescription& robot, double control_rate);
   ProgressMonitor& progress() { return progress_; }
@@ -93,7 +95,8 @@ class Supervisor {
   // The command to drive, from the local planner's: a usable command passes (cut to rotation
   // when unsafe); an infeasible one, a reversing one for a robot that cannot reverse, or a robot
   // held by the safety filter for a second starts a recovery.
-  Command Supervise(const Pose2& pose, const Pose2& target, const planning::VelocityCommand& local);
+  Supervision Supervise(const Pose2& pose, const Pose2& target,
+                        const planning::VelocityCommand& local);
   int recoveries() const { return recovery_.count(); }
   int safety_stops() const { return safety_stops_; }
 

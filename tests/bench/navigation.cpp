@@ -99,7 +99,7 @@ void BM_ElasticBandCycle(benchmark::State& state) {
   band.Optimize(start, goal, path);
   for (auto _ : state) {
     const planning::BandResult r = band.Optimize(start, goal, path);  // warm-started
-    benchmark::DoNotOptimize(r.v);
+    benchmark::DoNotOptimize(r.command.v);
   }
 }
 BENCHMARK(BM_ElasticBandCycle)->Unit(benchmark::kMillisecond);

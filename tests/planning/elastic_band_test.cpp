@@ -184,7 +184,7 @@ TEST(ElasticBand, StraightFreeCorridorGivesStraightBandAtMaxVelocity) {
   std::vector<Point2> path;
   for (int i = 0; i <= 40; ++i) path.emplace_back(0.05 * i, 0.0);
   const BandResult r = band.Optimize({0, 0, 0}, {2.0, 0, 0}, path);
-  ASSERT_TRUE(r.feasible);
+  ASSERT_TRUE(r.command.feasible);
   double total_t = 0;
   for (size_t i = 0; i < r.band.poses.size(); ++i) {
     EXPECT_NEAR(r.band.poses[i].y, 0.0, 1e-3);
@@ -192,8 +192,8 @@ TEST(ElasticBand, StraightFreeCorridorGivesStraightBandAtMaxVelocity) {
   }
   for (double dt : r.band.dts) total_t += dt;
   EXPECT_NEAR(2.0 / total_t, 0.22, 0.02);  // average speed close to v_max
-  EXPECT_NEAR(r.v, 0.22, 0.02);
-  EXPECT_NEAR(r.w, 0.0, 0.05);
+  EXPECT_NEAR(r.command.v, 0.22, 0.02);
+  EXPECT_NEAR(r.command.w, 0.0, 0.05);
 }
 
 TEST(ElasticBand, KeepsMinObstacleDistanceAndVelocityLimits) {
@@ -211,7 +211,7 @@ TEST(ElasticBand, KeepsMinObstacleDistanceAndVelocityLimits) {
         (r.band.poses[i + 1].position() - r.band.poses[i].position()).norm() / r.band.dts[i];
     EXPECT_LE(v, o.v_max * 1.05) << i;
   }
-  EXPECT_TRUE(r.feasible);
+  EXPECT_TRUE(r.command.feasible);
 }
 
 // The line search is one of Ceres' and named in the error otherwise; each choice keeps the band

@@ -74,21 +74,21 @@ TEST(Supervisor, PassesUsableCommandsAndRecoversFromTheRest) {
   RobotDescription robot;
   Supervisor s(o, robot, 10.0);
   const Pose2 pose{0, 0, 0}, target{1, 0, 0};
-  Supervisor::Command c = s.Supervise(pose, target, {0.2, 0.1, true});
-  EXPECT_EQ(c.v, 0.2);
-  EXPECT_EQ(c.w, 0.1);
+  Supervisor::Supervision c = s.Supervise(pose, target, {0.2, 0.1, true});
+  EXPECT_EQ(c.command.v, 0.2);
+  EXPECT_EQ(c.command.w, 0.1);
   EXPECT_FALSE(c.replan);
   // A reversing command for a robot that cannot reverse starts a one-second recovery.
   c = s.Supervise(pose, target, {-0.1, 0.0, true});
   EXPECT_TRUE(c.replan);
-  EXPECT_EQ(c.v, 0.0);
+  EXPECT_EQ(c.command.v, 0.0);
   EXPECT_EQ(s.recoveries(), 1);
   for (int i = 0; i < 9; ++i) {
     c = s.Supervise(pose, target, {0.2, 0.0, true});
-    EXPECT_EQ(c.v, 0.0) << i;  // still recovering
+    EXPECT_EQ(c.command.v, 0.0) << i;  // still recovering
     EXPECT_FALSE(c.replan);
   }
-  EXPECT_EQ(s.Supervise(pose, target, {0.2, 0.0, true}).v, 0.2);
+  EXPECT_EQ(s.Supervise(pose, target, {0.2, 0.0, true}).command.v, 0.2);
   // An infeasible command recovers too.
   EXPECT_TRUE(s.Supervise(pose, target, {0.2, 0.0, false}).replan);
   EXPECT_EQ(s.recoveries(), 2);
@@ -100,8 +100,8 @@ TEST(Supervisor, ASafetyStopHeldForASecondStartsARecovery) {
   const Pose2 pose{0, 0, 0}, target{1, 0, 0};
   s.AddScan(pose.position(), {{0.15, 0.0}});
   for (int i = 0; i < 9; ++i) {
-    const Supervisor::Command c = s.Supervise(pose, target, {0.2, 0.0, true});
-    EXPECT_EQ(c.v, 0.0);
+    const Supervisor::Supervision c = s.Supervise(pose, target, {0.2, 0.0, true});
+    EXPECT_EQ(c.command.v, 0.0);
     EXPECT_FALSE(c.replan) << i;
   }
   EXPECT_TRUE(s.Supervise(pose, target, {0.2, 0.0, true}).replan);
