@@ -229,7 +229,7 @@ void WriteCompareReport(const std::string& a, const std::string& b, const Compar
     if (AddOverlay(out, map, a, b))
       in.figures.push_back({"figures/compare_paths_" + map + ".png",
                             map + ": A's and B's trajectories (first seed) over one map"});
-  for (const auto& column : BoxPlotMetrics())
+  for (const auto& column : sim::BoxPlotMetrics())
     if (!agents.empty() && AddSideBySide(out, column, ea, eb, agents))
       in.figures.push_back({"figures/compare_box_" + column + ".png",
                             MetricAxisLabel(column) + ", A and B side by side per agent (" +

@@ -64,37 +64,16 @@ std::string BoxAxes(const std::string& column, const std::string& subtitle,
   return s + ") rotate by -30\n";
 }
 
-const std::vector<std::string>& BoxPlotMetrics() {
-  static const std::vector<std::string> metrics = {
-      "path_length_m",      "duration_s", "avg_velocity_mps",
-      "under_object_share", "spl",        "min_clearance_m",
-      "safety_share_0.1",   "jerk_rms",   "curvature_mean",
-      "fallback_s"};
-  return metrics;
-}
-
 std::string MetricAxisLabel(const std::string& column) {
-  static const std::map<std::string, std::string> kLabels = {
-      {"path_length_m", "path length"},
-      {"duration_s", "duration"},
-      {"avg_velocity_mps", "average velocity"},
-      {"under_object_share", "share of the time under an object"},
-      {"spl", "SPL (success weighted by path length)"},
-      {"min_clearance_m", "smallest clearance to legs and walls"},
-      {"safety_share_0.1", "share of the time within 0.1 m of legs or walls"},
-      {"jerk_rms", "jerk, root mean square"},
-      {"curvature_mean", "mean curvature of the trajectory"},
-      {"fallback_s", "time on a fallback plan"}};
-  const auto it = kLabels.find(column);
-  const std::string text = it == kLabels.end() ? column : it->second;
   const sim::Metric* m = FindMetric(column);
+  const std::string text = m && !m->shown.label.empty() ? m->shown.label : column;
   const bool unit = m && !m->unit.empty() && m->unit != "0/1" && m->unit != "1";
   return text + (unit ? " [" + m->unit + "]" : "");
 }
 
 void AddBoxPlots(OutputSet& out, const std::vector<std::string>& agents,
                  const std::vector<EpisodeRow>& rows, const std::vector<StatsRow>& stats) {
-  for (const auto& column : BoxPlotMetrics()) {
+  for (const auto& column : sim::BoxPlotMetrics()) {
     const sim::Metric* m = FindMetric(column);
     if (!m) continue;
     GnuplotFigure f;

@@ -41,9 +41,6 @@ double EpisodeJitter(const std::vector<std::string>& key, double width);
 std::string BoxAxes(const std::string& column, const std::string& subtitle,
                     const std::vector<std::string>& slots, double box_width, double lo, double hi);
 
-// The metrics that get a box plot.
-const std::vector<std::string>& BoxPlotMetrics();
-
 struct AgentTrajectory {
   std::string agent, path;
   unsigned long long seed = 0;

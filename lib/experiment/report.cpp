@@ -249,19 +249,6 @@ std::string NavigationWords(const NavigationTable& t) {
          "not comparable with these, which use simulated time only.\n\n";
 }
 
-// The metrics summary.md lists with their intervals and tests.
-const std::vector<std::string>& KeyMetrics() {
-  static const std::vector<std::string> keys = {"success",
-                                                "spl",
-                                                "path_length_m",
-                                                "duration_s",
-                                                "under_object_share",
-                                                "min_clearance_m",
-                                                "safety_share_0.1",
-                                                "fallback_s"};
-  return keys;
-}
-
 const StatsRow* FindStats(const std::vector<StatsRow>& stats, const std::string& metric,
                           const std::string& agent, const std::string& vs) {
   for (const auto& r : stats)
@@ -285,7 +272,7 @@ std::vector<std::string> Significance(const ExperimentConfig& config,
     for (const auto& a : config.agents) {
       if (a == vs) continue;
       std::vector<std::string> sig, not_sig;
-      for (const auto& m : KeyMetrics()) {
+      for (const auto& m : sim::KeyMetrics()) {
         const StatsRow* r = FindStats(stats, m, a, vs);
         if (!r || r->n == 0) continue;
         if (r->test.p < 0.05)
@@ -331,7 +318,7 @@ std::string StatsSection(const ExperimentConfig& config, const std::vector<Stats
   md += "\n|---|";
   for (size_t i = 0; i < config.agents.size(); ++i) md += "---|";
   md += "\n";
-  for (const auto& m : KeyMetrics()) {
+  for (const auto& m : sim::KeyMetrics()) {
     md += "|" + m + "|";
     for (const auto& a : config.agents) {
       const StatsRow* r = FindStats(stats, m, a, "");
@@ -438,7 +425,8 @@ std::string Summary(const ExperimentConfig& config, const NavigationTable& nav,
   md +=
       "Figures (figures/; report.html shows each with its caption, a per-path table and the "
       "failed and under-object episodes): the box plots `box_<metric>.png` of ";
-  for (size_t i = 0; i < BoxPlotMetrics().size(); ++i) md += (i ? ", " : "") + BoxPlotMetrics()[i];
+  const std::vector<std::string> boxes = sim::BoxPlotMetrics();
+  for (size_t i = 0; i < boxes.size(); ++i) md += (i ? ", " : "") + boxes[i];
   md += "; every agent's trajectories per map, `paths_<map>.png`";
   if (evaluation) md += "; the imagination windows per map, `imagination_<map>.png`";
   md += ".\n\n";
@@ -483,7 +471,7 @@ HtmlReportInput HtmlInput(const ExperimentConfig& config, const Finished& f,
       "path resampled together), on " +
       std::to_string(paths) + " paths x " + std::to_string(seeds) + " seed" +
       (seeds == 1 ? "" : "s") + " per agent.";
-  for (const auto& m : KeyMetrics()) {
+  for (const auto& m : sim::KeyMetrics()) {
     in.metrics.push_back(m);
     std::vector<std::string> row;
     for (const auto& a : config.agents) {
@@ -496,7 +484,7 @@ HtmlReportInput HtmlInput(const ExperimentConfig& config, const Finished& f,
   }
   in.significance = Significance(config, episode_stats);
 
-  for (const auto& m : BoxPlotMetrics()) {
+  for (const auto& m : sim::BoxPlotMetrics()) {
     const std::string file = "figures/box_" + m + ".png";
     if (out.Has(file))
       in.figures.push_back({file, "`" + m + "` over each agent's " + std::to_string(per_agent) +

@@ -34,7 +34,9 @@ const std::vector<Metric>& EpisodeMetrics() {
        K::kInteger,
        [](R r) { return r.success ? 1.0 : 0.0; },
        nullptr,
-       {{"success_rate", A::kMean, 40}, {"episodes", A::kCount, 120}}},
+       {{"success_rate", A::kMean, 40}, {"episodes", A::kCount, 120}},
+       false,
+       {"success", 1, 0}},
       {"reason",
        "",
        "why the episode ended: goal_reached, collision, timeout, no_path, stuck",
@@ -50,14 +52,18 @@ const std::vector<Metric>& EpisodeMetrics() {
        nullptr,
        {{"trajectory_length_m", A::kMean, 10, &paper::Navigation::length},
         {"length_vs_none_mean", A::kVsNoneMean, 80},
-        {"length_vs_none_max", A::kVsNoneMax, 90}}},
+        {"length_vs_none_max", A::kVsNoneMax, 90}},
+       false,
+       {"path length", 3, 1}},
       {"duration_s",
        "s",
        "simulated time until the episode ended",
        K::kReal,
        [](R r) { return r.duration; },
        nullptr,
-       {{"duration_s", A::kMean, 20, &paper::Navigation::duration}}},
+       {{"duration_s", A::kMean, 20, &paper::Navigation::duration}},
+       false,
+       {"duration", 4, 2}},
       {"avg_velocity_mps",
        "m/s",
        "path_length_m / duration_s",
@@ -66,7 +72,9 @@ const std::vector<Metric>& EpisodeMetrics() {
        nullptr,
        {{"avg_velocity_mps", A::kMean, 30, &paper::Navigation::velocity},
         {"velocity_vs_none_mean", A::kVsNoneMean, 100},
-        {"velocity_vs_none_min", A::kVsNoneMin, 110}}},
+        {"velocity_vs_none_min", A::kVsNoneMin, 110}},
+       false,
+       {"average velocity", 0, 3}},
       {"under_object_s",
        "s",
        "time the robot disk overlapped an object top",
@@ -80,7 +88,9 @@ const std::vector<Metric>& EpisodeMetrics() {
        K::kReal,
        [](R r) { return r.share_under_objects; },
        nullptr,
-       {{"under_object_share", A::kMean, 60}}},
+       {{"under_object_share", A::kMean, 60}},
+       false,
+       {"share of the time under an object", 5, 4}},
       {"collisions",
        "",
        "contacts of the robot disk with a leg or a wall (an episode ends at "
@@ -95,7 +105,9 @@ const std::vector<Metric>& EpisodeMetrics() {
        K::kReal,
        [](R r) { return r.min_clearance; },
        nullptr,
-       {{"min_clearance_m", A::kMin, 70}}},
+       {{"min_clearance_m", A::kMin, 70}},
+       false,
+       {"smallest clearance to legs and walls", 6, 6}},
       {"cycle_ms_mean",
        "ms",
        "mean wall time of a control cycle",
@@ -119,7 +131,9 @@ const std::vector<Metric>& EpisodeMetrics() {
        K::kReal,
        [](R r) { return r.fallback_time; },
        nullptr,
-       {{"fallback_s", A::kMean, 140}}},
+       {{"fallback_s", A::kMean, 140}},
+       false,
+       {"time on a fallback plan", 8, 10}},
       {"fallback_plans",
        "",
        "global plans that had to be fallback plans",
@@ -164,28 +178,36 @@ const std::vector<Metric>& EpisodeMetrics() {
        K::kReal,
        [](R r) { return r.spl; },
        nullptr,
-       {{"spl", A::kMean, 45}}},
+       {{"spl", A::kMean, 45}},
+       false,
+       {"SPL (success weighted by path length)", 2, 5}},
       {"safety_share_0.1",
        "",
        "share of time with clearance (min_clearance_m's distance) under 0.1 m (MRPB's safety)",
        K::kReal,
        [](R r) { return r.safety_share; },
        nullptr,
-       {{"safety_share_0.1", A::kMean, 75}}},
+       {{"safety_share_0.1", A::kMean, 75}},
+       false,
+       {"share of the time within 0.1 m of legs or walls", 7, 7}},
       {"jerk_rms",
        "m/s^3",
        "root mean square of the commanded linear velocity's second derivative",
        K::kReal,
        [](R r) { return r.jerk_rms; },
        nullptr,
-       {{"jerk_rms", A::kMean, 112}}},
+       {{"jerk_rms", A::kMean, 112}},
+       false,
+       {"jerk, root mean square", 0, 8}},
       {"curvature_mean",
        "1/m",
        "mean Menger curvature of positions at least 2 cm apart",
        K::kReal,
        [](R r) { return r.curvature_mean; },
        nullptr,
-       {{"curvature_mean", A::kMean, 114}}},
+       {{"curvature_mean", A::kMean, 114}},
+       false,
+       {"mean curvature of the trajectory", 0, 9}},
       {"imagination_ms_mean",
        "ms",
        "mean wall time of one imagination (0 for agents that do not imagine)",
@@ -197,6 +219,26 @@ const std::vector<Metric>& EpisodeMetrics() {
   };
   return metrics;
 }
+
+namespace {
+
+std::vector<std::string> ColumnsBy(int Presentation::*position) {
+  std::vector<const Metric*> shown;
+  for (const Metric& m : EpisodeMetrics())
+    if (m.shown.*position > 0) shown.push_back(&m);
+  std::sort(shown.begin(), shown.end(), [&](const Metric* a, const Metric* b) {
+    return a->shown.*position < b->shown.*position;
+  });
+  std::vector<std::string> columns;
+  columns.reserve(shown.size());
+  for (const Metric* m : shown) columns.push_back(m->column);
+  return columns;
+}
+
+}  // namespace
+
+std::vector<std::string> KeyMetrics() { return ColumnsBy(&Presentation::key); }
+std::vector<std::string> BoxPlotMetrics() { return ColumnsBy(&Presentation::box_plot); }
 
 double Spl(bool success, double shortest, double driven) {
   if (!success || !(shortest > 0)) return 0.0;

@@ -66,6 +66,13 @@ struct Summary {
   double paper::Navigation::*paper = nullptr;  // the paper's Table III value, where it has one
 };
 
+// How the reports show a metric.
+struct Presentation {
+  std::string label;  // in words, for axis labels and captions; empty: the column's name
+  int key = 0;        // position among summary.md's key metrics (1 first); 0: not one
+  int box_plot = 0;   // position among the experiment's box plots (1 first); 0: none
+};
+
 struct Metric {
   enum class Kind { kReal, kInteger, kText };
   std::string column, unit, definition;
@@ -74,9 +81,13 @@ struct Metric {
   std::function<std::string(const EpisodeResult&)> text;  // kText
   std::vector<Summary> summaries;
   bool wall_clock = false;  // measured in wall time: machine dependent, never compared
+  Presentation shown = {};
 };
 
 const std::vector<Metric>& EpisodeMetrics();
+// The columns with a key (or box_plot) position, in that order.
+std::vector<std::string> KeyMetrics();
+std::vector<std::string> BoxPlotMetrics();
 
 // The standard metrics, on a trajectory sampled once per control cycle.
 // Success weighted by path length (Anderson et al. 2018): success * l / max(p, l) with l the
