@@ -77,11 +77,12 @@ add_library(imaginav_sensing lib/sensing/semantic_laser.cpp lib/sensing/egocentr
                              lib/sensing/scene.cpp)
 target_link_libraries(imaginav_sensing PUBLIC imaginav_world opencv_imgproc)
 
-# libtorch is private to this module (network.cpp is its only torch translation unit).
+# libtorch is private to this module (network.cpp and train.cpp, through network_torch.h).
 add_library(imaginav_imagination lib/imagination/dataset_format.cpp lib/imagination/evaluation.cpp lib/imagination/dataset.cpp
                                  lib/imagination/model_info.cpp lib/imagination/imaginer.cpp
                                  lib/imagination/metrics.cpp lib/imagination/figure.cpp
-                                 lib/imagination/network.cpp lib/imagination/agent.cpp)
+                                 lib/imagination/network.cpp lib/imagination/train.cpp
+                                 lib/imagination/calibration.cpp lib/imagination/agent.cpp)
 target_link_libraries(imaginav_imagination PUBLIC imaginav_sensing PRIVATE ${TORCH_LIBRARIES})
 
 add_library(imaginav_mapping lib/mapping/fused_map.cpp lib/mapping/costmap.cpp

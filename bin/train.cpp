@@ -9,9 +9,8 @@
 
 #include "bin/common.h"
 #include "core/io.h"
+#include "imagination/calibration.h"
 #include "imagination/dataset_format.h"
-#include "imagination/imaginer.h"
-#include "sensing/egocentric.h"
 
 using namespace imaginav;
 using namespace imaginav::imagination;
@@ -29,108 +28,6 @@ std::string LogCsv(const std::vector<EpochLog>& log) {
         .Col(l.seconds)
         .EndRow();
   return csv.str();
-}
-
-// The calibration grid: mask sigmas [px] (kernel 6 sigma + 1, the paper's 31 for 5 px) and
-// thresholds. The paper's post-processing (5 px, 31, 0.2) is one of its points, and so is no mask
-// at all (every threshold). The sigmas start at kSigmas and double while the best lies on the
-// largest, up to kMaxSigma, so the optimum is never the edge of the search unless the edge is
-// that large (a mask that wide is flat over the window: no mask, which is searched too).
-const std::vector<double> kSigmas = {5.0, 10.0, 20.0, 40.0};
-constexpr double kMaxSigma = 640.0;
-const std::vector<double> kThresholds = {0.005, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.25,
-                                         0.3,   0.35, 0.4,  0.45, 0.5,  0.6,  0.7, 0.8,  0.9};
-int KernelFor(double sigma) {
-  return sigma == 5.0 ? 31 : 2 * static_cast<int>(std::lround(3 * sigma)) + 1;
-}
-
-struct CalibrationGrid {
-  std::vector<double> sigmas;            // searched; 0 stands for no mask
-  std::vector<std::vector<double>> iou;  // [sigma][threshold], pooled over the samples
-  double none_iou = 0;                   // raw probability > 0.5, no mask
-  double paper_iou = 0;                  // the paper's post-processing (PaperMask, 0.2)
-};
-
-// Pooled IoU of the post-processed imagination on the validation samples for every sigma and
-// threshold of the grid: the network runs once per sample, the masks are applied after.
-CalibrationGrid Calibrate(const std::string& model, const DatasetReader& data,
-                          const TrainOptions& o, const std::vector<size_t>& samples) {
-  ImaginerOptions io;
-  io.threads = o.threads;
-  io.precision = o.precision;
-  io.postprocess = PostProcessing::kNone;
-  const Imaginer imaginer(model, io);
-  const int window = o.Window(), out = o.size, off = (window - out) / 2;
-  // The network's probabilities, the window's object hits and the truth, once per sample.
-  std::vector<GridF> raws;
-  std::vector<Grid8> hits;
-  std::vector<std::vector<std::uint8_t>> truths;
-  Progress progress("calibration", static_cast<long long>(samples.size()));
-  for (size_t j = 0; j < samples.size(); ++j) {
-    const DatasetSample s = data.Get(samples[j]);
-    Grid8 labels(window, window, 0.05, Point2(0, 0));
-    labels.data() = s.Observation(o.observation, window, data.header().memory_s, o.data);
-    raws.push_back(imaginer.Run(labels).raw);
-    hits.push_back(sensing::ObjectHits(labels));
-    truths.push_back(s.Truth(out, o.extended));
-    progress.Update(static_cast<long long>(j) + 1);
-  }
-  progress.Finish();
-  const size_t nt = kThresholds.size();
-  CalibrationGrid g;
-  // One row of the grid: sigma 0 is no mask.
-  auto row = [&](double sigma) {
-    std::vector<double> inter(nt, 0), uni(nt, 0);
-    for (size_t j = 0; j < raws.size(); ++j) {
-      const GridF mask = sigma > 0 ? GaussianHitMask(hits[j], KernelFor(sigma), sigma) : GridF();
-      const auto& gt = truths[j];
-      for (int iy = 0; iy < out; ++iy)
-        for (int ix = 0; ix < out; ++ix) {
-          const size_t c = static_cast<size_t>(iy) * out + ix;
-          const double m = sigma > 0 ? mask.at(ix + off, iy + off) : 1.0;
-          const double v = raws[j].data()[c] * m;
-          for (size_t k = 0; k < nt; ++k) {
-            const bool p = v > kThresholds[k];
-            inter[k] += p && gt[c];
-            uni[k] += p || gt[c];
-          }
-        }
-    }
-    std::vector<double> iou(nt, 1.0);
-    for (size_t k = 0; k < nt; ++k)
-      if (uni[k] > 0) iou[k] = inter[k] / uni[k];
-    g.sigmas.push_back(sigma);
-    g.iou.push_back(iou);
-  };
-  row(0.0);
-  for (double sigma : kSigmas) row(sigma);
-  // Extend while the best mask is the widest searched.
-  for (;;) {
-    size_t best = 0;
-    double best_iou = -1;
-    for (size_t a = 0; a < g.sigmas.size(); ++a)
-      for (size_t k = 0; k < nt; ++k)
-        if (g.iou[a][k] > best_iou) best_iou = g.iou[a][k], best = a;
-    const double widest = g.sigmas.back();
-    if (g.sigmas[best] != widest || widest * 2 > kMaxSigma) break;
-    row(widest * 2);
-  }
-  const size_t half = static_cast<size_t>(std::find(kThresholds.begin(), kThresholds.end(), 0.5) -
-                                          kThresholds.begin());
-  g.none_iou = g.iou[0][half];
-  double inter = 0, uni = 0;
-  for (size_t j = 0; j < raws.size(); ++j) {
-    const GridF mask = PaperMask(hits[j]);
-    for (int iy = 0; iy < out; ++iy)
-      for (int ix = 0; ix < out; ++ix) {
-        const size_t c = static_cast<size_t>(iy) * out + ix;
-        const bool p = raws[j].data()[c] * mask.at(ix + off, iy + off) > 0.2;
-        inter += p && truths[j][c];
-        uni += p || truths[j][c];
-      }
-  }
-  g.paper_iou = uni > 0 ? inter / uni : 1.0;
-  return g;
 }
 
 }  // namespace
@@ -241,29 +138,9 @@ int main(int argc, char** argv) {
     // Picks the mask sigma and threshold with the best pooled validation IoU after
     // post-processing, on the validation maps, and records the search in the metadata.
     auto calibrate_into = [&](const std::string& model, ModelInfo& info) {
-      const CalibrationGrid g = Calibrate(model, data, o, split.val);
-      double best_iou = -1;
-      // No mask first: a mask must be strictly better to be chosen.
-      for (size_t a = 0; a < g.sigmas.size(); ++a)
-        for (size_t k = 0; k < kThresholds.size(); ++k) {
-          std::fprintf(stderr, "sigma %.0f px%s, threshold %.3f: validation IoU %.4f\n",
-                       g.sigmas[a], g.sigmas[a] == 0 ? " (no mask)" : "", kThresholds[k],
-                       g.iou[a][k]);
-          if (g.iou[a][k] > best_iou) {
-            best_iou = g.iou[a][k];
-            info.threshold = kThresholds[k];
-            info.mask_sigma = g.sigmas[a];
-            info.mask_kernel = g.sigmas[a] > 0 ? KernelFor(g.sigmas[a]) : 0;
-          }
-        }
-      info.val_iou_post = best_iou;
+      CalibrateModel(model, data, o, split.val, info, true);
       info.val_maps = split.val_maps;
       info.val_samples = static_cast<long long>(split.val.size());
-      info.calibration.revision = GitRevision();
-      info.calibration.sigmas = g.sigmas;
-      info.calibration.thresholds = kThresholds;
-      info.calibration.paper_iou = g.paper_iou;
-      info.calibration.none_iou = g.none_iou;
     };
     if (calibrate_only) {
       ModelInfo& info = *existing;
