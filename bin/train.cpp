@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
                                    recorded.output != legacy.output))
           restamp = std::move(net);
       }
-      const std::string tmp_model = (outp.parent_path() / ("." + name + ".new.pt")).string();
+      const std::string tmp_model = TempName(out, true);
       if (restamp) {
         restamp->Save(tmp_model, true, recorded);
         WriteFileAtomic(ModelInfo::PathFor(tmp_model), info.ToYaml());
@@ -226,7 +226,7 @@ int main(int argc, char** argv) {
     info.train_seconds = seconds;
     info.revision = GitRevision();
     // Write under temporary names first: the model and metadata appear together.
-    const std::string tmp_model = (outp.parent_path() / ("." + name + ".new.pt")).string();
+    const std::string tmp_model = TempName(out, true);
     r.network.Save(tmp_model, true, {o.Window(), true, o.observation, o.size});
     WriteFileAtomic(ModelInfo::PathFor(tmp_model), info.ToYaml());
     if (calibrate) calibrate_into(tmp_model, info);

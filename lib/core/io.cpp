@@ -81,7 +81,9 @@ TempOwner TemporaryOwner(const std::string& n) {
   if (n.size() < 2 || n[0] != '.') return o;
   const size_t tmp = n.rfind(".tmp~");
   if (tmp == std::string::npos || tmp == 0) return o;
-  const std::string rest = n.substr(tmp + 5);  // host~pid~hex8
+  std::string rest = n.substr(tmp + 5);  // host~pid~hex8, then the extension kept, if any
+  const size_t ext = rest.find('.', rest.rfind('~') == std::string::npos ? 0 : rest.rfind('~'));
+  if (ext != std::string::npos) rest.resize(ext);
   const size_t a = rest.find('~'), b = rest.rfind('~');
   if (a == std::string::npos || a == 0 || b == a || rest.size() - b != 9) return o;
   for (size_t i = b + 1; i < rest.size(); ++i)
@@ -127,7 +129,7 @@ std::string RelativePath(const std::string& target, const std::string& from_dir)
       .generic_string();
 }
 
-std::string TempName(const std::string& path) {
+std::string TempName(const std::string& path, bool keep_extension) {
   static std::mt19937_64 rng(std::random_device{}());
   static std::mutex mu;
   unsigned long long r = 0;
@@ -138,6 +140,10 @@ std::string TempName(const std::string& path) {
   const fs::path p(path);
   char buf[48];
   std::snprintf(buf, sizeof buf, "~%d~%08llx", static_cast<int>(getpid()), r);
+  if (keep_extension && p.has_extension())
+    return (p.parent_path() /
+            ("." + p.stem().string() + ".tmp~" + HostName() + buf + p.extension().string()))
+        .string();
   return (p.parent_path() / ("." + p.filename().string() + ".tmp~" + HostName() + buf)).string();
 }
 

@@ -29,14 +29,16 @@ constexpr unsigned long long kMaxInputBytes = 4ULL << 30;
 // never sees a partial file. Throws IoError.
 void WriteFileAtomic(const std::string& path, const std::string& data);
 // A temporary name beside `path` (hidden, with the host, the process and a random part), for a
-// file renamed into place when complete.
-std::string TempName(const std::string& path);
+// file renamed into place when complete. `keep_extension` keeps the file's extension last
+// (".m.tmp~<host>~<pid>~<hex>.pt"), for files whose companions are named after them.
+std::string TempName(const std::string& path, bool keep_extension = false);
 // `target` relative to the folder `from_dir`, both through their real folders (symlinks
 // resolved), as a map file names its catalog: a map written through a symlinked folder finds it
 // by whichever path it is loaded (the map loader resolves from the real folder too).
 std::string RelativePath(const std::string& target, const std::string& from_dir);
 
-// Temporaries are hidden siblings named ".<name>.tmp~<host>~<pid>~<8 hex digits>", so that
+// Temporaries are hidden siblings named ".<name>.tmp~<host>~<pid>~<8 hex digits>" (or with the
+// extension kept last, ".<stem>.tmp~<host>~<pid>~<8 hex digits><.ext>"), so that
 // several processes, also on several hosts sharing a network file system, can write into one
 // folder. A stale one is a temporary of this host whose writing process is gone;
 // RemoveStaleTemporaries deletes exactly those in `dir` (not recursive; a temporary folder with

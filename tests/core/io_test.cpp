@@ -207,6 +207,14 @@ TEST(Temporaries, OnlyStaleOnesOfTheExactPatternAreRemoved) {
   const std::string mine = ".episodes.csv.tmp~" + host + "~" + live + "~0123abcd";
   const std::string remote = ".episodes.csv.tmp~elsewhere" + host + "~" + dead + "~0123abcd";
   EXPECT_TRUE(IsStaleTemporary(stale));
+  // With the extension kept last, as a model file's temporary is named.
+  EXPECT_TRUE(IsStaleTemporary(".m.tmp~" + host + "~" + dead + "~0123abcd.pt"));
+  EXPECT_FALSE(IsStaleTemporary(".m.tmp~" + host + "~" + live + "~0123abcd.pt"));
+  const std::string kept =
+      std::filesystem::path(TempName("/some/dir/m.pt", true)).filename().string();
+  EXPECT_EQ(kept.rfind(".m.tmp~" + host + "~" + live + "~", 0), 0u) << kept;
+  EXPECT_EQ(std::filesystem::path(kept).extension(), ".pt") << kept;
+  EXPECT_FALSE(IsStaleTemporary(kept));
   EXPECT_FALSE(IsStaleTemporary(mine));    // this process is alive
   EXPECT_FALSE(IsStaleTemporary(remote));  // another host's process: not ours to judge
   for (const std::string& other :
