@@ -5,6 +5,7 @@
 #include <sstream>
 #include <vector>
 
+#include "core/io.h"
 #include "core/robot.h"
 
 namespace imaginav {
@@ -48,6 +49,109 @@ void RequireIntRange(const std::string& owner, const std::string& field, long lo
                           "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
 }
 
+bool Range::Contains(double v) const {
+  if (std::isnan(v)) return nan_allowed;
+  return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+}
+
+std::string Range::Text() const {
+  std::string t;
+  if (hi == HUGE_VAL && lo == -HUGE_VAL)
+    t = "any";
+  else if (hi == HUGE_VAL)
+    t = (lo_open ? "> " : ">= ") + FormatValue(lo);
+  else if (lo == -HUGE_VAL)
+    t = (hi_open ? "< " : "<= ") + FormatValue(hi);
+  else
+    t = std::string(lo_open ? "(" : "[") + FormatValue(lo) + ", " + FormatValue(hi) +
+        (hi_open ? ")" : "]");
+  return nan_allowed ? t + " or NaN" : t;
+}
+
+const char* OptionField::Kind() const {
+  if (real) return "number";
+  if (integer) return "integer";
+  if (boolean != nullptr) return "bool";
+  return choices.empty() ? "text" : "enum";
+}
+
+std::string OptionField::Value() const {
+  if (real) return FormatDouble(*real);
+  if (text) return *text;
+  if (boolean != nullptr) return *boolean ? "true" : "false";
+  return std::to_string(static_cast<long long>(*integer));
+}
+
+void OptionField::Check(const std::string& owner) const {
+  if (real) {
+    if (!std::isfinite(*real) && !(std::isnan(*real) && range.nan_allowed))
+      throw ValidationError(owner, name, FormatValue(*real), "must be finite");
+    if (!range.Contains(*real)) {
+      const std::string rule = range.Text();
+      const bool words = rule[0] == '>' || rule[0] == '<';
+      throw ValidationError(owner, name, FormatValue(*real),
+                            words ? "must be " + rule : "must be in " + rule);
+    }
+  } else if (integer) {
+    if (!range.Contains(*integer))
+      throw ValidationError(owner, name, std::to_string(*integer), "must be in " + range.Text());
+  } else if (text && !choices.empty()) {
+    RequireOneOf(owner, name, *text, choices);
+  }
+}
+
+OptionTable& OptionTable::Number(std::string name, double& v, std::string unit, Range range,
+                                 std::string help) {
+  OptionField f;
+  f.name = std::move(name);
+  f.real = &v;
+  f.unit = std::move(unit);
+  f.range = range;
+  f.help = std::move(help);
+  fields_.push_back(std::move(f));
+  return *this;
+}
+
+OptionTable& OptionTable::Integer(std::string name, int& v, Range range, std::string help) {
+  OptionField f;
+  f.name = std::move(name);
+  f.integer = &v;
+  f.range = range;
+  f.help = std::move(help);
+  fields_.push_back(std::move(f));
+  return *this;
+}
+
+OptionTable& OptionTable::Bool(std::string name, bool& v, std::string help) {
+  OptionField f;
+  f.name = std::move(name);
+  f.boolean = &v;
+  f.help = std::move(help);
+  fields_.push_back(std::move(f));
+  return *this;
+}
+
+OptionTable& OptionTable::Enum(std::string name, std::string& v, std::vector<std::string> choices,
+                               std::string help) {
+  OptionField f;
+  f.name = std::move(name);
+  f.text = &v;
+  f.choices = std::move(choices);
+  f.help = std::move(help);
+  fields_.push_back(std::move(f));
+  return *this;
+}
+
+OptionTable& OptionTable::DerivedFrom(std::string source) {
+  IMAGINAV_CHECK(!fields_.empty(), "a field is declared before DerivedFrom");
+  fields_.back().derived_from = std::move(source);
+  return *this;
+}
+
+void OptionTable::Validate(const std::string& owner) const {
+  for (const OptionField& f : fields_) f.Check(owner);
+}
+
 namespace {
 
 // "a,b,..." -> exactly n finite numbers; throws ValidationError naming `field` and `form`.
@@ -89,14 +193,37 @@ Point2 ParsePoint(const std::string& text, const std::string& field) {
 
 namespace imaginav {
 
-void RobotDescription::Validate() const {
-  const std::string o = "robot";
+void RobotDescription::Declare(OptionTable& t) {
   // Plausible for a ground robot indoors: an impossible value is an error, not an outcome row.
-  RequireRange(o, "v_max", v_max, 0.01, 10.0);
-  RequireRange(o, "w_max", w_max, 0.01, 20.0);
-  RequireRange(o, "a_max", a_max, 0.01, 1e9);  // 1e9: reaches any command at once
-  RequireRange(o, "alpha_max", alpha_max, 0.01, 1e9);
-  RequireRange(o, "radius", radius, 0.01, 2.0);
+  // An acceleration of 1e9 reaches any command at once.
+  t.Number("radius", radius, "m", Range::Closed(0.01, 2.0),
+           "robot radius: collisions, inscribed radius, band footprint")
+      .Number("v_max", v_max, "m/s", Range::Closed(0.01, 10.0),
+              "robot maximum speed, also the local planners'")
+      .Number("w_max", w_max, "rad/s", Range::Closed(0.01, 20.0),
+              "robot maximum turn rate, also the local planners'")
+      .Number("a_max", a_max, "m/s^2", Range::Closed(0.01, 1e9),
+              "robot maximum acceleration, also the local planners'")
+      .Number("alpha_max", alpha_max, "rad/s^2", Range::Closed(0.01, 1e9),
+              "robot maximum angular acceleration, also the local planners'")
+      .Bool("allow_reverse", allow_reverse,
+            "the robot may drive backwards (the supervisor otherwise recovers from a reversing "
+            "command)");
 }
+
+void DeclareRobotLimits(OptionTable& t, const std::string& planner, double& v_max, double& w_max,
+                        double& a_max, double& alpha_max) {
+  t.Number("v_max", v_max, "m/s", Range::Positive(), planner + " maximum speed")
+      .DerivedFrom("robot.v_max")
+      .Number("w_max", w_max, "rad/s", Range::Positive(), planner + " maximum turn rate")
+      .DerivedFrom("robot.w_max")
+      .Number("a_max", a_max, "m/s^2", Range::Positive(), planner + " maximum acceleration")
+      .DerivedFrom("robot.a_max")
+      .Number("alpha_max", alpha_max, "rad/s^2", Range::Positive(),
+              planner + " maximum angular acceleration")
+      .DerivedFrom("robot.alpha_max");
+}
+
+void RobotDescription::Validate() const { ValidateDeclared(*this, "robot"); }
 
 }  // namespace imaginav

@@ -1,6 +1,7 @@
 // Helpers for Options::Validate(): each names the field, its value and the rule it breaks.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,90 @@ void RequireOneOf(const std::string& owner, const std::string& field, const std:
                   const std::vector<std::string>& choices);
 void RequireIntRange(const std::string& owner, const std::string& field, long long v, long long lo,
                      long long hi);
+
+// The range of a declared number or integer: closed or open at each end; `nan_allowed` also
+// admits NaN (a field whose NaN means "not overridden").
+struct Range {
+  double lo = -HUGE_VAL, hi = HUGE_VAL;
+  bool lo_open = false, hi_open = false;
+  bool nan_allowed = false;
+  static Range Closed(double lo, double hi) { return {lo, hi, false, false, false}; }
+  static Range Open(double lo, double hi) { return {lo, hi, true, true, false}; }
+  static Range AboveAtMost(double lo, double hi) { return {lo, hi, true, false, false}; }
+  static Range Positive() { return {0.0, HUGE_VAL, true, false, false}; }
+  static Range NonNegative() { return {0.0, HUGE_VAL, false, false, false}; }
+  Range OrNan() const {
+    Range r = *this;
+    r.nan_allowed = true;
+    return r;
+  }
+  bool Contains(double v) const;
+  // "[0, 1]", "(0.5, 1)", "> 0", ">= 0", with " or NaN" where NaN is allowed.
+  std::string Text() const;
+};
+
+// One declared option of a part (after OMPL's declareParam): its name, kind, unit, range or
+// choices and help, with a pointer to the field. Exactly one of real, integer, boolean and text
+// is set; an enum is a text with choices.
+struct OptionField {
+  std::string name;  // within its table; nested groups are joined by '.'
+  double* real = nullptr;
+  int* integer = nullptr;
+  bool* boolean = nullptr;
+  std::string* text = nullptr;
+  std::string unit;                  // "m", "s", "1/m", ... ; empty: none
+  Range range;                       // real and integer
+  std::vector<std::string> choices;  // an enum's; empty: any text
+  std::string help;
+  // Where the value comes from when the part is built from another option ("robot.radius"):
+  // validated like the others but never set on its own. Empty: an option.
+  std::string derived_from;
+
+  const char* Kind() const;   // "number", "integer", "bool", "enum" or "text"
+  std::string Value() const;  // the value as text (FormatDouble for numbers, true/false)
+  // Throws ValidationError naming `owner`, the field, its value and the rule it breaks.
+  void Check(const std::string& owner) const;
+};
+
+// The declared options of a part. A part declares each field once, in `void Declare(OptionTable&)`;
+// its Validate(), the tools' flags, the experiment files' keys, the episode's hash and
+// docs/options.md derive from the declarations.
+class OptionTable {
+ public:
+  OptionTable& Number(std::string name, double& v, std::string unit, Range range, std::string help);
+  OptionTable& Integer(std::string name, int& v, Range range, std::string help);
+  OptionTable& Bool(std::string name, bool& v, std::string help);
+  OptionTable& Enum(std::string name, std::string& v, std::vector<std::string> choices,
+                    std::string help);
+  // Marks the last declared field as set from `source` (see OptionField::derived_from).
+  OptionTable& DerivedFrom(std::string source);
+  // The fields `part.Declare` declares, named "prefix.name" (as declared for an empty prefix).
+  template <class Part>
+  OptionTable& Group(const std::string& prefix, Part& part) {
+    OptionTable sub;
+    part.Declare(sub);
+    for (OptionField& f : sub.fields_) {
+      if (!prefix.empty()) f.name = prefix + "." + f.name;
+      fields_.push_back(std::move(f));
+    }
+    return *this;
+  }
+  // Checks every field against its range or choices, in declaration order.
+  void Validate(const std::string& owner) const;
+  const std::vector<OptionField>& fields() const { return fields_; }
+  std::vector<OptionField>& fields() { return fields_; }
+
+ private:
+  std::vector<OptionField> fields_;
+};
+
+// Checks the declared fields of `part` (ranges, choices), naming `owner`.
+template <class Part>
+void ValidateDeclared(const Part& part, const std::string& owner) {
+  OptionTable t;
+  const_cast<Part&>(part).Declare(t);  // Declare takes addresses only; nothing is written
+  t.Validate(owner);
+}
 
 // "x,y,theta" -> Pose2; throws ValidationError naming `field`.
 // Prints a warning naming radians when |theta| > 2 pi (degrees given by mistake).

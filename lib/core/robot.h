@@ -5,7 +5,11 @@
 // scene figures. sim::EpisodeOptions::Resolve() derives the planners' copies from it.
 #pragma once
 
+#include <string>
+
 namespace imaginav {
+
+class OptionTable;
 
 struct RobotDescription {
   double radius = 0.105;   // footprint radius [m], > 0
@@ -14,7 +18,13 @@ struct RobotDescription {
   double a_max = 2.5;      // linear acceleration [m/s^2], > 0
   double alpha_max = 3.2;  // angular acceleration [rad/s^2], > 0
   bool allow_reverse = false;
+  void Declare(OptionTable& t);
   void Validate() const;  // throws ValidationError naming the field
 };
+
+// Declares a local planner's copies of the robot's limits (v_max, w_max, a_max, alpha_max), each
+// derived from the robot's; `planner` names it in the help ("band", "DWA").
+void DeclareRobotLimits(OptionTable& t, const std::string& planner, double& v_max, double& w_max,
+                        double& a_max, double& alpha_max);
 
 }  // namespace imaginav

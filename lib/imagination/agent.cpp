@@ -20,8 +20,13 @@ std::vector<signed char> ImaginationOccupancy(const ImaginationWindow& w) {
 
 namespace fs = std::filesystem;
 
+void AgentOptions::Declare(OptionTable& t) {
+  t.Number("dilate_radius", dilate_radius, "m", Range::NonNegative(), "radius of the dilate agent")
+      .Group("imaginer", imaginer);
+}
+
 void AgentOptions::Validate() const {
-  RequireNonNegative("agent options", "dilate_radius", dilate_radius);
+  ValidateDeclared(*this, "agent options");
   imaginer.Validate();
 }
 

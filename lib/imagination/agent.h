@@ -51,6 +51,7 @@ struct AgentOptions {
   // dev maps for the 60 x 60 window and the normal truth (imagination/evaluation.h).
   double dilate_radius = 0.35;
   ImaginerOptions imaginer;  // model agents: threads, threshold and mask overrides
+  void Declare(OptionTable& t);
   void Validate() const;
 };
 

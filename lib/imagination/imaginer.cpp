@@ -7,14 +7,23 @@
 
 namespace imaginav::imagination {
 
+void ImaginerOptions::Declare(OptionTable& t) {
+  t.Integer("threads", threads, Range::Closed(1, 64), "model agents: intra-op threads")
+      .Number("threshold", threshold, "", Range::Open(0.0, 1.0).OrNan(),
+              "model agents: the threshold (NaN: each model's own)")
+      .Bool("fold_batch_norm", fold_batch_norm,
+            "model agents: fold batch norm into the convolutions (the same output, faster)")
+      .Integer("mask_kernel", mask_kernel, Range::Closed(0, 2001),
+               "model agents: Gaussian mask kernel [px], odd (0: each model's own)")
+      .Number("mask_sigma", mask_sigma, "px", Range::Closed(1e-6, 1000.0).OrNan(),
+              "model agents: Gaussian mask sigma (NaN: each model's own)");
+}
+
 void ImaginerOptions::Validate() const {
   const std::string o = "imaginer options";
-  RequireIntRange(o, "threads", threads, 1, 64);
-  if (!std::isnan(threshold)) RequireRange(o, "threshold", threshold, 1e-9, 1.0 - 1e-9);
-  RequireIntRange(o, "mask_kernel", mask_kernel, 0, 2001);
+  ValidateDeclared(*this, o);
   if (mask_kernel != 0 && mask_kernel % 2 == 0)
     throw ValidationError(o, "mask_kernel", std::to_string(mask_kernel), "must be odd");
-  if (!std::isnan(mask_sigma)) RequireRange(o, "mask_sigma", mask_sigma, 1e-6, 1000.0);
 }
 
 const char* PostProcessingName(PostProcessing p) {

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "core/grid2d.h"
+#include "core/options.h"
 #include "imagination/model_info.h"
 #include "imagination/network.h"
 
@@ -36,6 +37,9 @@ struct ImaginerOptions {
   int mask_kernel = 0;                     // Gaussian kernel size [px], odd; 0: the model's
   double mask_sigma = NAN;                 // [px], > 0; NaN: the model's
   Precision precision = Precision::kFp32;  // inference arithmetic (network.h)
+  // The numeric and boolean fields (postprocess and precision are set from the episode's text
+  // options).
+  void Declare(OptionTable& t);
   void Validate() const;
 };
 

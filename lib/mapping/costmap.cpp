@@ -7,14 +7,22 @@
 
 namespace imaginav::mapping {
 
+void CostmapOptions::Declare(OptionTable& t) {
+  t.Number("inscribed_radius", inscribed_radius, "m", Range::NonNegative(),
+           "cells within this of an obstacle are blocked (the global costmap's is at least "
+           "band.min_obstacle_dist)")
+      .DerivedFrom("robot.radius")
+      .Number("inflation_radius", inflation_radius, "m", Range::NonNegative(),
+              "inflation radius; >= the inscribed radius")
+      .Number("cost_scaling", cost_scaling, "1/m", Range::Positive(), "inflation decay k");
+}
+
 void CostmapOptions::Validate() const {
   const std::string o = "costmap options";
-  RequireNonNegative(o, "inscribed_radius", inscribed_radius);
-  RequireNonNegative(o, "inflation_radius", inflation_radius);
+  ValidateDeclared(*this, o);
   if (inflation_radius < inscribed_radius)
     throw ValidationError(o, "inflation_radius", FormatValue(inflation_radius),
                           "must be >= inscribed_radius");
-  RequirePositive(o, "cost_scaling", cost_scaling);
 }
 
 unsigned char InflatedCost(double d, const CostmapOptions& o) {

@@ -20,6 +20,7 @@ struct CostmapOptions {
   double inscribed_radius = RobotDescription{}.radius;  // the robot radius [m], >= 0
   double inflation_radius = 0.35;                       // [m], >= inscribed_radius
   double cost_scaling = 8.0;                            // k [1/m], > 0
+  void Declare(OptionTable& t);
   void Validate() const;
   // The inscribed radius is the robot's.
   void ApplyRobot(const RobotDescription& robot) { inscribed_radius = robot.radius; }

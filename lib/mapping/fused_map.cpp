@@ -11,22 +11,34 @@
 
 namespace imaginav::mapping {
 
-void FusedMapOptions::Validate() const {
-  const std::string o = "fused map options";
-  RequireRange(o, "resolution", resolution, 1e-3, 1.0);
-  RequireRange(o, "laser_height", laser_height, 0.0, 10.0);
-  RequireRange(o, "laser_hit", laser_hit, 0.5 + 1e-9, 1.0 - 1e-9);
-  RequireRange(o, "laser_miss", laser_miss, 1e-9, 0.5 - 1e-9);
-  RequireRange(o, "laser_clamp_min", laser_clamp_min, 1e-9, 0.5 - 1e-9);
-  RequireRange(o, "laser_clamp_max", laser_clamp_max, 0.5 + 1e-9, 1.0 - 1e-9);
-  RequirePositive(o, "max_range", max_range);
-  RequireRange(o, "imagination_hit", imagination_hit, 0.5 + 1e-9, 1.0 - 1e-9);
-  RequireRange(o, "imagination_miss", imagination_miss, 1e-9, 0.5 - 1e-9);
-  RequireRange(o, "imagination_clamp_min", imagination_clamp_min, 1e-9, 0.5 - 1e-9);
-  RequireRange(o, "imagination_clamp_max", imagination_clamp_max, 0.5 + 1e-9, 1.0 - 1e-9);
-  RequireRange(o, "imagination_mask_min", imagination_mask_min, 0.0, 1.0 - 1e-9);
-  RequireRange(o, "occupancy_threshold", occupancy_threshold, 1e-9, 1.0 - 1e-9);
+void FusedMapOptions::Declare(OptionTable& t) {
+  const Range above_half = Range::Open(0.5, 1.0), below_half = Range::Open(0.0, 0.5);
+  t.Number("resolution", resolution, "m", Range::Closed(1e-3, 1.0),
+           "voxel size of the fused map, also the global costmap's cell")
+      .Number("laser_height", laser_height, "m", Range::Closed(0.0, 10.0),
+              "height of the laser slice")
+      .Number("laser_hit", laser_hit, "", above_half, "P(occupied | laser return)")
+      .Number("laser_miss", laser_miss, "", below_half, "P(occupied | beam crossed the cell)")
+      .Number("laser_clamp_min", laser_clamp_min, "", below_half,
+              "lower clamping of the laser slice")
+      .Number("laser_clamp_max", laser_clamp_max, "", above_half,
+              "upper clamping of the laser slice")
+      .Number("max_range", max_range, "m", Range::Positive(),
+              "beams without a return clear up to here")
+      .DerivedFrom("laser.range_max")
+      .Number("imagination_hit", imagination_hit, "", above_half, "P(occ | imagined occupied)")
+      .Number("imagination_miss", imagination_miss, "", below_half, "P(occ | imagined free)")
+      .Number("imagination_clamp_min", imagination_clamp_min, "", below_half,
+              "lower clamping of the imagination slice")
+      .Number("imagination_clamp_max", imagination_clamp_max, "", above_half,
+              "upper clamping of the imagination slice")
+      .Number("imagination_mask_min", imagination_mask_min, "", Range{0.0, 1.0, false, true},
+              "imagined free cells count only where the mask exceeds this")
+      .Number("occupancy_threshold", occupancy_threshold, "", Range::Open(0.0, 1.0),
+              "a cell is occupied above this probability");
 }
+
+void FusedMapOptions::Validate() const { ValidateDeclared(*this, "fused map options"); }
 
 namespace {
 double Logit(double p) { return std::log(p / (1.0 - p)); }

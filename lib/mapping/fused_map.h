@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/grid2d.h"
+#include "core/options.h"
 
 namespace imaginav::mapping {
 
@@ -34,6 +35,7 @@ struct FusedMapOptions {
   double imagination_mask_min = 0.05;   // free cells count only where mask > this, [0, 1)
   double occupancy_threshold = 0.5;     // occupied above this probability, (0, 1)
 
+  void Declare(OptionTable& t);
   void Validate() const;
 };
 

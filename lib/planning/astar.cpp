@@ -8,9 +8,13 @@
 
 namespace imaginav::planning {
 
-void AStarOptions::Validate() const {
-  RequireRange("a* options", "cost_weight", cost_weight, 0.0, 100.0);
+void AStarOptions::Declare(OptionTable& t) {
+  t.Number("cost_weight", cost_weight, "", Range::Closed(0.0, 100.0), "A* cost weight w")
+      .Bool("heuristic", heuristic, "A* octile heuristic (false: Dijkstra)")
+      .Bool("smooth", smooth, "shortcut the global path where the straight line is as cheap");
 }
+
+void AStarOptions::Validate() const { ValidateDeclared(*this, "a* options"); }
 
 const char* StatusName(PlanStatus s) {
   switch (s) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/grid2d.h"
+#include "core/options.h"
 
 namespace imaginav::planning {
 
@@ -15,6 +16,7 @@ struct AStarOptions {
   double cost_weight = 2.0;  // w, [0, 100]
   bool heuristic = true;     // off: Dijkstra
   bool smooth = false;       // shortcut the path where the straight line stays as cheap
+  void Declare(OptionTable& t);
   void Validate() const;
 };
 

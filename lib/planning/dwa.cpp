@@ -15,24 +15,36 @@ void DwaOptions::ApplyRobot(const RobotDescription& robot) {
   robot_radius = robot.radius;
 }
 
+void DwaOptions::Declare(OptionTable& t) {
+  t.Number("sim_time", sim_time, "s", Range::Closed(1e-3, 10.0), "DWA: trajectory simulation time")
+      .Number("sim_granularity", sim_granularity, "m", Range::Closed(1e-3, 1.0),
+              "DWA: simulation step at most")
+      .Integer("vx_samples", vx_samples, Range::Closed(1, 100), "DWA: linear velocity samples")
+      .Integer("vth_samples", vth_samples, Range::Closed(1, 200), "DWA: angular velocity samples")
+      .Number("path_distance_bias", path_distance_bias, "1/m", Range::Closed(0.0, 1e6),
+              "DWA weight: distance to the global path")
+      .Number("goal_distance_bias", goal_distance_bias, "1/m", Range::Closed(0.0, 1e6),
+              "DWA weight: distance to the local goal")
+      .Number("occdist_scale", occdist_scale, "", Range::Closed(0.0, 1e6),
+              "DWA weight: inflated obstacle cost")
+      .Number("forward_point_distance", forward_point_distance, "m", Range::Closed(0.0, 5.0),
+              "DWA: the scored point ahead of a trajectory's end");
+  DeclareRobotLimits(t, "DWA", v_max, w_max, a_max, alpha_max);
+  t.Number("robot_radius", robot_radius, "m", Range::Positive(), "DWA footprint")
+      .DerivedFrom("robot.radius")
+      .Number("sim_period", sim_period, "s", Range::Positive(), "DWA control period")
+      .DerivedFrom("control_rate")
+      .Number("inflation_radius", inflation_radius, "m", Range::Closed(0.0, 100.0),
+              "DWA obstacle cost inflation; >= robot_radius")
+      .DerivedFrom("costmap.inflation_radius")
+      .Number("cost_scaling", cost_scaling, "1/m", Range::Positive(), "DWA obstacle cost decay")
+      .DerivedFrom("costmap.cost_scaling");
+}
+
 void DwaOptions::Validate() const {
   const std::string o = "dwa options";
-  RequireRange(o, "sim_time", sim_time, 1e-3, 10.0);
-  RequireRange(o, "sim_granularity", sim_granularity, 1e-3, 1.0);
-  RequireIntRange(o, "vx_samples", vx_samples, 1, 100);
-  RequireIntRange(o, "vth_samples", vth_samples, 1, 200);
-  RequireRange(o, "path_distance_bias", path_distance_bias, 0.0, 1e6);
-  RequireRange(o, "goal_distance_bias", goal_distance_bias, 0.0, 1e6);
-  RequireRange(o, "occdist_scale", occdist_scale, 0.0, 1e6);
-  RequireRange(o, "forward_point_distance", forward_point_distance, 0.0, 5.0);
-  RequirePositive(o, "v_max", v_max);
-  RequirePositive(o, "w_max", w_max);
-  RequirePositive(o, "a_max", a_max);
-  RequirePositive(o, "alpha_max", alpha_max);
-  RequirePositive(o, "robot_radius", robot_radius);
-  RequirePositive(o, "sim_period", sim_period);
+  ValidateDeclared(*this, o);
   RequireRange(o, "inflation_radius", inflation_radius, robot_radius, 100.0);
-  RequirePositive(o, "cost_scaling", cost_scaling);
 }
 
 Dwa::Dwa(DwaOptions options) : options_(options) { options_.Validate(); }

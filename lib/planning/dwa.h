@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "core/grid2d.h"
+#include "core/options.h"
 #include "core/robot.h"
 #include "planning/local_planner.h"
 
@@ -55,6 +56,7 @@ struct DwaOptions {
   double sim_period = 0.1;                          // [s], > 0
   double inflation_radius = 0.35;                   // [m], >= robot_radius
   double cost_scaling = 8.0;                        // [1/m], > 0
+  void Declare(OptionTable& t);
   void Validate() const;
   // Takes the robot's limits and radius.
   void ApplyRobot(const RobotDescription& robot);

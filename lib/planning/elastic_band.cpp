@@ -20,35 +20,49 @@ void ElasticBandOptions::ApplyRobot(const RobotDescription& robot) {
   robot_radius = robot.radius;
 }
 
+void ElasticBandOptions::Declare(OptionTable& t) {
+  const Range weight = Range::NonNegative();
+  t.Number("dt_ref", dt_ref, "s", Range::Positive(), "band reference time step")
+      .Number("dt_hysteresis", dt_hysteresis, "s", Range::NonNegative(),
+              "band time step hysteresis; < dt_ref")
+      .Integer("min_poses", min_poses, Range::Closed(3, 200), "band poses at least")
+      .Integer("max_poses", max_poses, Range::Closed(3, 500), "band poses at most; >= min_poses");
+  DeclareRobotLimits(t, "band", v_max, w_max, a_max, alpha_max);
+  t.Number("min_obstacle_dist", min_obstacle_dist, "m", Range::NonNegative(),
+           "band obstacle distance")
+      .Number("inflation_dist", inflation_dist, "m", Range::Closed(0.0, 100.0),
+              "band inflation distance; >= min_obstacle_dist")
+      .Number("w_velocity", w_velocity, "", weight, "band weight: velocity limit")
+      .Number("w_angular_velocity", w_angular_velocity, "", weight,
+              "band weight: angular velocity limit")
+      .Number("w_acceleration", w_acceleration, "", weight, "band weight: acceleration limit")
+      .Number("w_angular_acceleration", w_angular_acceleration, "", weight,
+              "band weight: angular acceleration limit")
+      .Number("w_nonholonomic", w_nonholonomic, "", weight, "band weight: non-holonomic kinematics")
+      .Number("w_forward", w_forward, "", weight, "band weight: forward drive")
+      .Number("w_obstacle", w_obstacle, "", weight, "band weight: minimum obstacle distance")
+      .Number("w_inflation", w_inflation, "", weight, "band weight: inflation distance")
+      .Number("w_path", w_path, "", weight, "band weight: following the global path")
+      .Number("w_time", w_time, "", weight, "band weight: time optimality")
+      .Integer("outer_iterations", outer_iterations, Range::Closed(1, 50), "band outer iterations")
+      .Integer("inner_iterations", inner_iterations, Range::Closed(1, 100),
+               "band solver iterations")
+      .Enum("line_search", line_search, {"bisection", "cubic", "none"},
+            "band: Ceres' line search along each step: bisection, cubic (Ceres' default, the "
+            "band before docs/performance.md) or none")
+      .Integer("feasibility_poses", feasibility_poses, Range::Closed(1, 100),
+               "band poses checked against the costmap")
+      .Number("robot_radius", robot_radius, "m", Range::NonNegative(),
+              "the footprint of the feasibility check")
+      .DerivedFrom("robot.radius");
+}
+
 void ElasticBandOptions::Validate() const {
   const std::string o = "elastic band options";
-  RequirePositive(o, "dt_ref", dt_ref);
+  ValidateDeclared(*this, o);
   RequireRange(o, "dt_hysteresis", dt_hysteresis, 0.0, dt_ref * 0.999);
-  RequireIntRange(o, "min_poses", min_poses, 3, 200);
   RequireIntRange(o, "max_poses", max_poses, min_poses, 500);
-  RequirePositive(o, "v_max", v_max);
-  RequirePositive(o, "w_max", w_max);
-  RequirePositive(o, "a_max", a_max);
-  RequirePositive(o, "alpha_max", alpha_max);
-  RequireNonNegative(o, "min_obstacle_dist", min_obstacle_dist);
   RequireRange(o, "inflation_dist", inflation_dist, min_obstacle_dist, 100.0);
-  for (const auto& [name, v] : std::vector<std::pair<const char*, double>>{
-           {"w_velocity", w_velocity},
-           {"w_angular_velocity", w_angular_velocity},
-           {"w_acceleration", w_acceleration},
-           {"w_angular_acceleration", w_angular_acceleration},
-           {"w_nonholonomic", w_nonholonomic},
-           {"w_forward", w_forward},
-           {"w_obstacle", w_obstacle},
-           {"w_inflation", w_inflation},
-           {"w_path", w_path},
-           {"w_time", w_time}})
-    RequireNonNegative(o, name, v);
-  RequireIntRange(o, "outer_iterations", outer_iterations, 1, 50);
-  RequireIntRange(o, "inner_iterations", inner_iterations, 1, 100);
-  RequireOneOf(o, "line_search", line_search, {"bisection", "cubic", "none"});
-  RequireIntRange(o, "feasibility_poses", feasibility_poses, 1, 100);
-  RequireNonNegative(o, "robot_radius", robot_radius);
 }
 
 struct ElasticBand::Field {

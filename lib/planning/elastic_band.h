@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/grid2d.h"
+#include "core/options.h"
 #include "core/robot.h"
 #include "planning/local_planner.h"
 
@@ -58,6 +59,7 @@ struct ElasticBandOptions {
   std::string line_search = "bisection";
   int feasibility_poses = 5;                        // poses checked against the costmap, [1, 100]
   double robot_radius = RobotDescription{}.radius;  // for the feasibility check [m]
+  void Declare(OptionTable& t);
   void Validate() const;
   // Takes the robot's limits and radius.
   void ApplyRobot(const RobotDescription& robot);

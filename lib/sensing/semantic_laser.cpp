@@ -17,17 +17,25 @@ double LaserOptions::Increment() const {
   return fov >= 2.0 * M_PI - 1e-12 ? fov / beams : fov / (beams - 1);
 }
 
+void LaserOptions::Declare(OptionTable& t) {
+  t.Integer("beams", beams, Range::Closed(1, 100000), "laser beams")
+      .Number("angle_min", angle_min, "rad", Range::Closed(-2.0 * M_PI, 2.0 * M_PI),
+              "angle of the first beam from the heading (the original Flatland laser: -pi/2)")
+      .Number("fov", fov, "rad", Range::AboveAtMost(0.0, 2.0 * M_PI + 1e-9),
+              "angle the beams cover")
+      .Number("range_min", range_min, "m", Range::NonNegative(),
+              "returns closer than this are reported as -Inf; < range_max")
+      .Number("range_max", range_max, "m", Range::Closed(1e-6, 1000.0),
+              "laser maximum range, also the fused map's clearing range")
+      .Number("noise_sigma", noise_sigma, "m", Range::Closed(0.0, 1.0),
+              "laser range noise, standard deviation");
+}
+
 void LaserOptions::Validate() const {
   const std::string o = "laser options";
-  RequireIntRange(o, "beams", beams, 1, 100000);
-  RequireRange(o, "angle_min", angle_min, -2.0 * M_PI, 2.0 * M_PI);
-  RequirePositive(o, "fov", fov);
-  RequireRange(o, "fov", fov, 0.0, 2.0 * M_PI + 1e-9);
-  RequireRange(o, "range_max", range_max, 1e-6, 1000.0);
-  RequireNonNegative(o, "range_min", range_min);
+  ValidateDeclared(*this, o);
   if (!(range_min < range_max))
     throw ValidationError(o, "range_min", FormatValue(range_min), "must be < range_max");
-  RequireRange(o, "noise_sigma", noise_sigma, 0.0, 1.0);
 }
 
 int BeamClassCode(const Beam& b) {

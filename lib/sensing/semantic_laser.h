@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "core/options.h"
 #include "world/map.h"
 
 namespace imaginav::sensing {
@@ -40,6 +41,7 @@ struct LaserOptions {
   double noise_sigma = 0.01;  // Gaussian range noise std. dev. [m], [0, 1]
 
   double Increment() const;
+  void Declare(OptionTable& t);
   void Validate() const;  // throws ValidationError naming the field
 };
 

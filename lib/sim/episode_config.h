@@ -12,19 +12,16 @@
 
 namespace imaginav::sim {
 
-struct EpisodeField {
-  std::string name;
-  double* real = nullptr;  // exactly one of real, integer, text, boolean is set
-  int* integer = nullptr;
-  std::string* text = nullptr;
-  bool* boolean = nullptr;
-  std::string help;
-};
+// A settable episode option: a declared field (core/options.h) of the episode or one of its parts.
+using EpisodeField = OptionField;
 
+// The episode's options, in declaration order: every declared field but the derived ones.
 std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o);
+// The fields set from other options (EpisodeOptions::Resolve), for the documentation.
+std::vector<EpisodeField> DerivedEpisodeFields(EpisodeOptions& o);
 
-// The Markdown table of every field of docs/options.md: experiment key, flag, type (float, int,
-// text, bool), default and meaning, one row per field in the table's order.
+// The Markdown tables of docs/options.md: every option (experiment key, flag, kind, unit, range
+// or choices, default and meaning, in declaration order), then the derived fields.
 std::string EpisodeOptionsTable();
 
 // A field's flag: "--" and its name with '.' and '_' as '-' ("band.w_path" -> --band-w-path).

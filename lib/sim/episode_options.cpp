@@ -6,28 +6,59 @@
 
 namespace imaginav::sim {
 
+void EpisodeOptions::Declare(OptionTable& t) {
+  // Every timeout is bounded: an unreachable goal must end (one simulated day at most).
+  const Range period = Range::Closed(1e-3, 86400.0);
+  t.Number("scan_rate", scan_rate, "Hz", Range::Closed(1e-3, 100.0), "scans per second")
+      .Number("imagination_rate", imagination_rate, "Hz", Range::Closed(1e-3, 100.0),
+              "imaginations per second; <= scan_rate")
+      .Number("control_rate", control_rate, "Hz", Range::Closed(1e-3, 100.0),
+              "control cycles per second")
+      .Integer("substeps", substeps, Range::Closed(1, 100), "integration steps per control cycle")
+      .Number("timeout", timeout, "s", period, "simulated seconds per episode")
+      .Number("goal_tolerance", goal_tolerance, "m", Range::Closed(1e-3, 5.0),
+              "goal reached within")
+      .Number("replan_period", replan_period, "s", period, "global replanning period; <= timeout")
+      .Number("no_path_timeout", no_path_timeout, "s", period,
+              "give up after this long without a path")
+      .Group("", supervisor)
+      .Number("local_size", local_size, "m", Range::Closed(1.0, 20.0), "local costmap side")
+      .Number("lookahead", lookahead, "m", Range::Positive(),
+              "local planner target distance along the global path")
+      .Group("", agent)
+      .Number("start_jitter_xy", start_jitter_xy, "m", Range::Closed(0.0, 1.0),
+              "start position jitter per axis, uniform in +-value, drawn from the seed")
+      .Number("start_jitter_deg", start_jitter_deg, "deg", Range::Closed(0.0, 180.0),
+              "start heading jitter, uniform in +-value, drawn from the seed")
+      .Number("observation.pose_noise", pose_noise, "", Range::Closed(0.0, 1.0),
+              "memory agents: odometry drift of the poses the semantic memory is kept at, in "
+              "metres and radians per metre driven (docs/agents.md); 0: exact odometry")
+      .Enum("precision", precision, {"fp32", "bf16", "auto"},
+            "network arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units)")
+      .Enum("postprocess", postprocess, {"calibrated", "paper", "none"},
+            "model agents' post-processing: calibrated (the model's), paper (the original "
+            "code's: the object returns dilated 6 x 6, a 31 x 31 Gaussian of sigma 5 px, "
+            "threshold 0.2; docs/training.md) or none (no mask, threshold 0.5)")
+      .Group("laser", laser)
+      .Group("robot", robot)
+      .Group("fused", fused)
+      .Group("costmap", costmap)
+      .Enum("global_planner", global_planner, planning::GlobalPlannerNames(),
+            "global planner: astar (octile heuristic) or dijkstra (no heuristic, as move_base's "
+            "NavFn)")
+      .Enum("local_planner", local_planner, planning::LocalPlannerNames(),
+            "local planner: band (timed elastic band) or dwa (dynamic window approach)")
+      .Group("astar", astar)
+      .Group("band", band)
+      .Group("dwa", dwa);
+}
+
 void EpisodeOptions::Validate() const {
   const std::string o = "episode options";
-  RequireRange(o, "scan_rate", scan_rate, 1e-3, 100.0);
+  ValidateDeclared(*this, o);  // every field, named as the experiment files name it
   RequireRange(o, "imagination_rate", imagination_rate, 1e-3, scan_rate);
-  RequireRange(o, "control_rate", control_rate, 1e-3, 100.0);
-  RequireIntRange(o, "substeps", substeps, 1, 100);
-  // Every timeout is bounded: an unreachable goal must end (one simulated day at most).
-  RequireRange(o, "timeout", timeout, 1e-3, 86400.0);
-  RequireRange(o, "goal_tolerance", goal_tolerance, 1e-3, 5.0);
   RequireRange(o, "replan_period", replan_period, 1e-3, timeout);
-  RequireRange(o, "no_path_timeout", no_path_timeout, 1e-3, 86400.0);
-  supervisor.Validate(o);
-  RequireRange(o, "local_size", local_size, 1.0, 20.0);
-  RequirePositive(o, "lookahead", lookahead);
-  RequireNonNegative(o, "dilate_radius", agent.dilate_radius);
-  RequireRange(o, "start_jitter_xy", start_jitter_xy, 0.0, 1.0);
-  RequireRange(o, "start_jitter_deg", start_jitter_deg, 0.0, 180.0);
-  RequireRange(o, "observation.pose_noise", pose_noise, 0.0, 1.0);
-  RequireOneOf(o, "precision", precision, {"fp32", "bf16", "auto"});
   imagination::ParsePostProcessing(postprocess, "postprocess");
-  planning::ParseGlobalPlanner(global_planner, "global_planner");
-  planning::ParseLocalPlanner(local_planner, "local_planner");
   laser.Validate();
   robot.Validate();
   Resolve();

@@ -60,6 +60,11 @@ struct EpisodeOptions {
   planning::ElasticBandOptions band;  // limits and robot_radius come from the robot
   planning::DwaOptions dwa;           // limits, radius, period and inflation come from the robot
 
+  // Every field of every part, declared once (core/options.h), named as the experiment files and
+  // the flags name them: the parts' groups are "laser.", "robot.", "fused.", "costmap.",
+  // "astar.", "band.", "dwa." and "imaginer."; the supervisor's and dilate_radius have no prefix.
+  // The seed is not an option (each episode's comes from its experiment or --seed).
+  void Declare(OptionTable& t);
   // Checks every field and the resolved parts; throws ValidationError naming the field.
   void Validate() const;
   // A copy with the derived fields set from the robot and the laser:

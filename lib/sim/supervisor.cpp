@@ -8,14 +8,21 @@
 
 namespace imaginav::sim {
 
-void SupervisorOptions::Validate(const std::string& owner) const {
-  RequireRange(owner, "progress_timeout", progress_timeout, 1e-3, 86400.0);
-  RequireRange(owner, "stall_timeout", stall_timeout, 1e-3, 86400.0);
-  RequireRange(owner, "avoid_radius", avoid_radius, 0.05, 2.0);
-  RequireIntRange(owner, "max_avoids", max_avoids, 0, 100);
-  RequireRange(owner, "safety_horizon", safety_horizon, 0.0, 10.0);
-  RequireRange(owner, "safety_margin", safety_margin, 0.0, 1.0);
+void SupervisorOptions::Declare(OptionTable& t) {
+  t.Number("progress_timeout", progress_timeout, "s", Range::Closed(1e-3, 86400.0),
+           "give up without 0.1 m of progress for this long")
+      .Number("stall_timeout", stall_timeout, "s", Range::Closed(1e-3, 86400.0),
+              "avoid the gap ahead after no progress for this long")
+      .Number("avoid_radius", avoid_radius, "m", Range::Closed(0.05, 2.0),
+              "radius of a keep-out zone")
+      .Integer("max_avoids", max_avoids, Range::Closed(0, 100), "keep-out zones per goal")
+      .Number("safety_horizon", safety_horizon, "s", Range::Closed(0.0, 10.0),
+              "command safety check horizon (0: the safety filter off)")
+      .Number("safety_margin", safety_margin, "m", Range::Closed(0.0, 1.0),
+              "command safety margin");
 }
+
+void SupervisorOptions::Validate(const std::string& owner) const { ValidateDeclared(*this, owner); }
 
 void ProgressMonitor::NewGoal() {
   best_ = HUGE_VAL;

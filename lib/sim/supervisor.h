@@ -27,6 +27,7 @@ struct SupervisorOptions {
   int max_avoids = 4;              // keep-out zones per goal, [0, 100]
   double safety_horizon = 0.2;     // [s], [0, 10]; 0 turns the safety filter off
   double safety_margin = 0.01;     // [m], [0, 1]
+  void Declare(OptionTable& t);
   void Validate(const std::string& owner = "supervisor options") const;
 };
 

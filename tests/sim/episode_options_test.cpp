@@ -173,3 +173,76 @@ TEST(EpisodeFields, BooleansAndPlannersAreSettableAndChecked) {
 
 }  // namespace
 }  // namespace imaginav::sim
+
+namespace imaginav::sim {
+namespace {
+
+// Every declared field of every part is an option (or derived from one), is settable from an
+// experiment file, and is checked against its declared range or choices by Validate().
+TEST(EpisodeFields, EveryDeclaredFieldIsSettableAndCheckedByItsDeclaration) {
+  EpisodeOptions defaults;
+  const std::vector<EpisodeField> fields = EpisodeFields(defaults);
+  std::vector<EpisodeField> derived = DerivedEpisodeFields(defaults);
+  ASSERT_GE(fields.size(), 80u);
+  EXPECT_EQ(derived.size(), 15u);  // fused.max_range, costmap.inscribed_radius, 5 band, 8 DWA
+  for (const auto& f : derived) EXPECT_FALSE(f.derived_from.empty()) << f.name;
+  for (const auto& f : fields) {
+    EXPECT_FALSE(f.help.empty()) << f.name;
+    SCOPED_TRACE(f.name);
+    // Settable: a YAML override of the field reaches it.
+    EpisodeOptions o;
+    std::string value;
+    if (f.boolean) value = *f.boolean ? "false" : "true";
+    if (f.text) value = f.choices.empty() ? *f.text : f.choices.back();
+    if (f.integer) value = std::to_string(static_cast<int>(f.range.hi < 1e6 ? f.range.hi : 7));
+    if (f.real)
+      value = FormatDouble(std::isfinite(f.range.hi) && !f.range.hi_open ? f.range.hi
+                           : std::isfinite(f.range.lo)                   ? f.range.lo + 0.5
+                                                                         : 1.0);
+    ApplyEpisodeYaml(YamlReader("t.yaml", YAML::Load("{" + f.name + ": " + value + "}")), o);
+    std::string now;
+    for (const auto& g : EpisodeFields(o))
+      if (g.name == f.name) now = g.Value();
+    if (f.real)
+      EXPECT_DOUBLE_EQ(std::stod(now), std::stod(value));
+    else
+      EXPECT_EQ(now, value);
+    // Checked: a value outside its range or choices is refused naming the field.
+    if (!f.real && !f.integer && f.choices.empty()) continue;
+    EpisodeOptions bad;
+    std::string outside = "nonsense";
+    if (f.integer) outside = std::to_string(static_cast<long long>(f.range.lo) - 1);
+    if (f.real) outside = FormatDouble(std::isfinite(f.range.lo) ? f.range.lo - 1.0 : -1e300);
+    if (f.real && !std::isfinite(f.range.lo)) continue;
+    ApplyEpisodeYaml(YamlReader("t.yaml", YAML::Load("{" + f.name + ": " + outside + "}")), bad);
+    try {
+      bad.Validate();
+      ADD_FAILURE() << f.name << " = " << outside << " passed";
+    } catch (const ValidationError& e) {
+      EXPECT_NE(std::string(e.what()).find(f.name), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(EpisodeFields, RangesReadAsTheyAreChecked) {
+  EXPECT_EQ(Range::Closed(0, 1).Text(), "[0, 1]");
+  EXPECT_EQ(Range::Open(0.5, 1).Text(), "(0.5, 1)");
+  EXPECT_EQ(Range::Positive().Text(), "> 0");
+  EXPECT_EQ(Range::NonNegative().Text(), ">= 0");
+  EXPECT_EQ(Range::Open(0, 1).OrNan().Text(), "(0, 1) or NaN");
+  EXPECT_TRUE(Range::Open(0, 1).OrNan().Contains(NAN));
+  EXPECT_FALSE(Range::Open(0, 1).Contains(NAN));
+  EXPECT_FALSE(Range::Open(0.5, 1).Contains(0.5));
+  EXPECT_TRUE(Range::AboveAtMost(0, 2).Contains(2));
+  EpisodeOptions o;
+  o.fused.laser_hit = 0.5;  // not above one half
+  try {
+    o.Validate();
+    FAIL();
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(std::string(e.what()), "episode options: fused.laser_hit = 0.5: must be in (0.5, 1)");
+  }
+}
+
+}  // namespace
+}  // namespace imaginav::sim
