@@ -1,5 +1,7 @@
 #include "planning/planners.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 #include "core/options.h"
 
@@ -48,11 +50,26 @@ std::unique_ptr<GlobalPlanner> MakeGlobalPlanner(GlobalPlannerKind kind,
   return std::make_unique<Search>(o);
 }
 
+void LocalPlannerOptions::Declare(OptionTable& t) { t.Group("band", band).Group("dwa", dwa); }
+
+void LocalPlannerOptions::Apply(const RobotDescription& robot, double control_period,
+                                const mapping::CostmapOptions& costmap) {
+  band.ApplyRobot(robot);
+  dwa.ApplyRobot(robot);
+  dwa.sim_period = control_period;
+  dwa.inflation_radius = std::max(costmap.inflation_radius, robot.radius);
+  dwa.cost_scaling = costmap.cost_scaling;
+}
+
+void LocalPlannerOptions::Validate() const {
+  band.Validate();
+  dwa.Validate();
+}
+
 std::unique_ptr<LocalPlanner> MakeLocalPlanner(LocalPlannerKind kind,
-                                               const ElasticBandOptions& band,
-                                               const DwaOptions& dwa) {
-  if (kind == LocalPlannerKind::kDwa) return std::make_unique<Dwa>(dwa);
-  return std::make_unique<ElasticBand>(band);
+                                               const LocalPlannerOptions& options) {
+  if (kind == LocalPlannerKind::kDwa) return std::make_unique<Dwa>(options.dwa);
+  return std::make_unique<ElasticBand>(options.band);
 }
 
 }  // namespace imaginav::planning

@@ -52,8 +52,22 @@ struct GlobalPlanningOptions {
   AStarOptions astar;
   std::unique_ptr<GlobalPlanner> MakePlanner() const { return MakeGlobalPlanner(planner, astar); }
 };
+
+// Every local planner's options, a group each (the experiment keys "band.*" and "dwa.*"); the
+// factory reads the chosen planner's. A new local planner adds its group, its kind and its
+// factory line here and in planners.cpp.
+struct LocalPlannerOptions {
+  ElasticBandOptions band;
+  DwaOptions dwa;
+  void Declare(OptionTable& t);
+  // The robot's limits and footprint, the control period [s] and the costmap's inflation, into
+  // every planner's group.
+  void Apply(const RobotDescription& robot, double control_period,
+             const mapping::CostmapOptions& costmap);
+  void Validate() const;
+};
+
 std::unique_ptr<LocalPlanner> MakeLocalPlanner(LocalPlannerKind kind,
-                                               const ElasticBandOptions& band,
-                                               const DwaOptions& dwa);
+                                               const LocalPlannerOptions& options);
 
 }  // namespace imaginav::planning

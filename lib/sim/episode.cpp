@@ -150,10 +150,10 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
                 LayerMode::kLethal);
   keep_out_ = &costmap_->Add(std::make_unique<mapping::KeepOutLayer>(kKeepOut), LayerMode::kOff);
   global_planner_ = planning.MakePlanner();
-  local_ = local_planner ? std::move(local_planner)
-                         : planning::MakeLocalPlanner(
-                               planning::ParseLocalPlanner(o_.local_planner, "local_planner"),
-                               o_.band, o_.dwa);
+  local_ = local_planner
+               ? std::move(local_planner)
+               : planning::MakeLocalPlanner(
+                     planning::ParseLocalPlanner(o_.local_planner, "local_planner"), o_.local);
   global_ = walls_->cells();
   if (observation_.spec().kind == sensing::ObservationKind::kMemory) {
     // The drift's own generator: the laser noise and the start do not change with it.

@@ -49,8 +49,7 @@ void EpisodeOptions::Declare(OptionTable& t) {
       .Enum("local_planner", local_planner, planning::LocalPlannerNames(),
             "local planner: band (timed elastic band) or dwa (dynamic window approach)")
       .Group("astar", astar)
-      .Group("band", band)
-      .Group("dwa", dwa);
+      .Group("", local);
 }
 
 void EpisodeOptions::Validate() const {
@@ -67,11 +66,7 @@ void EpisodeOptions::Validate() const {
 EpisodeOptions EpisodeOptions::Resolve() const {
   EpisodeOptions r = *this;
   r.costmap.ApplyRobot(robot);
-  r.band.ApplyRobot(robot);
-  r.dwa.ApplyRobot(robot);
-  r.dwa.sim_period = 1.0 / control_rate;
-  r.dwa.inflation_radius = std::max(costmap.inflation_radius, robot.radius);
-  r.dwa.cost_scaling = costmap.cost_scaling;
+  r.local.Apply(robot, 1.0 / control_rate, costmap);
   r.fused.max_range = laser.range_max;
   r.agent.imaginer.precision = imagination::ParsePrecision(precision, "precision");
   r.precision = imagination::PrecisionName(r.agent.imaginer.precision);
@@ -80,14 +75,13 @@ EpisodeOptions EpisodeOptions::Resolve() const {
   r.fused.Validate();
   r.costmap.Validate();
   r.astar.Validate();
-  r.band.Validate();
-  r.dwa.Validate();
+  r.local.Validate();
   return r;
 }
 
 mapping::CostmapOptions EpisodeOptions::GlobalCostmap() const {
   mapping::CostmapOptions c = costmap;
-  c.inscribed_radius = std::max(c.inscribed_radius, band.min_obstacle_dist);
+  c.inscribed_radius = std::max(c.inscribed_radius, local.band.min_obstacle_dist);
   c.inflation_radius = std::max(c.inflation_radius, c.inscribed_radius);
   return c;
 }

@@ -57,8 +57,9 @@ struct EpisodeOptions {
   std::string global_planner = "astar";
   std::string local_planner = "band";
   planning::AStarOptions astar;
-  planning::ElasticBandOptions band;  // limits and robot_radius come from the robot
-  planning::DwaOptions dwa;           // limits, radius, period and inflation come from the robot
+  // Each local planner's group ("band.*", "dwa.*"): limits and footprint come from the robot,
+  // DWA's period and inflation from the control rate and the costmap.
+  planning::LocalPlannerOptions local;
 
   // Every field of every part, declared once (core/options.h), named as the experiment files and
   // the flags name them: the parts' groups are "laser.", "robot.", "fused.", "costmap.",

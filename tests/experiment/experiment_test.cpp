@@ -101,7 +101,7 @@ TEST(ExperimentConfig, EpisodeOverridesAndHashes) {
       WriteConfig(tmp, std::string(kGood) + "episode: {timeout: 90, robot: {v_max: 0.2}}\n"));
   EXPECT_DOUBLE_EQ(b.episode.timeout, 90.0);
   EXPECT_DOUBLE_EQ(b.episode.robot.v_max, 0.2);
-  EXPECT_DOUBLE_EQ(b.episode.Resolve().band.v_max, 0.2);
+  EXPECT_DOUBLE_EQ(b.episode.Resolve().local.band.v_max, 0.2);
   EXPECT_EQ(a.Episodes().size(), 8u);
   EXPECT_NE(a.EpisodeHash(a.Episodes()[0]), b.EpisodeHash(b.Episodes()[0]));
   EXPECT_NE(a.EpisodeHash(a.Episodes()[0]), a.EpisodeHash(a.Episodes()[1]));

@@ -131,8 +131,8 @@ TEST(Planners, ChosenByNameWithOneLineErrors) {
   } catch (const ValidationError& e) {
     EXPECT_NE(std::string(e.what()).find("astar or dijkstra"), std::string::npos) << e.what();
   }
-  EXPECT_NE(dynamic_cast<Dwa*>(MakeLocalPlanner(LocalPlannerKind::kDwa, {}, {}).get()), nullptr);
-  EXPECT_NE(dynamic_cast<ElasticBand*>(MakeLocalPlanner(LocalPlannerKind::kBand, {}, {}).get()),
+  EXPECT_NE(dynamic_cast<Dwa*>(MakeLocalPlanner(LocalPlannerKind::kDwa, {}).get()), nullptr);
+  EXPECT_NE(dynamic_cast<ElasticBand*>(MakeLocalPlanner(LocalPlannerKind::kBand, {}).get()),
             nullptr);
 }
 

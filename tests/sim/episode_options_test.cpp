@@ -26,11 +26,11 @@ TEST(RobotResolution, DerivesThePlannersAndTheFusedMapFromTheRobotAndTheLaser) {
   o.laser.range_max = 5.0;
   const EpisodeOptions r = o.Resolve();
   EXPECT_EQ(r.costmap.inscribed_radius, 0.2);
-  EXPECT_EQ(r.band.robot_radius, 0.2);
-  EXPECT_EQ(r.band.v_max, 0.3);
-  EXPECT_EQ(r.band.w_max, 1.5);
-  EXPECT_EQ(r.band.a_max, 1.0);
-  EXPECT_EQ(r.band.alpha_max, 2.0);
+  EXPECT_EQ(r.local.band.robot_radius, 0.2);
+  EXPECT_EQ(r.local.band.v_max, 0.3);
+  EXPECT_EQ(r.local.band.w_max, 1.5);
+  EXPECT_EQ(r.local.band.a_max, 1.0);
+  EXPECT_EQ(r.local.band.alpha_max, 2.0);
   EXPECT_EQ(r.fused.max_range, 5.0);
   EXPECT_EQ(r.GlobalCostmap().inscribed_radius, 0.2);  // above the band's 0.15
   EXPECT_EQ(EpisodeOptions{}.Resolve().GlobalCostmap().inscribed_radius, 0.15);
@@ -72,7 +72,7 @@ TEST(RobotResolution, TheRadiusReachesPlanningTheBandAndTheCollisionTest) {
   EXPECT_TRUE(narrow.success) << EndReasonName(narrow.reason);
   o.robot.radius = 0.3;  // wider than the doorway's half width
   Episode wide(m, m.paths()[0], *none, o);
-  EXPECT_EQ(wide.options().band.robot_radius, 0.3);
+  EXPECT_EQ(wide.options().local.band.robot_radius, 0.3);
   EXPECT_EQ(wide.costmap().global_options().inscribed_radius, 0.3);
   while (wide.Step()) {
   }
@@ -146,8 +146,8 @@ TEST(EpisodeFields, BooleansAndPlannersAreSettableAndChecked) {
   EXPECT_FALSE(o.astar.heuristic);
   EXPECT_EQ(o.local_planner, "dwa");
   EXPECT_EQ(o.global_planner, "dijkstra");
-  EXPECT_EQ(o.dwa.vth_samples, 7);
-  EXPECT_DOUBLE_EQ(o.band.w_path, 2.5);
+  EXPECT_EQ(o.local.dwa.vth_samples, 7);
+  EXPECT_DOUBLE_EQ(o.local.band.w_path, 2.5);
   EXPECT_NO_THROW(o.Validate());
   EXPECT_NE(EpisodeOptionsText(o).find("astar.heuristic: false\n"), std::string::npos);
   EXPECT_THROW(ApplyEpisodeYaml(YamlReader("t.yaml", YAML::Load("{astar: {heuristic: maybe}}")), o),
@@ -161,14 +161,14 @@ TEST(EpisodeFields, BooleansAndPlannersAreSettableAndChecked) {
     EXPECT_NE(std::string(e.what()).find("band or dwa"), std::string::npos) << e.what();
   }
   o.local_planner = "dwa";
-  o.dwa.sim_time = 0.0;
+  o.local.dwa.sim_time = 0.0;
   EXPECT_THROW(o.Validate(), ValidationError);
   // The robot reaches the DWA's limits, and the control rate its period.
   o = EpisodeOptions{};
   o.robot.v_max = 0.3;
   o.control_rate = 20.0;
-  EXPECT_DOUBLE_EQ(o.Resolve().dwa.v_max, 0.3);
-  EXPECT_DOUBLE_EQ(o.Resolve().dwa.sim_period, 0.05);
+  EXPECT_DOUBLE_EQ(o.Resolve().local.dwa.v_max, 0.3);
+  EXPECT_DOUBLE_EQ(o.Resolve().local.dwa.sim_period, 0.05);
 }
 
 }  // namespace
