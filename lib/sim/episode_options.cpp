@@ -57,6 +57,9 @@ void EpisodeOptions::Validate() const {
   ValidateDeclared(*this, o);  // every field, named as the experiment files name it
   RequireRange(o, "imagination_rate", imagination_rate, 1e-3, scan_rate);
   RequireRange(o, "replan_period", replan_period, 1e-3, timeout);
+  if (costmap.inflation_radius < robot.radius)  // the costmap's inscribed radius is the robot's
+    throw ValidationError(o, "costmap.inflation_radius", FormatValue(costmap.inflation_radius),
+                          "must be >= robot.radius (" + FormatValue(robot.radius) + ")");
   imagination::ParsePostProcessing(postprocess, "postprocess");
   laser.Validate();
   robot.Validate();

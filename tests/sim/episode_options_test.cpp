@@ -224,6 +224,20 @@ TEST(EpisodeFields, EveryDeclaredFieldIsSettableAndCheckedByItsDeclaration) {
   }
 }
 
+TEST(EpisodeFields, ARobotWiderThanTheInflationIsRefusedNamingBoth) {
+  EpisodeOptions o;
+  o.robot.radius = 0.5;
+  try {
+    o.Validate();
+    FAIL();
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "episode options: costmap.inflation_radius = 0.35: must be >= robot.radius (0.5)");
+  }
+  o.costmap.inflation_radius = 0.6;
+  EXPECT_NO_THROW(o.Validate());
+}
+
 TEST(EpisodeFields, RangesReadAsTheyAreChecked) {
   EXPECT_EQ(Range::Closed(0, 1).Text(), "[0, 1]");
   EXPECT_EQ(Range::Open(0.5, 1).Text(), "(0.5, 1)");
