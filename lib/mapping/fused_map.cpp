@@ -271,6 +271,10 @@ double FusedMap::Probability(Slice slice, const Point2& p) const {
 
 void FusedMap::Rasterize(Grid8& grid, bool laser, bool imagination) const {
   grid.Fill(0);
+  Mark(grid, laser, imagination);
+}
+
+void FusedMap::Mark(Grid8& grid, bool laser, bool imagination) const {
   const auto& tree = impl_->tree;
   const Impl& m = *impl_;
   if (m.mirrored && !m.outside && std::abs(grid.resolution() - m.res) < 1e-12) {

@@ -62,6 +62,8 @@ class FusedMap {
   // Occupancy over a grid's geometry: 1 where the laser slice, the imagination slice (when
   // `imagination`) or either is occupied; unknown cells are 0. Painted from the tree's leaves.
   void Rasterize(Grid8& grid, bool laser, bool imagination) const;
+  // The same, setting the occupied cells to 1 and leaving the others as they are.
+  void Mark(Grid8& grid, bool laser, bool imagination) const;
   // ROS occupancy (nav_msgs/OccupancyGrid) over a grid's geometry, row 0 at the bottom: 100 where
   // either slice is occupied (as Rasterize), 0 where a slice has observed the cell, -1 where
   // neither has. With the dense mirror a cell whose log-odds are exactly 0 reads as unobserved.

@@ -34,9 +34,7 @@ void OrInto(Grid8& dst, const Grid8& src) {
 void GridLayer::Mark(Grid8& grid) const { OrInto(grid, cells_); }
 
 void FusedLayer::Mark(Grid8& grid) const {
-  Grid8 slice = grid;
-  fused_->Rasterize(slice, slice_ == Slice::kLaser, slice_ == Slice::kImagination);
-  for (size_t i = 0; i < grid.size(); ++i) grid.data()[i] |= slice.data()[i];
+  fused_->Mark(grid, slice_ == Slice::kLaser, slice_ == Slice::kImagination);
 }
 
 void KeepOutLayer::Mark(Grid8& grid) const {
