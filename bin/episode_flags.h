@@ -3,6 +3,8 @@
 // help gives the declared unit and range.
 #pragma once
 
+#include <cmath>
+
 #include "bin/tool.h"
 #include "sim/episode_config.h"
 
@@ -13,7 +15,10 @@ inline void AddEpisodeFlags(CLI::App& app, sim::EpisodeOptions& o) {
     const std::string flag = sim::FlagName(f);
     std::string help = f.help + (f.unit.empty() ? "" : " [" + f.unit + "]");
     if (f.real || f.integer) help += "; " + f.range.Text();
-    if (f.real) app.add_option(flag, *f.real, help)->group("Episode options");
+    if (f.real) {
+      CLI::Option* opt = app.add_option(flag, *f.real, help)->group("Episode options");
+      if (std::isnan(*f.real)) opt->default_str("unset");  // NaN: not overridden
+    }
     if (f.integer) app.add_option(flag, *f.integer, help)->group("Episode options");
     if (f.text) app.add_option(flag, *f.text, help)->group("Episode options");
     if (f.boolean)
