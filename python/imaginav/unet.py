@@ -1,4 +1,4 @@
-"""The imagination U-Net exactly as lib/imagination/network.cpp defines it.
+"""The imagination U-Net exactly as lib/imagination/network_torch.h defines it.
 
 Same modules and names (inc, d1..d4, u1..u4 of (3x3 conv without bias, batch norm, ReLU) x 2,
 outc a 1x1 conv), same max pooling, bilinear x2 upsampling with aligned corners, padding to the
