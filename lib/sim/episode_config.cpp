@@ -7,22 +7,24 @@
 
 namespace imaginav::sim {
 
-std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o) {
+namespace {
+
+// The episode's declared fields that are derived (or, with `derived` false, those that are not).
+std::vector<EpisodeField> DeclaredFields(EpisodeOptions& o, bool derived) {
   OptionTable t;
   o.Declare(t);
-  std::vector<EpisodeField> options;
+  std::vector<EpisodeField> fields;
   for (OptionField& f : t.fields())
-    if (f.derived_from.empty()) options.push_back(std::move(f));
-  return options;
+    if (f.derived_from.empty() != derived) fields.push_back(std::move(f));
+  return fields;
 }
 
+}  // namespace
+
+std::vector<EpisodeField> EpisodeFields(EpisodeOptions& o) { return DeclaredFields(o, false); }
+
 std::vector<EpisodeField> DerivedEpisodeFields(EpisodeOptions& o) {
-  OptionTable t;
-  o.Declare(t);
-  std::vector<EpisodeField> derived;
-  for (OptionField& f : t.fields())
-    if (!f.derived_from.empty()) derived.push_back(std::move(f));
-  return derived;
+  return DeclaredFields(o, true);
 }
 
 namespace {
