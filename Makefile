@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -181,6 +181,10 @@ heldout2: build
 dev-observation: build
 	$(BIN)/imaginav-experiment -e experiments/dev-observation.yaml --out results/dev-observation \
 	  --jobs $(JOBS)
+# Less imagined occupancy for the chosen variant (higher thresholds, erosion), on maps/dev.
+dev-postprocess: build
+	$(BIN)/imaginav-experiment -e experiments/dev-postprocess.yaml --out results/dev-postprocess \
+	  --jobs $(JOBS)
 dev: build
 	$(BIN)/imaginav-experiment -e experiments/dev.yaml --out results/dev --jobs $(JOBS)
 
@@ -288,6 +292,11 @@ reference-heldout2: heldout2
 	cp results/heldout2/*.csv results/heldout2/summary.md results/heldout2/run.yaml \
 	  results/reference/heldout2/
 	cp results/heldout2/figures/box_*.png results/reference/heldout2/figures/
+reference-dev-postprocess: dev-postprocess
+	rm -rf results/reference/dev-postprocess
+	mkdir -p results/reference/dev-postprocess
+	cp results/dev-postprocess/*.csv results/dev-postprocess/summary.md \
+	  results/dev-postprocess/run.yaml results/reference/dev-postprocess/
 reference-dev-observation: dev-observation
 	rm -rf results/reference/dev-observation
 	mkdir -p results/reference/dev-observation/figures

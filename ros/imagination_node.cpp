@@ -53,6 +53,7 @@ NodeOptions ReadOptions(const ros::NodeHandle& p) {
     throw ValidationError("parameter", e.field(), e.value(), e.reason());
   }
   rosutil::Param(p, "threshold", o.agent.imaginer.threshold);
+  rosutil::Param(p, "erode", o.agent.imaginer.erode);
   rosutil::Param(p, "threads", o.agent.imaginer.threads);
   rosutil::Param(p, "dilate_radius", o.agent.dilate_radius);
   rosutil::Param(p, "rate", o.rate);
@@ -178,8 +179,9 @@ int main(int argc, char** argv) {
           "wall,\n2 chair, 3 table) and tf (~map_frame -> the scan's frame); publishes\n"
           "nav_msgs/OccupancyGrid on `imagination` (100 imagined, 0 free, -1 unknown), and on\n"
           "`imagination_mask` and `fused_map` when asked. Parameters (docs/ros.md): ~model,\n"
-          "~models_dir, ~postprocess, ~precision, ~threshold, ~threads, ~dilate_radius, ~rate,\n"
-          "~map_frame, ~base_frame, ~tf_timeout, ~publish_mask, ~publish_fused, ~fused_size.\n"
+          "~models_dir, ~postprocess, ~precision, ~threshold, ~erode, ~threads, ~dilate_radius,\n"
+          "~rate, ~map_frame, ~base_frame, ~tf_timeout, ~publish_mask, ~publish_fused,\n"
+          "~fused_size.\n"
           "A bad parameter is one ROS_FATAL line and exit status 2.\n\n"
           "Example: imaginav-ros-imagination _model:=unet60ext _postprocess:=calibrated\n");
       return 0;

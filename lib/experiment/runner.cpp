@@ -30,10 +30,11 @@ imagination::Evaluation EvaluateModels(const ExperimentConfig& config) {
     if (config.model_files.find(a) == config.model_files.end()) continue;
     const imagination::ImaginerOptions io = config.EpisodeFor(a).Resolve().agent.imaginer;
     // Two columns of one model with the same imagination options are one column here.
-    const std::string key =
-        config.model_hashes.at(a) + " " + imagination::PostProcessingName(io.postprocess) + " " +
-        FormatValue(io.threshold) + " " + FormatValue(io.mask_sigma) + " " +
-        std::to_string(io.mask_kernel) + " " + imagination::PrecisionName(io.precision);
+    const std::string key = config.model_hashes.at(a) + " " +
+                            imagination::PostProcessingName(io.postprocess) + " " +
+                            FormatValue(io.threshold) + " " + FormatValue(io.mask_sigma) + " " +
+                            std::to_string(io.mask_kernel) + " " + std::to_string(io.erode) + " " +
+                            imagination::PrecisionName(io.precision);
     if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
     seen.push_back(key);
     agents.push_back(config.MakeAgent(a));

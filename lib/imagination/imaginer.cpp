@@ -16,7 +16,10 @@ void ImaginerOptions::Declare(OptionTable& t) {
       .Integer("mask_kernel", mask_kernel, Range::Closed(0, 2001),
                "model agents: Gaussian mask kernel [px], odd (0: each model's own)")
       .Number("mask_sigma", mask_sigma, "px", Range::Closed(1e-6, 1000.0).OrNan(),
-              "model agents: Gaussian mask sigma (NaN: each model's own)");
+              "model agents: Gaussian mask sigma (NaN: each model's own)")
+      .Integer("erode", erode, Range::Closed(0, 50),
+               "model agents: erode the thresholded occupancy by a disk of this radius [cells] "
+               "(0: not eroded; the extended truth is the footprints dilated by 5)");
 }
 
 void ImaginerOptions::Validate() const {
@@ -161,6 +164,13 @@ Imagination Imaginer::PostProcess(const Grid8& labels, GridF raw) const {
   for (size_t i = 0; i < out.result.size(); ++i) {
     out.result.data()[i] *= out.mask.data()[i];
     out.occupied.data()[i] = out.result.data()[i] > threshold_;
+  }
+  if (options_.erode > 0) {
+    // OpenCV's default border for erosion is the largest value: outside the window is occupied.
+    cv::Mat occupied(out.occupied.height(), out.occupied.width(), CV_8U,
+                     out.occupied.data().data());
+    const int k = 2 * options_.erode + 1;
+    cv::erode(occupied, occupied, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
   }
   return out;
 }

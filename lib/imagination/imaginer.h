@@ -34,8 +34,11 @@ struct ImaginerOptions {
   PostProcessing postprocess = PostProcessing::kCalibrated;
   double threshold = NAN;  // NaN: the model's; else (0, 1)
   bool fold_batch_norm = true;
-  int mask_kernel = 0;                     // Gaussian kernel size [px], odd; 0: the model's
-  double mask_sigma = NAN;                 // [px], > 0; NaN: the model's
+  int mask_kernel = 0;      // Gaussian kernel size [px], odd; 0: the model's
+  double mask_sigma = NAN;  // [px], > 0; NaN: the model's
+  // The thresholded occupancy eroded by a disk of this radius [cells] (0: not eroded). Cells
+  // beyond the window's border count as occupied, so an object cut by the border keeps its edge.
+  int erode = 0;
   Precision precision = Precision::kFp32;  // inference arithmetic (network.h)
   // The numeric and boolean fields (postprocess and precision are set from the episode's text
   // options).
@@ -69,6 +72,7 @@ class Imaginer {
   double threshold() const { return threshold_; }
   double mask_sigma() const { return options_.mask_sigma; }  // NaN: no mask
   int mask_kernel() const { return options_.mask_kernel; }   // 0: no mask
+  int erode() const { return options_.erode; }               // 0: not eroded
   PostProcessing postprocess() const { return options_.postprocess; }
   const std::string& path() const { return path_; }
   // `labels`: the observation labels (sensing::Label) the model declares (info().observation),

@@ -402,6 +402,40 @@ TEST(PostProcessing, ThresholdingAtTheta) {
   EXPECT_DOUBLE_EQ(Imaginer(WriteModel(tmp, 60, 0.3), o).threshold(), 0.9);
 }
 
+TEST(PostProcessing, ErosionShrinksTheOccupancyByItsRadiusAndKeepsTheBorder) {
+  TempDir tmp;
+  const std::string model = WriteModel(tmp, 60, 0.5);
+  ImaginerOptions o;
+  o.postprocess = PostProcessing::kNone;  // no mask: the occupancy is raw > 0.5
+  Grid8 labels(60, 60, 0.05, Point2(0, 0), sensing::kFree);
+  GridF raw(60, 60, 0.05, Point2(0, 0), 0.f);
+  for (int y = 20; y < 41; ++y)  // a 21 x 21 block, cells 20..40
+    for (int x = 20; x < 41; ++x) raw.at(x, y) = 0.9f;
+  for (int y = 0; y < 10; ++y)  // a block cut by the window's left border, cells 0..9
+    for (int x = 0; x < 10; ++x) raw.at(x, y + 45) = 0.9f;
+  raw.at(50, 10) = 0.9f;  // a single cell
+  const Imagination plain = Imaginer(model, o).PostProcess(labels, raw);
+  o.erode = 3;
+  const Imaginer eroding(model, o);
+  EXPECT_EQ(eroding.erode(), 3);
+  const Imagination e = eroding.PostProcess(labels, raw);
+  EXPECT_EQ(e.result.data(), plain.result.data());  // only the occupancy changes
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 60; ++x) {
+      const bool in_block = x >= 23 && x <= 37 && y >= 23 && y <= 37;  // 3 cells in from each side
+      const bool in_cut = x <= 6 && y >= 48 && y <= 51;  // kept at the border, eroded elsewhere
+      ASSERT_EQ(e.occupied.at(x, y), in_block || in_cut ? 1 : 0) << x << ", " << y;
+    }
+  // A disk, not a square: with the block's corner cell gone, the cell 3 in from that corner
+  // still holds (a 7 x 7 square would reach the missing cell).
+  raw.at(20, 20) = 0.f;
+  EXPECT_EQ(eroding.PostProcess(labels, raw).occupied.at(23, 23), 1);
+  raw.at(21, 21) = 0.f;  // within the disk of (23, 23)
+  EXPECT_EQ(eroding.PostProcess(labels, raw).occupied.at(23, 23), 0);
+  o.erode = 51;
+  EXPECT_THROW(o.Validate(), ValidationError);
+}
+
 TEST(PostProcessing, PaperCalibratedAndNoneUseTheirMasksAndThresholds) {
   TempDir tmp;
   const std::string model = WriteModel(tmp, 60, 0.3);

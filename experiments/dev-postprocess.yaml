@@ -1,0 +1,18 @@
+# Whether the variant chosen on maps/dev (wide60ext) drives better with less imagined occupancy:
+# its calibrated threshold (0.7) raised to 0.8 and 0.9, and its occupancy eroded by 2, 3 and 5
+# cells (the extended truth it learnt is the footprints dilated by 5 cells, and the costmap
+# inflates what it imagines again). Three seeds like dev-observation, whose wide60ext and oracle
+# columns are the comparison (docs/agents.md).
+name: dev-postprocess
+maps: [../maps/dev]
+paths: all
+agents:
+  - {name: wide60ext-t80, agent: wide60ext, episode: {imaginer: {threshold: 0.8}}}
+  - {name: wide60ext-t90, agent: wide60ext, episode: {imaginer: {threshold: 0.9}}}
+  - {name: wide60ext-erode2, agent: wide60ext, episode: {imaginer: {erode: 2}}}
+  - {name: wide60ext-erode3, agent: wide60ext, episode: {imaginer: {erode: 3}}}
+  - {name: wide60ext-erode5, agent: wide60ext, episode: {imaginer: {erode: 5}}}
+models: ../models
+seeds: [1, 2, 3]
+episode: {}
+evaluation: {samples: 1, examples: 0}  # the imagination table is dev-observation's
