@@ -25,7 +25,8 @@ imagination::Evaluation EvaluateModels(const ExperimentConfig& config) {
   std::vector<std::unique_ptr<imagination::Agent>> agents;
   std::vector<std::unique_ptr<imagination::Imaginer>> others;
   std::vector<const imagination::Imaginer*> models;
-  std::vector<std::string> seen;  // model hash and options of each column evaluated
+  std::vector<std::string> names;  // per model, its columns' name ("": the model's)
+  std::vector<std::string> seen;   // model hash and options of each column evaluated
   for (const auto& a : config.agents) {
     if (config.model_files.find(a) == config.model_files.end()) continue;
     const imagination::ImaginerOptions io = config.EpisodeFor(a).Resolve().agent.imaginer;
@@ -37,9 +38,13 @@ imagination::Evaluation EvaluateModels(const ExperimentConfig& config) {
                             imagination::PrecisionName(io.precision);
     if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
     seen.push_back(key);
+    // A column running a model with options of its own is named by the column.
+    const auto entry = config.entries.find(a);
+    const std::string name = entry != config.entries.end() && entry->second.agent != a ? a : "";
     agents.push_back(config.MakeAgent(a));
     const imagination::Imaginer* used = agents.back()->model();
     models.push_back(used);
+    names.push_back(name);
     for (const PostProcessing pp : {PostProcessing::kCalibrated, PostProcessing::kPaper}) {
       if (pp == io.postprocess) continue;
       const auto files = config.model_files.find(a);
@@ -48,12 +53,14 @@ imagination::Evaluation EvaluateModels(const ExperimentConfig& config) {
       other.postprocess = pp;
       others.push_back(std::make_unique<imagination::Imaginer>(*files->second, other));
       models.push_back(others.back().get());
+      names.push_back(name);
     }
   }
   std::vector<const world::Map*> maps;
   for (const auto& m : config.maps) maps.push_back(&m);
   imagination::EvaluationOptions eo = config.evaluation;
   eo.paper_columns = config.OnPaperMaps();
+  eo.names = names;
   return imagination::Evaluate(maps, models, eo);
 }
 

@@ -5,6 +5,7 @@
 #include <map>
 #include <opencv2/imgproc.hpp>
 
+#include "core/error.h"
 #include "core/io.h"
 #include "core/options.h"
 #include "core/paper.h"
@@ -114,17 +115,19 @@ double PanelIou(const Grid8& occupied, const std::vector<std::uint8_t>& truth) {
 }
 
 ModelRun RunModels(const std::vector<DatasetSample>& set, double memory_s, size_t maps,
-                   const std::vector<const Imaginer*>& models, int examples, Progress* progress) {
+                   const std::vector<const Imaginer*>& models,
+                   const std::vector<std::string>& names, int examples, Progress* progress) {
   ModelRun run;
   run.per_map.resize(maps);
   run.per_map_sample.assign(maps, nullptr);
   const std::vector<size_t> example = ExamplePoses(set, maps);
-  for (const Imaginer* imp : models) {
-    const Imaginer& im = *imp;
+  for (size_t k = 0; k < models.size(); ++k) {
+    const Imaginer& im = *models[k];
     const std::string suffix = im.postprocess() == PostProcessing::kCalibrated
                                    ? ""
                                    : std::string(":") + PostProcessingName(im.postprocess());
-    run.cols.push_back({im.info().name + suffix,
+    const std::string& name = k < names.size() && !names[k].empty() ? names[k] : im.info().name;
+    run.cols.push_back({name + suffix,
                         im.info().OutputSize(),
                         im.info().extended,
                         im.threshold(),
@@ -329,7 +332,9 @@ Evaluation Evaluate(const std::vector<const world::Map*>& maps,
   }
   if (history && memory_s == 0) memory_s = 4.0;  // 100 x 100 scans alone: any history holds them
   const std::vector<DatasetSample> set = EvaluationSet(maps, opt, memory_s);
-  ModelRun run = RunModels(set, memory_s, maps.size(), models, opt.examples, progress);
+  IMAGINAV_CHECK(opt.names.empty() || opt.names.size() == models.size(),
+                 "one column name per model");
+  ModelRun run = RunModels(set, memory_s, maps.size(), models, opt.names, opt.examples, progress);
   for (Column& c : Baselines(set, opt)) run.cols.push_back(std::move(c));
   Evaluation result;
   result.table_csv = TableCsv(run.cols, set.size(), opt.paper_columns);

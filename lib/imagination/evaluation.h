@@ -31,6 +31,9 @@ struct EvaluationOptions {
   bool choose_dilate = false;  // instead: the best radius on this set, up to max_radius
   int max_radius = 12;         // largest dilation radius tried then [px], [1, 50]
   bool paper_columns = true;   // the paper's Table II beside ours (only on the paper's maps)
+  // One per model given to Evaluate: the name its columns take (an experiment's column running
+  // a model with its own options); empty, or "" for a model: the model's own name.
+  std::vector<std::string> names;
   void Validate() const;
 };
 

@@ -143,6 +143,10 @@ TEST(ExperimentConfig, PerAgentSettingsMakeAColumnOfTheirOwn) {
   const std::string table = ReadFile(out + "/table_navigation.csv");
   EXPECT_NE(table.find("unet60-paper"), std::string::npos) << table;
   EXPECT_NE(ReadFile(out + "/summary.md").find("postprocess: paper"), std::string::npos);
+  // The imagination table names the column's model columns by the column, not by the model.
+  const std::string imagination = ReadFile(out + "/table_imagination.csv");
+  EXPECT_EQ(imagination.rfind("metric,unet60,unet60:paper,unet60-paper:paper,unet60-paper,", 0), 0u)
+      << imagination;
   // Errors: a column named like another agent, an unknown key, a bad override.
   for (const auto& [entry, fragment] : std::vector<std::pair<std::string, std::string>>{
            {"{name: oracle, agent: unet60}", "names another agent"},

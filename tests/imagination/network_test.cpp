@@ -645,6 +645,11 @@ TEST(Evaluation, AWideMemoryModelIsJudgedOnItsOutputWindow) {
   const Evaluation e = Evaluate({&m}, {&calibrated, &paper}, eo);
   EXPECT_NE(e.table_csv.find("metric,wide,wide:paper,"), std::string::npos) << e.table_csv;
   EXPECT_NE(e.table_csv.find("\nwindow,60,60,"), std::string::npos) << e.table_csv;
+  eo.names = {"wide-t90", ""};  // an experiment's column running the model with its own options
+  eo.examples = 0;
+  const Evaluation named = Evaluate({&m}, {&calibrated, &paper}, eo);
+  EXPECT_NE(named.table_csv.find("metric,wide-t90,wide:paper,"), std::string::npos)
+      << named.table_csv;
 }
 
 // A model is built from the bytes read once: replacing the files afterwards changes nothing.
