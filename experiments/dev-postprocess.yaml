@@ -15,4 +15,4 @@ agents:
 models: ../models
 seeds: [1, 2, 3]
 episode: {}
-evaluation: {samples: 1, examples: 0}  # the imagination table is dev-observation's
+evaluation: {samples: 60, seed: 7}  # 60 poses per map with history: 600 poses, as dev-observation
