@@ -181,8 +181,8 @@ def imagination(folders, title):
             return "the hits only"
         if not t or c.endswith("_paper"):
             return ""
-        if c.endswith(":paper"):
-            return "0.2 / paper mask"
+        if c.endswith(":paper"):  # 0.2 unless the column's options set another threshold
+            return f"{float(t):g} / paper mask"
         return f"{float(t):g} / " + (f"{float(sigma):g} px" if sigma and float(sigma) > 0
                                       else "no mask")
 

@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: afbd139b5d7d
+revision: b8fbe11f0925
 options:
   experiment: experiments/dev-postprocess.yaml
   out: results/dev-postprocess
@@ -40,7 +40,7 @@ resolved: |
     wide60ext-erode5: {agent: wide60ext, imaginer.erode: 5}
   models: models
   seeds: [1, 2, 3]
-  evaluation: {samples: 1, seed: 7}
+  evaluation: {samples: 60, seed: 7}
   episode:
     astar.cost_weight: 2
     astar.heuristic: true
