@@ -274,35 +274,29 @@ reference: experiment quick
 	rm -rf results/reference/paper/episodes results/reference/quick/episodes
 	rm -f results/reference/*/experiment.lock
 
+# A reference from an experiment's folder: results/NAME's tables, summary.md and run.yaml into
+# results/reference/NAME, with the figures named in the second argument (none when empty).
+define copy_reference
+rm -rf results/reference/$(1)
+mkdir -p results/reference/$(1)$(if $(2),/figures)
+cp results/$(1)/*.csv results/$(1)/summary.md results/$(1)/run.yaml results/reference/$(1)/
+$(if $(2),cp $(addprefix results/$(1)/figures/,$(2)) results/reference/$(1)/figures/)
+endef
+
 # The held-out reference (about 25 min on 2 cores): the tables and summary, the box plots and one
 # map's paths.
 reference-heldout: heldout
-	rm -rf results/reference/heldout
-	mkdir -p results/reference/heldout
-	cp results/heldout/*.csv results/heldout/summary.md results/heldout/run.yaml results/reference/heldout/
-	mkdir -p results/reference/heldout/figures
-	cp results/heldout/figures/paths_heldout0004.png results/heldout/figures/box_*.png \
-	  results/reference/heldout/figures/
+	$(call copy_reference,heldout,paths_heldout0004.png box_*.png)
 
 # The references of maps/heldout2 and of the dev ablation of the observation variants, made like
-# the held-out one.
+# the held-out one without the paths; that of the post-processing variants on maps/dev without
+# figures.
 reference-heldout2: heldout2
-	rm -rf results/reference/heldout2
-	mkdir -p results/reference/heldout2/figures
-	cp results/heldout2/*.csv results/heldout2/summary.md results/heldout2/run.yaml \
-	  results/reference/heldout2/
-	cp results/heldout2/figures/box_*.png results/reference/heldout2/figures/
-reference-dev-postprocess: dev-postprocess
-	rm -rf results/reference/dev-postprocess
-	mkdir -p results/reference/dev-postprocess
-	cp results/dev-postprocess/*.csv results/dev-postprocess/summary.md \
-	  results/dev-postprocess/run.yaml results/reference/dev-postprocess/
+	$(call copy_reference,heldout2,box_*.png)
 reference-dev-observation: dev-observation
-	rm -rf results/reference/dev-observation
-	mkdir -p results/reference/dev-observation/figures
-	cp results/dev-observation/*.csv results/dev-observation/summary.md \
-	  results/dev-observation/run.yaml results/reference/dev-observation/
-	cp results/dev-observation/figures/box_*.png results/reference/dev-observation/figures/
+	$(call copy_reference,dev-observation,box_*.png)
+reference-dev-postprocess: dev-postprocess
+	$(call copy_reference,dev-postprocess,)
 
 # clang-tidy (.clang-tidy: bugprone, performance, a few modernize checks) over the project's
 # library and tool sources, from build/compile_commands.json; any finding fails. The headers the

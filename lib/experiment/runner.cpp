@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/io.h"
+#include "core/options.h"
 #include "experiment/folder.h"
 #include "experiment/report.h"
 #include "experiment/schedule.h"
@@ -27,28 +28,34 @@ imagination::Evaluation EvaluateModels(const ExperimentConfig& config) {
   std::vector<const imagination::Imaginer*> models;
   std::vector<std::string> names;  // per model, its columns' name ("": the model's)
   std::vector<std::string> seen;   // model hash and options of each column evaluated
+  // What decides a model's imagination: the post-processing, the precision and every declared
+  // field of the imaginer.
+  auto imagination_key = [](imagination::ImaginerOptions io) {
+    std::string key = std::string(imagination::PostProcessingName(io.postprocess)) + " " +
+                      imagination::PrecisionName(io.precision);
+    OptionTable declared;
+    io.Declare(declared);
+    for (const OptionField& f : declared.fields()) key += " " + f.name + "=" + f.Value();
+    return key;
+  };
+  const std::string plain = imagination_key(config.episode.Resolve().agent.imaginer);
   for (const auto& a : config.agents) {
-    if (config.model_files.find(a) == config.model_files.end()) continue;
+    const auto files = config.model_files.find(a);
+    if (files == config.model_files.end()) continue;
     const imagination::ImaginerOptions io = config.EpisodeFor(a).Resolve().agent.imaginer;
+    const std::string options = imagination_key(io);
     // Two columns of one model with the same imagination options are one column here.
-    const std::string key = config.model_hashes.at(a) + " " +
-                            imagination::PostProcessingName(io.postprocess) + " " +
-                            FormatValue(io.threshold) + " " + FormatValue(io.mask_sigma) + " " +
-                            std::to_string(io.mask_kernel) + " " + std::to_string(io.erode) + " " +
-                            imagination::PrecisionName(io.precision);
+    const std::string key = config.model_hashes.at(a) + " " + options;
     if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
     seen.push_back(key);
-    // A column running a model with options of its own is named by the column.
-    const auto entry = config.entries.find(a);
-    const std::string name = entry != config.entries.end() && entry->second.agent != a ? a : "";
+    // A column imagining with options of its own is named by the column, not by its model.
+    const std::string name = options != plain ? a : "";
     agents.push_back(config.MakeAgent(a));
     const imagination::Imaginer* used = agents.back()->model();
     models.push_back(used);
     names.push_back(name);
     for (const PostProcessing pp : {PostProcessing::kCalibrated, PostProcessing::kPaper}) {
       if (pp == io.postprocess) continue;
-      const auto files = config.model_files.find(a);
-      if (files == config.model_files.end()) continue;
       imagination::ImaginerOptions other = io;
       other.postprocess = pp;
       others.push_back(std::make_unique<imagination::Imaginer>(*files->second, other));

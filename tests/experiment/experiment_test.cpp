@@ -108,6 +108,26 @@ TEST(ExperimentConfig, EpisodeOverridesAndHashes) {
   EXPECT_EQ(a.EpisodeHash(a.Episodes()[0]), a.EpisodeHash(a.Episodes()[0]));
 }
 
+// The imagination table: a column whose imagination options are the model's (another planner)
+// is the model's column; one with options of its own is a column named by it.
+TEST(ExperimentConfig, OnlyAColumnImaginingDifferentlyHasAnImaginationColumnOfItsOwn) {
+  TempDir tmp;
+  const std::string body =
+      "name: t\nmaps: [@/maps/test/scenario8.yaml]\npaths: {scenario8: [p4]}\n"
+      "agents: [{name: u-dwa, agent: unet60ext, episode: {local_planner: dwa}}, unet60ext,\n"
+      "         {name: u-t9, agent: unet60ext, episode: {imaginer: {threshold: 0.9}}}]\n"
+      "models: @/models\nseeds: [1]\nepisode: {timeout: 6}\n"
+      "evaluation: {samples: 2, examples: 0}\n";
+  RunOptions ro;
+  ro.jobs = 2;
+  ro.progress = false;
+  const std::string out = tmp.File("out");
+  ASSERT_TRUE(RunExperiment(ExperimentConfig::Load(WriteConfig(tmp, body)), out, ro).complete);
+  const std::string table = ReadFile(out + "/table_imagination.csv");
+  EXPECT_EQ(table.rfind("metric,unet60ext,unet60ext:paper,u-t9,u-t9:paper,dilate60,", 0), 0u)
+      << table;
+}
+
 // A column of its own: the same model under another name with its own episode options runs
 // beside the plain one, hashes apart from it, and the options show in the resolved text.
 TEST(ExperimentConfig, PerAgentSettingsMakeAColumnOfTheirOwn) {
