@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: dev-goal reference-dev-goal dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -185,6 +185,9 @@ dev-observation: build
 dev-postprocess: build
 	$(BIN)/imaginav-experiment -e experiments/dev-postprocess.yaml --out results/dev-postprocess \
 	  --jobs $(JOBS)
+# A plan that may end near a goal the imagination blocks (astar.goal_tolerance), on maps/dev.
+dev-goal: build
+	$(BIN)/imaginav-experiment -e experiments/dev-goal.yaml --out results/dev-goal --jobs $(JOBS)
 dev: build
 	$(BIN)/imaginav-experiment -e experiments/dev.yaml --out results/dev --jobs $(JOBS)
 
@@ -297,6 +300,8 @@ reference-dev-observation: dev-observation
 	$(call copy_reference,dev-observation,box_*.png)
 reference-dev-postprocess: dev-postprocess
 	$(call copy_reference,dev-postprocess,)
+reference-dev-goal: dev-goal
+	$(call copy_reference,dev-goal,)
 
 # clang-tidy (.clang-tidy: bugprone, performance, a few modernize checks) over the project's
 # library and tool sources, from build/compile_commands.json; any finding fails. The headers the

@@ -11,7 +11,10 @@ namespace imaginav::planning {
 void AStarOptions::Declare(OptionTable& t) {
   t.Number("cost_weight", cost_weight, "", Range::Closed(0.0, 100.0), "A* cost weight w")
       .Bool("heuristic", heuristic, "A* octile heuristic (false: Dijkstra)")
-      .Bool("smooth", smooth, "shortcut the global path where the straight line is as cheap");
+      .Bool("smooth", smooth, "shortcut the global path where the straight line is as cheap")
+      .Number("goal_tolerance", goal_tolerance, "m", Range::Closed(0.0, 1.0),
+              "a blocked goal: plan to the nearest unblocked cell within this distance of it "
+              "(move_base's default_tolerance); 0: the goal's cell only");
 }
 
 void AStarOptions::Validate() const { ValidateDeclared(*this, "a* options"); }
@@ -40,6 +43,25 @@ double Multiplier(unsigned char c, double w) { return 1.0 + w * (c == 255 ? 0 : 
 constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
 constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
 
+// The unblocked cell whose centre is nearest to `goal` within `tolerance`, the first of equals in
+// row-major order; (-1, -1) when there is none.
+Eigen::Vector2i NearestUnblocked(const Grid8& costmap, const Point2& goal, double tolerance) {
+  const Eigen::Vector2i g = costmap.WorldToCell(goal);
+  const int r = static_cast<int>(std::ceil(tolerance / costmap.resolution()));
+  Eigen::Vector2i best(-1, -1);
+  double best_d = HUGE_VAL;
+  for (int y = g.y() - r; y <= g.y() + r; ++y)
+    for (int x = g.x() - r; x <= g.x() + r; ++x) {
+      if (!costmap.InBounds(x, y) || Blocked(costmap.at(x, y))) continue;
+      const double d = (costmap.CellCenter(x, y) - goal).norm();
+      if (d <= tolerance && d < best_d) {
+        best_d = d;
+        best = {x, y};
+      }
+    }
+  return best;
+}
+
 }  // namespace
 
 double PathCost(const Grid8& costmap, const std::vector<Eigen::Vector2i>& cells, double w) {
@@ -56,7 +78,8 @@ Plan PlanPath(const Grid8& costmap, const Point2& start, const Point2& goal,
               const AStarOptions& o) {
   o.Validate();
   Plan plan;
-  const Eigen::Vector2i s = costmap.WorldToCell(start), g = costmap.WorldToCell(goal);
+  const Eigen::Vector2i s = costmap.WorldToCell(start);
+  Eigen::Vector2i g = costmap.WorldToCell(goal);
   if (!costmap.InBounds(s.x(), s.y()) || !costmap.InBounds(g.x(), g.y())) {
     plan.status = PlanStatus::kOutOfMap;
     return plan;
@@ -66,8 +89,12 @@ Plan PlanPath(const Grid8& costmap, const Point2& start, const Point2& goal,
     return plan;
   }
   if (Blocked(costmap.at(g.x(), g.y()))) {
-    plan.status = PlanStatus::kGoalBlocked;
-    return plan;
+    g = o.goal_tolerance > 0 ? NearestUnblocked(costmap, goal, o.goal_tolerance)
+                             : Eigen::Vector2i(-1, -1);
+    if (g.x() < 0) {
+      plan.status = PlanStatus::kGoalBlocked;
+      return plan;
+    }
   }
   const int w = costmap.width(), h = costmap.height();
   const double res = costmap.resolution();

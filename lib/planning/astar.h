@@ -2,7 +2,9 @@
 // cells costs its length (res or res * sqrt 2) times (1 + w * c / 252), c the cost of the cell
 // entered; cells with cost >= 253 (inscribed, lethal) are blocked and unknown (255) counts as
 // free. The heuristic (octile distance, multiplier 1) never overestimates, so the path is
-// optimal; with `heuristic` off the same search is Dijkstra's algorithm.
+// optimal; with `heuristic` off the same search is Dijkstra's algorithm. A blocked goal fails
+// the search unless `goal_tolerance` > 0: then the plan ends at the unblocked cell nearest to the
+// goal within that distance (move_base's global planner calls it default_tolerance).
 #pragma once
 
 #include <vector>
@@ -16,6 +18,9 @@ struct AStarOptions {
   double cost_weight = 2.0;  // w, [0, 100]
   bool heuristic = true;     // off: Dijkstra
   bool smooth = false;       // shortcut the path where the straight line stays as cheap
+  // A blocked goal: plan to the unblocked cell whose centre is nearest to it within this
+  // distance [m], [0, 1]; ties go to the first in row-major order. 0: the goal's cell only.
+  double goal_tolerance = 0.0;
   void Declare(OptionTable& t);
   void Validate() const;
 };
@@ -25,7 +30,8 @@ const char* StatusName(PlanStatus s);
 
 struct Plan {
   PlanStatus status = PlanStatus::kNoPath;
-  std::vector<Point2> path;  // cell centres from start to goal (world frame)
+  // Cell centres from the start to the goal's cell (or the one goal_tolerance chose), world frame.
+  std::vector<Point2> path;
   std::vector<Eigen::Vector2i> cells;
   double cost = 0.0;  // accumulated step cost
   size_t expanded = 0;

@@ -60,6 +60,10 @@ void EpisodeOptions::Validate() const {
   if (costmap.inflation_radius < robot.radius)  // the costmap's inscribed radius is the robot's
     throw ValidationError(o, "costmap.inflation_radius", FormatValue(costmap.inflation_radius),
                           "must be >= robot.radius (" + FormatValue(robot.radius) + ")");
+  // A plan ending farther from the goal than goal_tolerance could never reach it.
+  if (astar.goal_tolerance >= goal_tolerance)
+    throw ValidationError(o, "astar.goal_tolerance", FormatValue(astar.goal_tolerance),
+                          "must be < goal_tolerance (" + FormatValue(goal_tolerance) + ")");
   imagination::ParsePostProcessing(postprocess, "postprocess");
   laser.Validate();
   robot.Validate();

@@ -57,6 +57,44 @@ TEST(AStar, StatusesForBlockedStartGoalAndDisconnectedMaps) {
   EXPECT_TRUE(std::find(p.cells.begin(), p.cells.end(), Eigen::Vector2i(10, 7)) != p.cells.end());
 }
 
+TEST(AStar, ABlockedGoalEndsAtTheNearestUnblockedCellWithinTheGoalTolerance) {
+  Grid8 g(20, 20, 0.05, Point2(0, 0), 0);
+  for (int y = 8; y <= 12; ++y)
+    for (int x = 8; x <= 12; ++x) g.at(x, y) = mapping::kLethalCost;  // 5 x 5 cells around (10, 10)
+  const Point2 start = g.CellCenter(2, 2), goal = g.CellCenter(10, 10) + Point2(0.01, 0.0);
+  AStarOptions o;
+  EXPECT_EQ(PlanPath(g, start, goal, o).status, PlanStatus::kGoalBlocked);  // 0: the goal's cell
+  o.goal_tolerance = 0.1;  // every unblocked centre is >= 0.14 m away
+  EXPECT_EQ(PlanPath(g, start, goal, o).status, PlanStatus::kGoalBlocked);
+  o.goal_tolerance = 0.15;
+  const Plan p = PlanPath(g, start, goal, o);
+  ASSERT_EQ(p.status, PlanStatus::kOk);
+  EXPECT_EQ(p.cells.back(), Eigen::Vector2i(13, 10));  // 0.14 m; the three others are 0.15-0.16 m
+  EXPECT_EQ(p.path.back(), g.CellCenter(13, 10));
+  AStarOptions d = o;
+  d.heuristic = false;
+  const Plan pd = PlanPath(g, start, goal, d);
+  ASSERT_EQ(pd.status, PlanStatus::kOk);
+  EXPECT_NEAR(pd.cost, p.cost, 1e-9);
+  EXPECT_EQ(pd.cells.back(), p.cells.back());
+  // Equally near cells (0.15 m): the first in row-major order (the row below the block).
+  o.goal_tolerance = 0.16;
+  const Plan tie = PlanPath(g, start, g.CellCenter(10, 10), o);
+  ASSERT_EQ(tie.status, PlanStatus::kOk);
+  EXPECT_EQ(tie.cells.back(), Eigen::Vector2i(10, 7));
+  // An unblocked goal is planned to as before, whatever the tolerance.
+  const Plan free_goal = PlanPath(g, start, g.CellCenter(16, 16), o);
+  ASSERT_EQ(free_goal.status, PlanStatus::kOk);
+  EXPECT_EQ(free_goal.cells.back(), Eigen::Vector2i(16, 16));
+  // A blocked start is not helped by it.
+  EXPECT_EQ(PlanPath(g, g.CellCenter(10, 10), g.CellCenter(16, 16), o).status,
+            PlanStatus::kStartBlocked);
+  o.goal_tolerance = -0.1;
+  EXPECT_THROW(o.Validate(), ValidationError);
+  o.goal_tolerance = 1.5;
+  EXPECT_THROW(o.Validate(), ValidationError);
+}
+
 TEST(AStar, StraightLineInFreeSpaceAndSmoothing) {
   Grid8 g(50, 50, 0.05, Point2(0, 0), 0);
   const Plan p = PlanPath(g, g.CellCenter(5, 5), g.CellCenter(45, 5));

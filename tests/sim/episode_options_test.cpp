@@ -238,6 +238,20 @@ TEST(EpisodeFields, ARobotWiderThanTheInflationIsRefusedNamingBoth) {
   EXPECT_NO_THROW(o.Validate());
 }
 
+TEST(EpisodeFields, APlanGoalToleranceNotBelowTheGoalToleranceIsRefusedNamingBoth) {
+  EpisodeOptions o;
+  o.astar.goal_tolerance = 0.2;
+  try {
+    o.Validate();
+    FAIL();
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "episode options: astar.goal_tolerance = 0.2: must be < goal_tolerance (0.2)");
+  }
+  o.astar.goal_tolerance = 0.15;
+  EXPECT_NO_THROW(o.Validate());
+}
+
 TEST(EpisodeFields, RangesReadAsTheyAreChecked) {
   EXPECT_EQ(Range::Closed(0, 1).Text(), "[0, 1]");
   EXPECT_EQ(Range::Open(0.5, 1).Text(), "(0.5, 1)");

@@ -296,6 +296,27 @@ TEST(Episode, AForcedFallbackIsCountedInTimeAndPlans) {
   EXPECT_EQ(none.fallback_time, 0.0);
 }
 
+// The table room with the goal 8 cm from the table's top, inside the inscribed band the costmap
+// draws around the top the oracle imagines: the goal's cell is blocked.
+TEST(Episode, AGoalInsideTheImaginationFallsBackUnlessThePlanMayEndNearIt) {
+  world::Map room = TableRoom();
+  world::MapPath path{"p1", {1.0, 2.0, 0.0}, {{4.38, 2.0}}};  // the top spans x 2.7 .. 4.3
+  const world::Map m =
+      world::Map::FromParts("table_room", room.bounds(), room.walls(),
+                            world::Catalog::Load(testing::SourcePath("maps/objects.yaml")),
+                            {{"table5", {3.5, 2.0, 0.0}}}, {path});
+  EpisodeOptions o;
+  o.timeout = 120.0;
+  const auto oracle = imagination::MakeAgent("oracle", {}, "");
+  const EpisodeResult strict = RunEpisode(m, m.paths()[0], *oracle, o);
+  EXPECT_GT(strict.fallback_plans, 0);
+  o.astar.goal_tolerance = 0.15;
+  const EpisodeResult near = RunEpisode(m, m.paths()[0], *oracle, o);
+  EXPECT_TRUE(near.success) << EndReasonName(near.reason);
+  EXPECT_EQ(near.fallback_plans, 0);
+  EXPECT_EQ(near.fallback_time, 0.0);
+}
+
 TEST(Episode, TheSeedJittersTheStartWithinItsBounds) {
   const world::Map m = TableRoom();
   const world::MapPath& p = m.paths()[0];
