@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: dev-goal reference-dev-goal dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: dev-goal reference-dev-goal judge-goal reference-judge-goal dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -188,6 +188,10 @@ dev-postprocess: build
 # A plan that may end near a goal the imagination blocks (astar.goal_tolerance), on maps/dev.
 dev-goal: build
 	$(BIN)/imaginav-experiment -e experiments/dev-goal.yaml --out results/dev-goal --jobs $(JOBS)
+# The tolerance chosen there, judged once on the test maps, maps/heldout and maps/heldout2.
+judge-goal: build
+	@for e in test-goal heldout-goal heldout2-goal; do \
+	  $(BIN)/imaginav-experiment -e experiments/$$e.yaml --out results/$$e --jobs $(JOBS) || exit 1; done
 dev: build
 	$(BIN)/imaginav-experiment -e experiments/dev.yaml --out results/dev --jobs $(JOBS)
 
@@ -302,6 +306,10 @@ reference-dev-postprocess: dev-postprocess
 	$(call copy_reference,dev-postprocess,)
 reference-dev-goal: dev-goal
 	$(call copy_reference,dev-goal,)
+reference-judge-goal: judge-goal
+	$(call copy_reference,test-goal,)
+	$(call copy_reference,heldout-goal,)
+	$(call copy_reference,heldout2-goal,)
 
 # clang-tidy (.clang-tidy: bugprone, performance, a few modernize checks) over the project's
 # library and tool sources, from build/compile_commands.json; any finding fails. The headers the

@@ -1,0 +1,11 @@
+# wide60ext with the plan tolerance chosen on maps/dev (astar.goal_tolerance 0.19 m:
+# experiments/dev-goal.yaml) on maps/heldout2 (20 rooms x 3 paths, one seed), beside
+# results/reference/heldout2. Nothing is tuned on these maps; they only judge.
+name: heldout2-goal
+maps: [../maps/heldout2]
+paths: all
+agents:
+  - {name: wide60ext-gt19, agent: wide60ext, episode: {astar: {goal_tolerance: 0.19}}}
+models: ../models
+seeds: [1]
+episode: {}
