@@ -353,6 +353,7 @@ bool Episode::PlanGlobal(double t, const Pose2& pose) {
   if (!keep_out || plan_.status != planning::PlanStatus::kOk)
     use(plan_with(LayerMode::kLethal, LayerMode::kOff));
   soft_imagination_ = false;
+  const planning::PlanStatus avoiding = plan_.status;
   if (plan_.status != planning::PlanStatus::kOk &&
       plan_.status != planning::PlanStatus::kOutOfMap && agent_.imagines()) {
     // No way around the imagination: plan on the laser's evidence, with imagined cells at the
@@ -371,7 +372,7 @@ bool Episode::PlanGlobal(double t, const Pose2& pose) {
   ++res_.replans;
   if (plan_.status == planning::PlanStatus::kOk) {
     Notify([&](EpisodeObserver& o) { o.OnGlobalPlan(t, plan_.path, soft_imagination_); });
-    if (soft_imagination_) Event(t, EpisodeEvent::kFallback);
+    if (soft_imagination_) Event(t, EpisodeEvent::kFallback, planning::StatusName(avoiding));
   } else if (no_path_since_ < 0) {
     Event(t, EpisodeEvent::kNoPath, planning::StatusName(plan_.status));
   }

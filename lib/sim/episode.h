@@ -80,6 +80,7 @@ struct CycleRecord {
 enum class EpisodeEvent {
   kGoal,      // a goal reached (detail: its number, from 1)
   kFallback,  // a fallback plan: no way around the imagination, imagined cells made costly
+              // (detail: why the plan avoiding it failed, goal_blocked or no_path)
   kKeepOut,   // stalled: a keep-out zone placed on the way ahead (detail: its centre)
   kRecovery,  // the supervisor began a recovery (backing off and turning)
   kSafety,    // the safety filter cut or stopped the command

@@ -308,8 +308,20 @@ TEST(Episode, AGoalInsideTheImaginationFallsBackUnlessThePlanMayEndNearIt) {
   EpisodeOptions o;
   o.timeout = 120.0;
   const auto oracle = imagination::MakeAgent("oracle", {}, "");
-  const EpisodeResult strict = RunEpisode(m, m.paths()[0], *oracle, o);
+  struct Fallbacks : EpisodeObserver {
+    std::vector<std::string> why;
+    void OnEvent(double, EpisodeEvent e, const std::string& detail) override {
+      if (e == EpisodeEvent::kFallback) why.push_back(detail);
+    }
+  } fallbacks;
+  Episode strict_episode(m, m.paths()[0], *oracle, o);
+  strict_episode.AddObserver(&fallbacks);
+  while (strict_episode.Step()) {
+  }
+  const EpisodeResult strict = strict_episode.Finish();
   EXPECT_GT(strict.fallback_plans, 0);
+  ASSERT_EQ(fallbacks.why.size(), static_cast<size_t>(strict.fallback_plans));
+  for (const std::string& w : fallbacks.why) EXPECT_EQ(w, "goal_blocked");
   o.astar.goal_tolerance = 0.15;
   const EpisodeResult near = RunEpisode(m, m.paths()[0], *oracle, o);
   EXPECT_TRUE(near.success) << EndReasonName(near.reason);
