@@ -12,6 +12,8 @@ agents:
   - {name: wide60ext-gt10, agent: wide60ext, episode: {astar: {goal_tolerance: 0.1}}}
   - {name: wide60ext-gt15, agent: wide60ext, episode: {astar: {goal_tolerance: 0.15}}}
   - {name: wide60ext-gt19, agent: wide60ext, episode: {astar: {goal_tolerance: 0.19}}}
+  # The same for a paper model of the extended truth, to see whether it carries over.
+  - {name: unet60ext-gt19, agent: unet60ext, episode: {astar: {goal_tolerance: 0.19}}}
 models: ../models
 seeds: [1, 2, 3]
 episode: {}
