@@ -1,8 +1,8 @@
 tool: imaginav-experiment
-revision: 51b785618f63
+revision: 1432cc69175b
 options:
   experiment: experiments/dev-goal.yaml
-  out: results/dev-goal
+  out: /work/sweep/dev-goal2
   jobs: 2
   max-episodes: -1
   shard: 0/1
@@ -31,11 +31,12 @@ resolved: |
       paths: [p1, p2, p3]
     - file: maps/dev/dev0009.yaml
       paths: [p1, p2, p3]
-  agents: [wide60ext-gt10, wide60ext-gt15, wide60ext-gt19]
+  agents: [wide60ext-gt10, wide60ext-gt15, wide60ext-gt19, unet60ext-gt19]
   agent_options:
     wide60ext-gt10: {agent: wide60ext, astar.goal_tolerance: 0.1}
     wide60ext-gt15: {agent: wide60ext, astar.goal_tolerance: 0.15}
     wide60ext-gt19: {agent: wide60ext, astar.goal_tolerance: 0.19}
+    unet60ext-gt19: {agent: unet60ext, astar.goal_tolerance: 0.19}
   models: models
   seeds: [1, 2, 3]
   evaluation: {samples: 200, seed: 7}
