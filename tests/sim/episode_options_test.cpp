@@ -224,16 +224,21 @@ TEST(EpisodeFields, EveryDeclaredFieldIsSettableAndCheckedByItsDeclaration) {
   }
 }
 
+// Validate() refuses `o` with exactly `message`.
+void ExpectRefused(const EpisodeOptions& o, const std::string& message) {
+  try {
+    o.Validate();
+    ADD_FAILURE() << "accepted; expected: " << message;
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(std::string(e.what()), message);
+  }
+}
+
 TEST(EpisodeFields, ARobotWiderThanTheInflationIsRefusedNamingBoth) {
   EpisodeOptions o;
   o.robot.radius = 0.5;
-  try {
-    o.Validate();
-    FAIL();
-  } catch (const ValidationError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "episode options: costmap.inflation_radius = 0.35: must be >= robot.radius (0.5)");
-  }
+  ExpectRefused(o,
+                "episode options: costmap.inflation_radius = 0.35: must be >= robot.radius (0.5)");
   o.costmap.inflation_radius = 0.6;
   EXPECT_NO_THROW(o.Validate());
 }
@@ -241,13 +246,7 @@ TEST(EpisodeFields, ARobotWiderThanTheInflationIsRefusedNamingBoth) {
 TEST(EpisodeFields, APlanGoalToleranceNotBelowTheGoalToleranceIsRefusedNamingBoth) {
   EpisodeOptions o;
   o.astar.goal_tolerance = 0.2;
-  try {
-    o.Validate();
-    FAIL();
-  } catch (const ValidationError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "episode options: astar.goal_tolerance = 0.2: must be < goal_tolerance (0.2)");
-  }
+  ExpectRefused(o, "episode options: astar.goal_tolerance = 0.2: must be < goal_tolerance (0.2)");
   o.astar.goal_tolerance = 0.15;
   EXPECT_NO_THROW(o.Validate());
 }

@@ -299,12 +299,7 @@ TEST(Episode, AForcedFallbackIsCountedInTimeAndPlans) {
 // The table room with the goal 8 cm from the table's top, inside the inscribed band the costmap
 // draws around the top the oracle imagines: the goal's cell is blocked.
 TEST(Episode, AGoalInsideTheImaginationFallsBackUnlessThePlanMayEndNearIt) {
-  world::Map room = TableRoom();
-  world::MapPath path{"p1", {1.0, 2.0, 0.0}, {{4.38, 2.0}}};  // the top spans x 2.7 .. 4.3
-  const world::Map m =
-      world::Map::FromParts("table_room", room.bounds(), room.walls(),
-                            world::Catalog::Load(testing::SourcePath("maps/objects.yaml")),
-                            {{"table5", {3.5, 2.0, 0.0}}}, {path});
+  const world::Map m = TableRoom({4.38, 2.0});  // the top spans x 2.7 .. 4.3
   EpisodeOptions o;
   o.timeout = 120.0;
   const auto oracle = imagination::MakeAgent("oracle", {}, "");
