@@ -1,8 +1,8 @@
 tool: imaginav-experiment
-revision: 1432cc69175b
+revision: 9095864c2bdc
 options:
   experiment: experiments/dev-goal.yaml
-  out: /work/sweep/dev-goal2
+  out: results/dev-goal
   jobs: 2
   max-episodes: -1
   shard: 0/1
