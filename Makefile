@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: dev-goal reference-dev-goal judge-goal reference-judge-goal dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: wide60-model dev-reverse reference-dev-reverse dev-goal reference-dev-goal judge-goal reference-judge-goal dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -116,6 +116,9 @@ EPOCHS_MEM60 ?= 2
 EPOCHS_MEM100 ?= 1
 SAMPLES_MEM60 ?= 12000
 SAMPLES_MEM100 ?= 8000
+HISTORY_DATA = $(BIN)/imaginav-dataset --maps $(TRAIN_MAPS) $(GEN_TRAIN_MAPS) \
+  --out data/history --samples $(HISTORY_SAMPLES) --seed 5 --jobs $(JOBS) \
+  --hard-share 0.5 --long-table-weight 3 --rotated-weight 2 --memory-s $(MEMORY_S)
 HTRAIN = $(BIN)/imaginav-train --data data/history --threads $(TRAIN_THREADS) --precision auto \
   --resume --truth ext
 HTRAIN60 = $(HTRAIN) --epochs $(EPOCHS_MEM60) --lr 3e-4 --max-samples $(SAMPLES_MEM60) --val-maps $(VAL60_MAPS) \
@@ -124,9 +127,7 @@ HTRAIN100 = $(HTRAIN) --epochs $(EPOCHS_MEM100) --lr 2e-4 --max-samples $(SAMPLE
   --exclude-maps $(VAL60_MAPS) --max-val-samples 1000 --init models/unet100ext.pt
 memory-models: build
 	@echo "== make memory-models 1/3: the dataset with history (data/history, $(HISTORY_SAMPLES) samples)"
-	$(BIN)/imaginav-dataset --maps $(TRAIN_MAPS) $(GEN_TRAIN_MAPS) \
-	  --out data/history --samples $(HISTORY_SAMPLES) --seed 5 --jobs $(JOBS) \
-	  --hard-share 0.5 --long-table-weight 3 --rotated-weight 2 --memory-s $(MEMORY_S)
+	$(HISTORY_DATA)
 	@echo "== make memory-models 2/3: mem60ext and wide60ext side by side"
 	$(HTRAIN60) --size 60 --observation memory --observation-size 60 --memory-s $(MEMORY_S) \
 	  --out models/mem60ext.pt --seed 11 & pid=$$!; \
@@ -138,6 +139,22 @@ memory-models: build
 	$(HTRAIN100) --size 100 --observation scan --observation-size 100 \
 	  --out models/scan100ext.pt --seed 14; st=$$?; wait $$pid && test $$st -eq 0
 	rm -f models/mem60ext.ckpt models/wide60ext.ckpt models/mem100ext.ckpt models/scan100ext.ckpt
+
+# wide60: the normal-truth twin of wide60ext (the memory over 100 x 100, imagining the central
+# 60 x 60 window), fine-tuned from unet100 with wide60ext's schedule, seed and maps but the
+# normal truth (the footprints themselves, not dilated). It makes the dataset with history again
+# (the same seed and size as `make memory-models`, so the same samples) and needs
+# models/unet100.pt. Resumable like the others.
+wide60-model: build
+	@echo "== make wide60-model 1/2: the dataset with history (data/history, $(HISTORY_SAMPLES) samples)"
+	$(HISTORY_DATA)
+	@echo "== make wide60-model 2/2: wide60"
+	$(BIN)/imaginav-train --data data/history --threads $(TRAIN_THREADS) --precision auto --resume \
+	  --truth normal --epochs $(EPOCHS_MEM100) --lr 2e-4 --max-samples $(SAMPLES_MEM100) \
+	  --val-maps $(VAL100_MAPS) --exclude-maps $(VAL60_MAPS) --max-val-samples 1000 \
+	  --init models/unet100.pt --size 60 --observation memory --observation-size 100 \
+	  --memory-s $(MEMORY_S) --out models/wide60.pt --seed 12
+	rm -f models/wide60.ckpt
 
 # Recalibrates every shipped model on its own validation maps with the calibration search of
 # imaginav-train (--calibrate-only: the same validation samples as the training run, the weights
@@ -188,6 +205,9 @@ dev-postprocess: build
 # A plan that may end near a goal the imagination blocks (astar.goal_tolerance), on maps/dev.
 dev-goal: build
 	$(BIN)/imaginav-experiment -e experiments/dev-goal.yaml --out results/dev-goal --jobs $(JOBS)
+# Reversing (robot.allow_reverse) and erosion with that tolerance, on maps/dev.
+dev-reverse: build
+	$(BIN)/imaginav-experiment -e experiments/dev-reverse.yaml --out results/dev-reverse --jobs $(JOBS)
 # The tolerance chosen there, judged once on the test maps, maps/heldout and maps/heldout2.
 judge-goal: build
 	@for e in test-goal heldout-goal heldout2-goal; do \
@@ -306,6 +326,8 @@ reference-dev-postprocess: dev-postprocess
 	$(call copy_reference,dev-postprocess,)
 reference-dev-goal: dev-goal
 	$(call copy_reference,dev-goal,)
+reference-dev-reverse: dev-reverse
+	$(call copy_reference,dev-reverse,)
 reference-judge-goal: judge-goal
 	$(call copy_reference,test-goal,)
 	$(call copy_reference,heldout-goal,)
