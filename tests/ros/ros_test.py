@@ -224,7 +224,8 @@ def test_replay(tmp):
         out = os.path.join(tmp, "imagine")
         r = subprocess.run([os.path.join(BIN, "imaginav-imagine"), "--model",
                             os.path.join(ROOT, "models", "unet60ext.pt"),
-                            "--map", MAP, "--pose", pose, "--scan", scan_file, "--out", out],
+                            "--map", MAP, "--pose", pose, "--scan", scan_file, "--out", out,
+                            "--precision", "fp32"],  # the node's default; auto is bf16 on some CPUs
                            capture_output=True, text=True, timeout=120)
         check(r.returncode == 0, "imaginav-imagine: " + r.stderr)
         w, h, cells = read_pgm(os.path.join(out, "result.pgm"))
