@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: wide60-model dev-reverse reference-dev-reverse dev-goal reference-dev-goal judge-goal reference-judge-goal dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: wide60-model dev-wide60 judge-wide60 reference-dev-wide60 reference-judge-wide60 dev-reverse reference-dev-reverse dev-goal reference-dev-goal judge-goal reference-judge-goal dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -208,6 +208,13 @@ dev-goal: build
 # Reversing (robot.allow_reverse) and erosion with that tolerance, on maps/dev.
 dev-reverse: build
 	$(BIN)/imaginav-experiment -e experiments/dev-reverse.yaml --out results/dev-reverse --jobs $(JOBS)
+# wide60 (the normal-truth twin of wide60ext) without and with that tolerance, on maps/dev.
+dev-wide60: build
+	$(BIN)/imaginav-experiment -e experiments/dev-wide60.yaml --out results/dev-wide60 --jobs $(JOBS)
+# wide60 with the tolerance, chosen there, judged once on the test maps and both held-out sets.
+judge-wide60: build
+	@for e in test-wide60 heldout-wide60 heldout2-wide60; do \
+	  $(BIN)/imaginav-experiment -e experiments/$$e.yaml --out results/$$e --jobs $(JOBS) || exit 1; done
 # The tolerance chosen there, judged once on the test maps, maps/heldout and maps/heldout2.
 judge-goal: build
 	@for e in test-goal heldout-goal heldout2-goal; do \
@@ -328,6 +335,12 @@ reference-dev-goal: dev-goal
 	$(call copy_reference,dev-goal,)
 reference-dev-reverse: dev-reverse
 	$(call copy_reference,dev-reverse,)
+reference-dev-wide60: dev-wide60
+	$(call copy_reference,dev-wide60,)
+reference-judge-wide60: judge-wide60
+	$(call copy_reference,test-wide60,)
+	$(call copy_reference,heldout-wide60,)
+	$(call copy_reference,heldout2-wide60,)
 reference-judge-goal: judge-goal
 	$(call copy_reference,test-goal,)
 	$(call copy_reference,heldout-goal,)

@@ -31,8 +31,9 @@ ModelInfo Shipped(const std::string& name) {
 
 TEST(ShippedModels, MetadataIsCompleteAndNamesACommit) {
   // The paper's four and the observation variants; any other model in models/ too.
-  std::vector<std::string> names = {"unet60",   "unet60ext", "unet100",   "unet100ext",
-                                    "mem60ext", "wide60ext", "mem100ext", "scan100ext"};
+  std::vector<std::string> names = {"unet60",     "unet60ext",  "unet100",
+                                    "unet100ext", "mem60ext",   "wide60ext",
+                                    "mem100ext",  "scan100ext", "wide60"};
   for (const auto& entry : std::filesystem::directory_iterator(SourcePathOf("models")))
     if (entry.path().extension() == ".pt" &&
         std::find(names.begin(), names.end(), entry.path().stem().string()) == names.end())

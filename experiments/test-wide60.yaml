@@ -1,0 +1,13 @@
+# wide60 with the plan goal tolerance (wide60-gt19), the variant chosen on maps/dev
+# (experiments/dev-wide60.yaml, docs/agents.md), judged once on
+# the test maps with three seeds after that choice.
+# The networks run in fp32 on every CPU, as the references it is compared with did.
+name: test-wide60
+maps: [../maps/test/scenario6.yaml, ../maps/test/scenario7.yaml, ../maps/test/scenario8.yaml]
+paths: all
+agents:
+  - {name: wide60-gt19, agent: wide60, episode: {astar: {goal_tolerance: 0.19}}}
+models: ../models
+seeds: [1, 2, 3]
+episode: {precision: fp32}
+evaluation: {samples: 200, seed: 7}  # 200 poses per map (with history): 600 poses
