@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: wide60-model dev-wide60 judge-wide60 reference-dev-wide60 reference-judge-wide60 dev-reverse reference-dev-reverse dev-goal reference-dev-goal judge-goal reference-judge-goal dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: dev-wide60-threshold reference-dev-wide60-threshold wide60-model dev-wide60 judge-wide60 reference-dev-wide60 reference-judge-wide60 dev-reverse reference-dev-reverse dev-goal reference-dev-goal judge-goal reference-judge-goal dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -211,6 +211,9 @@ dev-reverse: build
 # wide60 (the normal-truth twin of wide60ext) without and with that tolerance, on maps/dev.
 dev-wide60: build
 	$(BIN)/imaginav-experiment -e experiments/dev-wide60.yaml --out results/dev-wide60 --jobs $(JOBS)
+# wide60-gt19 at lower thresholds, on maps/dev.
+dev-wide60-threshold: build
+	$(BIN)/imaginav-experiment -e experiments/dev-wide60-threshold.yaml --out results/dev-wide60-threshold --jobs $(JOBS)
 # wide60 with the tolerance, chosen there, judged once on the test maps and both held-out sets.
 judge-wide60: build
 	@for e in test-wide60 heldout-wide60 heldout2-wide60; do \
@@ -337,6 +340,8 @@ reference-dev-reverse: dev-reverse
 	$(call copy_reference,dev-reverse,)
 reference-dev-wide60: dev-wide60
 	$(call copy_reference,dev-wide60,)
+reference-dev-wide60-threshold: dev-wide60-threshold
+	$(call copy_reference,dev-wide60-threshold,)
 reference-judge-wide60: judge-wide60
 	$(call copy_reference,test-wide60,)
 	$(call copy_reference,heldout-wide60,)
