@@ -62,6 +62,8 @@ bench: build
 	done
 
 BIN = $(BUILD)/bin
+# experiments/NAME.yaml into results/NAME, `--jobs $(JOBS)`: $(call run_experiment,NAME).
+run_experiment = $(BIN)/imaginav-experiment -e experiments/$(1).yaml --out results/$(1) --jobs $(JOBS)
 TRAIN_MAPS = $(wildcard maps/train/*.yaml)
 TEST_MAPS = $(wildcard maps/test/*.yaml)
 TRAIN_THREADS ?= 1
@@ -119,20 +121,24 @@ SAMPLES_MEM100 ?= 8000
 HISTORY_DATA = $(BIN)/imaginav-dataset --maps $(TRAIN_MAPS) $(GEN_TRAIN_MAPS) \
   --out data/history --samples $(HISTORY_SAMPLES) --seed 5 --jobs $(JOBS) \
   --hard-share 0.5 --long-table-weight 3 --rotated-weight 2 --memory-s $(MEMORY_S)
-HTRAIN = $(BIN)/imaginav-train --data data/history --threads $(TRAIN_THREADS) --precision auto \
-  --resume --truth ext
+HTRAIN_ANY = $(BIN)/imaginav-train --data data/history --threads $(TRAIN_THREADS) --precision auto \
+  --resume
+HTRAIN = $(HTRAIN_ANY) --truth ext
 HTRAIN60 = $(HTRAIN) --epochs $(EPOCHS_MEM60) --lr 3e-4 --max-samples $(SAMPLES_MEM60) --val-maps $(VAL60_MAPS) \
   --exclude-maps $(VAL100_MAPS) --max-val-samples 1500 --init models/unet60ext.pt
-HTRAIN100 = $(HTRAIN) --epochs $(EPOCHS_MEM100) --lr 2e-4 --max-samples $(SAMPLES_MEM100) --val-maps $(VAL100_MAPS) \
-  --exclude-maps $(VAL60_MAPS) --max-val-samples 1000 --init models/unet100ext.pt
+# The schedule and maps of every 100 x 100 network (wide60ext, mem100ext, scan100ext, wide60).
+SCHEDULE100 = --epochs $(EPOCHS_MEM100) --lr 2e-4 --max-samples $(SAMPLES_MEM100) --val-maps $(VAL100_MAPS) \
+  --exclude-maps $(VAL60_MAPS) --max-val-samples 1000
+HTRAIN100 = $(HTRAIN) $(SCHEDULE100) --init models/unet100ext.pt
+# The memory over 100 x 100, imagining its central 60 x 60 (wide60ext, wide60).
+WIDE60 = --size 60 --observation memory --observation-size 100 --memory-s $(MEMORY_S)
 memory-models: build
 	@echo "== make memory-models 1/3: the dataset with history (data/history, $(HISTORY_SAMPLES) samples)"
 	$(HISTORY_DATA)
 	@echo "== make memory-models 2/3: mem60ext and wide60ext side by side"
 	$(HTRAIN60) --size 60 --observation memory --observation-size 60 --memory-s $(MEMORY_S) \
 	  --out models/mem60ext.pt --seed 11 & pid=$$!; \
-	$(HTRAIN100) --size 60 --observation memory --observation-size 100 --memory-s $(MEMORY_S) \
-	  --out models/wide60ext.pt --seed 12; st=$$?; wait $$pid && test $$st -eq 0
+	$(HTRAIN100) $(WIDE60) --out models/wide60ext.pt --seed 12; st=$$?; wait $$pid && test $$st -eq 0
 	@echo "== make memory-models 3/3: mem100ext and scan100ext side by side"
 	$(HTRAIN100) --size 100 --observation memory --observation-size 100 --memory-s $(MEMORY_S) \
 	  --out models/mem100ext.pt --seed 13 & pid=$$!; \
@@ -149,11 +155,8 @@ wide60-model: build
 	@echo "== make wide60-model 1/2: the dataset with history (data/history, $(HISTORY_SAMPLES) samples)"
 	$(HISTORY_DATA)
 	@echo "== make wide60-model 2/2: wide60"
-	$(BIN)/imaginav-train --data data/history --threads $(TRAIN_THREADS) --precision auto --resume \
-	  --truth normal --epochs $(EPOCHS_MEM100) --lr 2e-4 --max-samples $(SAMPLES_MEM100) \
-	  --val-maps $(VAL100_MAPS) --exclude-maps $(VAL60_MAPS) --max-val-samples 1000 \
-	  --init models/unet100.pt --size 60 --observation memory --observation-size 100 \
-	  --memory-s $(MEMORY_S) --out models/wide60.pt --seed 12
+	$(HTRAIN_ANY) --truth normal $(SCHEDULE100) --init models/unet100.pt $(WIDE60) \
+	  --out models/wide60.pt --seed 12
 	rm -f models/wide60.ckpt
 
 # Recalibrates every shipped model on its own validation maps with the calibration search of
@@ -191,39 +194,37 @@ worlds: build
 # The held-out and dev benchmarks: every agent on maps/heldout and maps/heldout2 (60 paths each)
 # and maps/dev (30).
 heldout: build
-	$(BIN)/imaginav-experiment -e experiments/heldout.yaml --out results/heldout --jobs $(JOBS)
+	$(call run_experiment,heldout)
 heldout2: build
-	$(BIN)/imaginav-experiment -e experiments/heldout2.yaml --out results/heldout2 --jobs $(JOBS)
+	$(call run_experiment,heldout2)
 # What the network sees, on maps/dev: the paper's models against the observation variants.
 dev-observation: build
-	$(BIN)/imaginav-experiment -e experiments/dev-observation.yaml --out results/dev-observation \
-	  --jobs $(JOBS)
+	$(call run_experiment,dev-observation)
 # Less imagined occupancy for the chosen variant (higher thresholds, erosion), on maps/dev.
 dev-postprocess: build
-	$(BIN)/imaginav-experiment -e experiments/dev-postprocess.yaml --out results/dev-postprocess \
-	  --jobs $(JOBS)
+	$(call run_experiment,dev-postprocess)
 # A plan that may end near a goal the imagination blocks (astar.goal_tolerance), on maps/dev.
 dev-goal: build
-	$(BIN)/imaginav-experiment -e experiments/dev-goal.yaml --out results/dev-goal --jobs $(JOBS)
+	$(call run_experiment,dev-goal)
 # Reversing (robot.allow_reverse) and erosion with that tolerance, on maps/dev.
 dev-reverse: build
-	$(BIN)/imaginav-experiment -e experiments/dev-reverse.yaml --out results/dev-reverse --jobs $(JOBS)
+	$(call run_experiment,dev-reverse)
 # wide60 (the normal-truth twin of wide60ext) without and with that tolerance, on maps/dev.
 dev-wide60: build
-	$(BIN)/imaginav-experiment -e experiments/dev-wide60.yaml --out results/dev-wide60 --jobs $(JOBS)
+	$(call run_experiment,dev-wide60)
 # wide60-gt19 at lower thresholds, on maps/dev.
 dev-wide60-threshold: build
-	$(BIN)/imaginav-experiment -e experiments/dev-wide60-threshold.yaml --out results/dev-wide60-threshold --jobs $(JOBS)
+	$(call run_experiment,dev-wide60-threshold)
 # wide60 with the tolerance, chosen there, judged once on the test maps and both held-out sets.
 judge-wide60: build
 	@for e in test-wide60 heldout-wide60 heldout2-wide60; do \
-	  $(BIN)/imaginav-experiment -e experiments/$$e.yaml --out results/$$e --jobs $(JOBS) || exit 1; done
+	  $(call run_experiment,$$e) || exit 1; done
 # The tolerance chosen there, judged once on the test maps, maps/heldout and maps/heldout2.
 judge-goal: build
 	@for e in test-goal heldout-goal heldout2-goal; do \
-	  $(BIN)/imaginav-experiment -e experiments/$$e.yaml --out results/$$e --jobs $(JOBS) || exit 1; done
+	  $(call run_experiment,$$e) || exit 1; done
 dev: build
-	$(BIN)/imaginav-experiment -e experiments/dev.yaml --out results/dev --jobs $(JOBS)
+	$(call run_experiment,dev)
 
 # Table II and beyond from the shipped models: results/imagination/table_imagination.csv.
 eval: build

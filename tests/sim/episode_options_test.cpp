@@ -263,12 +263,7 @@ TEST(EpisodeFields, RangesReadAsTheyAreChecked) {
   EXPECT_TRUE(Range::AboveAtMost(0, 2).Contains(2));
   EpisodeOptions o;
   o.fused.laser_hit = 0.5;  // not above one half
-  try {
-    o.Validate();
-    FAIL();
-  } catch (const ValidationError& e) {
-    EXPECT_EQ(std::string(e.what()), "episode options: fused.laser_hit = 0.5: must be in (0.5, 1)");
-  }
+  ExpectRefused(o, "episode options: fused.laser_hit = 0.5: must be in (0.5, 1)");
 }
 
 }  // namespace
