@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: dev-wide60-threshold reference-dev-wide60-threshold wide60-model dev-wide60 judge-wide60 reference-dev-wide60 reference-judge-wide60 dev-reverse reference-dev-reverse dev-goal reference-dev-goal judge-goal reference-judge-goal dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: dev-wide60-threshold reference-dev-wide60-threshold paper-models dev-wide60 judge-wide60 reference-dev-wide60 reference-judge-wide60 dev-reverse reference-dev-reverse dev-goal reference-dev-goal judge-goal reference-judge-goal dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -75,7 +75,7 @@ TRAIN_THREADS ?= 1
 # bf16 units (--precision auto), fp32 elsewhere. The two models of each size train side by side,
 # one thread each: measured here, 1.6x the throughput of one model on two threads.
 # A kill resumes: every run continues from its checkpoint (models/NAME.ckpt), which is removed
-# only when all four models are written.
+# only when all four models are written. `make models` runs this, then `make memory-models`.
 GEN_TRAIN_MAPS = $(wildcard maps/generated/train/train*.yaml)
 VAL60_MAPS = train0080,train0081,train0082,train0083,train0084,train0085,train0086,train0087,train0088,train0089
 VAL100_MAPS = train0090,train0091,train0092,train0093,train0094,train0095,train0096,train0097,train0098,train0099
@@ -88,30 +88,31 @@ TRAIN60 = $(TRAIN) --size 60 --epochs $(EPOCHS60) --lr 1e-3 --val-maps $(VAL60_M
   --exclude-maps $(VAL100_MAPS) --max-val-samples 1500
 TRAIN100 = $(TRAIN) --size 100 --epochs $(EPOCHS100) --lr 5e-4 --max-samples $(SAMPLES100) \
   --val-maps $(VAL100_MAPS) --exclude-maps $(VAL60_MAPS) --max-val-samples 1000
-models: build
-	@echo "== make models 1/3: the dataset (data/train, $(MODEL_SAMPLES) samples)"
+paper-models: build
+	@echo "== make paper-models 1/3: the dataset (data/train, $(MODEL_SAMPLES) samples)"
 	$(BIN)/imaginav-dataset --maps $(TRAIN_MAPS) $(GEN_TRAIN_MAPS) \
 	  --out data/train --samples $(MODEL_SAMPLES) --seed 1 --jobs $(JOBS) \
 	  --hard-share 0.5 --long-table-weight 3 --rotated-weight 2
-	@echo "== make models 2/3: unet60 and unet60ext side by side ($(EPOCHS60) epochs)"
+	@echo "== make paper-models 2/3: unet60 and unet60ext side by side ($(EPOCHS60) epochs)"
 	$(TRAIN60) --truth normal --out models/unet60.pt --seed 1 & pid=$$!; \
 	$(TRAIN60) --truth ext --out models/unet60ext.pt --seed 2; st=$$?; wait $$pid && test $$st -eq 0
-	@echo "== make models 3/3: unet100 and unet100ext side by side ($(EPOCHS100) epochs)"
+	@echo "== make paper-models 3/3: unet100 and unet100ext side by side ($(EPOCHS100) epochs)"
 	$(TRAIN100) --truth normal --out models/unet100.pt --init models/unet60.pt --seed 3 & pid=$$!; \
 	$(TRAIN100) --truth ext --out models/unet100ext.pt --init models/unet60ext.pt --seed 4; \
 	  st=$$?; wait $$pid && test $$st -eq 0
-	rm -f models/*.ckpt
+	rm -f models/unet60.ckpt models/unet60ext.ckpt models/unet100.ckpt models/unet100ext.ckpt
 
 # The observation variants beside the paper's four (docs/agents.md): one dataset with history
 # (data/history: every sample the end of a collision-free approach, with the semantic memory of
-# its last MEMORY_S seconds and the 100 x 100 scan), then four models, each fine-tuned from the
-# paper model of its window size with that model's validation and excluded maps:
+# its last MEMORY_S seconds and the 100 x 100 scan), then five models, each fine-tuned from the
+# paper model of its window size and truth, with that model's validation and excluded maps:
 #   mem60ext    memory 60 x 60 -> 60 x 60          (from unet60ext)
 #   wide60ext   memory 100 x 100 -> the central 60 x 60 (from unet100ext)
+#   wide60      the same, normal truth             (from unet100)
 #   mem100ext   memory 100 x 100 -> 100 x 100      (from unet100ext)
 #   scan100ext  the current scan 100 x 100 -> 100 x 100 (from unet100ext): the wider view alone
-# Two side by side, one thread each, resumable like `make models`. Needs models/unet60ext.pt and
-# models/unet100ext.pt.
+# The first three side by side, then the last two, one thread each, resumable like
+# `make paper-models`. Needs models/unet60ext.pt, models/unet100.pt and models/unet100ext.pt.
 MEMORY_S ?= 4
 HISTORY_SAMPLES ?= 30000
 EPOCHS_MEM60 ?= 2
@@ -126,43 +127,39 @@ HTRAIN_ANY = $(BIN)/imaginav-train --data data/history --threads $(TRAIN_THREADS
 HTRAIN = $(HTRAIN_ANY) --truth ext
 HTRAIN60 = $(HTRAIN) --epochs $(EPOCHS_MEM60) --lr 3e-4 --max-samples $(SAMPLES_MEM60) --val-maps $(VAL60_MAPS) \
   --exclude-maps $(VAL100_MAPS) --max-val-samples 1500 --init models/unet60ext.pt
-# The schedule and maps of every 100 x 100 network (wide60ext, mem100ext, scan100ext, wide60).
+# The schedule and maps of every 100 x 100 network (wide60ext, wide60, mem100ext, scan100ext).
 SCHEDULE100 = --epochs $(EPOCHS_MEM100) --lr 2e-4 --max-samples $(SAMPLES_MEM100) --val-maps $(VAL100_MAPS) \
   --exclude-maps $(VAL60_MAPS) --max-val-samples 1000
 HTRAIN100 = $(HTRAIN) $(SCHEDULE100) --init models/unet100ext.pt
 # The memory over 100 x 100, imagining its central 60 x 60 (wide60ext, wide60).
 WIDE60 = --size 60 --observation memory --observation-size 100 --memory-s $(MEMORY_S)
+MEMORY_MODELS = mem60ext wide60ext wide60 mem100ext scan100ext
 memory-models: build
 	@echo "== make memory-models 1/3: the dataset with history (data/history, $(HISTORY_SAMPLES) samples)"
 	$(HISTORY_DATA)
-	@echo "== make memory-models 2/3: mem60ext and wide60ext side by side"
+	@echo "== make memory-models 2/3: mem60ext, wide60ext and wide60 side by side"
 	$(HTRAIN60) --size 60 --observation memory --observation-size 60 --memory-s $(MEMORY_S) \
-	  --out models/mem60ext.pt --seed 11 & pid=$$!; \
-	$(HTRAIN100) $(WIDE60) --out models/wide60ext.pt --seed 12; st=$$?; wait $$pid && test $$st -eq 0
+	  --out models/mem60ext.pt --seed 11 & p1=$$!; \
+	$(HTRAIN_ANY) --truth normal $(SCHEDULE100) --init models/unet100.pt $(WIDE60) \
+	  --out models/wide60.pt --seed 12 & p2=$$!; \
+	$(HTRAIN100) $(WIDE60) --out models/wide60ext.pt --seed 12; st=$$?; \
+	  wait $$p1; s1=$$?; wait $$p2; s2=$$?; test $$st -eq 0 -a $$s1 -eq 0 -a $$s2 -eq 0
 	@echo "== make memory-models 3/3: mem100ext and scan100ext side by side"
 	$(HTRAIN100) --size 100 --observation memory --observation-size 100 --memory-s $(MEMORY_S) \
 	  --out models/mem100ext.pt --seed 13 & pid=$$!; \
 	$(HTRAIN100) --size 100 --observation scan --observation-size 100 \
 	  --out models/scan100ext.pt --seed 14; st=$$?; wait $$pid && test $$st -eq 0
-	rm -f models/mem60ext.ckpt models/wide60ext.ckpt models/mem100ext.ckpt models/scan100ext.ckpt
+	rm -f $(addprefix models/,$(addsuffix .ckpt,$(MEMORY_MODELS)))
 
-# wide60: the normal-truth twin of wide60ext (the memory over 100 x 100, imagining the central
-# 60 x 60 window), fine-tuned from unet100 with wide60ext's schedule, seed and maps but the
-# normal truth (the footprints themselves, not dilated). It makes the dataset with history again
-# (the same seed and size as `make memory-models`, so the same samples) and needs
-# models/unet100.pt. Resumable like the others.
-wide60-model: build
-	@echo "== make wide60-model 1/2: the dataset with history (data/history, $(HISTORY_SAMPLES) samples)"
-	$(HISTORY_DATA)
-	@echo "== make wide60-model 2/2: wide60"
-	$(HTRAIN_ANY) --truth normal $(SCHEDULE100) --init models/unet100.pt $(WIDE60) \
-	  --out models/wide60.pt --seed 12
-	rm -f models/wide60.ckpt
+# Every shipped model in one resumable run: the paper's four, then the five variants.
+models: build
+	$(MAKE) paper-models
+	$(MAKE) memory-models
 
 # Recalibrates every shipped model on its own validation maps with the calibration search of
 # imaginav-train (--calibrate-only: the same validation samples as the training run, the weights
 # untouched), and records in a model file that predates it the observation its metadata
-# declares. Needs data/train and data/history (the first step of `make models` and of
+# declares. Needs data/train and data/history (the first step of `make paper-models` and of
 # `make memory-models`).
 CALIBRATE = $(BIN)/imaginav-train --threads 2 --precision auto --calibrate-only
 calibrate: build
@@ -174,8 +171,9 @@ calibrate: build
 	    --exclude-maps $(VAL60_MAPS) || exit 1; done
 	$(CALIBRATE) --data data/history --size 60 --truth ext --out models/mem60ext.pt --max-val-samples 1500 \
 	  --exclude-maps $(VAL100_MAPS)
-	@for m in wide60ext:60 mem100ext:100 scan100ext:100; do \
-	  $(CALIBRATE) --data data/history --size $${m#*:} --truth ext --out models/$${m%%:*}.pt --max-val-samples 1000 \
+	@for m in wide60ext:60:ext wide60:60:normal mem100ext:100:ext scan100ext:100:ext; do \
+	  set -- $$(echo $$m | tr : ' '); \
+	  $(CALIBRATE) --data data/history --size $$2 --truth $$3 --out models/$$1.pt --max-val-samples 1000 \
 	    --exclude-maps $(VAL60_MAPS) || exit 1; done
 
 # The result tables of README.md and docs/agents.md, from results/reference (scripts/docs.py);

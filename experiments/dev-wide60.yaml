@@ -1,4 +1,4 @@
-# The normal-truth twin of wide60ext (`make wide60-model`: the same memory over 100 x 100 and
+# The normal-truth twin of wide60ext (`make memory-models`: the same memory over 100 x 100 and
 # the same central 60 x 60 window, trained on the footprints themselves instead of their 0.25 m
 # extension), on maps/dev with three seeds like dev-observation and dev-goal, without and with
 # the plan goal tolerance chosen in dev-goal. Their wide60ext-gt19 and oracle columns are the
