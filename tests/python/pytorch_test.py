@@ -3,6 +3,8 @@
 Usage: /usr/bin/python3 tests/python/pytorch_test.py BIN_DIR [TEST ...]
 Tests: export, import, tampered, train, npz (all by default).
 """
+import contextlib
+import io
 import os
 import shutil
 import subprocess
@@ -18,6 +20,8 @@ MODELS = os.path.join(ROOT, "models")
 SHIPPED = sorted(f[:-3] for f in os.listdir(MODELS) if f.endswith(".pt")
                  and os.path.exists(os.path.join(MODELS, f[:-3] + ".yaml")))
 ENV = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "python"))
+sys.path.insert(0, os.path.join(ROOT, "python"))
+import imaginav.check  # noqa: E402  (the module the command line runs, for in-process checks)
 
 
 def check(cond, what):
@@ -47,10 +51,23 @@ def dataset(tmp, samples=40, memory=True, seed=3, fmt="both"):
     return out
 
 
+def check_in_process(args):
+    """`python3 -m imaginav.check ARGS` in this interpreter (torch is imported once, not per
+    model): its exit status and its last line."""
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        status = imaginav.check.main(args)
+    check(status == 0, "imaginav.check %s: status %d\n%s" % (" ".join(args), status,
+                                                               out.getvalue()))
+    return out.getvalue().strip().splitlines()[-1]
+
+
 def test_export(tmp):
     """Every shipped model: the Python network on 20 samples equals the C++ Imaginer's raw output
-    within 1e-4 (fp32), and the post-processed windows are the same, calibrated and paper."""
+    within 1e-4 (fp32), and the post-processed windows are the same, calibrated and paper. The
+    first comparison runs the command line; the others call the same main() in this process."""
     data = dataset(tmp)
+    first = True
     for name in SHIPPED:
         out = os.path.join(tmp, "export_" + name)
         tool("model", "export", "--to", "pytorch", os.path.join(MODELS, name + ".pt"), out)
@@ -60,10 +77,15 @@ def test_export(tmp):
             pred = os.path.join(tmp, "pred_%s_%s.npz" % (name, pp))
             tool("model", "predict", os.path.join(MODELS, name + ".pt"), data, "--out", pred,
                  "--samples", "20", "--postprocess", pp)
-            r = run([sys.executable, "-m", "imaginav.check", out,
-                     os.path.join(data, "dataset.npz"), "--samples", "20", "--postprocess", pp,
-                     "--expect", pred])
-            print("export %s %s: %s" % (name, pp, r.stdout.strip().splitlines()[-1]))
+            args = [out, os.path.join(data, "dataset.npz"), "--samples", "20", "--postprocess", pp,
+                    "--expect", pred]
+            if first:
+                last = run([sys.executable, "-m", "imaginav.check"] + args).stdout.strip()
+                last = last.splitlines()[-1]
+                first = False
+            else:
+                last = check_in_process(args)
+            print("export %s %s: %s" % (name, pp, last))
 
 
 def test_import(tmp):
