@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: dev-wide60-threshold reference-dev-wide60-threshold paper-models dev-wide60 judge-wide60 reference-dev-wide60 reference-judge-wide60 dev-reverse reference-dev-reverse dev-goal reference-dev-goal judge-goal reference-judge-goal dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: dev-drift judge-observation reference-dev-drift reference-judge-observation reference-variants dev-wide60-threshold reference-dev-wide60-threshold paper-models dev-wide60 judge-wide60 reference-dev-wide60 reference-judge-wide60 dev-reverse reference-dev-reverse dev-goal reference-dev-goal judge-goal reference-judge-goal dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -207,6 +207,13 @@ dev-goal: build
 # Reversing (robot.allow_reverse) and erosion with that tolerance, on maps/dev.
 dev-reverse: build
 	$(call run_experiment,dev-reverse)
+# The memory variant wide60ext at odometry drifts of 1 % and 3 % of distance, on maps/dev.
+dev-drift: build
+	$(call run_experiment,dev-drift)
+# wide60ext, chosen on maps/dev, judged on the test maps and maps/heldout.
+judge-observation: build
+	@for e in test-observation heldout-observation; do \
+	  $(call run_experiment,$$e) || exit 1; done
 # wide60 (the normal-truth twin of wide60ext) without and with that tolerance, on maps/dev.
 dev-wide60: build
 	$(call run_experiment,dev-wide60)
@@ -333,6 +340,11 @@ reference-dev-observation: dev-observation
 	$(call copy_reference,dev-observation,box_*.png)
 reference-dev-postprocess: dev-postprocess
 	$(call copy_reference,dev-postprocess,)
+reference-dev-drift: dev-drift
+	$(call copy_reference,dev-drift,)
+reference-judge-observation: judge-observation
+	$(call copy_reference,test-observation,box_*.png)
+	$(call copy_reference,heldout-observation,box_*.png)
 reference-dev-goal: dev-goal
 	$(call copy_reference,dev-goal,)
 reference-dev-reverse: dev-reverse
@@ -349,6 +361,12 @@ reference-judge-goal: judge-goal
 	$(call copy_reference,test-goal,)
 	$(call copy_reference,heldout-goal,)
 	$(call copy_reference,heldout2-goal,)
+
+# Every reference in which an observation variant (`make memory-models`) drives, refreshed after
+# those models change: about 3,100 episodes, some 2 h on 2 cores.
+reference-variants: reference-dev-observation reference-dev-drift reference-dev-postprocess \
+  reference-dev-goal reference-dev-reverse reference-dev-wide60 reference-dev-wide60-threshold \
+  reference-judge-observation reference-judge-goal reference-judge-wide60 reference-heldout2
 
 # clang-tidy (.clang-tidy: bugprone, performance, a few modernize checks) over the project's
 # library and tool sources, from build/compile_commands.json; any finding fails. The headers the
