@@ -17,6 +17,7 @@
 #include <mutex>
 #include <numeric>
 #include <random>
+#include <sstream>
 
 #include "core/error.h"
 #include "core/io.h"
@@ -116,6 +117,16 @@ std::vector<std::pair<std::string, torch::Tensor>> NamedState(UNet& net) {
 
 }  // namespace
 
+std::string ArchiveBytes(torch::serialize::OutputArchive& ar, const std::string& path) {
+  std::ostringstream out;
+  try {
+    ar.save_to(out);
+  } catch (const c10::Error& e) {
+    throw IoError(path, "", "", "cannot write model file");
+  }
+  return std::move(out).str();
+}
+
 void Network::Save(const std::string& path, bool half, const TrainedFor& trained) const {
   torch::serialize::OutputArchive ar;
   auto write_int = [&](const char* key, long long v) {
@@ -134,19 +145,9 @@ void Network::Save(const std::string& path, bool half, const TrainedFor& trained
     const bool to_half = half && t.is_floating_point();
     ar.write(name, to_half ? t.detach().to(torch::kHalf) : t.detach());
   }
-  const std::string tmp = TempName(path);
-  try {
-    ar.save_to(tmp);
-  } catch (const c10::Error& e) {
-    std::filesystem::remove(tmp);
-    throw IoError(path, "", "", "cannot write model file");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw IoError(path, "", "", "cannot write model file: " + ec.message());
-  }
+  // Serialised in memory: written to a file, the archive would name its records after the
+  // temporary file (host, process, random part), and two saves of the same weights would differ.
+  WriteFileAtomic(path, ArchiveBytes(ar, path));
 }
 
 Network Network::Load(const std::string& path) {

@@ -138,4 +138,8 @@ struct Network::Impl {
 torch::Tensor WAlphaLoss(const torch::Tensor& logits, const torch::Tensor& gt,
                          const torch::Tensor& hits, int pool);
 
+// The archive's bytes, the same for the same contents (a model file, a checkpoint); IoError
+// naming `path` when libtorch cannot serialise it.
+std::string ArchiveBytes(torch::serialize::OutputArchive& ar, const std::string& path);
+
 }  // namespace imaginav::imagination

@@ -243,9 +243,7 @@ void SaveCheckpoint(const TrainOptions& o, const std::string& key, UNet& model,
   ar.write("log", logs);
   ar.write("model", ma);
   ar.write("optimizer", oa);
-  const std::string tmp = TempName(o.checkpoint);
-  ar.save_to(tmp);
-  std::filesystem::rename(tmp, o.checkpoint);
+  WriteFileAtomic(o.checkpoint, ArchiveBytes(ar, o.checkpoint));
 }
 
 // Validation: loss and IoU of (p > 0.5) against the ground truth, pooled over the split.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <thread>
@@ -64,6 +65,24 @@ TEST(Network, SaveLoadRerunGivesIdenticalOutput) {
   Network half = Network::Load(tmp.File("half.pt"));
   half.PrepareInference(1, false);
   EXPECT_LT(MaxDiff(half.Predict(x.data(), 1, 60), y), 1e-3);
+}
+
+// A model file depends on its contents only: two saves of the same weights, under other names
+// and folders, are the same bytes (written from a temporary file, the archive named its records
+// after that file's random name), and the temporary name is nowhere in them.
+TEST(Network, TheSameWeightsSavedTwiceAreTheSameBytes) {
+  TempDir tmp;
+  Network net(5, 32, 3);
+  std::filesystem::create_directories(tmp.File("other"));
+  for (bool half : {false, true}) {
+    net.Save(tmp.File("a.pt"), half);
+    net.Save(tmp.File("other/b.pt"), half);
+    const std::string a = ReadFile(tmp.File("a.pt"));
+    EXPECT_EQ(a, ReadFile(tmp.File("other/b.pt"))) << "half " << half;
+    EXPECT_EQ(a.find(".tmp~"), std::string::npos);
+  }
+  // Still a model that loads.
+  EXPECT_NO_THROW(Network::Load(tmp.File("other/b.pt")));
 }
 
 // Experiments infer in several threads at once, each with its own network. A BLAS that shares
