@@ -6,5 +6,5 @@ paths: all
 agents: [wide60ext]
 models: ../models
 seeds: [1]
-episode: {}
+episode: {precision: fp32}  # fp32 on every CPU: the committed reference holds anywhere
 evaluation: {samples: 30, seed: 7}  # 30 poses per map (with history): 600 poses

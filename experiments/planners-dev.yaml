@@ -11,5 +11,5 @@ agents:
   - {name: oracle-dwa, agent: oracle, episode: {global_planner: dijkstra, local_planner: dwa}}
 models: ../models
 seeds: [1, 2, 3]
-episode: {}
+episode: {precision: fp32}  # fp32 on every CPU: the committed reference holds anywhere
 evaluation: {samples: 1, examples: 0}  # the imagination table is dev-observation's
