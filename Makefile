@@ -363,7 +363,7 @@ reference-judge-goal: judge-goal
 	$(call copy_reference,heldout2-goal,)
 
 # Every reference in which an observation variant (`make memory-models`) drives, refreshed after
-# those models change: about 3,100 episodes, some 2 h on 2 cores.
+# those models change: about 3,100 episodes, some 3 h on 2 cores.
 reference-variants: reference-dev-observation reference-dev-drift reference-dev-postprocess \
   reference-dev-goal reference-dev-reverse reference-dev-wide60 reference-dev-wide60-threshold \
   reference-judge-observation reference-judge-goal reference-judge-wide60 reference-heldout2
