@@ -64,6 +64,8 @@ bench: build
 BIN = $(BUILD)/bin
 # experiments/NAME.yaml into results/NAME, `--jobs $(JOBS)`: $(call run_experiment,NAME).
 run_experiment = $(BIN)/imaginav-experiment -e experiments/$(1).yaml --out results/$(1) --jobs $(JOBS)
+# Several in turn, stopping at the first that fails: $(call run_experiments,A B C).
+run_experiments = for e in $(1); do $(call run_experiment,$$e) || exit 1; done
 TRAIN_MAPS = $(wildcard maps/train/*.yaml)
 TEST_MAPS = $(wildcard maps/test/*.yaml)
 TRAIN_THREADS ?= 1
@@ -212,8 +214,7 @@ dev-drift: build
 	$(call run_experiment,dev-drift)
 # wide60ext, chosen on maps/dev, judged on the test maps and maps/heldout.
 judge-observation: build
-	@for e in test-observation heldout-observation; do \
-	  $(call run_experiment,$$e) || exit 1; done
+	@$(call run_experiments,test-observation heldout-observation)
 # wide60 (the normal-truth twin of wide60ext) without and with that tolerance, on maps/dev.
 dev-wide60: build
 	$(call run_experiment,dev-wide60)
@@ -222,12 +223,10 @@ dev-wide60-threshold: build
 	$(call run_experiment,dev-wide60-threshold)
 # wide60 with the tolerance, chosen there, judged once on the test maps and both held-out sets.
 judge-wide60: build
-	@for e in test-wide60 heldout-wide60 heldout2-wide60; do \
-	  $(call run_experiment,$$e) || exit 1; done
+	@$(call run_experiments,test-wide60 heldout-wide60 heldout2-wide60)
 # The tolerance chosen there, judged once on the test maps, maps/heldout and maps/heldout2.
 judge-goal: build
-	@for e in test-goal heldout-goal heldout2-goal; do \
-	  $(call run_experiment,$$e) || exit 1; done
+	@$(call run_experiments,test-goal heldout-goal heldout2-goal)
 dev: build
 	$(call run_experiment,dev)
 
