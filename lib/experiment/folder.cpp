@@ -143,7 +143,9 @@ FolderLock::FolderLock(const ExperimentConfig& config, const std::string& out_di
     }
     previous_ = ReadAll(fd_);
     const std::string held_name = HeldName(out_dir, previous_);
-    if (held_name.empty() && previous_.empty() && !force) {
+    // An empty lock that was there before: a run killed before it wrote its identity; its
+    // episode files carry their configuration's hash, so the resume sorts them.
+    if (held_name.empty() && previous_.empty() && !had_lock && !force) {
       // No experiment wrote here: what has an output's name is the user's, not ours to replace.
       for (const auto& e : fs::directory_iterator(out_dir, ec)) {
         const std::string name = e.path().filename().string();
@@ -167,8 +169,11 @@ FolderLock::FolderLock(const ExperimentConfig& config, const std::string& out_di
       Clear(out_dir);
       previous_.clear();
     }
-    if (::ftruncate(fd_, 0) != 0 ||
-        ::pwrite(fd_, identity.data(), identity.size(), 0) != static_cast<ssize_t>(identity.size()))
+    // Written over the old identity, then cut to length: a kill in between leaves the old one
+    // (a resume writes the same) or the new one with the old one's tail, never an empty lock.
+    if (::pwrite(fd_, identity.data(), identity.size(), 0) !=
+            static_cast<ssize_t>(identity.size()) ||
+        ::ftruncate(fd_, static_cast<off_t>(identity.size())) != 0)
       throw IoError(file, "--out", "", std::string("cannot write: ") + std::strerror(errno));
     ::flock(fd_, LOCK_SH);  // others of the same identity may join now
   } catch (...) {

@@ -105,6 +105,27 @@ TEST(FolderLock, AChangedConfigurationSaysWhatRunsAgainAndWhy) {
   EXPECT_EQ(r.rerun, 0u);
 }
 
+// A run killed after it created experiment.lock and before it wrote its identity leaves the
+// lock empty beside its episodes: the next run takes the folder over and keeps those episodes.
+TEST(FolderLock, AnEmptyLockOfAKilledRunIsResumed) {
+  TempDir tmp;
+  const std::string out = tmp.File("out");
+  RunOptions ro;
+  ro.progress = false;
+  const ExperimentConfig c = ExperimentConfig::Load(Other(tmp));
+  EXPECT_EQ(RunExperiment(c, out, ro).ran, 1u);
+  for (const auto& e : fs::directory_iterator(out))
+    if (e.path().filename() != "episodes" && e.path().filename() != "experiment.lock")
+      fs::remove_all(e.path());
+  WriteFileAtomic(out + "/experiment.lock", "");
+  RunReport r;
+  ASSERT_NO_THROW(r = RunExperiment(c, out, ro));
+  EXPECT_EQ(r.ran, 0u);
+  EXPECT_EQ(r.skipped, 1u);
+  EXPECT_EQ(ReadFile(out + "/experiment.lock"), c.IdentityText());
+  EXPECT_TRUE(fs::exists(out + "/summary.md"));
+}
+
 TEST(FolderLock, AFileOfAnotherConfigurationIsAnErrorNamingIt) {
   TempDir tmp;
   const std::string out = tmp.File("out");

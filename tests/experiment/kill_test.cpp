@@ -30,6 +30,8 @@ void ExpectCompleteFiles(const std::string& out) {
     const std::string name = e.path().filename().string();
     if (name[0] == '.') continue;
     const std::string text = ReadFile(e.path().string());
+    // The lock of a run killed before it wrote its identity may be empty; the resume takes it.
+    if (name == "experiment.lock") continue;
     ASSERT_FALSE(text.empty()) << e.path();
     if (e.path().extension() == ".csv") {
       EXPECT_EQ(text.back(), '\n') << e.path();
