@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: 9397aac1086d
+revision: 5b3aef513507
 options:
   experiment: experiments/heldout-goal.yaml
   out: results/heldout-goal

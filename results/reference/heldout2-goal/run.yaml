@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: 9397aac1086d
+revision: 5b3aef513507
 options:
   experiment: experiments/heldout2-goal.yaml
   out: results/heldout2-goal
