@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: 9095864c2bdc
+revision: 5b3aef513507
 options:
   experiment: experiments/dev-goal.yaml
   out: results/dev-goal
