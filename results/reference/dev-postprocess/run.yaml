@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: b8fbe11f0925
+revision: 5b3aef513507
 options:
   experiment: experiments/dev-postprocess.yaml
   out: results/dev-postprocess
@@ -43,6 +43,7 @@ resolved: |
   evaluation: {samples: 60, seed: 7}
   episode:
     astar.cost_weight: 2
+    astar.goal_tolerance: 0
     astar.heuristic: true
     astar.smooth: false
     avoid_radius: 0.3
