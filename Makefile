@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: dev-drift judge-observation reference-dev-drift reference-judge-observation reference-variants dev-wide60-threshold reference-dev-wide60-threshold paper-models dev-wide60 judge-wide60 reference-dev-wide60 reference-judge-wide60 dev-reverse reference-dev-reverse dev-goal reference-dev-goal judge-goal reference-judge-goal dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: dev-drift judge-observation reference-dev-drift reference-judge-observation reference-variants dev-wide60-threshold reference-dev-wide60-threshold paper-models dev-wide60 judge-wide60 reference-dev-wide60 reference-judge-wide60 dev-reverse reference-dev-reverse dev-goal reference-dev-goal judge-goal reference-judge-goal judge-erode reference-judge-erode dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -228,6 +228,11 @@ judge-wide60: build
 judge-goal: build
 	@for e in test-goal heldout-goal heldout2-goal; do \
 	  $(call run_experiment,$$e) || exit 1; done
+# With the tolerance, the imagination eroded by 2 cells (chosen on maps/dev by dev-reverse),
+# judged once on the same three sets.
+judge-erode: build
+	@for e in test-erode heldout-erode heldout2-erode; do \
+	  $(call run_experiment,$$e) || exit 1; done
 dev: build
 	$(call run_experiment,dev)
 
@@ -361,12 +366,17 @@ reference-judge-goal: judge-goal
 	$(call copy_reference,test-goal,)
 	$(call copy_reference,heldout-goal,)
 	$(call copy_reference,heldout2-goal,)
+reference-judge-erode: judge-erode
+	$(call copy_reference,test-erode,)
+	$(call copy_reference,heldout-erode,)
+	$(call copy_reference,heldout2-erode,)
 
 # Every reference in which an observation variant (`make memory-models`) drives, refreshed after
 # those models change: about 3,100 episodes, some 2 h on 2 cores.
 reference-variants: reference-dev-observation reference-dev-drift reference-dev-postprocess \
   reference-dev-goal reference-dev-reverse reference-dev-wide60 reference-dev-wide60-threshold \
-  reference-judge-observation reference-judge-goal reference-judge-wide60 reference-heldout2
+  reference-judge-observation reference-judge-goal reference-judge-erode reference-judge-wide60 \
+  reference-heldout2
 
 # clang-tidy (.clang-tidy: bugprone, performance, a few modernize checks) over the project's
 # library and tool sources, from build/compile_commands.json; any finding fails. The headers the

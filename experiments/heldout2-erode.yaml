@@ -1,0 +1,15 @@
+# The variant chosen on maps/dev (wide60ext) with the plan tolerance chosen there (0.19 m) and its
+# imagination eroded by 2 cells, chosen among the dev-reverse agents on maps/dev
+# (experiments/dev-reverse.yaml, docs/agents.md), judged once on maps/heldout2 (every path, one seed)
+# after that choice. The networks run in fp32 on every CPU, as the references it is compared
+# with did.
+name: heldout2-erode
+maps: [../maps/heldout2]
+paths: all
+agents:
+  - name: wide60ext-gt19-e2
+    agent: wide60ext
+    episode: {astar: {goal_tolerance: 0.19}, imaginer: {erode: 2}}
+models: ../models
+seeds: [1]
+episode: {precision: fp32}
