@@ -1,9 +1,9 @@
 tool: imaginav-experiment
-revision: f740d1f65449
+revision: 5b3aef513507
 options:
   experiment: experiments/dev-reverse.yaml
   out: results/dev-reverse
-  jobs: 1
+  jobs: 2
   max-episodes: -1
   shard: 0/1
   report-only: ~
