@@ -236,10 +236,12 @@ judge-erode: build
 dev: build
 	$(call run_experiment,dev)
 
-# Table II and beyond from the shipped models: results/imagination/table_imagination.csv.
+# Table II and beyond from the shipped models: results/imagination/table_imagination.csv (the
+# networks in fp32 on every CPU, so that the committed table holds anywhere).
 eval: build
 	$(BIN)/imaginav-eval --models models/unet60.pt models/unet60ext.pt models/unet100.pt \
-	  models/unet100ext.pt --maps $(TEST_MAPS) --samples 200 --seed 7 --out results/imagination
+	  models/unet100ext.pt --maps $(TEST_MAPS) --samples 200 --seed 7 --precision fp32 \
+	  --out results/imagination
 
 # The paper's experiment with the shipped models: results/paper/ (resumes where a killed run
 # stopped). `make quick`: one map, two paths, two agents. `make compare A=DIR B=DIR`.

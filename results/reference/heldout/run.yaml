@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: c1b1907312c7
+revision: 5b3aef513507
 options:
   experiment: experiments/heldout.yaml
   out: results/heldout
@@ -57,24 +57,70 @@ resolved: |
   evaluation: {samples: 30, seed: 7}
   episode:
     astar.cost_weight: 2
+    astar.goal_tolerance: 0
+    astar.heuristic: true
+    astar.smooth: false
     avoid_radius: 0.3
+    band.dt_hysteresis: 0.1
+    band.dt_ref: 0.3
+    band.feasibility_poses: 5
     band.inflation_dist: 0.35
     band.inner_iterations: 5
     band.line_search: bisection
+    band.max_poses: 60
     band.min_obstacle_dist: 0.15
+    band.min_poses: 3
     band.outer_iterations: 2
+    band.w_acceleration: 1
+    band.w_angular_acceleration: 1
+    band.w_angular_velocity: 10
+    band.w_forward: 100
+    band.w_inflation: 0.1
+    band.w_nonholonomic: 1000
+    band.w_obstacle: 50
+    band.w_path: 1
+    band.w_time: 1
+    band.w_velocity: 50
     control_rate: 10
     costmap.cost_scaling: 8
     costmap.inflation_radius: 0.35
     dilate_radius: 0.35
+    dwa.forward_point_distance: 0.325
+    dwa.goal_distance_bias: 24
+    dwa.occdist_scale: 0.02
+    dwa.path_distance_bias: 32
+    dwa.sim_granularity: 0.025
+    dwa.sim_time: 1.7
+    dwa.vth_samples: 20
+    dwa.vx_samples: 6
+    fused.imagination_clamp_max: 0.97
+    fused.imagination_clamp_min: 0.12
     fused.imagination_hit: 0.7
+    fused.imagination_mask_min: 0.05
     fused.imagination_miss: 0.4
+    fused.laser_clamp_max: 0.971
+    fused.laser_clamp_min: 0.1192
+    fused.laser_height: 0.2
+    fused.laser_hit: 0.7
+    fused.laser_miss: 0.4
+    fused.occupancy_threshold: 0.5
+    fused.resolution: 0.05
+    global_planner: astar
     goal_tolerance: 0.2
     imagination_rate: 2.5
+    imaginer.erode: 0
+    imaginer.fold_batch_norm: true
+    imaginer.mask_kernel: 0
+    imaginer.mask_sigma: nan
+    imaginer.threads: 1
+    imaginer.threshold: nan
     laser.angle_min: 0
     laser.beams: 360
+    laser.fov: 6.283185307179586
     laser.noise_sigma: 0.01
     laser.range_max: 3.5
+    laser.range_min: 0.12
+    local_planner: band
     local_size: 5
     lookahead: 2
     max_avoids: 4
@@ -85,6 +131,7 @@ resolved: |
     progress_timeout: 60
     replan_period: 1
     robot.a_max: 2.5
+    robot.allow_reverse: false
     robot.alpha_max: 3.2
     robot.radius: 0.105
     robot.v_max: 0.22

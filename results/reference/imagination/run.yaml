@@ -1,5 +1,5 @@
 tool: imaginav-eval
-revision: c1b1907312c7
+revision: 5b3aef513507
 options:
   models: [models/unet60.pt, models/unet60ext.pt, models/unet100.pt, models/unet100ext.pt]
   maps: [maps/test/scenario6.yaml, maps/test/scenario7.yaml, maps/test/scenario8.yaml]
@@ -13,4 +13,4 @@ options:
   postprocess: ["[calibrated,paper]"]
   mask-sigma: --postprocess's
   mask-kernel: --postprocess's
-  precision: auto
+  precision: fp32

@@ -1,9 +1,9 @@
 tool: imaginav-experiment
-revision: d6dd6c3d01a6
+revision: 5b3aef513507
 options:
   experiment: experiments/quick.yaml
   out: results/quick
-  jobs: 0
+  jobs: 2
   max-episodes: -1
   shard: 0/1
   report-only: ~
@@ -19,6 +19,7 @@ resolved: |
   evaluation: {samples: 40, seed: 7}
   episode:
     astar.cost_weight: 2
+    astar.goal_tolerance: 0
     astar.heuristic: true
     astar.smooth: false
     avoid_radius: 0.3
@@ -54,15 +55,33 @@ resolved: |
     dwa.sim_time: 1.7
     dwa.vth_samples: 20
     dwa.vx_samples: 6
+    fused.imagination_clamp_max: 0.97
+    fused.imagination_clamp_min: 0.12
     fused.imagination_hit: 0.7
+    fused.imagination_mask_min: 0.05
     fused.imagination_miss: 0.4
+    fused.laser_clamp_max: 0.971
+    fused.laser_clamp_min: 0.1192
+    fused.laser_height: 0.2
+    fused.laser_hit: 0.7
+    fused.laser_miss: 0.4
+    fused.occupancy_threshold: 0.5
+    fused.resolution: 0.05
     global_planner: astar
     goal_tolerance: 0.2
     imagination_rate: 2.5
+    imaginer.erode: 0
+    imaginer.fold_batch_norm: true
+    imaginer.mask_kernel: 0
+    imaginer.mask_sigma: nan
+    imaginer.threads: 1
+    imaginer.threshold: nan
     laser.angle_min: 0
     laser.beams: 360
+    laser.fov: 6.283185307179586
     laser.noise_sigma: 0.01
     laser.range_max: 3.5
+    laser.range_min: 0.12
     local_planner: band
     local_size: 5
     lookahead: 2
@@ -74,6 +93,7 @@ resolved: |
     progress_timeout: 60
     replan_period: 1
     robot.a_max: 2.5
+    robot.allow_reverse: false
     robot.alpha_max: 3.2
     robot.radius: 0.105
     robot.v_max: 0.22

@@ -1,21 +1,33 @@
-# box_min_clearance_m.png, drawn by imaginav; run `gnuplot box_min_clearance_m.gp` here to redraw it.
+# box_min_clearance_m.png and box_min_clearance_m.pdf, drawn by imaginav; run `gnuplot box_min_clearance_m.gp` here to redraw them.
 set terminal pngcairo size 800,480 font 'sans,10' noenhanced
 set output 'box_min_clearance_m.png'
-set title 'min_clearance_m per episode (63 episodes per agent)'
-set ylabel 'min_clearance_m [m]'
-set style fill solid 0.35 border -1
-set style boxplot outliers pointtype 7
-set pointsize 0.5
+set style fill solid 0.25 border -1
+set title "smallest clearance to legs and walls [m] per episode\nbox: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)"
+set ylabel 'smallest clearance to legs and walls [m]'
+set style boxplot nooutliers
 set boxwidth 0.5
 set grid ytics
 unset key
 set xrange [0.4:7.6]
-set xtics ('none' 1, 'unet60' 2, 'unet60ext' 3, 'unet100' 4, 'unet100ext' 5, 'dilate' 6, 'oracle' 7) rotate by -30
+set xtics ('none (n 63)' 1, 'unet60 (n 63)' 2, 'unet60ext (n 63)' 3, 'unet100 (n 63)' 4, 'unet100ext (n 63)' 5, 'dilate (n 63)' 6, 'oracle (n 63)' 7) rotate by -30
 plot \
-  'box_min_clearance_m.dat' index 0 using (1):1 with boxplot lc rgb '#003cc8', \
-  'box_min_clearance_m.dat' index 1 using (2):1 with boxplot lc rgb '#ff8c00', \
-  'box_min_clearance_m.dat' index 2 using (3):1 with boxplot lc rgb '#c8c800', \
-  'box_min_clearance_m.dat' index 3 using (4):1 with boxplot lc rgb '#7878ff', \
-  'box_min_clearance_m.dat' index 4 using (5):1 with boxplot lc rgb '#c83c78', \
-  'box_min_clearance_m.dat' index 5 using (6):1 with boxplot lc rgb '#a000a0', \
-  'box_min_clearance_m.dat' index 6 using (7):1 with boxplot lc rgb '#00a000'
+  'box_min_clearance_m.dat' index 0 using (1):2 with boxplot lc rgb '#000000', \
+  'box_min_clearance_m.dat' index 0 using 1:2 with points pt 6 ps 0.5 lc rgb '#000000', \
+  'box_min_clearance_m.dat' index 1 using (2):2 with boxplot lc rgb '#e69f00', \
+  'box_min_clearance_m.dat' index 1 using 1:2 with points pt 8 ps 0.5 lc rgb '#e69f00', \
+  'box_min_clearance_m.dat' index 2 using (3):2 with boxplot lc rgb '#d55e00', \
+  'box_min_clearance_m.dat' index 2 using 1:2 with points pt 9 ps 0.5 lc rgb '#d55e00', \
+  'box_min_clearance_m.dat' index 3 using (4):2 with boxplot lc rgb '#56b4e9', \
+  'box_min_clearance_m.dat' index 3 using 1:2 with points pt 12 ps 0.5 lc rgb '#56b4e9', \
+  'box_min_clearance_m.dat' index 4 using (5):2 with boxplot lc rgb '#0072b2', \
+  'box_min_clearance_m.dat' index 4 using 1:2 with points pt 13 ps 0.5 lc rgb '#0072b2', \
+  'box_min_clearance_m.dat' index 5 using (6):2 with boxplot lc rgb '#cc79a7', \
+  'box_min_clearance_m.dat' index 5 using 1:2 with points pt 4 ps 0.5 lc rgb '#cc79a7', \
+  'box_min_clearance_m.dat' index 6 using (7):2 with boxplot lc rgb '#009e73', \
+  'box_min_clearance_m.dat' index 6 using 1:2 with points pt 7 ps 0.5 lc rgb '#009e73', \
+  'box_min_clearance_m_mean.dat' using 1:2:3:4 with yerrorbars pt 12 ps 1.6 lw 1.5 lc rgb '#000000'
+
+set terminal pdfcairo size 8.00in,4.80in font 'sans,7' noenhanced
+set output 'box_min_clearance_m.pdf'
+replot
+unset output

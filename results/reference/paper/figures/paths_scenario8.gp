@@ -1,23 +1,42 @@
-# paths_scenario8.png, drawn by imaginav; run `gnuplot paths_scenario8.gp` here to redraw it.
-set terminal pngcairo size 1100,746 font 'sans,10' noenhanced
+# paths_scenario8.png and paths_scenario8.pdf, drawn by imaginav; run `gnuplot paths_scenario8.gp` here to redraw them.
+set terminal pngcairo size 900,747 font 'sans,10' noenhanced
 set output 'paths_scenario8.png'
-set title 'scenario8: the trajectories of seed 1 (red: under an object)'
+set title "scenario8: every trajectory of every agent\nseed 1 bold with the agent's marker, the other seeds thin; highlighted where the robot was under an object"
 set size ratio -1
-set xrange [-6:27.3]
-set yrange [-6:20.05]
+set xrange [-0.835129:19.8]
+set yrange [-0.772983:13.5263]
 set xlabel 'x [m]'
 set ylabel 'y [m]'
-set key outside right top box opaque
+set key outside top center horizontal box opaque maxrows 3
 set grid front lc rgb '#bbbbbb'
+set label 'p1' at 9.0322,0.0659 offset char 0.8,0.8 front font ',11'
+set label 'p2' at 14.9789,12.711 offset char 0.8,0.8 front font ',11'
+set label 'p3' at 3.9557,0.1978 offset char 0.8,0.8 front font ',11'
+set label 'p4' at 11,8 offset char 0.8,0.8 front font ',11'
+set label 'p5' at 0,7.5 offset char 0.8,0.8 front font ',11'
+set label 'p6' at 6,0.5 offset char 0.8,0.8 front font ',11'
+set label 'p7' at 1,12 offset char 0.8,0.8 front font ',11'
 plot 'paths_scenario8_map.png' binary filetype=png dx=0.05 dy=0.05 origin=(-5.975,-5.975) with rgbimage notitle, \
   'paths_scenario8_under.dat' using 1:2 every ::0::0 with points pt -1 notitle, \
-  'paths_scenario8_under.dat' using 1:2 with lines lw 6 lc rgb '#e60000' title 'under an object', \
-  'paths_scenario8.dat' index 0 using 1:2 with lines lw 1.5 lc rgb '#003cc8' title 'none', \
-  'paths_scenario8.dat' index 1 using 1:2 with lines lw 1.5 lc rgb '#ff8c00' title 'unet60', \
-  'paths_scenario8.dat' index 2 using 1:2 with lines lw 1.5 lc rgb '#c8c800' title 'unet60ext', \
-  'paths_scenario8.dat' index 3 using 1:2 with lines lw 1.5 lc rgb '#7878ff' title 'unet100', \
-  'paths_scenario8.dat' index 4 using 1:2 with lines lw 1.5 lc rgb '#c83c78' title 'unet100ext', \
-  'paths_scenario8.dat' index 5 using 1:2 with lines lw 1.5 lc rgb '#a000a0' title 'dilate', \
-  'paths_scenario8.dat' index 6 using 1:2 with lines lw 1.5 lc rgb '#00a000' title 'oracle', \
-  'paths_scenario8_marks.dat' index 0 using 1:2 with points pt 5 ps 1.4 lc rgb '#000000' title 'start', \
-  'paths_scenario8_marks.dat' index 1 using 1:2 with points pt 7 ps 1.4 lc rgb '#d08000' title 'goal'
+  'paths_scenario8_under.dat' using 1:2 with lines lw 9 lc rgb '#60F0E442' title 'under an object', \
+  'paths_scenario8_seeds.dat' index 0 using 1:2 with lines lw 0.6 lc rgb '#000000' notitle, \
+  'paths_scenario8.dat' index 0 using 1:2 with linespoints lw 2 pt 6 pi 12 ps 0.9 lc rgb '#000000' title 'none (under an object in 15 of 21)', \
+  'paths_scenario8_seeds.dat' index 1 using 1:2 with lines lw 0.6 lc rgb '#e69f00' notitle, \
+  'paths_scenario8.dat' index 1 using 1:2 with linespoints lw 2 pt 8 pi 12 ps 0.9 lc rgb '#e69f00' title 'unet60 (under an object in 4 of 21)', \
+  'paths_scenario8_seeds.dat' index 2 using 1:2 with lines lw 0.6 lc rgb '#d55e00' notitle, \
+  'paths_scenario8.dat' index 2 using 1:2 with linespoints lw 2 pt 9 pi 12 ps 0.9 lc rgb '#d55e00' title 'unet60ext (under an object in 3 of 21)', \
+  'paths_scenario8_seeds.dat' index 3 using 1:2 with lines lw 0.6 lc rgb '#56b4e9' notitle, \
+  'paths_scenario8.dat' index 3 using 1:2 with linespoints lw 2 pt 12 pi 12 ps 0.9 lc rgb '#56b4e9' title 'unet100 (under an object in 0 of 21)', \
+  'paths_scenario8_seeds.dat' index 4 using 1:2 with lines lw 0.6 lc rgb '#0072b2' notitle, \
+  'paths_scenario8.dat' index 4 using 1:2 with linespoints lw 2 pt 13 pi 12 ps 0.9 lc rgb '#0072b2' title 'unet100ext (under an object in 3 of 21)', \
+  'paths_scenario8_seeds.dat' index 5 using 1:2 with lines lw 0.6 lc rgb '#cc79a7' notitle, \
+  'paths_scenario8.dat' index 5 using 1:2 with linespoints lw 2 pt 4 pi 12 ps 0.9 lc rgb '#cc79a7' title 'dilate (under an object in 3 of 21)', \
+  'paths_scenario8_seeds.dat' index 6 using 1:2 with lines lw 0.6 lc rgb '#009e73' notitle, \
+  'paths_scenario8.dat' index 6 using 1:2 with linespoints lw 2 pt 7 pi 12 ps 0.9 lc rgb '#009e73' title 'oracle (under an object in 0 of 21)', \
+  'paths_scenario8_marks.dat' index 0 using 1:2 with points pt 4 ps 1.6 lw 2 lc rgb '#000000' title 'start', \
+  'paths_scenario8_marks.dat' index 1 using 1:2 with points pt 7 ps 1.4 lc rgb '#E69F00' title 'goal'
+
+set terminal pdfcairo size 9.00in,7.47in font 'sans,7' noenhanced
+set output 'paths_scenario8.pdf'
+replot
+unset output

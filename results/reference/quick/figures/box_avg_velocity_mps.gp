@@ -1,9 +1,9 @@
 # box_avg_velocity_mps.png and box_avg_velocity_mps.pdf, drawn by imaginav; run `gnuplot box_avg_velocity_mps.gp` here to redraw them.
 set terminal pngcairo size 800,480 font 'sans,10' noenhanced
 set output 'box_avg_velocity_mps.png'
+set style fill solid 0.25 border -1
 set title "average velocity [m/s] per episode\nbox: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)"
 set ylabel 'average velocity [m/s]'
-set style fill solid 0.25 border -1
 set style boxplot nooutliers
 set boxwidth 0.5
 set grid ytics

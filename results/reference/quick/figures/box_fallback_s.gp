@@ -1,9 +1,9 @@
 # box_fallback_s.png and box_fallback_s.pdf, drawn by imaginav; run `gnuplot box_fallback_s.gp` here to redraw them.
 set terminal pngcairo size 800,480 font 'sans,10' noenhanced
 set output 'box_fallback_s.png'
+set style fill solid 0.25 border -1
 set title "time on a fallback plan [s] per episode\nbox: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)"
 set ylabel 'time on a fallback plan [s]'
-set style fill solid 0.25 border -1
 set style boxplot nooutliers
 set boxwidth 0.5
 set grid ytics

@@ -1,9 +1,9 @@
 # box_min_clearance_m.png and box_min_clearance_m.pdf, drawn by imaginav; run `gnuplot box_min_clearance_m.gp` here to redraw them.
 set terminal pngcairo size 800,480 font 'sans,10' noenhanced
 set output 'box_min_clearance_m.png'
+set style fill solid 0.25 border -1
 set title "smallest clearance to legs and walls [m] per episode\nbox: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)"
 set ylabel 'smallest clearance to legs and walls [m]'
-set style fill solid 0.25 border -1
 set style boxplot nooutliers
 set boxwidth 0.5
 set grid ytics

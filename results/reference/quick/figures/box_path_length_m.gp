@@ -1,9 +1,9 @@
 # box_path_length_m.png and box_path_length_m.pdf, drawn by imaginav; run `gnuplot box_path_length_m.gp` here to redraw them.
 set terminal pngcairo size 800,480 font 'sans,10' noenhanced
 set output 'box_path_length_m.png'
+set style fill solid 0.25 border -1
 set title "path length [m] per episode\nbox: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)"
 set ylabel 'path length [m]'
-set style fill solid 0.25 border -1
 set style boxplot nooutliers
 set boxwidth 0.5
 set grid ytics

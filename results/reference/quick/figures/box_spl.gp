@@ -1,9 +1,9 @@
 # box_spl.png and box_spl.pdf, drawn by imaginav; run `gnuplot box_spl.gp` here to redraw them.
 set terminal pngcairo size 800,480 font 'sans,10' noenhanced
 set output 'box_spl.png'
+set style fill solid 0.25 border -1
 set title "SPL (success weighted by path length) per episode\nbox: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)"
 set ylabel 'SPL (success weighted by path length)'
-set style fill solid 0.25 border -1
 set style boxplot nooutliers
 set boxwidth 0.5
 set grid ytics
