@@ -237,7 +237,7 @@ dev: build
 	$(call run_experiment,dev)
 
 # Table II and beyond from the shipped models: results/imagination/table_imagination.csv (the
-# networks in fp32 on every CPU, so that the committed table holds anywhere).
+# networks in fp32 on every CPU, as the committed table was made).
 eval: build
 	$(BIN)/imaginav-eval --models models/unet60.pt models/unet60ext.pt models/unet100.pt \
 	  models/unet100ext.pt --maps $(TEST_MAPS) --samples 200 --seed 7 --precision fp32 \

@@ -9,5 +9,5 @@ agents:
   - {name: wide60ext-drift3, agent: wide60ext, episode: {observation: {pose_noise: 0.03}}}
 models: ../models
 seeds: [1, 2, 3]
-episode: {precision: fp32}  # fp32 on every CPU: the committed reference holds anywhere
+episode: {precision: fp32}  # fp32 on every CPU, as its committed reference ran
 evaluation: {samples: 1, examples: 0}  # the imagination table is dev-observation's

@@ -16,4 +16,4 @@ agents:
   - {name: unet60ext-gt19, agent: unet60ext, episode: {astar: {goal_tolerance: 0.19}}}
 models: ../models
 seeds: [1, 2, 3]
-episode: {precision: fp32}  # fp32 on every CPU: the committed reference holds anywhere
+episode: {precision: fp32}  # fp32 on every CPU, as its committed reference ran

@@ -8,5 +8,5 @@ agents: [none, unet60, unet60ext, unet100, unet100ext, mem60ext, wide60ext, mem1
          dilate, oracle]
 models: ../models
 seeds: [1, 2, 3]
-episode: {precision: fp32}  # fp32 on every CPU: the committed reference holds anywhere
+episode: {precision: fp32}  # fp32 on every CPU, as its committed reference ran
 evaluation: {samples: 60, seed: 7}  # 60 poses per map with history: 600 poses

@@ -1,7 +1,7 @@
 # The variant chosen on maps/dev (wide60ext) with the plan tolerance chosen there (0.19 m) and its
 # imagination eroded by 2 cells, chosen among the dev-reverse agents on maps/dev
-# (experiments/dev-reverse.yaml, docs/agents.md), judged once on maps/heldout (every path, one seed)
-# after that choice. The networks run in fp32 on every CPU, as the references it is compared
+# (experiments/dev-reverse.yaml, docs/agents.md), judged once on maps/heldout (every path, one
+# seed) after that choice. The networks run in fp32 on every CPU, as the references it is compared
 # with did.
 name: heldout-erode
 maps: [../maps/heldout]

@@ -6,5 +6,5 @@ paths: all
 agents: [none, unet60, unet60ext, unet100, unet100ext, dilate, oracle]
 models: ../models
 seeds: [1]
-episode: {precision: fp32}  # fp32 on every CPU: the committed reference holds anywhere
+episode: {precision: fp32}  # fp32 on every CPU, as its committed reference ran
 evaluation: {samples: 30, seed: 7}  # 30 poses per map: 600 poses

@@ -5,5 +5,5 @@ paths: {scenario8: [p2, p6]}
 agents: [none, unet60ext]
 models: ../models
 seeds: [1]
-episode: {precision: fp32}  # fp32 on every CPU, so the committed reference (a test) holds anywhere
+episode: {precision: fp32}  # fp32 on every CPU, as the committed reference (a test) ran
 evaluation: {samples: 40, seed: 7, examples: 1}

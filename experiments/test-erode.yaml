@@ -1,8 +1,8 @@
 # The variant chosen on maps/dev (wide60ext) with the plan tolerance chosen there (0.19 m) and its
 # imagination eroded by 2 cells, chosen among the dev-reverse agents on maps/dev
-# (experiments/dev-reverse.yaml, docs/agents.md), judged once on the paper's test maps scenario6-8 (every path, three seeds)
-# after that choice. The networks run in fp32 on every CPU, as the references it is compared
-# with did.
+# (experiments/dev-reverse.yaml, docs/agents.md), judged once on the paper's test maps scenario6-8
+# (every path, three seeds) after that choice. The networks run in fp32 on every CPU, as the
+# references it is compared with did.
 name: test-erode
 maps: [../maps/test/scenario6.yaml, ../maps/test/scenario7.yaml, ../maps/test/scenario8.yaml]
 paths: all

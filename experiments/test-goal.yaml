@@ -9,4 +9,4 @@ agents:
   - {name: wide60ext-gt19, agent: wide60ext, episode: {astar: {goal_tolerance: 0.19}}}
 models: ../models
 seeds: [1, 2, 3]
-episode: {precision: fp32}  # fp32 on every CPU: the committed reference holds anywhere
+episode: {precision: fp32}  # fp32 on every CPU, as its committed reference ran
