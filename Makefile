@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: dev-drift judge-observation reference-dev-drift reference-judge-observation reference-variants dev-wide60-threshold reference-dev-wide60-threshold paper-models dev-wide60 judge-wide60 reference-dev-wide60 reference-judge-wide60 dev-reverse reference-dev-reverse dev-goal reference-dev-goal judge-goal reference-judge-goal dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: dev-drift judge-observation reference-dev-drift reference-judge-observation reference-variants dev-wide60-threshold reference-dev-wide60-threshold paper-models dev-wide60 judge-wide60 reference-dev-wide60 reference-judge-wide60 dev-reverse reference-dev-reverse dev-goal reference-dev-goal judge-goal reference-judge-goal judge-erode reference-judge-erode dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -227,13 +227,19 @@ judge-wide60: build
 # The tolerance chosen there, judged once on the test maps, maps/heldout and maps/heldout2.
 judge-goal: build
 	@$(call run_experiments,test-goal heldout-goal heldout2-goal)
+# With the tolerance, the imagination eroded by 2 cells (chosen on maps/dev by dev-reverse),
+# judged once on the same three sets.
+judge-erode: build
+	@$(call run_experiments,test-erode heldout-erode heldout2-erode)
 dev: build
 	$(call run_experiment,dev)
 
-# Table II and beyond from the shipped models: results/imagination/table_imagination.csv.
+# Table II and beyond from the shipped models: results/imagination/table_imagination.csv (the
+# networks in fp32 on every CPU, as the committed table was made).
 eval: build
 	$(BIN)/imaginav-eval --models models/unet60.pt models/unet60ext.pt models/unet100.pt \
-	  models/unet100ext.pt --maps $(TEST_MAPS) --samples 200 --seed 7 --out results/imagination
+	  models/unet100ext.pt --maps $(TEST_MAPS) --samples 200 --seed 7 --precision fp32 \
+	  --out results/imagination
 
 # The paper's experiment with the shipped models: results/paper/ (resumes where a killed run
 # stopped). `make quick`: one map, two paths, two agents. `make compare A=DIR B=DIR`.
@@ -360,12 +366,17 @@ reference-judge-goal: judge-goal
 	$(call copy_reference,test-goal,)
 	$(call copy_reference,heldout-goal,)
 	$(call copy_reference,heldout2-goal,)
+reference-judge-erode: judge-erode
+	$(call copy_reference,test-erode,)
+	$(call copy_reference,heldout-erode,)
+	$(call copy_reference,heldout2-erode,)
 
 # Every reference in which an observation variant (`make memory-models`) drives, refreshed after
-# those models change: about 3,100 episodes, some 3 h on 2 cores.
+# those models change: about 3,300 episodes, some 3 h on 2 cores.
 reference-variants: reference-dev-observation reference-dev-drift reference-dev-postprocess \
   reference-dev-goal reference-dev-reverse reference-dev-wide60 reference-dev-wide60-threshold \
-  reference-judge-observation reference-judge-goal reference-judge-wide60 reference-heldout2
+  reference-judge-observation reference-judge-goal reference-judge-erode reference-judge-wide60 \
+  reference-heldout2
 
 # clang-tidy (.clang-tidy: bugprone, performance, a few modernize checks) over the project's
 # library and tool sources, from build/compile_commands.json; any finding fails. The headers the
