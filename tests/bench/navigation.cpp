@@ -111,14 +111,18 @@ constexpr int kEpisodeCycles = 600;
 // episode starts over): a scan at 5 Hz with fusion, imagination at 2.5 Hz, global replans, the
 // local costmap and distance field, the elastic band, the supervisor and the robot step. The time
 // per iteration is the mean over the cycles of an episode.
-// The networks run at the default precision (auto); the fp32 captures are the baseline.
+// The networks run at the default precision (auto); the fp32 captures are the baseline. `erode`
+// and `goal_tolerance` are the episode options imaginer.erode and astar.goal_tolerance.
 void BM_ControlCycle(benchmark::State& state, const std::string& agent_name,
-                     const std::string& precision = "auto") {
+                     const std::string& precision = "auto", int erode = 0,
+                     double goal_tolerance = 0.0) {
   const world::Map& m = Scenario6();
   const world::MapPath& path = *m.FindPath("p1");
   sim::EpisodeOptions o;
   o.timeout = kEpisodeCycles / o.control_rate;
   o.precision = precision;
+  o.agent.imaginer.erode = erode;
+  o.astar.goal_tolerance = goal_tolerance;
   const sim::EpisodeOptions resolved = o.Resolve();
   state.SetLabel(resolved.precision);
   const auto agent =
@@ -159,6 +163,11 @@ BENCHMARK_CAPTURE(BM_ControlCycle, mem60ext, std::string("mem60ext"))
     ->Unit(benchmark::kMillisecond)
     ->Iterations(kEpisodeCycles);
 BENCHMARK_CAPTURE(BM_ControlCycle, wide60ext, std::string("wide60ext"))
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(kEpisodeCycles);
+// wide60ext with the plan tolerance and its imagination eroded by 2 cells (README).
+BENCHMARK_CAPTURE(BM_ControlCycle, wide60ext_gt19_e2, std::string("wide60ext"), std::string("auto"),
+                  2, 0.19)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(kEpisodeCycles);
 BENCHMARK_CAPTURE(BM_ControlCycle, mem100ext, std::string("mem100ext"))
