@@ -150,7 +150,7 @@ FolderLock::FolderLock(const ExperimentConfig& config, const std::string& out_di
       for (const auto& e : fs::directory_iterator(out_dir, ec)) {
         const std::string name = e.path().filename().string();
         if (name == kLockFile || !IsExperimentOutput(name)) continue;
-        if (!had_lock) ::unlink(file.c_str());
+        ::unlink(file.c_str());  // the lock this run created
         throw ValidationError(out_dir, "--out", "",
                               "holds " + name +
                                   ", which no experiment wrote there (the folder has no "

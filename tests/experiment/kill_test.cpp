@@ -28,10 +28,10 @@ void ExpectCompleteFiles(const std::string& out) {
   for (const auto& e : fs::recursive_directory_iterator(out)) {
     if (!e.is_regular_file()) continue;
     const std::string name = e.path().filename().string();
-    if (name[0] == '.') continue;
+    // Temporaries are hidden; the lock of a run killed before it wrote its identity may be
+    // empty, and the resume takes it.
+    if (name[0] == '.' || name == "experiment.lock") continue;
     const std::string text = ReadFile(e.path().string());
-    // The lock of a run killed before it wrote its identity may be empty; the resume takes it.
-    if (name == "experiment.lock") continue;
     ASSERT_FALSE(text.empty()) << e.path();
     if (e.path().extension() == ".csv") {
       EXPECT_EQ(text.back(), '\n') << e.path();
