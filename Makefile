@@ -190,6 +190,8 @@ worlds: build
 	$(BIN)/imaginav-generate --count 20 --seed 3003 --role heldout --prefix heldout --out maps/heldout --force
 	$(BIN)/imaginav-generate --count 20 --seed 4004 --role heldout --prefix heldout2_ --room-max 20 \
 	  --max-table-length 8 --out maps/heldout2 --force
+	$(BIN)/imaginav-generate --count 20 --seed 5005 --role heldout --prefix heldout3_ --room-max 20 \
+	  --max-table-length 8 --out maps/heldout3 --force
 
 # The held-out and dev benchmarks: every agent on maps/heldout and maps/heldout2 (60 paths each)
 # and maps/dev (30).

@@ -119,7 +119,8 @@ TEST(Generator, CommittedSetsRegenerateByteIdentical) {
   };
   for (const Set& s : {Set{"dev", "dev", "dev", 10, 2002, 14.0},
                        Set{"heldout", "heldout", "heldout", 20, 3003, 14.0},
-                       Set{"heldout2", "heldout", "heldout2_", 20, 4004, 20.0}}) {
+                       Set{"heldout2", "heldout", "heldout2_", 20, 4004, 20.0},
+                       Set{"heldout3", "heldout", "heldout3_", 20, 5005, 20.0}}) {
     scenario::GeneratorOptions o;
     o.role = s.role;
     o.prefix = s.prefix;
