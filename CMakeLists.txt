@@ -227,7 +227,7 @@ add_dependencies(test_cli imaginav-scan imaginav-render imaginav-dataset imagina
                  imaginav-imagine imaginav-eval imaginav-navigate imaginav-plan
                  imaginav-experiment imaginav-compare imaginav-model)
 imaginav_test(tools imaginav_core)
-add_dependencies(test_tools imaginav-scan imaginav-render imaginav-dataset imaginav-train
+add_dependencies(test_tools imaginav-scan imaginav-render imaginav-dataset imaginav-train imaginav-model
                  imaginav-imagine imaginav-eval imaginav-navigate imaginav-plan
                  imaginav-experiment imaginav-compare imaginav-replay)
 

@@ -68,6 +68,13 @@ int main(int argc, char** argv) {
       if (std::filesystem::is_directory(from))
         from = (std::filesystem::path(from) / "dataset.bin").string();
       const imagination::DatasetReader data(from);
+      // Its run.yaml would describe the conversion in the dataset's own folder.
+      std::error_code ec;
+      const std::filesystem::path from_dir = std::filesystem::absolute(from).parent_path();
+      if (std::filesystem::equivalent(from_dir, out_dir, ec))
+        throw ValidationError(
+            "command line", "--out", out_dir,
+            "holds the input " + from + "; write the conversion into a folder of its own");
       std::vector<imagination::DatasetSample> samples;
       samples.reserve(data.size());
       Progress progress("imaginav-dataset " + from, static_cast<long long>(data.size()));

@@ -11,6 +11,7 @@
 #include "core/io.h"
 #include "core/npz.h"
 #include "core/version.h"
+#include "imagination/agent.h"
 #include "imagination/dataset_format.h"
 #include "imagination/imaginer.h"
 #include "imagination/model_info.h"
@@ -29,12 +30,14 @@ void Export(const std::string& model, const std::string& out_dir, const CLI::App
   const ModelInfo info = ModelInfo::Parse(files.metadata, files.metadata_path());
   const Network net = Network::FromBytes(files.weights, files.weights_path);
   CheckOutputDir(out_dir);
+  WriterLock lock(out_dir, "imaginav-model");
   OutputSet out(out_dir);
   out.Add("state_dict.pt", net.StateDict());
   out.Add("meta.yaml", files.metadata);
   out.Add("run.yaml", RunMetadataYaml(app));
-  out.RefuseOverwriting({model, files.metadata_path()}, "OUT_DIR");
+  out.set_field("OUT_DIR");
   out.Commit();
+  lock.Replace(out);
   std::fprintf(stderr, "imaginav-model: exported %s (%s, %zu parameters) to %s\n",
                info.name.c_str(), info.observation.Describe().c_str(), net.ParameterCount(),
                out_dir.c_str());
@@ -67,27 +70,25 @@ void Calibrate(const std::string& model, const std::string& data, const ModelInf
 void Import(const std::string& state_dict, const std::string& meta, const std::string& out,
             const std::string& calibrate) {
   const fs::path outp(out);
-  if (outp.extension() != ".pt")
-    throw ValidationError("command line", "--out", out, "must end in .pt");
-  ModelInfo info = ModelInfo::Parse(ReadFile(meta), meta);
+  CheckModelFileName(out, "command line", "--out");
+  ModelInfo info = ModelInfo::Parse(ReadInput(meta), meta);
   if (info.channels.size() != 5)
     throw ValidationError(meta, "channels", std::to_string(info.channels.size()),
                           "the network reads the 5 cell labels");
-  const Network net = Network::FromStateDict(ReadFile(state_dict), state_dict,
+  const Network net = Network::FromStateDict(ReadInput(state_dict), state_dict,
                                              static_cast<int>(info.channels.size()), info.base);
   info.name = outp.stem().string();
   info.provenance["imported_from"] = fs::absolute(state_dict).lexically_normal().string();
   info.provenance["imported_by"] = std::string("imaginav-model import, revision ") + GitRevision();
   const std::string dir = outp.parent_path().empty() ? "." : outp.parent_path().string();
   CheckOutputDir(dir);
-  fs::create_directories(dir);
-  for (const std::string& input : {state_dict, meta}) {
-    std::error_code ec;
-    for (const std::string& target : {out, ModelInfo::PathFor(out)})
-      if (fs::exists(target, ec) && fs::equivalent(target, input, ec))
-        throw ValidationError("command line", "--out", out,
-                              "would overwrite the tool's own input " + input);
-  }
+  // The folder lock: a second import (or another set writer) into the folder is refused while
+  // this one writes. No writer list is kept: a models folder holds many imports.
+  const WriterLock lock(dir, "imaginav-model");
+  // Both targets pass the writer rule before either is written (a folder named X.pt, a device,
+  // the tool's own inputs), so a refusal leaves neither.
+  CheckWriteTarget(out, "--out");
+  CheckWriteTarget(ModelInfo::PathFor(out), "--out");
   // Both files under temporary names, then renamed: a failure leaves neither.
   const std::string tmp = TempName(out);
   net.Save(tmp, true, {info.size, true, info.observation, info.OutputSize()});
@@ -134,7 +135,7 @@ void Predict(const std::string& model, const std::string& dataset, int n,
   const std::filesystem::path p(out);
   OutputSet set(p.parent_path().empty() ? "." : p.parent_path().string());
   set.Add(p.filename().string(), npz.bytes());
-  set.Commit();
+  set.Commit();  // the writer rule: never a device, a FIFO, a link, the model or the dataset
   std::fprintf(stderr, "imaginav-model: %s on %zu samples of %s -> %s\n", info.name.c_str(), count,
                dataset.c_str(), out.c_str());
   (void)app;

@@ -67,6 +67,11 @@ int main(int argc, char** argv) {
     o.Validate();
     record_options.Validate();
     CheckOutputDir(out_dir);
+    CheckFolderOwner(out_dir, app.get_name());
+    // Held from here: a second writer into the folder is refused. Its writer list says what this
+    // tool wrote there before; of that, what this run does not write again goes (an earlier
+    // record, profile.csv), and nothing else is touched.
+    WriterLock lock(out_dir, "imaginav-navigate");
     const world::Map map = tools::LoadMap(map_path);
     const world::MapPath* path = map.FindPath(path_name);
     if (!path) {
@@ -80,10 +85,6 @@ int main(int argc, char** argv) {
     sim::Episode run(map, *path, *agent, o);
     std::unique_ptr<sim::BagRecorder> recorder;
     if (!bag.empty()) {
-      std::error_code ec;
-      if (std::filesystem::exists(bag, ec) && std::filesystem::equivalent(bag, map_path, ec))
-        throw ValidationError("command line", "--bag", bag,
-                              "would overwrite the tool's own input " + map_path);
       recorder = std::make_unique<sim::BagRecorder>(bag);
       run.AddObserver(recorder.get());
     }
@@ -116,17 +117,8 @@ int main(int argc, char** argv) {
     AddMapServerCosts(out, "costmap", r.global_costmap);
     if (recording) recording->AddTo(out, "record");
     out.Add("run.yaml", RunMetadataYaml(app));
-    // An earlier run's record is not this run's: what of it this run does not replace goes.
-    std::vector<std::string> earlier = {"profile.csv"};
-    std::error_code ec;
-    const std::filesystem::path record_dir = std::filesystem::path(out_dir) / "record";
-    if (std::filesystem::is_directory(record_dir, ec))
-      for (const auto& e : std::filesystem::recursive_directory_iterator(record_dir, ec))
-        if (e.is_regular_file())
-          earlier.push_back(std::filesystem::relative(e.path(), out_dir).generic_string());
     out.Commit();  // the summary after it: an error is then the only line
-    out.RemoveOtherOutputs(earlier);
-    if (!recording) std::filesystem::remove_all(record_dir, ec);
+    lock.Replace(out);
     std::fprintf(stderr, "%s %s %s: %s after %.1f s, %.2f m, under objects %.1f%%\n",
                  map.name().c_str(), path->name.c_str(), agent_name.c_str(),
                  sim::EndReasonName(r.reason), r.duration, r.path_length,

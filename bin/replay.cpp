@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
     sim::CheckRecordMap(record, map, map_path);
     if (out_dir.empty()) out_dir = (fs::path(episode_dir) / "replay").string();
     CheckOutputDir(out_dir);
+    CheckFolderOwner(out_dir, app.get_name());
 
     const sim::Replayer replayer(map, record, o);
     const std::vector<double> times = sim::FrameTimes(record, o);

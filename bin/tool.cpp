@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/io.h"
 #include "core/progress.h"
 #include "core/yaml_reader.h"
 
@@ -135,7 +136,24 @@ const CLI::Validator kSeed(
     },
     "SEED");
 
+// A number, an integer or a bool is never empty: CLI11 would read '' as 0 (or false).
+const CLI::Validator kNotEmpty(
+    [](std::string& text) -> std::string {
+      return text.find_first_not_of(" \t") == std::string::npos
+                 ? "an empty value; give one (a flag with nothing after it, or a YAML key without "
+                   "a value)"
+                 : "";
+    },
+    "");
+// A bool is `true` or `false`, nothing else ("2", "yes", "on" and "1" are refused).
+const CLI::Validator kTrueFalse(
+    [](std::string& text) -> std::string {
+      return text == "true" || text == "false" ? "" : "expected true or false, got '" + text + "'";
+    },
+    "");
+
 int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  GuardInputs();  // the writer rule: no output of this process replaces one of its inputs
   const std::string name = app.get_name();
   const std::string config_file = ConfigFile(argc, argv);
   app.config_formatter(std::make_shared<YamlConfig>(
@@ -152,10 +170,20 @@ int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<
     if (std::any_of(long_names.begin(), long_names.end(), IsPathOption) &&
         opt->get_type_name() == "TEXT")
       opt->type_name("PATH");
+    const std::string type = opt->get_type_name();
+    if (opt->get_expected_min() > 0 &&
+        (type == "FLOAT" || type == "INT" || type == "UINT" || type == "BOOLEAN"))
+      opt->check(kNotEmpty);
+    if (opt->get_expected_min() > 0 && type == "BOOLEAN") opt->check(kTrueFalse);
     if (opt->get_required())
       opt->default_str("");
     else if (opt->get_default_str().empty())
       opt->capture_default_str();
+    // A bool's default in the words it is given in (CLI11 writes 1 and 0).
+    if (opt->get_type_name() == "BOOLEAN" && opt->get_default_str() == "1")
+      opt->default_str("true");
+    if (opt->get_type_name() == "BOOLEAN" && opt->get_default_str() == "0")
+      opt->default_str("false");
   }
   // CLI11 reads the --config file itself: refuse what it must not read (a FIFO blocks, a device
   // never ends) and what is too large to be options, before it opens the file.
@@ -172,6 +200,7 @@ int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<
       std::fprintf(stderr, "%s: error: %s: %s\n", name.c_str(), config_file.c_str(), why);
       return 2;
     }
+    NoteInput(config_file);  // an input: no output of the tool may replace it
   }
   // An unknown flag is the error to report first, with the nearest known one, even when a
   // required flag is missing too (CLI11 reports the missing one and never reaches the extras).

@@ -9,6 +9,7 @@
 
 #include "bin/common.h"
 #include "core/io.h"
+#include "imagination/agent.h"
 #include "imagination/calibration.h"
 #include "imagination/dataset_format.h"
 
@@ -98,8 +99,7 @@ int main(int argc, char** argv) {
     if (std::filesystem::is_directory(o.data))
       o.data = (std::filesystem::path(o.data) / "dataset.bin").string();
     const std::filesystem::path outp(out);
-    if (outp.extension() != ".pt")
-      throw ValidationError("command line", "--out", out, "must end in .pt");
+    imagination::CheckModelFileName(out, "command line", "--out");
     const std::string out_dir = outp.parent_path().empty() ? "." : outp.parent_path().string();
     CheckOutputDir(out_dir);
     std::filesystem::create_directories(out_dir);
@@ -163,6 +163,9 @@ int main(int argc, char** argv) {
         WriteFileAtomic(ModelInfo::PathFor(tmp_model), info.ToYaml());
       }
       calibrate_into(restamp ? tmp_model : out, info);
+      // The one tool that updates its input by design: --calibrate-only's model.
+      ForgetInput(out);
+      ForgetInput(ModelInfo::PathFor(out));
       WriteFileAtomic(ModelInfo::PathFor(out), info.ToYaml());
       if (restamp) {
         std::filesystem::rename(tmp_model, out);

@@ -28,21 +28,26 @@ std::string GnuplotFigure::FullScript() const {
 }
 
 std::string GnuplotQuote(const std::string& text) {
+  // Single quotes: gnuplot substitutes neither backquotes (`command`) nor macros (@name) inside
+  // them, and knows no escape there but the doubled quote. A line break would end the string
+  // and the command with it, so every control character becomes a space.
   std::string q = "'";
-  for (char c : text) q += c == '\'' ? std::string("''") : std::string(1, c);
+  for (char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\'')
+      q += "''";
+    else
+      q += u < 0x20 || u == 0x7f ? ' ' : c;
+  }
   return q + "'";
 }
 
 std::string GnuplotLines(const std::vector<std::string>& lines) {
-  std::string q = "\"";
-  for (size_t i = 0; i < lines.size(); ++i) {
-    if (i) q += "\\n";
-    for (char c : lines[i]) {
-      if (c == '\\' || c == '"') q += '\\';
-      q += c == '\n' ? ' ' : c;
-    }
-  }
-  return q + "\"";
+  // Single-quoted lines joined by the constant "\n": no text reaches a double-quoted string,
+  // where gnuplot would run a backquoted command.
+  std::string q;
+  for (size_t i = 0; i < lines.size(); ++i) q += (i ? ".\"\\n\"." : "") + GnuplotQuote(lines[i]);
+  return q.empty() ? "''" : q;
 }
 
 std::string GnuplotColor(double b, double g, double r) {

@@ -32,10 +32,13 @@ RenderedFigure RenderGnuplot(const GnuplotFigure& figure);
 // Adds NAME.gp, the data files, NAME.png and NAME.pdf (rendered now) under `folder` of the set.
 void AddGnuplotFigure(OutputSet& out, const std::string& folder, const GnuplotFigure& figure);
 
-// A gnuplot string literal: single-quoted, with quotes doubled.
+// The one way text reaches a gnuplot script; every script writer uses these two. Data goes
+// through data files; names and titles through these literals, never interpolated bare.
+// A gnuplot string literal: single-quoted (no command or macro substitution inside), quotes
+// doubled, control characters (a line break would end the command) as spaces.
 std::string GnuplotQuote(const std::string& text);
-// A double-quoted literal of several lines (a title over two lines), backslashes and quotes
-// escaped.
+// A string expression of several lines (a title over two lines): each line a GnuplotQuote
+// literal, joined by the constant "\n".
 std::string GnuplotLines(const std::vector<std::string>& lines);
 // "#rrggbb" of a BGR triple as OpenCV holds colours.
 std::string GnuplotColor(double b, double g, double r);

@@ -3,9 +3,12 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -156,7 +159,128 @@ std::string LastLineOf(const std::string& path) {
   return nl == std::string::npos ? text : text.substr(nl + 1);
 }
 
-void WriteFileAtomic(const std::string& path, const std::string& data) {
+namespace {
+
+struct NotedInput {
+  dev_t dev;
+  ino_t ino;
+  std::string path;
+};
+std::mutex inputs_mu;
+std::vector<NotedInput>& NotedInputs() {
+  static std::vector<NotedInput> inputs;
+  return inputs;
+}
+
+const char* FileKind(mode_t mode) {
+  if (S_ISLNK(mode)) return "a symbolic link";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISDIR(mode)) return "a folder";
+  return "not a regular file";
+}
+
+// The `tool:` value of the first line of a writer list (".imaginav-written": "# imaginav-X").
+std::string WriterListTool(const std::string& dir) {
+  const fs::path list = fs::path(dir) / ".imaginav-written";
+  std::error_code ec;
+  if (!fs::is_regular_file(list, ec)) return "";
+  std::ifstream in(list);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("# ", 0) != 0) return "";
+  return line.substr(2);
+}
+
+}  // namespace
+
+static std::atomic<bool> inputs_guarded{false};
+
+void GuardInputs() { inputs_guarded = true; }
+
+void NoteInput(const std::string& path) {
+  struct stat st {};
+  if (!inputs_guarded || path.empty() || ::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return;
+  const std::lock_guard<std::mutex> lock(inputs_mu);
+  for (const auto& n : NotedInputs())
+    if (n.dev == st.st_dev && n.ino == st.st_ino) return;
+  NotedInputs().push_back({st.st_dev, st.st_ino, path});
+}
+
+void ForgetInput(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return;
+  const std::lock_guard<std::mutex> lock(inputs_mu);
+  auto& v = NotedInputs();
+  v.erase(
+      std::remove_if(v.begin(), v.end(),
+                     [&](const NotedInput& n) { return n.dev == st.st_dev && n.ino == st.st_ino; }),
+      v.end());
+}
+
+std::string ReadInput(const std::string& path) {
+  std::string data = ReadFile(path);
+  NoteInput(path);
+  return data;
+}
+
+void CheckWriteTarget(const std::string& path, const std::string& field) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) return;  // a new path; other failures surface on writing
+  if (!S_ISREG(st.st_mode))
+    throw ValidationError("command line", field, path,
+                          std::string("is ") + FileKind(st.st_mode) +
+                              "; a tool writes only regular files or paths that do not exist: "
+                              "remove it or write elsewhere");
+  const std::lock_guard<std::mutex> lock(inputs_mu);
+  for (const auto& n : NotedInputs())
+    if (n.dev == st.st_dev && n.ino == st.st_ino)
+      throw ValidationError("command line", field, path,
+                            "is the tool's own input " + n.path + "; write elsewhere");
+}
+
+std::vector<std::string> InputsUnder(const std::string& dir) {
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(fs::absolute(dir, ec), ec);
+  std::vector<std::string> under;
+  const std::lock_guard<std::mutex> lock(inputs_mu);
+  for (const auto& n : NotedInputs()) {
+    const fs::path p = fs::weakly_canonical(fs::absolute(n.path, ec), ec);
+    const auto rel = p.lexically_relative(root);
+    if (!rel.empty() && *rel.begin() != ".." && rel != ".") under.push_back(n.path);
+  }
+  return under;
+}
+
+std::string RunYamlTool(const std::string& text) {
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("tool:", 0) == 0) {
+      std::string v = line.substr(5);
+      v.erase(0, v.find_first_not_of(" \t\"'"));
+      while (!v.empty() &&
+             (v.back() == ' ' || v.back() == '\r' || v.back() == '"' || v.back() == '\''))
+        v.pop_back();
+      return v;
+    }
+  return "";
+}
+
+void CheckFolderOwner(const std::string& dir, const std::string& tool, const std::string& field) {
+  std::error_code ec;
+  const fs::path run = fs::path(dir) / "run.yaml";
+  const bool has_run = fs::is_regular_file(fs::symlink_status(run, ec));
+  const std::string owner = has_run ? RunYamlTool(ReadFile(run.string())) : WriterListTool(dir);
+  if (!owner.empty() && owner != tool)
+    throw ValidationError("command line", field, dir,
+                          "is a folder of " + owner + " (its " +
+                              (has_run ? "run.yaml" : "writer list .imaginav-written") + "); " +
+                              tool + " writes only into folders of its own: write elsewhere");
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& data, const std::string& field) {
+  CheckWriteTarget(path, field);
   const std::string tmp = TempName(path);
   WriteRaw(tmp, data);
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
@@ -257,7 +381,15 @@ WriterLock::~WriterLock() {
 void WriterLock::Replace(const OutputSet& out) {
   std::error_code ec;
   for (const auto& old : written_)
-    if (!out.Has(old)) fs::remove(fs::path(dir_) / old, ec);
+    if (!out.Has(old)) {
+      fs::path p = fs::path(dir_) / old;
+      if (!fs::is_regular_file(fs::symlink_status(p, ec))) continue;  // only the files it wrote
+      fs::remove(p, ec);
+      // and the subfolders that this leaves empty (record/ of an earlier run)
+      for (p = p.parent_path(); p.has_relative_path() && p != fs::path(dir_) && fs::is_empty(p, ec);
+           p = p.parent_path())
+        fs::remove(p, ec);
+    }
   std::string text = "# " + tool_ + "\n";
   for (const auto& name : out.Names()) text += name + "\n";
   if (::ftruncate(fd_, 0) != 0 ||
@@ -276,6 +408,10 @@ void OutputSet::Commit() const {
     created.push_back(p);
   fs::create_directories(dir_, ec);
   if (ec) throw IoError(dir_, "--out", "", "cannot create folder: " + ec.message());
+  // The writer rule before anything is written: each target, and the folder's owner.
+  for (const auto& [name, data] : files_)
+    CheckWriteTarget((fs::path(dir_) / name).string(), field_);
+  if (files_.count("run.yaml")) CheckFolderOwner(dir_, RunYamlTool(files_.at("run.yaml")), field_);
   std::vector<std::pair<std::string, std::string>> temps;
   auto cleanup = [&] {
     for (auto& t : temps) ::unlink(t.first.c_str());

@@ -25,9 +25,40 @@ std::string LastLineOf(const std::string& path);
 // The largest file ReadFile reads (datasets included) [bytes].
 constexpr unsigned long long kMaxInputBytes = 4ULL << 30;
 
+// The writer rule, kept here for every tool. The loaders note each file a tool reads as its
+// input (the map and catalog, the model and its metadata, the dataset, the --config file, the
+// experiment file, the record); every writer then calls CheckWriteTarget on each path before
+// it writes there, and refuses (ValidationError naming `field` and the path):
+//   - a path that exists and is not a regular file: a FIFO, a device node, a socket, a folder,
+//     a symbolic link (to anything): a tool never replaces what is not a plain file;
+//   - a file that is one of the tool's inputs, by file identity (device and inode), so a hard
+//     link or another spelling of the same file is caught as well.
+// A path that does not exist passes.
+// The rule holds in a tool's process: RunTool (bin/tool.h) turns it on first thing with
+// GuardInputs. Before that (a library used in-process, the unit tests) nothing is noted.
+void GuardInputs();
+void NoteInput(const std::string& path);
+// ReadFile, then NoteInput.
+std::string ReadInput(const std::string& path);
+// Takes a noted input back: a file that the tool updates in place by design (the model of
+// imaginav-train --calibrate-only), just before it writes it.
+void ForgetInput(const std::string& path);
+void CheckWriteTarget(const std::string& path, const std::string& field = "--out");
+// The noted inputs that lie under `dir` (through real paths), for a tool that is about to
+// delete or replace a folder's contents.
+std::vector<std::string> InputsUnder(const std::string& dir);
+// Throws ValidationError naming `field` and the folder when `dir` belongs to another tool than
+// `tool`: its run.yaml, or else its writer list (WriterLock), names another. A folder that holds
+// neither is anybody's.
+void CheckFolderOwner(const std::string& dir, const std::string& tool,
+                      const std::string& field = "--out");
+// The tool named by the first `tool:` line of a run.yaml text ("" when none).
+std::string RunYamlTool(const std::string& text);
+
 // Writes data to a temporary name beside path, then renames it into place, so that a reader
-// never sees a partial file. Throws IoError.
-void WriteFileAtomic(const std::string& path, const std::string& data);
+// never sees a partial file. Checks `path` by CheckWriteTarget first. Throws IoError.
+void WriteFileAtomic(const std::string& path, const std::string& data,
+                     const std::string& field = "--out");
 // A temporary name beside `path` (hidden, with the host, the process and a random part), for a
 // file renamed into place when complete. `keep_extension` keeps the file's extension last
 // (".m.tmp~<host>~<pid>~<hex>.pt"), for files whose companions are named after them.
@@ -63,7 +94,12 @@ class OutputSet {
   void Add(const std::string& name, const Bytes& data);
   bool Has(const std::string& name) const { return files_.count(name) > 0; }
   // Creates the folder when needed and writes every file. Throws IoError naming the folder.
+  // Every target passes CheckWriteTarget before anything is written, and a run.yaml of the set
+  // replaces only a run.yaml of the same tool: a folder whose run.yaml (or whose writer list,
+  // see WriterLock) another tool wrote is that tool's, and is refused.
   void Commit() const;
+  // The flag named in the errors of Commit's checks ("--out" unless set).
+  void set_field(std::string field) { field_ = std::move(field); }
   // Throws ValidationError naming `field` and the input when a file of the set would replace
   // one of `inputs` (the same file under any name; "" entries are skipped): a tool never writes
   // over what it reads.
@@ -77,6 +113,7 @@ class OutputSet {
 
  private:
   std::string dir_;
+  std::string field_ = "--out";
   std::map<std::string, std::string> files_;
 };
 

@@ -10,7 +10,7 @@
 
 namespace imaginav {
 
-YAML::Node LoadYamlFile(const std::string& path) { return ParseYamlText(ReadFile(path), path); }
+YAML::Node LoadYamlFile(const std::string& path) { return ParseYamlText(ReadInput(path), path); }
 
 namespace {
 

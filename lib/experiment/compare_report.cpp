@@ -11,6 +11,7 @@
 #include "experiment/figures.h"
 #include "experiment/html_report.h"
 #include "sim/figure.h"
+#include "world/map.h"
 
 namespace imaginav::experiment {
 
@@ -33,6 +34,17 @@ Episodes ReadEpisodes(const std::string& dir) {
   e.table = ParseCsv(ReadFile(file), file);
   e.agent = e.table.Column("agent");
   if (e.agent < 0) throw ParseError(file, "agent", "", "column missing");
+  // Names become file names and figure titles: each passes the name rule here, at the reader.
+  for (const char* column : {"map", "path", "agent"}) {
+    const int c = e.table.Column(column);
+    if (c < 0) continue;
+    for (size_t i = 0; i < e.table.rows.size(); ++i) {
+      const std::string& name = e.table.rows[i][static_cast<size_t>(c)];
+      if (!world::IsSafeName(name))
+        throw ParseError(file, std::string(column) + " (row " + std::to_string(i + 1) + ")", name,
+                         std::string("a ") + column + " name " + world::kSafeNameRule);
+    }
+  }
   return e;
 }
 
@@ -74,7 +86,7 @@ bool AddSideBySide(OutputSet& out, const std::string& column, const Episodes& a,
           char* end = nullptr;
           const std::string& cell = r[static_cast<size_t>(cols[s])];
           const double v = std::strtod(cell.c_str(), &end);
-          if (cell.empty() || *end != '\0' || std::isnan(v)) continue;
+          if (cell.empty() || *end != '\0' || !Drawable(v)) continue;
           data += Num(slot + EpisodeJitter(r, 0.2)) + " " + Num(v) + "\n";
           lo = std::min(lo, v);
           hi = std::max(hi, v);
@@ -118,6 +130,7 @@ std::map<std::string, std::string> PathBlocks(const std::string& text) {
     if (line.rfind("# ", 0) == 0 && line.find(' ', 2) == std::string::npos && line.size() > 2) {
       if (!agent.empty()) blocks[agent] = body;
       agent = line.substr(2);
+      if (!world::IsSafeName(agent)) agent.clear();  // not a block of this project's writing
       body.clear();
       header = false;
       continue;

@@ -122,6 +122,11 @@ std::string ModelOf(std::string& a, const YamlReader& where, const std::string& 
                  "': its column would read as that agent; rename the file");
     return pt.string();
   }
+  try {
+    imagination::RefuseBuiltinCase(a, file, "agents");
+  } catch (const InputError& e) {
+    where.Fail(e.reason());
+  }
   if (imagination::IsBuiltinAgent(a)) return "";
   try {
     return imagination::ModelAgentFile(a, c.models, file, "agents");

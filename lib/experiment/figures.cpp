@@ -27,6 +27,8 @@ const sim::Metric* FindMetric(const std::string& column) {
 
 }  // namespace
 
+bool Drawable(double v) { return std::isfinite(v) && std::fabs(v) <= 1e12; }
+
 std::string FigureNumber(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
@@ -93,7 +95,7 @@ void AddBoxPlots(OutputSet& out, const std::vector<std::string>& agents,
       for (const auto& r : rows)
         if (r.cells[2] == agents[i]) {
           const double v = r.Get(column);
-          if (std::isnan(v)) continue;
+          if (!Drawable(v)) continue;
           const double jitter = EpisodeJitter(r.cells, 0.36);
           data += Num(static_cast<double>(i + 1) + jitter) + " " + Num(v) + "\n";
           lo = std::min(lo, v);
@@ -102,11 +104,11 @@ void AddBoxPlots(OutputSet& out, const std::vector<std::string>& agents,
         }
       counts.push_back(n);
       for (const auto& st : stats)
-        if (st.metric == column && st.agent == agents[i] && st.vs.empty() && std::isfinite(st.mean))
+        if (st.metric == column && st.agent == agents[i] && st.vs.empty() && Drawable(st.mean))
           means += Num(static_cast<double>(i + 1) + 0.34) + " " + Num(st.mean) + " " +
-                   Num(std::isfinite(st.ci_low) ? st.ci_low : st.mean) + " " +
-                   Num(std::isfinite(st.ci_high) ? st.ci_high : st.mean) + " " +
-                   std::to_string(st.n) + "\n";
+                   Num(Drawable(st.ci_low) ? st.ci_low : st.mean) + " " +
+                   Num(Drawable(st.ci_high) ? st.ci_high : st.mean) + " " + std::to_string(st.n) +
+                   "\n";
     }
     f.data[f.name + ".dat"] = data;
     f.data[f.name + "_mean.dat"] = means;

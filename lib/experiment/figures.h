@@ -24,6 +24,10 @@ namespace imaginav::experiment {
 struct EpisodeRow;
 
 // A number as the figures' data files write it (%.6g), and an agent's colour as "#rrggbb".
+// Whether a metric value is drawn in a figure: finite and within +-1e12 (no metric of an episode
+// comes near; a hand-edited 1e308 would overflow gnuplot's axis range). The tables keep every
+// value; a figure leaves the others out.
+bool Drawable(double v);
 std::string FigureNumber(double v);
 std::string AgentGnuplotColor(const std::string& agent);
 

@@ -109,13 +109,23 @@ FolderLock::FolderLock(const ExperimentConfig& config, const std::string& out_di
   const std::string file = (fs::path(out_dir) / kLockFile).string();
   const bool had_lock = fs::exists(file, ec);
   // The experiment file itself among what the run writes (-e DIR/run.yaml --out DIR).
-  for (const auto& e : fs::directory_iterator(out_dir, ec))
-    if (IsExperimentOutput(e.path().filename().string()) && e.is_regular_file(ec) &&
-        fs::equivalent(e.path(), config.file, ec))
+  // and any input of the run (the experiment file, a map, a catalog, a model) inside a folder
+  // of what the run writes or --force clears (-e OUT/figures/e.yaml --out OUT).
+  for (const auto& e : fs::directory_iterator(out_dir, ec)) {
+    if (!IsExperimentOutput(e.path().filename().string())) continue;
+    if (e.is_regular_file(ec) && fs::equivalent(e.path(), config.file, ec))
       throw ValidationError(config.file, "--out", out_dir,
                             "the experiment file is one of the files the run writes there (" +
                                 e.path().filename().string() +
                                 "); keep experiment files outside their output folder");
+    if (e.is_directory(ec))
+      for (const std::string& input : InputsUnder(e.path().string()))
+        throw ValidationError(config.file, "--out", out_dir,
+                              "the run's input " + input + " lies in " +
+                                  e.path().filename().string() +
+                                  "/, which the run writes (and --force clears); keep inputs "
+                                  "outside their output folder");
+  }
   fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0)
     throw IoError(file, "--out", "", std::string("cannot open: ") + std::strerror(errno));

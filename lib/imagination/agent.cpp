@@ -1,6 +1,7 @@
 #include "imagination/agent.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 
@@ -8,6 +9,7 @@
 #include "core/options.h"
 #include "imagination/metrics.h"
 #include "sensing/egocentric.h"
+#include "world/map.h"
 
 namespace imaginav::imagination {
 
@@ -111,9 +113,42 @@ const std::vector<std::string>& BuiltinAgents() {
   return names;
 }
 
+namespace {
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+}  // namespace
+
 bool IsBuiltinAgent(const std::string& name) {
   const auto& b = BuiltinAgents();
-  return std::find(b.begin(), b.end(), name) != b.end();
+  return std::find(b.begin(), b.end(), Lower(name)) != b.end();
+}
+
+void RefuseBuiltinCase(const std::string& name, const std::string& source,
+                       const std::string& field) {
+  const auto& b = BuiltinAgents();
+  if (IsBuiltinAgent(name) && std::find(b.begin(), b.end(), name) == b.end())
+    throw ValidationError(source, field, name,
+                          "is the built-in agent '" + Lower(name) +
+                              "' in another case; built-in names are reserved in any case: "
+                              "write '" +
+                              Lower(name) + "'");
+}
+
+void CheckModelFileName(const std::string& path, const std::string& source,
+                        const std::string& field) {
+  const fs::path p(path);
+  if (p.extension() != ".pt") throw ValidationError(source, field, path, "must end in .pt");
+  const std::string stem = p.stem().string();
+  if (!world::IsSafeName(stem) || fs::path(stem).extension() == ".pt")
+    throw ValidationError(source, field, path,
+                          std::string("the model's name (the file's stem) ") +
+                              world::kSafeNameRule + ", and does not end in .pt itself");
+  if (IsBuiltinAgent(stem))
+    throw ValidationError(source, field, path,
+                          "is named like the built-in agent '" + stem +
+                              "' (in any case): the name would mean the built-in; choose another");
 }
 
 std::vector<std::string> ModelAgents(const std::string& models_dir) {
@@ -157,6 +192,7 @@ std::unique_ptr<Agent> MakeAgent(const std::string& name, const AgentOptions& op
                                  const std::string& models_dir, const std::string& source,
                                  const std::string& field) {
   options.Validate();
+  RefuseBuiltinCase(name, source, field);
   if (name == "none") return std::make_unique<NoneAgent>();
   if (name == "oracle") return std::make_unique<OracleAgent>();
   if (name == "dilate") return std::make_unique<DilateAgent>(options.dilate_radius);

@@ -77,7 +77,18 @@ class Agent {
 
 // none, dilate, oracle.
 const std::vector<std::string>& BuiltinAgents();
+// True for a built-in agent's name in any case ("Oracle", "NONE"): such a name is reserved
+// everywhere (model files, columns, imports) and accepted only as written above.
 bool IsBuiltinAgent(const std::string& name);
+// Throws ValidationError naming `source`, `field` and the name when it is a built-in agent's
+// name in another case, with the spelling to use.
+void RefuseBuiltinCase(const std::string& name, const std::string& source,
+                       const std::string& field);
+// The rule for a model file that a tool writes (import, train): NAME.pt where NAME follows the
+// name rule of maps and paths (world::IsSafeName), is not a built-in agent's name in any case and
+// does not itself end in .pt. Throws ValidationError naming `source`, `field` and the path.
+void CheckModelFileName(const std::string& path, const std::string& source,
+                        const std::string& field);
 // The model agents found in `models_dir`: every NAME.pt with a NAME.yaml beside it, sorted.
 std::vector<std::string> ModelAgents(const std::string& models_dir);
 // The model file of a model agent: `models_dir`/NAME.pt, checked together with its NAME.yaml.

@@ -194,7 +194,7 @@ void WriteDataset(const std::string& path, const DatasetHeader& header,
   WriteFileAtomic(path, out);
 }
 
-DatasetReader::DatasetReader(const std::string& path) : path_(path), data_(ReadFile(path)) {
+DatasetReader::DatasetReader(const std::string& path) : path_(path), data_(ReadInput(path)) {
   size_t pos = 0;
   auto need = [&](size_t n, const char* what) {
     if (data_.size() - pos < n || pos > data_.size())

@@ -100,7 +100,7 @@ std::string ModelInfo::ToYaml() const {
   return std::string(e.c_str()) + "\n";
 }
 
-ModelInfo ModelInfo::Load(const std::string& path) { return Parse(ReadFile(path), path); }
+ModelInfo ModelInfo::Load(const std::string& path) { return Parse(ReadInput(path), path); }
 
 namespace {
 
@@ -151,9 +151,9 @@ void VerifyArchive(const std::string& z, const std::string& path) {
 ModelFiles ModelFiles::Read(const std::string& weights_path) {
   ModelFiles f;
   f.weights_path = weights_path;
-  f.weights = ReadFile(weights_path);
+  f.weights = ReadInput(weights_path);
   VerifyArchive(f.weights, weights_path);
-  f.metadata = ReadFile(f.metadata_path());
+  f.metadata = ReadInput(f.metadata_path());
   return f;
 }
 

@@ -154,7 +154,7 @@ Network Network::Load(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw IoError(path, "", "", "model file not found");
-  return FromBytes(ReadFile(path), path);
+  return FromBytes(ReadInput(path), path);
 }
 
 Network Network::FromBytes(const std::string& bytes, const std::string& path) {

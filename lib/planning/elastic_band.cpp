@@ -21,7 +21,9 @@ void ElasticBandOptions::ApplyRobot(const RobotDescription& robot) {
 }
 
 void ElasticBandOptions::Declare(OptionTable& t) {
-  const Range weight = Range::NonNegative();
+  // Up to 1e6: a squared residual of the band stays far within double's range there, and no
+  // weight of TEB's or of this band's tuning comes near (beyond it Ceres fails to converge).
+  const Range weight = Range::Closed(0.0, 1e6);
   t.Number("dt_ref", dt_ref, "s", Range::Positive(), "band reference time step")
       .Number("dt_hysteresis", dt_hysteresis, "s", Range::NonNegative(),
               "band time step hysteresis; < dt_ref")

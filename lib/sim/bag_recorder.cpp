@@ -42,10 +42,13 @@ BagRecorder::BagRecorder(std::string bag_path, BagOptions options)
   options_.Validate();
   if (path_.empty()) throw ValidationError("command line", "--bag", "", "names no file");
   std::error_code ec;
-  if (fs::is_directory(path_, ec)) throw IoError(path_, "--bag", "", "is a folder");
+  // The writer rule (core/io.h): no device, FIFO, link or folder, and none of the tool's inputs.
+  CheckWriteTarget(path_, "--bag");
   const fs::path parent = fs::path(path_).parent_path();
   if (!parent.empty() && !fs::is_directory(parent, ec))
     throw IoError(path_, "--bag", "", "its folder does not exist");
+  // What a killed run left there (its partial bag and the writer's error file) goes now.
+  RemoveStaleTemporaries(parent.empty() ? std::string(".") : parent.string());
   partial_ = TempName(path_);
   err_file_ = partial_ + ".err";
   int sv[2], ready[2];
@@ -258,6 +261,12 @@ void BagRecorder::Finish() {
   if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) Fail("the bag writer failed");
   finished_ = true;
   ::unlink(err_file_.c_str());
+  try {
+    CheckWriteTarget(path_, "--bag");  // again: the path may have changed during the episode
+  } catch (...) {
+    ::unlink(partial_.c_str());
+    throw;
+  }
   if (std::rename(partial_.c_str(), path_.c_str()) != 0) {
     const int err = errno;
     ::unlink(partial_.c_str());

@@ -75,6 +75,24 @@ double Millis(std::chrono::steady_clock::time_point since) {
 
 void CheckEpisodeStart(const world::Map& map, const world::MapPath& path,
                        const EpisodeOptions& options) {
+  // The fused map's dense mirror covers the map and the laser's reach around it (16 bytes a
+  // cell): its size is checked here, before anything is allocated, against a declared limit.
+  const EpisodeOptions resolved = options.Resolve();
+  const Box2 reach = Reach(map, resolved.laser);
+  const double res = resolved.fused.resolution;
+  const double cells = std::ceil((reach.max.x() - reach.min.x()) / res + 1) *
+                       std::ceil((reach.max.y() - reach.min.y()) / res + 1);
+  if (!(cells <= kMaxFusedCells)) {
+    char what[160];
+    std::snprintf(what, sizeof what, "%.3g cells (%.0f x %.0f m at %.3g m)", cells,
+                  reach.max.x() - reach.min.x(), reach.max.y() - reach.min.y(), res);
+    throw ValidationError(
+        "episode options", "laser.range_max / fused.resolution",
+        FormatValue(resolved.laser.range_max) + " m / " + FormatValue(res) + " m",
+        std::string("the fused map over the map and the laser's reach would hold ") + what +
+            ", above the limit of " + std::to_string(static_cast<long long>(kMaxFusedCells)) +
+            " cells (256 MiB): lower laser.range_max or raise fused.resolution");
+  }
   map.CheckStart(path.start, options.Resolve().robot.radius,
                  "paths[" + path.name + "].start (robot.radius " +
                      FormatValue(options.Resolve().robot.radius) + " m)");

@@ -45,6 +45,10 @@ struct StageProfile {
   double PerCycle(int stage) const { return cycles ? ms[stage] / static_cast<double>(cycles) : 0; }
 };
 
+// The most cells of the fused map's dense mirror (the map and the laser's reach around it at
+// fused.resolution): 16 Mi cells, 256 MiB. CheckEpisodeStart refuses options beyond it.
+constexpr double kMaxFusedCells = 16.0 * 1024 * 1024;
+
 // The shared pose validator (world::Map::CheckRobotPose) on the path's start for this
 // episode's robot: throws ValidationError naming the map file, the path and the radius when the
 // robot there would overlap a wall or a leg (before, such a start ran and became a collision).

@@ -29,7 +29,10 @@ std::vector<EpisodeField> DerivedEpisodeFields(EpisodeOptions& o) {
 
 namespace {
 
-void Apply(const YamlReader& node, const std::string& prefix, std::vector<EpisodeField>& fields) {
+// `seen`: each option set so far and where, so that one given twice (nested and dotted,
+// `robot: {v_max: ..}` beside `robot.v_max: ..`) is an error naming both places.
+void Apply(const YamlReader& node, const std::string& prefix, std::vector<EpisodeField>& fields,
+           std::map<std::string, std::string>& seen) {
   std::vector<std::string> allowed;
   std::map<std::string, bool> groups;
   for (const auto& f : fields) {
@@ -45,11 +48,18 @@ void Apply(const YamlReader& node, const std::string& prefix, std::vector<Episod
   for (const std::string& key : node.Keys()) {
     const YamlReader v = node[key];
     if (key.find('.') == std::string::npos && groups[key]) {
-      Apply(v.RequireMap(), prefix + key + ".", fields);
+      Apply(v.RequireMap(), prefix + key + ".", fields, seen);
       continue;
     }
     for (auto& f : fields)
       if (f.name == prefix + key) {
+        const std::string spelled =
+            "'" + key + "'" +
+            (prefix.empty() ? "" : " under '" + prefix.substr(0, prefix.size() - 1) + "'");
+        const auto [at, fresh] = seen.emplace(f.name, spelled);
+        if (!fresh)
+          v.Fail("the option " + f.name + " is given twice: as " + spelled + " and as " +
+                 at->second);
         if (f.real) *f.real = v.AsDouble();
         if (f.text) *f.text = v.AsString();
         if (f.boolean) *f.boolean = v.AsBool();
@@ -66,7 +76,8 @@ void Apply(const YamlReader& node, const std::string& prefix, std::vector<Episod
 
 void ApplyEpisodeYaml(const YamlReader& node, EpisodeOptions& o) {
   std::vector<EpisodeField> fields = EpisodeFields(o);
-  Apply(node.RequireMap(), "", fields);
+  std::map<std::string, std::string> seen;
+  Apply(node.RequireMap(), "", fields, seen);
 }
 
 std::string EpisodeOptionsText(const EpisodeOptions& o) {

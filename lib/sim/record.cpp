@@ -47,7 +47,7 @@ void RecordOptions::Validate() const {
 }
 
 std::string MapFileHash(const std::string& map_file) {
-  const std::string data = ReadFile(map_file);
+  const std::string data = ReadInput(map_file);
   return Hex(Fnv1a64(data.data(), data.size()));
 }
 
@@ -230,7 +230,7 @@ namespace {
 class RecordTable {
  public:
   RecordTable(const std::string& dir, const std::string& name)
-      : file_((fs::path(dir) / name).string()), table_(ParseCsv(ReadFile(file_), file_)) {}
+      : file_((fs::path(dir) / name).string()), table_(ParseCsv(ReadInput(file_), file_)) {}
   size_t rows() const { return table_.rows.size(); }
   int Col(const std::string& name) const {
     const int c = table_.Column(name);

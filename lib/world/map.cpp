@@ -283,7 +283,7 @@ void Map::Finish() {
   }
 }
 
-Map Map::Load(const std::string& path) { return Parse(ReadFile(path), path); }
+Map Map::Load(const std::string& path) { return Parse(ReadInput(path), path); }
 
 Map Map::Parse(const std::string& text, const std::string& path, const Catalog* catalog) {
   Map m;

@@ -261,9 +261,10 @@ TEST(BadInputMatrix, ConfigFilesAreStrictAndNamesGetSuggestions) {
                  {"unknown flag --outt", "did you mean '--out'"});
   ExpectBadInput("navigate", nav + "--agent unet60xt", tmp, out,
                  {"unet60xt", "did you mean 'unet60ext'"});
-  // An angle in degrees by mistake: accepted, with a warning naming radians.
+  // An angle in degrees by mistake: accepted, with a warning naming radians (into a folder of
+  // its own: the navigate run below would refuse a folder of imaginav-scan).
   const testing::ToolRun degrees =
-      RunTool("scan", "--map " + f.good + " --pose 1,1,90 --out " + out, tmp);
+      RunTool("scan", "--map " + f.good + " --pose 1,1,90 --out " + tmp.File("scan"), tmp);
   EXPECT_EQ(degrees.status, 0) << degrees.err;
   EXPECT_NE(degrees.err.find("radians"), std::string::npos) << degrees.err;
   // A valid file is read, and flags override it.
