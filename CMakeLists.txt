@@ -179,7 +179,7 @@ endif()
 # yaml for /usr/bin/python3); labelled `python` (`make test-python`).
 option(IMAGINAV_PYTHON "register the PyTorch interchange tests (tests/python)" OFF)
 if(IMAGINAV_PYTHON)
-  foreach(t export import tampered train npz)
+  foreach(t export import tampered arguments train npz)
     add_test(NAME python_${t} COMMAND /usr/bin/python3
              ${CMAKE_SOURCE_DIR}/tests/python/pytorch_test.py ${CMAKE_BINARY_DIR}/bin ${t})
     set_tests_properties(python_${t} PROPERTIES LABELS python
@@ -243,7 +243,7 @@ set_tests_properties(Docs.TablesAreWhatTheReferenceFilesGive PROPERTIES LABELS d
 # Fuzz targets (tests/fuzz/): with IMAGINAV_FUZZ (clang) libFuzzer binaries for `make fuzz`;
 # otherwise each harness is linked with a replay driver and ctest feeds it the regression inputs
 # of past findings (tests/fuzz/regressions/<target>/).
-foreach(target map experiment dataset model_info compare map_server flatland)
+foreach(target map experiment dataset model_info compare map_server flatland record)
   if(IMAGINAV_FUZZ)
     add_executable(fuzz_${target} tests/fuzz/${target}_fuzz.cpp)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

@@ -38,7 +38,8 @@ test-asan: deps
 
 # libFuzzer targets (clang, ASan + UBSan) in build-fuzz/: the map and catalog loader, the
 # experiment file loader, the dataset reader, the model metadata reader, imaginav-compare's
-# readers and the map_server and Flatland importers, each for FUZZ_RUNS
+# readers, the map_server and Flatland importers and the episode record reader (imaginav-replay),
+# each for FUZZ_RUNS
 # executions or FUZZ_SECONDS, whichever comes first, each input limited to 10 s and 2 GB
 # (scripts/fuzz.sh; FUZZ_TARGETS picks some, e.g. FUZZ_TARGETS=map).
 FUZZ_BUILD = build-fuzz
@@ -48,8 +49,8 @@ fuzz: deps
 	@test -f $(FUZZ_BUILD)/CMakeCache.txt || CXX=clang++ cmake -S . -B $(FUZZ_BUILD) \
 	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIMAGINAV_FUZZ=ON
 	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target fuzz_map fuzz_experiment fuzz_dataset \
-	  fuzz_model_info fuzz_compare fuzz_map_server fuzz_flatland imaginav-dataset \
-	  imaginav-render imaginav-export
+	  fuzz_model_info fuzz_compare fuzz_map_server fuzz_flatland fuzz_record imaginav-dataset \
+	  imaginav-render imaginav-export imaginav-navigate
 	ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
 	  scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_RUNS) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 

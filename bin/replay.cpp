@@ -2,6 +2,7 @@
 // an animated PNG and a contact sheet.
 #include "sim/replay.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "bin/common.h"
@@ -55,22 +56,38 @@ int main(int argc, char** argv) {
     CheckOutputDir(out_dir);
     CheckFolderOwner(out_dir, app.get_name());
 
+    RemoveStaleTemporaries(out_dir);  // a killed run's partial animation
+
     const sim::Replayer replayer(map, record, o);
     const std::vector<double> times = sim::FrameTimes(record, o);
-    std::vector<cv::Mat> frames;
-    Progress progress("imaginav-replay", static_cast<long long>(times.size()));
-    for (double t : times) {
-      frames.push_back(replayer.Frame(t));
-      progress.Update(static_cast<long long>(frames.size()));
-    }
-    progress.Finish();
+    // Streamed: each frame goes into the animation's file as it is drawn, and only the contact
+    // sheet's frames stay in memory.
     OutputSet out(out_dir);
-    out.Add("replay.png", EncodeApng(frames, 1000 / o.fps));
-    out.Add("contact_sheet.png", EncodePng(sim::ContactSheet(frames, times, o)));
+    const std::vector<size_t> sheet = sim::ContactSheetFrames(times.size(), o);
+    std::vector<cv::Mat> sheet_frames;
+    std::vector<double> sheet_times;
+    const std::string apng = out.TempFor("replay.png");
+    {
+      ApngFileWriter writer(apng, static_cast<int>(times.size()), 1000 / o.fps);
+      Progress progress("imaginav-replay", static_cast<long long>(times.size()));
+      for (size_t i = 0; i < times.size(); ++i) {
+        const cv::Mat frame = replayer.Frame(times[i]);
+        writer.Add(frame);
+        if (std::find(sheet.begin(), sheet.end(), i) != sheet.end()) {
+          sheet_frames.push_back(frame);
+          sheet_times.push_back(times[i]);
+        }
+        progress.Update(static_cast<long long>(i) + 1);
+      }
+      progress.Finish();
+      writer.Finish();
+    }
+    out.AddWritten("replay.png", apng);
+    out.Add("contact_sheet.png", EncodePng(sim::ContactSheet(sheet_frames, sheet_times, o)));
     out.Add("run.yaml", RunMetadataYaml(app));
     out.RefuseOverwriting({map_path, record_dir + "/record.yaml"}, "--out");
     out.Commit();
-    std::fprintf(stderr, "imaginav-replay: %zu frames (%.1f s simulated) in %s\n", frames.size(),
+    std::fprintf(stderr, "imaginav-replay: %zu frames (%.1f s simulated) in %s\n", times.size(),
                  record.end_t, out_dir.c_str());
   });
 }

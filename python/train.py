@@ -38,8 +38,25 @@ def symmetry(t, k):
     return torch.flip(r, (-1,)) if k >= 4 else r
 
 
-def parse():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+class Parser(argparse.ArgumentParser):
+    """argparse with the tools' contract: bad input is one line and exit status 2."""
+
+    def error(self, message):
+        fail(message)
+
+
+BUILT_IN_AGENTS = ("none", "dilate", "oracle")
+
+
+def safe_name(name):
+    """The project's name rule (maps, paths, agents, models): letters, digits, '_', '-', '.',
+    not starting with '.', without '__', 1 to 100 characters."""
+    ok = all(c.isascii() and (c.isalnum() or c in "_-.") for c in name)
+    return ok and 0 < len(name) <= 100 and not name.startswith(".") and "__" not in name
+
+
+def parse(argv=None):
+    ap = Parser(description=__doc__.split("\n")[0])
     ap.add_argument("--data", required=True, help="dataset.npz (imaginav-dataset --format npz)")
     ap.add_argument("--out", required=True, help="folder for state_dict.pt, meta.yaml, train.csv")
     ap.add_argument("--name", help="the model's name [the --out folder's name]")
@@ -54,16 +71,43 @@ def parse():
     ap.add_argument("--val-maps", default="", help="comma-separated map names to validate on")
     ap.add_argument("--exclude-maps", default="", help="map names neither trained nor validated on")
     ap.add_argument("--val-fraction", type=float, default=0.1,
-                    help="without --val-maps: the last share of the samples validates")
+                    help="without --val-maps: the last share of the samples validates, in (0, 1)")
     ap.add_argument("--max-samples", type=int, default=0, help="train on at most this many (0: all)")
     ap.add_argument("--init", help="a state_dict.pt to start from (fine-tuning)")
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--device", default="auto", help="cpu, cuda or auto (cuda when present)")
-    a = ap.parse_args()
+    ap.add_argument("--seed", type=int, default=1, help="in [0, 2^63 - 1]")
+    ap.add_argument("--device", default="auto", help="cpu, cuda, cuda:N or auto (cuda when present)")
+    a = ap.parse_args(argv)
     if not 1 <= a.epochs <= 10000 or not 1 <= a.batch <= 1024:
         fail("--epochs must be in [1, 10000] and --batch in [1, 1024]")
     if not (0 < a.lr <= 1 and 0 <= a.lr_min <= a.lr):
         fail("--lr must be in (0, 1] and --lr-min in [0, --lr]")
+    if not 0 < a.val_fraction < 1:  # NaN fails too
+        fail("--val-fraction %s: must be in (0, 1)" % a.val_fraction)
+    if a.max_samples < 0:
+        fail("--max-samples %d: must be >= 0 (0: all)" % a.max_samples)
+    if not 0 <= a.seed <= 2 ** 63 - 1:
+        fail("--seed %d: must be in [0, 2^63 - 1]" % a.seed)
+    if a.device not in ("auto", "cpu", "cuda") and not (
+            a.device.startswith("cuda:") and a.device[5:].isdigit()):
+        fail("--device %s: expected cpu, cuda, cuda:N or auto" % a.device)
+    if a.device.startswith("cuda") and not torch.cuda.is_available():
+        fail("--device %s: no CUDA device here (torch.cuda.is_available() is false)" % a.device)
+    for flag, path in (("--data", a.data), ("--init", a.init)):
+        if path is not None and not os.path.isfile(path):
+            fail("%s %s: %s" % (flag, path, "not a regular file" if os.path.exists(path)
+                                else "no such file"))
+    if os.path.exists(a.out) and not os.path.isdir(a.out):
+        fail("--out %s: exists and is not a folder" % a.out)
+    name = a.name or os.path.basename(os.path.normpath(a.out))
+    if not safe_name(name) or name.endswith(".pt"):
+        fail("--name %r: a model's name is letters, digits, '_', '-' or '.', not starting with "
+             "'.', without '__', 1 to 100 characters, not ending in .pt" % name)
+    if name.lower() in BUILT_IN_AGENTS:
+        fail("--name %s: the built-in agent %s (in any case); choose another" % (name, name.lower()))
+    both = sorted(set(s for s in a.val_maps.split(",") if s)
+                  & set(s for s in a.exclude_maps.split(",") if s))
+    if both:
+        fail("--val-maps and --exclude-maps both name %s" % ", ".join(both))
     return a
 
 
@@ -113,7 +157,11 @@ def main():
     torch.manual_seed(a.seed)
     net = UNet()
     if a.init:
-        net.load_state_dict(torch.load(a.init))
+        try:
+            net.load_state_dict(torch.load(a.init, map_location="cpu"))
+        except (RuntimeError, OSError, EOFError, ValueError, KeyError, TypeError) as e:
+            fail("--init %s: not a state dict of this network (%s)"
+                 % (a.init, str(e).splitlines()[0] if str(e) else type(e).__name__))
     net.to(device)
     opt = torch.optim.Adam(net.parameters(), lr=a.lr)
     steps = math.ceil(len(train_i) / a.batch)

@@ -63,6 +63,7 @@ NodeOptions ReadOptions(const ros::NodeHandle& p) {
   rosutil::Param(p, "publish_mask", o.publish_mask);
   rosutil::Param(p, "publish_fused", o.publish_fused);
   rosutil::Param(p, "fused_size", o.fused_size);
+  rosutil::RefuseUnknownParams(p);
   try {
     o.agent.Validate();
   } catch (const InputError& e) {

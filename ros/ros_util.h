@@ -17,10 +17,36 @@
 
 namespace imaginav::rosutil {
 
+// The private parameters a program has asked for through Param, in order.
+inline std::vector<std::string>& AskedParams() {
+  static std::vector<std::string> names;
+  return names;
+}
+
+// Throws ValidationError naming the first private parameter of `nh` set on the parameter server
+// that the program never asked for (`_modle:=...`), with the nearest known one: a typo is an
+// error, not a silent default. Call it after the last Param.
+inline void RefuseUnknownParams(const ros::NodeHandle& nh) {
+  std::vector<std::string> all;
+  if (!ros::param::getParamNames(all)) return;
+  const std::string prefix = nh.getNamespace() + "/";
+  for (const std::string& full : all) {
+    if (full.rfind(prefix, 0) != 0) continue;
+    const std::string rest = full.substr(prefix.size());
+    const std::string name = rest.substr(0, rest.find('/'));
+    const auto& known = AskedParams();
+    if (std::find(known.begin(), known.end(), name) == known.end())
+      throw ValidationError("parameter", "~" + name, "",
+                            "unknown private parameter" + DidYouMean(name, known));
+  }
+}
+
 // Reads private parameter `name` into `value` when it is set; leaves `value` otherwise. Throws
 // ValidationError naming ~name when it has another type (a double also takes an integer).
 template <typename T>
 void Param(const ros::NodeHandle& nh, const std::string& name, T& value) {
+  if (std::find(AskedParams().begin(), AskedParams().end(), name) == AskedParams().end())
+    AskedParams().push_back(name);
   if (!nh.hasParam(name)) return;
   XmlRpc::XmlRpcValue v;
   nh.getParam(name, v);

@@ -254,6 +254,7 @@ int main(int argc, char** argv) {
     rosutil::Param(p, "models_dir", o.models_dir);
     rosutil::Param(p, "speed", o.speed);
     rosutil::Param(p, "seed", o.seed);
+    rosutil::RefuseUnknownParams(p);
     if (o.drive != "path" && o.drive != "cmd_vel")
       throw ValidationError("parameter", "~drive", o.drive, "expected path or cmd_vel");
     if (!(o.speed > 0.0 && o.speed <= 100.0))

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs every libFuzzer target of a fuzz build: usage scripts/fuzz.sh BUILD RUNS SECONDS
-# [TARGET ...] (default: all seven). Each input is limited to FUZZ_INPUT_SECONDS (10 s) and every
+# [TARGET ...] (default: all eight). Each input is limited to FUZZ_INPUT_SECONDS (10 s) and every
 # run to FUZZ_MEMORY_MB (2048 MB resident, and no single allocation above it): a slow or
 # memory-hungry input is a finding like a crash.
 # The seed corpus is made from the shipped files; findings land in BUILD/artifacts/<target>/ and
@@ -8,11 +8,11 @@
 set -euo pipefail
 build=$1 runs=$2 seconds=$3
 shift 3
-targets=${*:-map experiment dataset model_info compare map_server flatland}
+targets=${*:-map experiment dataset model_info compare map_server flatland record}
 input_seconds=${FUZZ_INPUT_SECONDS:-10} memory_mb=${FUZZ_MEMORY_MB:-2048}
 cd "$(dirname "$0")/.."
 corpus=$build/corpus
-rm -rf "$corpus" && mkdir -p "$corpus"/{map,experiment,dataset,model_info,compare,map_server,flatland}
+rm -rf "$corpus" && mkdir -p "$corpus"/{map,experiment,dataset,model_info,compare,map_server,flatland,record}
 for m in maps/train/*.yaml maps/test/*.yaml; do
   { printf '\0'; cat "$m"; } > "$corpus/map/$(basename "$m")"
 done
@@ -38,6 +38,14 @@ done
 { printf '\0'; cat "$build/corpus-flatland/map.world.yaml"; } > "$corpus/flatland/world.yaml"
 for m in "$build"/corpus-flatland/models/*.yaml; do
   { printf '\1'; cat "$m"; } > "$corpus/flatland/$(basename "$m")"
+done
+# record: each file of a record that imaginav-navigate writes, behind the byte that picks it.
+"$build/bin/imaginav-navigate" --map maps/test/scenario8.yaml --path p1 --agent none --timeout 3 \
+  --record --out "$build/corpus-record" 2>/dev/null
+k=0
+for f in record.yaml cycles.csv band.csv plans.csv scans.csv imagination.csv events.csv fused.csv; do
+  { printf "\\$(printf '%03o' $k)"; cat "$build/corpus-record/record/$f"; } > "$corpus/record/$f"
+  k=$((k + 1))
 done
 status=0
 for t in $targets; do

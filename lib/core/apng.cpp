@@ -1,6 +1,11 @@
 #include "core/apng.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdint>
+#include <cstring>
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/error.h"
@@ -72,6 +77,34 @@ std::string FrameControl(std::uint32_t seq, int w, int h, int delay_ms) {
   return d;
 }
 
+// The chunks of one frame after the previous ones: the header and acTL before the first, then
+// its fcTL and its image data (IDAT for the first frame, fdAT after), appended to `out`.
+void AppendFrame(std::string& out, const cv::Mat& frame, int index, int count, int delay_ms,
+                 std::uint32_t& seq) {
+  std::vector<unsigned char> png;
+  cv::imencode(".png", frame, png);
+  const std::vector<PngChunk> chunks =
+      Chunks(std::string(png.begin(), png.end()), "the PNG encoder's frame");
+  if (index == 0) {
+    Chunk(out, "IHDR", chunks.front().data);
+    std::string actl;
+    U32(actl, static_cast<std::uint32_t>(count));
+    U32(actl, 0);  // loop forever
+    Chunk(out, "acTL", actl);
+  }
+  Chunk(out, "fcTL", FrameControl(seq++, frame.cols, frame.rows, delay_ms));
+  for (const PngChunk& c : chunks) {
+    if (c.type != "IDAT") continue;
+    if (index == 0) {
+      Chunk(out, "IDAT", c.data);
+    } else {
+      std::string d;
+      U32(d, seq++);
+      Chunk(out, "fdAT", d + c.data);
+    }
+  }
+}
+
 }  // namespace
 
 std::string EncodeApng(const std::vector<cv::Mat>& frames, int delay_ms) {
@@ -83,31 +116,58 @@ std::string EncodeApng(const std::vector<cv::Mat>& frames, int delay_ms) {
   for (size_t i = 0; i < frames.size(); ++i) {
     IMAGINAV_CHECK(frames[i].size() == size && frames[i].type() == CV_8UC3,
                    "frames are 8-bit BGR of one size");
-    std::vector<unsigned char> png;
-    cv::imencode(".png", frames[i], png);
-    const std::vector<PngChunk> chunks =
-        Chunks(std::string(png.begin(), png.end()), "the PNG encoder's frame");
-    if (i == 0) {
-      Chunk(out, "IHDR", chunks.front().data);
-      std::string actl;
-      U32(actl, static_cast<std::uint32_t>(frames.size()));
-      U32(actl, 0);  // loop forever
-      Chunk(out, "acTL", actl);
-    }
-    Chunk(out, "fcTL", FrameControl(seq++, size.width, size.height, delay_ms));
-    for (const PngChunk& c : chunks) {
-      if (c.type != "IDAT") continue;
-      if (i == 0) {
-        Chunk(out, "IDAT", c.data);
-      } else {
-        std::string d;
-        U32(d, seq++);
-        Chunk(out, "fdAT", d + c.data);
-      }
-    }
+    AppendFrame(out, frames[i], static_cast<int>(i), static_cast<int>(frames.size()), delay_ms,
+                seq);
   }
   Chunk(out, "IEND", "");
   return out;
+}
+
+ApngFileWriter::ApngFileWriter(std::string path, int frames, int delay_ms)
+    : path_(std::move(path)), frames_(frames), delay_ms_(delay_ms) {
+  IMAGINAV_CHECK(frames > 0, "an animation has frames");
+  IMAGINAV_CHECK(delay_ms > 0 && delay_ms < 65536, "frame delay in (0, 65535] ms");
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw IoError(path_, "", "", std::string("cannot create: ") + std::strerror(errno));
+  Write(std::string(kSignature, 8));
+}
+
+ApngFileWriter::~ApngFileWriter() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!finished_) ::unlink(path_.c_str());
+}
+
+void ApngFileWriter::Write(const std::string& bytes) {
+  size_t off = 0;
+  while (off < bytes.size()) {
+    const ssize_t n = ::write(fd_, bytes.data() + off, bytes.size() - off);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw IoError(path_, "", "", std::string("write failed: ") + std::strerror(errno));
+    off += static_cast<size_t>(n);
+  }
+}
+
+void ApngFileWriter::Add(const cv::Mat& frame) {
+  IMAGINAV_CHECK(added_ < frames_, "no more frames than announced");
+  IMAGINAV_CHECK(frame.type() == CV_8UC3 && (added_ == 0 || frame.size() == size_),
+                 "frames are 8-bit BGR of one size");
+  if (added_ == 0) size_ = frame.size();
+  std::string out;
+  AppendFrame(out, frame, added_++, frames_, delay_ms_, seq_);
+  Write(out);
+}
+
+void ApngFileWriter::Finish() {
+  IMAGINAV_CHECK(added_ == frames_, "every announced frame added");
+  std::string out;
+  Chunk(out, "IEND", "");
+  Write(out);
+  if (::close(fd_) != 0) {
+    fd_ = -1;
+    throw IoError(path_, "", "", std::string("close failed: ") + std::strerror(errno));
+  }
+  fd_ = -1;
+  finished_ = true;
 }
 
 ApngInfo InspectApng(const std::string& bytes, const std::string& source) {

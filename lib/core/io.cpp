@@ -201,7 +201,8 @@ void GuardInputs() { inputs_guarded = true; }
 
 void NoteInput(const std::string& path) {
   struct stat st {};
-  if (!inputs_guarded || path.empty() || ::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return;
+  if (!inputs_guarded || path.empty() || ::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
+    return;
   const std::lock_guard<std::mutex> lock(inputs_mu);
   for (const auto& n : NotedInputs())
     if (n.dev == st.st_dev && n.ino == st.st_ino) return;
@@ -291,6 +292,22 @@ void WriteFileAtomic(const std::string& path, const std::string& data, const std
 }
 
 void OutputSet::Add(const std::string& name, std::string data) { files_[name] = std::move(data); }
+
+OutputSet::~OutputSet() {
+  if (committed_) return;
+  for (const auto& [name, temp] : written_) ::unlink(temp.c_str());
+}
+
+std::string OutputSet::TempFor(const std::string& name) const {
+  std::error_code ec;
+  fs::create_directories(dir_, ec);
+  if (ec) throw IoError(dir_, field_, "", "cannot create folder: " + ec.message());
+  return TempName((fs::path(dir_) / name).string());
+}
+
+void OutputSet::AddWritten(const std::string& name, const std::string& temp_path) {
+  written_[name] = temp_path;
+}
 void OutputSet::Add(const std::string& name, const Bytes& data) {
   files_[name] = std::string(data.begin(), data.end());
 }
@@ -336,8 +353,11 @@ void OutputSet::RefuseOverwriting(const std::vector<std::string>& inputs,
 
 std::vector<std::string> OutputSet::Names() const {
   std::vector<std::string> names;
-  names.reserve(files_.size());
+  names.reserve(files_.size() + written_.size());
   for (const auto& [name, data] : files_) names.push_back(name);
+  for (const auto& [name, temp] : written_)
+    if (!files_.count(name)) names.push_back(name);
+  std::sort(names.begin(), names.end());
   return names;
 }
 
@@ -411,6 +431,8 @@ void OutputSet::Commit() const {
   // The writer rule before anything is written: each target, and the folder's owner.
   for (const auto& [name, data] : files_)
     CheckWriteTarget((fs::path(dir_) / name).string(), field_);
+  for (const auto& [name, temp] : written_)
+    CheckWriteTarget((fs::path(dir_) / name).string(), field_);
   if (files_.count("run.yaml")) CheckFolderOwner(dir_, RunYamlTool(files_.at("run.yaml")), field_);
   std::vector<std::pair<std::string, std::string>> temps;
   auto cleanup = [&] {
@@ -434,6 +456,8 @@ void OutputSet::Commit() const {
     cleanup();
     throw;
   }
+  for (const auto& [name, temp] : written_)
+    temps.emplace_back(temp, (fs::path(dir_) / name).string());
   const std::string marker = (fs::path(dir_) / kIncompleteMarker).string();
   const bool several = temps.size() > 1;
   if (several) {
@@ -460,6 +484,7 @@ void OutputSet::Commit() const {
     }
   }
   if (several) ::unlink(marker.c_str());
+  committed_ = true;
 }
 
 const char* const kIncompleteMarker = "INCOMPLETE";

@@ -90,9 +90,19 @@ void RemoveStaleTemporaries(const std::string& dir);
 class OutputSet {
  public:
   explicit OutputSet(std::string dir) : dir_(std::move(dir)) {}
+  ~OutputSet();
+  OutputSet(const OutputSet&) = delete;
+  OutputSet& operator=(const OutputSet&) = delete;
   void Add(const std::string& name, std::string data);
   void Add(const std::string& name, const Bytes& data);
-  bool Has(const std::string& name) const { return files_.count(name) > 0; }
+  // A file of the set that the caller streams itself (too large to hold in memory): it writes
+  // TempFor(name), then adds it here; Commit renames it with the rest, and a set that is never
+  // committed removes it.
+  std::string TempFor(const std::string& name) const;
+  void AddWritten(const std::string& name, const std::string& temp_path);
+  bool Has(const std::string& name) const {
+    return files_.count(name) > 0 || written_.count(name) > 0;
+  }
   // Creates the folder when needed and writes every file. Throws IoError naming the folder.
   // Every target passes CheckWriteTarget before anything is written, and a run.yaml of the set
   // replaces only a run.yaml of the same tool: a folder whose run.yaml (or whose writer list,
@@ -115,6 +125,8 @@ class OutputSet {
   std::string dir_;
   std::string field_ = "--out";
   std::map<std::string, std::string> files_;
+  std::map<std::string, std::string> written_;  // name -> the caller's temporary
+  mutable bool committed_ = false;
 };
 
 // The folder a tool writes a whole set into (imaginav-generate, -export, -import), held while

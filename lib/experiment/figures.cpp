@@ -110,6 +110,9 @@ void AddBoxPlots(OutputSet& out, const std::vector<std::string>& agents,
                    Num(Drawable(st.ci_high) ? st.ci_high : st.mean) + " " + std::to_string(st.n) +
                    "\n";
     }
+    // A metric no episode has a drawable value of (min_clearance_m is inf in a room without
+    // walls or objects) gets no figure; its tables hold the values.
+    if (std::all_of(counts.begin(), counts.end(), [](size_t n) { return n == 0; })) continue;
     f.data[f.name + ".dat"] = data;
     f.data[f.name + "_mean.dat"] = means;
     std::vector<std::string> slots;

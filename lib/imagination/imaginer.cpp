@@ -1,5 +1,6 @@
 #include "imagination/imaginer.h"
 
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "core/options.h"
@@ -193,6 +194,12 @@ Imagination Imaginer::Run(const Grid8& labels) const {
   const std::vector<float> x = sensing::OneHot(input);
   GridF raw(size, size, input.resolution(), input.origin(), 0.f);
   raw.data() = net_.Predict(x.data(), 1, size);
+  // A NaN anywhere would imagine nothing there, silently: the agent would act like `none`.
+  for (const float p : raw.data())
+    if (!std::isfinite(p))
+      throw ValidationError(
+          path_, "prediction", FormatValue(p),
+          "model " + info_.name + " predicted a non-finite probability: its weights are broken");
   Imagination im = PostProcess(input, std::move(raw));
   const int output = info_.OutputSize();
   if (output == size) return im;

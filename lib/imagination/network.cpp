@@ -107,6 +107,20 @@ size_t Network::ParameterCount() const {
 
 namespace {
 
+// What a model file's tensor must be, checked in the arithmetic it is stored in (fp16): finite
+// after the conversion (|x| <= 65504), and a batch norm's running variance >= 0. "" when fine.
+std::string TensorProblem(const std::string& name, const torch::Tensor& v) {
+  if (!v.is_floating_point()) return "";
+  if (!torch::isfinite(v.to(torch::kHalf)).all().item<bool>())
+    return "holds values that are not finite in fp16, the arithmetic a model file stores "
+           "(|x| > 65504, NaN or inf)";
+  const std::string var = "running_var";
+  if (name.size() >= var.size() && name.compare(name.size() - var.size(), var.size(), var) == 0 &&
+      (v < 0).any().item<bool>())
+    return "a batch norm's running variance below 0 (every prediction would be NaN)";
+  return "";
+}
+
 // Every tensor that defines the network: parameters and batch-norm buffers, by name.
 std::vector<std::pair<std::string, torch::Tensor>> NamedState(UNet& net) {
   std::vector<std::pair<std::string, torch::Tensor>> out;
@@ -216,8 +230,8 @@ Network Network::FromBytes(const std::string& bytes, const std::string& path) {
     if (v.sizes() != t.sizes())
       throw ParseError(path, name, "", "tensor has the wrong shape for this network");
     t.copy_(v.to(t.dtype()));
-    if (t.is_floating_point() && !torch::isfinite(t).all().item<bool>())
-      throw ParseError(path, name, "", "tensor holds non-finite values");
+    const std::string problem = TensorProblem(name, t);
+    if (!problem.empty()) throw ParseError(path, name, "", "tensor " + problem);
   }
   return Network(std::move(impl));
 }
@@ -277,8 +291,8 @@ Network Network::FromStateDict(const std::string& bytes, const std::string& path
     if (v.scalar_type() != want)
       throw ValidationError(path, name, std::string(c10::toString(v.scalar_type())),
                             std::string("has the wrong dtype: expected ") + c10::toString(want));
-    if (v.is_floating_point() && !torch::isfinite(v).all().item<bool>())
-      throw ValidationError(path, name, "", "holds non-finite values");
+    const std::string problem = TensorProblem(name, v);
+    if (!problem.empty()) throw ValidationError(path, name, "", problem);
     t.copy_(v);
   }
   for (const auto& [name, v] : given) {

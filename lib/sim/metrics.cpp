@@ -101,7 +101,8 @@ const std::vector<Metric>& EpisodeMetrics() {
        {{"collisions", A::kSum, 50}}},
       {"min_clearance_m",
        "m",
-       "smallest distance from the robot disk to a leg or a wall (tops do not count)",
+       "smallest distance from the robot disk to a leg or a wall (tops do not count); inf in a "
+       "room with neither",
        K::kReal,
        [](R r) { return r.min_clearance; },
        nullptr,

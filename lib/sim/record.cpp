@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/error.h"
@@ -179,6 +180,18 @@ std::vector<std::pair<std::string, std::string>> EpisodeRecorder::Files() const 
   e << YAML::Key << "imagination_steps" << YAML::Value << n_steps_;
   e << YAML::Key << "fused_images" << YAML::Value << fused_.size();
   e << YAML::Key << "events" << YAML::Value << n_events_ << YAML::EndMap;
+  // Each table's content hash: the replay refuses a table that is not this record's.
+  e << YAML::Key << "hashes" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  for (const auto& [name, text] :
+       std::vector<std::pair<const char*, std::string>>{{"cycles.csv", cycles_},
+                                                        {"band.csv", band_},
+                                                        {"plans.csv", plans_},
+                                                        {"scans.csv", scans_},
+                                                        {"imagination.csv", imagination_},
+                                                        {"events.csv", events_.str()},
+                                                        {"fused.csv", fused_index_}})
+    e << YAML::Key << name << YAML::Value << HashHex(text);
+  e << YAML::EndMap;
   e << YAML::EndMap;
   std::vector<std::pair<std::string, std::string>> files = {
       {"record.yaml", std::string(e.c_str()) + "\n"},
@@ -229,8 +242,18 @@ namespace {
 // A CSV file of the record, its columns looked up by name.
 class RecordTable {
  public:
-  RecordTable(const std::string& dir, const std::string& name)
-      : file_((fs::path(dir) / name).string()), table_(ParseCsv(ReadInput(file_), file_)) {}
+  // Reads DIR/NAME; with `hashes` (record.yaml's), its content must have the hash given there.
+  RecordTable(const std::string& dir, const std::string& name,
+              const std::map<std::string, std::string>& hashes)
+      : file_((fs::path(dir) / name).string()) {
+    const std::string text = ReadInput(file_);
+    const auto it = hashes.find(name);
+    if (it != hashes.end() && HashHex(text) != it->second)
+      throw ParseError(file_, "", "",
+                       "its content does not have the hash record.yaml gives (" + it->second +
+                           "): it is not this record's table, or it was cut or changed");
+    table_ = ParseCsv(text, file_);
+  }
   size_t rows() const { return table_.rows.size(); }
   int Col(const std::string& name) const {
     const int c = table_.Column(name);
@@ -280,7 +303,7 @@ EpisodeRecord EpisodeRecord::Load(const std::string& dir) {
   const YamlReader root(meta, LoadYamlFile(meta));
   root.RequireKnownKeys({"format", "map", "map_file", "map_hash", "path", "agent", "seed",
                          "control_rate_hz", "robot_radius_m", "grid", "fused_period_s", "end",
-                         "counts"});
+                         "counts", "hashes"});
   if (root["format"].AsString() != kFormat)
     root["format"].Fail(std::string("not a record of this version (expected ") + kFormat + ")");
   r.map_name = root["map"].AsString();
@@ -306,8 +329,16 @@ EpisodeRecord EpisodeRecord::Load(const std::string& dir) {
   r.end_reason = end["reason"].AsString();
   const std::vector<double> pose = end["pose"].AsDoubles(3);
   r.end_pose = {pose[0], pose[1], pose[2]};
+  const double rate = root["control_rate_hz"].AsDouble();
+  if (!(rate > 0 && rate <= 1000)) root["control_rate_hz"].Fail("not a control rate");
+  // Records of this version hold each table's hash; one without them is read unverified.
+  std::map<std::string, std::string> hashes;
+  if (root.Has("hashes")) {
+    const YamlReader h = root["hashes"].RequireMap();
+    for (const std::string& name : h.Keys()) hashes[name] = h[name].AsString();
+  }
 
-  const RecordTable cycles(dir, "cycles.csv");
+  const RecordTable cycles(dir, "cycles.csv", hashes);
   {
     const int t = cycles.Col("t"), x = cycles.Col("x"), y = cycles.Col("y"),
               th = cycles.Col("theta"), v = cycles.Col("v"), wc = cycles.Col("w"),
@@ -326,10 +357,13 @@ EpisodeRecord EpisodeRecord::Load(const std::string& dir) {
       c.cmd_w = cycles.Num(i, cw);
       c.under_object = cycles.Num(i, u) != 0;
       for (int k : ms) c.ms += cycles.Num(i, k);
+      if (!r.cycles.empty() && !(c.t > r.cycles.back().t))
+        throw ParseError(cycles.file(), "t (line " + std::to_string(i + 2) + ")", cycles.Text(i, t),
+                         "cycles are in time order (this one is not after the one before)");
       r.cycles.push_back(std::move(c));
     }
   }
-  const RecordTable band(dir, "band.csv");
+  const RecordTable band(dir, "band.csv", hashes);
   {
     const int n = band.Col("cycle"), x = band.Col("x"), y = band.Col("y"), th = band.Col("theta");
     for (size_t i = 0; i < band.rows(); ++i) {
@@ -341,7 +375,7 @@ EpisodeRecord EpisodeRecord::Load(const std::string& dir) {
           {band.Num(i, x), band.Num(i, y), band.Num(i, th)});
     }
   }
-  const RecordTable plans(dir, "plans.csv");
+  const RecordTable plans(dir, "plans.csv", hashes);
   {
     const int n = plans.Col("plan"), t = plans.Col("t"), f = plans.Col("fallback"),
               x = plans.Col("x"), y = plans.Col("y");
@@ -356,13 +390,15 @@ EpisodeRecord EpisodeRecord::Load(const std::string& dir) {
       r.plans.back().points.emplace_back(plans.Num(i, x), plans.Num(i, y));
     }
   }
-  const RecordTable scans(dir, "scans.csv");
+  const RecordTable scans(dir, "scans.csv", hashes);
+  long long scans_numbered = 0;
   {
     const int n = scans.Col("scan"), t = scans.Col("t"), x = scans.Col("x"), y = scans.Col("y"),
               th = scans.Col("theta"), a = scans.Col("angle_rad"), rg = scans.Col("range_m"),
               c = scans.Col("class");
     long last = -1;
     for (size_t i = 0; i < scans.rows(); ++i) {
+      scans_numbered = std::max<long long>(scans_numbered, scans.Int(i, n) + 1);
       const long k = scans.Int(i, n);
       if (k < last)
         throw ParseError(scans.file(), "scan (line " + std::to_string(i + 2) + ")",
@@ -378,7 +414,7 @@ EpisodeRecord EpisodeRecord::Load(const std::string& dir) {
       s.classes.push_back(static_cast<int>(scans.Int(i, c)));
     }
   }
-  const RecordTable steps(dir, "imagination.csv");
+  const RecordTable steps(dir, "imagination.csv", hashes);
   {
     const int t = steps.Col("t"), ox = steps.Col("origin_x"), oy = steps.Col("origin_y"),
               rs = steps.Col("resolution"), ww = steps.Col("width"), hh = steps.Col("height"),
@@ -403,7 +439,7 @@ EpisodeRecord EpisodeRecord::Load(const std::string& dir) {
       r.windows.push_back(std::move(win));
     }
   }
-  const RecordTable fused(dir, "fused.csv");
+  const RecordTable fused(dir, "fused.csv", hashes);
   {
     const int t = fused.Col("t"), f = fused.Col("file");
     for (size_t i = 0; i < fused.rows(); ++i) {
@@ -414,13 +450,34 @@ EpisodeRecord EpisodeRecord::Load(const std::string& dir) {
       r.fused.push_back({fused.Num(i, t), (fs::path(dir) / name).string()});
     }
   }
-  const RecordTable events(dir, "events.csv");
+  const RecordTable events(dir, "events.csv", hashes);
   {
     const int t = events.Col("t"), k = events.Col("event"), d = events.Col("detail");
     for (size_t i = 0; i < events.rows(); ++i)
       r.events.push_back({events.Num(i, t), events.Text(i, k), events.Text(i, d)});
   }
   if (r.cycles.empty()) throw ParseError(cycles.file(), "", "", "no cycles recorded");
+  // The episode ends within its cycles: at or after the last one, within two control periods.
+  if (!(r.end_t >= r.cycles.back().t - 1e-6 && r.end_t <= r.cycles.back().t + 2.0 / rate))
+    end["t"].Fail("the episode's end lies outside its cycles (" + FormatValue(r.cycles.front().t) +
+                  " to " + FormatValue(r.cycles.back().t) + " s)");
+  // And it holds what record.yaml counts.
+  if (root.Has("counts")) {
+    const YamlReader counts = root["counts"].RequireMap();
+    counts.RequireKnownKeys(
+        {"cycles", "plans", "scans", "imagination_steps", "fused_images", "events"});
+    for (const auto& [key, n] :
+         std::vector<std::pair<std::string, size_t>>{{"cycles", r.cycles.size()},
+                                                     {"plans", r.plans.size()},
+                                                     {"imagination_steps", r.windows.size()},
+                                                     {"fused_images", r.fused.size()},
+                                                     {"events", r.events.size()}})
+      if (counts.Has(key) && counts[key].AsInt() != static_cast<long long>(n))
+        counts[key].Fail("the record's tables hold " + std::to_string(n));
+    // A scan without a return has no row: scans.csv numbers at most as many as counted.
+    if (counts.Has("scans") && counts["scans"].AsInt() < scans_numbered)
+      counts["scans"].Fail("scans.csv numbers " + std::to_string(scans_numbered) + " scans");
+  }
   return r;
 }
 

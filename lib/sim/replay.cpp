@@ -132,6 +132,12 @@ void CheckRecordMap(const EpisodeRecord& record, const world::Map& map,
 std::vector<double> FrameTimes(const EpisodeRecord& record, const ReplayOptions& options) {
   std::vector<double> times;
   const double end = std::max(record.end_t, record.cycles.back().t);
+  const double count = std::ceil(end / options.frame_period) + 1;
+  if (!(count <= kMaxReplayFrames))
+    throw ValidationError("command line", "--frame-period", FormatDouble(options.frame_period),
+                          "gives " + FormatDouble(count) + " frames for the episode's " +
+                              FormatDouble(end) + " s, above the limit of " +
+                              std::to_string(kMaxReplayFrames) + ": raise --frame-period");
   for (long k = 0;; ++k) {
     const double t = static_cast<double>(k) * options.frame_period;
     if (t >= end - 1e-9) break;
@@ -298,10 +304,18 @@ cv::Mat Replayer::Frame(double t) const {
   return frame;
 }
 
+std::vector<size_t> ContactSheetFrames(size_t count, const ReplayOptions& options) {
+  const size_t n = std::min<size_t>(static_cast<size_t>(options.sheet_frames), count);
+  std::vector<size_t> picked;
+  for (size_t k = 0; k < n; ++k) picked.push_back(n == 1 ? count - 1 : k * (count - 1) / (n - 1));
+  return picked;
+}
+
 cv::Mat ContactSheet(const std::vector<cv::Mat>& frames, const std::vector<double>& times,
                      const ReplayOptions& options) {
   IMAGINAV_CHECK(!frames.empty() && frames.size() == times.size(), "frames with their times");
-  const size_t n = std::min<size_t>(static_cast<size_t>(options.sheet_frames), frames.size());
+  const std::vector<size_t> picked = ContactSheetFrames(frames.size(), options);
+  const size_t n = picked.size();
   const int cols = std::min<int>(options.sheet_columns, static_cast<int>(n));
   const int rows =
       static_cast<int>((n + static_cast<size_t>(cols) - 1) / static_cast<size_t>(cols));
@@ -314,7 +328,7 @@ cv::Mat ContactSheet(const std::vector<cv::Mat>& frames, const std::vector<doubl
   cv::Mat sheet(rows * (tile.height + label + gap) + gap, cols * (tile.width + gap) + gap, CV_8UC3,
                 cv::Scalar(255, 255, 255));
   for (size_t k = 0; k < n; ++k) {
-    const size_t i = n == 1 ? frames.size() - 1 : k * (frames.size() - 1) / (n - 1);
+    const size_t i = picked[k];
     cv::Mat small;
     cv::resize(frames[i], small, tile, 0, 0, cv::INTER_AREA);
     const int cx = static_cast<int>(k % static_cast<size_t>(cols)),

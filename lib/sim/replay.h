@@ -29,6 +29,9 @@ struct ReplayOptions {
 void CheckRecordMap(const EpisodeRecord& record, const world::Map& map,
                     const std::string& map_file);
 
+// The most frames of one animation (at 10 fps, close to three hours).
+constexpr long kMaxReplayFrames = 100000;
+
 // The times of the frames: 0, frame_period, ... up to the end, and the end itself.
 std::vector<double> FrameTimes(const EpisodeRecord& record, const ReplayOptions& options);
 
@@ -53,5 +56,8 @@ class Replayer {
 // grid of options.sheet_columns, each labelled with its time.
 cv::Mat ContactSheet(const std::vector<cv::Mat>& frames, const std::vector<double>& times,
                      const ReplayOptions& options);
+// Which of `count` frames the contact sheet shows, in order: a caller that streams the frames
+// keeps only these, and ContactSheet of just these gives the same sheet.
+std::vector<size_t> ContactSheetFrames(size_t count, const ReplayOptions& options);
 
 }  // namespace imaginav::sim

@@ -1,7 +1,7 @@
 """Models and data between imaginav and PyTorch, with Debian's python3-torch.
 
 Usage: /usr/bin/python3 tests/python/pytorch_test.py BIN_DIR [TEST ...]
-Tests: export, import, tampered, train, npz (all by default).
+Tests: export, import, tampered, arguments, train, npz (all by default).
 """
 import contextlib
 import io
@@ -118,8 +118,9 @@ def test_import(tmp):
 
 
 def test_tampered(tmp):
-    """A tensor of the wrong shape, a missing tensor, a wrong dtype, an extra tensor: one line
-    each, naming the tensor (and both shapes), exit status 2, nothing written."""
+    """A tensor of the wrong shape, a missing tensor, a wrong dtype, an extra tensor, a value
+    beyond fp16, a negative running variance: one line each, naming the tensor (and both
+    shapes), exit status 2, nothing written."""
     out = os.path.join(tmp, "export")
     tool("model", "export", "--to", "pytorch", os.path.join(MODELS, "unet60.pt"), out)
     state = torch.load(os.path.join(out, "state_dict.pt"))
@@ -130,6 +131,15 @@ def test_tampered(tmp):
         "dtype": ("outc.bias", lambda d: d.update({"outc.bias": d["outc.bias"].double()}),
                   ["Double", "Float"]),
         "extra": ("u9.weight", lambda d: d.update({"u9.weight": torch.zeros(1)}), ["not a tensor"]),
+        # Checked in fp16, the arithmetic a model file stores: finite in fp32, not in fp16.
+        "fp16": ("outc.bias", lambda d: d.update({"outc.bias": d["outc.bias"] * 0 + 1e6}),
+                 ["fp16"]),
+        "mean": ("u2.b1.running_mean",
+                 lambda d: d.update({"u2.b1.running_mean": d["u2.b1.running_mean"] * 0 + 3e38}),
+                 ["fp16"]),
+        "variance": ("u2.b1.running_var",
+                     lambda d: d.update({"u2.b1.running_var": d["u2.b1.running_var"] * 0 - 1}),
+                     ["variance"]),
     }
     for case, (tensor, tamper, words) in cases.items():
         d = dict(state)
@@ -144,6 +154,28 @@ def test_tampered(tmp):
               "%s: %s" % (case, lines))
         check(not os.path.exists(target), "%s: a model was written" % case)
         print("tampered %s: %s" % (case, lines[0]))
+
+
+def test_arguments(tmp):
+    """python/train.py validates its arguments like the C++ tools: each odd one is one line and
+    exit status 2, never a traceback, and nothing is written."""
+    data = os.path.join(dataset(tmp, samples=12, memory=False, fmt="npz"), "dataset.npz")
+    out = os.path.join(tmp, "odd")
+    open(os.path.join(tmp, "a_file"), "w").close()
+    cases = [["--val-fraction", "nan"], ["--val-fraction", "-1"], ["--val-fraction", "1"],
+             ["--seed", "-1"], ["--device", "bogus"], ["--max-samples", "-5"],
+             ["--init", os.path.join(tmp, "missing.pt")], ["--init", data],
+             ["--val-maps", "scenario1", "--exclude-maps", "scenario1"], ["--epochs", "x"],
+             ["--epochs", "0"], ["--lr", "nan"], ["--name", "Oracle"], ["--name", "a__b"],
+             ["--bogus"], ["--data", os.path.join(tmp, "missing.npz")], ["--data", tmp]]
+    train = os.path.join(ROOT, "python", "train.py")
+    for extra in cases + [["--out", os.path.join(tmp, "a_file")]]:
+        args = ["--data", data, "--out", out, "--epochs", "1"] + extra
+        r = run(["/usr/bin/python3", train] + args, expect=2)
+        lines = [l for l in r.stderr.splitlines() if l.strip()]
+        check(len(lines) == 1 and "Traceback" not in r.stderr, "%s: %s" % (extra, r.stderr))
+        check(not os.path.exists(os.path.join(out, "state_dict.pt")), "%s: wrote a model" % extra)
+        print("arguments %s: %s" % (" ".join(extra), lines[0]))
 
 
 def test_train(tmp):
@@ -232,6 +264,7 @@ def test_npz(tmp):
 
 
 TESTS = {"export": test_export, "import": test_import, "tampered": test_tampered,
+         "arguments": test_arguments,
          "train": test_train, "npz": test_npz}
 
 

@@ -136,10 +136,11 @@ def test_bag(tmp):
 
 
 def test_bad_params(tmp):
-    """A bad ~model or ~postprocess: one line, non-zero exit, no output topic."""
+    """A bad ~model or ~postprocess, or an unknown private parameter (a typo): one line,
+    non-zero exit, no output topic."""
     with Master() as m:
         for i, params in enumerate([["_model:=no_such_model"], ["_postprocess:=fancy"],
-                                    ["_rate:=-1"], ["_model:=5"]]):
+                                    ["_rate:=-1"], ["_model:=5"], ["_modle:=unet60"]]):
             r = m.run([os.path.join(BIN, "imaginav-ros-imagination"), "__ns:=/bad%d" % i]
                       + params, timeout=60)
             lines = [l for l in (r.stdout + r.stderr).splitlines() if l.strip()]

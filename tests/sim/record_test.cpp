@@ -114,6 +114,20 @@ TEST(Record, RefusesABrokenRecord) {
   std::string bad = good;
   bad.insert(bad.find('\n', bad.find('\n') + 1), "1");  // one cell too many in the first step
   WriteFileAtomic(steps, bad);
+  // The table is not the one record.yaml hashed.
+  try {
+    EpisodeRecord::Load(dir);
+    FAIL() << "a changed table loaded";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("imagination.csv"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("hash"), std::string::npos) << e.what();
+  }
+  // Without the hashes (a record of an earlier version), the table is read and checked itself.
+  const std::string meta = ReadFile(dir + "/record.yaml");
+  std::string unhashed = meta;
+  unhashed.erase(unhashed.find("hashes:"),
+                 unhashed.find('\n', unhashed.find("hashes:")) + 1 - unhashed.find("hashes:"));
+  WriteFileAtomic(dir + "/record.yaml", unhashed);
   try {
     EpisodeRecord::Load(dir);
     FAIL() << "a window of the wrong size loaded";
@@ -122,6 +136,39 @@ TEST(Record, RefusesABrokenRecord) {
     EXPECT_NE(std::string(e.what()).find("cells (line 2)"), std::string::npos) << e.what();
   }
   WriteFileAtomic(steps, good);
+  WriteFileAtomic(dir + "/record.yaml", meta);
+  // A table cut in half, cycles out of time order, an end outside the cycles, a wrong count.
+  const std::string cycles = ReadFile(dir + "/cycles.csv");
+  const auto expect_refused = [&](const std::string& file, const std::string& text,
+                                  const std::string& words) {
+    const std::string before = ReadFile(dir + "/" + file);
+    WriteFileAtomic(dir + "/" + file, text);
+    try {
+      EpisodeRecord::Load(dir);
+      ADD_FAILURE() << file << " loaded: " << words;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+    WriteFileAtomic(dir + "/" + file, before);
+  };
+  expect_refused("cycles.csv", cycles.substr(0, cycles.size() / 2), "hash");
+  std::string swapped = cycles;  // the first two cycles' lines exchanged
+  const size_t l1 = swapped.find('\n') + 1, l2 = swapped.find('\n', l1) + 1,
+               l3 = swapped.find('\n', l2) + 1;
+  swapped = swapped.substr(0, l1) + swapped.substr(l2, l3 - l2) + swapped.substr(l1, l2 - l1) +
+            swapped.substr(l3);
+  WriteFileAtomic(dir + "/record.yaml", unhashed);
+  expect_refused("cycles.csv", swapped, "time order");
+  const size_t end_t = unhashed.find("t: ", unhashed.find("end:"));
+  std::string early = unhashed;
+  early.replace(end_t, early.find(',', end_t) - end_t, "t: -5");
+  expect_refused("record.yaml", early, "outside its cycles");
+  const size_t at = unhashed.find("events: ", unhashed.find("counts:"));
+  std::string counted = unhashed;
+  counted.replace(at, counted.find('}', at) - at, "events: 999");
+  expect_refused("record.yaml", counted, "counts.events");
+  WriteFileAtomic(dir + "/record.yaml", meta);
+  EXPECT_NO_THROW(EpisodeRecord::Load(dir));
   const std::string band = ReadFile(dir + "/band.csv");
   std::filesystem::remove(dir + "/band.csv");
   EXPECT_THROW(EpisodeRecord::Load(dir), IoError);

@@ -3,6 +3,7 @@
 // (by file identity), none deletes what it did not write, none writes its run.yaml into another
 // tool's folder; values are strict and declared ranges are safe.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "cli_util.h"
+#include "core/apng.h"
 #include "core/io.h"
 #include "test_util.h"
 
@@ -257,6 +259,44 @@ TEST(DeclaredRanges, ResourceLimitsAndSolverWeightsAreCheckedFirst) {
   ExpectEpisodeRefused(tmp, "--fused-resolution 0.001", {"fused.resolution", "limit"});
   for (const char* w : {"--band-w-velocity", "--band-w-obstacle", "--band-w-time"})
     ExpectEpisodeRefused(tmp, std::string(w) + " 1e308", {"1e+308"});
+}
+
+// A valid room without walls or objects: min_clearance_m is inf, written as such; the
+// experiment's figures and compare's report leave it out instead of failing in gnuplot.
+TEST(DeclaredRanges, NonFiniteMetricsAreWrittenAndTheFiguresHandleThem) {
+  TempDir tmp;
+  fs::copy_file(SourcePath("maps/objects.yaml"), tmp.File("objects.yaml"));
+  tmp.Write("open.yaml",
+            "name: open\nrole: test\ncatalog: objects.yaml\nbounds: [0, 0, 6, 6]\nwalls: []\n"
+            "objects: []\npaths:\n  - {name: p1, start: [1, 1, 0], goals: [[5, 5]]}\n");
+  const std::string e = tmp.Write("e.yaml",
+                                  "name: open\nmaps: [open.yaml]\npaths: {open: [p1]}\n"
+                                  "agents: [none]\nseeds: [1]\nepisode: {timeout: 5}\n");
+  ToolRun r = RunTool("experiment", "-e " + e + " --out " + tmp.File("a"), tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const CsvTable t = ParseCsv(ReadFile(tmp.File("a/episodes.csv")), "episodes.csv");
+  ASSERT_EQ(t.rows.size(), 1u);
+  EXPECT_EQ(t.rows[0][static_cast<size_t>(t.Column("min_clearance_m"))], "inf");
+  EXPECT_TRUE(fs::exists(tmp.File("a/report.html")));
+  r = RunTool("compare", tmp.File("a") + " " + tmp.File("a") + " --report " + tmp.File("c"), tmp);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(tmp.File("c/compare.html")));
+}
+
+// The replay streams its frames: 301 frames of 1200 px (about 0.9 GB held together) take the
+// memory of a few.
+TEST(Replay, MemoryIsBoundedByAFrameNotByTheEpisode) {
+  TempDir tmp;
+  const std::string nav = tmp.File("nav");
+  ASSERT_EQ(RunTool("navigate", kEpisode + "--record --out " + nav, tmp).status, 0);
+  const ToolRun r =
+      RunTool("replay", nav + " --frame-period 0.01 --width 1200 --out " + tmp.File("replay"), tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  struct rusage usage {};
+  ASSERT_EQ(::getrusage(RUSAGE_CHILDREN, &usage), 0);
+  EXPECT_LT(usage.ru_maxrss, 500L * 1024) << "peak resident set of a child [KiB]";
+  const ApngInfo info = InspectApng(ReadFile(tmp.File("replay/replay.png")), "replay.png");
+  EXPECT_EQ(info.frames, 301);
 }
 
 }  // namespace
