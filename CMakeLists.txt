@@ -231,6 +231,14 @@ add_dependencies(test_tools imaginav-scan imaginav-render imaginav-dataset imagi
                  imaginav-imagine imaginav-eval imaginav-navigate imaginav-plan
                  imaginav-experiment imaginav-compare imaginav-replay)
 
+# Every declared option of imaginav-navigate at its limits, just outside them, NaN, +-inf and ''
+# on a 3 s episode: exit 0 or 2, no signal, at most 2 GiB (tests/tools/option_sweep.py).
+add_test(NAME Tools.EveryDeclaredOptionAtItsLimits
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/tools/option_sweep.py
+                 ${CMAKE_BINARY_DIR}/bin --jobs 2)
+set_tests_properties(Tools.EveryDeclaredOptionAtItsLimits PROPERTIES LABELS tools TIMEOUT 1800
+                     PROCESSORS 2)
+
 # The tutorial (docs/tutorial.md): every command in it, run as written.
 add_test(NAME Tutorial.EveryCommandRuns
          COMMAND bash ${CMAKE_SOURCE_DIR}/tests/docs/tutorial_test.sh ${CMAKE_BINARY_DIR}/bin)

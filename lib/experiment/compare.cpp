@@ -3,6 +3,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -49,12 +51,28 @@ Tolerance ReadTolerance(const YamlReader& node, Tolerance t) {
   return t;
 }
 
+// A cell as a number. One beyond double's range (1e-400, 1e400) is no number but text: it
+// would read as 0 or inf and equal a cell it does not.
 bool ParseNumber(const std::string& s, double* v, bool* integer) {
   if (s.empty()) return false;
   char* end = nullptr;
+  errno = 0;
   *v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size()) return false;
+  if (end != s.c_str() + s.size() || errno == ERANGE) return false;
   *integer = s.find_first_of(".eEnN") == std::string::npos;
+  return true;
+}
+
+// Two integer cells compared exactly, as 64-bit integers (2^53 + 1 is not 2^53 as doubles
+// would have it); false when either does not fit.
+bool SameInteger(const std::string& a, const std::string& b, bool* same) {
+  long long x = 0, y = 0;
+  const auto ra = std::from_chars(a.data(), a.data() + a.size(), x);
+  const auto rb = std::from_chars(b.data(), b.data() + b.size(), y);
+  if (ra.ec != std::errc() || rb.ec != std::errc() || ra.ptr != a.data() + a.size() ||
+      rb.ptr != b.data() + b.size())
+    return false;
+  *same = x == y;
   return true;
 }
 
@@ -144,10 +162,12 @@ void CompareTables(const std::string& name, const CsvTable& ta, const CsvTable& 
       const bool numbers = ParseNumber(ca, &va, &ia) && ParseNumber(cb, &vb, &ib);
       bool ok = false;
       if (numbers) {
-        if (t)
-          ok = Within(va, vb, *t);
+        const Tolerance& tol = t ? *t : ia && ib ? o.counts : o.numbers;
+        bool same = false;
+        if (ia && ib && tol.abs == 0 && tol.rel == 0 && SameInteger(ca, cb, &same))
+          ok = same;
         else
-          ok = Within(va, vb, ia && ib ? o.counts : o.numbers);
+          ok = Within(va, vb, tol);
       }
       if (ok) continue;
       std::string delta;

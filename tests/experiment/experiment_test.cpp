@@ -601,6 +601,20 @@ TEST(Compare, NonFiniteValuesAndDuplicateKeys) {
   EXPECT_EQ(differences("nan", "nan"), 0);
   EXPECT_EQ(differences("nan", "1.5"), 1);
   EXPECT_EQ(differences("2.5", "nan"), 1);
+  // Counts compare exactly as integers, beyond double's 2^53 too; a number beyond double's
+  // range is text, not the 0 or inf it would round to.
+  const auto exact = [&](const std::string& va, const std::string& vb) {
+    WriteFileAtomic(a + "/t.csv", "metric,v\nx," + va + "\n");
+    WriteFileAtomic(b + "/t.csv", "metric,v\nx," + vb + "\n");
+    CompareOptions o = CompareOptions::Defaults();
+    o.numbers = {0, 0, false};
+    return CompareFolders(a, b, o).differences;
+  };
+  EXPECT_EQ(exact("9007199254740992", "9007199254740993"), 1);
+  EXPECT_EQ(exact("9007199254740993", "9007199254740993"), 0);
+  EXPECT_EQ(exact("0", "1e-400"), 1);
+  EXPECT_EQ(exact("1e400", "inf"), 1);
+  EXPECT_EQ(exact("0.5", "0.5"), 0);
   WriteFileAtomic(b + "/t.csv", "metric,v\nx,1.0\nx,2.0\n");
   try {
     CompareFolders(a, b, CompareOptions::Defaults());
