@@ -72,7 +72,6 @@ int main(int argc, char** argv) {
     // tool wrote there before; of that, what this run does not write again goes (an earlier
     // record, profile.csv), and nothing else is touched.
     WriterLock lock(out_dir, "imaginav-navigate");
-    RemoveStaleTemporaries(out_dir);  // what a killed run left (its partial files)
     const world::Map map = tools::LoadMap(map_path);
     const world::MapPath* path = map.FindPath(path_name);
     if (!path) {

@@ -379,6 +379,8 @@ WriterLock::WriterLock(const std::string& dir, const std::string& tool) : dir_(d
                           "another imaginav tool is writing into this folder now; wait for it or "
                           "choose another folder");
   }
+  // Held: what a killed writer left here (its temporaries, its process gone) goes now.
+  RemoveStaleTemporaries(dir);
   std::string text;
   char buf[4096];
   for (ssize_t n; (n = ::read(fd_, buf, sizeof buf)) > 0;) text.append(buf, static_cast<size_t>(n));

@@ -129,12 +129,13 @@ class OutputSet {
   mutable bool committed_ = false;
 };
 
-// The folder a tool writes a whole set into (imaginav-generate, -export, -import), held while
-// the tool runs: DIR/.imaginav-written is flock()ed exclusively, so a second writer into the
-// same folder is refused (exit 2) instead of racing it (two generate runs used to both exit 0
-// with one set left). The file lists what the tool's last run wrote there ("# imaginav-TOOL",
-// then one name per line); Replace removes exactly those of them the new set lacks, and nothing
-// a user put beside them.
+// The folder a tool writes a whole set into (imaginav-generate, -export, -import, -model
+// export and import, -navigate), held while the tool runs; taking it removes the stale
+// temporaries a killed writer left there (RemoveStaleTemporaries): DIR/.imaginav-written is
+// flock()ed exclusively, so a second writer into the same folder is refused (exit 2) instead of
+// racing it (two generate runs used to both exit 0 with one set left). The file lists what the
+// tool's last run wrote there ("# imaginav-TOOL", then one name per line); Replace removes exactly
+// those of them the new set lacks, and nothing a user put beside them.
 class WriterLock {
  public:
   // Creates `dir` when needed. Throws ValidationError naming the folder when another writer holds

@@ -3,6 +3,7 @@
 // (by file identity), none deletes what it did not write, none writes its run.yaml into another
 // tool's folder; values are strict and declared ranges are safe.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -138,6 +139,28 @@ TEST(WriterRule, NavigateDeletesOnlyWhatItWroteAndOnlyInItsOwnFolder) {
   // The replay into an episode's folder: that folder is navigate's.
   r = RunTool("replay", own + " --out " + own, tmp);
   EXPECT_EQ(r.status, 2) << r.err;
+}
+
+// What a killed run left (a partial output and a partial bag with its error file, their
+// process gone) is removed by the next run in that folder; a live process's would stay.
+TEST(WriterRule, TheNextRunRemovesAKilledRunsTemporaries) {
+  TempDir tmp;
+  const std::string out = tmp.File("nav"), bags = tmp.File("bags");
+  fs::create_directories(out);
+  fs::create_directories(bags);
+  const std::string dead = "~" + HostName() + "~999999~0123abcd";  // no such process
+  const std::string partial = out + "/.episode.csv.tmp" + dead;
+  const std::string bag = bags + "/.e.bag.tmp" + dead, err = bag + ".err";
+  for (const std::string& f : {partial, bag, err}) tmp.Write(fs::relative(f, tmp.path()), "x");
+  ASSERT_EQ(::kill(999999, 0), -1);
+  const ToolRun r = RunTool("navigate", kEpisode + "--out " + out, tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(fs::exists(partial));
+  // The bag's folder: whether or not a bag can be written here (python3-rosbag), the recorder
+  // cleans its folder before it starts.
+  RunTool("navigate", kEpisode + "--out " + tmp.File("nav2") + " --bag " + bags + "/e.bag", tmp);
+  EXPECT_FALSE(fs::exists(bag));
+  EXPECT_FALSE(fs::exists(err));
 }
 
 // Built-in agent names are reserved in any case, at every reader.
