@@ -13,6 +13,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -197,7 +198,14 @@ int main(int argc, char** argv) {
     if (agent->name() == "oracle")
       throw ValidationError("parameter", "~model", o.model,
                             "needs the true map, which a robot does not have");
+    const std::string model = agent->name();
     node = std::make_unique<ImaginationNode>(nh, o, std::move(agent));
+    // One line when it is ready, so that a user sees it is waiting for scans.
+    const std::string rate = o.rate > 0 ? "at most " + FormatValue(o.rate) + " Hz" : "every scan";
+    const std::string scan = ros::names::resolve("scan"), out = ros::names::resolve("imagination");
+    ROS_INFO("imaginav-ros-imagination: ready: %s imagines from %s into %s (%s)", model.c_str(),
+             scan.c_str(), out.c_str(), rate.c_str());
+    std::fflush(stdout);  // seen at once, also when stdout is a file or a pipe
   } catch (const InputError& e) {
     ROS_FATAL("imaginav-ros-imagination: %s", e.what());
     return 2;

@@ -38,7 +38,10 @@ if ((${#missing[@]} == 0)); then
   echo "deps: all ${#PACKAGES[@]} packages installed"
   exit 0
 fi
-cmd="apt-get install -y $apt_flags ${missing[*]}"
+# Another apt (an unattended upgrade, a second install) may hold the dpkg lock: apt waits for
+# it, at most DEPS_LOCK_TIMEOUT seconds (600), instead of failing at once.
+lock_wait="-o DPkg::Lock::Timeout=${DEPS_LOCK_TIMEOUT:-600}"
+cmd="apt-get install -y $lock_wait $apt_flags ${missing[*]}"
 if [[ $(id -u) -ne 0 ]]; then
   echo "deps: missing packages: ${missing[*]}" >&2
   echo "deps: run as root:  apt-get update && $cmd" >&2
@@ -46,6 +49,7 @@ if [[ $(id -u) -ne 0 ]]; then
 fi
 echo "deps: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
-apt-get update -q
+# shellcheck disable=SC2086
+apt-get update -q $lock_wait
 # shellcheck disable=SC2086
 $cmd

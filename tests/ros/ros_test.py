@@ -193,6 +193,11 @@ def test_replay(tmp):
                 break
             time.sleep(0.1)
         time.sleep(1.0)
+        node.log.seek(0)
+        ready = [l for l in node.log.read().splitlines() if "ready:" in l]
+        check(len(ready) == 1 and "unet60ext" in ready[0] and "/scan" in ready[0],
+              "the node said no ready line: %s" % ready)
+        node.log.seek(0, 2)
         r = m.run(["rosbag", "play", "-q", "-r", "4", bag, "--topics", "/scan", "/tf"], 300)
         check(r.returncode == 0, "rosbag play: " + r.stderr)
         time.sleep(2.0)
