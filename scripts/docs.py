@@ -46,7 +46,7 @@ if "--root" in sys.argv[1:]:  # another copy of the repository (the test edits o
 BIN = os.path.join(ROOT, "build", "bin")
 if "--bin" in sys.argv[1:]:
     BIN = os.path.abspath(sys.argv[sys.argv.index("--bin") + 1])
-FILES = ["README.md", "docs/agents.md", "docs/options.md", "docs/planners.md"]
+FILES = ["README.md", "docs/results.md", "docs/agents.md", "docs/options.md", "docs/planners.md"]
 MARK = re.compile(r"^<!-- generated: (\w+) (\S+) (.*) -->$")
 END = "<!-- end generated -->"
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The result tables of README.md and docs/ are what scripts/docs.py makes from results/reference,
-# and its check fails when a number in them is edited.
+# and its check fails when a number in them is edited; README.md stays within 200 lines.
 set -euo pipefail
 src="$(cd "$(dirname "$0")/../.." && pwd)"
 /usr/bin/python3 "$src/scripts/docs.py" --check
@@ -8,7 +8,7 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$tmp/docs" "$tmp/results"
 cp "$src/README.md" "$tmp/"
-cp "$src/docs/agents.md" "$tmp/docs/"
+cp "$src/docs/"*.md "$tmp/docs/"
 cp -r "$src/results/reference" "$tmp/results/"
 /usr/bin/python3 "$src/scripts/docs.py" --check --root "$tmp"
 # Edit the first number of the first generated table's SPL row.
@@ -20,4 +20,9 @@ if /usr/bin/python3 "$src/scripts/docs.py" --check --root "$tmp" 2> "$tmp/err"; 
   exit 1
 fi
 grep -q "README.md line $line differs" "$tmp/err" || { cat "$tmp/err" >&2; exit 1; }
-echo "docs_test: 2 passed, 0 failed"
+readme_lines=$(wc -l < "$src/README.md")
+if [ "$readme_lines" -gt 200 ]; then
+  echo "docs_test: README.md has $readme_lines lines, more than 200: move detail into docs/" >&2
+  exit 1
+fi
+echo "docs_test: 3 passed, 0 failed"
