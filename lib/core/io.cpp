@@ -172,6 +172,26 @@ std::vector<NotedInput>& NotedInputs() {
   return inputs;
 }
 
+// Adds `path` (a regular file) to `inputs` by its identity, once.
+void AddIdentity(std::vector<NotedInput>& inputs, const std::string& path) {
+  struct stat st {};
+  if (path.empty() || ::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return;
+  for (const auto& n : inputs)
+    if (n.dev == st.st_dev && n.ino == st.st_ino) return;
+  inputs.push_back({st.st_dev, st.st_ino, path});
+}
+
+// Throws ValidationError naming `field` when `target` is one of `inputs`, under any name.
+void RefuseInputs(const std::string& target, const std::vector<NotedInput>& inputs,
+                  const std::string& field) {
+  struct stat st {};
+  if (::stat(target.c_str(), &st) != 0) return;
+  for (const auto& n : inputs)
+    if (n.dev == st.st_dev && n.ino == st.st_ino)
+      throw ValidationError("command line", field, target,
+                            "is the tool's own input " + n.path + "; write elsewhere");
+}
+
 const char* FileKind(mode_t mode) {
   if (S_ISLNK(mode)) return "a symbolic link";
   if (S_ISFIFO(mode)) return "a FIFO";
@@ -200,13 +220,9 @@ static std::atomic<bool> inputs_guarded{false};
 void GuardInputs() { inputs_guarded = true; }
 
 void NoteInput(const std::string& path) {
-  struct stat st {};
-  if (!inputs_guarded || path.empty() || ::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
-    return;
+  if (!inputs_guarded) return;
   const std::lock_guard<std::mutex> lock(inputs_mu);
-  for (const auto& n : NotedInputs())
-    if (n.dev == st.st_dev && n.ino == st.st_ino) return;
-  NotedInputs().push_back({st.st_dev, st.st_ino, path});
+  AddIdentity(NotedInputs(), path);
 }
 
 void ForgetInput(const std::string& path) {
@@ -235,10 +251,7 @@ void CheckWriteTarget(const std::string& path, const std::string& field) {
                               "; a tool writes only regular files or paths that do not exist: "
                               "remove it or write elsewhere");
   const std::lock_guard<std::mutex> lock(inputs_mu);
-  for (const auto& n : NotedInputs())
-    if (n.dev == st.st_dev && n.ino == st.st_ino)
-      throw ValidationError("command line", field, path,
-                            "is the tool's own input " + n.path + "; write elsewhere");
+  RefuseInputs(path, NotedInputs(), field);
 }
 
 std::vector<std::string> InputsUnder(const std::string& dir) {
@@ -337,17 +350,16 @@ void OutputSet::RemoveOtherOutputs(const std::vector<std::string>& outputs) cons
 }
 
 void OutputSet::RefuseOverwriting(const std::vector<std::string>& inputs,
-                                  const std::string& field) const {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  for (const auto& [name, data] : files_) {
-    const fs::path target = fs::path(dir_) / name;
-    if (!fs::exists(target, ec)) continue;
-    for (const std::string& input : inputs)
-      if (!input.empty() && fs::equivalent(target, input, ec))
-        throw ValidationError("command line", field, dir_,
-                              "would overwrite the tool's own input " + input + " (its " + name +
-                                  "); write elsewhere");
+                                  const std::string& field) {
+  // The writer rule's own check, on the inputs named here (in-process too, where nothing is
+  // noted), then on the noted ones.
+  field_ = field;
+  std::vector<NotedInput> named;
+  for (const std::string& input : inputs) AddIdentity(named, input);
+  for (const std::string& name : Names()) {
+    const std::string target = (fs::path(dir_) / name).string();
+    RefuseInputs(target, named, field_);
+    CheckWriteTarget(target, field_);
   }
 }
 
@@ -431,9 +443,7 @@ void OutputSet::Commit() const {
   fs::create_directories(dir_, ec);
   if (ec) throw IoError(dir_, "--out", "", "cannot create folder: " + ec.message());
   // The writer rule before anything is written: each target, and the folder's owner.
-  for (const auto& [name, data] : files_)
-    CheckWriteTarget((fs::path(dir_) / name).string(), field_);
-  for (const auto& [name, temp] : written_)
+  for (const std::string& name : Names())
     CheckWriteTarget((fs::path(dir_) / name).string(), field_);
   if (files_.count("run.yaml")) CheckFolderOwner(dir_, RunYamlTool(files_.at("run.yaml")), field_);
   std::vector<std::pair<std::string, std::string>> temps;

@@ -110,10 +110,10 @@ class OutputSet {
   void Commit() const;
   // The flag named in the errors of Commit's checks ("--out" unless set).
   void set_field(std::string field) { field_ = std::move(field); }
-  // Throws ValidationError naming `field` and the input when a file of the set would replace
-  // one of `inputs` (the same file under any name; "" entries are skipped): a tool never writes
-  // over what it reads.
-  void RefuseOverwriting(const std::vector<std::string>& inputs, const std::string& field) const;
+  // Makes `field` the flag of the errors and checks the set's files now against `inputs` ("" is
+  // skipped) and by CheckWriteTarget: throws ValidationError naming `field` and the input when
+  // a file would replace one of them (the same file under any name).
+  void RefuseOverwriting(const std::vector<std::string>& inputs, const std::string& field);
   const std::string& dir() const { return dir_; }
   std::vector<std::string> Names() const;  // the files of the set, relative to dir()
   // After Commit: removes the files among `outputs` (names a tool writes into the folder) that

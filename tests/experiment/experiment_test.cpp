@@ -587,11 +587,12 @@ TEST(Compare, NonFiniteValuesAndDuplicateKeys) {
   const std::string a = tmp.File("a"), b = tmp.File("b");
   std::filesystem::create_directories(a);
   std::filesystem::create_directories(b);
-  auto differences = [&](const std::string& va, const std::string& vb) {
+  // By default any finite difference passes; `exact`: numbers within 0.
+  auto differences = [&](const std::string& va, const std::string& vb, bool exact = false) {
     WriteFileAtomic(a + "/t.csv", "metric,v\nx," + va + "\n");
     WriteFileAtomic(b + "/t.csv", "metric,v\nx," + vb + "\n");
     CompareOptions o = CompareOptions::Defaults();
-    o.numbers = {1e9, 1e9, false};  // any finite difference passes
+    o.numbers = exact ? Tolerance{0, 0, false} : Tolerance{1e9, 1e9, false};
     return CompareFolders(a, b, o).differences;
   };
   EXPECT_EQ(differences("inf", "inf"), 0);
@@ -604,11 +605,7 @@ TEST(Compare, NonFiniteValuesAndDuplicateKeys) {
   // Counts compare exactly as integers, beyond double's 2^53 too; a number beyond double's
   // range is text, not the 0 or inf it would round to.
   const auto exact = [&](const std::string& va, const std::string& vb) {
-    WriteFileAtomic(a + "/t.csv", "metric,v\nx," + va + "\n");
-    WriteFileAtomic(b + "/t.csv", "metric,v\nx," + vb + "\n");
-    CompareOptions o = CompareOptions::Defaults();
-    o.numbers = {0, 0, false};
-    return CompareFolders(a, b, o).differences;
+    return differences(va, vb, true);
   };
   EXPECT_EQ(exact("9007199254740992", "9007199254740993"), 1);
   EXPECT_EQ(exact("9007199254740993", "9007199254740993"), 0);
