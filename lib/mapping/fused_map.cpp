@@ -351,6 +351,33 @@ std::vector<signed char> FusedMap::Occupancy(const Grid8& geometry) const {
   return v;
 }
 
+void FusedMap::LogOddsGrid(GridF& grid, Slice slice) const {
+  const Impl& m = *impl_;
+  grid.Fill(0.f);
+  const int k = slice == Slice::kLaser ? 0 : 1;
+  if (m.mirrored && !m.outside && std::abs(grid.resolution() - m.res) < 1e-12) {
+    std::vector<long> column(static_cast<size_t>(grid.width()));
+    for (int ix = 0; ix < grid.width(); ++ix) {
+      const long i = m.Lattice(grid.CellCenter(ix, 0).x()) - m.mx0;
+      column[static_cast<size_t>(ix)] = i < 0 || i >= m.mw ? -1 : i;
+    }
+    float* out = grid.data().data();
+    for (int iy = 0; iy < grid.height(); ++iy, out += grid.width()) {
+      const long j = m.Lattice(grid.CellCenter(0, iy).y()) - m.my0;
+      if (j < 0 || j >= m.mh) continue;
+      const float* row = m.mirror[k].data() + j * m.mw;
+      for (int ix = 0; ix < grid.width(); ++ix) {
+        const long i = column[static_cast<size_t>(ix)];
+        if (i >= 0) out[ix] = row[i];
+      }
+    }
+    return;
+  }
+  for (int iy = 0; iy < grid.height(); ++iy)
+    for (int ix = 0; ix < grid.width(); ++ix)
+      grid.at(ix, iy) = static_cast<float>(LogOdds(slice, grid.CellCenter(ix, iy)));
+}
+
 size_t FusedMap::NodeCount() const { return impl_->tree.size(); }
 
 }  // namespace imaginav::mapping

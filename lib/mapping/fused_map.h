@@ -64,6 +64,9 @@ class FusedMap {
   void Rasterize(Grid8& grid, bool laser, bool imagination) const;
   // The same, setting the occupied cells to 1 and leaving the others as they are.
   void Mark(Grid8& grid, bool laser, bool imagination) const;
+  // The log-odds of one slice over a grid's geometry (0 where never observed): the voxel that
+  // contains each cell's centre.
+  void LogOddsGrid(GridF& grid, Slice slice) const;
   // ROS occupancy (nav_msgs/OccupancyGrid) over a grid's geometry, row 0 at the bottom: 100 where
   // either slice is occupied (as Rasterize), 0 where a slice has observed the cell, -1 where
   // neither has. With the dense mirror a cell whose log-odds are exactly 0 reads as unobserved.

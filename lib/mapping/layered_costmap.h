@@ -4,8 +4,9 @@
 // planner. An episode's layers, bottom to top:
 //   walls        the walls, known in advance like a static map (a GridLayer)
 //   laser        the fused map's laser slice (a FusedLayer)
-//   imagination  the fused map's imagination slice (a FusedLayer): lethal, or soft so that a
-//                fallback plan crosses as little imagination as it must
+//   imagination  the fused map's imagination slice: lethal (a FusedLayer), or graded (an
+//                ImaginationCostLayer: lethal only where confident, a graded cost below); soft
+//                so that a fallback plan crosses as little imagination as it must
 //   keep_out     disks the supervisor blocks for the global planner where the robot stalled
 // The generator's path checks compose GridLayers of the true walls, legs and tops the same way.
 #pragma once
@@ -31,6 +32,12 @@ class CostmapLayer {
   // Sets to 1 the cells of `grid` that this layer occupies; never clears a cell. `grid` may be
   // any window on the costmap's lattice.
   virtual void Mark(Grid8& grid) const = 0;
+  // Raises cells of `costs` (the global costmap, ROS values, on the lattice) to the layer's own
+  // graded cost where that is higher; never lowers a cell, never writes a lethal value. The
+  // layers marking 0/1 only raise nothing.
+  virtual void Raise(Grid8& /*costs*/) const {}
+  // Sets to 1 every cell the layer holds anything in (its 0/1 cells and its graded ones).
+  virtual void MarkAll(Grid8& grid) const { Mark(grid); }
   // Whether the local planner's window sees the layer (keep-out zones steer the global planner
   // only).
   virtual bool local() const { return true; }
@@ -62,6 +69,51 @@ class FusedLayer : public CostmapLayer {
   std::string name_;
   const FusedMap* fused_;
   Slice slice_;
+};
+
+// The imagination as a cost (after Nav2's layers that map a probability to cost). On the fused
+// map's imagination slice, with p a cell's imagined occupancy probability:
+//   lethal   p >= lethal_probability, and farther than the model's truth margin from the cells
+//            the imagination leaves free (p <= the occupancy threshold): a model trained on the
+//            extended truth imagines each footprint 0.25 m too large, and the costmap's own
+//            inflation adds the robot's radius and the inflation around the lethal cells, so
+//            the margin is not counted twice
+//   graded   every other imagined cell (p above the occupancy threshold):
+//            cost_max * min(1, (L(p) - L(threshold)) / (L(lethal_probability) - L(threshold)))
+//            with L the log-odds, inflated with the layer's own radius and decay: a cell at
+//            distance d from a graded cell of cost c costs c * exp(-cost_scaling * d) for
+//            d <= inflation_radius (on four cost levels, so that each is one distance transform)
+// The lethal cells go with the other lethal layers (Mark, inflated and in the local window); the
+// graded cost is raised on top (Raise) and stays below the inscribed cost, so A* crosses it.
+struct ImaginationCostOptions {
+  double lethal_probability = 0.9;  // (occupancy threshold, 1)
+  double cost_max = 200.0;          // [1, 252]
+  double inflation_radius = 0.3;    // [m], [0, 2]
+  double cost_scaling = 8.0;        // [1/m], > 0
+  bool erode_margin = true;         // the model's truth margin is taken off the lethal cells
+  void Declare(OptionTable& t);
+  void Validate() const;
+};
+
+class ImaginationCostLayer : public CostmapLayer {
+ public:
+  // `margin`: the model's truth margin [m] (0.25 for the extended truth, else 0).
+  ImaginationCostLayer(std::string name, const FusedMap& fused, ImaginationCostOptions options,
+                       double margin);
+  const std::string& name() const override { return name_; }
+  void Mark(Grid8& grid) const override;
+  void Raise(Grid8& costs) const override;
+  void MarkAll(Grid8& grid) const override;
+  // The graded cost [0, cost_max] of a cell of imagination log-odds `l` that is not lethal.
+  double GradedCost(double l) const;
+
+ private:
+  // The lethal (1) and graded (cost) cells over a grid's geometry.
+  void Compute(const Grid8& geometry, Grid8* lethal, GridF* graded) const;
+  std::string name_;
+  const FusedMap* fused_;
+  ImaginationCostOptions o_;
+  double margin_;
 };
 
 // Disks blocked for the global planner.
@@ -108,10 +160,11 @@ class LayeredCostmap {
 
   // 0/1 on the lattice: the lethal layers' cells.
   Grid8 Obstacles() const;
-  // 0/1 on the lattice: one layer's cells, whatever its mode.
+  // 0/1 on the lattice: one layer's cells (lethal and graded), whatever its mode.
   Grid8 Cells(const std::string& layer) const;
   // The inflated global costmap of the layers as their modes say: the lethal layers inflated,
-  // then each soft layer's cells raised to at least kMaxNonLethalCost.
+  // then every layer that is not off raises its graded cost (Raise), then each soft layer's
+  // cells raised to at least kMaxNonLethalCost.
   Grid8 Global() const;
   // The local rolling window of side `size_m` around `center` on the lattice: the distance [m]
   // from each cell to the nearest cell of a lethal layer that the local window sees.

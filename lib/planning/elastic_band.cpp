@@ -52,6 +52,15 @@ void ElasticBandOptions::Declare(OptionTable& t) {
       .Enum("line_search", line_search, {"bisection", "cubic", "none"},
             "band: Ceres' line search along each step: bisection, cubic (Ceres' default, the "
             "band before docs/performance.md) or none")
+      .Bool("turn_in_place", turn_in_place,
+            "band: rotation is part of the band (turns on the spot toward a goal behind, "
+            "unwinds full turns; TEB's orientation handling)")
+      .Integer("candidates", candidates, Range::Closed(1, 4),
+               "band: candidate bands in distinct homotopy classes (1: the band along the path "
+               "only)")
+      .Number("switch_ratio", switch_ratio, "", Range::Closed(0.01, 1.0),
+              "band: an alternative candidate is driven below this ratio of the driven band's "
+              "cost")
       .Integer("feasibility_poses", feasibility_poses, Range::Closed(1, 100),
                "band poses checked against the costmap")
       .Number("robot_radius", robot_radius, "m", Range::NonNegative(),
@@ -133,6 +142,67 @@ void Resize(BandState& b, const ElasticBandOptions& o) {
   }
 }
 
+// The headings of a polyline's poses: each toward the next point (the last one's is kept).
+void HeadAlong(BandState& b) {
+  for (size_t i = 1; i + 1 < b.poses.size(); ++i) {
+    const double dx = b.poses[i + 1].x - b.poses[i].x, dy = b.poses[i + 1].y - b.poses[i].y;
+    if (std::hypot(dx, dy) > 1e-6) b.poses[i].theta = std::atan2(dy, dx);
+  }
+}
+
+// Poses from `start` to `goal` through `via` (none when empty), about one v_max * dt_ref apart;
+// with `turn` a goal direction more than 45 degrees off the start heading is first turned to on
+// the spot, within w_max.
+BandState PolylineBand(const Pose2& start, const std::vector<Point2>& via, const Pose2& goal,
+                       const ElasticBandOptions& o, bool turn) {
+  std::vector<Point2> corners{start.position()};
+  corners.insert(corners.end(), via.begin(), via.end());
+  corners.push_back(goal.position());
+  double dist = 0.0;
+  for (size_t i = 1; i < corners.size(); ++i) dist += (corners[i] - corners[i - 1]).norm();
+  BandState b;
+  b.poses.push_back(start);
+  const Point2 first = corners.size() > 2 ? corners[1] : goal.position();
+  const double heading = (first - start.position()).norm() > 1e-6
+                             ? std::atan2(first.y() - start.y, first.x() - start.x)
+                             : start.theta;
+  const double err = NormalizeAngle(heading - start.theta);
+  int spin = 0;
+  if (turn && std::abs(err) > M_PI / 4) {
+    spin = static_cast<int>(std::ceil(std::abs(err) / (0.8 * o.w_max * o.dt_ref)));
+    spin = std::min(spin, std::max(0, o.max_poses - o.min_poses));
+    for (int k = 1; k <= spin; ++k)
+      b.poses.push_back({start.x, start.y, NormalizeAngle(start.theta + err * k / spin)});
+  }
+  const int room = std::max(o.min_poses - 1 - spin, 2);
+  const int n = std::clamp(static_cast<int>(std::ceil(dist / (o.v_max * o.dt_ref))) + 1, room,
+                           std::max(room, o.max_poses - spin));
+  size_t leg = 1;
+  double leg_start = 0.0;
+  for (int i = 1; i < n; ++i) {
+    const double s = dist * i / (n - 1);
+    while (leg + 1 < corners.size() &&
+           leg_start + (corners[leg] - corners[leg - 1]).norm() < s) {
+      leg_start += (corners[leg] - corners[leg - 1]).norm();
+      ++leg;
+    }
+    const double len = (corners[leg] - corners[leg - 1]).norm();
+    const double f = len > 1e-9 ? std::clamp((s - leg_start) / len, 0.0, 1.0) : 1.0;
+    const Point2 p = corners[leg - 1] + f * (corners[leg] - corners[leg - 1]);
+    b.poses.push_back({p.x(), p.y(), heading});
+  }
+  if (b.poses.size() < 2) b.poses.push_back(goal);
+  b.poses.back() = goal;
+  HeadAlong(b);
+  if (spin > 0) b.poses[static_cast<size_t>(spin)].theta = heading;
+  const size_t segments = b.poses.size() - 1;
+  const double drive_dt = std::max(dist / (o.v_max * std::max<double>(1, segments - spin)), 0.05);
+  b.dts.assign(segments, drive_dt);
+  for (int k = 0; k < spin; ++k)
+    b.dts[static_cast<size_t>(k)] = std::max(std::abs(err) / spin / (0.8 * o.w_max), 0.05);
+  return b;
+}
+
 BandState StraightBand(const Pose2& start, const Pose2& goal, const ElasticBandOptions& o) {
   const double dist = std::hypot(goal.x - start.x, goal.y - start.y);
   const int n = std::clamp(static_cast<int>(std::ceil(dist / (o.v_max * o.dt_ref))) + 1,
@@ -152,35 +222,90 @@ BandState StraightBand(const Pose2& start, const Pose2& goal, const ElasticBandO
 
 }  // namespace
 
-BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
-                                 const std::vector<Point2>& path, bool reset) {
+bool SameHomotopyClass(const std::vector<Pose2>& a, const std::vector<Pose2>& b,
+                       const std::vector<Point2>& obstacles) {
+  std::vector<Point2> loop;
+  for (const Pose2& p : a) loop.push_back(p.position());
+  for (auto it = b.rbegin(); it != b.rend(); ++it) loop.push_back(it->position());
+  if (loop.size() < 3) return true;
+  for (const Point2& q : obstacles) {
+    // The winding number of the loop around q (crossings of the ray to +x, signed).
+    int winding = 0;
+    for (size_t i = 0; i < loop.size(); ++i) {
+      const Point2& p0 = loop[i];
+      const Point2& p1 = loop[(i + 1) % loop.size()];
+      const double cross = (p1.x() - p0.x()) * (q.y() - p0.y()) - (q.x() - p0.x()) * (p1.y() - p0.y());
+      if (p0.y() <= q.y()) {
+        if (p1.y() > q.y() && cross > 0) ++winding;
+      } else if (p1.y() <= q.y() && cross < 0) {
+        --winding;
+      }
+    }
+    if (winding != 0) return false;
+  }
+  return true;
+}
+
+bool UnwindBand(BandState& band) {
+  auto& p = band.poses;
+  bool unwound = false;
+  size_t i = 0;
+  while (i + 1 < p.size()) {
+    size_t j = i;
+    double wound = 0.0;
+    while (j + 1 < p.size() &&
+           std::hypot(p[j + 1].x - p[j].x, p[j + 1].y - p[j].y) < 0.01) {
+      wound += NormalizeAngle(p[j + 1].theta - p[j].theta);
+      ++j;
+    }
+    if (j > i + 1) {
+      const double direct = NormalizeAngle(p[j].theta - p[i].theta);
+      if (std::abs(wound - direct) > M_PI) {
+        for (size_t k = i + 1; k < j; ++k)
+          p[k].theta = NormalizeAngle(p[i].theta + direct * static_cast<double>(k - i) /
+                                                       static_cast<double>(j - i));
+        unwound = true;
+      }
+    }
+    i = std::max(j, i + 1);
+  }
+  return unwound;
+}
+
+bool ElasticBand::Prepare(BandState& b, const Pose2& start, const Pose2& goal, bool reset) const {
   const ElasticBandOptions& o = options_;
-  BandState& b = state_;
   const bool warm = !reset && b.poses.size() >= 3 &&
                     std::hypot(b.poses.back().x - goal.x, b.poses.back().y - goal.y) < 1.0 &&
                     std::hypot(b.poses.front().x - start.x, b.poses.front().y - start.y) < 0.5;
   if (!warm) {
-    b = StraightBand(start, goal, o);
-  } else {
-    // Drop the poses the robot has passed, then pin both ends.
-    size_t nearest = 0;
-    double best = HUGE_VAL;
-    for (size_t i = 0; i + 1 < b.poses.size(); ++i) {
-      const double d = std::hypot(b.poses[i].x - start.x, b.poses[i].y - start.y);
-      if (d < best) {
-        best = d;
-        nearest = i;
-      }
-    }
-    const size_t drop = std::min(nearest, b.poses.size() - static_cast<size_t>(o.min_poses));
-    b.poses.erase(b.poses.begin(), b.poses.begin() + drop);
-    b.dts.erase(b.dts.begin(), b.dts.begin() + drop);
-    b.poses.front() = start;
-    b.poses.back() = goal;
+    b = o.turn_in_place ? PolylineBand(start, {}, goal, o, true) : StraightBand(start, goal, o);
+    return false;
   }
+  // Drop the poses the robot has passed, then pin both ends.
+  size_t nearest = 0;
+  double best = HUGE_VAL;
+  for (size_t i = 0; i + 1 < b.poses.size(); ++i) {
+    const double d = std::hypot(b.poses[i].x - start.x, b.poses[i].y - start.y);
+    if (d < best) {
+      best = d;
+      nearest = i;
+    }
+  }
+  const size_t drop = std::min(nearest, b.poses.size() - static_cast<size_t>(o.min_poses));
+  b.poses.erase(b.poses.begin(), b.poses.begin() + drop);
+  b.dts.erase(b.dts.begin(), b.dts.begin() + drop);
+  b.poses.front() = start;
+  b.poses.back() = goal;
+  if (o.turn_in_place) UnwindBand(b);
+  return true;
+}
+
+BandResult ElasticBand::Solve(BandState& b, const std::vector<Point2>& path,
+                              int outer_iterations) {
+  const ElasticBandOptions& o = options_;
   double w_obs = o.w_obstacle;
   BandResult result;
-  for (int outer = 0; outer < o.outer_iterations; ++outer) {
+  for (int outer = 0; outer < outer_iterations; ++outer) {
     Resize(b, o);
     ceres::Problem::Options po;
     po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
@@ -232,6 +357,7 @@ BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
     b.dts = dt;
     w_obs *= 2.0;
   }
+  if (o.turn_in_place) UnwindBand(b);
   // Feasibility: the first poses keep the robot disk off obstacles.
   result.command.feasible = true;
   if (field_)
@@ -245,8 +371,117 @@ BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
   result.command.v =
       std::clamp((dir >= 0 ? 1.0 : -1.0) * std::hypot(dx, dy) / b.dts[0], -o.v_max, o.v_max);
   result.command.w = std::clamp(NormalizeAngle(c.theta - a.theta) / b.dts[0], -o.w_max, o.w_max);
+  if (o.turn_in_place && dir < 0 && o.w_forward > 0) {
+    // The band turns before it drives: a first segment that points backwards is a turn on the
+    // spot toward the band's heading ahead, for a robot that cannot reverse.
+    result.command.v = 0.0;
+    double ahead = c.theta;
+    for (size_t k = 1; k < b.poses.size(); ++k)
+      if (std::hypot(b.poses[k].x - a.x, b.poses[k].y - a.y) > 0.05) {
+        ahead = std::atan2(b.poses[k].y - a.y, b.poses[k].x - a.x);
+        break;
+      }
+    result.command.w =
+        std::clamp(NormalizeAngle(ahead - a.theta) / std::max(b.dts[0], o.dt_ref), -o.w_max, o.w_max);
+  }
   result.band = b;
   return result;
+}
+
+std::vector<Point2> ElasticBand::ObstaclePoints() const {
+  std::vector<Point2> points;
+  if (!field_) return points;
+  // Every second cell of the obstacles (distance 0) of the local window.
+  for (int r = 0; r < field_->rows; r += 2)
+    for (int c = 0; c < field_->cols; c += 2)
+      if (field_->data[static_cast<size_t>(r) * field_->cols + c] <= 0.0)
+        points.emplace_back(field_->ox + (c + 0.5) * field_->res, field_->oy + (r + 0.5) * field_->res);
+  return points;
+}
+
+double ElasticBand::RankCost(const BandState& b) const {
+  double t = 0.0;
+  for (double dt : b.dts) t += dt;
+  double violation = 0.0;
+  if (field_)
+    for (size_t i = 1; i + 1 < b.poses.size(); ++i)
+      violation += std::max(0.0, options_.min_obstacle_dist - Distance(b.poses[i].position()));
+  return t + 100.0 * violation;
+}
+
+BandState ElasticBand::Alternative(const Pose2& start, const Pose2& goal) const {
+  const ElasticBandOptions& o = options_;
+  if (!field_ || state_.poses.size() < 3) return {};
+  const Point2 s = start.position(), g = goal.position();
+  const Point2 chord = g - s;
+  const double len = chord.norm();
+  if (len < 0.3) return {};
+  const Point2 normal(-chord.y() / len, chord.x() / len);
+  // The obstacle nearest the chord's middle part, and the side of it the driven band takes.
+  double best = HUGE_VAL;
+  Point2 obstacle = Point2::Zero();
+  for (const Point2& q : ObstaclePoints()) {
+    const double along = (q - s).dot(chord) / (len * len);
+    if (along < 0.1 || along > 0.9) continue;
+    const double across = std::abs((q - s).dot(normal));
+    if (across < best) {
+      best = across;
+      obstacle = q;
+    }
+  }
+  if (best > 1.0) return {};
+  const Pose2& mid = state_.poses[state_.poses.size() / 2];
+  const double driven_side = (mid.position() - obstacle).dot(normal);
+  const double side = driven_side >= 0 ? -1.0 : 1.0;
+  for (double off = o.inflation_dist + o.robot_radius; off <= 1.5; off += 0.1) {
+    const Point2 via = obstacle + side * off * normal;
+    if (Distance(via) >= o.inflation_dist) return PolylineBand(start, {via}, goal, o, o.turn_in_place);
+  }
+  return {};
+}
+
+BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
+                                 const std::vector<Point2>& path, bool reset) {
+  const ElasticBandOptions& o = options_;
+  Prepare(state_, start, goal, reset);
+  if (reset) alternatives_.clear();
+  BandResult result = Solve(state_, path, o.outer_iterations);
+  if (o.candidates <= 1) return result;
+  // The alternatives: warm-started, or started anew through a via point; one that fell into the
+  // driven band's class (or another's) is dropped and started anew next cycle.
+  const std::vector<Point2> obstacles = ObstaclePoints();
+  alternatives_.resize(static_cast<size_t>(o.candidates - 1));
+  const std::vector<Point2> no_path;
+  double driven_cost = result.command.feasible ? RankCost(state_) : HUGE_VAL;
+  int chosen = 0;
+  BandResult chosen_result;
+  for (size_t k = 0; k < alternatives_.size(); ++k) {
+    BandState& alt = alternatives_[k];
+    if (alt.poses.empty() || !Prepare(alt, start, goal, false)) alt = Alternative(start, goal);
+    if (alt.poses.empty()) continue;
+    ++result.candidates;
+    BandResult r = Solve(alt, no_path, o.outer_iterations);
+    bool distinct = !SameHomotopyClass(alt.poses, state_.poses, obstacles);
+    for (size_t m = 0; m < k && distinct; ++m)
+      if (!alternatives_[m].poses.empty())
+        distinct = !SameHomotopyClass(alt.poses, alternatives_[m].poses, obstacles);
+    if (!distinct) {
+      alt = {};
+      continue;
+    }
+    const double cost = r.command.feasible ? RankCost(alt) : HUGE_VAL;
+    if (cost < o.switch_ratio * driven_cost) {
+      driven_cost = cost;
+      chosen = static_cast<int>(k) + 1;
+      chosen_result = std::move(r);
+    }
+  }
+  if (chosen == 0) return result;
+  // Drive the alternative: it becomes the band, and the band it replaces an alternative.
+  std::swap(state_, alternatives_[static_cast<size_t>(chosen - 1)]);
+  chosen_result.candidates = result.candidates;
+  chosen_result.chosen = chosen;
+  return chosen_result;
 }
 
 VelocityCommand ElasticBand::Compute(const Pose2& pose, const Pose2& target,

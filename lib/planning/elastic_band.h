@@ -15,6 +15,16 @@
 // Outer iterations resize the band toward dt_ref (+- dt_hysteresis), reassign path points and
 // double the obstacle weight; each runs a few Levenberg-Marquardt iterations. The band is
 // warm-started from the previous cycle.
+// With `turn_in_place` (TEB's treatment of orientation) rotation is part of the band: a band
+// toward a goal behind the robot begins with poses that turn on the spot within w_max, a stretch
+// of poses at one place that winds a full turn is unwound, and a first segment that points
+// backwards for a robot that cannot reverse turns on the spot instead of being refused.
+// With `candidates` > 1 (TEB's homotopy class planning) the band keeps alternatives besides
+// the one that follows the global path: each is started through a via point on the other side
+// of the obstacle nearest the chord, optimised without the path's pull, and kept only while it
+// lies in a homotopy class of its own (SameHomotopyClass); the band drives the feasible one of
+// least cost (its time plus its obstacle violation), switching only when that is below
+// `switch_ratio` times the current one's.
 #pragma once
 
 #include <memory>
@@ -57,6 +67,9 @@ struct ElasticBandOptions {
   // docs/performance.md) or "none" (the step is projected onto the bound; faster still, but the
   // band then stalls on a pose sequence crossing an obstacle's centre).
   std::string line_search = "bisection";
+  bool turn_in_place = false;  // rotation as part of the band (above)
+  int candidates = 1;          // bands in distinct homotopy classes, [1, 4]
+  double switch_ratio = 0.8;   // an alternative replaces the driven band below this cost ratio
   int feasibility_poses = 5;                        // poses checked against the costmap, [1, 100]
   double robot_radius = RobotDescription{}.radius;  // for the feasibility check [m]
   void Declare(OptionTable& t);
@@ -74,7 +87,19 @@ struct BandResult {
   VelocityCommand command;  // from the first segment, saturated; feasible: the first poses are free
   BandState band;
   double final_cost = 0.0;
+  int candidates = 1;  // bands optimised this cycle
+  int chosen = 0;      // 0: the band that follows the global path; k: the k-th alternative
 };
+
+// Whether two bands with the same ends lie in one homotopy class with respect to `obstacles`:
+// the closed loop of `a` followed by `b` reversed winds around none of the points.
+bool SameHomotopyClass(const std::vector<Pose2>& a, const std::vector<Pose2>& b,
+                       const std::vector<Point2>& obstacles);
+
+// Unwinds every stretch of poses at one place (steps below 1 cm) whose heading winds more than
+// half a turn beyond the direct rotation between its ends: its headings become the direct
+// interpolation. Returns whether a stretch was unwound.
+bool UnwindBand(BandState& band);
 
 class ElasticBand : public LocalPlanner {
  public:
@@ -93,17 +118,31 @@ class ElasticBand : public LocalPlanner {
   void SetCostmap(const GridF& distance) override { SetDistanceField(distance); }
   VelocityCommand Compute(const Pose2& pose, const Pose2& target,
                           const std::vector<Point2>& path) override;
-  void Reset() override { state_ = {}; }
+  void Reset() override {
+    state_ = {};
+    alternatives_.clear();
+  }
   std::vector<Pose2> LocalPlan() const override { return state_.poses; }
   // Distance field value at p (bicubic), for tests.
   double Distance(const Point2& p) const;
 
  private:
   struct Field;
+  // One band's optimisation from its present state (outer iterations and the command).
+  BandResult Solve(BandState& b, const std::vector<Point2>& path, int outer_iterations);
+  // Warm start of `b` toward the new ends, or a fresh band; false when it had to start afresh.
+  bool Prepare(BandState& b, const Pose2& start, const Pose2& goal, bool reset) const;
+  // A band from start to goal through a via point on the side of the nearest obstacle the
+  // driven band does not take; empty when no free via point is found.
+  BandState Alternative(const Pose2& start, const Pose2& goal) const;
+  // The cost that ranks candidates: time plus a large multiple of the obstacle violation.
+  double RankCost(const BandState& b) const;
+  std::vector<Point2> ObstaclePoints() const;
   ElasticBandOptions options_;
   std::unique_ptr<ceres::Context> context_;
   std::unique_ptr<Field> field_;
   BandState state_;
+  std::vector<BandState> alternatives_;
 };
 
 }  // namespace imaginav::planning

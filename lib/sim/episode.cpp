@@ -164,8 +164,19 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
   using Slice = mapping::FusedLayer::Slice;
   costmap_->Add(std::make_unique<mapping::FusedLayer>(kLaser, fused_, Slice::kLaser),
                 LayerMode::kLethal);
-  costmap_->Add(std::make_unique<mapping::FusedLayer>(kImagination, fused_, Slice::kImagination),
-                LayerMode::kLethal);
+  if (o_.imagination_cost == "graded") {
+    // The truth margin a model declares (its metadata's truth), not counted a second time.
+    const imagination::Imaginer* model = agent.model();
+    const double margin =
+        model && model->info().extended ? sensing::kExtendPixels * sensing::kEgoResolution : 0.0;
+    costmap_->Add(std::make_unique<mapping::ImaginationCostLayer>(kImagination, fused_,
+                                                                  o_.imagination_layer, margin),
+                  LayerMode::kLethal);
+  } else {
+    costmap_->Add(
+        std::make_unique<mapping::FusedLayer>(kImagination, fused_, Slice::kImagination),
+        LayerMode::kLethal);
+  }
   keep_out_ = &costmap_->Add(std::make_unique<mapping::KeepOutLayer>(kKeepOut), LayerMode::kOff);
   global_planner_ = planning.MakePlanner();
   local_ = local_planner
@@ -206,6 +217,8 @@ const char* EpisodeEventName(EpisodeEvent e) {
       return "safety";
     case EpisodeEvent::kNoPath:
       return "no_path";
+    case EpisodeEvent::kStuck:
+      return "stuck";
   }
   return "?";
 }
@@ -238,6 +251,11 @@ bool Episode::Step() {
     return false;
   const planning::VelocityCommand c =
       plan_.status == planning::PlanStatus::kOk ? Control(t, pose) : planning::VelocityCommand{};
+  if (const std::string why = supervisor_.Exhausted(); !why.empty()) {
+    Event(t, EpisodeEvent::kStuck, why);
+    Sample(t, 0.0, 0.0);
+    return End(EndReason::kStuck, t);
+  }
   if (soft_imagination_ && plan_.status == planning::PlanStatus::kOk) res_.fallback_time += dt_;
   Sample(t, c.v, c.w);
   if (!observers_.empty()) {
@@ -281,7 +299,7 @@ bool Episode::ReachedGoal(double t) {
   }
   local_->Reset();
   last_plan_ = -HUGE_VAL;
-  supervisor_.progress().NewGoal();
+  supervisor_.NewGoal();
   return true;
 }
 
@@ -302,9 +320,14 @@ bool Episode::CheckProgress(double t, const Pose2& pose) {
       local_->Reset();
       return true;
     }
-    case ProgressMonitor::Verdict::kStuck:
+    case ProgressMonitor::Verdict::kStuck: {
+      char why[96];
+      std::snprintf(why, sizeof why, "no 0.1 m of progress for %g s (progress_timeout)",
+                    o_.supervisor.progress_timeout);
+      Event(t, EpisodeEvent::kStuck, why);
       Sample(t, 0.0, 0.0);
       return End(EndReason::kStuck, t);
+    }
     default:
       return true;
   }
@@ -420,7 +443,9 @@ planning::VelocityCommand Episode::Control(double t, const Pose2& pose) {
   timer.emplace(profile_, StageProfile::kSafety);
   const int recoveries = supervisor_.recoveries(), stops = supervisor_.safety_stops();
   const Supervisor::Supervision s = supervisor_.Supervise(pose, target, local);
-  if (supervisor_.recoveries() > recoveries) Event(t, EpisodeEvent::kRecovery);
+  if (supervisor_.recoveries() > recoveries)
+    Event(t, EpisodeEvent::kRecovery,
+          std::string(Recovery::Name(supervisor_.behaviour())) + ": " + (s.cause ? s.cause : "?"));
   if (supervisor_.safety_stops() > stops) Event(t, EpisodeEvent::kSafety);
   if (s.replan) {
     last_plan_ = -HUGE_VAL;

@@ -15,7 +15,9 @@
 //   step      the differential drive integrates the command in substeps, checking contacts
 //
 // The episode ends at the last goal, at a collision, when no path exists for `no_path_timeout`,
-// when the robot gets no closer to its goal for `progress_timeout` (`stuck`), or at `timeout`.
+// when the robot gets no closer to its goal for `progress_timeout` or spends its recoveries
+// (`max_recoveries`, `max_episode_recoveries`: both `stuck`, with the reason as an event), or at
+// `timeout`.
 #pragma once
 
 #include <memory>
@@ -86,9 +88,12 @@ enum class EpisodeEvent {
   kFallback,  // a fallback plan: no way around the imagination, imagined cells made costly
               // (detail: why the plan avoiding it failed, goal_blocked or no_path)
   kKeepOut,   // stalled: a keep-out zone placed on the way ahead (detail: its centre)
-  kRecovery,  // the supervisor began a recovery (backing off and turning)
+  kRecovery,  // the supervisor began a recovery (detail: the behaviour and its cause, e.g.
+              // "spin: infeasible"; causes infeasible, reverse, held)
   kSafety,    // the safety filter cut or stopped the command
   kNoPath,    // the global planner found no path
+  kStuck,     // the episode ends stuck (detail: no progress for how long, or the recovery
+              // limit reached)
 };
 const char* EpisodeEventName(EpisodeEvent e);  // goal, fallback, keep_out, recovery, ...
 

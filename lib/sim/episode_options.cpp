@@ -43,6 +43,11 @@ void EpisodeOptions::Declare(OptionTable& t) {
       .Group("robot", robot)
       .Group("fused", fused)
       .Group("costmap", costmap)
+      .Enum("imagination_cost", imagination_cost, {"lethal", "graded"},
+            "the imagination in the costmap: lethal (every imagined cell an obstacle, as in the "
+            "paper) or graded (lethal only where confident and off the model's truth margin, a "
+            "graded cost below; imagination_layer.*)")
+      .Group("imagination_layer", imagination_layer)
       .Enum("global_planner", global_planner, planning::GlobalPlannerNames(),
             "global planner: astar (octile heuristic) or dijkstra (no heuristic, as move_base's "
             "NavFn)")
@@ -81,6 +86,12 @@ EpisodeOptions EpisodeOptions::Resolve() const {
   r.agent.Validate();
   r.fused.Validate();
   r.costmap.Validate();
+  r.imagination_layer.Validate();
+  if (r.imagination_layer.lethal_probability <= r.fused.occupancy_threshold)
+    throw ValidationError("episode options", "imagination_layer.lethal_probability",
+                          FormatValue(r.imagination_layer.lethal_probability),
+                          "must be > fused.occupancy_threshold (" +
+                              FormatValue(r.fused.occupancy_threshold) + ")");
   r.astar.Validate();
   r.local.Validate();
   return r;

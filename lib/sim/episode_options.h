@@ -8,6 +8,7 @@
 #include "imagination/agent.h"
 #include "mapping/costmap.h"
 #include "mapping/fused_map.h"
+#include "mapping/layered_costmap.h"
 #include "planning/astar.h"
 #include "planning/elastic_band.h"
 #include "planning/planners.h"
@@ -52,6 +53,11 @@ struct EpisodeOptions {
   SupervisorOptions supervisor;
   mapping::FusedMapOptions fused;
   mapping::CostmapOptions costmap;  // inscribed_radius comes from the robot
+  // The imagination layer of the costmap: lethal (every imagined cell an obstacle, as in the
+  // paper) or graded (mapping::ImaginationCostLayer: lethal only where confident and off the
+  // model's truth margin, a graded cost below, with the options of `imagination_layer`).
+  std::string imagination_cost = "lethal";
+  mapping::ImaginationCostOptions imagination_layer;
   // The planners, by name (planning/planners.h): global astar or dijkstra, local band or dwa.
   // Each reads its own group; the defaults are the paper's A* and timed elastic band.
   std::string global_planner = "astar";

@@ -26,7 +26,8 @@ struct EventRow {
 const std::vector<EventRow>& EventRows() {
   static const std::vector<EventRow> rows = {
       {"goal", {0, 150, 0}},       {"fallback", kFallbackPlan}, {"keep_out", {120, 60, 0}},
-      {"recovery", {160, 0, 160}}, {"safety", {0, 0, 200}},     {"no_path", {90, 90, 90}}};
+      {"recovery", {160, 0, 160}}, {"safety", {0, 0, 200}},     {"no_path", {90, 90, 90}},
+      {"stuck", {0, 0, 120}}};
   return rows;
 }
 

@@ -19,10 +19,22 @@ void SupervisorOptions::Declare(OptionTable& t) {
       .Number("safety_horizon", safety_horizon, "s", Range::Closed(0.0, 10.0),
               "command safety check horizon (0: the safety filter off)")
       .Number("safety_margin", safety_margin, "m", Range::Closed(0.0, 1.0),
-              "command safety margin");
+              "command safety margin")
+      .Enum("recovery_behaviours", recovery_behaviours, {"spin", "spin_backup_wait"},
+            "recovery behaviours: spin (turn in place toward the target every time) or "
+            "spin_backup_wait (spin, back up where the robot may reverse, wait, in turn)")
+      .Number("backup_distance", backup_distance, "m", Range::Closed(0.0, 1.0),
+              "back-up recovery: distance driven backwards at 0.05 m/s")
+      .Number("wait_time", wait_time, "s", Range::Closed(0.0, 10.0),
+              "wait recovery: time at rest")
+      .Integer("max_recoveries", max_recoveries, Range::Closed(0, 1000),
+               "recoveries per goal before the episode ends stuck (0: unbounded)")
+      .Integer("max_episode_recoveries", max_episode_recoveries, Range::Closed(0, 10000),
+               "recoveries per episode before it ends stuck (0: unbounded)");
 }
 
 void SupervisorOptions::Validate(const std::string& owner) const { ValidateDeclared(*this, owner); }
+
 
 void ProgressMonitor::NewGoal() {
   best_ = HUGE_VAL;
@@ -73,9 +85,36 @@ bool SafetyFilter::Unsafe(const Pose2& pose, double v, double w) const {
   return false;
 }
 
-void Recovery::Start() {
-  left_ = cycles_;
+const char* Recovery::Name(Behaviour b) {
+  switch (b) {
+    case Behaviour::kSpin:
+      return "spin";
+    case Behaviour::kBackUp:
+      return "back_up";
+    case Behaviour::kWait:
+      return "wait";
+  }
+  return "?";
+}
+
+void Recovery::Start(Behaviour behaviour, int cycles) {
+  behaviour_ = behaviour;
+  left_ = std::max(1, cycles);
   ++count_;
+}
+
+planning::VelocityCommand Recovery::Command(const Pose2& pose, const Pose2& target, double w_max,
+                                            double backup_speed) {
+  switch (behaviour_) {
+    case Behaviour::kBackUp:
+      if (left_ > 0) --left_;
+      return {-backup_speed, 0.0, true};
+    case Behaviour::kWait:
+      if (left_ > 0) --left_;
+      return {0.0, 0.0, true};
+    default:
+      return Turn(pose, target, w_max);
+  }
 }
 
 planning::VelocityCommand Recovery::Turn(const Pose2& pose, const Pose2& target, double w_max) {
@@ -95,6 +134,41 @@ Supervisor::Supervisor(const SupervisorOptions& options, const RobotDescription&
   o_.Validate();
 }
 
+std::string Supervisor::Exhausted() const { return exhausted_; }
+
+namespace {
+constexpr double kBackupSpeed = 0.05;  // [m/s]
+}
+
+void Supervisor::StartRecovery(Supervision& s, const char* cause) {
+  using B = Recovery::Behaviour;
+  // The budget: one more recovery than a limit allows is not begun; the goal is given up.
+  if (o_.max_recoveries > 0 && goal_recoveries_ >= o_.max_recoveries)
+    exhausted_ = "needed a recovery (" + std::string(cause) + ") after " +
+                 std::to_string(goal_recoveries_) + " toward this goal (max_recoveries " +
+                 std::to_string(o_.max_recoveries) + ")";
+  else if (o_.max_episode_recoveries > 0 && recovery_.count() >= o_.max_episode_recoveries)
+    exhausted_ = "needed a recovery (" + std::string(cause) + ") after " +
+                 std::to_string(recovery_.count()) +
+                 " in the episode (max_episode_recoveries " +
+                 std::to_string(o_.max_episode_recoveries) + ")";
+  if (!exhausted_.empty()) return;
+  B next = B::kSpin;
+  if (o_.recovery_behaviours == "spin_backup_wait") {
+    // Spin, back up, wait in turn; a robot that cannot reverse waits instead of backing up.
+    const int k = recovery_.count() % 3;
+    next = k == 0 ? B::kSpin : (k == 1 && robot_.allow_reverse ? B::kBackUp : B::kWait);
+  }
+  int cycles = cycles_per_second_;
+  if (next == B::kBackUp)
+    cycles = static_cast<int>(std::ceil(o_.backup_distance / kBackupSpeed * cycles_per_second_));
+  if (next == B::kWait) cycles = static_cast<int>(std::ceil(o_.wait_time * cycles_per_second_));
+  recovery_.Start(next, cycles);
+  ++goal_recoveries_;
+  s.replan = true;
+  s.cause = cause;
+}
+
 Supervisor::Supervision Supervisor::Supervise(const Pose2& pose, const Pose2& target,
                                               const planning::VelocityCommand& local) {
   Supervision s;
@@ -103,11 +177,10 @@ Supervisor::Supervision Supervisor::Supervise(const Pose2& pose, const Pose2& ta
   if (usable && !recovery_.active()) {
     out = local;
   } else {
-    if (!recovery_.active()) {
-      recovery_.Start();
-      s.replan = true;
-    }
-    out = recovery_.Turn(pose, target, robot_.w_max);
+    if (!recovery_.active()) StartRecovery(s, local.feasible ? "reverse" : "infeasible");
+    if (!exhausted_.empty()) return s;  // a zero command; the episode ends
+    out = recovery_.Command(pose, target, robot_.w_max, kBackupSpeed);
+    if (out.v < 0.0 && safety_.Unsafe(pose, out.v, out.w)) out.v = 0.0;
   }
   out.feasible = true;
   // Turning in place cannot collide; only forward motion is filtered.
@@ -117,8 +190,7 @@ Supervisor::Supervision Supervisor::Supervise(const Pose2& pose, const Pose2& ta
       ++safety_stops_;
     }
     if (out.v == 0.0 && ++stalled_ >= cycles_per_second_ && !recovery_.active()) {
-      recovery_.Start();
-      s.replan = true;
+      StartRecovery(s, "held");
       stalled_ = 0;
     }
     if (out.v > 0.0) stalled_ = 0;

@@ -7,11 +7,18 @@
 //                    bring the robot disk closer than `safety_margin` to a return of the last 10
 //                    scans (exact points within 1 m; the laser is blind inside range_min), and
 //                    closer than it is now
-//   Recovery         one second of turning in place toward the target (no creeping on)
-// Supervisor combines them on the local planner's command. Every intervention is counted.
+//   Recovery         a bounded recovery behaviour (after Nav2's): spin (one second of turning
+//                    in place toward the target), back up (`backup_distance` at 0.05 m/s,
+//                    only for a robot that may reverse, stopped by the safety filter) or wait
+//                    (`wait_time` at rest). `recovery_behaviours: spin` spins every time;
+//                    `spin_backup_wait` takes the three in turn, as Nav2's recovery tree does
+// Supervisor combines them on the local planner's command. Every intervention is counted. With
+// `max_recoveries` > 0 a goal that needs more recoveries than that is given up (`stuck`), and
+// `max_episode_recoveries` > 0 bounds the episode's recoveries the same way.
 #pragma once
 
 #include <deque>
+#include <string>
 #include <vector>
 
 #include "core/geometry.h"
@@ -27,6 +34,11 @@ struct SupervisorOptions {
   int max_avoids = 4;              // keep-out zones per goal, [0, 100]
   double safety_horizon = 0.2;     // [s], [0, 10]; 0 turns the safety filter off
   double safety_margin = 0.01;     // [m], [0, 1]
+  std::string recovery_behaviours = "spin";  // spin or spin_backup_wait
+  double backup_distance = 0.10;             // [m], [0, 1]
+  double wait_time = 1.0;                    // [s], [0, 10]
+  int max_recoveries = 0;                    // per goal, [0, 1000]; 0: unbounded
+  int max_episode_recoveries = 0;            // per episode, [0, 10000]; 0: unbounded
   void Declare(OptionTable& t);
   void Validate(const std::string& owner = "supervisor options") const;
 };
@@ -68,15 +80,25 @@ class SafetyFilter {
 
 class Recovery {
  public:
+  enum class Behaviour { kSpin, kBackUp, kWait };
+  static const char* Name(Behaviour b);  // spin, back_up, wait
   explicit Recovery(int cycles) : cycles_(cycles) {}
   bool active() const { return left_ > 0; }
-  void Start();
+  // A spin of the recovery's cycles.
+  void Start() { Start(Behaviour::kSpin, cycles_); }
+  // `behaviour` for `cycles` control cycles (at least one).
+  void Start(Behaviour behaviour, int cycles);
+  Behaviour behaviour() const { return behaviour_; }
   // One cycle of turning in place toward `target`, at most `w_max`.
   planning::VelocityCommand Turn(const Pose2& pose, const Pose2& target, double w_max);
+  // One cycle of the running behaviour: Turn, backing up at `backup_speed` [m/s], or rest.
+  planning::VelocityCommand Command(const Pose2& pose, const Pose2& target, double w_max,
+                                    double backup_speed);
   int count() const { return count_; }
 
  private:
   int cycles_, left_ = 0, count_ = 0;
+  Behaviour behaviour_ = Behaviour::kSpin;
 };
 
 class Supervisor {
@@ -86,6 +108,7 @@ class Supervisor {
   struct Supervision {
     planning::VelocityCommand command;
     bool replan = false;
+    const char* cause = nullptr;  // why a recovery began: infeasible, reverse or held
   };
   Supervisor(const SupervisorOptions& options, const RobotDescription& robot, double control_rate);
   ProgressMonitor& progress() { return progress_; }
@@ -100,15 +123,27 @@ class Supervisor {
                         const planning::VelocityCommand& local);
   int recoveries() const { return recovery_.count(); }
   int safety_stops() const { return safety_stops_; }
+  // A new goal: the progress monitor's and the recovery budget's.
+  void NewGoal() {
+    progress_.NewGoal();
+    goal_recoveries_ = 0;
+  }
+  // Why the recovery budget is spent (empty while it is not): a recovery was needed beyond the
+  // goal's or the episode's limit, and none was begun.
+  std::string Exhausted() const;
+  // The behaviour the last recovery ran.
+  Recovery::Behaviour behaviour() const { return recovery_.behaviour(); }
 
  private:
+  void StartRecovery(Supervision& s, const char* cause);
   SupervisorOptions o_;
   RobotDescription robot_;
   int cycles_per_second_;
   ProgressMonitor progress_;
   SafetyFilter safety_;
   Recovery recovery_;
-  int stalled_ = 0, safety_stops_ = 0;
+  int stalled_ = 0, safety_stops_ = 0, goal_recoveries_ = 0;
+  std::string exhausted_;
 };
 
 }  // namespace imaginav::sim
