@@ -409,7 +409,8 @@ double ElasticBand::RankCost(const BandState& b) const {
   return t + 100.0 * violation;
 }
 
-BandState ElasticBand::Alternative(const Pose2& start, const Pose2& goal) const {
+BandState ElasticBand::Alternative(const Pose2& start, const Pose2& goal,
+                                   std::vector<Point2>* guide) const {
   const ElasticBandOptions& o = options_;
   if (!field_ || state_.poses.size() < 3) return {};
   const Point2 s = start.position(), g = goal.position();
@@ -435,7 +436,14 @@ BandState ElasticBand::Alternative(const Pose2& start, const Pose2& goal) const 
   const double side = driven_side >= 0 ? -1.0 : 1.0;
   for (double off = o.inflation_dist + o.robot_radius; off <= 1.5; off += 0.1) {
     const Point2 via = obstacle + side * off * normal;
-    if (Distance(via) >= o.inflation_dist) return PolylineBand(start, {via}, goal, o, o.turn_in_place);
+    if (Distance(via) < o.inflation_dist) continue;
+    guide->clear();
+    for (const auto& [a, b] : {std::pair{s, via}, std::pair{via, g}}) {
+      const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.05)));
+      for (int k = 0; k < n; ++k) guide->push_back(a + (b - a) * (static_cast<double>(k) / n));
+    }
+    guide->push_back(g);
+    return PolylineBand(start, {via}, goal, o, o.turn_in_place);
   }
   return {};
 }
@@ -451,16 +459,17 @@ BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
   // driven band's class (or another's) is dropped and started anew next cycle.
   const std::vector<Point2> obstacles = ObstaclePoints();
   alternatives_.resize(static_cast<size_t>(o.candidates - 1));
-  const std::vector<Point2> no_path;
+  guides_.resize(alternatives_.size());
   double driven_cost = result.command.feasible ? RankCost(state_) : HUGE_VAL;
   int chosen = 0;
   BandResult chosen_result;
   for (size_t k = 0; k < alternatives_.size(); ++k) {
     BandState& alt = alternatives_[k];
-    if (alt.poses.empty() || !Prepare(alt, start, goal, false)) alt = Alternative(start, goal);
+    if (alt.poses.empty() || !Prepare(alt, start, goal, false))
+      alt = Alternative(start, goal, &guides_[k]);
     if (alt.poses.empty()) continue;
     ++result.candidates;
-    BandResult r = Solve(alt, no_path, o.outer_iterations);
+    BandResult r = Solve(alt, guides_[k], o.outer_iterations);
     bool distinct = !SameHomotopyClass(alt.poses, state_.poses, obstacles);
     for (size_t m = 0; m < k && distinct; ++m)
       if (!alternatives_[m].poses.empty())
@@ -477,8 +486,11 @@ BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
     }
   }
   if (chosen == 0) return result;
-  // Drive the alternative: it becomes the band, and the band it replaces an alternative.
+  // Drive the alternative: it becomes the band; the band it replaces is dropped, and the slot
+  // starts an alternative anew next cycle.
   std::swap(state_, alternatives_[static_cast<size_t>(chosen - 1)]);
+  guides_[static_cast<size_t>(chosen - 1)].clear();  // the replaced band is started anew
+  alternatives_[static_cast<size_t>(chosen - 1)] = {};
   chosen_result.candidates = result.candidates;
   chosen_result.chosen = chosen;
   return chosen_result;

@@ -21,7 +21,8 @@
 // backwards for a robot that cannot reverse turns on the spot instead of being refused.
 // With `candidates` > 1 (TEB's homotopy class planning) the band keeps alternatives besides
 // the one that follows the global path: each is started through a via point on the other side
-// of the obstacle nearest the chord, optimised without the path's pull, and kept only while it
+// of the obstacle nearest the chord, pulled toward its own polyline through that point instead
+// of the global path, and kept only while it
 // lies in a homotopy class of its own (SameHomotopyClass); the band drives the feasible one of
 // least cost (its time plus its obstacle violation), switching only when that is below
 // `switch_ratio` times the current one's.
@@ -121,8 +122,11 @@ class ElasticBand : public LocalPlanner {
   void Reset() override {
     state_ = {};
     alternatives_.clear();
+    guides_.clear();
   }
   std::vector<Pose2> LocalPlan() const override { return state_.poses; }
+  // The alternative bands kept besides the driven one (empty ones are being started anew).
+  const std::vector<BandState>& alternatives() const { return alternatives_; }
   // Distance field value at p (bicubic), for tests.
   double Distance(const Point2& p) const;
 
@@ -133,8 +137,9 @@ class ElasticBand : public LocalPlanner {
   // Warm start of `b` toward the new ends, or a fresh band; false when it had to start afresh.
   bool Prepare(BandState& b, const Pose2& start, const Pose2& goal, bool reset) const;
   // A band from start to goal through a via point on the side of the nearest obstacle the
-  // driven band does not take; empty when no free via point is found.
-  BandState Alternative(const Pose2& start, const Pose2& goal) const;
+  // driven band does not take, and `guide` the polyline through it (the alternative is pulled
+  // toward it as the driven band toward the global path); empty when no free via point is found.
+  BandState Alternative(const Pose2& start, const Pose2& goal, std::vector<Point2>* guide) const;
   // The cost that ranks candidates: time plus a large multiple of the obstacle violation.
   double RankCost(const BandState& b) const;
   std::vector<Point2> ObstaclePoints() const;
@@ -143,6 +148,7 @@ class ElasticBand : public LocalPlanner {
   std::unique_ptr<Field> field_;
   BandState state_;
   std::vector<BandState> alternatives_;
+  std::vector<std::vector<Point2>> guides_;  // each alternative's polyline through its via point
 };
 
 }  // namespace imaginav::planning

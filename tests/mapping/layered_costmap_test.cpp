@@ -109,3 +109,73 @@ TEST(LayeredCostmap, LocalWindowDistanceField) {
 
 }  // namespace
 }  // namespace imaginav::mapping
+
+namespace imaginav::mapping {
+namespace {
+
+// A hand-made imagination of known probability: a 1 m square imagined once (p = 0.7), a second
+// 1 m square imagined three times (p = 0.93, above the lethal level 0.9). The documented costs:
+// once imagined, cost_max * L(0.7) / L(0.9) = 200 * 0.847 / 2.197 = 77; three times, lethal
+// farther than the truth margin from the imagination's free cells (254 in the costmap), the
+// margin itself graded at cost_max (200); around the graded cells their inflation
+// c * exp(-k d) up to the layer's radius; a model without margin keeps every confident cell
+// lethal; the lethal mode of the paper makes both squares lethal.
+TEST(ImaginationCostLayer, AHandMadeImaginationGivesTheDocumentedCosts) {
+  FusedMap fused;
+  // Each window holds its square only (x in [0.5, 1.5) and [3, 4), y in [1, 2)), so that one
+  // does not clear the other.
+  const Grid8 once(20, 20, 0.05, Point2(0.5, 1.0), 1), thrice(20, 20, 0.05, Point2(3.0, 1.0), 1);
+  const GridF mask(20, 20, 0.05, Point2(0.5, 1.0), 1.f), mask3(20, 20, 0.05, Point2(3.0, 1.0), 1.f);
+  fused.InsertImagination(once, mask);
+  for (int k = 0; k < 3; ++k) fused.InsertImagination(thrice, mask3);
+  EXPECT_NEAR(fused.Probability(FusedMap::Slice::kImagination, {1.0, 1.5}), 0.7, 1e-3);
+  EXPECT_GT(fused.Probability(FusedMap::Slice::kImagination, {3.5, 1.5}), 0.9);
+
+  const Grid8 lattice(100, 60, 0.05, Point2(0.0, 0.0), 0);
+  CostmapOptions global;
+  global.inscribed_radius = 0.15;
+  ImaginationCostOptions o;  // lethal at 0.9, cost_max 200, radius 0.3, k 8
+  auto costs_with = [&](double margin) {
+    LayeredCostmap c(lattice, global);
+    c.Add(std::make_unique<ImaginationCostLayer>("imagination", fused, o, margin),
+          LayerMode::kLethal);
+    return c.Global();
+  };
+  const Grid8 ext = costs_with(0.25);
+  const double l07 = std::log(0.7 / 0.3), l09 = std::log(0.9 / 0.1);
+  const int graded = static_cast<int>(std::lround(200.0 * l07 / l09));
+  EXPECT_EQ(graded, 77);
+  EXPECT_EQ(CostAt(ext, 1.0, 1.5), graded);     // inside the square imagined once
+  EXPECT_EQ(CostAt(ext, 0.525, 1.025), graded);  // its corner cell: graded, not lethal
+  // Outside it, the graded cost decays: 0.1 m from its edge, 77 * exp(-8 * 0.1) at level 2 of 4
+  // (the levels are cost_max / 4 apart: cells below 100 inflate from the 50 level).
+  const unsigned char beside = CostAt(ext, 0.425, 1.5);  // 0.075 m left of the edge cells' centres
+  EXPECT_GT(beside, 0);
+  EXPECT_LT(beside, graded);
+  EXPECT_EQ(CostAt(ext, 0.0, 0.2), 0);  // beyond the radius
+  // The square imagined three times: lethal in its core, 0.3 m and more inside its edge.
+  EXPECT_EQ(CostAt(ext, 3.5, 1.5), kLethalCost);
+  EXPECT_EQ(CostAt(ext, 3.025, 1.5), 200);  // the margin: graded at cost_max
+  EXPECT_GE(CostAt(ext, 3.225, 1.5), 200);  // within the lethal core's inflation
+  // Without a margin (a model of the footprint truth) the whole confident square is lethal.
+  const Grid8 plain = costs_with(0.0);
+  EXPECT_EQ(CostAt(plain, 3.025, 1.5), kLethalCost);
+  EXPECT_EQ(CostAt(plain, 1.0, 1.5), graded);
+  // Every cell stays crossable except the lethal core and its inscribed ring.
+  for (size_t i = 0; i < ext.size(); ++i) EXPECT_NE(ext.data()[i], kUnknownCost);
+  // The paper's lethal imagination: both squares lethal.
+  LayeredCostmap lethal(lattice, global);
+  lethal.Add(std::make_unique<FusedLayer>("imagination", fused, FusedLayer::Slice::kImagination),
+             LayerMode::kLethal);
+  const Grid8 paper = lethal.Global();
+  EXPECT_EQ(CostAt(paper, 1.0, 1.5), kLethalCost);
+  EXPECT_EQ(CostAt(paper, 3.025, 1.5), kLethalCost);
+  // The level below the threshold: nothing.
+  ImaginationCostLayer layer("imagination", fused, o, 0.25);
+  EXPECT_EQ(layer.GradedCost(0.0), 0.0);
+  EXPECT_NEAR(layer.GradedCost(l07), 200.0 * l07 / l09, 1e-9);
+  EXPECT_EQ(layer.GradedCost(5.0), 200.0);
+}
+
+}  // namespace
+}  // namespace imaginav::mapping

@@ -245,5 +245,88 @@ TEST(ElasticBand, LineSearchChoicesAreValidatedAndBehaveAsDocumented) {
   }
 }
 
+// Rotation is part of the band: toward a goal behind the robot the band begins by turning on
+// the spot within w_max, and driving its commands reaches the goal without a reversing or an
+// infeasible command (the supervisor's recovery triggers).
+TEST(ElasticBand, AGoalBehindIsReachedByTurningWithinTheLimits) {
+  ElasticBandOptions o;
+  o.turn_in_place = true;
+  ElasticBand band(o);
+  band.SetDistanceField(FieldWith({{2.9, 1.4}}));  // far away
+  Pose2 pose{1.5, 0.0, 0.0};
+  const Pose2 goal{0.0, 0.0, M_PI};
+  std::vector<Point2> path;
+  for (int i = 0; i <= 30; ++i) path.emplace_back(1.5 - 0.05 * i, 0.0);
+  const BandResult first = band.Optimize(pose, goal, path);
+  EXPECT_EQ(first.command.v, 0.0);  // turns first
+  EXPECT_GT(std::abs(first.command.w), 0.5);
+  EXPECT_LE(std::abs(first.command.w), o.w_max);
+  int cycles = 0;
+  for (; cycles < 200 && std::hypot(pose.x - goal.x, pose.y - goal.y) > 0.1; ++cycles) {
+    const VelocityCommand c = band.Compute(pose, goal, path);
+    ASSERT_TRUE(c.feasible) << cycles;
+    ASSERT_GE(c.v, 0.0) << cycles;  // never reverses
+    ASSERT_LE(std::abs(c.w), o.w_max + 1e-9) << cycles;
+    pose.theta = NormalizeAngle(pose.theta + c.w * 0.1);
+    pose.x += c.v * 0.1 * std::cos(pose.theta);
+    pose.y += c.v * 0.1 * std::sin(pose.theta);
+  }
+  EXPECT_LT(cycles, 200) << "the goal behind was not reached";
+  // A stretch of poses at one place that winds a full turn is unwound to the direct rotation.
+  BandState wound;
+  for (int k = 0; k <= 8; ++k) wound.poses.push_back({0.0, 0.0, NormalizeAngle(-0.8 * k)});
+  wound.poses.push_back({0.5, 0.0, 0.0});
+  wound.dts.assign(wound.poses.size() - 1, 0.3);
+  // -0.8 * 8 = -6.4 rad wound, against a direct rotation of -6.4 + 2 pi = -0.117 rad.
+  EXPECT_TRUE(UnwindBand(wound));
+  double total = 0.0;
+  for (size_t k = 0; k + 1 < 9; ++k)
+    total += NormalizeAngle(wound.poses[k + 1].theta - wound.poses[k].theta);
+  EXPECT_NEAR(total, NormalizeAngle(-6.4), 1e-9);
+  EXPECT_FALSE(UnwindBand(wound));  // nothing left to unwind
+}
+
+// Homotopy classes: two polylines around an obstacle point, one on each side, differ; two on
+// the same side do not. With two candidates the band keeps an alternative around an obstacle
+// on its way in the other class, both clear of it.
+TEST(ElasticBand, TwoCandidateBandsAroundAnObstacleAreInDifferentHomotopyClasses) {
+  const std::vector<Point2> obstacle = {{1.0, 0.0}};
+  const std::vector<Pose2> above = {{0, 0, 0}, {1.0, 0.5, 0}, {2.0, 0, 0}};
+  const std::vector<Pose2> above2 = {{0, 0, 0}, {1.0, 0.8, 0}, {2.0, 0, 0}};
+  const std::vector<Pose2> below = {{0, 0, 0}, {1.0, -0.5, 0}, {2.0, 0, 0}};
+  EXPECT_FALSE(SameHomotopyClass(above, below, obstacle));
+  EXPECT_TRUE(SameHomotopyClass(above, above2, obstacle));
+  EXPECT_TRUE(SameHomotopyClass(above, below, {{5.0, 5.0}}));  // no obstacle between them
+
+  ElasticBandOptions o;
+  o.candidates = 2;
+  ElasticBand band(o);
+  // A 0.3 m block centred on the chord at (1, 0.05); the global path passes above it.
+  std::vector<Point2> cells;
+  for (double x = 0.875; x < 1.15; x += 0.05)
+    for (double y = -0.075; y < 0.2; y += 0.05) cells.emplace_back(x, y);
+  band.SetDistanceField(FieldWith(cells));
+  std::vector<Point2> path;
+  for (int i = 0; i <= 20; ++i) {
+    const double x = 0.1 * i;
+    path.emplace_back(x, 0.55 * std::sin(M_PI * x / 2.0));
+  }
+  BandResult r;
+  for (int k = 0; k < 5; ++k) r = band.Optimize({0, 0, 0}, {2.0, 0, 0}, path);
+  EXPECT_EQ(r.candidates, 2);
+  ASSERT_EQ(band.alternatives().size(), 1u);
+  const BandState& alt = band.alternatives()[0];
+  ASSERT_FALSE(alt.poses.empty());
+  EXPECT_FALSE(SameHomotopyClass(band.LocalPlan(), alt.poses, {{1.0, 0.05}}));
+  for (const std::vector<Pose2>* b : std::vector<const std::vector<Pose2>*>{&alt.poses, &r.band.poses})
+    for (size_t i = 1; i + 1 < b->size(); ++i)
+      EXPECT_GE(band.Distance((*b)[i].position()), o.min_obstacle_dist - 0.03) << i << " " << (b == &alt.poses) << " " << (*b)[i].x << "," << (*b)[i].y;
+  // One candidate keeps no alternative.
+  ElasticBand single;
+  single.SetDistanceField(FieldWith(cells));
+  EXPECT_EQ(single.Optimize({0, 0, 0}, {2.0, 0, 0}, path).candidates, 1);
+  EXPECT_TRUE(single.alternatives().empty());
+}
+
 }  // namespace
 }  // namespace imaginav::planning

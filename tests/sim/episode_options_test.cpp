@@ -33,7 +33,8 @@ TEST(RobotResolution, DerivesThePlannersAndTheFusedMapFromTheRobotAndTheLaser) {
   EXPECT_EQ(r.local.band.alpha_max, 2.0);
   EXPECT_EQ(r.fused.max_range, 5.0);
   EXPECT_EQ(r.GlobalCostmap().inscribed_radius, 0.2);  // above the band's 0.15
-  EXPECT_EQ(EpisodeOptions{}.Resolve().GlobalCostmap().inscribed_radius, 0.15);
+  const EpisodeOptions defaults;
+  EXPECT_EQ(defaults.Resolve().GlobalCostmap().inscribed_radius, 0.15);
   // A robot wider than the inflation radius is an error, not a silent change.
   EpisodeOptions wide;
   wide.robot.radius = 0.5;
@@ -164,7 +165,8 @@ TEST(EpisodeFields, BooleansAndPlannersAreSettableAndChecked) {
   o.local.dwa.sim_time = 0.0;
   EXPECT_THROW(o.Validate(), ValidationError);
   // The robot reaches the DWA's limits, and the control rate its period.
-  o = EpisodeOptions{};
+  const EpisodeOptions fresh;
+  o = fresh;
   o.robot.v_max = 0.3;
   o.control_rate = 20.0;
   EXPECT_DOUBLE_EQ(o.Resolve().local.dwa.v_max, 0.3);

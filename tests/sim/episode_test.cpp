@@ -205,6 +205,83 @@ TEST(Episode, AFailingLocalPlannerStartsARecoveryAndTheEpisodeGoesOn) {
   EXPECT_EQ(clean.recoveries, 0);
 }
 
+// A goal behind the robot: the band that turns within its limits (band.turn_in_place) reaches
+// it with no recovery; the band before asks for recoveries there (its first segment reverses).
+TEST(Episode, AGoalBehindTheRobotIsReachedWithNoRecovery) {
+  const world::Map room = TableRoom();
+  const world::MapPath behind{"behind", {2.2, 0.6, 0.0}, {{0.8, 0.6}}};
+  const world::Map m =
+      world::Map::FromParts("behind_room", room.extent(), room.walls(), room.catalog(), {}, {behind});
+  EpisodeOptions o;
+  o.timeout = 60.0;
+  o.start_jitter_deg = 0.0;
+  o.local.band.turn_in_place = true;
+  const auto none = imagination::MakeAgent("none", {}, "");
+  const EpisodeResult r = RunEpisode(m, m.paths()[0], *none, o);
+  EXPECT_TRUE(r.success) << EndReasonName(r.reason);
+  EXPECT_EQ(r.recoveries, 0);
+  EXPECT_LT(r.duration, 15.0);
+  o.local.band.turn_in_place = false;
+  EXPECT_GE(RunEpisode(m, m.paths()[0], *none, o).recoveries, 1);
+}
+
+// A wedged robot (a local planner that never finds a motion) ends stuck within the recovery
+// limit: max_recoveries per goal, the reason as a stuck event, each behaviour bounded; without a
+// limit it recovers until the progress timeout.
+TEST(Episode, AWedgedRobotEndsStuckWithinTheRecoveryLimit) {
+  const world::Map m = TableRoom();
+  EpisodeOptions o;
+  o.timeout = 300.0;
+  o.supervisor.recovery_behaviours = "spin_backup_wait";
+  o.supervisor.max_recoveries = 5;
+  const auto none = imagination::MakeAgent("none", {}, "");
+  struct Events : EpisodeObserver {
+    std::vector<std::pair<EpisodeEvent, std::string>> seen;
+    void OnEvent(double, EpisodeEvent e, const std::string& detail) override {
+      seen.emplace_back(e, detail);
+    }
+  } events;
+  int calls = 0, resets = 0;
+  Episode e(m, m.paths()[0], *none, o, std::make_unique<FailingPlanner>(0, 1 << 30, &calls, &resets));
+  e.AddObserver(&events);
+  while (e.Step()) {
+  }
+  const EpisodeResult r = e.Finish();
+  EXPECT_EQ(r.reason, EndReason::kStuck);
+  EXPECT_EQ(r.recoveries, 5);
+  EXPECT_LE(r.duration, 5 * 1.0 + 1.0);  // spin 1 s, wait 1 s (no reversing), each bounded
+  ASSERT_FALSE(events.seen.empty());
+  EXPECT_EQ(events.seen.back().first, EpisodeEvent::kStuck);
+  EXPECT_NE(events.seen.back().second.find("max_recoveries 5"), std::string::npos)
+      << events.seen.back().second;
+  std::vector<std::string> behaviours;
+  for (const auto& [kind, detail] : events.seen)
+    if (kind == EpisodeEvent::kRecovery) behaviours.push_back(detail);
+  ASSERT_EQ(behaviours.size(), 5u);
+  EXPECT_EQ(behaviours[0], "spin: infeasible");
+  EXPECT_EQ(behaviours[1], "wait: infeasible");  // the robot may not reverse: no back-up
+  EXPECT_EQ(behaviours[2], "wait: infeasible");
+  EXPECT_EQ(behaviours[3], "spin: infeasible");
+  // The episode's own limit.
+  o.supervisor.max_recoveries = 0;
+  o.supervisor.max_episode_recoveries = 3;
+  calls = resets = 0;
+  Episode capped(m, m.paths()[0], *none, o, std::make_unique<FailingPlanner>(0, 1 << 30, &calls, &resets));
+  while (capped.Step()) {
+  }
+  EXPECT_EQ(capped.Finish().recoveries, 3);
+  // Unbounded: it recovers again and again until the progress timeout (60 s) ends it stuck.
+  o.supervisor.max_episode_recoveries = 0;
+  o.supervisor.recovery_behaviours = "spin";
+  calls = resets = 0;
+  Episode unbounded(m, m.paths()[0], *none, o, std::make_unique<FailingPlanner>(0, 1 << 30, &calls, &resets));
+  while (unbounded.Step()) {
+  }
+  const EpisodeResult u = unbounded.Finish();
+  EXPECT_EQ(u.reason, EndReason::kStuck);
+  EXPECT_GT(u.recoveries, 20);
+}
+
 // The DWA local planner drives the table room as the band does: every goal, no collision.
 TEST(Episode, DwaAndDijkstraDriveTheRoom) {
   const world::Map m = TableRoom();
