@@ -20,6 +20,10 @@ and the next `<!-- end generated -->` line. KINDS:
     run DIRS TITLE            how each reference was made (summary.md and run.yaml): the
                               revision, the machine, the arithmetic, the episodes run by the
                               last invocation and taken from an earlier one, and its wall time
+    drive DIRS TITLE          how each agent drives: success, collisions, paths with time under
+                              objects, mean SPL, recoveries per episode (and the most of one
+                              episode), jerk RMS, mean duration, episodes with a fallback plan
+                              and stuck episodes (episodes.csv), an agent a row
     imagination DIRS TITLE    the paper's Table II (imagination, in-object and out-of-object
                               pixels), IoU against own truth, in-object share, IoU against the
                               normal truth, F1 and the post-processing of every column of
@@ -147,6 +151,23 @@ def navigation(folders, title):
     return table(title, agents, lines)
 
 
+def drive(folders, title):
+    episodes, _, agents = load(folders)
+    out = ["| " + title + " | success | collisions | paths under objects | SPL | "
+           "recoveries / episode (max) | jerk RMS [m/s^3] | duration [s] | fallback episodes | "
+           "stuck |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for a in agents:
+        rs = [r for r in episodes if r["agent"] == a]
+        n = len(rs)
+        mean = lambda col: sum(float(r[col]) for r in rs) / n
+        out.append("| %s | %d / %d | %d | %d | %.3f | %.2f (%d) | %.2f | %.1f | %d | %d |" % (
+            a, sum(int(r["success"]) for r in rs), n, sum(int(r["collisions"]) for r in rs),
+            sum(float(r["under_object_s"]) > 0 for r in rs), mean("spl"), mean("recoveries"),
+            max(int(r["recoveries"]) for r in rs), mean("jerk_rms"), mean("duration_s"),
+            sum(int(r["fallback_plans"]) > 0 for r in rs), sum(r["reason"] == "stuck" for r in rs)))
+    return out
+
+
 def imagination(folders, title):
     cols, get = [], {}
     for folder in folders.split("+"):
@@ -221,7 +242,7 @@ def options(tool, flag):
     return out.rstrip("\n").split("\n")
 
 
-KINDS = {"navigation": navigation, "detail": detail, "imagination": imagination, "run": run,
+KINDS = {"navigation": navigation, "drive": drive, "detail": detail, "imagination": imagination, "run": run,
          "options": options}
 
 

@@ -86,12 +86,17 @@ void BM_AStarFullMap(benchmark::State& state) {
 }
 BENCHMARK(BM_AStarFullMap)->Unit(benchmark::kMillisecond);
 
+// The argument: the band's candidates (1: the band along the path; 2: with one alternative in
+// another homotopy class); the second, 1 for the band that turns on the spot (turn_in_place).
 void BM_ElasticBandCycle(benchmark::State& state) {
   const world::Map& m = Scenario6();
   const Pose2 start{3.0, 6.4, 0.0};
   Grid8 local = mapping::WindowAround(start.position(), 5.0, 0.05);
   world::RasteriseLayer(m, world::Layer::kLegs, local, 1);
-  planning::ElasticBand band;
+  planning::ElasticBandOptions o;
+  o.candidates = static_cast<int>(state.range(0));
+  o.turn_in_place = state.range(1) != 0;
+  planning::ElasticBand band(o);
   band.SetDistanceField(mapping::DistanceField(local));
   std::vector<Point2> path;
   for (int i = 0; i <= 40; ++i) path.emplace_back(3.0 + 0.05 * i, 6.4 + 0.01 * i);
@@ -102,7 +107,12 @@ void BM_ElasticBandCycle(benchmark::State& state) {
     benchmark::DoNotOptimize(r.command.v);
   }
 }
-BENCHMARK(BM_ElasticBandCycle)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ElasticBandCycle)
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->ArgNames({"candidates", "turn"})
+    ->Unit(benchmark::kMillisecond);
 
 // Every capture runs the 600 cycles of one 60 s episode, so its mean is over a whole episode.
 constexpr int kEpisodeCycles = 600;
