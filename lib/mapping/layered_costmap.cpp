@@ -224,4 +224,18 @@ GridF LayeredCostmap::LocalDistance(const Point2& center, double size_m) const {
   return DistanceField(local);
 }
 
+GridF LayeredCostmap::LocalGraded(const Point2& center, double size_m, bool* any) const {
+  Grid8 local = WindowAround(center, size_m, lattice_.resolution());
+  for (size_t i = 0; i < layers_.size(); ++i)
+    if (modes_[i] != LayerMode::kOff && layers_[i]->local()) layers_[i]->Raise(local);
+  GridF out(local.width(), local.height(), local.resolution(), local.origin(), 0.f);
+  bool raised = false;
+  for (size_t i = 0; i < local.size(); ++i) {
+    out.data()[i] = static_cast<float>(local.data()[i]) / 252.f;
+    raised = raised || local.data()[i] > 0;
+  }
+  if (any) *any = raised;
+  return out;
+}
+
 }  // namespace imaginav::mapping

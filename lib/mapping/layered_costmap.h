@@ -169,6 +169,9 @@ class LayeredCostmap {
   // The local rolling window of side `size_m` around `center` on the lattice: the distance [m]
   // from each cell to the nearest cell of a lethal layer that the local window sees.
   GridF LocalDistance(const Point2& center, double size_m) const;
+  // The same window's graded cost in [0, 1] (Raise of the layers that are not off and that the
+  // local window sees, / 252); `any` tells whether a layer raised a cell.
+  GridF LocalGraded(const Point2& center, double size_m, bool* any = nullptr) const;
 
  private:
   void AddLayer(std::unique_ptr<CostmapLayer> layer, LayerMode mode);

@@ -263,4 +263,28 @@ class PoseCost final : public ceres::SizedCostFunction<4, 3> {
   std::optional<PathPoint> path_;
 };
 
+// One pose's graded cost (the costmap's graded layers in [0, 1], bicubic like the distance
+// field): w * cost, so that the squared term pushes the band out of costly cells.
+class GradedCost final : public ceres::SizedCostFunction<1, 3> {
+ public:
+  GradedCost(const Obstacle::Interp* field, double ox, double oy, double res, double w)
+      : field_(field), ox_(ox), oy_(oy), res_(res), w_(w) {}
+  bool Evaluate(double const* const* p, double* r, double** J) const override {
+    const double* a = p[0];
+    double c, dc_drow, dc_dcol;
+    field_->Evaluate((a[1] - oy_) / res_ - 0.5, (a[0] - ox_) / res_ - 0.5, &c, &dc_drow, &dc_dcol);
+    r[0] = w_ * c;
+    if (J && J[0]) {
+      J[0][0] = w_ * dc_dcol / res_;
+      J[0][1] = w_ * dc_drow / res_;
+      J[0][2] = 0.0;
+    }
+    return true;
+  }
+
+ private:
+  const Obstacle::Interp* field_;
+  double ox_, oy_, res_, w_;
+};
+
 }  // namespace imaginav::planning::band_terms

@@ -46,6 +46,8 @@ void ElasticBandOptions::Declare(OptionTable& t) {
       .Number("w_inflation", w_inflation, "", weight, "band weight: inflation distance")
       .Number("w_path", w_path, "", weight, "band weight: following the global path")
       .Number("w_time", w_time, "", weight, "band weight: time optimality")
+      .Number("w_graded", w_graded, "", weight,
+              "band weight: the graded cost of the local window (imagination_cost: graded)")
       .Integer("outer_iterations", outer_iterations, Range::Closed(1, 50), "band outer iterations")
       .Integer("inner_iterations", inner_iterations, Range::Closed(1, 100),
                "band solver iterations")
@@ -101,6 +103,26 @@ void ElasticBand::SetDistanceField(const GridF& distance) {
   f->grid = std::make_unique<ceres::Grid2D<double, 1>>(f->data.data(), 0, f->rows, 0, f->cols);
   f->interp = std::make_unique<Obstacle::Interp>(*f->grid);
   field_ = std::move(f);
+}
+
+void ElasticBand::SetGradedCost(const GridF& cost) {
+  if (options_.w_graded <= 0.0) return;
+  bool any = false;
+  for (float v : cost.data()) any = any || v > 0.f;
+  if (!any) {
+    graded_.reset();
+    return;
+  }
+  auto f = std::make_unique<Field>();
+  f->rows = cost.height();
+  f->cols = cost.width();
+  f->ox = cost.origin().x();
+  f->oy = cost.origin().y();
+  f->res = cost.resolution();
+  f->data.assign(cost.data().begin(), cost.data().end());
+  f->grid = std::make_unique<ceres::Grid2D<double, 1>>(f->data.data(), 0, f->rows, 0, f->cols);
+  f->interp = std::make_unique<Obstacle::Interp>(*f->grid);
+  graded_ = std::move(f);
 }
 
 double ElasticBand::Distance(const Point2& p) const {
@@ -340,6 +362,10 @@ BandResult ElasticBand::Solve(BandState& b, const std::vector<Point2>& path,
       }
       if (obstacle || pull)
         problem.AddResidualBlock(new PoseCost(obstacle, pull), nullptr, x[i].data());
+      if (graded_)
+        problem.AddResidualBlock(new GradedCost(graded_->interp.get(), graded_->ox, graded_->oy,
+                                                graded_->res, o.w_graded),
+                                 nullptr, x[i].data());
     }
     problem.SetParameterBlockConstant(x.front().data());
     problem.SetParameterBlockConstant(x.back().data());

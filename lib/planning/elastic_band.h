@@ -11,6 +11,8 @@
 //                 distance comes from the local costmap's distance field through
 //                 ceres::BiCubicInterpolator, so it is differentiable
 //   path          each pose is pulled toward its nearest point on the global path (via points)
+//   graded        w_graded * the local window's graded cost at the pose (the graded imagination,
+//                 SetGradedCost), bicubic as the distance
 //   time          sum of dT (time optimality)
 // Outer iterations resize the band toward dt_ref (+- dt_hysteresis), reassign path points and
 // double the obstacle weight; each runs a few Levenberg-Marquardt iterations. The band is
@@ -60,6 +62,7 @@ struct ElasticBandOptions {
   double w_nonholonomic = 1000.0, w_forward = 100.0;  // forward: the robot cannot reverse
   double w_obstacle = 50.0, w_inflation = 0.1;
   double w_path = 1.0, w_time = 1.0;
+  double w_graded = 0.0;  // the graded cost of the local window (SetGradedCost); 0: not weighed
   int outer_iterations = 2;  // [1, 50]; warm-started, two suffice at 10 Hz
   int inner_iterations = 5;  // [1, 100]
   // The projected line search Ceres runs along each step while dT is bounded below:
@@ -117,6 +120,7 @@ class ElasticBand : public LocalPlanner {
 
   // LocalPlanner: the distance field, Optimize's first segment as the command, and a reset.
   void SetCostmap(const GridF& distance) override { SetDistanceField(distance); }
+  void SetGradedCost(const GridF& cost) override;
   VelocityCommand Compute(const Pose2& pose, const Pose2& target,
                           const std::vector<Point2>& path) override;
   void Reset() override {
@@ -146,6 +150,7 @@ class ElasticBand : public LocalPlanner {
   ElasticBandOptions options_;
   std::unique_ptr<ceres::Context> context_;
   std::unique_ptr<Field> field_;
+  std::unique_ptr<Field> graded_;  // the graded cost, when given and weighed
   BandState state_;
   std::vector<BandState> alternatives_;
   std::vector<std::vector<Point2>> guides_;  // each alternative's polyline through its via point

@@ -21,6 +21,10 @@ class LocalPlanner {
   virtual ~LocalPlanner() = default;
   // The local costmap: the distance [m] from each cell to the nearest obstacle.
   virtual void SetCostmap(const GridF& distance) = 0;
+  // The graded cost of the local window in [0, 1] (the costmap's graded layers, cost / 252), on
+  // the distance field's geometry, before each Compute when the costmap has graded layers; a
+  // planner that does not weigh graded cost ignores it.
+  virtual void SetGradedCost(const GridF& /*cost*/) {}
   virtual VelocityCommand Compute(const Pose2& pose, const Pose2& target,
                                   const std::vector<Point2>& path) = 0;
   // The robot's current velocities [m/s], [rad/s] from odometry, before each Compute; a planner

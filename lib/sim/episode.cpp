@@ -164,6 +164,7 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
   using Slice = mapping::FusedLayer::Slice;
   costmap_->Add(std::make_unique<mapping::FusedLayer>(kLaser, fused_, Slice::kLaser),
                 LayerMode::kLethal);
+  graded_imagination_ = o_.imagination_cost == "graded" && o_.local.band.w_graded > 0.0;
   if (o_.imagination_cost == "graded") {
     // The truth margin a model declares (its metadata's truth), not counted a second time.
     const imagination::Imaginer* model = agent.model();
@@ -430,6 +431,12 @@ planning::VelocityCommand Episode::Control(double t, const Pose2& pose) {
   const GridF dist = costmap_->LocalDistance(pose.position(), o_.local_size);
   timer.emplace(profile_, StageProfile::kLocal);
   local_->SetCostmap(dist);
+  if (graded_imagination_) {
+    // The band weighs the graded imagination as the global plan does (none on a fallback plan).
+    GridF graded = costmap_->LocalGraded(pose.position(), o_.local_size);
+    if (soft_imagination_) graded.Fill(0.f);
+    local_->SetGradedCost(graded);
+  }
   local_->SetVelocity(robot_.v(), robot_.w());
   for (const Point2& p : plan_.path) {
     const Eigen::Vector2i c = dist.WorldToCell(p);

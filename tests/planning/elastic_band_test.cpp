@@ -328,5 +328,33 @@ TEST(ElasticBand, TwoCandidateBandsAroundAnObstacleAreInDifferentHomotopyClasses
   EXPECT_TRUE(single.alternatives().empty());
 }
 
+// The band weighs the graded cost it is given (band.w_graded): a costly but crossable blob on
+// the straight line pushes the band aside, where without the weight it stays straight.
+TEST(ElasticBand, TheGradedCostPushesTheBandAside) {
+  GridF cost(80, 60, 0.05, Point2(-1.0, -1.5), 0.f);
+  for (int iy = 0; iy < 60; ++iy)
+    for (int ix = 0; ix < 80; ++ix) {
+      const Point2 c = cost.CellCenter(ix, iy);
+      const double d = (c - Point2(1.0, -0.05)).norm();
+      cost.at(ix, iy) = static_cast<float>(std::max(0.0, 0.8 * (1.0 - d / 0.5)));
+    }
+  std::vector<Point2> path;
+  for (int i = 0; i <= 40; ++i) path.emplace_back(0.05 * i, 0.0);
+  auto widest = [&](double w) {
+    ElasticBandOptions o;
+    o.w_graded = w;
+    ElasticBand band(o);
+    band.SetDistanceField(FieldWith({{2.9, 1.4}}));  // far away
+    band.SetGradedCost(cost);
+    BandResult r;
+    for (int k = 0; k < 5; ++k) r = band.Optimize({0, 0, 0}, {2.0, 0, 0}, path);
+    double y = 0.0;
+    for (const Pose2& p : r.band.poses) y = std::max(y, std::abs(p.y));
+    return y;
+  };
+  EXPECT_LT(widest(0.0), 0.01);
+  EXPECT_GT(widest(2.0), 0.05);
+}
+
 }  // namespace
 }  // namespace imaginav::planning

@@ -1,0 +1,18 @@
+# maps/heldout2 (1 seed), oracle and the chosen agent, judged with the navigation defaults chosen on maps/dev (docs/planners.md: the band that
+# turns on the spot with two homotopy candidates, bounded recovery, the graded imagination); the
+# settings before are results/reference/heldout2's,
+# and Dijkstra + DWA beside for oracle and the chosen agent. Nothing is tuned on these maps.
+name: heldout2-nav2
+maps: [../maps/heldout2]
+paths: all
+agents:
+  - name: wide60ext-gt19-e2
+    agent: wide60ext
+    episode: {astar: {goal_tolerance: 0.19}, imaginer: {erode: 2}}
+  - oracle
+  - {name: oracle-dwa, agent: oracle, episode: {global_planner: dijkstra, local_planner: dwa}}
+  - {name: wide60ext-gt19-e2-dwa, agent: wide60ext, episode: {astar: {goal_tolerance: 0.19}, imaginer: {erode: 2}, global_planner: dijkstra, local_planner: dwa}}
+models: ../models
+seeds: [1]
+episode: {precision: fp32}
+evaluation: {samples: 1, examples: 0}  # navigation only

@@ -1,0 +1,24 @@
+# The test maps (scenarios 6, 7, 8, 3 seeds), judged with the navigation defaults chosen on maps/dev (docs/planners.md: the band that
+# turns on the spot with two homotopy candidates, bounded recovery, the graded imagination); the
+# settings before are results/reference/paper's (the same agents with `imagination_cost: lethal` and the band before),
+# and Dijkstra + DWA beside for oracle and the chosen agent. Nothing is tuned on these maps.
+name: test-nav2
+maps: [../maps/test/scenario6.yaml, ../maps/test/scenario7.yaml, ../maps/test/scenario8.yaml]
+paths: all
+agents:
+  - none
+  - unet60
+  - unet60ext
+  - unet100
+  - unet100ext
+  - name: wide60ext-gt19-e2
+    agent: wide60ext
+    episode: {astar: {goal_tolerance: 0.19}, imaginer: {erode: 2}}
+  - dilate
+  - oracle
+  - {name: oracle-dwa, agent: oracle, episode: {global_planner: dijkstra, local_planner: dwa}}
+  - {name: wide60ext-gt19-e2-dwa, agent: wide60ext, episode: {astar: {goal_tolerance: 0.19}, imaginer: {erode: 2}, global_planner: dijkstra, local_planner: dwa}}
+models: ../models
+seeds: [1, 2, 3]
+episode: {precision: fp32}
+evaluation: {samples: 1, examples: 0}  # navigation only: the imagination is results/reference/paper's
