@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: dev-drift judge-observation reference-dev-drift reference-judge-observation reference-variants dev-wide60-threshold reference-dev-wide60-threshold paper-models dev-wide60 judge-wide60 reference-dev-wide60 reference-judge-wide60 dev-reverse reference-dev-reverse dev-goal reference-dev-goal judge-goal reference-judge-goal judge-erode reference-judge-erode dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: dev-nav2 judge-nav2 reference-dev-nav2 reference-judge-nav2 dev-drift judge-observation reference-dev-drift reference-judge-observation reference-variants dev-wide60-threshold reference-dev-wide60-threshold paper-models dev-wide60 judge-wide60 reference-dev-wide60 reference-judge-wide60 dev-reverse reference-dev-reverse dev-goal reference-dev-goal judge-goal reference-judge-goal judge-erode reference-judge-erode dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -198,6 +198,14 @@ worlds: build
 # and maps/dev (30).
 heldout: build
 	$(call run_experiment,heldout)
+# The navigation's choice on maps/dev (docs/planners.md): the band's stage, then the imagination
+# cost's; about 11 and 17 min on 2 cores.
+dev-nav2: build
+	$(call run_experiments,dev-nav2-band dev-nav2-cost)
+# Its judgement with the chosen defaults: the test maps (3 seeds), heldout, heldout2 (oracle and
+# the chosen agent) and heldout3 (every agent, before and after, and DWA beside).
+judge-nav2: build
+	$(call run_experiments,test-nav2 heldout-nav2 heldout2-nav2 heldout3)
 heldout2: build
 	$(call run_experiment,heldout2)
 # What the network sees, on maps/dev: the paper's models against the observation variants.
@@ -344,6 +352,14 @@ reference-heldout: heldout
 # figures.
 reference-heldout2: heldout2
 	$(call copy_reference,heldout2,box_*.png)
+reference-dev-nav2: dev-nav2
+	$(call copy_reference,dev-nav2-band,)
+	$(call copy_reference,dev-nav2-cost,)
+reference-judge-nav2: judge-nav2
+	$(call copy_reference,test-nav2,)
+	$(call copy_reference,heldout-nav2,)
+	$(call copy_reference,heldout2-nav2,)
+	$(call copy_reference,heldout3,box_*.png)
 reference-dev-observation: dev-observation
 	$(call copy_reference,dev-observation,box_*.png)
 reference-dev-postprocess: dev-postprocess

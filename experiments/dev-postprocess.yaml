@@ -14,5 +14,5 @@ agents:
   - {name: wide60ext-erode5, agent: wide60ext, episode: {imaginer: {erode: 5}}}
 models: ../models
 seeds: [1, 2, 3]
-episode: {precision: fp32}  # fp32 on every CPU, as its committed reference ran
+episode: {precision: fp32, imagination_cost: lethal, band: {turn_in_place: false, candidates: 1}, recovery_behaviours: spin, max_recoveries: 0, max_episode_recoveries: 0}  # fp32 on every CPU, as its committed reference ran
 evaluation: {samples: 60, seed: 7}  # 60 poses per map with history: 600 poses, as dev-observation

@@ -26,4 +26,4 @@ agents:
   - {name: oracle-rev, agent: oracle, episode: {robot: {allow_reverse: true}}}
 models: ../models
 seeds: [1, 2, 3]
-episode: {precision: fp32}
+episode: {precision: fp32, imagination_cost: lethal, band: {turn_in_place: false, candidates: 1}, recovery_behaviours: spin, max_recoveries: 0, max_episode_recoveries: 0}

@@ -1,7 +1,7 @@
-# maps/heldout2 (1 seed), oracle and the chosen agent, judged with the navigation defaults chosen on maps/dev (docs/planners.md: the band that
-# turns on the spot with two homotopy candidates, bounded recovery, the graded imagination); the
-# settings before are results/reference/heldout2's,
-# and Dijkstra + DWA beside for oracle and the chosen agent. Nothing is tuned on these maps.
+# maps/heldout2 (1 seed), oracle and the chosen agent, with the navigation defaults chosen on maps/dev
+# (docs/planners.md: the band that turns on the spot, bounded recovery, and the imagination cost
+# of the cost stage), and Dijkstra + DWA beside for oracle and the chosen agent. The same agents
+# with the settings before are results/reference/heldout2. Nothing is tuned on these maps.
 name: heldout2-nav2
 maps: [../maps/heldout2]
 paths: all

@@ -11,6 +11,11 @@ agents: [none, unet60, unet60ext, unet100, unet100ext, oracle]
 models: ../models
 seeds: [1]                  # the paper ran each path once
 episode:
+  imagination_cost: lethal  # the navigation before (docs/planners.md)
+  band: {turn_in_place: false, candidates: 1}
+  recovery_behaviours: spin
+  max_recoveries: 0
+  max_episode_recoveries: 0
   precision: fp32           # fp32 on every CPU, as its committed reference ran
   postprocess: paper        # the original code: hits dilated 6 x 6, 31 x 31 Gaussian (5 px), 0.2
   scan_rate: 10             # the original Flatland laser: 10 Hz,

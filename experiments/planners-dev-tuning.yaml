@@ -11,5 +11,5 @@ agents:
   - {name: oracle-dwa-occ10, agent: oracle, episode: {global_planner: dijkstra, local_planner: dwa, dwa: {occdist_scale: 0.1}}}
 models: ../models
 seeds: [1]
-episode: {precision: fp32}  # fp32 on every CPU, as its committed reference ran
+episode: {precision: fp32, imagination_cost: lethal, band: {turn_in_place: false, candidates: 1}, recovery_behaviours: spin, max_recoveries: 0, max_episode_recoveries: 0}  # fp32 on every CPU, as its committed reference ran
 evaluation: {samples: 1, examples: 0}  # no imagination table: oracle only

@@ -12,4 +12,4 @@ agents:
     episode: {astar: {goal_tolerance: 0.19}, imaginer: {erode: 2}}
 models: ../models
 seeds: [1, 2, 3]
-episode: {precision: fp32}
+episode: {precision: fp32, imagination_cost: lethal, band: {turn_in_place: false, candidates: 1}, recovery_behaviours: spin, max_recoveries: 0, max_episode_recoveries: 0}

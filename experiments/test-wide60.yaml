@@ -9,5 +9,5 @@ agents:
   - {name: wide60-gt19, agent: wide60, episode: {astar: {goal_tolerance: 0.19}}}
 models: ../models
 seeds: [1, 2, 3]
-episode: {precision: fp32}
+episode: {precision: fp32, imagination_cost: lethal, band: {turn_in_place: false, candidates: 1}, recovery_behaviours: spin, max_recoveries: 0, max_episode_recoveries: 0}
 evaluation: {samples: 200, seed: 7}  # 200 poses per map (with history): 600 poses

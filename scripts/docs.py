@@ -20,7 +20,7 @@ and the next `<!-- end generated -->` line. KINDS:
     run DIRS TITLE            how each reference was made (summary.md and run.yaml): the
                               revision, the machine, the arithmetic, the episodes run by the
                               last invocation and taken from an earlier one, and its wall time
-    drive DIRS TITLE          how each agent drives: success, collisions, paths with time under
+    drive DIRS TITLE          how each agent drives: success, collisions, episodes with time under
                               objects, mean SPL, recoveries per episode (and the most of one
                               episode), jerk RMS, mean duration, episodes with a fallback plan
                               and stuck episodes (episodes.csv), an agent a row
@@ -153,7 +153,7 @@ def navigation(folders, title):
 
 def drive(folders, title):
     episodes, _, agents = load(folders)
-    out = ["| " + title + " | success | collisions | paths under objects | SPL | "
+    out = ["| " + title + " | success | collisions | episodes under objects | SPL | "
            "recoveries / episode (max) | jerk RMS [m/s^3] | duration [s] | fallback episodes | "
            "stuck |", "|---|---|---|---|---|---|---|---|---|---|"]
     for a in agents:

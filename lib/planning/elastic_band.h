@@ -71,7 +71,7 @@ struct ElasticBandOptions {
   // docs/performance.md) or "none" (the step is projected onto the bound; faster still, but the
   // band then stalls on a pose sequence crossing an obstacle's centre).
   std::string line_search = "bisection";
-  bool turn_in_place = false;  // rotation as part of the band (above)
+  bool turn_in_place = true;   // rotation as part of the band (above); false: the band before
   int candidates = 1;          // bands in distinct homotopy classes, [1, 4]
   double switch_ratio = 0.8;   // an alternative replaces the driven band below this cost ratio
   int feasibility_poses = 5;                        // poses checked against the costmap, [1, 100]

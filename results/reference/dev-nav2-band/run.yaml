@@ -1,5 +1,5 @@
 tool: imaginav-experiment
-revision: 40059b8c9822-dirty+src.772e37fdeb0e
+revision: 79f254f1bbb2-dirty
 options:
   experiment: experiments/dev-nav2-band.yaml
   out: results/dev-nav2-band
