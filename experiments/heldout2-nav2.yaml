@@ -1,6 +1,6 @@
 # maps/heldout2 (1 seed), oracle and the chosen agent, with the navigation defaults chosen on maps/dev
-# (docs/planners.md: the band that turns on the spot, bounded recovery, and the imagination cost
-# of the cost stage), and Dijkstra + DWA beside for oracle and the chosen agent. The same agents
+# (docs/planners.md: the band that turns on the spot, bounded recovery, and the imagination
+# lethal as the cost stage chose), and Dijkstra + DWA beside for oracle and the chosen agent. The same agents
 # with the settings before are results/reference/heldout2. Nothing is tuned on these maps.
 name: heldout2-nav2
 maps: [../maps/heldout2]

@@ -1,6 +1,6 @@
 # The test maps (scenarios 6, 7, 8; 3 seeds), with the navigation defaults chosen on maps/dev
-# (docs/planners.md: the band that turns on the spot, bounded recovery, and the imagination cost
-# of the cost stage), and Dijkstra + DWA beside for oracle and the chosen agent. The same agents
+# (docs/planners.md: the band that turns on the spot, bounded recovery, and the imagination
+# lethal as the cost stage chose), and Dijkstra + DWA beside for oracle and the chosen agent. The same agents
 # with the settings before are results/reference/paper. Nothing is tuned on these maps.
 name: test-nav2
 maps: [../maps/test/scenario6.yaml, ../maps/test/scenario7.yaml, ../maps/test/scenario8.yaml]
