@@ -24,6 +24,12 @@ and the next `<!-- end generated -->` line. KINDS:
                               objects, mean SPL, recoveries per episode (and the most of one
                               episode), jerk RMS, mean duration, episodes with a fallback plan
                               and stuck episodes (episodes.csv), an agent a row
+    targets DIRS TITLE        the navigation targets of docs/planners.md, a column per folder of
+                              DIRS (each with oracle, oracle-dwa and the learned agents):
+                              oracle's recoveries, jerk, duration and SPL against DWA's, the
+                              best learned agent's (highest SPL) success, episodes under objects,
+                              SPL against oracle's, fallback episodes and collisions, and the
+                              most recoveries of any episode; each value with met or missed
     imagination DIRS TITLE    the paper's Table II (imagination, in-object and out-of-object
                               pixels), IoU against own truth, in-object share, IoU against the
                               normal truth, F1 and the post-processing of every column of
@@ -168,6 +174,55 @@ def drive(folders, title):
     return out
 
 
+LEARNED = ["unet60", "unet60ext", "unet100", "unet100ext", "wide60ext-gt19-e2"]
+
+
+def targets(folders, title):
+    cols = []
+    for folder in folders.split("+"):
+        episodes, _, _ = load(folder)
+        by = {}
+        for r in episodes:
+            by.setdefault(r["agent"], []).append(r)
+        mean = lambda rs, col: sum(float(r[col]) for r in rs) / len(rs)
+        count = lambda rs, f: sum(1 for r in rs if f(r))
+        o, d = by["oracle"], by["oracle-dwa"]
+        best = max((a for a in LEARNED if a in by), key=lambda a: mean(by[a], "spl"))
+        b = by[best]
+        n = len(b)
+        mark = lambda ok: "met" if ok else "missed"
+        under = count(b, lambda r: float(r["under_object_s"]) > 0)
+        fallback = count(b, lambda r: int(r["fallback_plans"]) > 0)
+        worst = max(int(r["recoveries"]) for rs in by.values() for r in rs)
+        cols.append([
+            "%.2f: %s" % (mean(o, "recoveries"), mark(mean(o, "recoveries") <= 0.5)),
+            "%.2f: %s" % (mean(o, "jerk_rms") / mean(d, "jerk_rms"),
+                          mark(mean(o, "jerk_rms") <= 1.1 * mean(d, "jerk_rms"))),
+            "%.1f / %.1f s: %s" % (mean(o, "duration_s"), mean(d, "duration_s"),
+                                   mark(mean(o, "duration_s") <= mean(d, "duration_s"))),
+            "%.3f / %.3f: %s" % (mean(o, "spl"), mean(d, "spl"), mark(mean(o, "spl") >= mean(d, "spl"))),
+            best,
+            "%d / %d: %s" % (count(b, lambda r: r["success"] == "1"), count(o, lambda r: r["success"] == "1"),
+                             mark(count(b, lambda r: r["success"] == "1") >= count(o, lambda r: r["success"] == "1"))),
+            "%d of %d: %s" % (under, n, mark(under <= 0.05 * n)),
+            "%.3f: %s" % (mean(b, "spl") / mean(o, "spl"), mark(mean(b, "spl") >= 0.95 * mean(o, "spl"))),
+            "%d of %d: %s" % (fallback, n, mark(fallback <= 0.05 * n)),
+            "%d: %s" % (sum(int(r["collisions"]) for r in b), mark(all(r["collisions"] == "0" for r in b))),
+            "%d: %s" % (worst, mark(worst <= 20)),
+        ])
+    names = ["oracle: recoveries / episode (<= 0.5)", "oracle: jerk RMS / DWA's (<= 1.1)",
+             "oracle: duration against DWA's (<=)", "oracle: SPL against DWA's (>=)",
+             "best learned agent (highest SPL)", "its successes against oracle's (>=)",
+             "its episodes under objects (<= 5 %)", "its SPL / oracle's (>= 0.95)",
+             "its episodes with a fallback plan (<= 5 %)", "its collisions (0)",
+             "most recoveries of one episode, any agent (<= 20)"]
+    out = ["| " + title + " | " + " | ".join(folders.split("+")) + " |",
+           "|---|" + "---|" * len(cols)]
+    for i, name in enumerate(names):
+        out.append("| " + name + " | " + " | ".join(c[i] for c in cols) + " |")
+    return out
+
+
 def imagination(folders, title):
     cols, get = [], {}
     for folder in folders.split("+"):
@@ -242,7 +297,7 @@ def options(tool, flag):
     return out.rstrip("\n").split("\n")
 
 
-KINDS = {"navigation": navigation, "drive": drive, "detail": detail, "imagination": imagination, "run": run,
+KINDS = {"navigation": navigation, "drive": drive, "targets": targets, "detail": detail, "imagination": imagination, "run": run,
          "options": options}
 
 

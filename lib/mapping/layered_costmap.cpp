@@ -88,8 +88,12 @@ void ImaginationCostLayer::Compute(const Grid8& geometry, Grid8* lethal, GridF* 
     for (size_t i = 0; i < l.size(); ++i) free.data()[i] = l.data()[i] <= thr ? 1 : 0;
     to_free = DistanceField(free);
   }
-  if (lethal) *lethal = Grid8(geometry.width(), geometry.height(), geometry.resolution(), geometry.origin(), 0);
-  if (graded) *graded = GridF(geometry.width(), geometry.height(), geometry.resolution(), geometry.origin(), 0.f);
+  if (lethal)
+    *lethal =
+        Grid8(geometry.width(), geometry.height(), geometry.resolution(), geometry.origin(), 0);
+  if (graded)
+    *graded =
+        GridF(geometry.width(), geometry.height(), geometry.resolution(), geometry.origin(), 0.f);
   for (size_t i = 0; i < l.size(); ++i) {
     const double v = l.data()[i];
     if (v <= thr) continue;

@@ -203,8 +203,7 @@ BandState PolylineBand(const Pose2& start, const std::vector<Point2>& via, const
   double leg_start = 0.0;
   for (int i = 1; i < n; ++i) {
     const double s = dist * i / (n - 1);
-    while (leg + 1 < corners.size() &&
-           leg_start + (corners[leg] - corners[leg - 1]).norm() < s) {
+    while (leg + 1 < corners.size() && leg_start + (corners[leg] - corners[leg - 1]).norm() < s) {
       leg_start += (corners[leg] - corners[leg - 1]).norm();
       ++leg;
     }
@@ -256,7 +255,8 @@ bool SameHomotopyClass(const std::vector<Pose2>& a, const std::vector<Pose2>& b,
     for (size_t i = 0; i < loop.size(); ++i) {
       const Point2& p0 = loop[i];
       const Point2& p1 = loop[(i + 1) % loop.size()];
-      const double cross = (p1.x() - p0.x()) * (q.y() - p0.y()) - (q.x() - p0.x()) * (p1.y() - p0.y());
+      const double cross =
+          (p1.x() - p0.x()) * (q.y() - p0.y()) - (q.x() - p0.x()) * (p1.y() - p0.y());
       if (p0.y() <= q.y()) {
         if (p1.y() > q.y() && cross > 0) ++winding;
       } else if (p1.y() <= q.y() && cross < 0) {
@@ -275,8 +275,7 @@ bool UnwindBand(BandState& band) {
   while (i + 1 < p.size()) {
     size_t j = i;
     double wound = 0.0;
-    while (j + 1 < p.size() &&
-           std::hypot(p[j + 1].x - p[j].x, p[j + 1].y - p[j].y) < 0.01) {
+    while (j + 1 < p.size() && std::hypot(p[j + 1].x - p[j].x, p[j + 1].y - p[j].y) < 0.01) {
       wound += NormalizeAngle(p[j + 1].theta - p[j].theta);
       ++j;
     }
@@ -322,8 +321,7 @@ bool ElasticBand::Prepare(BandState& b, const Pose2& start, const Pose2& goal, b
   return true;
 }
 
-BandResult ElasticBand::Solve(BandState& b, const std::vector<Point2>& path,
-                              int outer_iterations) {
+BandResult ElasticBand::Solve(BandState& b, const std::vector<Point2>& path, int outer_iterations) {
   const ElasticBandOptions& o = options_;
   double w_obs = o.w_obstacle;
   BandResult result;
@@ -407,8 +405,8 @@ BandResult ElasticBand::Solve(BandState& b, const std::vector<Point2>& path,
         ahead = std::atan2(b.poses[k].y - a.y, b.poses[k].x - a.x);
         break;
       }
-    result.command.w =
-        std::clamp(NormalizeAngle(ahead - a.theta) / std::max(b.dts[0], o.dt_ref), -o.w_max, o.w_max);
+    result.command.w = std::clamp(NormalizeAngle(ahead - a.theta) / std::max(b.dts[0], o.dt_ref),
+                                  -o.w_max, o.w_max);
   }
   result.band = b;
   return result;
@@ -421,7 +419,8 @@ std::vector<Point2> ElasticBand::ObstaclePoints() const {
   for (int r = 0; r < field_->rows; r += 2)
     for (int c = 0; c < field_->cols; c += 2)
       if (field_->data[static_cast<size_t>(r) * field_->cols + c] <= 0.0)
-        points.emplace_back(field_->ox + (c + 0.5) * field_->res, field_->oy + (r + 0.5) * field_->res);
+        points.emplace_back(field_->ox + (c + 0.5) * field_->res,
+                            field_->oy + (r + 0.5) * field_->res);
   return points;
 }
 

@@ -62,7 +62,7 @@ struct ElasticBandOptions {
   double w_nonholonomic = 1000.0, w_forward = 100.0;  // forward: the robot cannot reverse
   double w_obstacle = 50.0, w_inflation = 0.1;
   double w_path = 1.0, w_time = 1.0;
-  double w_graded = 0.0;  // the graded cost of the local window (SetGradedCost); 0: not weighed
+  double w_graded = 0.0;     // the graded cost of the local window (SetGradedCost); 0: not weighed
   int outer_iterations = 2;  // [1, 50]; warm-started, two suffice at 10 Hz
   int inner_iterations = 5;  // [1, 100]
   // The projected line search Ceres runs along each step while dT is bounded below:
@@ -71,10 +71,10 @@ struct ElasticBandOptions {
   // docs/performance.md) or "none" (the step is projected onto the bound; faster still, but the
   // band then stalls on a pose sequence crossing an obstacle's centre).
   std::string line_search = "bisection";
-  bool turn_in_place = true;   // rotation as part of the band (above); false: the band before
-  int candidates = 1;          // bands in distinct homotopy classes, [1, 4]
-  double switch_ratio = 0.8;   // an alternative replaces the driven band below this cost ratio
-  int feasibility_poses = 5;                        // poses checked against the costmap, [1, 100]
+  bool turn_in_place = true;  // rotation as part of the band (above); false: the band before
+  int candidates = 1;         // bands in distinct homotopy classes, [1, 4]
+  double switch_ratio = 0.8;  // an alternative replaces the driven band below this cost ratio
+  int feasibility_poses = 5;  // poses checked against the costmap, [1, 100]
   double robot_radius = RobotDescription{}.radius;  // for the feasibility check [m]
   void Declare(OptionTable& t);
   void Validate() const;

@@ -174,9 +174,8 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
                                                                   o_.imagination_layer, margin),
                   LayerMode::kLethal);
   } else {
-    costmap_->Add(
-        std::make_unique<mapping::FusedLayer>(kImagination, fused_, Slice::kImagination),
-        LayerMode::kLethal);
+    costmap_->Add(std::make_unique<mapping::FusedLayer>(kImagination, fused_, Slice::kImagination),
+                  LayerMode::kLethal);
   }
   keep_out_ = &costmap_->Add(std::make_unique<mapping::KeepOutLayer>(kKeepOut), LayerMode::kOff);
   global_planner_ = planning.MakePlanner();

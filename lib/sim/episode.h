@@ -177,7 +177,7 @@ class Episode {
   size_t goal_ = 0;
   planning::Plan plan_;
   double last_plan_ = -HUGE_VAL, no_path_since_ = -1.0;
-  bool soft_imagination_ = false;  // the plan in use treats imagination as costly, not lethal
+  bool soft_imagination_ = false;    // the plan in use treats imagination as costly, not lethal
   bool graded_imagination_ = false;  // the local planner weighs the graded imagination
   Grid8 global_;
   double clearance_ = 0.0;  // contacts of the robot where it stands, updated as it moves

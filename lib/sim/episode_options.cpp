@@ -88,10 +88,10 @@ EpisodeOptions EpisodeOptions::Resolve() const {
   r.costmap.Validate();
   r.imagination_layer.Validate();
   if (r.imagination_layer.lethal_probability <= r.fused.occupancy_threshold)
-    throw ValidationError("episode options", "imagination_layer.lethal_probability",
-                          FormatValue(r.imagination_layer.lethal_probability),
-                          "must be > fused.occupancy_threshold (" +
-                              FormatValue(r.fused.occupancy_threshold) + ")");
+    throw ValidationError(
+        "episode options", "imagination_layer.lethal_probability",
+        FormatValue(r.imagination_layer.lethal_probability),
+        "must be > fused.occupancy_threshold (" + FormatValue(r.fused.occupancy_threshold) + ")");
   r.astar.Validate();
   r.local.Validate();
   return r;

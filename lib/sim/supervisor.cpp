@@ -18,15 +18,13 @@ void SupervisorOptions::Declare(OptionTable& t) {
       .Integer("max_avoids", max_avoids, Range::Closed(0, 100), "keep-out zones per goal")
       .Number("safety_horizon", safety_horizon, "s", Range::Closed(0.0, 10.0),
               "command safety check horizon (0: the safety filter off)")
-      .Number("safety_margin", safety_margin, "m", Range::Closed(0.0, 1.0),
-              "command safety margin")
+      .Number("safety_margin", safety_margin, "m", Range::Closed(0.0, 1.0), "command safety margin")
       .Enum("recovery_behaviours", recovery_behaviours, {"spin", "spin_backup_wait"},
             "recovery behaviours: spin (turn in place toward the target every time) or "
             "spin_backup_wait (spin, back up where the robot may reverse, wait, in turn)")
       .Number("backup_distance", backup_distance, "m", Range::Closed(0.0, 1.0),
               "back-up recovery: distance driven backwards at 0.05 m/s")
-      .Number("wait_time", wait_time, "s", Range::Closed(0.0, 10.0),
-              "wait recovery: time at rest")
+      .Number("wait_time", wait_time, "s", Range::Closed(0.0, 10.0), "wait recovery: time at rest")
       .Integer("max_recoveries", max_recoveries, Range::Closed(0, 1000),
                "recoveries per goal before the episode ends stuck (0: unbounded)")
       .Integer("max_episode_recoveries", max_episode_recoveries, Range::Closed(0, 10000),
@@ -34,7 +32,6 @@ void SupervisorOptions::Declare(OptionTable& t) {
 }
 
 void SupervisorOptions::Validate(const std::string& owner) const { ValidateDeclared(*this, owner); }
-
 
 void ProgressMonitor::NewGoal() {
   best_ = HUGE_VAL;
@@ -149,8 +146,7 @@ void Supervisor::StartRecovery(Supervision& s, const char* cause) {
                  std::to_string(o_.max_recoveries) + ")";
   else if (o_.max_episode_recoveries > 0 && recovery_.count() >= o_.max_episode_recoveries)
     exhausted_ = "needed a recovery (" + std::string(cause) + ") after " +
-                 std::to_string(recovery_.count()) +
-                 " in the episode (max_episode_recoveries " +
+                 std::to_string(recovery_.count()) + " in the episode (max_episode_recoveries " +
                  std::to_string(o_.max_episode_recoveries) + ")";
   if (!exhausted_.empty()) return;
   B next = B::kSpin;

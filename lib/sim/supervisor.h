@@ -35,10 +35,10 @@ struct SupervisorOptions {
   double safety_horizon = 0.2;     // [s], [0, 10]; 0 turns the safety filter off
   double safety_margin = 0.01;     // [m], [0, 1]
   std::string recovery_behaviours = "spin_backup_wait";  // or spin (the supervisor before)
-  double backup_distance = 0.10;             // [m], [0, 1]
-  double wait_time = 1.0;                    // [s], [0, 10]
-  int max_recoveries = 8;                    // per goal, [0, 1000]; 0: unbounded
-  int max_episode_recoveries = 20;           // per episode, [0, 10000]; 0: unbounded
+  double backup_distance = 0.10;                         // [m], [0, 1]
+  double wait_time = 1.0;                                // [s], [0, 10]
+  int max_recoveries = 8;                                // per goal, [0, 1000]; 0: unbounded
+  int max_episode_recoveries = 20;                       // per episode, [0, 10000]; 0: unbounded
   void Declare(OptionTable& t);
   void Validate(const std::string& owner = "supervisor options") const;
 };

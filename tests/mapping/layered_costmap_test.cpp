@@ -145,7 +145,7 @@ TEST(ImaginationCostLayer, AHandMadeImaginationGivesTheDocumentedCosts) {
   const double l07 = std::log(0.7 / 0.3), l09 = std::log(0.9 / 0.1);
   const int graded = static_cast<int>(std::lround(200.0 * l07 / l09));
   EXPECT_EQ(graded, 77);
-  EXPECT_EQ(CostAt(ext, 1.0, 1.5), graded);     // inside the square imagined once
+  EXPECT_EQ(CostAt(ext, 1.0, 1.5), graded);      // inside the square imagined once
   EXPECT_EQ(CostAt(ext, 0.525, 1.025), graded);  // its corner cell: graded, not lethal
   // Outside it, the graded cost decays: 0.1 m from its edge, 77 * exp(-8 * 0.1) at level 2 of 4
   // (the levels are cost_max / 4 apart: cells below 100 inflate from the 50 level).

@@ -318,9 +318,11 @@ TEST(ElasticBand, TwoCandidateBandsAroundAnObstacleAreInDifferentHomotopyClasses
   const BandState& alt = band.alternatives()[0];
   ASSERT_FALSE(alt.poses.empty());
   EXPECT_FALSE(SameHomotopyClass(band.LocalPlan(), alt.poses, {{1.0, 0.05}}));
-  for (const std::vector<Pose2>* b : std::vector<const std::vector<Pose2>*>{&alt.poses, &r.band.poses})
+  for (const std::vector<Pose2>* b :
+       std::vector<const std::vector<Pose2>*>{&alt.poses, &r.band.poses})
     for (size_t i = 1; i + 1 < b->size(); ++i)
-      EXPECT_GE(band.Distance((*b)[i].position()), o.min_obstacle_dist - 0.03) << i << " " << (b == &alt.poses) << " " << (*b)[i].x << "," << (*b)[i].y;
+      EXPECT_GE(band.Distance((*b)[i].position()), o.min_obstacle_dist - 0.03)
+          << i << " " << (b == &alt.poses) << " " << (*b)[i].x << "," << (*b)[i].y;
   // One candidate keeps no alternative.
   ElasticBand single;
   single.SetDistanceField(FieldWith(cells));

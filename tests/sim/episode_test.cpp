@@ -210,8 +210,8 @@ TEST(Episode, AFailingLocalPlannerStartsARecoveryAndTheEpisodeGoesOn) {
 TEST(Episode, AGoalBehindTheRobotIsReachedWithNoRecovery) {
   const world::Map room = TableRoom();
   const world::MapPath behind{"behind", {2.2, 0.6, 0.0}, {{0.8, 0.6}}};
-  const world::Map m =
-      world::Map::FromParts("behind_room", room.extent(), room.walls(), room.catalog(), {}, {behind});
+  const world::Map m = world::Map::FromParts("behind_room", room.extent(), room.walls(),
+                                             room.catalog(), {}, {behind});
   EpisodeOptions o;
   o.timeout = 60.0;
   o.start_jitter_deg = 0.0;
@@ -242,7 +242,8 @@ TEST(Episode, AWedgedRobotEndsStuckWithinTheRecoveryLimit) {
     }
   } events;
   int calls = 0, resets = 0;
-  Episode e(m, m.paths()[0], *none, o, std::make_unique<FailingPlanner>(0, 1 << 30, &calls, &resets));
+  Episode e(m, m.paths()[0], *none, o,
+            std::make_unique<FailingPlanner>(0, 1 << 30, &calls, &resets));
   e.AddObserver(&events);
   while (e.Step()) {
   }
@@ -266,7 +267,8 @@ TEST(Episode, AWedgedRobotEndsStuckWithinTheRecoveryLimit) {
   o.supervisor.max_recoveries = 0;
   o.supervisor.max_episode_recoveries = 3;
   calls = resets = 0;
-  Episode capped(m, m.paths()[0], *none, o, std::make_unique<FailingPlanner>(0, 1 << 30, &calls, &resets));
+  Episode capped(m, m.paths()[0], *none, o,
+                 std::make_unique<FailingPlanner>(0, 1 << 30, &calls, &resets));
   while (capped.Step()) {
   }
   EXPECT_EQ(capped.Finish().recoveries, 3);
@@ -274,7 +276,8 @@ TEST(Episode, AWedgedRobotEndsStuckWithinTheRecoveryLimit) {
   o.supervisor.max_episode_recoveries = 0;
   o.supervisor.recovery_behaviours = "spin";
   calls = resets = 0;
-  Episode unbounded(m, m.paths()[0], *none, o, std::make_unique<FailingPlanner>(0, 1 << 30, &calls, &resets));
+  Episode unbounded(m, m.paths()[0], *none, o,
+                    std::make_unique<FailingPlanner>(0, 1 << 30, &calls, &resets));
   while (unbounded.Step()) {
   }
   const EpisodeResult u = unbounded.Finish();
