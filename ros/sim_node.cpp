@@ -184,7 +184,8 @@ int DrivePath(ros::NodeHandle& nh, const SimOptions& o, const world::Map& map,
 
 int DriveCmdVel(ros::NodeHandle& nh, const SimOptions& o, const world::Map& map,
                 const world::MapPath& path) {
-  const sim::EpisodeOptions eo = sim::EpisodeOptions{}.Resolve();
+  const sim::EpisodeOptions defaults;
+  const sim::EpisodeOptions eo = defaults.Resolve();
   sim::DiffDrive robot(path.start, eo.robot);
   const sensing::SemanticLaser laser(map, eo.laser);
   std::mt19937_64 rng(static_cast<unsigned long long>(o.seed));

@@ -25,11 +25,14 @@ and the next `<!-- end generated -->` line. KINDS:
                               episode), jerk RMS, mean duration, episodes with a fallback plan
                               and stuck episodes (episodes.csv), an agent a row
     targets DIRS TITLE        the navigation targets of docs/planners.md, a column per folder of
-                              DIRS (each with oracle, oracle-dwa and the learned agents):
-                              oracle's recoveries, jerk, duration and SPL against DWA's, the
-                              best learned agent's (highest SPL) success, episodes under objects,
-                              SPL against oracle's, fallback episodes and collisions, and the
-                              most recoveries of any episode; each value with met or missed
+                              DIRS (each with oracle, oracle-dwa and the chosen agent
+                              wide60ext-gt19-e2): oracle's recoveries, jerk, duration and SPL
+                              against DWA's; the chosen agent's success against oracle's,
+                              episodes under objects, SPL against oracle's, fallback episodes
+                              and collisions; the most recoveries of an episode of any agent
+                              with the defaults (not NAME-before); each with met or missed; and
+                              the paper's four models' SPL before -> after, from the agents
+                              NAME-before of the folder or from a second folder (DIR/BEFORE)
     imagination DIRS TITLE    the paper's Table II (imagination, in-object and out-of-object
                               pixels), IoU against own truth, in-object share, IoU against the
                               normal truth, F1 and the post-processing of every column of
@@ -174,49 +177,62 @@ def drive(folders, title):
     return out
 
 
-LEARNED = ["unet60", "unet60ext", "unet100", "unet100ext", "wide60ext-gt19-e2"]
+PAPER_MODELS = ["unet60", "unet60ext", "unet100", "unet100ext"]
+CHOSEN = "wide60ext-gt19-e2"
 
 
 def targets(folders, title):
     cols = []
-    for folder in folders.split("+"):
-        episodes, _, _ = load(folder)
-        by = {}
-        for r in episodes:
-            by.setdefault(r["agent"], []).append(r)
+    for spec in folders.split("+"):
+        folder, _, before = spec.partition("/")
+        by, old = {}, {}
+        for r in load(folder)[0]:
+            if r["agent"].endswith("-before"):
+                old.setdefault(r["agent"][:-len("-before")], []).append(r)
+            else:
+                by.setdefault(r["agent"], []).append(r)
+        if before:
+            for r in load(before)[0]:
+                old.setdefault(r["agent"], []).append(r)
         mean = lambda rs, col: sum(float(r[col]) for r in rs) / len(rs)
         count = lambda rs, f: sum(1 for r in rs if f(r))
-        o, d = by["oracle"], by["oracle-dwa"]
-        best = max((a for a in LEARNED if a in by), key=lambda a: mean(by[a], "spl"))
-        b = by[best]
-        n = len(b)
+        wins = lambda rs: count(rs, lambda r: r["success"] == "1")
         mark = lambda ok: "met" if ok else "missed"
+        o, d, b = by["oracle"], by["oracle-dwa"], by[CHOSEN]
+        n = len(b)
         under = count(b, lambda r: float(r["under_object_s"]) > 0)
         fallback = count(b, lambda r: int(r["fallback_plans"]) > 0)
         worst = max(int(r["recoveries"]) for rs in by.values() for r in rs)
+        models = ", ".join("%.3f -> %.3f" % (mean(old[m], "spl"), mean(by[m], "spl"))
+                           for m in PAPER_MODELS if m in by and m in old) or "-"
         cols.append([
             "%.2f: %s" % (mean(o, "recoveries"), mark(mean(o, "recoveries") <= 0.5)),
             "%.2f: %s" % (mean(o, "jerk_rms") / mean(d, "jerk_rms"),
                           mark(mean(o, "jerk_rms") <= 1.1 * mean(d, "jerk_rms"))),
             "%.1f / %.1f s: %s" % (mean(o, "duration_s"), mean(d, "duration_s"),
                                    mark(mean(o, "duration_s") <= mean(d, "duration_s"))),
-            "%.3f / %.3f: %s" % (mean(o, "spl"), mean(d, "spl"), mark(mean(o, "spl") >= mean(d, "spl"))),
-            best,
-            "%d / %d: %s" % (count(b, lambda r: r["success"] == "1"), count(o, lambda r: r["success"] == "1"),
-                             mark(count(b, lambda r: r["success"] == "1") >= count(o, lambda r: r["success"] == "1"))),
+            "%.3f / %.3f: %s" % (mean(o, "spl"), mean(d, "spl"),
+                                 mark(mean(o, "spl") >= mean(d, "spl"))),
+            "%d / %d: %s" % (wins(b), wins(o), mark(wins(b) >= wins(o))),
             "%d of %d: %s" % (under, n, mark(under <= 0.05 * n)),
-            "%.3f: %s" % (mean(b, "spl") / mean(o, "spl"), mark(mean(b, "spl") >= 0.95 * mean(o, "spl"))),
+            "%.3f: %s" % (mean(b, "spl") / mean(o, "spl"),
+                          mark(mean(b, "spl") >= 0.95 * mean(o, "spl"))),
             "%d of %d: %s" % (fallback, n, mark(fallback <= 0.05 * n)),
-            "%d: %s" % (sum(int(r["collisions"]) for r in b), mark(all(r["collisions"] == "0" for r in b))),
+            "%d: %s" % (sum(int(r["collisions"]) for r in b),
+                        mark(all(r["collisions"] == "0" for r in b))),
             "%d: %s" % (worst, mark(worst <= 20)),
+            models,
         ])
     names = ["oracle: recoveries / episode (<= 0.5)", "oracle: jerk RMS / DWA's (<= 1.1)",
              "oracle: duration against DWA's (<=)", "oracle: SPL against DWA's (>=)",
-             "best learned agent (highest SPL)", "its successes against oracle's (>=)",
-             "its episodes under objects (<= 5 %)", "its SPL / oracle's (>= 0.95)",
-             "its episodes with a fallback plan (<= 5 %)", "its collisions (0)",
-             "most recoveries of one episode, any agent (<= 20)"]
-    out = ["| " + title + " | " + " | ".join(folders.split("+")) + " |",
+             "chosen agent: successes against oracle's (>=)",
+             "chosen agent: episodes under objects (<= 5 %)",
+             "chosen agent: SPL / oracle's (>= 0.95)",
+             "chosen agent: episodes with a fallback plan (<= 5 %)",
+             "chosen agent: collisions (0)",
+             "most recoveries of one episode, any agent (<= 20)",
+             "SPL before -> after: " + ", ".join(PAPER_MODELS)]
+    out = ["| " + title + " | " + " | ".join(s.partition("/")[0] for s in folders.split("+")) + " |",
            "|---|" + "---|" * len(cols)]
     for i, name in enumerate(names):
         out.append("| " + name + " | " + " | ".join(c[i] for c in cols) + " |")

@@ -40,7 +40,8 @@ GeneratedSet Generate(const TempDir& tmp, int count,
 }
 
 TEST(GeneratedPaths, TheGeneratorsDefaultsAreTheDefaultEpisodesPlanning) {
-  const planning::GlobalPlanningOptions episode = EpisodeOptions{}.Resolve().GlobalPlanning();
+  const EpisodeOptions defaults;
+  const planning::GlobalPlanningOptions episode = defaults.Resolve().GlobalPlanning();
   const planning::GlobalPlanningOptions generator = scenario::GeneratorOptions{}.planning;
   EXPECT_EQ(episode.resolution, generator.resolution);
   EXPECT_EQ(episode.costmap.inscribed_radius, generator.costmap.inscribed_radius);
