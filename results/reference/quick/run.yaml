@@ -1,9 +1,9 @@
 tool: imaginav-experiment
-revision: 5b3aef513507
+revision: 0804ebf6cd94-dirty
 options:
   experiment: experiments/quick.yaml
   out: results/quick
-  jobs: 2
+  jobs: 1
   max-episodes: -1
   shard: 0/1
   report-only: ~
@@ -23,6 +23,8 @@ resolved: |
     astar.heuristic: true
     astar.smooth: false
     avoid_radius: 0.3
+    backup_distance: 0.1
+    band.candidates: 1
     band.dt_hysteresis: 0.1
     band.dt_ref: 0.3
     band.feasibility_poses: 5
@@ -33,10 +35,13 @@ resolved: |
     band.min_obstacle_dist: 0.15
     band.min_poses: 3
     band.outer_iterations: 2
+    band.switch_ratio: 0.8
+    band.turn_in_place: true
     band.w_acceleration: 1
     band.w_angular_acceleration: 1
     band.w_angular_velocity: 10
     band.w_forward: 100
+    band.w_graded: 0
     band.w_inflation: 0.1
     band.w_nonholonomic: 1000
     band.w_obstacle: 50
@@ -69,6 +74,12 @@ resolved: |
     fused.resolution: 0.05
     global_planner: astar
     goal_tolerance: 0.2
+    imagination_cost: lethal
+    imagination_layer.cost_max: 200
+    imagination_layer.cost_scaling: 8
+    imagination_layer.erode_margin: true
+    imagination_layer.inflation_radius: 0.3
+    imagination_layer.lethal_probability: 0.9
     imagination_rate: 2.5
     imaginer.erode: 0
     imaginer.fold_batch_norm: true
@@ -86,11 +97,14 @@ resolved: |
     local_size: 5
     lookahead: 2
     max_avoids: 4
+    max_episode_recoveries: 20
+    max_recoveries: 8
     no_path_timeout: 20
     observation.pose_noise: 0
     postprocess: calibrated
     precision: fp32
     progress_timeout: 60
+    recovery_behaviours: spin_backup_wait
     replan_period: 1
     robot.a_max: 2.5
     robot.allow_reverse: false
@@ -106,3 +120,4 @@ resolved: |
     start_jitter_xy: 0.05
     substeps: 5
     timeout: 600
+    wait_time: 1

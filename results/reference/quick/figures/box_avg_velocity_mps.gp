@@ -2,7 +2,7 @@
 set terminal pngcairo size 800,480 font 'sans,10' noenhanced
 set output 'box_avg_velocity_mps.png'
 set style fill solid 0.25 border -1
-set title "average velocity [m/s] per episode\nbox: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)"
+set title 'average velocity [m/s] per episode'."\n".'box: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)'
 set ylabel 'average velocity [m/s]'
 set style boxplot nooutliers
 set boxwidth 0.5

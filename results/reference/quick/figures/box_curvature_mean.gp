@@ -2,7 +2,7 @@
 set terminal pngcairo size 800,480 font 'sans,10' noenhanced
 set output 'box_curvature_mean.png'
 set style fill solid 0.25 border -1
-set title "mean curvature of the trajectory [1/m] per episode\nbox: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)"
+set title 'mean curvature of the trajectory [1/m] per episode'."\n".'box: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)'
 set ylabel 'mean curvature of the trajectory [1/m]'
 set style boxplot nooutliers
 set boxwidth 0.5

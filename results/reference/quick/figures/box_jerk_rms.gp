@@ -2,7 +2,7 @@
 set terminal pngcairo size 800,480 font 'sans,10' noenhanced
 set output 'box_jerk_rms.png'
 set style fill solid 0.25 border -1
-set title "jerk, root mean square [m/s^3] per episode\nbox: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)"
+set title 'jerk, root mean square [m/s^3] per episode'."\n".'box: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)'
 set ylabel 'jerk, root mean square [m/s^3]'
 set style boxplot nooutliers
 set boxwidth 0.5

@@ -2,7 +2,7 @@
 set terminal pngcairo size 800,480 font 'sans,10' noenhanced
 set output 'box_min_clearance_m.png'
 set style fill solid 0.25 border -1
-set title "smallest clearance to legs and walls [m] per episode\nbox: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)"
+set title 'smallest clearance to legs and walls [m] per episode'."\n".'box: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)'
 set ylabel 'smallest clearance to legs and walls [m]'
 set style boxplot nooutliers
 set boxwidth 0.5

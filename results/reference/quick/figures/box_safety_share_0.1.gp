@@ -2,7 +2,7 @@
 set terminal pngcairo size 800,480 font 'sans,10' noenhanced
 set output 'box_safety_share_0.1.png'
 set style fill solid 0.25 border -1
-set title "share of the time within 0.1 m of legs or walls per episode\nbox: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)"
+set title 'share of the time within 0.1 m of legs or walls per episode'."\n".'box: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)'
 set ylabel 'share of the time within 0.1 m of legs or walls'
 set style boxplot nooutliers
 set boxwidth 0.5

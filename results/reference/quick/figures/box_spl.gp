@@ -2,7 +2,7 @@
 set terminal pngcairo size 800,480 font 'sans,10' noenhanced
 set output 'box_spl.png'
 set style fill solid 0.25 border -1
-set title "SPL (success weighted by path length) per episode\nbox: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)"
+set title 'SPL (success weighted by path length) per episode'."\n".'box: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)'
 set ylabel 'SPL (success weighted by path length)'
 set style boxplot nooutliers
 set boxwidth 0.5

@@ -2,7 +2,7 @@
 set terminal pngcairo size 800,480 font 'sans,10' noenhanced
 set output 'box_under_object_share.png'
 set style fill solid 0.25 border -1
-set title "share of the time under an object per episode\nbox: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)"
+set title 'share of the time under an object per episode'."\n".'box: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)'
 set ylabel 'share of the time under an object'
 set style boxplot nooutliers
 set boxwidth 0.5

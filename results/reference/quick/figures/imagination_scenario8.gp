@@ -1,7 +1,7 @@
 # imagination_scenario8.png and imagination_scenario8.pdf, drawn by imaginav; run `gnuplot imagination_scenario8.gp` here to redraw them.
 set terminal pngcairo size 680,372 font 'sans,10' noenhanced
 set output 'imagination_scenario8.png'
-set title "scenario8: each model's imagination over its own truth\nat one pose (5.22 m, 7.87 m, -109 deg), the robot in orange"
+set title 'scenario8: each model''s imagination over its own truth'."\n".'at one pose (5.22 m, 7.87 m, -109 deg), the robot in orange'
 set size ratio -1
 unset xtics
 unset ytics

@@ -1,9 +1,9 @@
 # paths_scenario8.png and paths_scenario8.pdf, drawn by imaginav; run `gnuplot paths_scenario8.gp` here to redraw them.
-set terminal pngcairo size 900,1200 font 'sans,10' noenhanced
+set terminal pngcairo size 900,1207 font 'sans,10' noenhanced
 set output 'paths_scenario8.png'
-set title "scenario8: every trajectory of every agent\nseed 1 bold with the agent's marker, the other seeds thin; highlighted where the robot was under an object"
+set title 'scenario8: every trajectory of every agent'."\n".'seed 1 bold with the agent''s marker, the other seeds thin; highlighted where the robot was under an object'
 set size ratio -1
-set xrange [5.2:15.9227]
+set xrange [5.2:15.8495]
 set yrange [-0.3:13.5263]
 set xlabel 'x [m]'
 set ylabel 'y [m]'
@@ -19,7 +19,7 @@ plot 'paths_scenario8_map.png' binary filetype=png dx=0.05 dy=0.05 origin=(-5.97
   'paths_scenario8_marks.dat' index 0 using 1:2 with points pt 4 ps 1.6 lw 2 lc rgb '#000000' title 'start', \
   'paths_scenario8_marks.dat' index 1 using 1:2 with points pt 7 ps 1.4 lc rgb '#E69F00' title 'goal'
 
-set terminal pdfcairo size 9.00in,12.00in font 'sans,7' noenhanced
+set terminal pdfcairo size 9.00in,12.07in font 'sans,7' noenhanced
 set output 'paths_scenario8.pdf'
 replot
 unset output
