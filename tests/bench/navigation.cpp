@@ -114,6 +114,38 @@ BENCHMARK(BM_ElasticBandCycle)
     ->ArgNames({"candidates", "turn"})
     ->Unit(benchmark::kMillisecond);
 
+// The band beside a 0.3 m block on its chord, the global path passing above it: with
+// candidates 2 an alternative below the block is optimised every cycle too (the counter
+// `candidates` is the bands optimised per cycle, 2 when the alternative exists).
+void BM_ElasticBandAroundABlock(benchmark::State& state) {
+  Grid8 lethal(100, 80, 0.05, Point2(-1.5, -2.0), 0);
+  for (double x = 0.875; x < 1.15; x += 0.05)
+    for (double y = -0.075; y < 0.2; y += 0.05) {
+      const auto c = lethal.WorldToCell(Point2(x, y));
+      lethal.at(c.x(), c.y()) = 1;
+    }
+  planning::ElasticBandOptions o;
+  o.candidates = static_cast<int>(state.range(0));
+  planning::ElasticBand band(o);
+  band.SetDistanceField(mapping::DistanceField(lethal));
+  std::vector<Point2> path;
+  for (int i = 0; i <= 20; ++i) path.emplace_back(0.1 * i, 0.55 * std::sin(M_PI * 0.1 * i / 2.0));
+  const Pose2 start{0.0, 0.0, 0.0}, goal{2.0, 0.0, 0.0};
+  band.Optimize(start, goal, path);
+  int candidates = 0;
+  for (auto _ : state) {
+    const planning::BandResult r = band.Optimize(start, goal, path);  // warm-started
+    candidates = r.candidates;
+    benchmark::DoNotOptimize(r.command.v);
+  }
+  state.counters["candidates"] = candidates;
+}
+BENCHMARK(BM_ElasticBandAroundABlock)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("candidates")
+    ->Unit(benchmark::kMillisecond);
+
 // Every capture runs the 600 cycles of one 60 s episode, so its mean is over a whole episode.
 constexpr int kEpisodeCycles = 600;
 
