@@ -246,6 +246,7 @@ BandState StraightBand(const Pose2& start, const Pose2& goal, const ElasticBandO
 bool SameHomotopyClass(const std::vector<Pose2>& a, const std::vector<Pose2>& b,
                        const std::vector<Point2>& obstacles) {
   std::vector<Point2> loop;
+  loop.reserve(a.size() + b.size());
   for (const Pose2& p : a) loop.push_back(p.position());
   for (auto it = b.rbegin(); it != b.rend(); ++it) loop.push_back(it->position());
   if (loop.size() < 3) return true;
