@@ -15,6 +15,10 @@
 
 namespace imaginav::imagination {
 
+double ModelInfo::TruthMargin() const {
+  return extended ? sensing::kExtendPixels * sensing::kEgoResolution : 0.0;
+}
+
 namespace {
 
 // A YAML sequence of scalars, each read by `read`.

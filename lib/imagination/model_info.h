@@ -14,6 +14,9 @@ struct ModelInfo {
   std::string name;
   int size = 60;          // the network's window [cells]: 60 or 100, the larger of the two below
   bool extended = false;  // trained on the extended ground truth
+  // How far the truth it was trained on reaches beyond the footprints [m]: the extended truth's
+  // dilation (sensing::kExtendPixels cells), else 0.
+  double TruthMargin() const;
   // What it sees (`observation: {kind, size, memory_s}`; absent: the current scan, 60 x 60) and
   // the window it imagines (`output: {size}`; absent: `size`). An observation smaller than the
   // network's window is embedded in unknown cells; an output smaller than it is the window's

@@ -79,6 +79,29 @@ struct FusedMap::Impl {
     return ix < 0 || iy < 0 || ix >= mw || iy >= mh ? -1 : iy * mw + ix;
   }
   void Insert(const octomap::Pointcloud& cloud, const octomap::point3d& origin, double maxrange);
+  // Calls f(grid index, mirror index) for every cell of `grid` whose centre lies in the mirror
+  // and returns true; returns false (calling nothing) when the mirror cannot serve the grid (no
+  // mirror, a change beyond it, another resolution). A cell's mirror column depends on its
+  // column only and its row on its row only, so each is looked up once.
+  template <class G, class F>
+  bool VisitMirror(const G& grid, F f) const {
+    if (!mirrored || outside || std::abs(grid.resolution() - res) >= 1e-12) return false;
+    std::vector<long> column(static_cast<size_t>(grid.width()));
+    for (int ix = 0; ix < grid.width(); ++ix) {
+      const long i = Lattice(grid.CellCenter(ix, 0).x()) - mx0;
+      column[static_cast<size_t>(ix)] = i < 0 || i >= mw ? -1 : i;
+    }
+    for (int iy = 0; iy < grid.height(); ++iy) {
+      const long j = Lattice(grid.CellCenter(0, iy).y()) - my0;
+      if (j < 0 || j >= mh) continue;
+      const size_t out = static_cast<size_t>(iy) * static_cast<size_t>(grid.width());
+      for (int ix = 0; ix < grid.width(); ++ix) {
+        const long i = column[static_cast<size_t>(ix)];
+        if (i >= 0) f(out + static_cast<size_t>(ix), static_cast<size_t>(j * mw + i));
+      }
+    }
+    return true;
+  }
   long kx0 = 0, ky0 = 0;  // the key of the mirror's first cell
   // Per-cell stamps of the scan being inserted (the sets of free and occupied cells).
   std::vector<unsigned> free_stamp, occupied_stamp;
@@ -277,32 +300,16 @@ void FusedMap::Rasterize(Grid8& grid, bool laser, bool imagination) const {
 void FusedMap::Mark(Grid8& grid, bool laser, bool imagination) const {
   const auto& tree = impl_->tree;
   const Impl& m = *impl_;
-  if (m.mirrored && !m.outside && std::abs(grid.resolution() - m.res) < 1e-12) {
-    // From the mirror: a cell is the voxel containing its centre. The voxel's column depends on
-    // the cell's column only and its row on the cell's row, so both are looked up once.
-    const double thr = Logit(options_.occupancy_threshold);
-    std::vector<long> column(static_cast<size_t>(grid.width()));
-    for (int ix = 0; ix < grid.width(); ++ix) {
-      const long i = m.Lattice(grid.CellCenter(ix, 0).x()) - m.mx0;
-      column[static_cast<size_t>(ix)] = i < 0 || i >= m.mw ? -1 : i;
-    }
-    unsigned char* out = grid.data().data();
-    for (int iy = 0; iy < grid.height(); ++iy, out += grid.width()) {
-      const long j = m.Lattice(grid.CellCenter(0, iy).y()) - m.my0;
-      if (j < 0 || j >= m.mh) continue;
-      const float* row[2] = {m.mirror[0].data() + j * m.mw, m.mirror[1].data() + j * m.mw};
-      for (int ix = 0; ix < grid.width(); ++ix) {
-        const long i = column[static_cast<size_t>(ix)];
-        if (i < 0) continue;
-        if ((laser && static_cast<double>(row[0][i]) > thr) ||
-            (imagination && static_cast<double>(row[1][i]) > thr))
-          out[ix] = 1;
-      }
-    }
-    return;
-  }
-  const Box2 box = grid.Extent();
   const double thr = Logit(options_.occupancy_threshold);
+  // From the mirror: a cell is the voxel containing its centre.
+  unsigned char* cells = grid.data().data();
+  if (m.VisitMirror(grid, [&](size_t g, size_t k) {
+        if ((laser && static_cast<double>(m.mirror[0][k]) > thr) ||
+            (imagination && static_cast<double>(m.mirror[1][k]) > thr))
+          cells[g] = 1;
+      }))
+    return;
+  const Box2 box = grid.Extent();
   for (const Slice s : {Slice::kLaser, Slice::kImagination}) {
     if ((s == Slice::kLaser && !laser) || (s == Slice::kImagination && !imagination)) continue;
     const double z = impl_->Z(s);
@@ -354,25 +361,9 @@ std::vector<signed char> FusedMap::Occupancy(const Grid8& geometry) const {
 void FusedMap::LogOddsGrid(GridF& grid, Slice slice) const {
   const Impl& m = *impl_;
   grid.Fill(0.f);
-  const int k = slice == Slice::kLaser ? 0 : 1;
-  if (m.mirrored && !m.outside && std::abs(grid.resolution() - m.res) < 1e-12) {
-    std::vector<long> column(static_cast<size_t>(grid.width()));
-    for (int ix = 0; ix < grid.width(); ++ix) {
-      const long i = m.Lattice(grid.CellCenter(ix, 0).x()) - m.mx0;
-      column[static_cast<size_t>(ix)] = i < 0 || i >= m.mw ? -1 : i;
-    }
-    float* out = grid.data().data();
-    for (int iy = 0; iy < grid.height(); ++iy, out += grid.width()) {
-      const long j = m.Lattice(grid.CellCenter(0, iy).y()) - m.my0;
-      if (j < 0 || j >= m.mh) continue;
-      const float* row = m.mirror[k].data() + j * m.mw;
-      for (int ix = 0; ix < grid.width(); ++ix) {
-        const long i = column[static_cast<size_t>(ix)];
-        if (i >= 0) out[ix] = row[i];
-      }
-    }
-    return;
-  }
+  const std::vector<float>& mirror = m.mirror[slice == Slice::kLaser ? 0 : 1];
+  float* cells = grid.data().data();
+  if (m.VisitMirror(grid, [&](size_t g, size_t k) { cells[g] = mirror[k]; })) return;
   for (int iy = 0; iy < grid.height(); ++iy)
     for (int ix = 0; ix < grid.width(); ++ix)
       grid.at(ix, iy) = static_cast<float>(LogOdds(slice, grid.CellCenter(ix, iy)));

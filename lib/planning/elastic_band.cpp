@@ -92,37 +92,29 @@ ElasticBand::ElasticBand(ElasticBandOptions options)
 }
 ElasticBand::~ElasticBand() = default;
 
-void ElasticBand::SetDistanceField(const GridF& distance) {
+std::unique_ptr<ElasticBand::Field> ElasticBand::MakeField(const GridF& grid) {
   auto f = std::make_unique<Field>();
-  f->rows = distance.height();
-  f->cols = distance.width();
-  f->ox = distance.origin().x();
-  f->oy = distance.origin().y();
-  f->res = distance.resolution();
-  f->data.assign(distance.data().begin(), distance.data().end());
+  f->rows = grid.height();
+  f->cols = grid.width();
+  f->ox = grid.origin().x();
+  f->oy = grid.origin().y();
+  f->res = grid.resolution();
+  f->data.assign(grid.data().begin(), grid.data().end());
   f->grid = std::make_unique<ceres::Grid2D<double, 1>>(f->data.data(), 0, f->rows, 0, f->cols);
   f->interp = std::make_unique<Obstacle::Interp>(*f->grid);
-  field_ = std::move(f);
+  return f;
 }
+
+void ElasticBand::SetDistanceField(const GridF& distance) { field_ = MakeField(distance); }
 
 void ElasticBand::SetGradedCost(const GridF& cost) {
   if (options_.w_graded <= 0.0) return;
-  bool any = false;
-  for (float v : cost.data()) any = any || v > 0.f;
-  if (!any) {
+  const bool any =
+      std::any_of(cost.data().begin(), cost.data().end(), [](float v) { return v > 0.f; });
+  if (any)
+    graded_ = MakeField(cost);
+  else
     graded_.reset();
-    return;
-  }
-  auto f = std::make_unique<Field>();
-  f->rows = cost.height();
-  f->cols = cost.width();
-  f->ox = cost.origin().x();
-  f->oy = cost.origin().y();
-  f->res = cost.resolution();
-  f->data.assign(cost.data().begin(), cost.data().end());
-  f->grid = std::make_unique<ceres::Grid2D<double, 1>>(f->data.data(), 0, f->rows, 0, f->cols);
-  f->interp = std::make_unique<Obstacle::Interp>(*f->grid);
-  graded_ = std::move(f);
 }
 
 double ElasticBand::Distance(const Point2& p) const {
@@ -322,11 +314,11 @@ bool ElasticBand::Prepare(BandState& b, const Pose2& start, const Pose2& goal, b
   return true;
 }
 
-BandResult ElasticBand::Solve(BandState& b, const std::vector<Point2>& path, int outer_iterations) {
+BandResult ElasticBand::Solve(BandState& b, const std::vector<Point2>& path) {
   const ElasticBandOptions& o = options_;
   double w_obs = o.w_obstacle;
   BandResult result;
-  for (int outer = 0; outer < outer_iterations; ++outer) {
+  for (int outer = 0; outer < o.outer_iterations; ++outer) {
     Resize(b, o);
     ceres::Problem::Options po;
     po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
@@ -436,6 +428,7 @@ double ElasticBand::RankCost(const BandState& b) const {
 }
 
 BandState ElasticBand::Alternative(const Pose2& start, const Pose2& goal,
+                                   const std::vector<Point2>& obstacles,
                                    std::vector<Point2>* guide) const {
   const ElasticBandOptions& o = options_;
   if (!field_ || state_.poses.size() < 3) return {};
@@ -447,7 +440,7 @@ BandState ElasticBand::Alternative(const Pose2& start, const Pose2& goal,
   // The obstacle nearest the chord's middle part, and the side of it the driven band takes.
   double best = HUGE_VAL;
   Point2 obstacle = Point2::Zero();
-  for (const Point2& q : ObstaclePoints()) {
+  for (const Point2& q : obstacles) {
     const double along = (q - s).dot(chord) / (len * len);
     if (along < 0.1 || along > 0.9) continue;
     const double across = std::abs((q - s).dot(normal));
@@ -479,7 +472,7 @@ BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
   const ElasticBandOptions& o = options_;
   Prepare(state_, start, goal, reset);
   if (reset) alternatives_.clear();
-  BandResult result = Solve(state_, path, o.outer_iterations);
+  BandResult result = Solve(state_, path);
   if (o.candidates <= 1) return result;
   // The alternatives: warm-started, or started anew through a via point; one that fell into the
   // driven band's class (or another's) is dropped and started anew next cycle.
@@ -492,10 +485,10 @@ BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
   for (size_t k = 0; k < alternatives_.size(); ++k) {
     BandState& alt = alternatives_[k];
     if (alt.poses.empty() || !Prepare(alt, start, goal, false))
-      alt = Alternative(start, goal, &guides_[k]);
+      alt = Alternative(start, goal, obstacles, &guides_[k]);
     if (alt.poses.empty()) continue;
     ++result.candidates;
-    BandResult r = Solve(alt, guides_[k], o.outer_iterations);
+    BandResult r = Solve(alt, guides_[k]);
     bool distinct = !SameHomotopyClass(alt.poses, state_.poses, obstacles);
     for (size_t m = 0; m < k && distinct; ++m)
       if (!alternatives_[m].poses.empty())
@@ -514,9 +507,10 @@ BandResult ElasticBand::Optimize(const Pose2& start, const Pose2& goal,
   if (chosen == 0) return result;
   // Drive the alternative: it becomes the band; the band it replaces is dropped, and the slot
   // starts an alternative anew next cycle.
-  std::swap(state_, alternatives_[static_cast<size_t>(chosen - 1)]);
-  guides_[static_cast<size_t>(chosen - 1)].clear();  // the replaced band is started anew
-  alternatives_[static_cast<size_t>(chosen - 1)] = {};
+  const size_t slot = static_cast<size_t>(chosen - 1);
+  state_ = std::move(alternatives_[slot]);
+  alternatives_[slot] = {};
+  guides_[slot].clear();
   chosen_result.candidates = result.candidates;
   chosen_result.chosen = chosen;
   return chosen_result;

@@ -137,16 +137,20 @@ class ElasticBand : public LocalPlanner {
  private:
   struct Field;
   // One band's optimisation from its present state (outer iterations and the command).
-  BandResult Solve(BandState& b, const std::vector<Point2>& path, int outer_iterations);
+  BandResult Solve(BandState& b, const std::vector<Point2>& path);
   // Warm start of `b` toward the new ends, or a fresh band; false when it had to start afresh.
   bool Prepare(BandState& b, const Pose2& start, const Pose2& goal, bool reset) const;
   // A band from start to goal through a via point on the side of the nearest obstacle the
   // driven band does not take, and `guide` the polyline through it (the alternative is pulled
   // toward it as the driven band toward the global path); empty when no free via point is found.
-  BandState Alternative(const Pose2& start, const Pose2& goal, std::vector<Point2>* guide) const;
+  BandState Alternative(const Pose2& start, const Pose2& goal, const std::vector<Point2>& obstacles,
+                        std::vector<Point2>* guide) const;
   // The cost that ranks candidates: time plus a large multiple of the obstacle violation.
   double RankCost(const BandState& b) const;
+  // The local window's obstacle cells (every second one), for the homotopy checks.
   std::vector<Point2> ObstaclePoints() const;
+  // A bicubic field over a grid's values (the distance field, the graded cost).
+  static std::unique_ptr<Field> MakeField(const GridF& grid);
   ElasticBandOptions options_;
   std::unique_ptr<ceres::Context> context_;
   std::unique_ptr<Field> field_;

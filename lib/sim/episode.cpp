@@ -168,8 +168,7 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
   if (o_.imagination_cost == "graded") {
     // The truth margin a model declares (its metadata's truth), not counted a second time.
     const imagination::Imaginer* model = agent.model();
-    const double margin =
-        model && model->info().extended ? sensing::kExtendPixels * sensing::kEgoResolution : 0.0;
+    const double margin = model ? model->info().TruthMargin() : 0.0;
     costmap_->Add(std::make_unique<mapping::ImaginationCostLayer>(kImagination, fused_,
                                                                   o_.imagination_layer, margin),
                   LayerMode::kLethal);
@@ -431,10 +430,10 @@ planning::VelocityCommand Episode::Control(double t, const Pose2& pose) {
   timer.emplace(profile_, StageProfile::kLocal);
   local_->SetCostmap(dist);
   if (graded_imagination_) {
-    // The band weighs the graded imagination as the global plan does (none on a fallback plan).
-    GridF graded = costmap_->LocalGraded(pose.position(), o_.local_size);
-    if (soft_imagination_) graded.Fill(0.f);
-    local_->SetGradedCost(graded);
+    // The band weighs the graded imagination as the global plan does (none on a fallback plan:
+    // an empty window clears it).
+    local_->SetGradedCost(
+        soft_imagination_ ? GridF() : costmap_->LocalGraded(pose.position(), o_.local_size));
   }
   local_->SetVelocity(robot_.v(), robot_.w());
   for (const Point2& p : plan_.path) {

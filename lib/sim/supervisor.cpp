@@ -102,16 +102,9 @@ void Recovery::Start(Behaviour behaviour, int cycles) {
 
 planning::VelocityCommand Recovery::Command(const Pose2& pose, const Pose2& target, double w_max,
                                             double backup_speed) {
-  switch (behaviour_) {
-    case Behaviour::kBackUp:
-      if (left_ > 0) --left_;
-      return {-backup_speed, 0.0, true};
-    case Behaviour::kWait:
-      if (left_ > 0) --left_;
-      return {0.0, 0.0, true};
-    default:
-      return Turn(pose, target, w_max);
-  }
+  if (behaviour_ == Behaviour::kSpin) return Turn(pose, target, w_max);
+  if (left_ > 0) --left_;
+  return {behaviour_ == Behaviour::kBackUp ? -backup_speed : 0.0, 0.0, true};
 }
 
 planning::VelocityCommand Recovery::Turn(const Pose2& pose, const Pose2& target, double w_max) {
@@ -140,15 +133,16 @@ constexpr double kBackupSpeed = 0.05;  // [m/s]
 void Supervisor::StartRecovery(Supervision& s, const char* cause) {
   using B = Recovery::Behaviour;
   // The budget: one more recovery than a limit allows is not begun; the goal is given up.
-  if (o_.max_recoveries > 0 && goal_recoveries_ >= o_.max_recoveries)
-    exhausted_ = "needed a recovery (" + std::string(cause) + ") after " +
-                 std::to_string(goal_recoveries_) + " toward this goal (max_recoveries " +
-                 std::to_string(o_.max_recoveries) + ")";
-  else if (o_.max_episode_recoveries > 0 && recovery_.count() >= o_.max_episode_recoveries)
-    exhausted_ = "needed a recovery (" + std::string(cause) + ") after " +
-                 std::to_string(recovery_.count()) + " in the episode (max_episode_recoveries " +
-                 std::to_string(o_.max_episode_recoveries) + ")";
-  if (!exhausted_.empty()) return;
+  auto spent = [&](int done, int limit, const char* where, const char* option) {
+    if (limit <= 0 || done < limit) return false;
+    exhausted_ = "needed a recovery (" + std::string(cause) + ") after " + std::to_string(done) +
+                 where + " (" + option + " " + std::to_string(limit) + ")";
+    return true;
+  };
+  if (spent(goal_recoveries_, o_.max_recoveries, " toward this goal", "max_recoveries") ||
+      spent(recovery_.count(), o_.max_episode_recoveries, " in the episode",
+            "max_episode_recoveries"))
+    return;
   B next = B::kSpin;
   if (o_.recovery_behaviours == "spin_backup_wait") {
     // Spin, back up, wait in turn; a robot that cannot reverse waits instead of backing up.
