@@ -4,7 +4,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 BENCH_MODULES = sensing imagination navigation
 
-.PHONY: dev-nav2 judge-nav2 reference-dev-nav2 reference-judge-nav2 dev-drift judge-observation reference-dev-drift reference-judge-observation reference-variants dev-wide60-threshold reference-dev-wide60-threshold paper-models dev-wide60 judge-wide60 reference-dev-wide60 reference-judge-wide60 dev-reverse reference-dev-reverse dev-goal reference-dev-goal judge-goal reference-judge-goal judge-erode reference-judge-erode dev-postprocess reference-dev-postprocess python test-python ros test-ros calibrate experiment-faithful experiment-planners experiment-planners-dev worlds heldout heldout2 dev dev-observation memory-models docs reference-heldout2 reference-dev-observation reference-heldout all deps configure build test test-asan test-slurm fuzz tidy bench experiment quick compare reference models eval format format-check clean experiment-slurm experiment-parallel
+.PHONY: all deps configure build test test-asan test-slurm fuzz tidy bench experiment run experiments reference reference-variants help compare models paper-models memory-models calibrate eval docs worlds python test-python ros test-ros format format-check clean experiment-slurm experiment-parallel
 
 all: build
 
@@ -194,56 +194,19 @@ worlds: build
 	$(BIN)/imaginav-generate --count 20 --seed 5005 --role heldout --prefix heldout3_ --room-max 20 \
 	  --max-table-length 8 --out maps/heldout3 --force
 
-# The held-out and dev benchmarks: every agent on maps/heldout and maps/heldout2 (60 paths each)
-# and maps/dev (30).
-heldout: build
-	$(call run_experiment,heldout)
-# The navigation's choice on maps/dev (docs/planners.md): the band's stage, then the imagination
-# cost's; about 11 and 17 min on 2 cores.
-dev-nav2: build
-	$(call run_experiments,dev-nav2-band dev-nav2-cost)
-# Its judgement with the chosen defaults: the test maps (3 seeds), heldout, heldout2 (oracle and
-# the chosen agent) and heldout3 (every agent, before and after, and DWA beside).
-judge-nav2: build
-	$(call run_experiments,test-nav2 heldout-nav2 heldout2-nav2 heldout3)
-heldout2: build
-	$(call run_experiment,heldout2)
-# What the network sees, on maps/dev: the paper's models against the observation variants.
-dev-observation: build
-	$(call run_experiment,dev-observation)
-# Less imagined occupancy for the chosen variant (higher thresholds, erosion), on maps/dev.
-dev-postprocess: build
-	$(call run_experiment,dev-postprocess)
-# A plan that may end near a goal the imagination blocks (astar.goal_tolerance), on maps/dev.
-dev-goal: build
-	$(call run_experiment,dev-goal)
-# Reversing (robot.allow_reverse) and erosion with that tolerance, on maps/dev.
-dev-reverse: build
-	$(call run_experiment,dev-reverse)
-# The memory variant wide60ext at odometry drifts of 1 % and 3 % of distance, on maps/dev.
-dev-drift: build
-	$(call run_experiment,dev-drift)
-# wide60ext, chosen on maps/dev, judged on the test maps and maps/heldout.
-judge-observation: build
-	@$(call run_experiments,test-observation heldout-observation)
-# wide60 (the normal-truth twin of wide60ext) without and with that tolerance, on maps/dev.
-dev-wide60: build
-	$(call run_experiment,dev-wide60)
-# wide60-gt19 at lower thresholds, on maps/dev.
-dev-wide60-threshold: build
-	$(call run_experiment,dev-wide60-threshold)
-# wide60 with the tolerance, chosen there, judged once on the test maps and both held-out sets.
-judge-wide60: build
-	@$(call run_experiments,test-wide60 heldout-wide60 heldout2-wide60)
-# The tolerance chosen there, judged once on the test maps, maps/heldout and maps/heldout2.
-judge-goal: build
-	@$(call run_experiments,test-goal heldout-goal heldout2-goal)
-# With the tolerance, the imagination eroded by 2 cells (chosen on maps/dev by dev-reverse),
-# judged once on the same three sets.
-judge-erode: build
-	@$(call run_experiments,test-erode heldout-erode heldout2-erode)
-dev: build
-	$(call run_experiment,dev)
+# Any experiment by name: `make run EXP=heldout2` runs experiments/heldout2.yaml into
+# results/heldout2 (a rerun resumes where a killed one stopped); EXP="a b c" runs several in
+# turn, stopping at the first that fails. `make reference EXP=NAME` refreshes
+# results/reference/NAME from that run (scripts/reference.sh); without EXP it refreshes paper and
+# quick. `make experiments` lists the experiment files.
+run: build
+	@test -n "$(EXP)" || { echo "usage: make run EXP=NAME (experiments/NAME.yaml; make experiments lists them)" >&2; exit 2; }
+	@for e in $(EXP); do test -f experiments/$$e.yaml || { echo "run: no experiments/$$e.yaml (make experiments lists them)" >&2; exit 2; }; done
+	$(call run_experiments,$(EXP))
+
+experiments:
+	@for f in experiments/*.yaml; do n=$$(basename $$f .yaml); \
+	  printf '%-22s %s\n' $$n "$$(sed -n '1s/^# *//p' $$f)"; done
 
 # Table II and beyond from the shipped models: results/imagination/table_imagination.csv (the
 # networks in fp32 on every CPU, as the committed table was made).
@@ -253,26 +216,26 @@ eval: build
 	  --out results/imagination
 
 # The paper's experiment with the shipped models: results/paper/ (resumes where a killed run
-# stopped). `make quick`: one map, two paths, two agents. `make compare A=DIR B=DIR`.
+# stopped); `make run EXP=quick` is one map, two paths, two agents. `make compare A=DIR B=DIR`.
 EXPERIMENT_JOBS ?= $(JOBS)
 experiment: build
 	$(BIN)/imaginav-experiment -e experiments/paper.yaml --out results/paper --jobs $(EXPERIMENT_JOBS)
 
-# The paper's experiment as the paper and its code set it (experiments/paper-faithful.yaml).
-experiment-faithful: build
-	$(BIN)/imaginav-experiment -e experiments/paper-faithful.yaml --out results/paper-faithful \
-	  --jobs $(EXPERIMENT_JOBS)
-
-# The original system's planners (Dijkstra and DWA) on the test maps (experiments/planners.yaml);
-# `make experiment-planners-dev` is the same on maps/dev, where DWA's settings were chosen.
-experiment-planners: build
-	$(BIN)/imaginav-experiment -e experiments/planners.yaml --out results/planners --jobs $(EXPERIMENT_JOBS)
-experiment-planners-dev: build
-	$(BIN)/imaginav-experiment -e experiments/planners-dev.yaml --out results/planners-dev \
-	  --jobs $(EXPERIMENT_JOBS)
-
-quick: build
-	$(BIN)/imaginav-experiment -e experiments/quick.yaml --out results/quick --jobs $(EXPERIMENT_JOBS)
+# What each target does.
+help:
+	@echo "build, test         build everything; the test suite (test-asan: under the sanitizers; fuzz)"
+	@echo "experiment          the paper's experiment into results/paper (about 13 min on 2 cores)"
+	@echo "run EXP=NAME        experiments/NAME.yaml into results/NAME (EXP=\"a b\": several in turn)"
+	@echo "experiments         the experiment files, each with its first line"
+	@echo "reference [EXP=..]  refresh results/reference/NAME from a fresh run (default: paper quick)"
+	@echo "reference-variants  refresh every reference in which an observation variant drives"
+	@echo "compare A=.. B=..   compare two result folders (exit 3 when they differ)"
+	@echo "eval                Table II and beyond into results/imagination"
+	@echo "models              retrain every shipped model (paper-models, memory-models, calibrate)"
+	@echo "worlds, docs        regenerate the map sets; the generated blocks of README.md and docs/"
+	@echo "experiment-slurm, experiment-parallel   an experiment in shards (EXP=FILE SHARDS=N)"
+	@echo "ros, test-ros, python, test-python, test-slurm   the optional parts and their tests"
+	@echo "bench, tidy, format, format-check, clean"
 
 # Sharded on a cluster: `make experiment-slurm EXP=experiments/paper.yaml SHARDS=8
 # [PARTITION=p] [OUT=dir]` submits an array of SHARDS shards and a report job that runs after all
@@ -324,78 +287,21 @@ compare: build
 	@test -n "$(A)" -a -n "$(B)" || { echo "usage: make compare A=DIR B=DIR [TOL=FILE]" >&2; exit 2; }
 	$(BIN)/imaginav-compare $(A) $(B) $(if $(TOL),--tol $(TOL))
 
-# Refreshes the committed references from fresh runs (after a change of behaviour).
-reference: experiment quick
-	rm -rf results/reference/paper results/reference/quick
-	mkdir -p results/reference
-	cp -r results/paper results/reference/paper
-	cp -r results/quick results/reference/quick
-	rm -rf results/reference/paper/episodes results/reference/quick/episodes
-	rm -f results/reference/*/experiment.lock
-
-# A reference from an experiment's folder: results/NAME's tables, summary.md and run.yaml into
-# results/reference/NAME, with the figures named in the second argument (none when empty).
-define copy_reference
-rm -rf results/reference/$(1)
-mkdir -p results/reference/$(1)$(if $(2),/figures)
-cp results/$(1)/*.csv results/$(1)/summary.md results/$(1)/run.yaml results/reference/$(1)/
-$(if $(2),cp $(addprefix results/$(1)/figures/,$(2)) results/reference/$(1)/figures/)
-endef
-
-# The held-out reference (about 25 min on 2 cores): the tables and summary, the box plots and one
-# map's paths.
-reference-heldout: heldout
-	$(call copy_reference,heldout,paths_heldout0004.png box_*.png)
-
-# The references of maps/heldout2 and of the dev ablation of the observation variants, made like
-# the held-out one without the paths; that of the post-processing variants on maps/dev without
-# figures.
-reference-heldout2: heldout2
-	$(call copy_reference,heldout2,box_*.png)
-reference-dev-nav2: dev-nav2
-	$(call copy_reference,dev-nav2-band,)
-	$(call copy_reference,dev-nav2-cost,)
-reference-judge-nav2: judge-nav2
-	$(call copy_reference,test-nav2,)
-	$(call copy_reference,heldout-nav2,)
-	$(call copy_reference,heldout2-nav2,)
-	$(call copy_reference,heldout3,box_*.png)
-reference-dev-observation: dev-observation
-	$(call copy_reference,dev-observation,box_*.png)
-reference-dev-postprocess: dev-postprocess
-	$(call copy_reference,dev-postprocess,)
-reference-dev-drift: dev-drift
-	$(call copy_reference,dev-drift,)
-reference-judge-observation: judge-observation
-	$(call copy_reference,test-observation,box_*.png)
-	$(call copy_reference,heldout-observation,box_*.png)
-reference-dev-goal: dev-goal
-	$(call copy_reference,dev-goal,)
-reference-dev-reverse: dev-reverse
-	$(call copy_reference,dev-reverse,)
-reference-dev-wide60: dev-wide60
-	$(call copy_reference,dev-wide60,)
-reference-dev-wide60-threshold: dev-wide60-threshold
-	$(call copy_reference,dev-wide60-threshold,)
-reference-judge-wide60: judge-wide60
-	$(call copy_reference,test-wide60,)
-	$(call copy_reference,heldout-wide60,)
-	$(call copy_reference,heldout2-wide60,)
-reference-judge-goal: judge-goal
-	$(call copy_reference,test-goal,)
-	$(call copy_reference,heldout-goal,)
-	$(call copy_reference,heldout2-goal,)
-reference-judge-erode: judge-erode
-	$(call copy_reference,test-erode,)
-	$(call copy_reference,heldout-erode,)
-	$(call copy_reference,heldout2-erode,)
+# Refreshes committed references from fresh runs (after a change of behaviour): EXP's, or paper's
+# and quick's.
+REFERENCE_EXP = $(or $(EXP),paper quick)
+reference: build
+	$(call run_experiments,$(REFERENCE_EXP))
+	@mkdir -p results/reference
+	@for e in $(REFERENCE_EXP); do scripts/reference.sh $$e || exit 1; done
 
 # Every reference in which an observation variant (`make memory-models`) drives, refreshed after
 # those models change: about 3,300 episodes, some 3 h on 2 cores.
-reference-variants: reference-dev-observation reference-dev-drift reference-dev-postprocess \
-  reference-dev-goal reference-dev-reverse reference-dev-wide60 reference-dev-wide60-threshold \
-  reference-judge-observation reference-judge-goal reference-judge-erode reference-judge-wide60 \
-  reference-heldout2
+VARIANT_REFERENCES = dev-observation dev-drift dev-postprocess dev-goal dev-reverse dev-wide60 \
+  dev-wide60-threshold test-observation heldout-observation test-goal heldout-goal heldout2-goal \
+  test-erode heldout-erode heldout2-erode test-wide60 heldout-wide60 heldout2-wide60 heldout2
+reference-variants:
+	$(MAKE) reference EXP="$(VARIANT_REFERENCES)"
 
 # clang-tidy (.clang-tidy: bugprone, performance, a few modernize checks) over the project's
 # library and tool sources, from build/compile_commands.json; any finding fails. The headers the

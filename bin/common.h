@@ -4,12 +4,15 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <string>
 #include <thread>
 
 #include "bin/tool.h"
 #include "core/options.h"
 #include "core/robot.h"
 #include "sensing/semantic_laser.h"
+#include "sim/episode_config.h"
 #include "world/map.h"
 
 namespace imaginav::tools {
@@ -48,6 +51,36 @@ inline std::string CatalogPath(const std::string& given) {
   std::error_code ec;
   if (std::filesystem::is_regular_file("maps/objects.yaml", ec)) return "maps/objects.yaml";
   return std::string(IMAGINAV_SOURCE_DIR) + "/maps/objects.yaml";
+}
+
+// A model as a tool that runs the network alone (imagine, eval) names it: a model file
+// path/NAME.pt, a model NAME of `models_dir`, or an agent preset that runs a model (its
+// imagination options applied over `options`, `postprocess` and `precision` except where
+// `given(field)` says the user set them). `label` is the name its results carry.
+struct NamedModel {
+  std::string file, label;
+};
+inline NamedModel ResolveModel(const std::string& name, const std::string& models_dir,
+                               imagination::AgentOptions& options, std::string& postprocess,
+                               std::string& precision,
+                               const std::function<bool(const std::string&)>& given,
+                               const std::string& field) {
+  if (std::filesystem::path(name).extension() == ".pt") {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(name, ec))
+      throw ValidationError("command line", field, name, "no such model file");
+    return {name, std::filesystem::path(name).stem().string()};
+  }
+  const auto preset = sim::ApplyAgentPresetToImagination(name, models_dir, options, postprocess,
+                                                         precision, given, "command line", field);
+  const std::string runs = preset ? preset->agent : name;
+  if (imagination::IsBuiltinAgent(runs))
+    throw ValidationError(
+        "command line", field, name,
+        (preset ? "runs the built-in agent " + runs : std::string("is built in")) +
+            ", not a model: this tool runs a network");
+  return {imagination::ModelAgentFile(runs, models_dir, "command line", field),
+          preset ? preset->name : name};
 }
 
 // Loads a map and prints its warnings (e.g. reversed clockwise polygons) to stderr.

@@ -26,7 +26,11 @@ int main(int argc, char** argv) {
   int samples = 200, examples = 4, max_radius = 12;
   unsigned long long seed = 7;
   int threads = 1;
-  app.add_option("--models", models, "model files models/NAME.pt")->required();
+  app.add_option("--models", models,
+                 "the models: files path/NAME.pt, model names, or agent presets that run a model "
+                 "(agents/NAME.yaml beside the models folder: ./models if it exists, else the "
+                 "repository's; columns named by the preset, its imagination options applied)")
+      ->required();
   app.add_option("--maps", map_paths, "evaluation maps")->required();
   app.add_option("--samples", samples, "poses per map");
   app.add_option("--seed", seed, "seed of the evaluation set");
@@ -71,13 +75,30 @@ int main(int argc, char** argv) {
     io.precision = ParsePrecision(precision, "--precision");
     io.mask_sigma = mask_sigma;
     io.mask_kernel = mask_kernel;
-    for (size_t i = 0; i < models.size(); ++i)
+    // Each model as named: a file, a model name or a preset (its own imagination options).
+    std::vector<tools::NamedModel> named;
+    std::vector<ImaginerOptions> options;
+    for (const auto& m : models) {
+      imagination::AgentOptions ao;
+      ao.imaginer = io;
+      std::string pp = "calibrated", prec = precision;
+      named.push_back(tools::ResolveModel(
+          m, tools::ModelsDir(""), ao, pp, prec,
+          [&](const std::string& field) {
+            return (field == "imaginer.mask_sigma" && app.count("--mask-sigma")) ||
+                   (field == "imaginer.mask_kernel" && app.count("--mask-kernel")) ||
+                   (field == "imaginer.threads" && app.count("--threads")) ||
+                   field == "precision" || field == "postprocess";  // one for every column
+          },
+          "--models"));
+      options.push_back(ao.imaginer);
+    }
+    for (size_t i = 0; i < named.size(); ++i)
       for (size_t j = 0; j < i; ++j)
-        if (std::filesystem::path(models[i]).stem() == std::filesystem::path(models[j]).stem())
-          throw ValidationError("command line", "--models", models[i],
-                                "names the model " +
-                                    std::filesystem::path(models[i]).stem().string() +
-                                    " twice: its columns would repeat");
+        if (named[i].label == named[j].label)
+          throw ValidationError(
+              "command line", "--models", models[i],
+              "names the model " + named[i].label + " twice: its columns would repeat");
     std::vector<PostProcessing> pps;
     for (const auto& p : postprocess) {
       const PostProcessing pp = ParsePostProcessing(p, "--postprocess");
@@ -91,11 +112,15 @@ int main(int argc, char** argv) {
     // (the evaluation runs each network once per pose for all of them).
     std::vector<Imaginer> imaginers;
     imaginers.reserve(models.size() * pps.size());
-    for (const auto& m : models) {
-      const ModelFiles files = ModelFiles::Read(m);
+    EvaluationOptions eo;
+    for (size_t i = 0; i < named.size(); ++i) {
+      const ModelFiles files = ModelFiles::Read(named[i].file);
+      ImaginerOptions mo = options[i];
       for (const PostProcessing pp : pps) {
-        io.postprocess = pp;
-        imaginers.emplace_back(files, io);
+        mo.postprocess = pp;
+        imaginers.emplace_back(files, mo);
+        // A model under its own name keeps the model's (""); a preset's columns take its name.
+        eo.names.push_back(named[i].label == imaginers.back().info().name ? "" : named[i].label);
       }
     }
     std::fprintf(stderr, "imaginav-eval: inference in %s\n", PrecisionName(io.precision));
@@ -106,7 +131,6 @@ int main(int argc, char** argv) {
     std::vector<const Imaginer*> model_ptrs;
     model_ptrs.reserve(imaginers.size());
     for (const auto& m : imaginers) model_ptrs.push_back(&m);
-    EvaluationOptions eo;
     eo.samples = samples;
     eo.seed = seed;
     eo.examples = examples;

@@ -1,6 +1,8 @@
 // imaginav-imagine: one imagination at a pose: the network's raw probability, the Gaussian mask,
 // the post-processed result, the ground truth and a figure like the paper's Fig. 7.
+#include <map>
 #include <opencv2/imgproc.hpp>
+#include <string>
 
 #include "bin/common.h"
 #include "core/error.h"
@@ -40,7 +42,14 @@ int main(int argc, char** argv) {
   unsigned long long seed = 1;
   ImaginerOptions io;
   sensing::LaserOptions laser;
-  app.add_option("--model", model, "model file models/NAME.pt (NAME.yaml beside it)")->required();
+  std::string models;
+  app.add_option("--model", model,
+                 "model file path/NAME.pt (NAME.yaml beside it), a model NAME of --models, or an "
+                 "agent preset that runs a model (agents/NAME.yaml beside --models; its "
+                 "imagination options under the flags given)")
+      ->required();
+  app.add_option("--models", models, "folder of NAME.pt / NAME.yaml for a model named by name")
+      ->default_str("./models if it exists, else the repository's models/");
   app.add_option("--map", map_path, "map file (YAML)")->required();
   app.add_option("--pose", pose_text, "robot pose x,y,theta [m, m, rad]")->required();
   app.add_option("--out", out_dir, "output folder")->required();
@@ -68,6 +77,20 @@ int main(int argc, char** argv) {
                  "wall, 2 chair, 3 table), taken at --pose; for single-scan models");
 
   return RunTool(app, argc, argv, [&] {
+    static const std::map<std::string, std::string> kFlagOf = {
+        {"imaginer.threshold", "--threshold"},     {"imaginer.mask_sigma", "--mask-sigma"},
+        {"imaginer.mask_kernel", "--mask-kernel"}, {"imaginer.threads", "--threads"},
+        {"postprocess", "--postprocess"},          {"precision", "--precision"}};
+    imagination::AgentOptions ao;
+    ao.imaginer = io;
+    const tools::NamedModel named = tools::ResolveModel(
+        model, tools::ModelsDir(models), ao, postprocess, precision,
+        [&](const std::string& field) {
+          const auto it = kFlagOf.find(field);
+          return it != kFlagOf.end() && app.count(it->second) > 0;
+        },
+        "--model");
+    io = ao.imaginer;
     io.precision = imagination::ParsePrecision(precision, "--precision");
     io.postprocess = imagination::ParsePostProcessing(postprocess, "--postprocess");
     laser.Validate();
@@ -76,7 +99,7 @@ int main(int argc, char** argv) {
     CheckOutputDir(out_dir);
     const world::Map map = tools::LoadMap(map_path);
     map.CheckRobotPose(pose, RobotDescription{}.radius, "--pose");
-    const Imaginer imaginer(model, io);
+    const Imaginer imaginer(named.file, io);
     const sensing::SemanticLaser sensor(map, laser);
     std::mt19937_64 rng(seed);
     const ModelInfo& info = imaginer.info();
@@ -148,12 +171,14 @@ int main(int argc, char** argv) {
     // The post-processing actually used (--postprocess's values unless overridden).
     const bool masked = imaginer.mask_kernel() != 0;
     out.Add("run.yaml",
-            RunMetadataYaml(app) +
+            RunMetadataYaml(app, {}, true) +
                 "used:\n  postprocess: " + PostProcessingName(imaginer.postprocess()) +
                 "\n  threshold: " + FormatValue(imaginer.threshold()) + "\n  mask_sigma: " +
                 (masked ? FormatValue(imaginer.mask_sigma()) : std::string("none")) +
                 "\n  mask_kernel: " +
-                (masked ? std::to_string(imaginer.mask_kernel()) : std::string("none")) + "\n");
+                (masked ? std::to_string(imaginer.mask_kernel()) : std::string("none")) +
+                "\n  erode: " + std::to_string(io.erode) + "\n  agent: " + named.label +
+                "\n  model: " + named.file + "\n");
     out.Commit();
     std::fprintf(stderr, "imaginav-imagine: wrote %s\n", out_dir.c_str());
   });

@@ -27,8 +27,9 @@ int main(int argc, char** argv) {
   app.add_option("--map", map_path, "map file (YAML)")->required();
   app.add_option("--path", path_name, "path name in the map (p1, ...)")->required();
   app.add_option("--agent", agent_name,
-                 "none, dilate, oracle, the name of any model NAME.pt in --models, or a model "
-                 "file path/NAME.pt (its NAME.yaml beside it)");
+                 "none, dilate, oracle, the name of any model NAME.pt in --models, an agent "
+                 "preset NAME (agents/NAME.yaml beside --models, its episode options under the "
+                 "flags given), or a model file path/NAME.pt or preset file path/NAME.yaml");
   app.add_option("--models", models, "folder of NAME.pt / NAME.yaml for model agents")
       ->default_str("./models if it exists, else the repository's models/");
   app.add_option("--out", out_dir, "output folder")->required();
@@ -64,6 +65,9 @@ int main(int argc, char** argv) {
       "docs/options.md, and exit");
 
   return RunTool(app, argc, argv, [&] {
+    const std::string models_dir = tools::ModelsDir(models);
+    sim::ApplyAgentPreset(agent_name, models_dir, o, tools::GivenEpisodeFlag(app), "command line",
+                          "--agent");
     o.Validate();
     record_options.Validate();
     CheckOutputDir(out_dir);
@@ -80,8 +84,8 @@ int main(int argc, char** argv) {
       throw ValidationError(map_path, "--path", path_name,
                             "no such path in the map (it has: " + names + ")");
     }
-    const auto agent = imagination::MakeAgent(agent_name, o.Resolve().agent,
-                                              tools::ModelsDir(models), "command line", "--agent");
+    const auto agent = imagination::MakeAgent(agent_name, o.Resolve().agent, models_dir,
+                                              "command line", "--agent");
     sim::Episode run(map, *path, *agent, o);
     std::unique_ptr<sim::BagRecorder> recorder;
     if (!bag.empty()) {
@@ -116,11 +120,14 @@ int main(int argc, char** argv) {
     out.Add("trajectory.png", EncodePng(sim::EpisodeFigure(map, *path, r, agent->name())));
     AddMapServerCosts(out, "costmap", r.global_costmap);
     if (recording) recording->AddTo(out, "record");
-    out.Add("run.yaml", RunMetadataYaml(app));
+    // What ran, presets applied and files by absolute path: it reruns as --config as written.
+    std::map<std::string, std::string> resolved = tools::ResolvedEpisodeFlags(o);
+    resolved["models"] = std::filesystem::absolute(models_dir).lexically_normal().string();
+    out.Add("run.yaml", RunMetadataYaml(app, resolved, true));
     out.Commit();  // the summary after it: an error is then the only line
     lock.Replace(out);
     std::fprintf(stderr, "%s %s %s: %s after %.1f s, %.2f m, under objects %.1f%%\n",
-                 map.name().c_str(), path->name.c_str(), agent_name.c_str(),
+                 map.name().c_str(), path->name.c_str(), agent->name().c_str(),
                  sim::EndReasonName(r.reason), r.duration, r.path_length,
                  100.0 * r.share_under_objects);
   });

@@ -288,7 +288,8 @@ int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& b
   });
 }
 
-std::string RunMetadataYaml(const CLI::App& app) {
+std::string RunMetadataYaml(const CLI::App& app, const std::map<std::string, std::string>& resolved,
+                            bool absolute_paths) {
   YAML::Emitter e;
   e << YAML::BeginMap << YAML::Key << "tool" << YAML::Value << app.get_name();
   e << YAML::Key << "revision" << YAML::Value << GitRevision();
@@ -298,6 +299,12 @@ std::string RunMetadataYaml(const CLI::App& app) {
     if (lname.empty() || lname == "help" || lname == "config") continue;
     std::vector<std::string> vals = opt->count() ? opt->results() : std::vector<std::string>{};
     if (vals.empty() && !opt->get_default_str().empty()) vals = {opt->get_default_str()};
+    if (const auto r = resolved.find(lname); r != resolved.end()) vals = {r->second};
+    // A file or folder by its absolute path: the run.yaml reruns as --config from any folder
+    // (a --config file's relative paths are relative to that file).
+    if (absolute_paths && opt->get_type_name() == "PATH" && opt->count())
+      for (auto& v : vals)
+        if (!v.empty()) v = std::filesystem::absolute(v).lexically_normal().string();
     e << YAML::Key << lname << YAML::Value;
     if (opt->get_expected_max() > 1 || vals.size() > 1) {
       e << YAML::Flow << YAML::BeginSeq;

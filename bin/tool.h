@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <map>
 #include <string>
 
 #include "core/progress.h"
@@ -19,7 +20,13 @@ int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& b
 // The same for a body that returns its own exit status (e.g. 3: incomplete results).
 int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
-// YAML text describing the run: the tool, the git revision and every resolved option.
-std::string RunMetadataYaml(const CLI::App& app);
+// YAML text describing the run: the tool, the git revision and every resolved option; an option
+// named in `resolved` (its long name without dashes) is written with that value instead of the
+// one given (e.g. the episode options after an agent preset). With `absolute_paths`, the files
+// and folders given are written by their absolute paths, so that the run.yaml reruns as --config
+// from any folder (a --config file's relative paths are relative to that file).
+std::string RunMetadataYaml(const CLI::App& app,
+                            const std::map<std::string, std::string>& resolved = {},
+                            bool absolute_paths = false);
 
 }  // namespace imaginav

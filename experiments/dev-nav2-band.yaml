@@ -13,7 +13,7 @@ agents:
   - {name: chosen-a1, agent: wide60ext, episode: {astar: {goal_tolerance: 0.19}, imaginer: {erode: 2}, band: {turn_in_place: true}, recovery_behaviours: spin_backup_wait, max_recoveries: 8, max_episode_recoveries: 20}}
   - {name: oracle-a2, agent: oracle, episode: {band: {turn_in_place: true, candidates: 2}, recovery_behaviours: spin_backup_wait, max_recoveries: 8, max_episode_recoveries: 20}}
   - {name: chosen-a2, agent: wide60ext, episode: {astar: {goal_tolerance: 0.19}, imaginer: {erode: 2}, band: {turn_in_place: true, candidates: 2}, recovery_behaviours: spin_backup_wait, max_recoveries: 8, max_episode_recoveries: 20}}
-  - {name: oracle-dwa, agent: oracle, episode: {global_planner: dijkstra, local_planner: dwa, recovery_behaviours: spin, max_recoveries: 0, max_episode_recoveries: 0}}
+  - {name: oracle-dwa, agent: oracle, episode: {global_planner: dijkstra, local_planner: dwa, band: {turn_in_place: false}, recovery_behaviours: spin, max_recoveries: 0, max_episode_recoveries: 0}}
 models: ../models
 seeds: [1, 2, 3]
 episode: {precision: fp32}

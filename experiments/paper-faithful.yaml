@@ -1,6 +1,6 @@
 # The paper's navigation experiment set as the paper and its code fix it, where this project can
 # (README.md, "Deviations from the paper", says what stays different and why). Judging only: the
-# test maps steer nothing. `make experiment-faithful` runs it into results/paper-faithful.
+# test maps steer nothing. `make run EXP=paper-faithful` runs it into results/paper-faithful.
 name: paper-faithful
 maps: [../maps/test/scenario6.yaml, ../maps/test/scenario7.yaml, ../maps/test/scenario8.yaml]
 # The original paths only: scenario6_eval.json holds one (p3), scenario7_eval.json four,

@@ -2,7 +2,7 @@
 # for none, unet60ext and oracle. Judging only: DWA's settings were chosen on maps/dev
 # (experiments/planners-dev.yaml). The A* + elastic band columns of the same agents, maps, paths
 # and seeds are results/reference/paper's (the default planners behave as they did there).
-# `make experiment-planners` runs it into results/planners.
+# `make run EXP=planners` runs it into results/planners.
 name: planners
 maps: [../maps/test/scenario6.yaml, ../maps/test/scenario7.yaml, ../maps/test/scenario8.yaml]
 paths: all

@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -24,6 +25,7 @@
 #include "sensing/egocentric.h"
 #include "sensing/memory.h"
 #include "sensing/semantic_laser.h"
+#include "sim/episode_config.h"
 
 using namespace imaginav;
 
@@ -47,16 +49,25 @@ NodeOptions ReadOptions(const ros::NodeHandle& p) {
   std::string postprocess = "calibrated", precision = "fp32";
   rosutil::Param(p, "postprocess", postprocess);
   rosutil::Param(p, "precision", precision);
-  try {
-    o.agent.imaginer.postprocess = imagination::ParsePostProcessing(postprocess, "~postprocess");
-    o.agent.imaginer.precision = imagination::ParsePrecision(precision, "~precision");
-  } catch (const InputError& e) {
-    throw ValidationError("parameter", e.field(), e.value(), e.reason());
-  }
   rosutil::Param(p, "threshold", o.agent.imaginer.threshold);
   rosutil::Param(p, "erode", o.agent.imaginer.erode);
   rosutil::Param(p, "threads", o.agent.imaginer.threads);
   rosutil::Param(p, "dilate_radius", o.agent.dilate_radius);
+  // An agent preset (agents/NAME.yaml beside ~models_dir) sets its imagination options under
+  // the parameters given.
+  {
+    static const std::map<std::string, std::string> kParamOf = {
+        {"imaginer.threshold", "threshold"}, {"imaginer.erode", "erode"},
+        {"imaginer.threads", "threads"},     {"dilate_radius", "dilate_radius"},
+        {"postprocess", "postprocess"},      {"precision", "precision"}};
+    sim::ApplyAgentPresetToImagination(
+        o.model, o.models_dir, o.agent, postprocess, precision,
+        [&](const std::string& field) {
+          const auto it = kParamOf.find(field);
+          return it != kParamOf.end() && p.hasParam(it->second);
+        },
+        "parameter", "~model");
+  }
   rosutil::Param(p, "rate", o.rate);
   rosutil::Param(p, "map_frame", o.map_frame);
   rosutil::Param(p, "base_frame", o.base_frame);
@@ -65,6 +76,12 @@ NodeOptions ReadOptions(const ros::NodeHandle& p) {
   rosutil::Param(p, "publish_fused", o.publish_fused);
   rosutil::Param(p, "fused_size", o.fused_size);
   rosutil::RefuseUnknownParams(p);
+  try {
+    o.agent.imaginer.postprocess = imagination::ParsePostProcessing(postprocess, "~postprocess");
+    o.agent.imaginer.precision = imagination::ParsePrecision(precision, "~precision");
+  } catch (const InputError& e) {
+    throw ValidationError("parameter", e.field(), e.value(), e.reason());
+  }
   try {
     o.agent.Validate();
   } catch (const InputError& e) {
@@ -184,8 +201,10 @@ int main(int argc, char** argv) {
           "~models_dir, ~postprocess, ~precision, ~threshold, ~erode, ~threads, ~dilate_radius,\n"
           "~rate, ~map_frame, ~base_frame, ~tf_timeout, ~publish_mask, ~publish_fused,\n"
           "~fused_size.\n"
+          "~model may be an agent preset (agents/NAME.yaml beside ~models_dir): its imagination\n"
+          "options apply under the parameters given.\n"
           "A bad parameter is one ROS_FATAL line and exit status 2.\n\n"
-          "Example: imaginav-ros-imagination _model:=unet60ext _postprocess:=calibrated\n");
+          "Example: imaginav-ros-imagination _model:=wide60ext-eroded _postprocess:=calibrated\n");
       return 0;
     }
   ros::NodeHandle nh, private_nh("~");
@@ -195,7 +214,7 @@ int main(int argc, char** argv) {
     auto agent = imagination::MakeAgent(o.model, o.agent, o.models_dir, "parameter", "~model");
     if (!agent->imagines())
       throw ValidationError("parameter", "~model", o.model, "imagines nothing");
-    if (agent->name() == "oracle")
+    if (agent->runs() == "oracle")
       throw ValidationError("parameter", "~model", o.model,
                             "needs the true map, which a robot does not have");
     const std::string model = agent->name();

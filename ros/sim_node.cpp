@@ -27,6 +27,7 @@
 #include "sensing/semantic_laser.h"
 #include "sim/bag_recorder.h"
 #include "sim/episode.h"
+#include "sim/episode_config.h"
 #include "sim/robot.h"
 #include "world/map.h"
 #include "world/raster.h"
@@ -160,6 +161,7 @@ int DrivePath(ros::NodeHandle& nh, const SimOptions& o, const world::Map& map,
               const world::MapPath& path) {
   sim::EpisodeOptions eo;
   eo.seed = static_cast<unsigned long long>(o.seed);
+  sim::ApplyAgentPreset(o.agent, o.models_dir, eo, nullptr, "parameter", "~agent");
   const auto agent =
       imagination::MakeAgent(o.agent, eo.Resolve().agent, o.models_dir, "parameter", "~agent");
   sim::Episode episode(map, path, *agent, eo);
@@ -233,7 +235,8 @@ int main(int argc, char** argv) {
           "  ~path NAME       the map path (its start; with ~drive path, its goals) [p1]\n"
           "  ~drive MODE      path (the project's episode drives) or cmd_vel "
           "(geometry_msgs/Twist)\n"
-          "  ~agent NAME      with ~drive path: the agent of the episode [none]\n"
+          "  ~agent NAME      with ~drive path: the agent of the episode, built in, a model or\n"
+          "                   a preset (agents/NAME.yaml beside ~models_dir) [none]\n"
           "  ~models_dir DIR  model agents' folder [the repository's models/]\n"
           "  ~speed X         simulated seconds per wall second, (0, 100] [1]\n"
           "  ~seed N          laser noise seed [1]\n"

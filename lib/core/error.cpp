@@ -66,6 +66,23 @@ std::string DidYouMean(const std::string& given, const std::vector<std::string>&
       best = n;
     }
   }
+  // No near spelling: the one name that is `given` inside a group ("v_max" -> "robot.v_max",
+  // "--v-max" -> "--robot-v-max").
+  if (best.empty()) {
+    const std::string bare = given.substr(given.find_first_not_of('-') == std::string::npos
+                                              ? given.size()
+                                              : given.find_first_not_of('-'));
+    int found = 0;
+    for (const auto& n : names)
+      for (const char sep : {'.', '-', '_'})
+        if (!bare.empty() && n.size() > bare.size() &&
+            n.compare(n.size() - bare.size(), bare.size(), bare) == 0 &&
+            n[n.size() - bare.size() - 1] == sep) {
+          if (found++ == 0) best = n;
+          break;
+        }
+    if (found != 1) best.clear();
+  }
   return best.empty() ? "" : " (did you mean '" + best + "'?)";
 }
 

@@ -133,13 +133,17 @@ void YamlReader::RequireKnownKeys(const std::vector<std::string>& allowed) const
   for (const auto& kv : node_) {
     const std::string key = KeyText(kv.first);
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    // A long list (the episode's 200 options) is no help in one line: its size instead.
     std::string list;
     for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    list = allowed.size() <= 16
+               ? "expected one of: " + list
+               : "not one of the " + std::to_string(allowed.size()) + " keys known here";
     const std::string where = path_.empty() ? key : path_ + "." + key;
     const int line = kv.first.Mark().line;
     throw ValidationError(file_,
                           where + (line >= 0 ? " (line " + std::to_string(line + 1) + ")" : ""),
-                          key, "unknown key (expected one of: " + list + ")");
+                          key, "unknown key" + DidYouMean(key, allowed) + " (" + list + ")");
   }
 }
 

@@ -16,6 +16,7 @@
 #include "core/io.h"
 #include "core/yaml_reader.h"
 #include "experiment/stats.h"
+#include "imagination/agent.h"
 #include "sim/metrics.h"
 
 namespace imaginav::experiment {
@@ -110,6 +111,7 @@ std::string Signed(double v) {
 struct ColumnDiff {
   int rows = 0;
   double max_abs = 0.0, max_rel = 0.0;
+  int zero_baseline = 0;  // differing rows whose A is 0: no relative change
 };
 
 void CompareTables(const std::string& name, const CsvTable& ta, const CsvTable& tb,
@@ -178,6 +180,7 @@ void CompareTables(const std::string& name, const CsvTable& ta, const CsvTable& 
         ColumnDiff& c = by_column[j];
         c.max_abs = std::max(c.max_abs, std::abs(d));
         if (!std::isnan(rel)) c.max_rel = std::max(c.max_rel, std::abs(rel));
+        if (std::isnan(rel)) ++c.zero_baseline;
       }
       ++by_column[j].rows;
       finding(name + ": " + key_name + " = " + key + ", " + ta.header[j] + ": " + ca + " vs " + cb +
@@ -191,8 +194,12 @@ void CompareTables(const std::string& name, const CsvTable& ta, const CsvTable& 
   if (listed > 10)
     r.lines.push_back(name + ": ... " + std::to_string(listed - 10) + " more findings");
   for (const auto& [j, c] : by_column) {
+    // A relative change only where every differing row has a baseline: from A = 0 it is none.
     char buf[96];
-    std::snprintf(buf, sizeof buf, "max |B - A| %.6g (%.3g %%)", c.max_abs, 100.0 * c.max_rel);
+    if (c.zero_baseline == 0)
+      std::snprintf(buf, sizeof buf, "max |B - A| %.6g (%.3g %%)", c.max_abs, 100.0 * c.max_rel);
+    else
+      std::snprintf(buf, sizeof buf, "max |B - A| %.6g", c.max_abs);
     r.lines.push_back(name + ": column " + ta.header[j] + " differs in " + std::to_string(c.rows) +
                       " of " + std::to_string(ta.rows.size()) + " rows, " + buf);
   }
@@ -299,18 +306,47 @@ std::string RunPrecision(const std::string& dir) {
   }
 }
 
-// The agents of a run that run a network: every one of episodes.csv but the built-in ones.
+// What each column of a run runs, from run.yaml's resolved agent_options (a column that runs
+// another agent, or a preset: its `runs:`); empty when the folder does not record it.
+std::map<std::string, std::string> RunColumnAgents(const std::string& dir) {
+  std::map<std::string, std::string> out;
+  const fs::path p = fs::path(dir) / "run.yaml";
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) return out;
+  try {
+    const YAML::Node run = LoadYamlFile(p.string());
+    if (!run.IsMap() || !run["resolved"] || !run["resolved"].IsScalar()) return out;
+    const YAML::Node resolved = ParseYamlText(run["resolved"].Scalar(), p.string());
+    if (!resolved.IsMap() || !resolved["agent_options"] || !resolved["agent_options"].IsMap())
+      return out;
+    for (const auto& kv : resolved["agent_options"]) {
+      if (!kv.first.IsScalar() || !kv.second.IsMap()) continue;
+      const YAML::Node runs = kv.second["runs"] ? kv.second["runs"] : kv.second["agent"];
+      if (runs && runs.IsScalar()) out[kv.first.Scalar()] = runs.Scalar();
+    }
+  } catch (const YAML::Exception&) {
+    return {};
+  } catch (const InputError&) {
+    return {};
+  }
+  return out;
+}
+
+// The agents of a run that run a network: every column of episodes.csv but those that run a
+// built-in agent (under its own name, another column's or a preset's).
 std::set<std::string> NetworkedAgents(const std::string& dir) {
   std::set<std::string> out;
   const fs::path p = fs::path(dir) / "episodes.csv";
   std::error_code ec;
   if (!fs::is_regular_file(p, ec)) return out;
+  const std::map<std::string, std::string> runs = RunColumnAgents(dir);
   const CsvTable t = ParseCsv(ReadFile(p.string()), p.string());
   const int agent = t.Column("agent");
   if (agent < 0) return out;
   for (const auto& row : t.rows) {
     const std::string& a = row[static_cast<size_t>(agent)];
-    if (a != "none" && a != "dilate" && a != "oracle") out.insert(a);
+    const auto it = runs.find(a);
+    if (!imagination::IsBuiltinAgent(it == runs.end() ? a : it->second)) out.insert(a);
   }
   return out;
 }
@@ -424,8 +460,9 @@ std::vector<std::string> ConfigurationDiff(const std::string& a, const std::stri
 
 // The key metrics of the paired table.
 const std::vector<std::string>& PairedMetrics() {
-  static const std::vector<std::string> m = {"success", "spl", "under_object_share",
-                                             "path_length_m", "recoveries"};
+  static const std::vector<std::string> m = {"success",       "spl",        "under_object_share",
+                                             "path_length_m", "duration_s", "avg_velocity_mps",
+                                             "recoveries"};
   return m;
 }
 

@@ -33,11 +33,18 @@ void LoadMaps(const YamlReader& maps, const std::function<std::string(const std:
   maps.RequireSequence();
   if (maps.size() == 0) maps.Fail("no maps listed");
   for (size_t i = 0; i < maps.size(); ++i) {
-    const std::string entry = resolve(maps[i].AsString());
+    // A map file or folder, or {file: MAP, paths: [...]}: the map with its own selection (the
+    // form of a run.yaml's resolved configuration).
+    const bool with_paths = maps[i].node().IsMap();
+    if (with_paths) maps[i].RequireKnownKeys({"file", "paths"});
+    const YamlReader name = with_paths ? maps[i]["file"] : maps[i];
+    const std::string entry = resolve(name.AsString());
     if (!fs::exists(entry))
-      maps[i].FailValue("'" + maps[i].AsString() + "'",
-                        "map file not found (resolved to " + entry + ")");
-    for (const std::string& p : MapFilesOf(entry, maps[i])) AddMap(p, maps[i], c);
+      name.FailValue("'" + name.AsString() + "'", "map file not found (resolved to " + entry + ")");
+    if (with_paths && fs::is_directory(entry))
+      name.Fail("{file: ..., paths: [...]} names one map file, not a folder");
+    for (const std::string& p : MapFilesOf(entry, name)) AddMap(p, name, c);
+    if (with_paths) c.map_paths_given.emplace_back(c.maps.size() - 1, maps[i]["paths"]);
   }
 }
 
@@ -75,8 +82,33 @@ void AddMap(const std::string& p, const YamlReader& maps, ExperimentConfig& c) {
       maps.Fail("map '" + c.maps.back().name() + "' listed twice");
 }
 
-void LoadPaths(const YamlReader& paths, ExperimentConfig& c) {
+// One map's selection: `paths: {MAP: [...]}`, or its own {file: MAP, paths: [...]}.
+void LoadOwnPaths(size_t m, const YamlReader& list, ExperimentConfig& c) {
+  list.RequireSequence();
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string p = list[i].AsString();
+    if (!c.maps[m].FindPath(p)) list[i].Fail("no such path in map " + c.maps[m].name());
+    if (std::find(c.paths[m].begin(), c.paths[m].end(), p) != c.paths[m].end())
+      list[i].Fail("path listed twice: its episodes would run and count twice");
+    c.paths[m].push_back(p);
+  }
+}
+
+void LoadPaths(const YamlReader& root, ExperimentConfig& c) {
   c.paths.resize(c.maps.size());
+  if (!c.map_paths_given.empty()) {
+    if (c.map_paths_given.size() != c.maps.size())
+      root["maps"].Fail("either every map entry is {file: ..., paths: [...]} or none is");
+    if (root.Has("paths"))
+      root["paths"].Fail("the maps name their paths ({file: ..., paths: [...]}): no 'paths' here");
+    for (const auto& [m, list] : c.map_paths_given) LoadOwnPaths(m, list, c);
+    c.map_paths_given.clear();
+    size_t selected = 0;
+    for (const auto& p : c.paths) selected += p.size();
+    if (selected == 0) root["maps"].Fail("the selection holds no path");
+    return;
+  }
+  const YamlReader paths = root["paths"];
   if (paths.node().IsScalar()) {
     if (paths.AsString() != "all") paths.Fail("expected 'all' or a mapping {map: [paths]}");
     for (size_t m = 0; m < c.maps.size(); ++m)
@@ -87,14 +119,7 @@ void LoadPaths(const YamlReader& paths, ExperimentConfig& c) {
     paths.RequireKnownKeys(names);
     for (size_t m = 0; m < c.maps.size(); ++m) {
       if (!paths.Has(c.maps[m].name())) continue;
-      const YamlReader list = paths[c.maps[m].name()].RequireSequence();
-      for (size_t i = 0; i < list.size(); ++i) {
-        const std::string p = list[i].AsString();
-        if (!c.maps[m].FindPath(p)) list[i].Fail("no such path in map " + c.maps[m].name());
-        if (std::find(c.paths[m].begin(), c.paths[m].end(), p) != c.paths[m].end())
-          list[i].Fail("path listed twice: its episodes would run and count twice");
-        c.paths[m].push_back(p);
-      }
+      LoadOwnPaths(m, paths[c.maps[m].name()], c);
     }
   }
   size_t selected = 0;
@@ -135,6 +160,23 @@ std::string ModelOf(std::string& a, const YamlReader& where, const std::string& 
   }
 }
 
+// The model file of entry `ae`'s agent ("" for a built-in one). An agent preset's episode
+// options are applied over ae.episode (the experiment's) here, before the entry's own.
+std::string PresetOrModelOf(AgentEntry& ae, const YamlReader& where, const std::string& file,
+                            const ExperimentConfig& c) {
+  std::optional<imagination::AgentPreset> preset;
+  try {
+    preset = sim::ApplyAgentPreset(ae.agent, c.models, ae.episode, nullptr, file, "agents");
+  } catch (const InputError& e) {
+    where.Fail(std::string(e.what()));
+  }
+  if (!preset) return ModelOf(ae.agent, where, file, c);
+  ae.agent = preset->name;
+  ae.preset_runs = preset->agent;
+  std::string runs = preset->agent;
+  return ModelOf(runs, where, file, c);
+}
+
 // agents: each entry a name (a built-in agent, a model of `models`, or a model file), or
 // {name: COLUMN, agent: NAME, episode: {...}}: agent NAME under the column COLUMN, with its own
 // episode options over the experiment's.
@@ -150,13 +192,16 @@ void LoadAgents(const YamlReader& agents, const std::string& file, ExperimentCon
       entry.RequireKnownKeys({"name", "agent", "episode"});
       column = entry["name"].AsString();
       ae.agent = entry["agent"].AsString();
-      ae.model = ModelOf(ae.agent, entry["agent"], file, c);
+      ae.model = PresetOrModelOf(ae, entry["agent"], file, c);
       if (!world::IsSafeName(column))
         entry["name"].Fail(std::string("agent name ") + world::kSafeNameRule);
       // A column never carries the name of another agent: it would be read as that agent.
-      if (column != ae.agent && (imagination::IsBuiltinAgent(column) ||
-                                 fs::is_regular_file(fs::path(c.models) / (column + ".pt"))))
-        entry["name"].Fail("names another agent (built in or a model in " + c.models +
+      if (column != ae.agent &&
+          (imagination::IsBuiltinAgent(column) ||
+           fs::is_regular_file(fs::path(c.models) / (column + ".pt")) ||
+           fs::is_regular_file(fs::path(imagination::AgentsDir(c.models)) / (column + ".yaml"))))
+        entry["name"].Fail("names another agent (built in, a model in " + c.models +
+                           " or a preset in " + imagination::AgentsDir(c.models) +
                            "); choose a column name of its own");
       if (entry.Has("episode")) {
         sim::ApplyEpisodeYaml(entry["episode"], ae.episode);
@@ -164,16 +209,16 @@ void LoadAgents(const YamlReader& agents, const std::string& file, ExperimentCon
           ae.episode.Validate();
         } catch (const InputError& e) {
           throw ValidationError(file, "agents[" + std::to_string(i) + "].episode." + e.field(),
-                                e.value(), e.what());
+                                e.value(), e.reason());
         }
-        ae.overrides = sim::EpisodeOptionsDiff(c.episode, ae.episode);
       }
     } else {
       ae.agent = entry.AsString();
-      ae.model = ModelOf(ae.agent, entry, file, c);
+      ae.model = PresetOrModelOf(ae, entry, file, c);
       column = ae.agent;
       if (!world::IsSafeName(column)) entry.Fail(std::string("agent name ") + world::kSafeNameRule);
     }
+    ae.overrides = sim::EpisodeOptionsDiff(c.episode, ae.episode);
     for (const auto& prev : c.agents)
       if (prev == column) entry.Fail("agent listed twice");
     c.agents.push_back(column);
@@ -190,25 +235,73 @@ void LoadAgents(const YamlReader& agents, const std::string& file, ExperimentCon
   }
 }
 
+// The experiment document of a run.yaml (imaginav-experiment's): its resolved block, with each
+// column of agent_options as {name, agent, episode: {its options}}.
+YAML::Node ExperimentOfRunYaml(const YAML::Node& run, const std::string& file) {
+  const YamlReader top(file, run);
+  if (top["tool"].AsString() != "imaginav-experiment")
+    top["tool"].Fail("a run.yaml reruns as an experiment only when imaginav-experiment wrote it");
+  const YAML::Node resolved = ParseYamlText(top["resolved"].AsString(), file);
+  const YamlReader r(file, resolved, "resolved");
+  r.RequireKnownKeys(
+      {"name", "maps", "agents", "agent_options", "models", "seeds", "evaluation", "episode"});
+  YAML::Node out(YAML::NodeType::Map);
+  for (const char* key : {"name", "maps", "models", "seeds", "evaluation"})
+    if (resolved[key]) out[key] = resolved[key];
+  // An option written as nan is one not set (its default): left out.
+  auto set = [](const YAML::Node& v) { return !(v.IsScalar() && v.Scalar() == "nan"); };
+  if (r.Has("episode")) {
+    YAML::Node episode(YAML::NodeType::Map);
+    const YamlReader e = r["episode"].RequireMap();
+    for (const std::string& key : e.Keys())
+      if (set(e[key].node())) episode[key] = e[key].node();
+    out["episode"] = episode;
+  }
+  YAML::Node agents(YAML::NodeType::Sequence);
+  const YamlReader list = r["agents"].RequireSequence();
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string column = list[i].AsString();
+    if (!r.Has("agent_options") || !r["agent_options"].Has(column)) {
+      agents.push_back(column);
+      continue;
+    }
+    const YamlReader own = r["agent_options"][column].RequireMap();
+    YAML::Node entry(YAML::NodeType::Map), episode(YAML::NodeType::Map);
+    entry["name"] = column;
+    entry["agent"] = own["agent"].AsString();
+    for (const std::string& key : own.Keys())
+      if (key != "agent" && key != "runs" && set(own[key].node())) episode[key] = own[key].node();
+    if (episode.size() > 0) entry["episode"] = episode;
+    agents.push_back(entry);
+  }
+  out["agents"] = agents;
+  return out;
+}
+
 }  // namespace
 
 ExperimentConfig ExperimentConfig::Load(const std::string& file) {
   ExperimentConfig c;
   c.file = file;
-  const YamlReader root(file, LoadYamlFile(file));
+  YAML::Node doc = LoadYamlFile(file);
+  // An experiment's run.yaml reruns as written: its resolved configuration, whose paths are
+  // relative to the folder the experiment ran from.
+  const bool run_yaml = doc.IsMap() && doc["tool"] && doc["resolved"];
+  if (run_yaml) doc = ExperimentOfRunYaml(doc, file);
+  const YamlReader root(file, doc);
   root.RequireKnownKeys(
       {"name", "maps", "paths", "agents", "models", "seeds", "episode", "evaluation"});
-  const fs::path dir = fs::path(file).parent_path();
+  const fs::path dir = run_yaml ? fs::path() : fs::path(file).parent_path();
   auto resolve = [&](const std::string& p) { return (dir / p).lexically_normal().string(); };
   c.name = root.Has("name") ? root["name"].AsString() : fs::path(file).stem().string();
   LoadMaps(root["maps"], resolve, c);
-  LoadPaths(root["paths"], c);
+  LoadPaths(root, c);
   c.models = root.Has("models") ? resolve(root["models"].AsString()) : resolve("../models");
   if (root.Has("episode")) {
     // `bag` and `record` record each episode; they change no result, so they are not episode
     // options.
     const YamlReader episode = root["episode"].RequireMap();
-    YAML::Node options = YAML::Clone(episode.node());
+    YAML::Node options = episode.node();  // the document's own node: errors keep their lines
     if (episode.Has("bag")) {
       c.bag = episode["bag"].AsBool();
       options.remove("bag");
@@ -222,7 +315,7 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
   try {
     c.episode.Validate();
   } catch (const InputError& e) {
-    throw ValidationError(file, "episode." + e.field(), e.value(), e.what());
+    throw ValidationError(file, "episode." + e.field(), e.value(), e.reason());
   }
   LoadAgents(root["agents"], file, c);
   if (root.Has("seeds")) {
@@ -298,8 +391,9 @@ std::string ExperimentConfig::Text(bool by_content) const {
   std::string own;  // the columns that run another agent or their own episode options
   for (const auto& a : agents) {
     const AgentEntry& e = entries.at(a);
-    if (e.agent == a && e.overrides.empty()) continue;
+    if (e.agent == a && e.overrides.empty() && e.preset_runs.empty()) continue;
     own += "  " + a + ": {agent: " + e.agent;
+    if (!e.preset_runs.empty()) own += ", runs: " + e.preset_runs;
     for (const auto& o : e.overrides) own += ", " + o;
     own += "}\n";
   }
@@ -345,8 +439,10 @@ std::string ExperimentConfig::EpisodeHash(const EpisodeSpec& e) const {
   const auto model = model_hashes.find(e.agent);
   const auto entry = entries.find(e.agent);
   // A column that runs another agent names it too (a plain column hashes as before).
-  const std::string runs =
+  std::string runs =
       entry == entries.end() || entry->second.agent == e.agent ? "" : " as " + entry->second.agent;
+  if (entry != entries.end() && !entry->second.preset_runs.empty())
+    runs += " (a preset of " + entry->second.preset_runs + ")";
   return HashHex(
       std::string(GitRevision()) + "\nmap: " + map_hashes[e.map] + "\npath: " + e.path +
       "\nagent: " + e.agent + runs + " " + (model == model_hashes.end() ? "" : model->second) +

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "core/yaml_reader.h"
 #include "imagination/agent.h"
 #include "imagination/evaluation.h"
 #include "sim/episode_options.h"
@@ -40,7 +41,8 @@ struct EpisodeSpec {
 
 // One column of the experiment: the agent it runs and its episode options.
 struct AgentEntry {
-  std::string agent;                   // built-in name or model stem
+  std::string agent;                   // built-in name, model stem or agent preset
+  std::string preset_runs;             // a preset's: the built-in or model it runs ("": none)
   std::string model;                   // the model file ("" for a built-in agent)
   sim::EpisodeOptions episode;         // the experiment's, with the entry's overrides
   std::vector<std::string> overrides;  // "name: value" of the options that differ
@@ -54,6 +56,8 @@ struct ExperimentConfig {
   std::vector<std::string> agents;              // the columns, in order
   std::map<std::string, AgentEntry> entries;    // per column
   std::string models;                           // resolved folder
+  // While loading: the map entries {file: MAP, paths: [...]} with their selections.
+  std::vector<std::pair<size_t, YamlReader>> map_paths_given;
   std::vector<unsigned long long> seeds;
   sim::EpisodeOptions episode;
   // `episode: {bag: true}`: each episode also writes a ROS 1 bag beside its trajectory

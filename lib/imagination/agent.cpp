@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/options.h"
+#include "core/yaml_reader.h"
 #include "imagination/metrics.h"
 #include "sensing/egocentric.h"
 #include "world/map.h"
@@ -90,12 +91,14 @@ std::string Available(const std::string& models_dir) {
   std::string names;
   for (const auto& n : BuiltinAgents()) names += (names.empty() ? "" : ", ") + n;
   for (const auto& n : ModelAgents(models_dir)) names += ", " + n;
+  for (const auto& n : AgentPresets(models_dir)) names += ", " + n;
   return names;
 }
 
 std::string Suggestion(const std::string& name, const std::string& models_dir) {
   std::vector<std::string> names = BuiltinAgents();
   for (const auto& n : ModelAgents(models_dir)) names.push_back(n);
+  for (const auto& n : AgentPresets(models_dir)) names.push_back(n);
   return DidYouMean(name, names);
 }
 
@@ -178,20 +181,93 @@ std::string ModelAgentFile(const std::string& name, const std::string& models_di
   const fs::path meta = fs::path(models_dir) / (name + ".yaml");
   std::error_code ec;
   if (!fs::is_regular_file(pt, ec))
-    throw ValidationError(source, field, name,
-                          "unknown agent: neither built in nor a model " + pt.string() +
-                              " (available: " + Available(models_dir) + ")" +
-                              Suggestion(name, models_dir));
+    throw ValidationError(
+        source, field, name,
+        "unknown agent: neither built in nor a model " + pt.string() + " nor a preset " +
+            (fs::path(AgentsDir(models_dir)) / (name + ".yaml")).string() +
+            " (available: " + Available(models_dir) + ")" + Suggestion(name, models_dir));
   if (!fs::is_regular_file(meta, ec))
     throw ValidationError(source, field, name,
                           "model " + pt.string() + " has no metadata file " + meta.string());
   return pt.string();
 }
 
+std::string AgentsDir(const std::string& models_dir) {
+  return (fs::path(models_dir.empty() ? "." : models_dir) / ".." / "agents")
+      .lexically_normal()
+      .string();
+}
+
+std::vector<std::string> AgentPresets(const std::string& models_dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(AgentsDir(models_dir), ec)) {
+    const fs::path& p = e.path();
+    if (p.extension() == ".yaml" && fs::is_regular_file(p, ec) &&
+        world::IsSafeName(p.stem().string()) && !IsBuiltinAgent(p.stem().string()))
+      names.push_back(p.stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::optional<AgentPreset> FindAgentPreset(const std::string& name, const std::string& models_dir,
+                                           const std::string& source, const std::string& field) {
+  std::error_code ec;
+  fs::path file;
+  if (fs::path(name).extension() == ".yaml") {
+    file = name;
+    if (!fs::is_regular_file(file, ec))
+      throw ValidationError(source, field, name, "no such agent preset file");
+  } else {
+    if (!PlainStem(name) || IsBuiltinAgent(name)) return std::nullopt;
+    file = fs::path(AgentsDir(models_dir)) / (name + ".yaml");
+    if (!fs::is_regular_file(file, ec)) return std::nullopt;
+  }
+  AgentPreset p;
+  p.file = file.string();
+  p.name = file.stem().string();
+  if (!world::IsSafeName(p.name) || IsBuiltinAgent(p.name))
+    throw ValidationError(source, field, name,
+                          std::string("an agent preset's name (the file's stem) ") +
+                              world::kSafeNameRule + " and is not a built-in agent's");
+  if (fs::is_regular_file(fs::path(models_dir) / (p.name + ".pt"), ec))
+    throw ValidationError(p.file, "", p.name,
+                          "the preset is named like the model " +
+                              (fs::path(models_dir) / (p.name + ".pt")).string() +
+                              ": the name would mean two agents; rename the preset");
+  const YamlReader root(p.file, LoadYamlFile(p.file));
+  root.RequireMap();
+  root.RequireKnownKeys({"agent", "description", "episode"});
+  p.agent = root["agent"].AsString();
+  if (root.Has("description")) p.description = root["description"].AsString();
+  if (root.Has("episode")) root["episode"].RequireMap();
+  try {
+    RefuseBuiltinCase(p.agent, p.file, "agent");
+    if (!IsBuiltinAgent(p.agent)) {
+      if (!PlainStem(p.agent) || fs::path(p.agent).extension() == ".yaml" ||
+          fs::path(p.agent).extension() == ".pt" ||
+          fs::is_regular_file(fs::path(AgentsDir(models_dir)) / (p.agent + ".yaml"), ec))
+        throw ValidationError(p.file, "agent", p.agent,
+                              "a preset runs a built-in agent or a model of the models folder, "
+                              "not a file or another preset");
+      ModelAgentFile(p.agent, models_dir, p.file, "agent");
+    }
+  } catch (const InputError& e) {
+    root["agent"].Fail(e.reason());
+  }
+  return p;
+}
+
 std::unique_ptr<Agent> MakeAgent(const std::string& name, const AgentOptions& options,
                                  const std::string& models_dir, const std::string& source,
                                  const std::string& field) {
   options.Validate();
+  if (const auto preset = FindAgentPreset(name, models_dir, source, field)) {
+    auto agent = MakeAgent(preset->agent, options, models_dir, preset->file, "agent");
+    agent->LabelAs(preset->name);
+    return agent;
+  }
   RefuseBuiltinCase(name, source, field);
   if (name == "none") return std::make_unique<NoneAgent>();
   if (name == "oracle") return std::make_unique<OracleAgent>();

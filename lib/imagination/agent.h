@@ -7,12 +7,16 @@
 //   oracle   the exact footprints of the true map in the 60 x 60 window, mask 1 everywhere
 //   NAME     any trained model: models_dir/NAME.pt with its metadata NAME.yaml (imaginav-train
 //            writes both), run and post-processed by an Imaginer
+//   PRESET   an agent preset: agents/PRESET.yaml in the folder beside models_dir, naming one of
+//            the agents above and the episode options it runs with (docs/agents.md); the agent
+//            is labelled PRESET
 //
 // MakeAgent builds one by name; nothing else in the project lists the model names, so a model
 // a user trains is an agent as soon as its files are in the models folder.
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,7 +62,12 @@ struct AgentOptions {
 class Agent {
  public:
   virtual ~Agent() = default;
+  // The agent's label: its columns, rows and figures (a preset's name for a preset).
   const std::string& name() const { return name_; }
+  // What it runs: the built-in agent's or the model's name, also under a preset.
+  const std::string& runs() const { return runs_; }
+  // Labels the agent as the preset `preset` that runs it.
+  void LabelAs(std::string preset) { name_ = std::move(preset); }
   // False for `none`: the episode then skips imagination altogether.
   virtual bool imagines() const { return true; }
   virtual ImaginationWindow Imagine(const AgentInput& input) const = 0;
@@ -69,10 +78,10 @@ class Agent {
   virtual const Imaginer* model() const { return nullptr; }
 
  protected:
-  explicit Agent(std::string name) : name_(std::move(name)) {}
+  explicit Agent(std::string name) : name_(name), runs_(std::move(name)) {}
 
  private:
-  std::string name_;
+  std::string name_, runs_;
 };
 
 // none, dilate, oracle.
@@ -97,8 +106,31 @@ std::vector<std::string> ModelAgents(const std::string& models_dir);
 std::string ModelAgentFile(const std::string& name, const std::string& models_dir,
                            const std::string& source, const std::string& field);
 
+// An agent preset: a YAML file `agents/NAME.yaml` (AgentsDir) with the keys
+//   agent: wide60ext               # a built-in agent or a model of the models folder
+//   description: one line           # what it is, for lists and docs
+//   episode: {imaginer: {erode: 2}} # episode options over the defaults (sim::ApplyAgentPreset)
+// The name is the file's stem and follows the name rule of maps and paths; it may not be a
+// built-in agent's or a model's of the models folder, and a preset does not name another preset.
+struct AgentPreset {
+  std::string name, agent, description;
+  std::string file;  // the preset file, read again for its `episode:` options
+};
+// The presets' folder of `models_dir`: agents/ beside it (models -> agents, x/models -> x/agents).
+std::string AgentsDir(const std::string& models_dir);
+// The presets of `models_dir`'s presets folder, sorted.
+std::vector<std::string> AgentPresets(const std::string& models_dir);
+// The preset `name` names, or nullopt when it names none: AgentsDir/NAME.yaml, or a preset
+// file's path ending in .yaml. Throws ValidationError naming `source` and `field` for a preset
+// that is malformed, names an unknown agent or another preset, or is named like an agent.
+std::optional<AgentPreset> FindAgentPreset(const std::string& name, const std::string& models_dir,
+                                           const std::string& source = "agent",
+                                           const std::string& field = "name");
+
 // Builds agent `name`, loading its model when it is one: a built-in name, a model NAME in
-// `models_dir`, or a model file's path ending in .pt (the agent is then named by its stem).
+// `models_dir`, a model file's path ending in .pt (the agent is then named by its stem), or a
+// preset (its agent, labelled by the preset; its episode options are the caller's to apply,
+// sim::ApplyAgentPreset).
 // Errors as ModelAgentFile's, and the model loader's for a corrupted or mismatching model.
 std::unique_ptr<Agent> MakeAgent(const std::string& name, const AgentOptions& options,
                                  const std::string& models_dir, const std::string& source = "agent",

@@ -80,6 +80,51 @@ void ApplyEpisodeYaml(const YamlReader& node, EpisodeOptions& o) {
   Apply(node.RequireMap(), "", fields, seen);
 }
 
+std::optional<imagination::AgentPreset> ApplyAgentPreset(
+    const std::string& agent, const std::string& models_dir, EpisodeOptions& o,
+    const std::function<bool(const std::string& field)>& user_set, const std::string& source,
+    const std::string& field) {
+  auto preset = imagination::FindAgentPreset(agent, models_dir, source, field);
+  if (!preset) return preset;
+  const YamlReader root(preset->file, LoadYamlFile(preset->file));
+  if (!root.Has("episode")) return preset;
+  EpisodeOptions applied = o;
+  ApplyEpisodeYaml(root["episode"], applied);
+  if (user_set) {
+    std::vector<EpisodeField> given = EpisodeFields(o), out = EpisodeFields(applied);
+    for (size_t i = 0; i < out.size(); ++i) {
+      if (!user_set(out[i].name)) continue;
+      if (out[i].real) *out[i].real = *given[i].real;
+      if (out[i].integer) *out[i].integer = *given[i].integer;
+      if (out[i].boolean) *out[i].boolean = *given[i].boolean;
+      if (out[i].text) *out[i].text = *given[i].text;
+    }
+  }
+  try {
+    applied.Validate();
+  } catch (const InputError& e) {
+    throw ValidationError(preset->file, "episode." + e.field(), e.value(), e.what());
+  }
+  o = applied;
+  return preset;
+}
+
+std::optional<imagination::AgentPreset> ApplyAgentPresetToImagination(
+    const std::string& agent, const std::string& models_dir, imagination::AgentOptions& options,
+    std::string& postprocess, std::string& precision,
+    const std::function<bool(const std::string& field)>& user_set, const std::string& source,
+    const std::string& field) {
+  EpisodeOptions eo;
+  eo.agent = options;
+  eo.postprocess = postprocess;
+  eo.precision = precision;
+  auto preset = ApplyAgentPreset(agent, models_dir, eo, user_set, source, field);
+  options = eo.agent;
+  postprocess = eo.postprocess;
+  precision = eo.precision;
+  return preset;
+}
+
 std::string EpisodeOptionsText(const EpisodeOptions& o) {
   EpisodeOptions copy = o;
   copy.precision =  // as resolved on this machine, like Resolve()

@@ -4,10 +4,13 @@
 // name with '.' and '_' turned into '-' ("--band-w-path", bin/episode_flags.h).
 #pragma once
 
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/yaml_reader.h"
+#include "imagination/agent.h"
 #include "sim/episode_options.h"
 
 namespace imaginav::sim {
@@ -33,6 +36,25 @@ std::string FieldText(const EpisodeField& f);
 // Applies a YAML mapping of overrides (nested maps or dotted keys); unknown keys fail naming
 // them. Validate() afterwards.
 void ApplyEpisodeYaml(const YamlReader& node, EpisodeOptions& o);
+
+// When `agent` names an agent preset (imagination::FindAgentPreset), applies its `episode:`
+// options over `o` and returns the preset; else returns nullopt and leaves `o` as it is. A field
+// for which `user_set(name)` is true keeps its value: what a user gave explicitly (a flag, a
+// --config key, an experiment column's own `episode:`) wins over the preset. Errors name the
+// preset file and the option.
+std::optional<imagination::AgentPreset> ApplyAgentPreset(
+    const std::string& agent, const std::string& models_dir, EpisodeOptions& o,
+    const std::function<bool(const std::string& field)>& user_set = nullptr,
+    const std::string& source = "agent", const std::string& field = "name");
+
+// The same for a tool that builds only the imagination (imagine, eval, the ROS imagination node):
+// the preset's agent options (dilate_radius, imaginer.*, postprocess, precision) over `agent`,
+// `postprocess` and `precision`; its other episode options do not concern such a tool.
+std::optional<imagination::AgentPreset> ApplyAgentPresetToImagination(
+    const std::string& agent, const std::string& models_dir, imagination::AgentOptions& options,
+    std::string& postprocess, std::string& precision,
+    const std::function<bool(const std::string& field)>& user_set = nullptr,
+    const std::string& source = "agent", const std::string& field = "name");
 
 // Every field as "name: value" lines, sorted by name (resolved configuration, hashing); the
 // precision as resolved on this machine (auto -> fp32 or bf16).

@@ -497,6 +497,45 @@ TEST(Compare, TheImaginationTablePassesAcrossCpusAndARegressionDoesNot) {
   EXPECT_EQ(compare_with(SetCell(ref, "iou_own", "unet60ext", add(-0.005, false))).differences, 1);
 }
 
+// A column that runs a built-in agent under a name of its own (a preset, or another column's
+// name) has no network: across arithmetics it still compares episode by episode. compare reads
+// what each column runs from run.yaml's agent_options.
+TEST(Compare, AColumnRunningABuiltInAgentComparesEpisodeByEpisodeAcrossArithmetics) {
+  TempDir tmp;
+  auto prepare = [&](const std::string& dir, bool record_runs) {
+    std::filesystem::copy(SourcePath("results/reference/quick"), dir,
+                          std::filesystem::copy_options::recursive);
+    auto edit = [&](const std::string& file, const std::string& from, const std::string& to) {
+      std::string text = ReadFile(dir + "/" + file);
+      for (size_t at = text.find(from); at != std::string::npos;
+           at = text.find(from, at + to.size()))
+        text.replace(at, from.size(), to);
+      WriteFileAtomic(dir + "/" + file, text);
+    };
+    edit("episodes.csv", ",none,", ",plain,");
+    if (record_runs)
+      edit("run.yaml",
+           "\n  models: ", "\n  agent_options:\n    plain: {agent: plain, runs: none}\n  models: ");
+    return edit;
+  };
+  for (const bool record_runs : {true, false}) {
+    const std::string a = tmp.File(record_runs ? "a" : "a0"),
+                      b = tmp.File(record_runs ? "b" : "b0");
+    prepare(a, record_runs);
+    auto edit_b = prepare(b, record_runs);
+    edit_b("run.yaml", "precision: fp32", "precision: bf16");
+    edit_b("episodes.csv", "scenario8,p2,plain,1,1,goal_reached,10.",
+           "scenario8,p2,plain,1,1,goal_reached,11.");
+    const CompareReport r = CompareFolders(a, b, CompareOptions::Defaults());
+    std::string report;
+    for (const auto& l : r.lines) report += l + "\n";
+    if (record_runs)
+      EXPECT_GT(r.differences, 0) << report;  // plain runs `none`: no network
+    else
+      EXPECT_EQ(r.differences, 0) << report;  // unknown to be built in: compared as a model
+  }
+}
+
 // Runs whose networks ran in different arithmetic (bf16 on one CPU, fp32 on another): the report
 // says so first; the model agents compare by their statistics' intervals, the agents without a
 // network still episode by episode.
@@ -669,6 +708,19 @@ TEST(Compare, RowsMatchByTheirKeyAndMissingOnesAreNamed) {
   EXPECT_NE(all.find("row map/path/agent/seed = m/p2/none/1 only in A"), std::string::npos) << all;
   EXPECT_NE(all.find("row map/path/agent/seed = m/p3/none/1 only in B"), std::string::npos) << all;
   EXPECT_NE(all.find("column path_length_m differs in 1 of 3 rows"), std::string::npos) << all;
+  // From a zero baseline there is no relative change: the column line gives none.
+  WriteFileAtomic(a + "/episodes.csv",
+                  "map,path,agent,seed,recoveries\nm,p1,none,1,0\nm,p2,none,1,0\n");
+  WriteFileAtomic(b + "/episodes.csv",
+                  "map,path,agent,seed,recoveries\nm,p1,none,1,3\nm,p2,none,1,0\n");
+  const CompareReport z = CompareFolders(a, b, CompareOptions::Defaults());
+  std::string zero;
+  for (const auto& l : z.lines) zero += l + "\n";
+  EXPECT_NE(zero.find("recoveries: 0 vs 3 (B - A +3)\n"), std::string::npos) << zero;
+  EXPECT_NE(zero.find("column recoveries differs in 1 of 2 rows, max |B - A| 3\n"),
+            std::string::npos)
+      << zero;
+  EXPECT_EQ(zero.find("%"), std::string::npos) << zero;
 }
 
 }  // namespace

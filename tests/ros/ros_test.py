@@ -361,8 +361,46 @@ def test_sim(tmp):
     print("sim: moved %.2f m on cmd_vel, %d scans in 3 s; p4 driven to its goal" % (moved, len(scans)))
 
 
+def test_preset(tmp):
+    """The recommended agent by its preset name: the imagination node says it is ready with it,
+    the simulator drives it to the goal; a preset that runs the oracle is refused in one line."""
+    with Master() as m:
+        os.environ["ROS_MASTER_URI"] = m.env["ROS_MASTER_URI"]
+        node = m.start([os.path.join(BIN, "imaginav-ros-imagination"), "_model:=wide60ext-eroded"])
+        ready = []
+        for _ in range(200):
+            node.log.seek(0)
+            ready = [l for l in node.log.read().splitlines() if "ready:" in l]
+            if ready or node.poll() is not None:
+                break
+            time.sleep(0.1)
+        check(len(ready) == 1 and "wide60ext-eroded" in ready[0],
+              "no ready line naming the preset: %s" % ready)
+        node.send_signal(signal.SIGINT)
+        node.wait(10)
+        models = os.path.join(tmp, "models")
+        os.makedirs(models)
+        os.makedirs(os.path.join(tmp, "agents"))
+        with open(os.path.join(tmp, "agents", "seer.yaml"), "w") as f:
+            f.write("agent: oracle\n")
+        r = m.run([os.path.join(BIN, "imaginav-ros-imagination"), "_model:=seer",
+                   "_models_dir:=" + models], timeout=60)
+        lines = [l for l in (r.stdout + r.stderr).splitlines() if l.strip()]
+        check(r.returncode == 2 and len(lines) == 1 and "needs the true map" in lines[0],
+              "a preset of the oracle: status %d, %s" % (r.returncode, lines))
+        sim = m.start([os.path.join(BIN, "imaginav-ros-sim"), MAP, "_drive:=path", "_path:=p4",
+                       "_speed:=8", "_agent:=wide60ext-eroded"])
+        sim.wait(240)
+        sim.log.seek(0)
+        log = sim.log.read()
+        check(sim.returncode == 0 and "goal_reached" in log and "wide60ext-eroded" in log,
+              "along p4 with the preset: " + log[-300:])
+    print("preset: the imagination node ready with wide60ext-eroded, a preset of the oracle "
+          "refused, p4 driven to its goal by the preset")
+
+
 TESTS = {"bag": test_bag, "sim": test_sim, "bad_params": test_bad_params, "replay": test_replay,
-         "latency": test_latency}
+         "latency": test_latency, "preset": test_preset}
 
 
 def main():
