@@ -86,7 +86,8 @@ MODEL_SAMPLES ?= 30000
 EPOCHS60 ?= 4
 EPOCHS100 ?= 3
 SAMPLES100 ?= 8000
-TRAIN = $(BIN)/imaginav-train --data data/train --threads $(TRAIN_THREADS) --precision auto --resume
+TRAIN = $(BIN)/imaginav-train --data data/train --threads $(TRAIN_THREADS) --precision auto --resume \
+  --keep-checkpoint
 TRAIN60 = $(TRAIN) --size 60 --epochs $(EPOCHS60) --lr 1e-3 --val-maps $(VAL60_MAPS) \
   --exclude-maps $(VAL100_MAPS) --max-val-samples 1500
 TRAIN100 = $(TRAIN) --size 100 --epochs $(EPOCHS100) --lr 5e-4 --max-samples $(SAMPLES100) \

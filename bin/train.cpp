@@ -83,6 +83,10 @@ int main(int argc, char** argv) {
                  "weights) or auto (bf16 where the CPU has bf16 units)");
   app.add_option("--init", o.init, "start from these weights (fine-tuning)");
   app.add_flag("--resume", o.resume, "continue from the checkpoint NAME.ckpt");
+  bool keep_checkpoint = false;
+  app.add_flag("--keep-checkpoint", keep_checkpoint,
+               "keep NAME.ckpt once the model is written (by default it goes: the model is the "
+               "result, and a finished run needs no resume)");
   app.add_option("--calibrate", calibrate, "pick the threshold on the validation split");
   app.add_flag("--calibrate-only", calibrate_only,
                "no training: recalibrate the mask and threshold of the existing --out model on "
@@ -237,7 +241,10 @@ int main(int argc, char** argv) {
     WriteFileAtomic(ModelInfo::PathFor(out), info.ToYaml());
     std::filesystem::rename(tmp_model, out);
     std::filesystem::remove(ModelInfo::PathFor(tmp_model));
-    std::fprintf(stderr, "imaginav-train: wrote %s (threshold %.3f, validation IoU %.4f)\n",
-                 out.c_str(), info.threshold, info.val_iou_post);
+    if (!keep_checkpoint) std::filesystem::remove(o.checkpoint);
+    const std::string mask =
+        info.mask_kernel > 0 ? "mask sigma " + FormatValue(info.mask_sigma) + " px" : "no mask";
+    std::fprintf(stderr, "imaginav-train: wrote %s (%s, threshold %.3f, validation IoU %.4f)\n",
+                 out.c_str(), mask.c_str(), info.threshold, info.val_iou_post);
   });
 }

@@ -192,6 +192,15 @@ void AddFigures(OutputSet& out, const ExperimentConfig& config, const Finished& 
                            i < evaluation->per_map_pose.size() ? evaluation->per_map_pose[i] : "");
 }
 
+// The rows of table_navigation.csv that count (sums of counts, the episodes): integers.
+bool CountRow(const std::string& row) {
+  if (row == "episodes") return true;
+  for (const auto& m : sim::EpisodeMetrics())
+    for (const auto& s : m.summaries)
+      if (s.row == row && s.how == sim::Aggregate::kSum) return true;
+  return false;
+}
+
 std::string MarkdownTable(const NavigationTable& t) {
   std::string md = "|metric|";
   for (const auto& a : t.agents) md += a + "|";
@@ -201,7 +210,8 @@ std::string MarkdownTable(const NavigationTable& t) {
   md += "\n";
   for (const auto& r : t.rows) {
     md += "|" + r.name + "|";
-    for (double v : r.ours) md += Fmt(v, 3) + "|";
+    const bool count = CountRow(r.name);
+    for (double v : r.ours) md += (count && v == std::round(v) ? Fmt(v, 0) : Fmt(v, 3)) + "|";
     for (double v : r.paper) md += Fmt(v, 2) + "|";
     md += "\n";
   }
@@ -313,7 +323,8 @@ std::string StatsSection(const ExperimentConfig& config, const std::vector<Stats
       std::to_string(paths) + " paths x " + std::to_string(seeds) + " seed" +
       (seeds == 1 ? "" : "s") + " = " + std::to_string(episodes) +
       " episodes (stats.csv has every metric, the standard deviations, the counts and the "
-      "paired tests):\n\n|metric|";
+      "paired tests). Every row is a mean over episodes: min_clearance_m the mean of each "
+      "episode's minimum clearance, where the table above gives the smallest:\n\n|metric|";
   for (const auto& a : config.agents) md += a + "|";
   md += "\n|---|";
   for (size_t i = 0; i < config.agents.size(); ++i) md += "---|";
@@ -393,14 +404,24 @@ std::string ImaginationSection(const ExperimentConfig& config, const std::string
   md += "\n";
   for (const auto& r : t.rows) {
     md += "|" + r[0] + "|";
-    for (size_t i = 1; i < r.size(); ++i) md += (r[i].empty() ? "" : Fmt(std::stod(r[i]), 3)) + "|";
+    // Counts and radii as the integers they are; -1 (a radius that does not apply) as "-".
+    for (size_t i = 1; i < r.size(); ++i) {
+      const bool integer =
+          !r[i].empty() && r[i].find_first_not_of("-0123456789") == std::string::npos;
+      md += (r[i].empty()   ? ""
+             : r[i] == "-1" ? "-"
+             : integer      ? r[i]
+                            : Fmt(std::stod(r[i]), 3)) +
+            "|";
+    }
     md += "\n";
   }
   return md +
          "\nWhat the numbers show: `in_object_share` is the share of imagined pixels that lie "
          "inside an object (the paper's in-object / imagination pixels); `iou_own` compares "
          "each model with the truth it was trained on; the `dilate` columns are the baseline "
-         "at its best radius and `none` is the laser's hits alone.\n\n";
+         "at the radius of their `dilate_radius_px` row (chosen on maps/dev unless the "
+         "evaluation chose it on these maps) and `none` is the laser's hits alone.\n\n";
 }
 
 std::string Summary(const ExperimentConfig& config, const NavigationTable& nav,

@@ -120,12 +120,26 @@ void CalibrateModel(const std::string& model, const DatasetReader& data, const T
   }
   progress.Finish();
   const CalibrationGrid g = SearchCalibration(seen);
-  if (verbose)
-    for (size_t a = 0; a < g.sigmas.size(); ++a)
-      for (size_t k = 0; k < CalibrationThresholds().size(); ++k)
-        std::fprintf(stderr, "sigma %.0f px%s, threshold %.3f: validation IoU %.4f\n", g.sigmas[a],
-                     g.sigmas[a] == 0 ? " (no mask)" : "", CalibrationThresholds()[k], g.iou[a][k]);
   const CalibrationChoice best = BestCalibration(g);
+  if (verbose) {  // per mask its best threshold, then the choice (the grid is in the metadata)
+    for (size_t a = 0; a < g.sigmas.size(); ++a) {
+      size_t top = 0;
+      for (size_t k = 1; k < CalibrationThresholds().size(); ++k)
+        if (g.iou[a][k] > g.iou[a][top]) top = k;
+      std::fprintf(stderr, "calibration: %s%.0f px%s: best threshold %.3f, validation IoU %.4f\n",
+                   g.sigmas[a] == 0 ? "" : "mask sigma ", g.sigmas[a],
+                   g.sigmas[a] == 0 ? " (no mask)" : "", CalibrationThresholds()[top],
+                   g.iou[a][top]);
+    }
+    if (best.sigma > 0)
+      std::fprintf(stderr,
+                   "calibration: chose the mask sigma %.0f px (kernel %d px) and threshold %.3f: "
+                   "validation IoU %.4f\n",
+                   best.sigma, best.kernel, best.threshold, best.iou);
+    else
+      std::fprintf(stderr, "calibration: chose no mask and threshold %.3f: validation IoU %.4f\n",
+                   best.threshold, best.iou);
+  }
   info.threshold = best.threshold;
   info.mask_sigma = best.sigma;
   info.mask_kernel = best.kernel;

@@ -109,10 +109,26 @@ cv::Mat EpisodeFigure(const world::Map& map, const world::MapPath& path, const E
   for (auto& row : world::MapLegend(map)) legend.push_back(row);
   world::DrawScaleBar(img, view);
   const cv::Mat figure = world::WithLegend(img, legend);
-  cv::Mat titled(figure.rows + 34, figure.cols, figure.type(), cv::Scalar(255, 255, 255));
-  figure.copyTo(titled(cv::Rect(0, 34, figure.cols, figure.rows)));
-  cv::putText(titled, EpisodeTitle(map.name(), path.name, agent, r), {8, 23},
-              cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
+  // The title on one line when it fits the figure's width, else on two (the outcome, then the
+  // final pose), each made smaller when it still does not fit.
+  const std::string title = EpisodeTitle(map.name(), path.name, agent, r);
+  const int font = cv::FONT_HERSHEY_SIMPLEX, room = figure.cols - 16;
+  auto width = [&](const std::string& text, double scale) {
+    int base = 0;
+    return cv::getTextSize(text, font, scale, 1, &base).width;
+  };
+  std::vector<std::string> lines = {title};
+  const size_t split = title.rfind("; ");
+  if (width(title, 0.6) > room && split != std::string::npos)
+    lines = {title.substr(0, split), title.substr(split + 2)};
+  const int line_h = 26, top = 8 + line_h * static_cast<int>(lines.size());
+  cv::Mat titled(figure.rows + top, figure.cols, figure.type(), cv::Scalar(255, 255, 255));
+  figure.copyTo(titled(cv::Rect(0, top, figure.cols, figure.rows)));
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const double scale = std::min(0.6, 0.6 * room / std::max(1, width(lines[i], 0.6)));
+    cv::putText(titled, lines[i], {8, 23 + line_h * static_cast<int>(i)}, font, scale,
+                cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
+  }
   return titled;
 }
 

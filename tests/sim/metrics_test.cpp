@@ -5,11 +5,13 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <opencv2/imgproc.hpp>
 #include <set>
 
 #include "core/error.h"
 #include "sim/figure.h"
 #include "test_util.h"
+#include "world/map.h"
 
 namespace imaginav::sim {
 namespace {
@@ -171,6 +173,27 @@ TEST(EpisodeFigure, TheTitleNamesTheOutcomeAndTheFinalPose) {
             "room p2: goal reached after 51.1 s; final pose (3.25, -1.50, 90 deg)");
   r.reason = EndReason::kNoPath;
   EXPECT_NE(EpisodeTitle("room", "p2", "none", r).find("no path after"), std::string::npos);
+}
+
+// On a small room the title still fits the figure: two lines, nothing drawn in the last pixels
+// of either.
+TEST(EpisodeFigure, TheTitleFitsASmallRoomsFigure) {
+  const world::Map map =
+      world::Map::Load(imaginav::testing::SourcePath("maps/generated/train/train0000.yaml"));
+  EpisodeResult r;
+  r.reason = EndReason::kTimeout;
+  r.duration = 123.4;
+  r.start = map.paths()[0].start;
+  const cv::Mat f = EpisodeFigure(map, map.paths()[0], r, "a-rather-long-agent-name-of-a-user");
+  ASSERT_LT(f.cols, 800);
+  const cv::Mat band = f(cv::Rect(f.cols - 6, 0, 6, 56));
+  cv::Mat gray;
+  cv::cvtColor(band, gray, cv::COLOR_BGR2GRAY);
+  EXPECT_EQ(cv::countNonZero(gray < 250), 0) << "the title runs into the figure's right edge";
+  // The second line holds the final pose: the band under the first line is not blank.
+  cv::Mat second;
+  cv::cvtColor(f(cv::Rect(0, 34, f.cols / 2, 22)), second, cv::COLOR_BGR2GRAY);
+  EXPECT_GT(cv::countNonZero(second < 128), 0);
 }
 
 }  // namespace
