@@ -53,6 +53,9 @@ int main(int argc, char** argv) {
   app.add_option("--shard", shard_text,
                  "run only shard K of N (K/N, 0 <= K < N; Slurm: $SLURM_ARRAY_TASK_ID/N); "
                  "writes no results");
+  app.add_flag("--self-contained", ro.self_contained,
+               "report.html with every image inlined (data: URIs, no links to PDFs or scripts): "
+               "one file to send");
   app.add_flag("--report-only", ro.report_only,
                "run no episode: write the results from the finished episode files");
   app.add_flag("--force", ro.force,

@@ -16,6 +16,8 @@ using Bytes = std::vector<unsigned char>;
 // FNV-1a 64-bit hash of bytes (checksums, configuration hashes), and as 16 hex digits.
 std::uint64_t Fnv1a64(const char* p, size_t n, std::uint64_t h = 1469598103934665603ULL);
 std::string HashHex(const std::string& data);
+// Standard base64 (RFC 4648, with '=' padding), for data: URIs.
+std::string Base64(const std::string& data);
 
 // Reads a whole file; throws IoError naming the file when it is missing or unreadable.
 std::string ReadFile(const std::string& path);
@@ -100,6 +102,11 @@ class OutputSet {
   // committed removes it.
   std::string TempFor(const std::string& name) const;
   void AddWritten(const std::string& name, const std::string& temp_path);
+  // The content of a file added in memory (Add); null for a streamed one or one not in the set.
+  const std::string* Get(const std::string& name) const {
+    const auto it = files_.find(name);
+    return it == files_.end() ? nullptr : &it->second;
+  }
   bool Has(const std::string& name) const {
     return files_.count(name) > 0 || written_.count(name) > 0;
   }

@@ -121,16 +121,19 @@ void AddBoxPlots(OutputSet& out, const std::vector<std::string>& agents,
     std::string s =
         "set style fill solid 0.25 border -1\n" +
         BoxAxes(column,
-                "box: quartiles; dots: episodes; diamond and bar: the mean and its 95 % "
-                "interval (resampling paths)",
+                "box: quartiles (from 5 episodes); dots: episodes; diamond and bar: the mean "
+                "and its 95 % interval (resampling paths)",
                 slots, 0.5, lo, hi) +
         "plot \\\n";
     for (size_t i = 0; i < agents.size(); ++i) {
       if (counts[i] == 0) continue;
       const std::string color = GnuplotQuote(AgentColorText(agents[i]));
       const std::string block = GnuplotQuote(f.name + ".dat") + " index " + std::to_string(i);
-      s += "  " + block + " using (" + std::to_string(i + 1) + "):2 with boxplot lc rgb " + color +
-           ", \\\n  " + block + " using 1:2 with points pt " +
+      // Below 5 episodes quartiles mean little and the box collapses: the points alone.
+      if (counts[i] >= 5)
+        s += "  " + block + " using (" + std::to_string(i + 1) + "):2 with boxplot lc rgb " +
+             color + ", \\\n";
+      s += "  " + block + " using 1:2 with points pt " +
            std::to_string(sim::AgentMarker(agents[i])) + " ps 0.5 lc rgb " + color + ", \\\n";
     }
     s += "  " + GnuplotQuote(f.name + "_mean.dat") +

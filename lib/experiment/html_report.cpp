@@ -1,5 +1,6 @@
 #include "experiment/html_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -58,6 +59,8 @@ figure { display: inline-block; vertical-align: top; width: 46%; margin: 0.5em 1
 figure img { width: 100%; border: 1px solid #ddd; }
 figcaption { font-size: 0.85em; }
 .gallery figure { width: 30%; }
+.wide { overflow-x: auto; max-width: 100%; }
+@media print { .wide table { font-size: 0.6em; } }
 pre { background: #f6f6f6; padding: 0.5em; font-size: 0.8em; overflow-x: auto; }
 code { background: #f0f0f0; padding: 0 2px; }
 @media print { figure, tr { page-break-inside: avoid; } table.sortable th { cursor: auto; } }
@@ -93,10 +96,15 @@ window.addEventListener("load", function () {
 </script>
 )";
 
-// A figure with its caption and, for a gnuplot PNG, links to its PDF and script beside it.
-std::string FigureHtml(const HtmlFigure& f) {
+// A figure with its caption and, for a gnuplot PNG, links to its PDF and script beside it; an
+// inlined one (`src` a data: URI) without links.
+std::string FigureHtml(const HtmlFigure& f, const std::string& src) {
   std::string links;
   const std::string png = ".png";
+  const bool inlined = src != f.file;
+  if (inlined)
+    return "<figure><img src=\"" + Escape(src) + "\" alt=\"" + Escape(f.caption) +
+           "\"><figcaption>" + HtmlText(f.caption) + "</figcaption></figure>\n";
   if (f.file.size() > png.size() &&
       f.file.compare(f.file.size() - png.size(), png.size(), png) == 0) {
     const std::string stem = f.file.substr(0, f.file.size() - png.size());
@@ -149,12 +157,17 @@ std::string HtmlReport(const HtmlReportInput& in) {
     h += "</ul>\n";
   }
 
+  auto src = [&](const std::string& file) {
+    const auto it = in.inline_images.find(file);
+    return it == in.inline_images.end() ? file : it->second;
+  };
   h += "<h2>Figures</h2>\n";
-  for (const auto& f : in.figures) h += FigureHtml(f);
+  for (const auto& f : in.figures) h += FigureHtml(f, src(f.file));
 
   h += "<h2>Per path</h2>\n<p>One row per map path; per agent the share of its seeds that "
        "reached the goal, the mean share of time under objects and the mean SPL. Click a column "
-       "to sort.</p>\n<table class=\"sortable\">\n<thead><tr><th>map</th><th>path</th>";
+       "to sort.</p>\n<div class=\"wide\"><table class=\"sortable\">\n<thead><tr><th>map</th>"
+       "<th>path</th>";
   for (const auto& a : in.agents)
     h += "<th>" + Escape(a) + " success</th><th>" + Escape(a) + " under</th><th>" + Escape(a) +
          " SPL</th>";
@@ -167,18 +180,24 @@ std::string HtmlReport(const HtmlReportInput& in) {
            Cell(a < r.spl.size() ? r.spl[a] : NAN, 1, 2, "");
     h += "</tr>\n";
   }
-  h += "</tbody>\n</table>\n";
+  h += "</tbody>\n</table></div>\n";
 
   h += "<h2>Failed or under-object episodes (" + std::to_string(in.gallery.size()) + ")</h2>\n";
   if (in.gallery.empty()) h += "<p>None: every episode reached its goal and stayed clear.</p>\n";
   if (!in.gallery.empty())
-    h += "<p>Each with its end reason, time under objects and interventions; the figure is its "
-         "map's path figure (every agent's trajectories of that map).</p>\n";
+    h += "<p>Each with its end reason, time under objects and interventions, and its own "
+         "trajectory cropped to where it drove (beyond the first " +
+         std::to_string(std::count_if(in.gallery.begin(), in.gallery.end(),
+                                      [](const HtmlEpisode& e) { return e.own_figure; })) +
+         ", its map's path figure).</p>\n";
   h += "<div class=\"gallery\">\n";
   for (const auto& e : in.gallery) {
-    h += "<figure><a href=\"" + Escape(e.figure) + "\"><img src=\"" + Escape(e.figure) +
-         "\" alt=\"" + Escape(e.map + " " + e.path) + "\"></a><figcaption><b>" +
-         Escape(e.map + " " + e.path + ", " + e.agent + ", seed " + e.seed) +
+    const std::string image = "<img src=\"" + Escape(src(e.figure)) + "\" alt=\"" +
+                              Escape(e.map + " " + e.path + ", " + e.agent) + "\">";
+    h += "<figure>" +
+         (src(e.figure) != e.figure ? image
+                                    : "<a href=\"" + Escape(e.figure) + "\">" + image + "</a>") +
+         "<figcaption><b>" + Escape(e.map + " " + e.path + ", " + e.agent + ", seed " + e.seed) +
          "</b>: " + Escape(e.reason) + ", " + Number(100.0 * e.under_share, 1) +
          " % under objects, " + std::to_string(e.recoveries) + " recoveries, " +
          std::to_string(e.keepouts) + " keep-out zones, " + std::to_string(e.fallback_plans) +
@@ -229,7 +248,7 @@ std::string HtmlComparePage(const HtmlCompareInput& in) {
   }
   h += "<h2>Figures</h2>\n";
   if (in.figures.empty()) h += "<p>Neither folder has episodes to draw.</p>\n";
-  for (const auto& f : in.figures) h += FigureHtml(f);
+  for (const auto& f : in.figures) h += FigureHtml(f, f.file);
   h += "<h2>Every finding</h2>\n<pre>";
   for (const auto& l : in.lines) h += Escape(l) + "\n";
   h += "</pre>\n<p id=\"report-status\">images: not checked (the page's script did not "

@@ -4,6 +4,7 @@
 // test reads). The page is built from plain data, so it needs nothing from the report's internals.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -26,8 +27,9 @@ struct HtmlEpisode {
   std::string map, path, agent, seed, reason;
   double under_share = 0.0;
   int recoveries = 0, keepouts = 0, fallback_plans = 0;
-  std::string figure;  // the map's path figure, relative to the folder
-  std::string files;   // the episode's row and trajectory files, relative to the folder
+  std::string figure;  // its own cropped figure, else the map's path figure (relative)
+  bool own_figure = false;
+  std::string files;  // the episode's row and trajectory files, relative to the folder
   std::string trajectory;
 };
 
@@ -43,6 +45,9 @@ struct HtmlReportInput {
   std::vector<HtmlPathRow> paths;
   std::vector<HtmlEpisode> gallery;
   std::string configuration;  // the resolved configuration (YAML)
+  // Self-contained: per image file, the data: URI that replaces it (links to PDFs and scripts
+  // are then left out: they would not travel with the page).
+  std::map<std::string, std::string> inline_images;
 };
 
 std::string HtmlReport(const HtmlReportInput& in);

@@ -15,6 +15,7 @@
 #include "experiment/figures.h"
 #include "experiment/html_report.h"
 #include "experiment/stats.h"
+#include "sim/figure.h"
 #include "sim/metrics.h"
 
 namespace imaginav::experiment {
@@ -178,6 +179,40 @@ std::string EpisodesCsv(const std::vector<EpisodeRow>& rows) {
   return csv.str();
 }
 
+// The report's gallery: the episodes that failed or drove under an object; the first
+// kGalleryCrops of them (in map, path, agent, seed order) each with a figure of its own.
+bool InGallery(const EpisodeRow& r) {
+  return !(r.Get("success") > 0.5 && !(r.Get("under_object_share") > 0));
+}
+constexpr size_t kGalleryCrops = 60;
+std::string CropFile(const EpisodeRow& r) {
+  return "figures/episode_" + r.cells[0] + "__" + r.cells[1] + "__" + r.cells[2] + "__" +
+         r.cells[3] + ".png";
+}
+
+void AddGalleryCrops(OutputSet& out, const ExperimentConfig& config, const Finished& f) {
+  size_t added = 0;
+  for (const auto& r : f.rows) {
+    if (!InGallery(r) || added == kGalleryCrops) continue;
+    for (size_t m = 0; m < config.maps.size(); ++m) {
+      if (config.maps[m].name() != r.cells[0]) continue;
+      const world::MapPath* path = config.maps[m].FindPath(r.cells[1]);
+      const auto it = f.trajectories.find(r.cells[0]);
+      if (!path || it == f.trajectories.end()) break;
+      for (const auto& t : it->second)
+        if (t.agent == r.cells[2] && t.path == r.cells[1] && std::to_string(t.seed) == r.cells[3]) {
+          const std::string caption = r.cells[0] + " " + r.cells[1] + ", " + r.cells[2] +
+                                      ", seed " + r.cells[3] + ": " + r.cells[5];
+          out.Add(CropFile(r),
+                  EncodePng(sim::EpisodeCrop(config.maps[m], *path, t.samples, caption)));
+          ++added;
+          break;
+        }
+      break;
+    }
+  }
+}
+
 void AddFigures(OutputSet& out, const ExperimentConfig& config, const Finished& f,
                 const imagination::Evaluation* evaluation, const std::vector<StatsRow>& stats) {
   AddBoxPlots(out, config.agents, f.rows, stats);
@@ -186,6 +221,7 @@ void AddFigures(OutputSet& out, const ExperimentConfig& config, const Finished& 
     const auto it = f.trajectories.find(m.name());
     AddPathFigure(out, m, config.agents, it == f.trajectories.end() ? kNone : it->second);
   }
+  AddGalleryCrops(out, config, f);
   if (evaluation)
     for (size_t i = 0; i < config.maps.size() && i < evaluation->per_map.size(); ++i)
       AddImaginationFigure(out, config.maps[i].name(), evaluation->per_map[i],
@@ -505,12 +541,7 @@ HtmlReportInput HtmlInput(const ExperimentConfig& config, const Finished& f,
   }
   in.significance = Significance(config, episode_stats);
 
-  for (const auto& m : sim::BoxPlotMetrics()) {
-    const std::string file = "figures/box_" + m + ".png";
-    if (out.Has(file))
-      in.figures.push_back({file, "`" + m + "` over each agent's " + std::to_string(per_agent) +
-                                      " episodes, one box per agent"});
-  }
+  // The paths first, then the imagination, then the box plots.
   for (const auto& m : config.maps) {
     const std::string file = "figures/paths_" + m.name() + ".png";
     if (out.Has(file))
@@ -522,6 +553,12 @@ HtmlReportInput HtmlInput(const ExperimentConfig& config, const Finished& f,
     if (out.Has(imagination))
       in.figures.push_back({imagination, "The evaluation's imagination windows on " + m.name() +
                                              ", one per model, over the true footprints"});
+  }
+  for (const auto& m : sim::BoxPlotMetrics()) {
+    const std::string file = "figures/box_" + m + ".png";
+    if (out.Has(file))
+      in.figures.push_back({file, "`" + m + "` over each agent's " + std::to_string(per_agent) +
+                                      " episodes, one box per agent (points only below 5)"});
   }
 
   // Per path: rows are sorted by map, path, agent, seed.
@@ -554,7 +591,7 @@ HtmlReportInput HtmlInput(const ExperimentConfig& config, const Finished& f,
     return ec ? file : r.generic_string();
   };
   for (const auto& r : f.rows) {
-    if (r.Get("success") > 0.5 && !(r.Get("under_object_share") > 0)) continue;
+    if (!InGallery(r)) continue;
     HtmlEpisode e;
     e.map = r.cells[0];
     e.path = r.cells[1];
@@ -565,7 +602,8 @@ HtmlReportInput HtmlInput(const ExperimentConfig& config, const Finished& f,
     e.recoveries = static_cast<int>(r.Get("recoveries"));
     e.keepouts = static_cast<int>(r.Get("keepouts"));
     e.fallback_plans = static_cast<int>(r.Get("fallback_plans"));
-    e.figure = "figures/paths_" + e.map + ".png";
+    e.figure = out.Has(CropFile(r)) ? CropFile(r) : "figures/paths_" + e.map + ".png";
+    e.own_figure = out.Has(CropFile(r));
     e.files = relative(r.row_file);
     e.trajectory = relative(r.trajectory_file);
     in.gallery.push_back(std::move(e));
@@ -616,7 +654,16 @@ void WriteReport(const ExperimentConfig& config, const Schedule& schedule,
   if (evaluation) out.Add("table_imagination.csv", evaluation->table_csv);
   AddFigures(out, config, f, evaluation, episode_stats);
   out.Add("summary.md", Summary(config, nav, f.rows, f.missing, evaluation, episode_stats, stats));
-  out.Add("report.html", HtmlReport(HtmlInput(config, f, episode_stats, out, stats)));
+  HtmlReportInput html = HtmlInput(config, f, episode_stats, out, stats);
+  if (stats.self_contained) {  // every image inlined: one file to send
+    auto inline_png = [&](const std::string& file) {
+      if (const std::string* png = out.Get(file))
+        html.inline_images[file] = "data:image/png;base64," + Base64(*png);
+    };
+    for (const auto& fig : html.figures) inline_png(fig.file);
+    for (const auto& e : html.gallery) inline_png(e.figure);
+  }
+  out.Add("report.html", HtmlReport(html));
   if (!stats.run_yaml.empty()) out.Add("run.yaml", stats.run_yaml);
   out.Commit();  // one set: a kill between its renames leaves INCOMPLETE (core/io.h)
   RemoveStaleReportFiles(out);

@@ -53,8 +53,9 @@ NavigationTable SummariseEpisodes(const std::vector<std::string>& agents,
 struct ReportStats {
   size_t total = 0, ran = 0, skipped = 0;
   int jobs = 1;
-  double start_s = 0.0;  // steady-clock seconds at the run's start
-  std::string run_yaml;  // the tool's run.yaml, committed with the results ("" for none)
+  double start_s = 0.0;         // steady-clock seconds at the run's start
+  std::string run_yaml;         // the tool's run.yaml, committed with the results ("" for none)
+  bool self_contained = false;  // report.html with its images inlined (one file to send)
 };
 
 // Writes every result file of the folder at once, from the schedule's finished episodes (see

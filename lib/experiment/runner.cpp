@@ -75,7 +75,7 @@ bool UsesModels(const ExperimentConfig& config) { return !config.model_files.emp
 
 // Writes the results from whatever episodes are finished; lists the missing ones.
 RunReport ReportOnly(const ExperimentConfig& config, const std::string& out_dir, double start,
-                     const std::string& run_yaml) {
+                     const RunOptions& options) {
   RunReport report;
   const Schedule schedule = MakeSchedule(config, out_dir);
   report.total = schedule.episodes.size();
@@ -87,8 +87,9 @@ RunReport ReportOnly(const ExperimentConfig& config, const std::string& out_dir,
   for (size_t i : schedule.pending) report.missing.push_back(schedule.episodes[i].key);
   imagination::Evaluation evaluation;
   if (UsesModels(config)) evaluation = EvaluateModels(config);
-  WriteReport(config, schedule, out_dir, UsesModels(config) ? &evaluation : nullptr,
-              {report.total, 0, report.skipped, 1, start, run_yaml});
+  WriteReport(
+      config, schedule, out_dir, UsesModels(config) ? &evaluation : nullptr,
+      {report.total, 0, report.skipped, 1, start, options.run_yaml, options.self_contained});
   report.reported = true;
   report.complete = report.missing.empty();
   report.wall_s = SteadySeconds() - start;
@@ -108,7 +109,7 @@ RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_d
     throw ValidationError(out_dir, "--report-only", "",
                           "no episodes/ folder here: nothing to report");
   const FolderLock lock(config, out_dir, options.force);  // one experiment per folder
-  if (options.report_only) return ReportOnly(config, out_dir, start, options.run_yaml);
+  if (options.report_only) return ReportOnly(config, out_dir, start, options);
   RunReport report;
   const Schedule schedule = MakeSchedule(config, out_dir, options.shard);
   report.total = schedule.share;
@@ -144,7 +145,8 @@ RunReport RunExperiment(const ExperimentConfig& config, const std::string& out_d
   report.ran = RunPending(config, schedule, run);
   if (finishes) {
     WriteReport(config, schedule, out_dir, evaluate ? &evaluation : nullptr,
-                {report.total, report.ran, report.skipped, run.jobs, start, options.run_yaml});
+                {report.total, report.ran, report.skipped, run.jobs, start, options.run_yaml,
+                 options.self_contained});
     report.complete = report.reported = true;
   }
   report.wall_s = SteadySeconds() - start;

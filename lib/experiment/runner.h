@@ -20,10 +20,11 @@ struct RunOptions {
   int jobs = 0;                 // parallel episodes; 0: the number of cores
   long long max_episodes = -1;  // stop after running this many (tests: a run cut short)
   bool progress = true;
-  Shard shard;               // this run's share of the episodes
-  bool report_only = false;  // run nothing; write the results of the finished episodes
-  bool force = false;        // clear another experiment's results from the folder first
-  std::string run_yaml;      // the tool's run.yaml, written with the results as one set
+  Shard shard;                  // this run's share of the episodes
+  bool report_only = false;     // run nothing; write the results of the finished episodes
+  bool force = false;           // clear another experiment's results from the folder first
+  std::string run_yaml;         // the tool's run.yaml, written with the results as one set
+  bool self_contained = false;  // report.html with its images inlined (one file to send)
 };
 
 struct RunReport {

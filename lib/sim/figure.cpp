@@ -132,4 +132,50 @@ cv::Mat EpisodeFigure(const world::Map& map, const world::MapPath& path, const E
   return titled;
 }
 
+cv::Mat EpisodeCrop(const world::Map& map, const world::MapPath& path,
+                    const std::vector<TrajectorySample>& trajectory, const std::string& caption,
+                    double margin) {
+  const world::View view{map.extent(), 40.0};
+  cv::Mat img = world::RenderMap(map, view, false);
+  DrawTrajectory(img, view, trajectory, cv::Scalar(200, 60, 0));
+  for (const auto& g : path.goals) world::DrawGoal(img, view, g);
+  const Point2 start =
+      trajectory.empty() ? path.start.position() : trajectory.front().pose.position();
+  world::DrawStart(img, view, start);
+  // What the crop holds: the start, the goals and every pose, with the margin.
+  double x0 = start.x(), x1 = start.x(), y0 = start.y(), y1 = start.y();
+  auto hold = [&](const Point2& p) {
+    x0 = std::min(x0, p.x());
+    x1 = std::max(x1, p.x());
+    y0 = std::min(y0, p.y());
+    y1 = std::max(y1, p.y());
+  };
+  for (const auto& g : path.goals) hold(g);
+  for (const auto& t : trajectory) hold(t.pose.position());
+  const cv::Point2d a = view.ToPixel(Point2(x0 - margin, y1 + margin)),
+                    b = view.ToPixel(Point2(x1 + margin, y0 - margin));
+  const cv::Rect all(0, 0, img.cols, img.rows);
+  const cv::Rect crop =
+      cv::Rect(cv::Point(static_cast<int>(std::floor(a.x)), static_cast<int>(std::floor(a.y))),
+               cv::Point(static_cast<int>(std::ceil(b.x)), static_cast<int>(std::ceil(b.y)))) &
+      all;
+  // At least 320 px wide where the map allows: more of the room rather than blank paper.
+  cv::Rect wide = crop;
+  if (wide.width < 320 && wide.area() > 0) {
+    wide.x -= (320 - wide.width) / 2;
+    wide.width = 320;
+    wide &= all;
+  }
+  const cv::Mat part = wide.area() > 0 ? img(wide) : img;
+  const int width = std::max(part.cols, 320);
+  cv::Mat out(part.rows + 28, width, img.type(), cv::Scalar(255, 255, 255));
+  part.copyTo(out(cv::Rect(0, 28, part.cols, part.rows)));
+  int base = 0;
+  const int text = cv::getTextSize(caption, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &base).width;
+  const double scale = std::min(0.5, 0.5 * (width - 12) / std::max(1, text));
+  cv::putText(out, caption, {6, 19}, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(20, 20, 20), 1,
+              cv::LINE_AA);
+  return out;
+}
+
 }  // namespace imaginav::sim

@@ -37,4 +37,11 @@ std::string EpisodeTitle(const std::string& map, const std::string& path, const 
 cv::Mat EpisodeFigure(const world::Map& map, const world::MapPath& path, const EpisodeResult& r,
                       const std::string& agent = "");
 
+// One episode's own stretch of its map: the trajectory (blue, red under objects), the start and
+// the goals, cropped to them with a margin of `margin` metres, below a one-line `caption`. The
+// report's gallery shows each failed or under-object episode so.
+cv::Mat EpisodeCrop(const world::Map& map, const world::MapPath& path,
+                    const std::vector<TrajectorySample>& trajectory, const std::string& caption,
+                    double margin = 1.0);
+
 }  // namespace imaginav::sim

@@ -298,5 +298,17 @@ TEST(StrictInput, IntegersWiderThanIntAreRefused) {
   EXPECT_EQ(r["n"].AsInt(), 4294967297LL);
 }
 
+// RFC 4648's test vectors.
+TEST(Base64, TheStandardsVectors) {
+  EXPECT_EQ(Base64(""), "");
+  EXPECT_EQ(Base64("f"), "Zg==");
+  EXPECT_EQ(Base64("fo"), "Zm8=");
+  EXPECT_EQ(Base64("foo"), "Zm9v");
+  EXPECT_EQ(Base64("foob"), "Zm9vYg==");
+  EXPECT_EQ(Base64("fooba"), "Zm9vYmE=");
+  EXPECT_EQ(Base64("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(Base64(std::string("\xff\xfe\x00", 3)), "//4A");
+}
+
 }  // namespace
 }  // namespace imaginav

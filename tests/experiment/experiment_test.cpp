@@ -422,6 +422,31 @@ TEST(Experiment, QuickResumesAfterACutAndEqualsAFullRunAndTheReference) {
   EXPECT_EQ(b.console_errors, "");
   EXPECT_TRUE(b.png);
   EXPECT_TRUE(b.pdf);
+  // The maps' paths come before the box plots; each gallery episode shows its own crop; the
+  // per-path table scrolls within the page; with 2 episodes per agent no box is drawn.
+  EXPECT_LT(html.find("figures/paths_scenario8.png"), html.find("figures/box_spl.png"));
+  EXPECT_NE(html.find("<img src=\"figures/episode_scenario8__p2__none__1.png\""),
+            std::string::npos);
+  EXPECT_TRUE(fs::exists(full + "/figures/episode_scenario8__p6__none__1.png"));
+  EXPECT_NE(html.find("<div class=\"wide\"><table class=\"sortable\">"), std::string::npos);
+  EXPECT_EQ(ReadFile(full + "/figures/box_spl.gp").find("with boxplot"), std::string::npos);
+  // --self-contained: every image inlined, so the page alone, moved elsewhere, still shows them.
+  RunOptions inlined = ro;
+  inlined.report_only = true;
+  inlined.self_contained = true;
+  RunExperiment(c, full, inlined);
+  const std::string one = ReadFile(full + "/report.html");
+  EXPECT_EQ(one.find("src=\"figures/"), std::string::npos);
+  EXPECT_NE(one.find("src=\"data:image/png;base64,iVBORw0KGgo"), std::string::npos);
+  fs::create_directories(tmp.File("sent"));
+  fs::copy_file(full + "/report.html", tmp.File("sent/report.html"));
+  const testing::BrowserRun sent = testing::RenderInChromium(
+      tmp.File("sent/report.html"), tmp.File("sent.png"), tmp.File("sent.pdf"), tmp);
+  EXPECT_EQ(sent.report_status.rfind("images: all ", 0), 0u) << sent.report_status;
+  EXPECT_EQ(sent.report_status, b.report_status);
+  RunOptions linked = ro;
+  linked.report_only = true;
+  RunExperiment(c, full, linked);
   // A missing figure is reported by the page itself: the check can fail.
   fs::remove(full + "/figures/box_spl.png");
   const testing::BrowserRun broken = testing::RenderInChromium(

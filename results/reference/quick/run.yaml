@@ -1,11 +1,12 @@
 tool: imaginav-experiment
-revision: 0804ebf6cd94-dirty
+revision: 86c68867fa4e-dirty+src.dcc5eaa53261
 options:
   experiment: experiments/quick.yaml
   out: results/quick
-  jobs: 1
+  jobs: 2
   max-episodes: -1
   shard: 0/1
+  self-contained: ~
   report-only: ~
   force: ~
 resolved: |

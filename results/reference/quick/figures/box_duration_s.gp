@@ -2,7 +2,7 @@
 set terminal pngcairo size 800,480 font 'sans,10' noenhanced
 set output 'box_duration_s.png'
 set style fill solid 0.25 border -1
-set title 'duration [s] per episode'."\n".'box: quartiles; dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)'
+set title 'duration [s] per episode'."\n".'box: quartiles (from 5 episodes); dots: episodes; diamond and bar: the mean and its 95 % interval (resampling paths)'
 set ylabel 'duration [s]'
 set style boxplot nooutliers
 set boxwidth 0.5
@@ -11,9 +11,7 @@ unset key
 set xrange [0.4:2.6]
 set xtics ('none (n 2)' 1, 'unet60ext (n 2)' 2) rotate by -30
 plot \
-  'box_duration_s.dat' index 0 using (1):2 with boxplot lc rgb '#000000', \
   'box_duration_s.dat' index 0 using 1:2 with points pt 6 ps 0.5 lc rgb '#000000', \
-  'box_duration_s.dat' index 1 using (2):2 with boxplot lc rgb '#d55e00', \
   'box_duration_s.dat' index 1 using 1:2 with points pt 9 ps 0.5 lc rgb '#d55e00', \
   'box_duration_s_mean.dat' using 1:2:3:4 with yerrorbars pt 12 ps 1.6 lw 1.5 lc rgb '#000000'
 
