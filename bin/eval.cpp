@@ -136,9 +136,11 @@ int main(int argc, char** argv) {
     eo.examples = examples;
     eo.max_radius = max_radius;
     eo.choose_dilate = choose_dilate;
-    eo.paper_columns = std::all_of(maps.begin(), maps.end(), [](const world::Map& m) {
-      return paper::IsPaperTestMap(m.name(), m.role());
-    });
+    // The paper's Table II beside ours only on its three test maps together (its counts are
+    // sums over the three).
+    std::vector<std::pair<std::string, std::string>> set;
+    for (const auto& m : maps) set.emplace_back(m.name(), m.role());
+    eo.paper_columns = paper::IsPaperTestSet(set);
     eo.Validate();
     Progress progress("imaginav-eval", static_cast<long long>(samples) * maps.size());
     const Evaluation ev = Evaluate(map_ptrs, model_ptrs, eo, &progress);

@@ -1,5 +1,6 @@
 #include "core/paper.h"
 
+#include <algorithm>
 #include <map>
 
 namespace imaginav::paper {
@@ -25,6 +26,16 @@ const Imagination* TableII(const std::string& model) {
 
 bool IsPaperTestMap(const std::string& name, const std::string& role) {
   return role == "test" && (name == "scenario6" || name == "scenario7" || name == "scenario8");
+}
+
+bool IsPaperTestSet(const std::vector<std::pair<std::string, std::string>>& maps_and_roles) {
+  std::vector<std::string> names;
+  for (const auto& [name, role] : maps_and_roles) {
+    if (!IsPaperTestMap(name, role)) return false;
+    if (std::find(names.begin(), names.end(), name) != names.end()) return false;
+    names.push_back(name);
+  }
+  return names.size() == 3;
 }
 
 }  // namespace imaginav::paper

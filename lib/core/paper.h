@@ -5,6 +5,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace imaginav::paper {
 
@@ -25,5 +27,8 @@ const Imagination* TableII(const std::string& model);  // null when the paper ha
 // Whether a map is one of the paper's three evaluation scenarios (scenario6-8, role test): the
 // tables show the paper's columns only for experiments on those maps.
 bool IsPaperTestMap(const std::string& name, const std::string& role);
+// The paper's evaluation set: its three test maps, each once, and no other map. Its Table II
+// pixel counts are sums over these three, so only such a set is compared with them.
+bool IsPaperTestSet(const std::vector<std::pair<std::string, std::string>>& maps_and_roles);
 
 }  // namespace imaginav::paper

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/io.h"
 #include "core/options.h"
+#include "core/paper.h"
 #include "experiment/folder.h"
 #include "experiment/report.h"
 #include "experiment/schedule.h"
@@ -66,7 +67,9 @@ imagination::Evaluation EvaluateModels(const ExperimentConfig& config) {
   std::vector<const world::Map*> maps;
   for (const auto& m : config.maps) maps.push_back(&m);
   imagination::EvaluationOptions eo = config.evaluation;
-  eo.paper_columns = config.OnPaperMaps();
+  std::vector<std::pair<std::string, std::string>> set;  // Table II sums the three test maps
+  for (const auto& m : config.maps) set.emplace_back(m.name(), m.role());
+  eo.paper_columns = config.OnPaperMaps() && paper::IsPaperTestSet(set);
   eo.names = names;
   return imagination::Evaluate(maps, models, eo);
 }

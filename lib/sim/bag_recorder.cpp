@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 
@@ -35,7 +36,30 @@ void BagOptions::Validate() const {
     throw ValidationError("bag", "time_offset", FormatValue(time_offset), "must be >= 0");
 }
 
-std::string BagRecorder::PythonDir() { return IMAGINAV_PYTHON_DIR; }
+std::string BagRecorder::PythonDir() {
+  // Found at run time, so that a moved or installed build finds its writer: the environment's
+  // IMAGINAV_PYTHON_DIR, then beside the program (an install's share/imaginav/python, a build
+  // folder's ../../python in the tree), then the tree the program was built from.
+  std::vector<fs::path> candidates;
+  if (const char* env = std::getenv("IMAGINAV_PYTHON_DIR"); env && *env)
+    candidates.emplace_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    candidates.push_back(exe.parent_path() / ".." / "share" / "imaginav" / "python");
+    candidates.push_back(exe.parent_path() / ".." / ".." / "python");
+  }
+  candidates.emplace_back(IMAGINAV_PYTHON_DIR);
+  std::string tried;
+  for (const fs::path& c : candidates) {
+    if (fs::is_regular_file(c / "imaginav" / "rosbag_writer.py", ec))
+      return c.lexically_normal().string();
+    tried += (tried.empty() ? "" : ", ") + c.lexically_normal().string();
+  }
+  throw IoError("imaginav/rosbag_writer.py", "", "",
+                "the bag writer's Python package is in none of " + tried +
+                    " (set IMAGINAV_PYTHON_DIR to the folder that holds imaginav/)");
+}
 
 BagRecorder::BagRecorder(std::string bag_path, BagOptions options)
     : path_(std::move(bag_path)), options_(options) {

@@ -51,7 +51,9 @@ class BagRecorder : public EpisodeObserver {
   void OnCycle(double t, const CycleRecord& cycle) override;
   void OnEnd(double t, EndReason reason, const Pose2& pose) override;
 
-  // The folder of the Python package the writer is in (python/ of the repository).
+  // The folder of the Python package the writer is in, found at run time: $IMAGINAV_PYTHON_DIR,
+  // beside the program (share/imaginav/python of an install, python/ of the tree above a build
+  // folder), or the tree it was built from. Throws IoError naming every place it looked.
   static std::string PythonDir();
 
  private:

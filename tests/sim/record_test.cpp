@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "core/apng.h"
 #include "core/error.h"
+#include "sim/bag_recorder.h"
 #include "sim/replay.h"
 #include "sim/table_room.h"
 #include "test_util.h"
@@ -180,6 +182,26 @@ TEST(Record, RefusesABrokenRecord) {
       world::Map::FromParts("other_room", m.extent(), {}, m.catalog(), {}, m.paths());
   EXPECT_THROW(CheckRecordMap(rec, other, "other.yaml"), ValidationError);
   EXPECT_NO_THROW(CheckRecordMap(rec, m, "table_room"));
+}
+
+// The bag writer's Python package is found at run time: $IMAGINAV_PYTHON_DIR first when it holds
+// the package, else the tree beside the program or the one it was built from.
+TEST(BagRecorder, FindsItsPythonPackageAtRunTime) {
+  testing::TempDir tmp;
+  tmp.Write("py/imaginav/rosbag_writer.py", "");
+  const char* before = std::getenv("IMAGINAV_PYTHON_DIR");
+  const std::string saved = before ? before : "";
+  ::setenv("IMAGINAV_PYTHON_DIR", tmp.File("py").c_str(), 1);
+  EXPECT_EQ(BagRecorder::PythonDir(), tmp.File("py"));
+  // A folder without the package is passed over: the tree's python/ is next.
+  ::setenv("IMAGINAV_PYTHON_DIR", tmp.File("empty").c_str(), 1);
+  const std::string found = BagRecorder::PythonDir();
+  EXPECT_TRUE(std::filesystem::is_regular_file(found + "/imaginav/rosbag_writer.py")) << found;
+  EXPECT_NE(found, tmp.File("empty"));
+  if (before)
+    ::setenv("IMAGINAV_PYTHON_DIR", saved.c_str(), 1);
+  else
+    ::unsetenv("IMAGINAV_PYTHON_DIR");
 }
 
 }  // namespace

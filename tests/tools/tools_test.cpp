@@ -231,18 +231,27 @@ TEST(EvalTool, ReportsEveryPostProcessingOfEveryModelAsItsOwnColumn) {
   std::stringstream csv(ReadFile(out + "/table_imagination.csv"));
   for (std::string l; std::getline(csv, l);) lines.push_back(l);
   ASSERT_FALSE(lines.empty());
-  // NAME_paper: the paper's published figures (on its test maps); NAME:paper: this model with
-  // the paper's post-processing.
-  EXPECT_EQ(lines[0].rfind("metric,unet60ext,unet60ext_paper,unet60ext:paper,unet60ext:none,", 0),
-            0u)
-      << lines[0];
+  // NAME:paper: this model with the paper's post-processing. No NAME_paper (the paper's
+  // published figures): they are sums over its three test maps, and this run has one.
+  EXPECT_EQ(lines[0].rfind("metric,unet60ext,unet60ext:paper,unet60ext:none,", 0), 0u) << lines[0];
   bool threshold_row = false;
   for (const auto& l : lines)
     if (l.rfind("threshold,", 0) == 0) {
       threshold_row = true;
-      EXPECT_NE(l.find(",,0.2,0.5,"), std::string::npos) << l;  // paper's, then none's
+      EXPECT_NE(l.find(",0.2,0.5,"), std::string::npos) << l;  // paper's, then none's
     }
   EXPECT_TRUE(threshold_row);
+  // On the three test maps the paper's figures stand beside the model's.
+  const ToolRun three = RunTool("eval",
+                                "--models models/unet60ext.pt --maps maps/test/scenario6.yaml "
+                                "maps/test/scenario7.yaml maps/test/scenario8.yaml --samples 1 "
+                                "--examples 0 --out " +
+                                    tmp.File("ev3"),
+                                tmp);
+  ASSERT_EQ(three.status, 0) << three.err;
+  EXPECT_EQ(ReadFile(tmp.File("ev3/table_imagination.csv"))
+                .rfind("metric,unet60ext,unet60ext_paper,unet60ext:paper,", 0),
+            0u);
   const ToolRun bad = RunTool("eval",
                               "--models models/unet60ext.pt --maps maps/test/scenario8.yaml "
                               "--samples 3 --postprocess paper,Paper --out " +
