@@ -2,11 +2,14 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "bin/tool.h"
 #include "core/options.h"
@@ -17,13 +20,53 @@
 
 namespace imaginav::tools {
 
+// A flag per declared field (core/options.h), named by OptionFlag ("laser.noise_sigma" ->
+// --laser-noise-sigma, as in every tool and in docs/options.md), its help with the unit and the
+// range, in the help group `group`. `former` maps a field's name to a former spelling of its
+// flag: an alias that warns (DeprecateFlag).
+inline void AddFieldFlags(CLI::App& app, std::vector<OptionField> fields, const std::string& group,
+                          const std::map<std::string, std::string>& former = {}) {
+  for (auto& f : fields) {
+    std::string flag = OptionFlag(f.name);
+    const std::string current = flag;
+    if (const auto it = former.find(f.name); it != former.end()) {
+      flag += "," + it->second;
+      DeprecateFlag(it->second, current);
+    }
+    std::string help = f.help + (f.unit.empty() ? "" : " [" + f.unit + "]");
+    if (f.real || f.integer) help += "; " + f.range.Text();
+    if (f.real) {
+      CLI::Option* opt = app.add_option(flag, *f.real, help)->group(group);
+      if (std::isnan(*f.real)) opt->default_str("unset");  // NaN: not overridden
+    }
+    if (f.integer) app.add_option(flag, *f.integer, help)->group(group);
+    if (f.text) app.add_option(flag, *f.text, help)->group(group);
+    if (f.boolean) app.add_option(flag, *f.boolean, help + " (true or false)")->group(group);
+  }
+}
+
+// The declared fields of `part` under `prefix` ("laser" -> laser.beams, ...), derived ones left
+// out unless `derived_too`.
+template <class Part>
+std::vector<OptionField> FieldsOf(Part& part, const std::string& prefix, bool derived_too = false) {
+  OptionTable t;
+  t.Group(prefix, part);
+  std::vector<OptionField> out;
+  for (auto& f : t.fields())
+    if (derived_too || f.derived_from.empty()) out.push_back(std::move(f));
+  return out;
+}
+
+// The laser's options, named as the episode's (--laser-beams, ..., --laser-noise-sigma); the
+// former short spellings warn for one release.
 inline void AddLaserFlags(CLI::App& app, sensing::LaserOptions& o) {
-  app.add_option("--beams", o.beams, "number of beams");
-  app.add_option("--angle-min", o.angle_min, "first beam relative to the heading [rad]");
-  app.add_option("--fov", o.fov, "angular range [rad]");
-  app.add_option("--range-min", o.range_min, "minimum range [m]");
-  app.add_option("--range-max", o.range_max, "maximum range [m]");
-  app.add_option("--noise", o.noise_sigma, "Gaussian range noise sigma [m]");
+  AddFieldFlags(app, FieldsOf(o, "laser"), "Laser",
+                {{"laser.beams", "--beams"},
+                 {"laser.angle_min", "--angle-min"},
+                 {"laser.fov", "--fov"},
+                 {"laser.range_min", "--range-min"},
+                 {"laser.range_max", "--range-max"},
+                 {"laser.noise_sigma", "--noise"}});
 }
 
 // More workers than cores only add memory (each loads its own models): capped, with a warning.

@@ -8,25 +8,14 @@
 #include <map>
 #include <string>
 
+#include "bin/common.h"
 #include "bin/tool.h"
 #include "sim/episode_config.h"
 
 namespace imaginav::tools {
 
 inline void AddEpisodeFlags(CLI::App& app, sim::EpisodeOptions& o) {
-  for (auto& f : sim::EpisodeFields(o)) {
-    const std::string flag = sim::FlagName(f);
-    std::string help = f.help + (f.unit.empty() ? "" : " [" + f.unit + "]");
-    if (f.real || f.integer) help += "; " + f.range.Text();
-    if (f.real) {
-      CLI::Option* opt = app.add_option(flag, *f.real, help)->group("Episode options");
-      if (std::isnan(*f.real)) opt->default_str("unset");  // NaN: not overridden
-    }
-    if (f.integer) app.add_option(flag, *f.integer, help)->group("Episode options");
-    if (f.text) app.add_option(flag, *f.text, help)->group("Episode options");
-    if (f.boolean)
-      app.add_option(flag, *f.boolean, help + " (true or false)")->group("Episode options");
-  }
+  AddFieldFlags(app, sim::EpisodeFields(o), "Episode options");
 }
 
 // Whether the user gave an episode option's flag (on the command line or in the --config file).

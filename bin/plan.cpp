@@ -28,13 +28,19 @@ int main(int argc, char** argv) {
   app.add_option("--goal", goal_text, "goal x,y [m]")->required();
   app.add_option("--out", out_dir, "output folder")->required();
   app.add_option("--resolution", resolution, "costmap cell size [m]");
-  app.add_option("--inscribed-radius", costmap.inscribed_radius, "blocked within [m]");
-  app.add_option("--inflation-radius", costmap.inflation_radius, "inflation radius [m]");
-  app.add_option("--cost-scaling", costmap.cost_scaling, "inflation decay k [1/m]");
-  app.add_option("--cost-weight", astar.cost_weight, "A* cost weight w");
-  app.add_flag("--smooth", astar.smooth, "shortcut the path where it stays as cheap");
+  // The costmap's and A*'s options, named as the episode's; the former spellings warn.
+  tools::AddFieldFlags(app, tools::FieldsOf(costmap, "costmap", true), "Costmap",
+                       {{"costmap.inscribed_radius", "--inscribed-radius"},
+                        {"costmap.inflation_radius", "--inflation-radius"},
+                        {"costmap.cost_scaling", "--cost-scaling"}});
+  tools::AddFieldFlags(app, tools::FieldsOf(astar, "astar"), "A*",
+                       {{"astar.cost_weight", "--cost-weight"}});
+  bool smooth = false;  // the former flag without a value
+  app.add_flag("--smooth", smooth, "the former spelling of --astar-smooth true")->group("");
+  DeprecateFlag("--smooth", "--astar-smooth true");
 
   return RunTool(app, argc, argv, [&] {
+    if (smooth) astar.smooth = true;
     const Point2 start = ParsePoint(start_text, "--start"), goal = ParsePoint(goal_text, "--goal");
     RequireRange("command line", "--resolution", resolution, 0.005, 1.0);
     costmap.inflation_radius = std::max(costmap.inflation_radius, costmap.inscribed_radius);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "core/error.h"
@@ -152,6 +153,15 @@ const CLI::Validator kTrueFalse(
     },
     "");
 
+std::map<std::string, std::string>& Deprecated() {
+  static std::map<std::string, std::string> flags;
+  return flags;
+}
+
+void DeprecateFlag(const std::string& old, const std::string& current) {
+  Deprecated()[old] = current;
+}
+
 int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
   GuardInputs();  // the writer rule: no output of this process replaces one of its inputs
   const std::string name = app.get_name();
@@ -225,6 +235,31 @@ int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<
                    DidYouMean("--" + flag, dashed).c_str());
       return 2;
     }
+  }
+  // A former spelling: one warning line, then it works as the current one.
+  auto warn_old = [&](const std::string& flag) {
+    const auto it = Deprecated().find(flag);
+    if (it != Deprecated().end())
+      std::fprintf(stderr, "%s: warning: %s is deprecated and goes in the next release: use %s\n",
+                   name.c_str(), flag.c_str(), it->second.c_str());
+  };
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") break;
+    warn_old(arg.substr(0, arg.find('=')));
+  }
+  if (!config_file.empty()) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(config_file, ec)) try {
+        const YAML::Node c = LoadYamlFile(config_file);
+        const YAML::Node opts =
+            c.IsMap() && c["options"] && c["options"].IsMap() ? c["options"] : c;
+        if (opts.IsMap())
+          for (const auto& kv : opts)
+            if (kv.first.IsScalar()) warn_old("--" + kv.first.Scalar());
+      } catch (const std::exception&) {
+        // CLI11 reads the file next and reports what is wrong with it
+      }
   }
   try {
     app.parse(argc, argv);

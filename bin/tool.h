@@ -20,6 +20,11 @@ int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& b
 // The same for a body that returns its own exit status (e.g. 3: incomplete results).
 int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
+// Former spellings of options, kept one release: `old` (e.g. "--noise") is an alias of
+// `current` ("--laser-noise-sigma"); RunTool prints one warning line naming both when a command
+// line or --config file uses it.
+void DeprecateFlag(const std::string& old, const std::string& current);
+
 // YAML text describing the run: the tool, the git revision and every resolved option; an option
 // named in `resolved` (its long name without dashes) is written with that value instead of the
 // one given (e.g. the episode options after an agent preset). With `absolute_paths`, the files

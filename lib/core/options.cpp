@@ -1,5 +1,6 @@
 #include "core/options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -225,5 +226,12 @@ void DeclareRobotLimits(OptionTable& t, const std::string& planner, double& v_ma
 }
 
 void RobotDescription::Validate() const { ValidateDeclared(*this, "robot"); }
+
+std::string OptionFlag(const std::string& name) {
+  std::string flag = "--" + name;
+  std::replace(flag.begin() + 2, flag.end(), '_', '-');
+  std::replace(flag.begin() + 2, flag.end(), '.', '-');
+  return flag;
+}
 
 }  // namespace imaginav

@@ -98,6 +98,10 @@ class OptionTable {
   std::vector<OptionField> fields_;
 };
 
+// A declared option's flag: "--" and its name with '.' and '_' as '-' ("band.w_path" ->
+// --band-w-path). Every tool names an option so, and so does docs/options.md.
+std::string OptionFlag(const std::string& name);
+
 // Checks the declared fields of `part` (ranges, choices), naming `owner`.
 template <class Part>
 void ValidateDeclared(const Part& part, const std::string& owner) {

@@ -162,12 +162,7 @@ std::string EpisodeOptionsTable() {
   return table;
 }
 
-std::string FlagName(const EpisodeField& f) {
-  std::string flag = "--" + f.name;
-  std::replace(flag.begin() + 2, flag.end(), '_', '-');
-  std::replace(flag.begin() + 2, flag.end(), '.', '-');
-  return flag;
-}
+std::string FlagName(const EpisodeField& f) { return OptionFlag(f.name); }
 
 std::string FieldText(const EpisodeField& f) { return f.Value(); }
 

@@ -149,9 +149,10 @@ TEST(BadInputMatrix, OneValidatorForStartsAndGoals) {
                  out, {"near_wall.yaml", "paths[p1].start", "overlaps wall"});
   ExpectBadInput("scan", "--map " + map + " --pose 0.2,3,0 --robot-radius 0.3 --out " + out, tmp,
                  out, {"near_wall.yaml", "--pose", "overlaps wall"});
-  ExpectBadInput("plan",
-                 "--map " + map + " --start 0.2,3 --goal 5,5 --inscribed-radius 0.3 --out " + out,
-                 tmp, out, {"near_wall.yaml", "--start", "overlaps wall"});
+  ExpectBadInput(
+      "plan",
+      "--map " + map + " --start 0.2,3 --goal 5,5 --costmap-inscribed-radius 0.3 --out " + out, tmp,
+      out, {"near_wall.yaml", "--start", "overlaps wall"});
   const std::string exp =
       tmp.Write("exp.yaml", "maps: [" + map +
                                 "]\npaths: all\nagents: [none]\nepisode: {robot: {radius: 0.3}}\n");
@@ -291,7 +292,8 @@ TEST(BadInputMatrix, OptionsAndOutputs) {
   const std::string map = " --map " + f.good;
   // Non-finite and out-of-range options, named by their field.
   ExpectBadInput("scan", map + " --pose 1,nan,0 --out " + out, tmp, out, {"--pose"});
-  ExpectBadInput("scan", map + " --pose 1,1,0 --noise -1 --out " + out, tmp, out, {"noise"});
+  ExpectBadInput("scan", map + " --pose 1,1,0 --laser-noise-sigma -1 --out " + out, tmp, out,
+                 {"noise"});
   ExpectBadInput("navigate", map + " --path p1 --timeout inf --out " + out, tmp, out, {"timeout"});
   ExpectBadInput("navigate", map + " --path p1 --scan-rate 0 --out " + out, tmp, out,
                  {"scan_rate"});

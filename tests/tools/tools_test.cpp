@@ -52,20 +52,46 @@ TEST(ScanTool, WritesEveryFileForTheTableGroupPose) {
 
 TEST(ScanTool, OptionsFromYamlAndFlags) {
   TempDir tmp;
-  const std::string cfg = tmp.Write("scan.yaml", "beams: 90\nnoise: 0.0\nseed: 3\n");
+  const std::string cfg =
+      tmp.Write("scan.yaml", "laser-beams: 90\nlaser-noise-sigma: 0.0\nseed: 3\n");
   const std::string out = tmp.File("out");
   const ToolRun r = RunTool("scan",
                             "--config " + cfg +
-                                " --beams 45 --map maps/test/scenario6.yaml"
+                                " --laser-beams 45 --map maps/test/scenario6.yaml"
                                 " --pose 3.8,6.2,1.5708 --out " +
                                 out,
                             tmp);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(Lines(ReadFile(out + "/scan.csv")), 46);  // the flag wins over the file
   const std::string meta = ReadFile(out + "/run.yaml");
-  EXPECT_NE(meta.find("beams: 45"), std::string::npos) << meta;
-  EXPECT_NE(meta.find("noise: 0"), std::string::npos) << meta;
+  EXPECT_NE(meta.find("laser-beams: 45"), std::string::npos) << meta;
+  EXPECT_NE(meta.find("laser-noise-sigma: 0"), std::string::npos) << meta;
   EXPECT_NE(meta.find("revision:"), std::string::npos);
+}
+
+// An option's former spelling still works for one release, with one warning line naming the
+// spelling to use, on the command line and in a --config file.
+TEST(Tools, AFormerSpellingWarnsAndStillWorks) {
+  TempDir tmp;
+  const std::string cfg = tmp.Write("scan.yaml", "beams: 30\n");
+  const std::string out = tmp.File("out");
+  const ToolRun r = RunTool("scan",
+                            "--config " + cfg +
+                                " --noise 0 --map maps/test/scenario6.yaml --pose 3.8,6.2,1.5708 "
+                                "--out " +
+                                out,
+                            tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(Lines(ReadFile(out + "/scan.csv")), 31);
+  EXPECT_NE(r.err.find("warning: --noise is deprecated and goes in the next release: use "
+                       "--laser-noise-sigma"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("warning: --beams is deprecated and goes in the next release: use "
+                       "--laser-beams"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(ReadFile(out + "/run.yaml").find("laser-noise-sigma: 0"), std::string::npos);
 }
 
 TEST(ScanTool, BadInput) {
@@ -87,10 +113,10 @@ TEST(ScanTool, BadInput) {
                  {"--pose", "overlaps a leg of object 0 (table4)"});
   ExpectBadInput("scan", "--map maps/test/scenario6.yaml --pose 1,2 --out " + out, tmp, out,
                  {"--pose", "x,y,theta"});
-  ExpectBadInput("scan", "--map maps/test/scenario6.yaml --range-max -1" + pose, tmp, out,
+  ExpectBadInput("scan", "--map maps/test/scenario6.yaml --laser-range-max -1" + pose, tmp, out,
                  {"range_max", "-1"});
-  ExpectBadInput("scan", "--map maps/test/scenario6.yaml --beams ten" + pose, tmp, out,
-                 {"--beams"});
+  ExpectBadInput("scan", "--map maps/test/scenario6.yaml --laser-beams ten" + pose, tmp, out,
+                 {"--laser-beams"});
   const std::string file = tmp.Write("afile", "x");
   ExpectBadInput("scan", "--map maps/test/scenario6.yaml --pose 3.8,6.2,0 --out " + file + "/sub",
                  tmp, file + "/sub", {"afile/sub", "--out"});
@@ -365,7 +391,7 @@ TEST(PlanTool, PlansAndRejectsBlockedOrUnreachableQueries) {
   const std::string map = "--map maps/test/scenario6.yaml --out " + out2;
   ExpectBadInput("plan", map + " --start 1,1 --goal 80,80", tmp, out2, {"outside"});
   ExpectBadInput("plan", map + " --start 1,x --goal 8,8", tmp, out2, {"--start", "1,x"});
-  ExpectBadInput("plan", map + " --start 1,1 --goal 8,8 --cost-weight -1", tmp, out2,
+  ExpectBadInput("plan", map + " --start 1,1 --goal 8,8 --astar-cost-weight -1", tmp, out2,
                  {"cost_weight"});
 }
 
