@@ -50,17 +50,21 @@ TEST(ScanTool, WritesEveryFileForTheTableGroupPose) {
   EXPECT_EQ(ReadFile(out2 + "/gt100ext.pgm"), ReadFile(out + "/gt100ext.pgm"));
 }
 
+// imaginav-scan at the table group's pose with a --config file and more flags.
+ToolRun ScanWithConfig(const std::string& cfg, const std::string& flags, const std::string& out,
+                       const TempDir& tmp) {
+  return RunTool("scan",
+                 "--config " + cfg + " " + flags +
+                     " --map maps/test/scenario6.yaml --pose 3.8,6.2,1.5708 --out " + out,
+                 tmp);
+}
+
 TEST(ScanTool, OptionsFromYamlAndFlags) {
   TempDir tmp;
   const std::string cfg =
       tmp.Write("scan.yaml", "laser-beams: 90\nlaser-noise-sigma: 0.0\nseed: 3\n");
   const std::string out = tmp.File("out");
-  const ToolRun r = RunTool("scan",
-                            "--config " + cfg +
-                                " --laser-beams 45 --map maps/test/scenario6.yaml"
-                                " --pose 3.8,6.2,1.5708 --out " +
-                                out,
-                            tmp);
+  const ToolRun r = ScanWithConfig(cfg, "--laser-beams 45", out, tmp);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(Lines(ReadFile(out + "/scan.csv")), 46);  // the flag wins over the file
   const std::string meta = ReadFile(out + "/run.yaml");
@@ -75,12 +79,7 @@ TEST(Tools, AFormerSpellingWarnsAndStillWorks) {
   TempDir tmp;
   const std::string cfg = tmp.Write("scan.yaml", "beams: 30\n");
   const std::string out = tmp.File("out");
-  const ToolRun r = RunTool("scan",
-                            "--config " + cfg +
-                                " --noise 0 --map maps/test/scenario6.yaml --pose 3.8,6.2,1.5708 "
-                                "--out " +
-                                out,
-                            tmp);
+  const ToolRun r = ScanWithConfig(cfg, "--noise 0", out, tmp);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(Lines(ReadFile(out + "/scan.csv")), 31);
   EXPECT_NE(r.err.find("warning: --noise is deprecated and goes in the next release: use "
