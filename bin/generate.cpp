@@ -1,6 +1,7 @@
 // imaginav-generate: N furnished rooms in the project's map format, each with its paths, and
 // manifest.csv describing them (lib/scenario/generator.h has the rules every map satisfies).
 #include <filesystem>
+#include <iostream>
 
 #include "bin/common.h"
 #include "bin/episode_flags.h"
@@ -48,27 +49,25 @@ int main(int argc, char** argv) {
   app.add_option("--catalog", catalog, "object catalog; maps refer to it by a relative path")
       ->default_str("maps/objects.yaml here, else the repository's");
   app.add_flag("--force", force, "replace the set of an earlier run in --out");
-  app.add_option("--role", o.role, "role written into the maps: train, dev, test or heldout");
-  app.add_option("--prefix", o.prefix, "map name prefix");
-  app.add_option("--room-min", o.room_min, "shortest room side [m]");
-  app.add_option("--room-max", o.room_max, "longest room side [m]");
-  app.add_option("--partition-share", o.partition_share, "probability of a partition wall");
-  app.add_option("--doorway", o.doorway, "doorway width [m]");
-  app.add_option("--density", o.density, "target share of the room under furniture");
-  app.add_option("--min-groups", o.min_groups, "furniture groups every map must hold");
-  app.add_option("--clearance", o.clearance, "gap between groups and to walls [m]");
-  app.add_option("--max-table-length", o.max_table_length, "longest row of joined tables [m]");
-  app.add_option("--weight-table-chairs", o.weight_table_chairs, "frequency of tables with chairs");
-  app.add_option("--weight-long-table", o.weight_long_table, "frequency of joined tables");
-  app.add_option("--weight-chair-row", o.weight_chair_row, "frequency of chair rows");
-  app.add_option("--weight-single", o.weight_single, "frequency of single pieces");
-  app.add_option("--paths", o.paths, "paths per map");
-  app.add_option("--min-path-distance", o.min_path_distance, "start to goal, straight [m]");
-  app.add_option("--crossing-share", o.crossing_share,
-                 "least share of paths whose laser-only plan passes under a top");
-  app.add_option("--robot-clearance", o.robot_clearance,
-                 "start and goal keep this from walls, legs and tops [m]");
-  app.add_option("--attempts", o.attempts, "rooms drawn per map before giving up");
+  // The generator's options from its declarations (docs/options.md), in the order they were
+  // always written to run.yaml: the role, the prefix, then the rest.
+  {
+    std::vector<OptionField> fields = tools::FieldsOf(o, "");
+    OptionField prefix;
+    prefix.name = "prefix";
+    prefix.text = &o.prefix;
+    prefix.help = "map name prefix (lower-case letters, digits, _ and -)";
+    fields.insert(fields.begin() + 1, prefix);
+    tools::AddFieldFlags(app, fields, "Generator options");
+  }
+  app.add_flag_callback(
+      "--options-table",
+      [&o] {
+        std::cout << OptionsMarkdown(tools::FieldsOf(o, ""), "field");
+        throw CLI::Success();
+      },
+      "print the generator's options (key, flag, type, unit, range, default, meaning) as the "
+      "Markdown table of docs/options.md, and exit");
   // The paths are checked with the global costmap and planner of the episodes that will drive
   // them; the episode options that shape those (robot radius, inflation, planner) are flags here.
   sim::EpisodeOptions episode;

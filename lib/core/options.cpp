@@ -227,6 +227,25 @@ void DeclareRobotLimits(OptionTable& t, const std::string& planner, double& v_ma
 
 void RobotDescription::Validate() const { ValidateDeclared(*this, "robot"); }
 
+std::string OptionsMarkdown(const std::vector<OptionField>& fields, const std::string& key_header) {
+  auto cell = [](const std::string& text) {
+    std::string out;
+    for (char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
+    return out;
+  };
+  std::string table = "| " + key_header + " | flag | type | unit | range | default | meaning |\n" +
+                      "|---|---|---|---|---|---|---|\n";
+  for (const auto& f : fields) {
+    std::string range;
+    if (f.real || f.integer) range = f.range.Text();
+    for (size_t i = 0; i < f.choices.size(); ++i) range += (i ? ", " : "") + f.choices[i];
+    const std::string value = f.real ? FormatValue(*f.real) : f.Value();
+    table += "| `" + f.name + "` | `" + OptionFlag(f.name) + "` | " + f.Kind() + " | " + f.unit +
+             " | " + cell(range) + " | " + value + " | " + cell(f.help) + " |\n";
+  }
+  return table;
+}
+
 std::string OptionFlag(const std::string& name) {
   std::string flag = "--" + name;
   std::replace(flag.begin() + 2, flag.end(), '_', '-');

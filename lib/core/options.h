@@ -98,6 +98,10 @@ class OptionTable {
   std::vector<OptionField> fields_;
 };
 
+// A Markdown table of declared fields: key (`key_header` names the column), flag, type, unit,
+// range or choices, default and meaning, one row per field in declaration order.
+std::string OptionsMarkdown(const std::vector<OptionField>& fields, const std::string& key_header);
+
 // A declared option's flag: "--" and its name with '.' and '_' as '-' ("band.w_path" ->
 // --band-w-path). Every tool names an option so, and so does docs/options.md.
 std::string OptionFlag(const std::string& name);

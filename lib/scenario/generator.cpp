@@ -22,33 +22,55 @@ using world::ObjectClass;
 using world::ObjectType;
 using world::Shape;
 
+void GeneratorOptions::Declare(OptionTable& t) {
+  t.Enum("role", role, {"train", "dev", "test", "heldout"}, "role written into the maps")
+      .Number("room_min", room_min, "m", Range::Closed(3.0, 100.0), "shortest room side")
+      .Number("room_max", room_max, "m", Range::Closed(3.0, 100.0),
+              "longest room side; >= room_min")
+      .Number("partition_share", partition_share, "", Range::Closed(0.0, 1.0),
+              "probability of a partition wall with a doorway")
+      .Number("doorway", doorway, "m", Range::Closed(0.6, 5.0), "doorway width")
+      .Number("density", density, "", Range::Closed(0.0, 0.6),
+              "target share of the room under furniture")
+      .Integer("min_groups", min_groups, Range::Closed(0, 200),
+               "furniture groups every map must hold")
+      .Number("clearance", clearance, "m", Range::Closed(0.0, 5.0),
+              "gap between groups and to walls")
+      .Number("max_table_length", max_table_length, "m", Range::Closed(1.0, 50.0),
+              "longest row of joined tables")
+      .Number("weight_table_chairs", weight_table_chairs, "", Range::Closed(0.0, 1000.0),
+              "frequency of tables with chairs")
+      .Number("weight_long_table", weight_long_table, "", Range::Closed(0.0, 1000.0),
+              "frequency of joined tables")
+      .Number("weight_chair_row", weight_chair_row, "", Range::Closed(0.0, 1000.0),
+              "frequency of chair rows")
+      .Number("weight_single", weight_single, "", Range::Closed(0.0, 1000.0),
+              "frequency of single pieces; the four weights sum to > 0")
+      .Integer("paths", paths, Range::Closed(0, 100), "paths per map")
+      .Number("min_path_distance", min_path_distance, "m", Range::Closed(0.0, 100.0),
+              "start to goal, straight")
+      .Number("crossing_share", crossing_share, "", Range::Closed(0.0, 1.0),
+              "least share of paths whose laser-only plan passes under a top")
+      .Number("robot_clearance", robot_clearance, "m", Range::Closed(0.0, 2.0),
+              "start and goal keep this from walls, legs and tops")
+      .Integer("attempts", attempts, Range::Closed(1, 10000),
+               "rooms drawn per map before giving up");
+}
+
 void GeneratorOptions::Validate(const std::string& owner) const {
-  if (!world::IsMapRole(role))
-    throw ValidationError(owner, "role", role, "expected train, dev, test or heldout");
+  ValidateDeclared(*this, owner);
   if (prefix.empty() ||
       prefix.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
     throw ValidationError(owner, "prefix", prefix, "use lower-case letters, digits, _ and -");
-  RequireRange(owner, "room-min", room_min, 3.0, 100.0);
-  RequireRange(owner, "room-max", room_max, room_min, 100.0);
-  RequireRange(owner, "partition-share", partition_share, 0.0, 1.0);
-  RequireRange(owner, "doorway", doorway, 0.6, 5.0);
-  RequireRange(owner, "density", density, 0.0, 0.6);
-  RequireIntRange(owner, "min-groups", min_groups, 0, 200);
-  RequireRange(owner, "clearance", clearance, 0.0, 5.0);
-  RequireRange(owner, "max-table-length", max_table_length, 1.0, 50.0);
-  for (const double w : {weight_table_chairs, weight_long_table, weight_chair_row, weight_single})
-    RequireRange(owner, "weight-*", w, 0.0, 1000.0);
+  if (room_max < room_min)
+    throw ValidationError(owner, "room_max", FormatValue(room_max),
+                          "must be >= room_min (" + FormatValue(room_min) + ")");
   if (weight_table_chairs + weight_long_table + weight_chair_row + weight_single <= 0.0)
-    throw ValidationError(owner, "weight-*", "0", "at least one group weight must be > 0");
-  RequireIntRange(owner, "paths", paths, 0, 100);
-  RequireRange(owner, "min-path-distance", min_path_distance, 0.0, 100.0);
-  RequireRange(owner, "crossing-share", crossing_share, 0.0, 1.0);
-  RequireRange(owner, "robot-clearance", robot_clearance, 0.0, 2.0);
+    throw ValidationError(owner, "weight_*", "0", "at least one group weight must be > 0");
   RequireRange(owner, "resolution", resolution, 0.01, 0.5);
   RequireRange(owner, "planning.resolution", planning.resolution, 0.01, 0.5);
   planning.costmap.Validate();
   planning.astar.Validate();
-  RequireIntRange(owner, "attempts", attempts, 1, 10000);
 }
 
 namespace {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/options.h"
 #include "planning/planners.h"
 #include "world/map.h"
 
@@ -41,7 +42,11 @@ struct GeneratorOptions {
   planning::GlobalPlanningOptions planning;
   int attempts = 40;  // rooms tried for one map before the options are unsatisfiable
 
-  // Throws ValidationError naming `owner`, the field and the rule.
+  // Every option a user sets (the flags of imaginav-generate, docs/options.md); `resolution` and
+  // `planning` are not among them (the episode's options give the planning).
+  void Declare(OptionTable& t);
+  // Throws ValidationError naming `owner`, the field and the rule: the declared ranges, then the
+  // rules that tie fields together.
   void Validate(const std::string& owner) const;
 };
 

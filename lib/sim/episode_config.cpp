@@ -144,17 +144,7 @@ std::string EpisodeOptionsTable() {
     for (char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
     return out;
   };
-  std::string table =
-      "| experiment key (`episode:`) | flag | type | unit | range | default | meaning |\n"
-      "|---|---|---|---|---|---|---|\n";
-  for (const auto& f : EpisodeFields(o)) {
-    std::string range;
-    if (f.real || f.integer) range = f.range.Text();
-    for (size_t i = 0; i < f.choices.size(); ++i) range += (i ? ", " : "") + f.choices[i];
-    const std::string value = f.real ? FormatValue(*f.real) : f.Value();
-    table += "| `" + f.name + "` | `" + FlagName(f) + "` | " + f.Kind() + " | " + f.unit + " | " +
-             cell(range) + " | " + value + " | " + cell(f.help) + " |\n";
-  }
+  std::string table = OptionsMarkdown(EpisodeFields(o), "experiment key (`episode:`)");
   table += "\nSet from other options, so not options of their own (validated all the same):\n\n";
   table += "| field | set from | meaning |\n|---|---|---|\n";
   for (const auto& f : DerivedEpisodeFields(o))
