@@ -24,9 +24,10 @@ namespace imaginav::tools {
 // --laser-noise-sigma, as in every tool and in docs/options.md), its help with the unit and the
 // range, in the help group `group`. `former` maps a field's name to a former spelling of its
 // flag: an alias that warns (DeprecateFlag).
-inline void AddFieldFlags(CLI::App& app, std::vector<OptionField> fields, const std::string& group,
+inline void AddFieldFlags(CLI::App& app, const std::vector<OptionField>& fields,
+                          const std::string& group,
                           const std::map<std::string, std::string>& former = {}) {
-  for (auto& f : fields) {
+  for (const auto& f : fields) {
     std::string flag = OptionFlag(f.name);
     const std::string current = flag;
     if (const auto it = former.find(f.name); it != former.end()) {

@@ -111,8 +111,28 @@ bool PlainStem(const std::string& name) {
 
 }  // namespace
 
+const std::vector<BuiltinAgentEntry>& BuiltinAgentRegistry() {
+  static const std::vector<BuiltinAgentEntry> entries = {
+      {"none", "imagines nothing (the laser alone)",
+       [](const AgentOptions&) -> std::unique_ptr<Agent> { return std::make_unique<NoneAgent>(); }},
+      {"dilate", "the object returns dilated by a disk of dilate_radius",
+       [](const AgentOptions& o) -> std::unique_ptr<Agent> {
+         return std::make_unique<DilateAgent>(o.dilate_radius);
+       }},
+      {"oracle", "the exact footprints of the true map",
+       [](const AgentOptions&) -> std::unique_ptr<Agent> {
+         return std::make_unique<OracleAgent>();
+       }},
+  };
+  return entries;
+}
+
 const std::vector<std::string>& BuiltinAgents() {
-  static const std::vector<std::string> names = {"none", "dilate", "oracle"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& e : BuiltinAgentRegistry()) n.emplace_back(e.name);
+    return n;
+  }();
   return names;
 }
 
@@ -269,9 +289,8 @@ std::unique_ptr<Agent> MakeAgent(const std::string& name, const AgentOptions& op
     return agent;
   }
   RefuseBuiltinCase(name, source, field);
-  if (name == "none") return std::make_unique<NoneAgent>();
-  if (name == "oracle") return std::make_unique<OracleAgent>();
-  if (name == "dilate") return std::make_unique<DilateAgent>(options.dilate_radius);
+  for (const auto& e : BuiltinAgentRegistry())
+    if (name == e.name) return e.make(options);
   const fs::path as_path(name);
   if (as_path.extension() == ".pt") {  // a model file named by its path: the agent is its stem
     std::error_code ec;

@@ -84,6 +84,15 @@ class Agent {
   std::string name_, runs_;
 };
 
+// The built-in agents' registry: each by name, with what it is and how it is built. The names
+// below, MakeAgent and every check of a reserved name read it; a new built-in agent is its class
+// and one line there (agent.cpp).
+struct BuiltinAgentEntry {
+  const char* name;
+  const char* what;
+  std::unique_ptr<Agent> (*make)(const AgentOptions& options);
+};
+const std::vector<BuiltinAgentEntry>& BuiltinAgentRegistry();
 // none, dilate, oracle.
 const std::vector<std::string>& BuiltinAgents();
 // True for a built-in agent's name in any case ("Oracle", "NONE"): such a name is reserved

@@ -22,32 +22,81 @@ class Search : public GlobalPlanner {
 
 }  // namespace
 
-const char* GlobalPlannerName(GlobalPlannerKind kind) {
-  return kind == GlobalPlannerKind::kDijkstra ? "dijkstra" : "astar";
+const std::vector<GlobalPlannerEntry>& GlobalPlanners() {
+  static const std::vector<GlobalPlannerEntry> entries = {
+      {GlobalPlannerKind::kAStar, "astar", "A* with the octile heuristic",
+       [](const AStarOptions& astar) -> std::unique_ptr<GlobalPlanner> {
+         return std::make_unique<Search>(astar);
+       }},
+      {GlobalPlannerKind::kDijkstra, "dijkstra",
+       "the same search without a heuristic, as move_base's NavFn plans",
+       [](const AStarOptions& astar) -> std::unique_ptr<GlobalPlanner> {
+         AStarOptions o = astar;
+         o.heuristic = false;
+         return std::make_unique<Search>(o);
+       }},
+  };
+  return entries;
 }
 
-const char* LocalPlannerName(LocalPlannerKind kind) {
-  return kind == LocalPlannerKind::kDwa ? "dwa" : "band";
+const std::vector<LocalPlannerEntry>& LocalPlanners() {
+  static const std::vector<LocalPlannerEntry> entries = {
+      {LocalPlannerKind::kBand, "band", "the timed elastic band on Ceres",
+       [](const LocalPlannerOptions& o) -> std::unique_ptr<LocalPlanner> {
+         return std::make_unique<ElasticBand>(o.band);
+       }},
+      {LocalPlannerKind::kDwa, "dwa", "the dynamic window approach",
+       [](const LocalPlannerOptions& o) -> std::unique_ptr<LocalPlanner> {
+         return std::make_unique<Dwa>(o.dwa);
+       }},
+  };
+  return entries;
 }
 
-std::vector<std::string> GlobalPlannerNames() { return {"astar", "dijkstra"}; }
-std::vector<std::string> LocalPlannerNames() { return {"band", "dwa"}; }
+namespace {
+
+template <class Entry, class Kind>
+const Entry& Find(const std::vector<Entry>& entries, Kind kind) {
+  for (const Entry& e : entries)
+    if (e.kind == kind) return e;
+  IMAGINAV_CHECK(false, "a planner kind without a registry entry");
+  return entries.front();
+}
+
+template <class Entry>
+std::vector<std::string> Names(const std::vector<Entry>& entries) {
+  std::vector<std::string> names;
+  for (const Entry& e : entries) names.emplace_back(e.name);
+  return names;
+}
+
+template <class Entry>
+const Entry& Parse(const std::vector<Entry>& entries, const std::string& name,
+                   const std::string& field) {
+  RequireOneOf("episode options", field, name, Names(entries));
+  for (const Entry& e : entries)
+    if (name == e.name) return e;
+  return entries.front();  // not reached: RequireOneOf threw
+}
+
+}  // namespace
+
+const char* GlobalPlannerName(GlobalPlannerKind kind) { return Find(GlobalPlanners(), kind).name; }
+const char* LocalPlannerName(LocalPlannerKind kind) { return Find(LocalPlanners(), kind).name; }
+std::vector<std::string> GlobalPlannerNames() { return Names(GlobalPlanners()); }
+std::vector<std::string> LocalPlannerNames() { return Names(LocalPlanners()); }
 
 GlobalPlannerKind ParseGlobalPlanner(const std::string& name, const std::string& field) {
-  RequireOneOf("episode options", field, name, GlobalPlannerNames());
-  return name == "dijkstra" ? GlobalPlannerKind::kDijkstra : GlobalPlannerKind::kAStar;
+  return Parse(GlobalPlanners(), name, field).kind;
 }
 
 LocalPlannerKind ParseLocalPlanner(const std::string& name, const std::string& field) {
-  RequireOneOf("episode options", field, name, LocalPlannerNames());
-  return name == "dwa" ? LocalPlannerKind::kDwa : LocalPlannerKind::kBand;
+  return Parse(LocalPlanners(), name, field).kind;
 }
 
 std::unique_ptr<GlobalPlanner> MakeGlobalPlanner(GlobalPlannerKind kind,
                                                  const AStarOptions& astar) {
-  AStarOptions o = astar;
-  if (kind == GlobalPlannerKind::kDijkstra) o.heuristic = false;
-  return std::make_unique<Search>(o);
+  return Find(GlobalPlanners(), kind).make(astar);
 }
 
 void LocalPlannerOptions::Declare(OptionTable& t) { t.Group("band", band).Group("dwa", dwa); }
@@ -68,8 +117,7 @@ void LocalPlannerOptions::Validate() const {
 
 std::unique_ptr<LocalPlanner> MakeLocalPlanner(LocalPlannerKind kind,
                                                const LocalPlannerOptions& options) {
-  if (kind == LocalPlannerKind::kDwa) return std::make_unique<Dwa>(options.dwa);
-  return std::make_unique<ElasticBand>(options.band);
+  return Find(LocalPlanners(), kind).make(options);
 }
 
 }  // namespace imaginav::planning

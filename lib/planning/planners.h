@@ -70,4 +70,23 @@ struct LocalPlannerOptions {
 std::unique_ptr<LocalPlanner> MakeLocalPlanner(LocalPlannerKind kind,
                                                const LocalPlannerOptions& options);
 
+// The registries: every planner by name, with what it is and how it is built. The names, the
+// parsing, the choices of the options `global_planner` and `local_planner` and the factories
+// above all read them. A new planner is its own files, its kind, for a local planner its options
+// group in LocalPlannerOptions, and one line in its registry (planners.cpp).
+struct GlobalPlannerEntry {
+  GlobalPlannerKind kind;
+  const char* name;
+  const char* what;
+  std::unique_ptr<GlobalPlanner> (*make)(const AStarOptions& astar);
+};
+struct LocalPlannerEntry {
+  LocalPlannerKind kind;
+  const char* name;
+  const char* what;
+  std::unique_ptr<LocalPlanner> (*make)(const LocalPlannerOptions& options);
+};
+const std::vector<GlobalPlannerEntry>& GlobalPlanners();
+const std::vector<LocalPlannerEntry>& LocalPlanners();
+
 }  // namespace imaginav::planning

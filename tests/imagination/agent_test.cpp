@@ -155,5 +155,17 @@ TEST(Agent, ACorruptedModelArchiveIsRefused) {
   EXPECT_THROW(MakeAgent(tmp.File("m.pt"), {}, ""), ParseError);
 }
 
+// The built-in agents' registry: each entry builds under its own name, which is reserved.
+TEST(Agent, EveryBuiltInOfTheRegistryBuildsUnderItsName) {
+  ASSERT_EQ(BuiltinAgents(), (std::vector<std::string>{"none", "dilate", "oracle"}));
+  for (const auto& e : BuiltinAgentRegistry()) {
+    const auto agent = MakeAgent(e.name, AgentOptions{}, "/nonexistent");
+    EXPECT_EQ(agent->name(), e.name);
+    EXPECT_EQ(agent->runs(), e.name);
+    EXPECT_TRUE(IsBuiltinAgent(e.name));
+    EXPECT_EQ(agent->imagines(), std::string(e.name) != "none");
+  }
+}
+
 }  // namespace
 }  // namespace imaginav::imagination

@@ -165,5 +165,38 @@ TEST(Planners, DijkstraCostEqualsAStarOn200RandomGrids) {
   EXPECT_GT(more, solved / 2);  // the heuristic does save work
 }
 
+// The registries: every planner is found by its name, builds, and round-trips through its
+// name; an unknown name is refused listing the registry's names.
+TEST(PlannerRegistry, EveryEntryIsFoundByNameAndBuilds) {
+  ASSERT_EQ(LocalPlannerNames(), (std::vector<std::string>{"band", "dwa"}));
+  ASSERT_EQ(GlobalPlannerNames(), (std::vector<std::string>{"astar", "dijkstra"}));
+  LocalPlannerOptions local;
+  for (const auto& e : LocalPlanners()) {
+    EXPECT_EQ(ParseLocalPlanner(e.name, "local_planner"), e.kind);
+    EXPECT_STREQ(LocalPlannerName(e.kind), e.name);
+    EXPECT_NE(MakeLocalPlanner(e.kind, local), nullptr) << e.name;
+  }
+  for (const auto& e : GlobalPlanners()) {
+    EXPECT_EQ(ParseGlobalPlanner(e.name, "global_planner"), e.kind);
+    EXPECT_STREQ(GlobalPlannerName(e.kind), e.name);
+    EXPECT_NE(MakeGlobalPlanner(e.kind, AStarOptions{}), nullptr) << e.name;
+  }
+  try {
+    ParseLocalPlanner("teb", "local_planner");
+    ADD_FAILURE() << "an unknown planner was accepted";
+  } catch (const ValidationError& e) {
+    EXPECT_NE(std::string(e.what()).find("band"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("dwa"), std::string::npos) << e.what();
+  }
+  // Dijkstra is the same search without the heuristic: the same cost on an open grid.
+  Grid8 open(40, 40, 0.05, Point2(0, 0), 0);
+  const Plan a =
+      MakeGlobalPlanner(GlobalPlannerKind::kAStar, {})->MakePlan(open, {0.1, 0.1}, {1.8, 1.2});
+  const Plan d =
+      MakeGlobalPlanner(GlobalPlannerKind::kDijkstra, {})->MakePlan(open, {0.1, 0.1}, {1.8, 1.2});
+  ASSERT_FALSE(a.path.empty());
+  EXPECT_NEAR(a.cost, d.cost, 1e-9);
+}
+
 }  // namespace
 }  // namespace imaginav::planning
