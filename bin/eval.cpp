@@ -78,6 +78,8 @@ int main(int argc, char** argv) {
     // Each model as named: a file, a model name or a preset (its own imagination options).
     std::vector<tools::NamedModel> named;
     std::vector<ImaginerOptions> options;
+    named.reserve(models.size());
+    options.reserve(models.size());
     for (const auto& m : models) {
       imagination::AgentOptions ao;
       ao.imaginer = io;
@@ -139,6 +141,7 @@ int main(int argc, char** argv) {
     // The paper's Table II beside ours only on its three test maps together (its counts are
     // sums over the three).
     std::vector<std::pair<std::string, std::string>> set;
+    set.reserve(maps.size());
     for (const auto& m : maps) set.emplace_back(m.name(), m.role());
     eo.paper_columns = paper::IsPaperTestSet(set);
     eo.Validate();

@@ -68,6 +68,7 @@ imagination::Evaluation EvaluateModels(const ExperimentConfig& config) {
   for (const auto& m : config.maps) maps.push_back(&m);
   imagination::EvaluationOptions eo = config.evaluation;
   std::vector<std::pair<std::string, std::string>> set;  // Table II sums the three test maps
+  set.reserve(config.maps.size());
   for (const auto& m : config.maps) set.emplace_back(m.name(), m.role());
   eo.paper_columns = config.OnPaperMaps() && paper::IsPaperTestSet(set);
   eo.names = names;

@@ -130,6 +130,7 @@ const std::vector<BuiltinAgentEntry>& BuiltinAgentRegistry() {
 const std::vector<std::string>& BuiltinAgents() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n;
+    n.reserve(BuiltinAgentRegistry().size());
     for (const auto& e : BuiltinAgentRegistry()) n.emplace_back(e.name);
     return n;
   }();

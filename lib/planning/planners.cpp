@@ -66,6 +66,7 @@ const Entry& Find(const std::vector<Entry>& entries, Kind kind) {
 template <class Entry>
 std::vector<std::string> Names(const std::vector<Entry>& entries) {
   std::vector<std::string> names;
+  names.reserve(entries.size());
   for (const Entry& e : entries) names.emplace_back(e.name);
   return names;
 }
