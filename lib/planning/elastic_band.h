@@ -105,6 +105,11 @@ bool SameHomotopyClass(const std::vector<Pose2>& a, const std::vector<Pose2>& b,
 // interpolation. Returns whether a stretch was unwound.
 bool UnwindBand(BandState& band);
 
+// The line search of the band's Ceres solves, typed: `band.line_search` is its name at the edge.
+enum class LineSearch { kBisection, kCubic, kNone };
+// "bisection", "cubic" or "none"; throws ValidationError naming band.line_search otherwise.
+LineSearch ParseLineSearch(const std::string& name);
+
 class ElasticBand : public LocalPlanner {
  public:
   explicit ElasticBand(ElasticBandOptions options = {});
@@ -152,6 +157,7 @@ class ElasticBand : public LocalPlanner {
   // A bicubic field over a grid's values (the distance field, the graded cost).
   static std::unique_ptr<Field> MakeField(const GridF& grid);
   ElasticBandOptions options_;
+  LineSearch line_search_;  // options_.line_search, parsed once
   std::unique_ptr<ceres::Context> context_;
   std::unique_ptr<Field> field_;
   std::unique_ptr<Field> graded_;  // the graded cost, when given and weighed
