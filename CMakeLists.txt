@@ -61,7 +61,8 @@ add_custom_target(imaginav_version_file
 
 # One target per lib/ module; dependencies follow DESIGN.md (no cycles).
 add_library(imaginav_core
-  lib/core/error.cpp lib/core/io.cpp lib/core/options.cpp lib/core/yaml_reader.cpp
+  lib/core/error.cpp lib/core/io.cpp lib/core/writer.cpp lib/core/image_io.cpp
+  lib/core/map_server_io.cpp lib/core/csv.cpp lib/core/options.cpp lib/core/yaml_reader.cpp
   lib/core/progress.cpp lib/core/paper.cpp lib/core/distance.cpp lib/core/gnuplot.cpp
   lib/core/npz.cpp lib/core/apng.cpp
   ${VERSION_CPP})

@@ -1,5 +1,7 @@
 // File I/O shared by every module: whole-file reads, atomic writes, output sets that appear all
-// at once or not at all, PGM/PNG encoding of grids, and ROS map_server maps (PGM + YAML).
+// at once or not at all, PGM/PNG encoding of grids, and ROS map_server maps (PGM + YAML). One
+// header, one source per job: io.cpp (hashes, reading, temporary names), writer.cpp (the writer
+// rule, OutputSet, WriterLock), image_io.cpp, map_server_io.cpp and csv.cpp.
 #pragma once
 
 #include <map>
