@@ -20,11 +20,7 @@ inline void AddEpisodeFlags(CLI::App& app, sim::EpisodeOptions& o) {
 
 // Whether the user gave an episode option's flag (on the command line or in the --config file).
 inline std::function<bool(const std::string&)> GivenEpisodeFlag(const CLI::App& app) {
-  return [&app](const std::string& field) {
-    sim::EpisodeField f;
-    f.name = field;
-    return app.count(sim::FlagName(f)) > 0;
-  };
+  return [&app](const std::string& field) { return app.count(OptionFlag(field)) > 0; };
 }
 
 // The resolved value of each episode option as its flag's text (without dashes), for run.yaml:

@@ -47,6 +47,20 @@ std::string ConfigFile(int argc, char** argv) {
   return file;
 }
 
+// The former spellings (DeprecateFlag): one warning line when a command line or a --config file
+// uses one.
+std::map<std::string, std::string>& Deprecated() {
+  static std::map<std::string, std::string> flags;
+  return flags;
+}
+
+void WarnIfDeprecated(const std::string& tool, const std::string& flag) {
+  const auto it = Deprecated().find(flag);
+  if (it != Deprecated().end())
+    std::fprintf(stderr, "%s: warning: %s is deprecated and goes in the next release: use %s\n",
+                 tool.c_str(), flag.c_str(), it->second.c_str());
+}
+
 class YamlConfig : public CLI::Config {
  public:
   YamlConfig(const CLI::App* app, std::string config_dir)
@@ -89,6 +103,7 @@ class YamlConfig : public CLI::Config {
         throw CLI::ConfigError("unknown key '" + item.name + "'" + DidYouMean(item.name, names) +
                                "; the keys are the long flag names: " + valid);
       }
+      WarnIfDeprecated(app_->get_name(), "--" + item.name);
       const YAML::Node& v = kv.second;
       if (run_yaml) {
         const CLI::Option* given = app_->get_option_no_throw("--" + item.name);
@@ -152,11 +167,6 @@ const CLI::Validator kTrueFalse(
       return text == "true" || text == "false" ? "" : "expected true or false, got '" + text + "'";
     },
     "");
-
-std::map<std::string, std::string>& Deprecated() {
-  static std::map<std::string, std::string> flags;
-  return flags;
-}
 
 void DeprecateFlag(const std::string& old, const std::string& current) {
   Deprecated()[old] = current;
@@ -236,30 +246,12 @@ int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<
       return 2;
     }
   }
-  // A former spelling: one warning line, then it works as the current one.
-  auto warn_old = [&](const std::string& flag) {
-    const auto it = Deprecated().find(flag);
-    if (it != Deprecated().end())
-      std::fprintf(stderr, "%s: warning: %s is deprecated and goes in the next release: use %s\n",
-                   name.c_str(), flag.c_str(), it->second.c_str());
-  };
+  // A former spelling on the command line: one warning line, then it works as the current one
+  // (the --config file's keys are checked as they are read).
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--") break;
-    warn_old(arg.substr(0, arg.find('=')));
-  }
-  if (!config_file.empty()) {
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(config_file, ec)) try {
-        const YAML::Node c = LoadYamlFile(config_file);
-        const YAML::Node opts =
-            c.IsMap() && c["options"] && c["options"].IsMap() ? c["options"] : c;
-        if (opts.IsMap())
-          for (const auto& kv : opts)
-            if (kv.first.IsScalar()) warn_old("--" + kv.first.Scalar());
-      } catch (const std::exception&) {
-        // CLI11 reads the file next and reports what is wrong with it
-      }
+    WarnIfDeprecated(name, arg.substr(0, arg.find('=')));
   }
   try {
     app.parse(argc, argv);

@@ -286,48 +286,43 @@ struct CrossPrecision {
   }
 };
 
+// The resolved configuration a run's run.yaml records, parsed; null when the folder records none
+// (no run.yaml, another tool's, or one that does not parse).
+YAML::Node RunResolved(const std::string& dir) {
+  const fs::path p = fs::path(dir) / "run.yaml";
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) return {};
+  try {
+    const YAML::Node run = LoadYamlFile(p.string());
+    if (!run.IsMap() || !run["resolved"] || !run["resolved"].IsScalar()) return {};
+    const YAML::Node resolved = ParseYamlText(run["resolved"].Scalar(), p.string());
+    return resolved.IsMap() ? resolved : YAML::Node();
+  } catch (const YAML::Exception&) {
+    return {};
+  } catch (const InputError&) {
+    return {};
+  }
+}
+
 // The arithmetic a run's networks used, from run.yaml's resolved episode options; "" when the
 // folder does not record it.
 std::string RunPrecision(const std::string& dir) {
-  const fs::path p = fs::path(dir) / "run.yaml";
-  std::error_code ec;
-  if (!fs::is_regular_file(p, ec)) return "";
-  try {
-    const YAML::Node run = LoadYamlFile(p.string());
-    if (!run.IsMap() || !run["resolved"] || !run["resolved"].IsScalar()) return "";
-    const YAML::Node resolved = ParseYamlText(run["resolved"].Scalar(), p.string());
-    if (!resolved.IsMap() || !resolved["episode"] || !resolved["episode"].IsMap()) return "";
-    const YAML::Node precision = resolved["episode"]["precision"];
-    return precision && precision.IsScalar() ? precision.Scalar() : "";
-  } catch (const YAML::Exception&) {
-    return "";
-  } catch (const InputError&) {
-    return "";
-  }
+  const YAML::Node resolved = RunResolved(dir);
+  if (!resolved || !resolved["episode"] || !resolved["episode"].IsMap()) return "";
+  const YAML::Node precision = resolved["episode"]["precision"];
+  return precision && precision.IsScalar() ? precision.Scalar() : "";
 }
 
 // What each column of a run runs, from run.yaml's resolved agent_options (a column that runs
 // another agent, or a preset: its `runs:`); empty when the folder does not record it.
 std::map<std::string, std::string> RunColumnAgents(const std::string& dir) {
   std::map<std::string, std::string> out;
-  const fs::path p = fs::path(dir) / "run.yaml";
-  std::error_code ec;
-  if (!fs::is_regular_file(p, ec)) return out;
-  try {
-    const YAML::Node run = LoadYamlFile(p.string());
-    if (!run.IsMap() || !run["resolved"] || !run["resolved"].IsScalar()) return out;
-    const YAML::Node resolved = ParseYamlText(run["resolved"].Scalar(), p.string());
-    if (!resolved.IsMap() || !resolved["agent_options"] || !resolved["agent_options"].IsMap())
-      return out;
-    for (const auto& kv : resolved["agent_options"]) {
-      if (!kv.first.IsScalar() || !kv.second.IsMap()) continue;
-      const YAML::Node runs = kv.second["runs"] ? kv.second["runs"] : kv.second["agent"];
-      if (runs && runs.IsScalar()) out[kv.first.Scalar()] = runs.Scalar();
-    }
-  } catch (const YAML::Exception&) {
-    return {};
-  } catch (const InputError&) {
-    return {};
+  const YAML::Node resolved = RunResolved(dir);
+  if (!resolved || !resolved["agent_options"] || !resolved["agent_options"].IsMap()) return out;
+  for (const auto& kv : resolved["agent_options"]) {
+    if (!kv.first.IsScalar() || !kv.second.IsMap()) continue;
+    const YAML::Node runs = kv.second["runs"] ? kv.second["runs"] : kv.second["agent"];
+    if (runs && runs.IsScalar()) out[kv.first.Scalar()] = runs.Scalar();
   }
   return out;
 }

@@ -28,8 +28,13 @@ namespace {
 std::vector<std::string> MapFilesOf(const std::string& entry, const YamlReader& where);
 void AddMap(const std::string& p, const YamlReader& where, ExperimentConfig& c);
 
-void LoadMaps(const YamlReader& maps, const std::function<std::string(const std::string&)>& resolve,
-              ExperimentConfig& c) {
+// The map entries {file: MAP, paths: [...]}: each map's index with its own selection.
+using OwnPaths = std::vector<std::pair<size_t, YamlReader>>;
+
+OwnPaths LoadMaps(const YamlReader& maps,
+                  const std::function<std::string(const std::string&)>& resolve,
+                  ExperimentConfig& c) {
+  OwnPaths own;
   maps.RequireSequence();
   if (maps.size() == 0) maps.Fail("no maps listed");
   for (size_t i = 0; i < maps.size(); ++i) {
@@ -44,8 +49,9 @@ void LoadMaps(const YamlReader& maps, const std::function<std::string(const std:
     if (with_paths && fs::is_directory(entry))
       name.Fail("{file: ..., paths: [...]} names one map file, not a folder");
     for (const std::string& p : MapFilesOf(entry, name)) AddMap(p, name, c);
-    if (with_paths) c.map_paths_given.emplace_back(c.maps.size() - 1, maps[i]["paths"]);
+    if (with_paths) own.emplace_back(c.maps.size() - 1, maps[i]["paths"]);
   }
+  return own;
 }
 
 // A map entry: a map file, or a folder of maps (those its manifest.csv lists, else every
@@ -94,15 +100,14 @@ void LoadOwnPaths(size_t m, const YamlReader& list, ExperimentConfig& c) {
   }
 }
 
-void LoadPaths(const YamlReader& root, ExperimentConfig& c) {
+void LoadPaths(const YamlReader& root, const OwnPaths& own, ExperimentConfig& c) {
   c.paths.resize(c.maps.size());
-  if (!c.map_paths_given.empty()) {
-    if (c.map_paths_given.size() != c.maps.size())
+  if (!own.empty()) {
+    if (own.size() != c.maps.size())
       root["maps"].Fail("either every map entry is {file: ..., paths: [...]} or none is");
     if (root.Has("paths"))
       root["paths"].Fail("the maps name their paths ({file: ..., paths: [...]}): no 'paths' here");
-    for (const auto& [m, list] : c.map_paths_given) LoadOwnPaths(m, list, c);
-    c.map_paths_given.clear();
+    for (const auto& [m, list] : own) LoadOwnPaths(m, list, c);
     size_t selected = 0;
     for (const auto& p : c.paths) selected += p.size();
     if (selected == 0) root["maps"].Fail("the selection holds no path");
@@ -294,8 +299,8 @@ ExperimentConfig ExperimentConfig::Load(const std::string& file) {
   const fs::path dir = run_yaml ? fs::path() : fs::path(file).parent_path();
   auto resolve = [&](const std::string& p) { return (dir / p).lexically_normal().string(); };
   c.name = root.Has("name") ? root["name"].AsString() : fs::path(file).stem().string();
-  LoadMaps(root["maps"], resolve, c);
-  LoadPaths(root, c);
+  const OwnPaths own = LoadMaps(root["maps"], resolve, c);
+  LoadPaths(root, own, c);
   c.models = root.Has("models") ? resolve(root["models"].AsString()) : resolve("../models");
   if (root.Has("episode")) {
     // `bag` and `record` record each episode; they change no result, so they are not episode
@@ -429,9 +434,15 @@ std::unique_ptr<imagination::Agent> ExperimentConfig::MakeAgent(const std::strin
   const std::string& agent = it == entries.end() ? column : it->second.agent;
   const imagination::AgentOptions options = EpisodeFor(column).Resolve().agent;
   const auto files = model_files.find(column);
-  if (files == model_files.end())
-    return imagination::MakeAgent(agent, options, models, file, "agents");
-  return imagination::MakeAgent(agent, options, *files->second);
+  if (files != model_files.end()) return imagination::MakeAgent(agent, options, *files->second);
+  // A preset of a built-in agent: what it runs was resolved at load, so no episode reads the
+  // preset file again.
+  if (it != entries.end() && !it->second.preset_runs.empty()) {
+    auto built = imagination::MakeAgent(it->second.preset_runs, options, models, file, "agents");
+    built->LabelAs(agent);
+    return built;
+  }
+  return imagination::MakeAgent(agent, options, models, file, "agents");
 }
 
 std::string ExperimentConfig::EpisodeHash(const EpisodeSpec& e) const {

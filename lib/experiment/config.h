@@ -23,7 +23,6 @@
 #include <string>
 #include <vector>
 
-#include "core/yaml_reader.h"
 #include "imagination/agent.h"
 #include "imagination/evaluation.h"
 #include "sim/episode_options.h"
@@ -56,8 +55,6 @@ struct ExperimentConfig {
   std::vector<std::string> agents;              // the columns, in order
   std::map<std::string, AgentEntry> entries;    // per column
   std::string models;                           // resolved folder
-  // While loading: the map entries {file: MAP, paths: [...]} with their selections.
-  std::vector<std::pair<size_t, YamlReader>> map_paths_given;
   std::vector<unsigned long long> seeds;
   sim::EpisodeOptions episode;
   // `episode: {bag: true}`: each episode also writes a ROS 1 bag beside its trajectory

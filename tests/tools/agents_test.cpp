@@ -178,6 +178,15 @@ TEST(AgentPreset, AUsersPresetIsFoundBesideItsModelsAndItsErrorsNameTheFile) {
     for (const auto& p : parts) EXPECT_NE(bad.err.find(p), std::string::npos) << bad.err;
     EXPECT_FALSE(fs::exists(tmp.File("x")));
   };
+  // In an experiment, a preset of a built-in agent runs under its name.
+  const std::string e =
+      tmp.Write("e.yaml", "name: mine\nmaps: [" + SourcePath("maps/test/scenario8.yaml") +
+                              "]\npaths: {scenario8: [p4]}\nagents: [slow-oracle]\nmodels: " +
+                              tmp.File("models") + "\nepisode: {timeout: 3}\n");
+  r = RunTool("experiment", "-e " + e + " --out " + tmp.File("ex"), tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(ReadFile(tmp.File("ex/episodes.csv")).find("scenario8,p4,slow-oracle,1,"),
+            std::string::npos);
   refused("typo", {tmp.File("agents/typo.yaml"), "v_maxx", "did you mean 'v_max'"});
   refused("nomodel", {tmp.File("agents/nomodel.yaml"), "agent", "unet100", "unknown agent"});
   refused("unet60ext", {tmp.File("agents/unet60ext.yaml"), "named like the model"});
