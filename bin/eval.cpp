@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
   app.add_option("--postprocess", postprocess,
                  "the post-processings to report for every model, each a column: calibrated "
                  "(the model's mask and threshold; column NAME), paper (sigma 5 px, 31 x 31, "
-                 "threshold 0.2; column NAME:paper), none (no mask, threshold 0.5; NAME:none)")
+                 "threshold 0.2; column NAME+postprocess_paper), none (no mask, threshold 0.5; "
+                 "NAME+postprocess_none)")
       ->delimiter(',');
   app.add_option("--mask-sigma", mask_sigma,
                  "every model's mask sigma [px], overriding the post-processing's")

@@ -239,11 +239,23 @@ def targets(folders, title):
     return out
 
 
+def current_column(name):
+    """An imagination column under today's name (imagination::CurrentImaginationColumn): tables
+    written before it name the post-processings NAME:paper and NAME:none and the paper's figures
+    NAME_paper (written only for the paper's own models)."""
+    for old, new in ((":paper", "+postprocess_paper"), (":none", "+postprocess_none")):
+        if name.endswith(old):
+            return name[:-len(old)] + new
+    if name.endswith("_paper"):
+        return "paper:" + name[:-len("_paper")]
+    return name
+
+
 def imagination(folders, title):
     cols, get = [], {}
     for folder in folders.split("+"):
         path = os.path.join(ROOT, "results", "reference", folder, "table_imagination.csv")
-        table = rows(path)
+        table = [{current_column(k): v for k, v in r.items()} for r in rows(path)]
         new = [c for c in table[0].keys() if c != "metric" and c not in cols]
         cols += new
         for r in table:
@@ -271,9 +283,9 @@ def imagination(folders, title):
             return f"radius {float(radius):g} px"
         if radius and float(radius) == 0:
             return "the hits only"
-        if not t or c.endswith("_paper"):
+        if not t or c.startswith("paper:"):
             return ""
-        if c.endswith(":paper"):  # 0.2 unless the column's options set another threshold
+        if c.endswith("+postprocess_paper"):  # 0.2 unless the column's options set another threshold
             return f"{float(t):g} / paper mask"
         return f"{float(t):g} / " + (f"{float(sigma):g} px" if sigma and float(sigma) > 0
                                       else "no mask")

@@ -1,7 +1,7 @@
 // The published numbers of "Imagination-augmented Navigation Based on 2D Laser Sensor
 // Observations" (arXiv 2206.05775), in one place: Table II (imagination pixels over the paper's
 // three evaluation scenarios) and Table III (navigation means). Results tables show them beside
-// ours as `paper:<agent>` or `<model>_paper` columns.
+// ours as `paper:<agent>` or `paper:<model>` columns.
 #pragma once
 
 #include <string>

@@ -17,6 +17,7 @@
 #include "core/yaml_reader.h"
 #include "experiment/stats.h"
 #include "imagination/agent.h"
+#include "imagination/evaluation.h"
 #include "sim/metrics.h"
 
 namespace imaginav::experiment {
@@ -206,9 +207,18 @@ void CompareTables(const std::string& name, const CsvTable& ta, const CsvTable& 
   r.differences += diffs;
 }
 
+// A table as CompareTables reads it: the imagination table's columns under today's names, so
+// that a run compares with a reference written before them.
+CsvTable ReadTable(const std::string& name, const std::string& text) {
+  CsvTable t = ParseCsv(text, name);
+  if (fs::path(name).filename().string().rfind("table_imagination.csv", 0) == 0)
+    for (std::string& h : t.header) h = imagination::CurrentImaginationColumn(h);
+  return t;
+}
+
 void CompareCsv(const std::string& name, const std::string& a, const std::string& b,
                 const CompareOptions& o, CompareReport& r) {
-  CompareTables(name, ParseCsv(a, name + " (A)"), ParseCsv(b, name + " (B)"), o, r);
+  CompareTables(name, ReadTable(name + " (A)", a), ReadTable(name + " (B)", b), o, r);
 }
 
 // Two runs whose networks ran in different arithmetic (bf16 against fp32): the agents without a
@@ -603,8 +613,8 @@ CompareReport CompareFolders(const std::string& a, const std::string& b, const C
     } else if (!cross) {
       CompareCsv(f, ReadFile(pa), ReadFile(pb), o, r);
     } else {
-      const CsvTable ta = ParseCsv(ReadFile(pa), f + " (A)");
-      const CsvTable tb = ParseCsv(ReadFile(pb), f + " (B)");
+      const CsvTable ta = ReadTable(f + " (A)", ReadFile(pa));
+      const CsvTable tb = ReadTable(f + " (B)", ReadFile(pb));
       const bool imagination = fs::path(f).filename() == "table_imagination.csv";
       CompareTables(f, cross->WithoutNetworks(f, ta), cross->WithoutNetworks(f, tb),
                     imagination ? loose : o, r);

@@ -430,9 +430,9 @@ std::string ImaginationSection(const ExperimentConfig& config, const std::string
   std::string md =
       "Imagination (the paper's Table II and more; " +
       std::string(config.OnPaperMaps()
-                      ? "`_paper` columns are the paper's pixel counts over its three scenarios, "
+                      ? "`paper:` columns are the paper's pixel counts over its three scenarios, "
                         "ours are over "
-                      : "not the paper's maps, so no `_paper` columns; ours are over ") +
+                      : "not the paper's maps, so no `paper:` columns; ours are over ") +
       std::to_string(config.evaluation.samples) + " seeded poses per map):\n\n|";
   for (const auto& h : t.header) md += h + "|";
   md += "\n|";

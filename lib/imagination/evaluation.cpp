@@ -114,6 +114,28 @@ double PanelIou(const Grid8& occupied, const std::vector<std::uint8_t>& truth) {
   return either == 0 ? 1.0 : static_cast<double>(both) / static_cast<double>(either);
 }
 
+}  // namespace
+
+std::string PostProcessedColumn(const std::string& name, PostProcessing p) {
+  return p == PostProcessing::kCalibrated ? name : name + "+postprocess_" + PostProcessingName(p);
+}
+
+std::string PublishedColumn(const std::string& name) { return "paper:" + name; }
+
+std::string CurrentImaginationColumn(const std::string& name) {
+  auto ends = [&](const std::string& suffix) {
+    return name.size() > suffix.size() &&
+           name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  const std::string stem = name.substr(0, name.rfind(ends("_paper") ? '_' : ':'));
+  if (ends(":paper")) return PostProcessedColumn(stem, PostProcessing::kPaper);
+  if (ends(":none")) return PostProcessedColumn(stem, PostProcessing::kNone);
+  if (ends("_paper") && paper::TableII(stem)) return PublishedColumn(stem);
+  return name;
+}
+
+namespace {
+
 ModelRun RunModels(const std::vector<DatasetSample>& set, double memory_s, size_t maps,
                    const std::vector<const Imaginer*>& models,
                    const std::vector<std::string>& names, int examples, Progress* progress) {
@@ -123,11 +145,8 @@ ModelRun RunModels(const std::vector<DatasetSample>& set, double memory_s, size_
   const std::vector<size_t> example = ExamplePoses(set, maps);
   for (size_t k = 0; k < models.size(); ++k) {
     const Imaginer& im = *models[k];
-    const std::string suffix = im.postprocess() == PostProcessing::kCalibrated
-                                   ? ""
-                                   : std::string(":") + PostProcessingName(im.postprocess());
     const std::string& name = k < names.size() && !names[k].empty() ? names[k] : im.info().name;
-    run.cols.push_back({name + suffix,
+    run.cols.push_back({PostProcessedColumn(name, im.postprocess()),
                         im.info().OutputSize(),
                         im.info().extended,
                         im.threshold(),
@@ -237,7 +256,7 @@ std::string TableCsv(const std::vector<Column>& cols, size_t samples, bool paper
   };
   for (const auto& c : cols) {
     header.push_back(c.name);
-    if (paper_of(c.name)) header.push_back(c.name + "_paper");
+    if (paper_of(c.name)) header.push_back(PublishedColumn(c.name));
   }
   CsvWriter csv(header);
   auto row = [&](const std::string& metric, auto ours, auto paper_value) {

@@ -37,6 +37,15 @@ struct EvaluationOptions {
   void Validate() const;
 };
 
+// The columns of table_imagination.csv: a model NAME with `postprocess: paper` is
+// "NAME+postprocess_paper", with `none` "NAME+postprocess_none" (the calibrated one is NAME), and
+// the paper's published figure for NAME is "paper:NAME", as in the navigation tables.
+std::string PostProcessedColumn(const std::string& name, PostProcessing p);
+std::string PublishedColumn(const std::string& name);
+// A column of a table written before those names (NAME:paper, NAME:none, NAME_paper) as it is
+// named now; any other name unchanged. Comparisons and the docs read old tables through it.
+std::string CurrentImaginationColumn(const std::string& name);
+
 struct Evaluation {
   std::string table_csv;         // table_imagination.csv
   cv::Mat examples;              // rows of truth, scan, mask, raw, result (empty when examples = 0)

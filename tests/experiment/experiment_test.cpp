@@ -124,7 +124,10 @@ TEST(ExperimentConfig, OnlyAColumnImaginingDifferentlyHasAnImaginationColumnOfIt
   const std::string out = tmp.File("out");
   ASSERT_TRUE(RunExperiment(ExperimentConfig::Load(WriteConfig(tmp, body)), out, ro).complete);
   const std::string table = ReadFile(out + "/table_imagination.csv");
-  EXPECT_EQ(table.rfind("metric,unet60ext,unet60ext:paper,u-t9,u-t9:paper,dilate60,", 0), 0u)
+  EXPECT_EQ(
+      table.rfind(
+          "metric,unet60ext,unet60ext+postprocess_paper,u-t9,u-t9+postprocess_paper,dilate60,", 0),
+      0u)
       << table;
 }
 
@@ -165,7 +168,10 @@ TEST(ExperimentConfig, PerAgentSettingsMakeAColumnOfTheirOwn) {
   EXPECT_NE(ReadFile(out + "/summary.md").find("postprocess: paper"), std::string::npos);
   // The imagination table names the column's model columns by the column, not by the model.
   const std::string imagination = ReadFile(out + "/table_imagination.csv");
-  EXPECT_EQ(imagination.rfind("metric,unet60,unet60:paper,unet60-paper:paper,unet60-paper,", 0), 0u)
+  EXPECT_EQ(
+      imagination.rfind(
+          "metric,unet60,unet60+postprocess_paper,unet60-paper+postprocess_paper,unet60-paper,", 0),
+      0u)
       << imagination;
   // Errors: a column named like another agent, an unknown key, a bad override.
   for (const auto& [entry, fragment] : std::vector<std::pair<std::string, std::string>>{
@@ -504,6 +510,19 @@ TEST(Compare, TheImaginationTablePassesAcrossCpusAndARegressionDoesNot) {
   one = SetCell(one, "iou_own", "unet60ext", add(3e-6, false));
   CompareReport r = compare_with(one);
   EXPECT_EQ(r.differences, 0) << (r.lines.empty() ? "" : r.lines[0]);
+  // The reference was written before today's column names (unet60ext:paper): the same table
+  // under the new names compares with 0 differences, and a renamed column that is not the same
+  // one does not.
+  auto renamed = [&](const std::string& to) {
+    std::string text = ref;
+    const std::string from = "unet60ext:paper,";
+    EXPECT_NE(text.find(from), std::string::npos);
+    if (text.find(from) != std::string::npos) text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  r = compare_with(renamed("unet60ext+postprocess_paper,"));
+  EXPECT_EQ(r.differences, 0) << (r.lines.empty() ? "" : r.lines[0]);
+  EXPECT_GT(compare_with(renamed("unet60ext+postprocess_none,")).differences, 0);
   // 1 % of the pixels, or an IoU lower by 0.005: a regression.
   r = compare_with(SetCell(ref, "imagination_pixels", "unet60ext", scale(1.01)));
   EXPECT_EQ(r.differences, 1);

@@ -648,6 +648,21 @@ TEST(Imaginer, DeclaredObservationAndOutput) {
 
 // The imagination table of a memory model imagining the centre of a wider window: evaluated on
 // poses with history, its output against the output's truth, both post-processings.
+TEST(Evaluation, ColumnsNameTheirPostProcessingAndThePapersFigures) {
+  EXPECT_EQ(PostProcessedColumn("unet60", PostProcessing::kCalibrated), "unet60");
+  EXPECT_EQ(PostProcessedColumn("unet60", PostProcessing::kPaper), "unet60+postprocess_paper");
+  EXPECT_EQ(PostProcessedColumn("u-t9", PostProcessing::kNone), "u-t9+postprocess_none");
+  EXPECT_EQ(PublishedColumn("unet60"), "paper:unet60");
+  // Tables written before these names read under them.
+  EXPECT_EQ(CurrentImaginationColumn("unet60:paper"), "unet60+postprocess_paper");
+  EXPECT_EQ(CurrentImaginationColumn("u-t9:none"), "u-t9+postprocess_none");
+  EXPECT_EQ(CurrentImaginationColumn("unet60_paper"), "paper:unet60");
+  // Only the paper's own models had a published column; any other name stays as it is.
+  EXPECT_EQ(CurrentImaginationColumn("mine_paper"), "mine_paper");
+  EXPECT_EQ(CurrentImaginationColumn("dilate60"), "dilate60");
+  EXPECT_EQ(CurrentImaginationColumn("paper:unet60"), "paper:unet60");
+}
+
 TEST(Evaluation, AWideMemoryModelIsJudgedOnItsOutputWindow) {
   TempDir tmp;
   std::string p;
@@ -662,12 +677,13 @@ TEST(Evaluation, AWideMemoryModelIsJudgedOnItsOutputWindow) {
   eo.examples = 1;
   eo.paper_columns = false;
   const Evaluation e = Evaluate({&m}, {&calibrated, &paper}, eo);
-  EXPECT_NE(e.table_csv.find("metric,wide,wide:paper,"), std::string::npos) << e.table_csv;
+  EXPECT_NE(e.table_csv.find("metric,wide,wide+postprocess_paper,"), std::string::npos)
+      << e.table_csv;
   EXPECT_NE(e.table_csv.find("\nwindow,60,60,"), std::string::npos) << e.table_csv;
   eo.names = {"wide-t90", ""};  // an experiment's column running the model with its own options
   eo.examples = 0;
   const Evaluation named = Evaluate({&m}, {&calibrated, &paper}, eo);
-  EXPECT_NE(named.table_csv.find("metric,wide-t90,wide:paper,"), std::string::npos)
+  EXPECT_NE(named.table_csv.find("metric,wide-t90,wide+postprocess_paper,"), std::string::npos)
       << named.table_csv;
 }
 

@@ -256,9 +256,12 @@ TEST(EvalTool, ReportsEveryPostProcessingOfEveryModelAsItsOwnColumn) {
   std::stringstream csv(ReadFile(out + "/table_imagination.csv"));
   for (std::string l; std::getline(csv, l);) lines.push_back(l);
   ASSERT_FALSE(lines.empty());
-  // NAME:paper: this model with the paper's post-processing. No NAME_paper (the paper's
-  // published figures): they are sums over its three test maps, and this run has one.
-  EXPECT_EQ(lines[0].rfind("metric,unet60ext,unet60ext:paper,unet60ext:none,", 0), 0u) << lines[0];
+  // NAME+postprocess_paper: this model with the paper's post-processing. No paper:NAME (the
+  // paper's published figures): they are sums over its three test maps, and this run has one.
+  EXPECT_EQ(
+      lines[0].rfind("metric,unet60ext,unet60ext+postprocess_paper,unet60ext+postprocess_none,", 0),
+      0u)
+      << lines[0];
   bool threshold_row = false;
   for (const auto& l : lines)
     if (l.rfind("threshold,", 0) == 0) {
@@ -275,7 +278,7 @@ TEST(EvalTool, ReportsEveryPostProcessingOfEveryModelAsItsOwnColumn) {
                                 tmp);
   ASSERT_EQ(three.status, 0) << three.err;
   EXPECT_EQ(ReadFile(tmp.File("ev3/table_imagination.csv"))
-                .rfind("metric,unet60ext,unet60ext_paper,unet60ext:paper,", 0),
+                .rfind("metric,unet60ext,paper:unet60ext,unet60ext+postprocess_paper,", 0),
             0u);
   const ToolRun bad = RunTool("eval",
                               "--models models/unet60ext.pt --maps maps/test/scenario8.yaml "
@@ -435,7 +438,7 @@ TEST(OwnModel, TrainedModelRunsAsAnAgentInNavigateAndExperiments) {
   EXPECT_NE(episodes.find("scenario8,p2,mine,1,"), std::string::npos) << episodes;
   const CsvTable imag = ParseCsv(ReadFile(out + "/table_imagination.csv"), "imagination");
   EXPECT_GE(imag.Column("mine"), 0);
-  EXPECT_LT(imag.Column("mine_paper"), 0);  // the paper has no such model
+  EXPECT_LT(imag.Column("paper:mine"), 0);  // the paper has no such model
 }
 
 // Validation by map through the tool, and --calibrate-only rewriting the calibration record on
