@@ -42,6 +42,17 @@ inline void AddFieldFlags(CLI::App& app, const std::vector<OptionField>& fields,
     }
     if (f.integer) app.add_option(flag, *f.integer, help)->group(group);
     if (f.text) app.add_option(flag, *f.text, help)->group(group);
+    if (f.choice_index)  // a typed enum: its name, checked as it is parsed
+      app.add_option_function<std::string>(
+             flag,
+             [f, current](const std::string& name) {
+               if (!f.SetName(name))
+                 throw ValidationError("command line", current, name,
+                                       ExpectedOneOf(name, f.choices));
+             },
+             help)
+          ->default_str(f.Value())
+          ->group(group);
     if (f.boolean) app.add_option(flag, *f.boolean, help + " (true or false)")->group(group);
   }
 }

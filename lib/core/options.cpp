@@ -33,14 +33,18 @@ void RequireRange(const std::string& owner, const std::string& field, double v, 
                           "must be in [" + FormatValue(lo) + ", " + FormatValue(hi) + "]");
 }
 
+std::string ExpectedOneOf(const std::string& value, const std::vector<std::string>& choices) {
+  std::string list;
+  for (size_t i = 0; i < choices.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + choices[i];
+  return "expected " + list + DidYouMean(value, choices);
+}
+
 void RequireOneOf(const std::string& owner, const std::string& field, const std::string& value,
                   const std::vector<std::string>& choices) {
   for (const auto& c : choices)
     if (value == c) return;
-  std::string list;
-  for (size_t i = 0; i < choices.size(); ++i)
-    list += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + choices[i];
-  throw ValidationError(owner, field, value, "expected " + list);
+  throw ValidationError(owner, field, value, ExpectedOneOf(value, choices));
 }
 
 void RequireIntRange(const std::string& owner, const std::string& field, long long v, long long lo,
@@ -79,8 +83,25 @@ const char* OptionField::Kind() const {
 std::string OptionField::Value() const {
   if (real) return FormatDouble(*real);
   if (text) return *text;
+  if (choice_index) {
+    const size_t i = choice_index();
+    IMAGINAV_CHECK(i < choices.size(), name + " holds a value without a name");
+    return choices[i];
+  }
   if (boolean != nullptr) return *boolean ? "true" : "false";
   return std::to_string(static_cast<long long>(*integer));
+}
+
+bool OptionField::SetName(const std::string& value) const {
+  if (text) {
+    *text = value;
+    return true;
+  }
+  IMAGINAV_CHECK(static_cast<bool>(set_choice_index), name + " is not a text or an enum");
+  const auto it = std::find(choices.begin(), choices.end(), value);
+  if (it == choices.end()) return false;
+  set_choice_index(static_cast<size_t>(it - choices.begin()));
+  return true;
 }
 
 void OptionField::Check(const std::string& owner) const {

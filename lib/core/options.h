@@ -2,7 +2,10 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
+#include <functional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/error.h"
@@ -16,6 +19,8 @@ void RequirePositive(const std::string& owner, const std::string& field, double 
 void RequireNonNegative(const std::string& owner, const std::string& field, double v);
 void RequireRange(const std::string& owner, const std::string& field, double v, double lo,
                   double hi);
+// "expected a, b or c", and " (did you mean 'b'?)" where `value` is near one of them.
+std::string ExpectedOneOf(const std::string& value, const std::vector<std::string>& choices);
 // Throws ValidationError "expected a, b or c" unless `value` is one of `choices`.
 void RequireOneOf(const std::string& owner, const std::string& field, const std::string& value,
                   const std::vector<std::string>& choices);
@@ -44,14 +49,18 @@ struct Range {
 };
 
 // One declared option of a part (after OMPL's declareParam): its name, kind, unit, range or
-// choices and help, with a pointer to the field. Exactly one of real, integer, boolean and text
-// is set; an enum is a text with choices.
+// choices and help, with a pointer to the field. Exactly one of real, integer, boolean, text and
+// the typed enum's accessors is set; a text with choices is an enum kept as its name.
 struct OptionField {
   std::string name;  // within its table; nested groups are joined by '.'
   double* real = nullptr;
   int* integer = nullptr;
   bool* boolean = nullptr;
   std::string* text = nullptr;
+  // A typed enum (OptionTable::Enum of an enum type): the index of its value in `choices`, and
+  // the setter of the value of an index. Its name exists only here, at the edge.
+  std::function<size_t()> choice_index;
+  std::function<void(size_t)> set_choice_index;
   std::string unit;                  // "m", "s", "1/m", ... ; empty: none
   Range range;                       // real and integer
   std::vector<std::string> choices;  // an enum's; empty: any text
@@ -62,6 +71,10 @@ struct OptionField {
 
   const char* Kind() const;   // "number", "integer", "bool", "enum" or "text"
   std::string Value() const;  // the value as text (FormatDouble for numbers, true/false)
+  bool Named() const { return text != nullptr || static_cast<bool>(choice_index); }
+  // Sets a text or a typed enum from its name; false (nothing set) for a typed enum's unknown
+  // name. Not for numbers, integers and bools.
+  bool SetName(const std::string& value) const;
   // Throws ValidationError naming `owner`, the field, its value and the rule it breaks.
   void Check(const std::string& owner) const;
 };
@@ -76,6 +89,20 @@ class OptionTable {
   OptionTable& Bool(std::string name, bool& v, std::string help);
   OptionTable& Enum(std::string name, std::string& v, std::vector<std::string> choices,
                     std::string help);
+  // A typed enum: `names[i]` names the value E(i). Flags and YAML keys take the names; the field
+  // holds the enum.
+  template <class E, class = std::enable_if_t<std::is_enum_v<E>>>
+  OptionTable& Enum(std::string name, E& v, std::vector<std::string> names, std::string help) {
+    OptionField f;
+    f.name = std::move(name);
+    f.choices = std::move(names);
+    E* p = &v;
+    f.choice_index = [p] { return static_cast<size_t>(*p); };
+    f.set_choice_index = [p](size_t i) { *p = static_cast<E>(i); };
+    f.help = std::move(help);
+    fields_.push_back(std::move(f));
+    return *this;
+  }
   // Marks the last declared field as set from `source` (see OptionField::derived_from).
   OptionTable& DerivedFrom(std::string source);
   // The fields `part.Declare` declares, named "prefix.name" (as declared for an empty prefix).

@@ -86,17 +86,8 @@ struct ElasticBand::Field {
   std::unique_ptr<Obstacle::Interp> interp;
 };
 
-LineSearch ParseLineSearch(const std::string& name) {
-  RequireOneOf("band options", "band.line_search", name, {"bisection", "cubic", "none"});
-  return name == "cubic"  ? LineSearch::kCubic
-         : name == "none" ? LineSearch::kNone
-                          : LineSearch::kBisection;
-}
-
 ElasticBand::ElasticBand(ElasticBandOptions options)
-    : options_(std::move(options)),
-      line_search_(ParseLineSearch(options_.line_search)),
-      context_(ceres::Context::Create()) {
+    : options_(std::move(options)), context_(ceres::Context::Create()) {
   options_.Validate();
 }
 ElasticBand::~ElasticBand() = default;
@@ -372,9 +363,9 @@ BandResult ElasticBand::Solve(BandState& b, const std::vector<Point2>& path) {
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     so.max_num_iterations = o.inner_iterations;
-    if (line_search_ == LineSearch::kNone) so.max_num_line_search_step_size_iterations = 0;
+    if (options_.line_search == LineSearch::kNone) so.max_num_line_search_step_size_iterations = 0;
     so.line_search_interpolation_type =
-        line_search_ == LineSearch::kCubic ? ceres::CUBIC : ceres::BISECTION;
+        options_.line_search == LineSearch::kCubic ? ceres::CUBIC : ceres::BISECTION;
     so.num_threads = 1;
     so.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;

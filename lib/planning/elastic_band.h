@@ -45,6 +45,9 @@ class Context;
 
 namespace imaginav::planning {
 
+// The line search of the band's Ceres solves (band.line_search: bisection, cubic or none).
+enum class LineSearch { kBisection, kCubic, kNone };
+
 struct ElasticBandOptions {
   double dt_ref = 0.3;         // [s], > 0
   double dt_hysteresis = 0.1;  // [s], [0, dt_ref)
@@ -70,7 +73,7 @@ struct ElasticBandOptions {
   // also evaluates the Jacobians at every trial step; the band's behaviour before
   // docs/performance.md) or "none" (the step is projected onto the bound; faster still, but the
   // band then stalls on a pose sequence crossing an obstacle's centre).
-  std::string line_search = "bisection";
+  LineSearch line_search = LineSearch::kBisection;
   bool turn_in_place = true;  // rotation as part of the band (above); false: the band before
   int candidates = 1;         // bands in distinct homotopy classes, [1, 4]
   double switch_ratio = 0.8;  // an alternative replaces the driven band below this cost ratio
@@ -104,11 +107,6 @@ bool SameHomotopyClass(const std::vector<Pose2>& a, const std::vector<Pose2>& b,
 // half a turn beyond the direct rotation between its ends: its headings become the direct
 // interpolation. Returns whether a stretch was unwound.
 bool UnwindBand(BandState& band);
-
-// The line search of the band's Ceres solves, typed: `band.line_search` is its name at the edge.
-enum class LineSearch { kBisection, kCubic, kNone };
-// "bisection", "cubic" or "none"; throws ValidationError naming band.line_search otherwise.
-LineSearch ParseLineSearch(const std::string& name);
 
 class ElasticBand : public LocalPlanner {
  public:
@@ -157,7 +155,6 @@ class ElasticBand : public LocalPlanner {
   // A bicubic field over a grid's values (the distance field, the graded cost).
   static std::unique_ptr<Field> MakeField(const GridF& grid);
   ElasticBandOptions options_;
-  LineSearch line_search_;  // options_.line_search, parsed once
   std::unique_ptr<ceres::Context> context_;
   std::unique_ptr<Field> field_;
   std::unique_ptr<Field> graded_;  // the graded cost, when given and weighed

@@ -164,8 +164,9 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
   using Slice = mapping::FusedLayer::Slice;
   costmap_->Add(std::make_unique<mapping::FusedLayer>(kLaser, fused_, Slice::kLaser),
                 LayerMode::kLethal);
-  graded_imagination_ = o_.imagination_cost == "graded" && o_.local.band.w_graded > 0.0;
-  if (o_.imagination_cost == "graded") {
+  graded_imagination_ =
+      o_.imagination_cost == ImaginationCost::kGraded && o_.local.band.w_graded > 0.0;
+  if (o_.imagination_cost == ImaginationCost::kGraded) {
     // The truth margin a model declares (its metadata's truth), not counted a second time.
     const imagination::Imaginer* model = agent.model();
     const double margin = model ? model->info().TruthMargin() : 0.0;

@@ -61,7 +61,8 @@ void Apply(const YamlReader& node, const std::string& prefix, std::vector<Episod
           v.Fail("the option " + f.name + " is given twice: as " + spelled + " and as " +
                  at->second);
         if (f.real) *f.real = v.AsDouble();
-        if (f.text) *f.text = v.AsString();
+        if (f.Named() && !f.SetName(v.AsString()))
+          v.FailValue(v.AsString(), ExpectedOneOf(v.AsString(), f.choices));
         if (f.boolean) *f.boolean = v.AsBool();
         if (f.integer) {
           const long long x = v.AsInt();
@@ -97,7 +98,7 @@ std::optional<imagination::AgentPreset> ApplyAgentPreset(
       if (out[i].real) *out[i].real = *given[i].real;
       if (out[i].integer) *out[i].integer = *given[i].integer;
       if (out[i].boolean) *out[i].boolean = *given[i].boolean;
-      if (out[i].text) *out[i].text = *given[i].text;
+      if (out[i].Named()) out[i].SetName(given[i].Value());
     }
   }
   try {
@@ -116,11 +117,11 @@ std::optional<imagination::AgentPreset> ApplyAgentPresetToImagination(
     const std::string& field) {
   EpisodeOptions eo;
   eo.agent = options;
-  eo.postprocess = postprocess;
+  eo.postprocess = imagination::ParsePostProcessing(postprocess, "postprocess");
   eo.precision = precision;
   auto preset = ApplyAgentPreset(agent, models_dir, eo, user_set, source, field);
   options = eo.agent;
-  postprocess = eo.postprocess;
+  postprocess = imagination::PostProcessingName(eo.postprocess);
   precision = eo.precision;
   return preset;
 }

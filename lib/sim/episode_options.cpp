@@ -69,7 +69,6 @@ void EpisodeOptions::Validate() const {
   if (astar.goal_tolerance >= goal_tolerance)
     throw ValidationError(o, "astar.goal_tolerance", FormatValue(astar.goal_tolerance),
                           "must be < goal_tolerance (" + FormatValue(goal_tolerance) + ")");
-  imagination::ParsePostProcessing(postprocess, "postprocess");
   laser.Validate();
   robot.Validate();
   Resolve();
@@ -82,7 +81,7 @@ EpisodeOptions EpisodeOptions::Resolve() const {
   r.fused.max_range = laser.range_max;
   r.agent.imaginer.precision = imagination::ParsePrecision(precision, "precision");
   r.precision = imagination::PrecisionName(r.agent.imaginer.precision);
-  r.agent.imaginer.postprocess = imagination::ParsePostProcessing(postprocess, "postprocess");
+  r.agent.imaginer.postprocess = postprocess;
   r.agent.Validate();
   r.fused.Validate();
   r.costmap.Validate();

@@ -17,6 +17,9 @@
 
 namespace imaginav::sim {
 
+// imagination_cost: lethal or graded (below).
+enum class ImaginationCost { kLethal, kGraded };
+
 struct EpisodeOptions {
   double scan_rate = 5.0;  // [Hz], (0, 100]
   // The agent imagines on every k-th scan, k = round(scan_rate / imagination_rate): between two
@@ -46,7 +49,7 @@ struct EpisodeOptions {
   std::string precision = "auto";
   // The model agents' post-processing: calibrated (each model's own mask and threshold), paper
   // (sigma 5 px, 31 x 31 kernel, threshold 0.2) or none (no mask, threshold 0.5).
-  std::string postprocess = "calibrated";
+  imagination::PostProcessing postprocess = imagination::PostProcessing::kCalibrated;
   RobotDescription robot;
   sensing::LaserOptions laser;
   imagination::AgentOptions agent;  // dilate_radius; the agent itself is built by MakeAgent
@@ -56,7 +59,7 @@ struct EpisodeOptions {
   // The imagination layer of the costmap: lethal (every imagined cell an obstacle, as in the
   // paper) or graded (mapping::ImaginationCostLayer: lethal only where confident and off the
   // model's truth margin, a graded cost below, with the options of `imagination_layer`).
-  std::string imagination_cost = "lethal";
+  ImaginationCost imagination_cost = ImaginationCost::kLethal;
   mapping::ImaginationCostOptions imagination_layer;
   // The planners, by name (planning/planners.h): global astar or dijkstra, local band or dwa.
   // Each reads its own group; the defaults are the paper's A* and timed elastic band.

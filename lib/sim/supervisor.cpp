@@ -144,7 +144,7 @@ void Supervisor::StartRecovery(Supervision& s, const char* cause) {
             "max_episode_recoveries"))
     return;
   B next = B::kSpin;
-  if (o_.recovery_behaviours == "spin_backup_wait") {
+  if (o_.recovery_behaviours == RecoveryBehaviours::kSpinBackupWait) {
     // Spin, back up, wait in turn; a robot that cannot reverse waits instead of backing up.
     const int k = recovery_.count() % 3;
     next = k == 0 ? B::kSpin : (k == 1 && robot_.allow_reverse ? B::kBackUp : B::kWait);

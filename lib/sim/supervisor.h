@@ -27,6 +27,9 @@
 
 namespace imaginav::sim {
 
+// recovery_behaviours: spin every time, or spin, back up, wait in turn.
+enum class RecoveryBehaviours { kSpin, kSpinBackupWait };
+
 struct SupervisorOptions {
   double progress_timeout = 60.0;  // ends as `stuck` without 0.1 m of progress for this [s], > 0
   double stall_timeout = 15.0;     // a keep-out zone after no progress for this [s], > 0
@@ -34,11 +37,12 @@ struct SupervisorOptions {
   int max_avoids = 4;              // keep-out zones per goal, [0, 100]
   double safety_horizon = 0.2;     // [s], [0, 10]; 0 turns the safety filter off
   double safety_margin = 0.01;     // [m], [0, 1]
-  std::string recovery_behaviours = "spin_backup_wait";  // or spin (the supervisor before)
-  double backup_distance = 0.10;                         // [m], [0, 1]
-  double wait_time = 1.0;                                // [s], [0, 10]
-  int max_recoveries = 8;                                // per goal, [0, 1000]; 0: unbounded
-  int max_episode_recoveries = 20;                       // per episode, [0, 10000]; 0: unbounded
+  // spin: the supervisor before the bounded recovery
+  RecoveryBehaviours recovery_behaviours = RecoveryBehaviours::kSpinBackupWait;
+  double backup_distance = 0.10;    // [m], [0, 1]
+  double wait_time = 1.0;           // [s], [0, 10]
+  int max_recoveries = 8;           // per goal, [0, 1000]; 0: unbounded
+  int max_episode_recoveries = 20;  // per episode, [0, 10000]; 0: unbounded
   void Declare(OptionTable& t);
   void Validate(const std::string& owner = "supervisor options") const;
 };

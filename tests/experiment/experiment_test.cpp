@@ -141,8 +141,8 @@ TEST(ExperimentConfig, PerAgentSettingsMakeAColumnOfTheirOwn) {
       "models: @/models\nseeds: [1]\nepisode: {timeout: 6}\nevaluation: {samples: 2}\n";
   const ExperimentConfig c = ExperimentConfig::Load(WriteConfig(tmp, body));
   EXPECT_EQ(c.agents, (std::vector<std::string>{"unet60", "unet60-paper"}));
-  EXPECT_EQ(c.EpisodeFor("unet60").postprocess, "calibrated");
-  EXPECT_EQ(c.EpisodeFor("unet60-paper").postprocess, "paper");
+  EXPECT_EQ(c.EpisodeFor("unet60").postprocess, imagination::PostProcessing::kCalibrated);
+  EXPECT_EQ(c.EpisodeFor("unet60-paper").postprocess, imagination::PostProcessing::kPaper);
   EXPECT_DOUBLE_EQ(c.EpisodeFor("unet60-paper").timeout, 6.0);  // the experiment's, beneath
   const auto episodes = c.Episodes();
   ASSERT_EQ(episodes.size(), 2u);

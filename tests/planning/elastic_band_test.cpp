@@ -6,6 +6,7 @@
 #include <random>
 
 #include "core/error.h"
+#include "core/options.h"
 #include "mapping/costmap.h"
 #include "planning/band_terms.h"
 
@@ -219,16 +220,18 @@ TEST(ElasticBand, KeepsMinObstacleDistanceAndVelocityLimits) {
 // text says so).
 TEST(ElasticBand, LineSearchChoicesAreValidatedAndBehaveAsDocumented) {
   ElasticBandOptions bad;
-  bad.line_search = "golden";
-  try {
-    ElasticBand band(bad);
-    FAIL() << "accepted line_search golden";
-  } catch (const ValidationError& e) {
-    EXPECT_NE(std::string(e.what()).find("line_search"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("golden"), std::string::npos) << e.what();
-  }
+  OptionTable table;
+  bad.Declare(table);
+  for (const OptionField& f : table.fields())
+    if (f.name == "line_search") {
+      EXPECT_FALSE(f.SetName("golden"));  // an unknown name sets nothing
+      EXPECT_EQ(f.Value(), "bisection");
+      EXPECT_TRUE(f.SetName("cubic"));
+      EXPECT_EQ(bad.line_search, LineSearch::kCubic);
+    }
+  EXPECT_EQ(bad.line_search, LineSearch::kCubic);
   const Point2 obstacle(1.025, 0.025);
-  for (const std::string choice : {"bisection", "cubic", "none"}) {
+  for (const LineSearch choice : {LineSearch::kBisection, LineSearch::kCubic, LineSearch::kNone}) {
     ElasticBandOptions o;
     o.line_search = choice;
     ElasticBand band(o);
@@ -238,10 +241,10 @@ TEST(ElasticBand, LineSearchChoicesAreValidatedAndBehaveAsDocumented) {
     double closest = HUGE_VAL;
     for (size_t i = 1; i + 1 < r.band.poses.size(); ++i)
       closest = std::min(closest, (r.band.poses[i].position() - obstacle).norm());
-    if (choice == "none")
-      EXPECT_LT(closest, o.min_obstacle_dist - 0.02) << choice;
+    if (choice == LineSearch::kNone)
+      EXPECT_LT(closest, o.min_obstacle_dist - 0.02) << static_cast<int>(choice);
     else
-      EXPECT_GE(closest, o.min_obstacle_dist - 0.02) << choice;
+      EXPECT_GE(closest, o.min_obstacle_dist - 0.02) << static_cast<int>(choice);
   }
 }
 

@@ -104,10 +104,19 @@ TEST(Precision, AutoResolvesToTheMachinesChoiceAndIsHashedResolved) {
   EXPECT_THROW(o.Validate(), ValidationError);
   o.precision = "fp32";
   EXPECT_EQ(o.Resolve().agent.imaginer.postprocess, imagination::PostProcessing::kCalibrated);
-  o.postprocess = "paper";
+  o.postprocess = imagination::PostProcessing::kPaper;
   EXPECT_EQ(o.Resolve().agent.imaginer.postprocess, imagination::PostProcessing::kPaper);
-  o.postprocess = "sigma5";
-  EXPECT_THROW(o.Validate(), ValidationError);
+  EpisodeOptions named;  // the name is read at the edge; an unknown one names the file and key
+  ApplyEpisodeYaml(YamlReader("t.yaml", YAML::Load("{postprocess: none}")), named);
+  EXPECT_EQ(named.postprocess, imagination::PostProcessing::kNone);
+  try {
+    ApplyEpisodeYaml(YamlReader("t.yaml", YAML::Load("{postprocess: papr}")), named);
+    ADD_FAILURE() << "accepted postprocess papr";
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "t.yaml: postprocess = papr: expected calibrated, paper or none (did you mean "
+              "'paper'?)");
+  }
 }
 
 }  // namespace
@@ -195,7 +204,7 @@ TEST(EpisodeFields, EveryDeclaredFieldIsSettableAndCheckedByItsDeclaration) {
     EpisodeOptions o;
     std::string value;
     if (f.boolean) value = *f.boolean ? "false" : "true";
-    if (f.text) value = f.choices.empty() ? *f.text : f.choices.back();
+    if (f.Named()) value = f.choices.empty() ? f.Value() : f.choices.back();
     if (f.integer) value = std::to_string(static_cast<int>(f.range.hi < 1e6 ? f.range.hi : 7));
     if (f.real)
       value = FormatDouble(std::isfinite(f.range.hi) && !f.range.hi_open ? f.range.hi
@@ -216,8 +225,8 @@ TEST(EpisodeFields, EveryDeclaredFieldIsSettableAndCheckedByItsDeclaration) {
     if (f.integer) outside = std::to_string(static_cast<long long>(f.range.lo) - 1);
     if (f.real) outside = FormatDouble(std::isfinite(f.range.lo) ? f.range.lo - 1.0 : -1e300);
     if (f.real && !std::isfinite(f.range.lo)) continue;
-    ApplyEpisodeYaml(YamlReader("t.yaml", YAML::Load("{" + f.name + ": " + outside + "}")), bad);
-    try {
+    try {  // a typed enum refuses an unknown name as it is read, the others when validated
+      ApplyEpisodeYaml(YamlReader("t.yaml", YAML::Load("{" + f.name + ": " + outside + "}")), bad);
       bad.Validate();
       ADD_FAILURE() << f.name << " = " << outside << " passed";
     } catch (const ValidationError& e) {

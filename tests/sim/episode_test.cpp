@@ -232,7 +232,7 @@ TEST(Episode, AWedgedRobotEndsStuckWithinTheRecoveryLimit) {
   const world::Map m = TableRoom();
   EpisodeOptions o;
   o.timeout = 300.0;
-  o.supervisor.recovery_behaviours = "spin_backup_wait";
+  o.supervisor.recovery_behaviours = RecoveryBehaviours::kSpinBackupWait;
   o.supervisor.max_recoveries = 5;
   const auto none = imagination::MakeAgent("none", {}, "");
   struct Events : EpisodeObserver {
@@ -274,7 +274,7 @@ TEST(Episode, AWedgedRobotEndsStuckWithinTheRecoveryLimit) {
   EXPECT_EQ(capped.Finish().recoveries, 3);
   // Unbounded: it recovers again and again until the progress timeout (60 s) ends it stuck.
   o.supervisor.max_episode_recoveries = 0;
-  o.supervisor.recovery_behaviours = "spin";
+  o.supervisor.recovery_behaviours = RecoveryBehaviours::kSpin;
   calls = resets = 0;
   Episode unbounded(m, m.paths()[0], *none, o,
                     std::make_unique<FailingPlanner>(0, 1 << 30, &calls, &resets));
