@@ -60,7 +60,14 @@ std::unique_lock<std::mutex> BlasLock() {
 
 Network::Impl::Impl(int in, int base) : in_channels(in), base(base), net(in, base) { SetUpBlas(); }
 
-const char* PrecisionName(Precision p) { return p == Precision::kBf16 ? "bf16" : "fp32"; }
+const char* PrecisionName(Precision p) {
+  return p == Precision::kBf16 ? "bf16" : p == Precision::kAuto ? "auto" : "fp32";
+}
+
+Precision Resolved(Precision p) {
+  if (p != Precision::kAuto) return p;
+  return CpuHasFastBf16() ? Precision::kBf16 : Precision::kFp32;
+}
 
 bool CpuHasFastBf16() {
   unsigned a = 0, b = 0, c = 0, d = 0;
@@ -74,8 +81,8 @@ bool CpuHasFastBf16() {
 Precision ParsePrecision(const std::string& text, const std::string& field) {
   if (text == "fp32") return Precision::kFp32;
   if (text == "bf16") return Precision::kBf16;
-  if (text == "auto") return CpuHasFastBf16() ? Precision::kBf16 : Precision::kFp32;
-  throw ValidationError("options", field, text, "expected fp32, bf16 or auto");
+  if (text == "auto") return Resolved(Precision::kAuto);
+  throw ValidationError("options", field, text, ExpectedOneOf(text, {"fp32", "bf16", "auto"}));
 }
 
 Network::Network(int in_channels, int base, unsigned long long seed) {
@@ -312,6 +319,7 @@ void Network::CopyFrom(const Network& other) {
 }
 
 void Network::PrepareInference(int threads, bool fold, Precision precision) {
+  precision = Resolved(precision);
   torch::set_num_threads(threads);
   impl_->net->eval();
   fold = fold || precision == Precision::kBf16;

@@ -18,10 +18,12 @@
 namespace imaginav::imagination {
 
 // Inference arithmetic. bf16 runs the folded convolutions in bfloat16 through oneDNN (AMX or
-// AVX512-BF16 tile kernels where the CPU has them) and returns fp32 probabilities.
-enum class Precision { kFp32, kBf16 };
-const char* PrecisionName(Precision p);
-// Parses fp32 | bf16 | auto (auto: bf16 where CpuHasFastBf16(), else fp32); throws
+// AVX512-BF16 tile kernels where the CPU has them) and returns fp32 probabilities. kAuto is the
+// option "auto": bf16 where CpuHasFastBf16(), else fp32 (Resolved()); what runs is never kAuto.
+enum class Precision { kFp32, kBf16, kAuto };
+const char* PrecisionName(Precision p);  // "fp32", "bf16" or "auto"
+Precision Resolved(Precision p);         // kAuto as this machine resolves it; the others as given
+// Parses fp32 | bf16 | auto, resolved (auto: bf16 where CpuHasFastBf16(), else fp32); throws
 // ValidationError naming `field`.
 Precision ParsePrecision(const std::string& text, const std::string& field);
 // Whether this CPU has bf16 matrix units (AMX-BF16 or AVX512-BF16), read with cpuid at run time.

@@ -300,9 +300,12 @@ std::pair<double, double> ValidationLossAndIoU(UNet& model, const Tensors& val, 
 
 }  // namespace
 
-TrainResult Train(const TrainOptions& o, const std::function<void(long long, long long)>& on_step,
+TrainResult Train(const TrainOptions& options,
+                  const std::function<void(long long, long long)>& on_step,
                   const std::function<void(const EpochLog&)>& on_epoch) {
-  o.Validate();
+  options.Validate();
+  TrainOptions o = options;
+  o.precision = Resolved(o.precision);
   torch::set_num_threads(o.threads);
   const DatasetReader data(o.data);
   const Split split = TrainValSplit(data, o);

@@ -118,18 +118,17 @@ std::optional<imagination::AgentPreset> ApplyAgentPresetToImagination(
   EpisodeOptions eo;
   eo.agent = options;
   eo.postprocess = imagination::ParsePostProcessing(postprocess, "postprocess");
-  eo.precision = precision;
+  eo.precision = imagination::ParsePrecision(precision, "precision");
   auto preset = ApplyAgentPreset(agent, models_dir, eo, user_set, source, field);
   options = eo.agent;
   postprocess = imagination::PostProcessingName(eo.postprocess);
-  precision = eo.precision;
+  precision = imagination::PrecisionName(eo.precision);
   return preset;
 }
 
 std::string EpisodeOptionsText(const EpisodeOptions& o) {
   EpisodeOptions copy = o;
-  copy.precision =  // as resolved on this machine, like Resolve()
-      imagination::PrecisionName(imagination::ParsePrecision(copy.precision, "precision"));
+  copy.precision = imagination::Resolved(copy.precision);  // as on this machine, like Resolve()
   std::vector<EpisodeField> fields = EpisodeFields(copy);
   std::sort(fields.begin(), fields.end(),
             [](const EpisodeField& a, const EpisodeField& b) { return a.name < b.name; });

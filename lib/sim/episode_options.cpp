@@ -79,8 +79,8 @@ EpisodeOptions EpisodeOptions::Resolve() const {
   r.costmap.ApplyRobot(robot);
   r.local.Apply(robot, 1.0 / control_rate, costmap);
   r.fused.max_range = laser.range_max;
-  r.agent.imaginer.precision = imagination::ParsePrecision(precision, "precision");
-  r.precision = imagination::PrecisionName(r.agent.imaginer.precision);
+  r.precision = imagination::Resolved(precision);
+  r.agent.imaginer.precision = r.precision;
   r.agent.imaginer.postprocess = postprocess;
   r.agent.Validate();
   r.fused.Validate();

@@ -46,7 +46,7 @@ struct EpisodeOptions {
   double pose_noise = 0.0;
   // The networks' arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units; on the dev
   // maps bf16 changes no model's IoU by more than 0.001). Resolve() turns auto into the choice.
-  std::string precision = "auto";
+  imagination::Precision precision = imagination::Precision::kAuto;
   // The model agents' post-processing: calibrated (each model's own mask and threshold), paper
   // (sigma 5 px, 31 x 31 kernel, threshold 0.2) or none (no mask, threshold 0.5).
   imagination::PostProcessing postprocess = imagination::PostProcessing::kCalibrated;

@@ -162,11 +162,11 @@ void BM_ControlCycle(benchmark::State& state, const std::string& agent_name,
   const world::MapPath& path = *m.FindPath("p1");
   sim::EpisodeOptions o;
   o.timeout = kEpisodeCycles / o.control_rate;
-  o.precision = precision;
+  o.precision = imagination::ParsePrecision(precision, "precision");
   o.agent.imaginer.erode = erode;
   o.astar.goal_tolerance = goal_tolerance;
   const sim::EpisodeOptions resolved = o.Resolve();
-  state.SetLabel(resolved.precision);
+  state.SetLabel(imagination::PrecisionName(resolved.precision));
   const auto agent =
       imagination::MakeAgent(agent_name, resolved.agent, IMAGINAV_SOURCE_DIR "/models");
   auto episode = std::make_unique<sim::Episode>(m, path, *agent, o);

@@ -93,16 +93,15 @@ namespace {
 
 TEST(Precision, AutoResolvesToTheMachinesChoiceAndIsHashedResolved) {
   EpisodeOptions o;
-  EXPECT_EQ(o.precision, "auto");
+  EXPECT_EQ(o.precision, imagination::Precision::kAuto);
   const std::string chosen = imagination::CpuHasFastBf16() ? "bf16" : "fp32";
-  EXPECT_EQ(o.Resolve().precision, chosen);
+  EXPECT_EQ(imagination::PrecisionName(o.Resolve().precision), chosen);
   EXPECT_EQ(imagination::PrecisionName(o.Resolve().agent.imaginer.precision), chosen);
   EXPECT_NE(EpisodeOptionsText(o).find("precision: " + chosen + "\n"), std::string::npos);
-  o.precision = "fp32";
+  o.precision = imagination::Precision::kFp32;
   EXPECT_EQ(o.Resolve().agent.imaginer.precision, imagination::Precision::kFp32);
-  o.precision = "fast";
-  EXPECT_THROW(o.Validate(), ValidationError);
-  o.precision = "fp32";
+  EXPECT_THROW(ApplyEpisodeYaml(YamlReader("t.yaml", YAML::Load("{precision: fast}")), o),
+               ValidationError);
   EXPECT_EQ(o.Resolve().agent.imaginer.postprocess, imagination::PostProcessing::kCalibrated);
   o.postprocess = imagination::PostProcessing::kPaper;
   EXPECT_EQ(o.Resolve().agent.imaginer.postprocess, imagination::PostProcessing::kPaper);
@@ -114,8 +113,8 @@ TEST(Precision, AutoResolvesToTheMachinesChoiceAndIsHashedResolved) {
     ADD_FAILURE() << "accepted postprocess papr";
   } catch (const ValidationError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "t.yaml: postprocess = papr: expected calibrated, paper or none (did you mean "
-              "'paper'?)");
+              "t.yaml: postprocess (line 1) = papr: expected calibrated, paper or none (did you "
+              "mean 'paper'?)");
   }
 }
 
