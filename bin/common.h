@@ -69,16 +69,35 @@ std::vector<OptionField> FieldsOf(Part& part, const std::string& prefix, bool de
   return out;
 }
 
+// --options-table: prints `fields` as the Markdown table of docs/options.md (key, flag, type,
+// unit, range, default, meaning) and exits.
+inline void AddOptionsTableFlag(CLI::App& app,
+                                const std::function<std::vector<OptionField>()>& fields,
+                                const std::string& what) {
+  app.add_flag_callback(
+      "--options-table",
+      [fields] {
+        std::cout << OptionsMarkdown(fields(), "field");
+        throw CLI::Success();
+      },
+      "print " + what +
+          " (key, flag, type, unit, range, default, meaning) as the Markdown table "
+          "of docs/options.md, and exit");
+}
+
 // The laser's options, named as the episode's (--laser-beams, ..., --laser-noise-sigma); the
 // former short spellings warn for one release.
+inline const std::map<std::string, std::string>& LaserFormerFlags() {
+  static const std::map<std::string, std::string> former = {{"laser.beams", "--beams"},
+                                                            {"laser.angle_min", "--angle-min"},
+                                                            {"laser.fov", "--fov"},
+                                                            {"laser.range_min", "--range-min"},
+                                                            {"laser.range_max", "--range-max"},
+                                                            {"laser.noise_sigma", "--noise"}};
+  return former;
+}
 inline void AddLaserFlags(CLI::App& app, sensing::LaserOptions& o) {
-  AddFieldFlags(app, FieldsOf(o, "laser"), "Laser",
-                {{"laser.beams", "--beams"},
-                 {"laser.angle_min", "--angle-min"},
-                 {"laser.fov", "--fov"},
-                 {"laser.range_min", "--range-min"},
-                 {"laser.range_max", "--range-max"},
-                 {"laser.noise_sigma", "--noise"}});
+  AddFieldFlags(app, FieldsOf(o, "laser"), "Laser", LaserFormerFlags());
 }
 
 // More workers than cores only add memory (each loads its own models): capped, with a warning.

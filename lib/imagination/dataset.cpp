@@ -17,20 +17,38 @@
 
 namespace imaginav::imagination {
 
+void DatasetOptions::Declare(OptionTable& t) {
+  t.Integer("samples", samples, Range::Closed(1, 10000000), "number of samples")
+      .Integer("jobs", jobs, Range::Closed(1, 256), "worker threads")
+      .Number("max_object_distance", max_object_distance, "m", Range::Positive(),
+              "distance of a pose to its object's footprint")
+      .Number("robot_radius", robot_radius, "m", Range::NonNegative(),
+              "clearance to legs, walls and tops")
+      .Number("hard_share", hard_share, "", Range::Closed(0.0, 1.0),
+              "share of poses drawn from the hard cases: beside a long table's top with its legs "
+              "out of reach, or with the object only partly in view (0: none)")
+      .Number("long_table_weight", long_table_weight, "", Range::Closed(1.0, 1000.0),
+              "sampling weight of tables longer than 1.5 m (1: uniform)")
+      .Number("rotated_weight", rotated_weight, "", Range::Closed(1.0, 1000.0),
+              "sampling weight of rotated objects (1: uniform)")
+      .Number("memory_s", memory_s, "s", Range::Closed(0.0, 60.0),
+              "history: each sample is the end of a collision-free approach, and the dataset "
+              "keeps the semantic memory of its last S seconds and the 100 x 100 scan (dataset "
+              "version 2; 0: no history)")
+      .Number("approach_min", approach_min, "m", Range::Positive(), "shortest approach path")
+      .Number("approach_max", approach_max, "m", Range::AboveAtMost(0.0, 100.0),
+              "longest approach path; >= approach_min")
+      .Number("approach_speed", approach_speed, "m/s", Range::Positive(),
+              "speed along the approach")
+      .Number("scan_rate", scan_rate, "Hz", Range::Positive(),
+              "scans per second along the approach")
+      .Group("laser", laser);
+}
+
 void DatasetOptions::Validate() const {
   const std::string o = "dataset options";
-  RequireIntRange(o, "samples", samples, 1, 10000000);
-  RequireIntRange(o, "jobs", jobs, 1, 256);
-  RequirePositive(o, "max_object_distance", max_object_distance);
-  RequireNonNegative(o, "robot_radius", robot_radius);
-  RequireRange(o, "hard_share", hard_share, 0.0, 1.0);
-  RequireRange(o, "long_table_weight", long_table_weight, 1.0, 1000.0);
-  RequireRange(o, "rotated_weight", rotated_weight, 1.0, 1000.0);
-  RequireRange(o, "memory_s", memory_s, 0.0, 60.0);
-  RequirePositive(o, "approach_min", approach_min);
+  ValidateDeclared(*this, o);
   RequireRange(o, "approach_max", approach_max, approach_min, 100.0);
-  RequirePositive(o, "approach_speed", approach_speed);
-  RequirePositive(o, "scan_rate", scan_rate);
   laser.Validate();
 }
 

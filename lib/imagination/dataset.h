@@ -53,6 +53,8 @@ struct DatasetOptions {
   double approach_speed = RobotDescription{}.v_max;  // [m/s], > 0
   double scan_rate = 5.0;                            // scans per second along it, > 0
 
+  // Every field but the seed (core/options.h); the laser is the group "laser".
+  void Declare(OptionTable& t);
   void Validate() const;
 };
 

@@ -16,11 +16,16 @@
 
 namespace imaginav::imagination {
 
+void EvaluationOptions::Declare(OptionTable& t) {
+  t.Integer("samples", samples, Range::Closed(1, 100000), "poses per map")
+      .Integer("examples", examples, Range::Closed(0, 100), "example rows in examples.png")
+      .Integer("max_radius", max_radius, Range::Closed(1, 50),
+               "largest dilation radius tried with --choose-dilate [px of 0.05 m]");
+}
+
 void EvaluationOptions::Validate() const {
   const std::string o = "evaluation options";
-  RequireIntRange(o, "samples", samples, 1, 100000);
-  RequireIntRange(o, "examples", examples, 0, 100);
-  RequireIntRange(o, "max_radius", max_radius, 1, 50);
+  ValidateDeclared(*this, o);
   for (const int r : dilate_radius_px) RequireIntRange(o, "dilate_radius_px", r, 0, 50);
 }
 

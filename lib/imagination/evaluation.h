@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/options.h"
 #include "core/progress.h"
 #include "imagination/imaginer.h"
 #include "world/map.h"
@@ -34,6 +35,8 @@ struct EvaluationOptions {
   // One per model given to Evaluate: the name its columns take (an experiment's column running
   // a model with its own options); empty, or "" for a model: the model's own name.
   std::vector<std::string> names;
+  // samples, examples and max_radius (core/options.h); the tool gives the rest.
+  void Declare(OptionTable& t);
   void Validate() const;
 };
 

@@ -19,19 +19,39 @@
 
 namespace imaginav::imagination {
 
+void TrainOptions::Declare(OptionTable& t) {
+  t.Integer("size", size, Range::Closed(60, 100), "the window it imagines (output): 60 or 100")
+      .Enum("observation", observation.kind, {"scan", "memory"},
+            "what it sees: scan (the current scan) or memory (the semantic memory of the last "
+            "memory_s seconds; needs a dataset with history)")
+      .Integer("observation_size", observation.size, Range::Closed(60, 100),
+               "the observed window: 60 or 100 (60 in a 100 output is embedded in unknown "
+               "cells; 100 with a 60 output imagines the centre)")
+      .Number("memory_s", observation.memory_s, "s", Range::Closed(0.0, 60.0),
+              "memory: seconds of scans (the dataset's)")
+      .Integer("epochs", epochs, Range::Closed(1, 10000), "epochs")
+      .Integer("batch", batch, Range::Closed(1, 1024), "batch size")
+      .Number("lr", lr, "", Range::Closed(1e-9, 1.0), "initial learning rate (cosine schedule)")
+      .Number("lr_min", lr_min, "", Range::Closed(0.0, 1.0), "final learning rate; <= lr")
+      .Number("val_fraction", val_fraction, "", Range::Closed(1e-6, 0.5),
+              "share of samples held out for validation (without validation maps)")
+      .Integer("max_samples", max_samples, Range::Closed(0, 100000000),
+               "train on at most this many samples (0: all)")
+      .Integer("max_val_samples", max_val_samples, Range::Closed(0, 100000000),
+               "validate and calibrate on at most this many samples (0: all)")
+      .Integer("threads", threads, Range::Closed(1, 64), "intra-op threads")
+      .Enum("precision", precision, {"fp32", "bf16", "auto"},
+            "training arithmetic: fp32, bf16 (mixed precision: bf16 convolutions, fp32 weights) "
+            "or auto (bf16 where the CPU has bf16 units)");
+}
+
 void TrainOptions::Validate() const {
   const std::string o = "train options";
+  ValidateDeclared(*this, o);
   if (size != 60 && size != 100)
     throw ValidationError(o, "size", std::to_string(size), "must be 60 or 100");
   observation.Validate(o, "observation");
-  RequireIntRange(o, "epochs", epochs, 1, 10000);
-  RequireIntRange(o, "batch", batch, 1, 1024);
-  RequireRange(o, "lr", lr, 1e-9, 1.0);
   RequireRange(o, "lr_min", lr_min, 0.0, lr);
-  RequireRange(o, "val_fraction", val_fraction, 1e-6, 0.5);
-  RequireIntRange(o, "max_samples", max_samples, 0, 100000000);
-  RequireIntRange(o, "max_val_samples", max_val_samples, 0, 100000000);
-  RequireIntRange(o, "threads", threads, 1, 64);
   if (resume && checkpoint.empty())
     throw ValidationError(o, "resume", "true", "needs a checkpoint file");
 }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/options.h"
 #include "imagination/dataset_format.h"
 #include "imagination/network.h"
 #include "sensing/observation.h"
@@ -43,6 +44,10 @@ struct TrainOptions {
   // fp32 loss); the caller resolves "auto" with CpuHasFastBf16().
   Precision precision = Precision::kFp32;
 
+  // The training's own options (core/options.h): size, observation, observation_size, memory_s,
+  // epochs, batch, lr, lr_min, val_fraction, max_samples, max_val_samples, threads, precision.
+  // The files, the map lists, the seed and the truth are the tool's.
+  void Declare(OptionTable& t);
   void Validate() const;
 };
 
