@@ -25,6 +25,30 @@ std::string Indented(const std::string& text) {
   return t;
 }
 
+// The run's last line, and its exit status: 3 when --report-only found episodes missing.
+int Report(const experiment::RunReport& r, const experiment::RunOptions& ro,
+           const std::string& shard_text, const std::string& out_dir) {
+  if (!r.missing.empty()) {
+    std::string keys;
+    for (size_t i = 0; i < r.missing.size() && i < 10; ++i) keys += " " + r.missing[i];
+    std::fprintf(stderr,
+                 "imaginav-experiment: %zu of %zu episodes missing (results cover the %zu "
+                 "finished):%s%s\n",
+                 r.missing.size(), r.total, r.skipped, keys.c_str(),
+                 r.missing.size() > 10 ? " ..." : "");
+    return 3;
+  }
+  if (r.complete)
+    std::fprintf(stderr,
+                 "imaginav-experiment: %zu episodes (%zu run, %zu reused) in %.1f s -> %s\n",
+                 r.total, r.ran, r.skipped, r.wall_s, out_dir.c_str());
+  else
+    std::fprintf(stderr, "imaginav-experiment: %s%zu of %zu episodes done (%zu run now)\n",
+                 ro.shard.count > 1 ? ("shard " + shard_text + ": ").c_str() : "stopped; ",
+                 r.ran + r.skipped, r.total, r.ran);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -75,9 +99,8 @@ int main(int argc, char** argv) {
     ro.jobs = tools::CapJobs(ro.jobs, "--jobs");
     CheckOutputDir(out_dir);
     ro.run_yaml = RunMetadataYaml(app) + "resolved: |\n" + Indented(config.ResolvedText());
-    experiment::RunReport r;
     try {
-      r = experiment::RunExperiment(config, out_dir, ro);
+      return Report(experiment::RunExperiment(config, out_dir, ro), ro, shard_text, out_dir);
     } catch (const experiment::Interrupted& i) {
       std::fprintf(stderr,
                    "imaginav-experiment: interrupted after %zu of %zu episodes; run the same "
@@ -85,24 +108,5 @@ int main(int argc, char** argv) {
                    i.done, i.of);
       return 128 + i.signal;
     }
-    if (!r.missing.empty()) {
-      std::string keys;
-      for (size_t i = 0; i < r.missing.size() && i < 10; ++i) keys += " " + r.missing[i];
-      std::fprintf(stderr,
-                   "imaginav-experiment: %zu of %zu episodes missing (results cover the %zu "
-                   "finished):%s%s\n",
-                   r.missing.size(), r.total, r.skipped, keys.c_str(),
-                   r.missing.size() > 10 ? " ..." : "");
-      return 3;
-    }
-    if (r.complete)
-      std::fprintf(stderr,
-                   "imaginav-experiment: %zu episodes (%zu run, %zu reused) in %.1f s -> %s\n",
-                   r.total, r.ran, r.skipped, r.wall_s, out_dir.c_str());
-    else
-      std::fprintf(stderr, "imaginav-experiment: %s%zu of %zu episodes done (%zu run now)\n",
-                   ro.shard.count > 1 ? ("shard " + shard_text + ": ").c_str() : "stopped; ",
-                   r.ran + r.skipped, r.total, r.ran);
-    return 0;
   });
 }

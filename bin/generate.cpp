@@ -25,6 +25,20 @@ void CheckFolder(const std::string& dir, bool force) {
   }
 }
 
+// The generator's options from its declarations (docs/options.md), in the order they were
+// always written to run.yaml: the role, the prefix, then the rest.
+void AddGeneratorFlags(CLI::App& app, scenario::GeneratorOptions& o) {
+  std::vector<OptionField> fields = tools::FieldsOf(o, "");
+  OptionField prefix;
+  prefix.name = "prefix";
+  prefix.text = &o.prefix;
+  prefix.help = "map name prefix (lower-case letters, digits, _ and -)";
+  fields.insert(fields.begin() + 1, prefix);
+  tools::AddFieldFlags(app, fields, "Generator options");
+  tools::AddOptionsTableFlag(
+      app, [&o] { return tools::FieldsOf(o, ""); }, "the generator's options");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -49,25 +63,7 @@ int main(int argc, char** argv) {
   app.add_option("--catalog", catalog, "object catalog; maps refer to it by a relative path")
       ->default_str("maps/objects.yaml here, else the repository's");
   app.add_flag("--force", force, "replace the set of an earlier run in --out");
-  // The generator's options from its declarations (docs/options.md), in the order they were
-  // always written to run.yaml: the role, the prefix, then the rest.
-  {
-    std::vector<OptionField> fields = tools::FieldsOf(o, "");
-    OptionField prefix;
-    prefix.name = "prefix";
-    prefix.text = &o.prefix;
-    prefix.help = "map name prefix (lower-case letters, digits, _ and -)";
-    fields.insert(fields.begin() + 1, prefix);
-    tools::AddFieldFlags(app, fields, "Generator options");
-  }
-  app.add_flag_callback(
-      "--options-table",
-      [&o] {
-        std::cout << OptionsMarkdown(tools::FieldsOf(o, ""), "field");
-        throw CLI::Success();
-      },
-      "print the generator's options (key, flag, type, unit, range, default, meaning) as the "
-      "Markdown table of docs/options.md, and exit");
+  AddGeneratorFlags(app, o);
   // The paths are checked with the global costmap and planner of the episodes that will drive
   // them; the episode options that shape those (robot radius, inflation, planner) are flags here.
   sim::EpisodeOptions episode;

@@ -25,6 +25,178 @@ Bytes ProbabilityPgm(const GridF& p) {
   return EncodePgm(q);
 }
 
+struct Args {
+  std::string model, models, map_path, pose_text, out_dir, scan_file;
+  std::string postprocess = "calibrated", precision = "auto";
+  unsigned long long seed = 1;
+  ImaginerOptions io;
+  sensing::LaserOptions laser;
+};
+
+void AddFlags(CLI::App& app, Args& a) {
+  app.add_option("--model", a.model,
+                 "model file path/NAME.pt (NAME.yaml beside it), a model NAME of --models, or an "
+                 "agent preset that runs a model (agents/NAME.yaml beside --models; its "
+                 "imagination options under the flags given)")
+      ->required();
+  app.add_option("--models", a.models, "folder of NAME.pt / NAME.yaml for a model named by name")
+      ->default_str("./models if it exists, else the repository's models/");
+  app.add_option("--map", a.map_path, "map file (YAML)")->required();
+  app.add_option("--pose", a.pose_text, "robot pose x,y,theta [m, m, rad]")->required();
+  app.add_option("--out", a.out_dir, "output folder")->required();
+  app.add_option("--seed", a.seed, "laser noise seed");
+  app.add_option("--postprocess", a.postprocess,
+                 "calibrated (the model's mask and threshold), paper (Gaussian mask sigma 5 px, "
+                 "31 x 31 kernel, threshold 0.2) or none (no mask, threshold 0.5)");
+  app.add_option("--threshold", a.io.threshold,
+                 "override the threshold of --postprocess, in (0, 1)")
+      ->default_str("--postprocess's");
+  app.add_option("--mask-sigma", a.io.mask_sigma, "override the mask sigma of --postprocess [px]")
+      ->default_str("--postprocess's");
+  app.add_option("--mask-kernel", a.io.mask_kernel,
+                 "override the mask kernel of --postprocess [px, odd]")
+      ->default_str("--postprocess's");
+  app.add_option("--threads", a.io.threads, "intra-op threads");
+  app.add_option("--precision", a.precision,
+                 "network arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units)");
+  tools::AddLaserFlags(app, a.laser);
+  app.add_option("--scan", a.scan_file,
+                 "imagine this scan instead of casting one: a sensor_msgs/LaserScan as YAML, as "
+                 "`rostopic echo -n 1 /scan` prints it (class codes in intensities: 0 none, 1 "
+                 "wall, 2 chair, 3 table), taken at --pose; for single-scan models");
+}
+
+// The model as --model names it, with a preset's imagination options under the flags given.
+tools::NamedModel ResolveOptions(Args& a, const CLI::App& app) {
+  static const std::map<std::string, std::string> kFlagOf = {
+      {"imaginer.threshold", "--threshold"},     {"imaginer.mask_sigma", "--mask-sigma"},
+      {"imaginer.mask_kernel", "--mask-kernel"}, {"imaginer.threads", "--threads"},
+      {"postprocess", "--postprocess"},          {"precision", "--precision"}};
+  imagination::AgentOptions ao;
+  ao.imaginer = a.io;
+  const tools::NamedModel named = tools::ResolveModel(
+      a.model, tools::ModelsDir(a.models), ao, a.postprocess, a.precision,
+      [&](const std::string& field) {
+        const auto it = kFlagOf.find(field);
+        return it != kFlagOf.end() && app.count(it->second) > 0;
+      },
+      "--model");
+  a.io = ao.imaginer;
+  a.io.precision = imagination::ParsePrecision(a.precision, "--precision");
+  a.io.postprocess = imagination::ParsePostProcessing(a.postprocess, "--postprocess");
+  a.laser.Validate();
+  a.io.Validate();
+  return named;
+}
+
+// What the model sees at the pose, and the current scan's returns in its window.
+struct Observed {
+  Grid8 obs, seen;
+};
+
+// A memory model: what the robot saw on its way here, the dataset's approach (a shortest
+// collision-free path from a start 2 to 4 m away, drawn from --seed), ending at the pose.
+Observed MemoryObservation(const Args& a, const world::Map& map, const Pose2& pose,
+                           const sensing::SemanticLaser& sensor, const ModelInfo& info,
+                           std::mt19937_64& rng) {
+  const sensing::ObservationSpec& spec = info.observation;
+  DatasetOptions d;
+  d.memory_s = spec.memory_s;
+  d.laser = a.laser;
+  auto approach = ApproachPoses(ApproachFreeCells(map, d.robot_radius), pose, d, rng);
+  if (approach.empty())
+    throw ValidationError("command line", "--pose", a.pose_text,
+                          "model " + info.name +
+                              " sees a memory, and no collision-free approach of 2 to 4 m ends "
+                              "at this pose");
+  approach.back().theta = pose.theta;  // the heading asked for
+  const DatasetSample s = MakeHistorySample(map, 0, sensor, approach, d, rng);
+  auto window = [&](const std::vector<std::uint8_t>& cells) {
+    Grid8 full = sensing::MakeWindow(pose.position(), sensing::kLargeSize);
+    full.data() = cells;
+    return sensing::CentreCrop(full, info.size);
+  };
+  return {window(s.Observation(spec, sensing::kLargeSize, spec.memory_s, info.name)),
+          window(s.scan100)};
+}
+
+Observed Observe(const Args& a, const world::Map& map, const Pose2& pose, const ModelInfo& info) {
+  const sensing::SemanticLaser sensor(map, a.laser);
+  std::mt19937_64 rng(a.seed);
+  const sensing::ObservationSpec& spec = info.observation;
+  if (spec.kind == sensing::ObservationKind::kMemory) {
+    if (!a.scan_file.empty())
+      throw ValidationError("command line", "--scan", a.scan_file,
+                            "gives one scan; model " + info.name + " sees a " + spec.Describe() +
+                                " (observation.kind)");
+    return MemoryObservation(a, map, pose, sensor, info, rng);
+  }
+  const sensing::Scan scan =
+      a.scan_file.empty()
+          ? sensor.Cast(pose, &rng)
+          : sensing::ScanFromLaserScan(sensing::ReadLaserScanYaml(a.scan_file), pose, a.scan_file);
+  return {sensing::EmbedObservation(sensing::ObservationGrid(scan, spec.size), info.size),
+          sensing::ObservationGrid(scan, info.size)};
+}
+
+// The figure like the paper's Fig. 7: truth, scan (a 60 x 60 observation boxed in the 100 x 100
+// figure), what the model sees, mask, raw imagination and result.
+Bytes Figure(const Observed& o, const Imagination& im, const Grid8& gt, const ModelInfo& info) {
+  const sensing::ObservationSpec& spec = info.observation;
+  const int size = info.size;
+  cv::Mat laser_panel = ScanPanel(o.seen);
+  if (size > spec.size) {
+    const int b = (size - spec.size) / 2;
+    cv::rectangle(laser_panel, cv::Rect(b, b, spec.size, spec.size), cv::Scalar(0, 0, 230));
+  }
+  const bool memory = spec.kind == sensing::ObservationKind::kMemory;
+  return EncodePng(
+      FigureRow({{"ground truth", MaskPanel(gt)},
+                 {size > spec.size ? "laser scan (box: observed)" : "laser scan", laser_panel},
+                 {memory ? "semantic memory" : "semantic scan", LabelPanel(o.obs)},
+                 {"mask", ProbabilityPanel(im.mask)},
+                 {"raw imagination", ProbabilityPanel(im.raw)},
+                 {"result", MaskPanel(im.occupied)}},
+                size == 60 ? 4 : 3));
+}
+
+// run.yaml with the post-processing actually used (--postprocess's values unless overridden).
+std::string RunYaml(const CLI::App& app, const Imaginer& imaginer, const Args& a,
+                    const tools::NamedModel& named) {
+  const bool masked = imaginer.mask_kernel() != 0;
+  return RunMetadataYaml(app, {}, true) + "used:\n  postprocess: " +
+         PostProcessingName(imaginer.postprocess()) +
+         "\n  threshold: " + FormatValue(imaginer.threshold()) + "\n  mask_sigma: " +
+         (masked ? FormatValue(imaginer.mask_sigma()) : std::string("none")) +
+         "\n  mask_kernel: " +
+         (masked ? std::to_string(imaginer.mask_kernel()) : std::string("none")) +
+         "\n  erode: " + std::to_string(a.io.erode) + "\n  agent: " + named.label +
+         "\n  model: " + named.file + "\n";
+}
+
+void Run(Args& a, const CLI::App& app) {
+  const tools::NamedModel named = ResolveOptions(a, app);
+  const Pose2 pose = ParsePose(a.pose_text, "--pose");
+  CheckOutputDir(a.out_dir);
+  const world::Map map = tools::LoadMap(a.map_path);
+  map.CheckRobotPose(pose, RobotDescription{}.radius, "--pose");
+  const Imaginer imaginer(named.file, a.io);
+  const ModelInfo& info = imaginer.info();
+  const Observed o = Observe(a, map, pose, info);
+  const Imagination im = imaginer.Run(o.obs);
+  const Grid8 gt = sensing::GroundTruth(map, pose.position(), info.OutputSize(), info.extended);
+  OutputSet out(a.out_dir);
+  out.Add("raw.pgm", ProbabilityPgm(im.raw));
+  out.Add("mask.pgm", ProbabilityPgm(im.mask));
+  out.Add("probability.pgm", ProbabilityPgm(im.result));
+  out.Add("result.pgm", EncodePgm(im.occupied, true));
+  out.Add("gt.pgm", EncodePgm(gt, true));
+  out.Add("figure.png", Figure(o, im, gt, info));
+  out.Add("run.yaml", RunYaml(app, imaginer, a, named));
+  out.Commit();
+  std::fprintf(stderr, "imaginav-imagine: wrote %s\n", a.out_dir.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -38,148 +210,7 @@ int main(int argc, char** argv) {
   app.footer(
       "Example: imaginav-imagine --model models/unet60ext.pt --map maps/test/scenario8.yaml --pose "
       "15,2.5,1.5708 --out /tmp/imagine");
-  std::string model, map_path, pose_text, out_dir;
-  unsigned long long seed = 1;
-  ImaginerOptions io;
-  sensing::LaserOptions laser;
-  std::string models;
-  app.add_option("--model", model,
-                 "model file path/NAME.pt (NAME.yaml beside it), a model NAME of --models, or an "
-                 "agent preset that runs a model (agents/NAME.yaml beside --models; its "
-                 "imagination options under the flags given)")
-      ->required();
-  app.add_option("--models", models, "folder of NAME.pt / NAME.yaml for a model named by name")
-      ->default_str("./models if it exists, else the repository's models/");
-  app.add_option("--map", map_path, "map file (YAML)")->required();
-  app.add_option("--pose", pose_text, "robot pose x,y,theta [m, m, rad]")->required();
-  app.add_option("--out", out_dir, "output folder")->required();
-  app.add_option("--seed", seed, "laser noise seed");
-  std::string postprocess = "calibrated";
-  app.add_option("--postprocess", postprocess,
-                 "calibrated (the model's mask and threshold), paper (Gaussian mask sigma 5 px, "
-                 "31 x 31 kernel, threshold 0.2) or none (no mask, threshold 0.5)");
-  app.add_option("--threshold", io.threshold, "override the threshold of --postprocess, in (0, 1)")
-      ->default_str("--postprocess's");
-  app.add_option("--mask-sigma", io.mask_sigma, "override the mask sigma of --postprocess [px]")
-      ->default_str("--postprocess's");
-  app.add_option("--mask-kernel", io.mask_kernel,
-                 "override the mask kernel of --postprocess [px, odd]")
-      ->default_str("--postprocess's");
-  app.add_option("--threads", io.threads, "intra-op threads");
-  std::string precision = "auto";
-  app.add_option("--precision", precision,
-                 "network arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units)");
-  tools::AddLaserFlags(app, laser);
-  std::string scan_file;
-  app.add_option("--scan", scan_file,
-                 "imagine this scan instead of casting one: a sensor_msgs/LaserScan as YAML, as "
-                 "`rostopic echo -n 1 /scan` prints it (class codes in intensities: 0 none, 1 "
-                 "wall, 2 chair, 3 table), taken at --pose; for single-scan models");
-
-  return RunTool(app, argc, argv, [&] {
-    static const std::map<std::string, std::string> kFlagOf = {
-        {"imaginer.threshold", "--threshold"},     {"imaginer.mask_sigma", "--mask-sigma"},
-        {"imaginer.mask_kernel", "--mask-kernel"}, {"imaginer.threads", "--threads"},
-        {"postprocess", "--postprocess"},          {"precision", "--precision"}};
-    imagination::AgentOptions ao;
-    ao.imaginer = io;
-    const tools::NamedModel named = tools::ResolveModel(
-        model, tools::ModelsDir(models), ao, postprocess, precision,
-        [&](const std::string& field) {
-          const auto it = kFlagOf.find(field);
-          return it != kFlagOf.end() && app.count(it->second) > 0;
-        },
-        "--model");
-    io = ao.imaginer;
-    io.precision = imagination::ParsePrecision(precision, "--precision");
-    io.postprocess = imagination::ParsePostProcessing(postprocess, "--postprocess");
-    laser.Validate();
-    io.Validate();
-    const Pose2 pose = ParsePose(pose_text, "--pose");
-    CheckOutputDir(out_dir);
-    const world::Map map = tools::LoadMap(map_path);
-    map.CheckRobotPose(pose, RobotDescription{}.radius, "--pose");
-    const Imaginer imaginer(named.file, io);
-    const sensing::SemanticLaser sensor(map, laser);
-    std::mt19937_64 rng(seed);
-    const ModelInfo& info = imaginer.info();
-    const int size = info.size, output = info.OutputSize();
-    const sensing::ObservationSpec& spec = info.observation;
-    Grid8 obs, seen;  // what the model sees; the current scan's returns in its window
-    if (!scan_file.empty()) {
-      if (spec.kind == sensing::ObservationKind::kMemory)
-        throw ValidationError("command line", "--scan", scan_file,
-                              "gives one scan; model " + info.name + " sees a " + spec.Describe() +
-                                  " (observation.kind)");
-      const sensing::Scan scan =
-          sensing::ScanFromLaserScan(sensing::ReadLaserScanYaml(scan_file), pose, scan_file);
-      obs = sensing::EmbedObservation(sensing::ObservationGrid(scan, spec.size), size);
-      seen = sensing::ObservationGrid(scan, size);
-    } else if (spec.kind == sensing::ObservationKind::kMemory) {
-      // What the robot saw on its way here: the dataset's approach (a shortest collision-free
-      // path from a start 2 to 4 m away, drawn from --seed), ending at --pose.
-      DatasetOptions d;
-      d.memory_s = spec.memory_s;
-      d.laser = laser;
-      auto approach = ApproachPoses(ApproachFreeCells(map, d.robot_radius), pose, d, rng);
-      if (approach.empty())
-        throw ValidationError("command line", "--pose", pose_text,
-                              "model " + info.name +
-                                  " sees a memory, and no collision-free approach of 2 to 4 m "
-                                  "ends at this pose");
-      approach.back().theta = pose.theta;  // the heading asked for
-      const DatasetSample s = MakeHistorySample(map, 0, sensor, approach, d, rng);
-      auto window = [&](const std::vector<std::uint8_t>& cells) {
-        Grid8 full = sensing::MakeWindow(pose.position(), sensing::kLargeSize);
-        full.data() = cells;
-        return sensing::CentreCrop(full, size);
-      };
-      obs = window(s.Observation(spec, sensing::kLargeSize, spec.memory_s, info.name));
-      seen = window(s.scan100);
-    } else {
-      const sensing::Scan scan = sensor.Cast(pose, &rng);
-      obs = sensing::EmbedObservation(sensing::ObservationGrid(scan, spec.size), size);
-      seen = sensing::ObservationGrid(scan, size);
-    }
-    // The laser panel shows every return in the window; a 60 x 60 observation is boxed in the
-    // 100 x 100 figure.
-    cv::Mat laser_panel = ScanPanel(seen);
-    if (size > spec.size) {
-      const int o = (size - spec.size) / 2;
-      cv::rectangle(laser_panel, cv::Rect(o, o, spec.size, spec.size), cv::Scalar(0, 0, 230));
-    }
-    const Imagination im = imaginer.Run(obs);
-    const Grid8 gt = sensing::GroundTruth(map, pose.position(), output, info.extended);
-
-    OutputSet out(out_dir);
-    out.Add("raw.pgm", ProbabilityPgm(im.raw));
-    out.Add("mask.pgm", ProbabilityPgm(im.mask));
-    out.Add("probability.pgm", ProbabilityPgm(im.result));
-    out.Add("result.pgm", EncodePgm(im.occupied, true));
-    out.Add("gt.pgm", EncodePgm(gt, true));
-    out.Add(
-        "figure.png",
-        EncodePng(FigureRow(
-            {{"ground truth", MaskPanel(gt)},
-             {size > spec.size ? "laser scan (box: observed)" : "laser scan", laser_panel},
-             {spec.kind == sensing::ObservationKind::kMemory ? "semantic memory" : "semantic scan",
-              LabelPanel(obs)},
-             {"mask", ProbabilityPanel(im.mask)},
-             {"raw imagination", ProbabilityPanel(im.raw)},
-             {"result", MaskPanel(im.occupied)}},
-            size == 60 ? 4 : 3)));
-    // The post-processing actually used (--postprocess's values unless overridden).
-    const bool masked = imaginer.mask_kernel() != 0;
-    out.Add("run.yaml",
-            RunMetadataYaml(app, {}, true) +
-                "used:\n  postprocess: " + PostProcessingName(imaginer.postprocess()) +
-                "\n  threshold: " + FormatValue(imaginer.threshold()) + "\n  mask_sigma: " +
-                (masked ? FormatValue(imaginer.mask_sigma()) : std::string("none")) +
-                "\n  mask_kernel: " +
-                (masked ? std::to_string(imaginer.mask_kernel()) : std::string("none")) +
-                "\n  erode: " + std::to_string(io.erode) + "\n  agent: " + named.label +
-                "\n  model: " + named.file + "\n");
-    out.Commit();
-    std::fprintf(stderr, "imaginav-imagine: wrote %s\n", out_dir.c_str());
-  });
+  Args a;
+  AddFlags(app, a);
+  return RunTool(app, argc, argv, [&] { Run(a, app); });
 }

@@ -12,6 +12,54 @@
 
 using namespace imaginav;
 
+namespace {
+
+// The plan as path.csv (x, y and the length along it) and its length.
+std::string PathCsv(const planning::Plan& plan, double& length) {
+  length = 0.0;
+  CsvWriter csv({"x", "y", "s"});
+  for (size_t i = 0; i < plan.path.size(); ++i) {
+    if (i > 0) length += (plan.path[i] - plan.path[i - 1]).norm();
+    csv.Col(plan.path[i].x()).Col(plan.path[i].y()).Col(length).EndRow();
+  }
+  return csv.str();
+}
+
+// path.png: the map with the plan, the start, the goal, a scale bar and the legend.
+Bytes PathFigure(const world::Map& map, const planning::Plan& plan, const Point2& start,
+                 const Point2& goal) {
+  const world::View view{map.extent(), 40.0};
+  cv::Mat img = world::RenderMap(map, view, false);
+  const cv::Scalar path_color(200, 60, 0);
+  for (size_t i = 1; i < plan.path.size(); ++i)
+    cv::line(img, view.ToPixel(plan.path[i - 1]), view.ToPixel(plan.path[i]), path_color, 2,
+             cv::LINE_AA);
+  world::DrawStart(img, view, start);
+  world::DrawGoal(img, view, goal);
+  std::vector<world::LegendRow> legend = {{"A* path", path_color, world::LegendMark::kLine},
+                                          {"start", world::kStartColor, world::LegendMark::kSquare},
+                                          {"goal", world::kGoalColor, world::LegendMark::kDisc}};
+  for (auto& r : world::MapLegend(map)) legend.push_back(r);
+  world::DrawScaleBar(img, view);
+  return EncodePng(world::WithLegend(img, legend));
+}
+
+// A plan that did not reach the goal, as the input error it is.
+void RefuseFailed(const planning::Plan& plan, const std::string& map_path,
+                  const std::string& start_text, const std::string& goal_text) {
+  if (plan.status == planning::PlanStatus::kStartBlocked)
+    throw ValidationError(map_path, "--start", start_text, "start is blocked by an obstacle");
+  if (plan.status == planning::PlanStatus::kGoalBlocked)
+    throw ValidationError(map_path, "--goal", goal_text, "goal is blocked by an obstacle");
+  if (plan.status == planning::PlanStatus::kOutOfMap)
+    throw ValidationError(map_path, "--start/--goal", start_text + " " + goal_text,
+                          "outside the map");
+  if (plan.status != planning::PlanStatus::kOk)
+    throw ValidationError(map_path, "--goal", goal_text, "unreachable from the start");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app("Plans an 8-connected, cost-aware A* path on a map's walls and legs.",
                "imaginav-plan");
@@ -54,43 +102,16 @@ int main(int argc, char** argv) {
     Grid8 lethal = world::MapGrid(map, resolution);
     world::RasteriseLayer(map, world::Layer::kWalls, lethal, 1);
     world::RasteriseLayer(map, world::Layer::kLegs, lethal, 1);
-    const Grid8 cost = mapping::Inflate(lethal, costmap);
-    const planning::Plan plan = planning::PlanPath(cost, start, goal, astar);
-    if (plan.status == planning::PlanStatus::kStartBlocked)
-      throw ValidationError(map_path, "--start", start_text, "start is blocked by an obstacle");
-    if (plan.status == planning::PlanStatus::kGoalBlocked)
-      throw ValidationError(map_path, "--goal", goal_text, "goal is blocked by an obstacle");
-    if (plan.status == planning::PlanStatus::kOutOfMap)
-      throw ValidationError(map_path, "--start/--goal", start_text + " " + goal_text,
-                            "outside the map");
-    if (plan.status != planning::PlanStatus::kOk)
-      throw ValidationError(map_path, "--goal", goal_text, "unreachable from the start");
+    const planning::Plan plan =
+        planning::PlanPath(mapping::Inflate(lethal, costmap), start, goal, astar);
+    RefuseFailed(plan, map_path, start_text, goal_text);
     double length = 0.0;
-    CsvWriter csv({"x", "y", "s"});
-    for (size_t i = 0; i < plan.path.size(); ++i) {
-      if (i > 0) length += (plan.path[i] - plan.path[i - 1]).norm();
-      csv.Col(plan.path[i].x()).Col(plan.path[i].y()).Col(length).EndRow();
-    }
+    const std::string csv = PathCsv(plan, length);
     std::fprintf(stderr, "path: %zu points, %.2f m, cost %.2f, %zu cells expanded\n",
                  plan.path.size(), length, plan.cost, plan.expanded);
-    const world::View view{map.extent(), 40.0};
-    cv::Mat img = world::RenderMap(map, view, false);
-    const cv::Scalar path_color(200, 60, 0);
-    for (size_t i = 1; i < plan.path.size(); ++i)
-      cv::line(img, view.ToPixel(plan.path[i - 1]), view.ToPixel(plan.path[i]), path_color, 2,
-               cv::LINE_AA);
-    world::DrawStart(img, view, start);
-    world::DrawGoal(img, view, goal);
-    std::vector<world::LegendRow> legend = {
-        {"A* path", path_color, world::LegendMark::kLine},
-        {"start", world::kStartColor, world::LegendMark::kSquare},
-        {"goal", world::kGoalColor, world::LegendMark::kDisc}};
-    for (auto& r : world::MapLegend(map)) legend.push_back(r);
-    world::DrawScaleBar(img, view);
-    img = world::WithLegend(img, legend);
     OutputSet out(out_dir);
-    out.Add("path.csv", csv.str());
-    out.Add("path.png", EncodePng(img));
+    out.Add("path.csv", csv);
+    out.Add("path.png", PathFigure(map, plan, start, goal));
     out.Add("run.yaml", RunMetadataYaml(app));
     out.Commit();
   });

@@ -11,6 +11,41 @@
 
 using namespace imaginav;
 
+namespace {
+
+// The record folder EPISODE_DIR names: its record/, or the folder itself.
+std::string RecordDir(const std::string& episode_dir) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(episode_dir))
+    throw IoError(episode_dir, "", "", "not a folder (EPISODE_DIR is an episode's folder)");
+  return fs::is_regular_file(fs::path(episode_dir) / "record" / "record.yaml")
+             ? (fs::path(episode_dir) / "record").string()
+             : episode_dir;
+}
+
+// Streamed: each frame goes into the animation's file `apng` as it is drawn, and only the
+// contact sheet's frames stay in memory.
+void WriteAnimation(const sim::Replayer& replayer, const std::vector<double>& times,
+                    const sim::ReplayOptions& o, const std::string& apng,
+                    std::vector<cv::Mat>& sheet_frames, std::vector<double>& sheet_times) {
+  const std::vector<size_t> sheet = sim::ContactSheetFrames(times.size(), o);
+  ApngFileWriter writer(apng, static_cast<int>(times.size()), 1000 / o.fps);
+  Progress progress("imaginav-replay", static_cast<long long>(times.size()));
+  for (size_t i = 0; i < times.size(); ++i) {
+    const cv::Mat frame = replayer.Frame(times[i]);
+    writer.Add(frame);
+    if (std::find(sheet.begin(), sheet.end(), i) != sheet.end()) {
+      sheet_frames.push_back(frame);
+      sheet_times.push_back(times[i]);
+    }
+    progress.Update(static_cast<long long>(i) + 1);
+  }
+  progress.Finish();
+  writer.Finish();
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app(
       "Turns an episode record into replay.png (an animated PNG: the map with the fused and\n"
@@ -38,13 +73,7 @@ int main(int argc, char** argv) {
 
   return RunTool(app, argc, argv, [&] {
     o.Validate();
-    namespace fs = std::filesystem;
-    if (!fs::is_directory(episode_dir))
-      throw IoError(episode_dir, "", "", "not a folder (EPISODE_DIR is an episode's folder)");
-    const std::string record_dir =
-        fs::is_regular_file(fs::path(episode_dir) / "record" / "record.yaml")
-            ? (fs::path(episode_dir) / "record").string()
-            : episode_dir;
+    const std::string record_dir = RecordDir(episode_dir);
     const sim::EpisodeRecord record = sim::EpisodeRecord::Load(record_dir);
     if (map_path.empty()) map_path = record.map_file;
     if (map_path.empty())
@@ -52,36 +81,17 @@ int main(int argc, char** argv) {
                             "the record names no map file: give --map");
     const world::Map map = tools::LoadMap(map_path);
     sim::CheckRecordMap(record, map, map_path);
-    if (out_dir.empty()) out_dir = (fs::path(episode_dir) / "replay").string();
+    if (out_dir.empty()) out_dir = (std::filesystem::path(episode_dir) / "replay").string();
     CheckOutputDir(out_dir);
     CheckFolderOwner(out_dir, app.get_name());
-
     RemoveStaleTemporaries(out_dir);  // a killed run's partial animation
-
     const sim::Replayer replayer(map, record, o);
     const std::vector<double> times = sim::FrameTimes(record, o);
-    // Streamed: each frame goes into the animation's file as it is drawn, and only the contact
-    // sheet's frames stay in memory.
     OutputSet out(out_dir);
-    const std::vector<size_t> sheet = sim::ContactSheetFrames(times.size(), o);
     std::vector<cv::Mat> sheet_frames;
     std::vector<double> sheet_times;
     const std::string apng = out.TempFor("replay.png");
-    {
-      ApngFileWriter writer(apng, static_cast<int>(times.size()), 1000 / o.fps);
-      Progress progress("imaginav-replay", static_cast<long long>(times.size()));
-      for (size_t i = 0; i < times.size(); ++i) {
-        const cv::Mat frame = replayer.Frame(times[i]);
-        writer.Add(frame);
-        if (std::find(sheet.begin(), sheet.end(), i) != sheet.end()) {
-          sheet_frames.push_back(frame);
-          sheet_times.push_back(times[i]);
-        }
-        progress.Update(static_cast<long long>(i) + 1);
-      }
-      progress.Finish();
-      writer.Finish();
-    }
+    WriteAnimation(replayer, times, o, apng, sheet_frames, sheet_times);
     out.AddWritten("replay.png", apng);
     out.Add("contact_sheet.png", EncodePng(sim::ContactSheet(sheet_frames, sheet_times, o)));
     out.Add("run.yaml", RunMetadataYaml(app));

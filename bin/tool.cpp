@@ -110,18 +110,7 @@ class YamlConfig : public CLI::Config {
         if (v.IsNull() || (given && v.IsScalar() && v.Scalar() == given->get_default_str()))
           continue;
       }
-      if (v.IsScalar()) {
-        item.inputs = {v.Scalar()};
-      } else if (v.IsSequence()) {
-        for (const auto& e : v) {
-          if (!e.IsScalar())
-            throw CLI::ConfigError("--config file: option '" + item.name + "' must be scalars");
-          item.inputs.push_back(e.Scalar());
-        }
-      } else {
-        throw CLI::ConfigError("--config file: option '" + item.name +
-                               "' must be a scalar or list");
-      }
+      item.inputs = Inputs(item.name, v);
       const CLI::Option* opt = app_->get_option_no_throw("--" + item.name);
       if (opt && opt->get_type_name() == "PATH" && !config_dir_.empty())
         for (auto& in : item.inputs)
@@ -133,6 +122,20 @@ class YamlConfig : public CLI::Config {
   }
 
  private:
+  // A key's value: a scalar or a list of scalars.
+  static std::vector<std::string> Inputs(const std::string& name, const YAML::Node& v) {
+    if (v.IsScalar()) return {v.Scalar()};
+    if (!v.IsSequence())
+      throw CLI::ConfigError("--config file: option '" + name + "' must be a scalar or list");
+    std::vector<std::string> inputs;
+    for (const auto& e : v) {
+      if (!e.IsScalar())
+        throw CLI::ConfigError("--config file: option '" + name + "' must be scalars");
+      inputs.push_back(e.Scalar());
+    }
+    return inputs;
+  }
+
   const CLI::App* app_;
   std::string config_dir_;  // the --config file's folder
 };
@@ -172,17 +175,12 @@ void DeprecateFlag(const std::string& old, const std::string& current) {
   Deprecated()[old] = current;
 }
 
-int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
-  GuardInputs();  // the writer rule: no output of this process replaces one of its inputs
-  const std::string name = app.get_name();
-  const std::string config_file = ConfigFile(argc, argv);
-  app.config_formatter(std::make_shared<YamlConfig>(
-      &app, config_file.empty() ? std::string()
-                                : std::filesystem::path(config_file).parent_path().string()));
-  app.set_config("--config", "", "read options from a YAML file (flags given too override it)");
-  // Help shows each option's default, except where the tool named it in words ("model's") and
-  // for required options, whose initial value is no default. Seeds are checked as experiment
-  // files check them, before CLI11 converts (and would saturate) them.
+namespace {
+
+// Help shows each option's default, except where the tool named it in words ("model's") and for
+// required options, whose initial value is no default. Seeds are checked as experiment files
+// check them, before CLI11 converts (and would saturate) them.
+void PrepareOptions(CLI::App& app) {
   for (CLI::Option* opt : app.get_options()) {
     const auto& long_names = opt->get_lnames();
     if (std::find(long_names.begin(), long_names.end(), "seed") != long_names.end())
@@ -205,56 +203,62 @@ int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<
     if (opt->get_type_name() == "BOOLEAN" && opt->get_default_str() == "0")
       opt->default_str("false");
   }
-  // CLI11 reads the --config file itself: refuse what it must not read (a FIFO blocks, a device
-  // never ends) and what is too large to be options, before it opens the file.
-  if (!config_file.empty()) {
-    std::error_code ec;
-    const char* why = nullptr;
-    if (std::filesystem::exists(config_file, ec) &&
-        !std::filesystem::is_regular_file(config_file, ec))
-      why = "not a regular file";
-    else if (std::filesystem::is_regular_file(config_file, ec) &&
-             std::filesystem::file_size(config_file, ec) > kMaxConfigBytes)
-      why = "larger than the 1 MiB limit of a --config file";
-    if (why) {
-      std::fprintf(stderr, "%s: error: %s: %s\n", name.c_str(), config_file.c_str(), why);
-      return 2;
-    }
-    NoteInput(config_file);  // an input: no output of the tool may replace it
-  }
-  // An unknown flag is the error to report first, with the nearest known one, even when a
-  // required flag is missing too (CLI11 reports the missing one and never reaches the extras).
-  {
-    std::vector<std::string> known = {"help", "config"};
-    std::vector<const CLI::App*> apps = {&app};
-    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
-      apps.push_back(sub);
-    for (const CLI::App* a : apps)
-      for (const auto& n : OptionNames(*a)) known.push_back(n);
-    for (int i = 1; i < argc; ++i) {
-      const std::string arg = argv[i];
-      if (arg == "--") break;
-      if (arg.rfind("--", 0) != 0 || arg.size() == 2) continue;
-      const std::string flag =
-          arg.substr(2, arg.find('=') == std::string::npos ? std::string::npos : arg.find('=') - 2);
-      if (std::find(known.begin(), known.end(), flag) != known.end()) continue;
-      std::vector<std::string> dashed;
-      dashed.reserve(known.size());
-      for (const auto& n : known) dashed.push_back("--" + n);
-      std::fprintf(stderr, "%s: error: unknown flag --%s%s\n", name.c_str(), flag.c_str(),
-                   DidYouMean("--" + flag, dashed).c_str());
-      return 2;
-    }
-  }
-  // A former spelling on the command line: one warning line, then it works as the current one
-  // (the --config file's keys are checked as they are read).
+}
+
+// CLI11 reads the --config file itself: what it must not read (a FIFO blocks, a device never
+// ends) and what is too large to be options are refused before it opens the file. Returns why,
+// or nullptr.
+const char* RefusedConfigFile(const std::string& config_file) {
+  std::error_code ec;
+  if (std::filesystem::exists(config_file, ec) &&
+      !std::filesystem::is_regular_file(config_file, ec))
+    return "not a regular file";
+  if (std::filesystem::is_regular_file(config_file, ec) &&
+      std::filesystem::file_size(config_file, ec) > kMaxConfigBytes)
+    return "larger than the 1 MiB limit of a --config file";
+  return nullptr;
+}
+
+// "--flag" of a command-line argument "--flag=value" or "--flag"; "" for anything else.
+std::string FlagName(const std::string& arg) {
+  if (arg.rfind("--", 0) != 0 || arg.size() == 2) return "";
+  return arg.substr(2, arg.find('=') == std::string::npos ? std::string::npos : arg.find('=') - 2);
+}
+
+std::vector<std::string> Dashed(const std::vector<std::string>& names) {
+  std::vector<std::string> dashed;
+  dashed.reserve(names.size());
+  for (const auto& n : names) dashed.push_back("--" + n);
+  return dashed;
+}
+
+// The first unknown flag of the command line, with the nearest known one ("" when every flag
+// is known). Reported first, even when a required flag is missing too (CLI11 reports the
+// missing one and never reaches the extras).
+std::string UnknownFlag(const CLI::App& app, int argc, char** argv) {
+  std::vector<std::string> known = {"help", "config"};
+  std::vector<const CLI::App*> apps = {&app};
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    apps.push_back(sub);
+  for (const CLI::App* a : apps)
+    for (const auto& n : OptionNames(*a)) known.push_back(n);
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--") break;
-    WarnIfDeprecated(name, arg.substr(0, arg.find('=')));
+    const std::string flag = FlagName(arg);
+    if (flag.empty() || std::find(known.begin(), known.end(), flag) != known.end()) continue;
+    return "unknown flag --" + flag + DidYouMean("--" + flag, Dashed(known));
   }
+  return "";
+}
+
+// Parses the command line; -1 when the body is to run, else the exit status (help, an option
+// table printed, or a one-line error: 2).
+int Parse(CLI::App& app, int argc, char** argv, const std::string& config_file) {
+  const std::string name = app.get_name();
   try {
     app.parse(argc, argv);
+    return -1;
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
@@ -265,36 +269,58 @@ int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<
     // Name the --config file: the formatter only sees its text.
     std::fprintf(stderr, "%s: error: %s%s\n", name.c_str(),
                  config_file.empty() ? "" : (config_file + ": ").c_str(), e.what());
-    return 2;
   } catch (const CLI::ExtrasError& e) {
     // Unknown flags: suggest the nearest one.
     std::string hint;
     const std::vector<std::string> names = OptionNames(app);
     for (int i = 1; i < argc && hint.empty(); ++i) {
-      const std::string a = argv[i];
-      if (a.rfind("--", 0) != 0) continue;
-      const std::string flag =
-          a.substr(2, a.find('=') == std::string::npos ? std::string::npos : a.find('=') - 2);
-      if (std::find(names.begin(), names.end(), flag) == names.end()) {
-        std::vector<std::string> dashed;
-        dashed.reserve(names.size());
-        for (const auto& n : names) dashed.push_back("--" + n);
-        hint = DidYouMean("--" + flag, dashed);
-      }
+      const std::string flag = FlagName(argv[i]);
+      if (!flag.empty() && std::find(names.begin(), names.end(), flag) == names.end())
+        hint = DidYouMean("--" + flag, Dashed(names));
     }
     std::fprintf(stderr, "%s: error: %s%s\n", name.c_str(), e.what(), hint.c_str());
-    return 2;
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
-    return 2;
   } catch (const InputError& e) {  // raised while options were read (e.g. a --config file)
     std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
-    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: internal error while reading the options: %s\n", name.c_str(),
                  e.what());
     return 1;
   }
+  return 2;
+}
+
+}  // namespace
+
+int RunToolWithStatus(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  GuardInputs();  // the writer rule: no output of this process replaces one of its inputs
+  const std::string name = app.get_name();
+  const std::string config_file = ConfigFile(argc, argv);
+  app.config_formatter(std::make_shared<YamlConfig>(
+      &app, config_file.empty() ? std::string()
+                                : std::filesystem::path(config_file).parent_path().string()));
+  app.set_config("--config", "", "read options from a YAML file (flags given too override it)");
+  PrepareOptions(app);
+  if (!config_file.empty()) {
+    if (const char* why = RefusedConfigFile(config_file)) {
+      std::fprintf(stderr, "%s: error: %s: %s\n", name.c_str(), config_file.c_str(), why);
+      return 2;
+    }
+    NoteInput(config_file);  // an input: no output of the tool may replace it
+  }
+  if (const std::string unknown = UnknownFlag(app, argc, argv); !unknown.empty()) {
+    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), unknown.c_str());
+    return 2;
+  }
+  // A former spelling on the command line: one warning line, then it works as the current one
+  // (the --config file's keys are checked as they are read).
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") break;
+    WarnIfDeprecated(name, arg.substr(0, arg.find('=')));
+  }
+  if (const int status = Parse(app, argc, argv, config_file); status >= 0) return status;
   try {
     return body();
   } catch (const InputError& e) {
