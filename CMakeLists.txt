@@ -99,7 +99,7 @@ add_library(imaginav_scenario lib/scenario/generator.cpp lib/scenario/interchang
 target_link_libraries(imaginav_scenario PUBLIC imaginav_planning imaginav_world)
 
 add_library(imaginav_sim lib/sim/robot.cpp lib/sim/supervisor.cpp lib/sim/metrics.cpp
-            lib/sim/episode_options.cpp lib/sim/episode.cpp lib/sim/episode_config.cpp
+            lib/sim/episode_options.cpp lib/sim/episode.cpp lib/sim/costmap_layers.cpp lib/sim/episode_config.cpp
             lib/sim/figure.cpp lib/sim/bag_recorder.cpp lib/sim/record.cpp lib/sim/replay.cpp)
 target_link_libraries(imaginav_sim PUBLIC imaginav_imagination imaginav_planning)
 # Where the bag recorder finds its writer (python/imaginav/rosbag_writer.py).
@@ -248,6 +248,13 @@ set_tests_properties(Tutorial.EveryCommandRuns PROPERTIES LABELS docs TIMEOUT 90
 add_test(NAME Docs.TablesAreWhatTheReferenceFilesGive
          COMMAND bash ${CMAKE_SOURCE_DIR}/tests/docs/docs_test.sh)
 set_tests_properties(Docs.TablesAreWhatTheReferenceFilesGive PROPERTIES LABELS docs TIMEOUT 120)
+
+# docs/architecture.md's module table and data-flow diagram against CMakeLists.txt, the includes
+# and the headers.
+add_test(NAME Docs.ArchitectureIsTheCode
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/docs/architecture_test.py
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(Docs.ArchitectureIsTheCode PROPERTIES LABELS docs TIMEOUT 60)
 
 # Fuzz targets (tests/fuzz/): with IMAGINAV_FUZZ (clang) libFuzzer binaries for `make fuzz`;
 # otherwise each harness is linked with a replay driver and ctest feeds it the regression inputs

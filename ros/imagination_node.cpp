@@ -34,51 +34,83 @@ namespace {
 struct NodeOptions {
   std::string model = "unet60ext";
   std::string models_dir = std::string(IMAGINAV_SOURCE_DIR) + "/models";
+  std::string postprocess = "calibrated", precision = "fp32";
   imagination::AgentOptions agent;
   double rate = 0.0;  // imagination steps per second of scan time; 0: every scan
   std::string map_frame = "map", base_frame = "base_link";
   double tf_timeout = 0.2;  // [s]
   bool publish_mask = false, publish_fused = false;
   double fused_size = 10.0;  // side of the fused map's window around the robot [m]
+
+  // The node's parameters (docs/ros.md), declared once (core/options.h); the agent's come from
+  // AgentOptions' declarations under the names of AgentParams().
+  void Declare(OptionTable& t) {
+    t.Enum("model", model, {}, "agent: a model NAME of ~models_dir, dilate, oracle or a preset")
+        .Enum("models_dir", models_dir, {}, "the models' folder")
+        .Enum("postprocess", postprocess, {"calibrated", "paper", "none"}, "post-processing")
+        .Enum("precision", precision, {"fp32", "bf16", "auto"}, "network arithmetic")
+        .Number("rate", rate, "Hz", Range::Closed(0.0, 100.0),
+                "imagination steps per second of scan time (0: every scan)")
+        .Enum("map_frame", map_frame, {}, "the fixed frame")
+        .Enum("base_frame", base_frame, {}, "the scan's frame when its header names none")
+        .Number("tf_timeout", tf_timeout, "s", Range::Closed(0.0, 10.0),
+                "how long to wait for the scan's pose")
+        .Bool("publish_mask", publish_mask, "also publish imagination_mask")
+        .Bool("publish_fused", publish_fused, "also publish fused_map")
+        .Number("fused_size", fused_size, "m", Range::Closed(1.0, 200.0),
+                "side of the fused_map window");
+  }
 };
+
+// The agent's declared options the node takes, each under its parameter's name.
+const std::map<std::string, std::string>& AgentParams() {
+  static const std::map<std::string, std::string> params = {{"imaginer.threshold", "threshold"},
+                                                            {"imaginer.erode", "erode"},
+                                                            {"imaginer.threads", "threads"},
+                                                            {"dilate_radius", "dilate_radius"}};
+  return params;
+}
+
+std::vector<OptionField> AgentFields(imagination::AgentOptions& agent) {
+  std::vector<OptionField> fields;
+  OptionTable t;
+  agent.Declare(t);
+  for (OptionField& f : t.fields())
+    if (AgentParams().count(f.name)) fields.push_back(std::move(f));
+  return fields;
+}
+
+// "~model, ..., ~threshold, ...": every parameter, for --help.
+std::string ParamList() {
+  NodeOptions o;
+  OptionTable node;
+  o.Declare(node);
+  return rosutil::ParamList(node.fields()) + ", " +
+         rosutil::ParamList(AgentFields(o.agent), AgentParams());
+}
 
 NodeOptions ReadOptions(const ros::NodeHandle& p) {
   NodeOptions o;
-  rosutil::Param(p, "model", o.model);
-  rosutil::Param(p, "models_dir", o.models_dir);
-  std::string postprocess = "calibrated", precision = "fp32";
-  rosutil::Param(p, "postprocess", postprocess);
-  rosutil::Param(p, "precision", precision);
-  rosutil::Param(p, "threshold", o.agent.imaginer.threshold);
-  rosutil::Param(p, "erode", o.agent.imaginer.erode);
-  rosutil::Param(p, "threads", o.agent.imaginer.threads);
-  rosutil::Param(p, "dilate_radius", o.agent.dilate_radius);
+  OptionTable node;
+  o.Declare(node);
+  rosutil::ParamFields(p, node.fields());
+  rosutil::ParamFields(p, AgentFields(o.agent), AgentParams());
+  rosutil::RefuseUnknownParams(p);
   // An agent preset (agents/NAME.yaml beside ~models_dir) sets its imagination options under
   // the parameters given.
-  {
-    static const std::map<std::string, std::string> kParamOf = {
-        {"imaginer.threshold", "threshold"}, {"imaginer.erode", "erode"},
-        {"imaginer.threads", "threads"},     {"dilate_radius", "dilate_radius"},
-        {"postprocess", "postprocess"},      {"precision", "precision"}};
-    sim::ApplyAgentPresetToImagination(
-        o.model, o.models_dir, o.agent, postprocess, precision,
-        [&](const std::string& field) {
-          const auto it = kParamOf.find(field);
-          return it != kParamOf.end() && p.hasParam(it->second);
-        },
-        "parameter", "~model");
-  }
-  rosutil::Param(p, "rate", o.rate);
-  rosutil::Param(p, "map_frame", o.map_frame);
-  rosutil::Param(p, "base_frame", o.base_frame);
-  rosutil::Param(p, "tf_timeout", o.tf_timeout);
-  rosutil::Param(p, "publish_mask", o.publish_mask);
-  rosutil::Param(p, "publish_fused", o.publish_fused);
-  rosutil::Param(p, "fused_size", o.fused_size);
-  rosutil::RefuseUnknownParams(p);
+  std::map<std::string, std::string> param_of = AgentParams();
+  param_of["postprocess"] = "postprocess";
+  param_of["precision"] = "precision";
+  sim::ApplyAgentPresetToImagination(
+      o.model, o.models_dir, o.agent, o.postprocess, o.precision,
+      [&](const std::string& field) {
+        const auto it = param_of.find(field);
+        return it != param_of.end() && p.hasParam(it->second);
+      },
+      "parameter", "~model");
   try {
-    o.agent.imaginer.postprocess = imagination::ParsePostProcessing(postprocess, "~postprocess");
-    o.agent.imaginer.precision = imagination::ParsePrecision(precision, "~precision");
+    o.agent.imaginer.postprocess = imagination::ParsePostProcessing(o.postprocess, "~postprocess");
+    o.agent.imaginer.precision = imagination::ParsePrecision(o.precision, "~precision");
   } catch (const InputError& e) {
     throw ValidationError("parameter", e.field(), e.value(), e.reason());
   }
@@ -87,15 +119,6 @@ NodeOptions ReadOptions(const ros::NodeHandle& p) {
   } catch (const InputError& e) {
     throw ValidationError("parameter", "~" + e.field(), e.value(), e.reason());
   }
-  auto require = [](bool ok, const char* name, double v, const char* why) {
-    if (!ok) throw ValidationError("parameter", name, FormatValue(v), why);
-  };
-  require(std::isfinite(o.rate) && o.rate >= 0.0 && o.rate <= 100.0, "~rate", o.rate,
-          "must be in [0, 100] Hz (0: every scan)");
-  require(std::isfinite(o.tf_timeout) && o.tf_timeout >= 0.0 && o.tf_timeout <= 10.0, "~tf_timeout",
-          o.tf_timeout, "must be in [0, 10] s");
-  require(std::isfinite(o.fused_size) && o.fused_size >= 1.0 && o.fused_size <= 200.0,
-          "~fused_size", o.fused_size, "must be in [1, 200] m");
   if (o.map_frame.empty()) throw ValidationError("parameter", "~map_frame", "", "names no frame");
   if (o.base_frame.empty()) throw ValidationError("parameter", "~base_frame", "", "names no frame");
   return o;
@@ -197,14 +220,12 @@ int main(int argc, char** argv) {
           "Reads sensor_msgs/LaserScan on `scan` (class codes in intensities: 0 no return, 1 "
           "wall,\n2 chair, 3 table) and tf (~map_frame -> the scan's frame); publishes\n"
           "nav_msgs/OccupancyGrid on `imagination` (100 imagined, 0 free, -1 unknown), and on\n"
-          "`imagination_mask` and `fused_map` when asked. Parameters (docs/ros.md): ~model,\n"
-          "~models_dir, ~postprocess, ~precision, ~threshold, ~erode, ~threads, ~dilate_radius,\n"
-          "~rate, ~map_frame, ~base_frame, ~tf_timeout, ~publish_mask, ~publish_fused,\n"
-          "~fused_size.\n"
+          "`imagination_mask` and `fused_map` when asked. Parameters (docs/ros.md): %s.\n"
           "~model may be an agent preset (agents/NAME.yaml beside ~models_dir): its imagination\n"
           "options apply under the parameters given.\n"
           "A bad parameter is one ROS_FATAL line and exit status 2.\n\n"
-          "Example: imaginav-ros-imagination _model:=wide60ext-eroded _postprocess:=calibrated\n");
+          "Example: imaginav-ros-imagination _model:=wide60ext-eroded _postprocess:=calibrated\n",
+          ParamList().c_str());
       return 0;
     }
   ros::NodeHandle nh, private_nh("~");

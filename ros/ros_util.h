@@ -7,12 +7,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "core/error.h"
 #include "core/grid2d.h"
+#include "core/options.h"
 #include "imagination/agent.h"
 
 namespace imaginav::rosutil {
@@ -88,6 +90,61 @@ void Param(const ros::NodeHandle& nh, const std::string& name, T& value) {
     else
       fail("a number");
   }
+}
+
+// Reads the declared field `f` (core/options.h) from the private parameter `param` (the field's
+// name by default) with the field's kind, and checks it against its range or choices, naming
+// ~param: a node's parameters come from the same declarations as the tools' flags.
+inline void ParamField(const ros::NodeHandle& nh, const OptionField& f, std::string param = "") {
+  if (param.empty()) param = f.name;
+  if (f.real) Param(nh, param, *f.real);
+  if (f.integer) Param(nh, param, *f.integer);
+  if (f.boolean) Param(nh, param, *f.boolean);
+  if (f.Named()) {
+    std::string name = f.Value();
+    Param(nh, param, name);
+    if (!f.SetName(name) || (f.text && !f.choices.empty()))
+      RequireOneOf("parameter", "~" + param, name, f.choices);
+  }
+  try {
+    f.Check("parameter");
+  } catch (const InputError& e) {
+    throw ValidationError("parameter", "~" + param, e.value(), e.reason());
+  }
+}
+
+// Every field of `fields` as ParamField reads it; `param_of` renames a field's parameter.
+inline void ParamFields(const ros::NodeHandle& nh, const std::vector<OptionField>& fields,
+                        const std::map<std::string, std::string>& param_of = {}) {
+  for (const OptionField& f : fields) {
+    const auto it = param_of.find(f.name);
+    ParamField(nh, f, it == param_of.end() ? f.name : it->second);
+  }
+}
+
+// One line per field for a node's --help: "  ~name  meaning; range or choices [default]".
+inline std::string ParamHelp(const std::vector<OptionField>& fields) {
+  std::string text;
+  for (const OptionField& f : fields) {
+    std::string rule;
+    if (f.real || f.integer) rule = "; " + f.range.Text();
+    for (size_t i = 0; i < f.choices.size(); ++i)
+      rule += (i == 0 ? ": " : i + 1 == f.choices.size() ? " or " : ", ") + f.choices[i];
+    text += "  ~" + f.name + std::string(f.name.size() < 12 ? 12 - f.name.size() : 1, ' ') +
+            f.help + rule + " [" + f.Value() + "]\n";
+  }
+  return text;
+}
+
+// "~a, ~b, ..." of `fields` (renamed by `param_of`), for a node's --help.
+inline std::string ParamList(const std::vector<OptionField>& fields,
+                             const std::map<std::string, std::string>& param_of = {}) {
+  std::string list;
+  for (const OptionField& f : fields) {
+    const auto it = param_of.find(f.name);
+    list += (list.empty() ? "~" : ", ~") + (it == param_of.end() ? f.name : it->second);
+  }
+  return list;
 }
 
 // An occupancy message over `geometry`'s cells (row 0 at the bottom, as the grids), in `frame`.

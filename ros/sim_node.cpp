@@ -94,9 +94,9 @@ class Publisher : public sim::EpisodeObserver {
     for (const Point2& q : path) poses.push_back({q.x(), q.y(), 0.0});
     global_.publish(PathMsg(t, poses));
   }
-  void OnCycle(double t, const sim::CycleRecord& c) override {
-    Pose(t, c.pose, c.odom, c.v, c.w);
-    if (c.local_plan) local_.publish(PathMsg(t, *c.local_plan));
+  void OnCycle(double t, const sim::Cycle& c) override {
+    Pose(t, c.pose, c.odom, c.robot_v, c.robot_w);
+    local_.publish(PathMsg(t, c.local_plan));
   }
   nav_msgs::Path PathMsg(double t, const std::vector<Pose2>& poses) const {
     nav_msgs::Path p;
@@ -144,10 +144,25 @@ class Publisher : public sim::EpisodeObserver {
 };
 
 struct SimOptions {
-  std::string map, path, drive = "path", agent = "none";
+  std::string map, path = "p1", drive = "path", agent = "none";
   std::string models_dir = std::string(IMAGINAV_SOURCE_DIR) + "/models";
   double speed = 1.0;  // simulated seconds per wall second
   int seed = 1;
+
+  // The node's parameters (docs/ros.md), declared once (core/options.h).
+  void Declare(OptionTable& t) {
+    t.Enum("path", path, {}, "the map path (its start; with ~drive path, its goals)")
+        .Enum("drive", drive, {"path", "cmd_vel"},
+              "how the robot moves (path: the project's episode drives it; cmd_vel: it follows "
+              "geometry_msgs/Twist)")
+        .Enum("agent", agent, {},
+              "with ~drive path: the agent of the episode, built in, a model or a preset "
+              "(agents/NAME.yaml beside ~models_dir)")
+        .Enum("models_dir", models_dir, {}, "model agents' folder")
+        .Number("speed", speed, "", Range::AboveAtMost(0.0, 100.0),
+                "simulated seconds per wall second")
+        .Integer("seed", seed, Range::Closed(0, 2147483647), "laser noise seed");
+  }
 };
 
 // Sleeps until simulated time t is due on the wall clock.
@@ -232,16 +247,16 @@ int main(int argc, char** argv) {
           "imaginav-ros-sim MAP: the project's semantic laser and robot as ROS 1 topics.\n"
           "Publishes /scan (class codes in intensities), /tf (map -> odom -> base_link), /odom,\n"
           "/map (latched) and, with ~drive path, /global_plan and /local_plan. Parameters:\n"
-          "  ~path NAME       the map path (its start; with ~drive path, its goals) [p1]\n"
-          "  ~drive MODE      path (the project's episode drives) or cmd_vel "
-          "(geometry_msgs/Twist)\n"
-          "  ~agent NAME      with ~drive path: the agent of the episode, built in, a model or\n"
-          "                   a preset (agents/NAME.yaml beside ~models_dir) [none]\n"
-          "  ~models_dir DIR  model agents' folder [the repository's models/]\n"
-          "  ~speed X         simulated seconds per wall second, (0, 100] [1]\n"
-          "  ~seed N          laser noise seed [1]\n"
+          "%s"
           "A bad parameter is one ROS_FATAL line and exit status 2.\n\n"
-          "Example: imaginav-ros-sim maps/test/scenario8.yaml _path:=p4 _speed:=2\n");
+          "Example: imaginav-ros-sim maps/test/scenario8.yaml _path:=p4 _speed:=2\n",
+          [] {
+            SimOptions defaults;
+            OptionTable t;
+            defaults.Declare(t);
+            return rosutil::ParamHelp(t.fields());
+          }()
+              .c_str());
       return 0;
     }
   ros::NodeHandle nh, p("~");
@@ -251,20 +266,10 @@ int main(int argc, char** argv) {
       throw ValidationError("command line", "MAP", std::to_string(args.size() - 1) + " arguments",
                             "give one map file (imaginav-ros-sim MAP [_param:=value ...])");
     o.map = args[1];
-    o.path = "p1";
-    rosutil::Param(p, "path", o.path);
-    rosutil::Param(p, "drive", o.drive);
-    rosutil::Param(p, "agent", o.agent);
-    rosutil::Param(p, "models_dir", o.models_dir);
-    rosutil::Param(p, "speed", o.speed);
-    rosutil::Param(p, "seed", o.seed);
+    OptionTable params;
+    o.Declare(params);
+    rosutil::ParamFields(p, params.fields());
     rosutil::RefuseUnknownParams(p);
-    if (o.drive != "path" && o.drive != "cmd_vel")
-      throw ValidationError("parameter", "~drive", o.drive, "expected path or cmd_vel");
-    if (!(o.speed > 0.0 && o.speed <= 100.0))
-      throw ValidationError("parameter", "~speed", FormatValue(o.speed), "must be in (0, 100]");
-    if (o.seed < 0)
-      throw ValidationError("parameter", "~seed", std::to_string(o.seed), "must be >= 0");
     const world::Map map = world::Map::Load(o.map);
     for (const auto& w : map.warnings()) ROS_WARN("imaginav-ros-sim: %s", w.c_str());
     const world::MapPath* path = map.FindPath(o.path);

@@ -48,7 +48,7 @@ std::string BoxAxes(const std::string& column, const std::string& subtitle,
 struct AgentTrajectory {
   std::string agent, path;
   unsigned long long seed = 0;
-  std::vector<sim::TrajectorySample> samples;
+  std::vector<sim::Cycle> samples;
 };
 
 struct StatsRow;

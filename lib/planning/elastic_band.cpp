@@ -314,94 +314,122 @@ bool ElasticBand::Prepare(BandState& b, const Pose2& start, const Pose2& goal, b
   return true;
 }
 
-BandResult ElasticBand::Solve(BandState& b, const std::vector<Point2>& path) {
+// TEB's steps, each its own function: the graph of a band's terms (BuildGraph), one solve of it
+// (OptimizeGraph), the outer iterations with the obstacle weight doubled each time (Solve), the
+// feasibility check (IsFeasible) and the command of the first segment (FirstCommand).
+void ElasticBand::BuildGraph(ceres::Problem& problem, std::vector<std::array<double, 3>>& x,
+                             std::vector<double>& dt, const std::vector<Point2>& path,
+                             double w_obs) const {
   const ElasticBandOptions& o = options_;
-  double w_obs = o.w_obstacle;
-  BandResult result;
-  for (int outer = 0; outer < o.outer_iterations; ++outer) {
-    Resize(b, o);
-    ceres::Problem::Options po;
-    po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-    po.context = context_.get();  // one per band, not one per problem
-    ceres::Problem problem(po);
-    const size_t n = b.poses.size();
-    std::vector<std::array<double, 3>> x(n);
-    for (size_t i = 0; i < n; ++i) x[i] = {b.poses[i].x, b.poses[i].y, b.poses[i].theta};
-    std::vector<double> dt = b.dts;
-    // The terms grouped by the variables they share, with analytic Jacobians (band_terms.h).
-    const Velocity velocity{o.v_max, o.w_max, o.w_velocity, o.w_angular_velocity};
-    const Kinematics kinematics{o.w_nonholonomic, o.w_forward};
-    const Acceleration acceleration{o.a_max, o.alpha_max, o.w_acceleration,
-                                    o.w_angular_acceleration};
-    for (size_t i = 0; i + 1 < n; ++i) {
-      problem.AddResidualBlock(new SegmentCost(velocity, kinematics, TimeStep{o.w_time}), nullptr,
-                               x[i].data(), x[i + 1].data(), &dt[i]);
-      problem.SetParameterLowerBound(&dt[i], 0, 0.01);
-    }
-    for (size_t i = 0; i + 2 < n; ++i)
-      problem.AddResidualBlock(new AccelerationCost(acceleration), nullptr, x[i].data(),
-                               x[i + 1].data(), x[i + 2].data(), &dt[i], &dt[i + 1]);
-    for (size_t i = 1; i + 1 < n; ++i) {
-      std::optional<Obstacle> obstacle;  // none without a distance field
-      std::optional<PathPoint> pull;     // none without a path
-      if (field_)
-        obstacle = Obstacle{field_->interp.get(), field_->ox,       field_->oy, field_->res,
-                            o.min_obstacle_dist,  o.inflation_dist, w_obs,      o.w_inflation};
-      if (!path.empty() && o.w_path > 0) {
-        const size_t k = NearestIndex(path, Point2(x[i][0], x[i][1]));
-        pull = PathPoint{path[k].x(), path[k].y(), o.w_path};
-      }
-      if (obstacle || pull)
-        problem.AddResidualBlock(new PoseCost(obstacle, pull), nullptr, x[i].data());
-      if (graded_)
-        problem.AddResidualBlock(new GradedCost(graded_->interp.get(), graded_->ox, graded_->oy,
-                                                graded_->res, o.w_graded),
-                                 nullptr, x[i].data());
-    }
-    problem.SetParameterBlockConstant(x.front().data());
-    problem.SetParameterBlockConstant(x.back().data());
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-    so.max_num_iterations = o.inner_iterations;
-    if (options_.line_search == LineSearch::kNone) so.max_num_line_search_step_size_iterations = 0;
-    so.line_search_interpolation_type =
-        options_.line_search == LineSearch::kCubic ? ceres::CUBIC : ceres::BISECTION;
-    so.num_threads = 1;
-    so.logging_type = ceres::SILENT;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    result.final_cost = summary.final_cost;
-    for (size_t i = 0; i < n; ++i) b.poses[i] = {x[i][0], x[i][1], NormalizeAngle(x[i][2])};
-    b.dts = dt;
-    w_obs *= 2.0;
+  const size_t n = x.size();
+  // The terms grouped by the variables they share, with analytic Jacobians (band_terms.h).
+  const Velocity velocity{o.v_max, o.w_max, o.w_velocity, o.w_angular_velocity};
+  const Kinematics kinematics{o.w_nonholonomic, o.w_forward};
+  const Acceleration acceleration{o.a_max, o.alpha_max, o.w_acceleration, o.w_angular_acceleration};
+  for (size_t i = 0; i + 1 < n; ++i) {
+    problem.AddResidualBlock(new SegmentCost(velocity, kinematics, TimeStep{o.w_time}), nullptr,
+                             x[i].data(), x[i + 1].data(), &dt[i]);
+    problem.SetParameterLowerBound(&dt[i], 0, 0.01);
   }
-  if (o.turn_in_place) UnwindBand(b);
-  // Feasibility: the first poses keep the robot disk off obstacles.
-  result.command.feasible = true;
-  if (field_)
-    for (int i = 1; i < std::min<int>(o.feasibility_poses + 1, b.poses.size()); ++i)
-      if (Distance(b.poses[i].position()) < o.robot_radius) result.command.feasible = false;
-  // Command from the first segment, saturated to the limits.
+  for (size_t i = 0; i + 2 < n; ++i)
+    problem.AddResidualBlock(new AccelerationCost(acceleration), nullptr, x[i].data(),
+                             x[i + 1].data(), x[i + 2].data(), &dt[i], &dt[i + 1]);
+  for (size_t i = 1; i + 1 < n; ++i) {
+    std::optional<Obstacle> obstacle;  // none without a distance field
+    std::optional<PathPoint> pull;     // none without a path
+    if (field_)
+      obstacle = Obstacle{field_->interp.get(), field_->ox,       field_->oy, field_->res,
+                          o.min_obstacle_dist,  o.inflation_dist, w_obs,      o.w_inflation};
+    if (!path.empty() && o.w_path > 0) {
+      const size_t k = NearestIndex(path, Point2(x[i][0], x[i][1]));
+      pull = PathPoint{path[k].x(), path[k].y(), o.w_path};
+    }
+    if (obstacle || pull)
+      problem.AddResidualBlock(new PoseCost(obstacle, pull), nullptr, x[i].data());
+    if (graded_)
+      problem.AddResidualBlock(
+          new GradedCost(graded_->interp.get(), graded_->ox, graded_->oy, graded_->res, o.w_graded),
+          nullptr, x[i].data());
+  }
+  problem.SetParameterBlockConstant(x.front().data());
+  problem.SetParameterBlockConstant(x.back().data());
+}
+
+double ElasticBand::OptimizeGraph(BandState& b, const std::vector<Point2>& path,
+                                  double w_obs) const {
+  const ElasticBandOptions& o = options_;
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  po.context = context_.get();  // one per band, not one per problem
+  ceres::Problem problem(po);
+  const size_t n = b.poses.size();
+  std::vector<std::array<double, 3>> x(n);
+  for (size_t i = 0; i < n; ++i) x[i] = {b.poses[i].x, b.poses[i].y, b.poses[i].theta};
+  std::vector<double> dt = b.dts;
+  BuildGraph(problem, x, dt, path, w_obs);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  so.max_num_iterations = o.inner_iterations;
+  if (o.line_search == LineSearch::kNone) so.max_num_line_search_step_size_iterations = 0;
+  so.line_search_interpolation_type =
+      o.line_search == LineSearch::kCubic ? ceres::CUBIC : ceres::BISECTION;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  for (size_t i = 0; i < n; ++i) b.poses[i] = {x[i][0], x[i][1], NormalizeAngle(x[i][2])};
+  b.dts = dt;
+  return summary.final_cost;
+}
+
+bool ElasticBand::IsFeasible(const BandState& b) const {
+  if (!field_) return true;
+  // The first poses keep the robot disk off obstacles.
+  for (int i = 1; i < std::min<int>(options_.feasibility_poses + 1, b.poses.size()); ++i)
+    if (Distance(b.poses[i].position()) < options_.robot_radius) return false;
+  return true;
+}
+
+VelocityCommand ElasticBand::FirstCommand(const BandState& b) const {
+  const ElasticBandOptions& o = options_;
+  // From the first segment, saturated to the limits.
+  VelocityCommand command;
   const Pose2& a = b.poses[0];
   const Pose2& c = b.poses[1];
   const double dx = c.x - a.x, dy = c.y - a.y;
   const double dir = dx * std::cos(a.theta) + dy * std::sin(a.theta);
-  result.command.v =
+  command.v =
       std::clamp((dir >= 0 ? 1.0 : -1.0) * std::hypot(dx, dy) / b.dts[0], -o.v_max, o.v_max);
-  result.command.w = std::clamp(NormalizeAngle(c.theta - a.theta) / b.dts[0], -o.w_max, o.w_max);
+  command.w = std::clamp(NormalizeAngle(c.theta - a.theta) / b.dts[0], -o.w_max, o.w_max);
   if (o.turn_in_place && dir < 0 && o.w_forward > 0) {
     // The band turns before it drives: a first segment that points backwards is a turn on the
     // spot toward the band's heading ahead, for a robot that cannot reverse.
-    result.command.v = 0.0;
+    command.v = 0.0;
     double ahead = c.theta;
     for (size_t k = 1; k < b.poses.size(); ++k)
       if (std::hypot(b.poses[k].x - a.x, b.poses[k].y - a.y) > 0.05) {
         ahead = std::atan2(b.poses[k].y - a.y, b.poses[k].x - a.x);
         break;
       }
-    result.command.w = std::clamp(NormalizeAngle(ahead - a.theta) / std::max(b.dts[0], o.dt_ref),
-                                  -o.w_max, o.w_max);
+    command.w = std::clamp(NormalizeAngle(ahead - a.theta) / std::max(b.dts[0], o.dt_ref), -o.w_max,
+                           o.w_max);
   }
+  return command;
+}
+
+BandResult ElasticBand::Solve(BandState& b, const std::vector<Point2>& path) {
+  const ElasticBandOptions& o = options_;
+  double w_obs = o.w_obstacle;
+  BandResult result;
+  for (int outer = 0; outer < o.outer_iterations; ++outer) {
+    Resize(b, o);
+    result.final_cost = OptimizeGraph(b, path, w_obs);
+    w_obs *= 2.0;
+  }
+  if (o.turn_in_place) UnwindBand(b);
+  const bool feasible = IsFeasible(b);
+  result.command = FirstCommand(b);
+  result.command.feasible = feasible;
   result.band = b;
   return result;
 }

@@ -30,6 +30,7 @@
 // `switch_ratio` times the current one's.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,7 +42,8 @@
 
 namespace ceres {
 class Context;
-}
+class Problem;
+}  // namespace ceres
 
 namespace imaginav::planning {
 
@@ -141,6 +143,16 @@ class ElasticBand : public LocalPlanner {
   struct Field;
   // One band's optimisation from its present state (outer iterations and the command).
   BandResult Solve(BandState& b, const std::vector<Point2>& path);
+  // The residual blocks of a band with poses `x` and time steps `dt` (band_terms.h), the
+  // obstacle term weighed `w_obs`.
+  void BuildGraph(ceres::Problem& problem, std::vector<std::array<double, 3>>& x,
+                  std::vector<double>& dt, const std::vector<Point2>& path, double w_obs) const;
+  // One Ceres solve of the band's graph; returns its final cost.
+  double OptimizeGraph(BandState& b, const std::vector<Point2>& path, double w_obs) const;
+  // Whether the band's first poses keep the robot disk off obstacles.
+  bool IsFeasible(const BandState& b) const;
+  // The command of the first segment, saturated (a turn on the spot where it points backwards).
+  VelocityCommand FirstCommand(const BandState& b) const;
   // Warm start of `b` toward the new ends, or a fresh band; false when it had to start afresh.
   bool Prepare(BandState& b, const Pose2& start, const Pose2& goal, bool reset) const;
   // A band from start to goal through a via point on the side of the nearest obstacle the

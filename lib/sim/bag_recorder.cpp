@@ -251,16 +251,16 @@ void BagRecorder::OnGlobalPlan(double t, const std::vector<Point2>& path, bool f
   }
 }
 
-void BagRecorder::OnCycle(double t, const CycleRecord& c) {
+void BagRecorder::OnCycle(double t, const Cycle& c) {
   Head(kCycle, t);
-  for (double d : {c.pose.x, c.pose.y, c.pose.theta, c.odom.x, c.odom.y, c.odom.theta, c.v, c.w,
-                   c.cmd_v, c.cmd_w})
+  for (double d : {c.pose.x, c.pose.y, c.pose.theta, c.odom.x, c.odom.y, c.odom.theta, c.robot_v,
+                   c.robot_w, c.v, c.w})
     Put(d);
   Put(static_cast<unsigned char>(c.under_object));
-  const size_t n = c.local_plan ? c.local_plan->size() : 0;
+  const size_t n = c.local_plan.size();
   Put(static_cast<std::int32_t>(n));
   for (size_t i = 0; i < n; ++i) {
-    const Pose2& p = (*c.local_plan)[i];
+    const Pose2& p = c.local_plan[i];
     Put(p.x);
     Put(p.y);
     Put(p.theta);

@@ -48,7 +48,7 @@ class BagRecorder : public EpisodeObserver {
   void OnFused(double t, const mapping::FusedMap& fused) override;
   void OnImagination(double t, const imagination::ImaginationWindow& window) override;
   void OnGlobalPlan(double t, const std::vector<Point2>& path, bool fallback) override;
-  void OnCycle(double t, const CycleRecord& cycle) override;
+  void OnCycle(double t, const Cycle& cycle) override;
   void OnEnd(double t, EndReason reason, const Pose2& pose) override;
 
   // The folder of the Python package the writer is in, found at run time: $IMAGINAV_PYTHON_DIR,

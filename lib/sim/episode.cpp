@@ -8,6 +8,7 @@
 
 #include "mapping/costmap.h"
 #include "sensing/egocentric.h"
+#include "sim/costmap_layers.h"
 #include "world/raster.h"
 
 namespace imaginav::sim {
@@ -28,9 +29,8 @@ Pose2 LookAhead(const std::vector<Point2>& path, const Point2& p, double ahead) 
   return {b.x(), b.y(), th};
 }
 
-// The episode's costmap layers.
-constexpr char kWalls[] = "walls", kLaser[] = "laser", kImagination[] = "imagination",
-               kKeepOut[] = "keep_out";
+constexpr const char* kImagination = kImaginationLayer;
+constexpr const char* kKeepOut = kKeepOutLayer;
 
 // The walls, known in advance like a static map, on the fused map's lattice.
 Grid8 WallGrid(const world::Map& map, double resolution) {
@@ -160,24 +160,18 @@ Episode::Episode(const world::Map& map, const world::MapPath& path, const imagin
   const planning::GlobalPlanningOptions planning = o_.GlobalPlanning();
   const Grid8 walls = WallGrid(map, planning.resolution);
   costmap_ = std::make_unique<mapping::LayeredCostmap>(walls, planning.costmap);
-  walls_ = &costmap_->Add(std::make_unique<mapping::GridLayer>(kWalls, walls), LayerMode::kLethal);
-  using Slice = mapping::FusedLayer::Slice;
-  costmap_->Add(std::make_unique<mapping::FusedLayer>(kLaser, fused_, Slice::kLaser),
-                LayerMode::kLethal);
+  // The layers of the registry, bottom to top; the truth margin a model declares (its
+  // metadata's truth) goes to a graded imagination, which does not count it a second time.
+  const imagination::Imaginer* model = agent.model();
+  const LayerContext context{walls, fused_, o_, model ? model->info().TruthMargin() : 0.0};
+  for (const CostmapLayerEntry& entry : CostmapLayerRegistry()) {
+    mapping::CostmapLayer& layer = costmap_->Add(entry.make(context), entry.mode);
+    if (layer.name() == kWallsLayer) walls_ = dynamic_cast<const mapping::GridLayer*>(&layer);
+    if (layer.name() == kKeepOutLayer) keep_out_ = dynamic_cast<mapping::KeepOutLayer*>(&layer);
+  }
+  IMAGINAV_CHECK(walls_ && keep_out_, "the registry holds the walls and keep-out layers");
   graded_imagination_ =
       o_.imagination_cost == ImaginationCost::kGraded && o_.local.band.w_graded > 0.0;
-  if (o_.imagination_cost == ImaginationCost::kGraded) {
-    // The truth margin a model declares (its metadata's truth), not counted a second time.
-    const imagination::Imaginer* model = agent.model();
-    const double margin = model ? model->info().TruthMargin() : 0.0;
-    costmap_->Add(std::make_unique<mapping::ImaginationCostLayer>(kImagination, fused_,
-                                                                  o_.imagination_layer, margin),
-                  LayerMode::kLethal);
-  } else {
-    costmap_->Add(std::make_unique<mapping::FusedLayer>(kImagination, fused_, Slice::kImagination),
-                  LayerMode::kLethal);
-  }
-  keep_out_ = &costmap_->Add(std::make_unique<mapping::KeepOutLayer>(kKeepOut), LayerMode::kOff);
   global_planner_ = planning.MakePlanner();
   local_ = local_planner
                ? std::move(local_planner)
@@ -259,11 +253,19 @@ bool Episode::Step() {
   if (soft_imagination_ && plan_.status == planning::PlanStatus::kOk) res_.fallback_time += dt_;
   Sample(t, c.v, c.w);
   if (!observers_.empty()) {
-    const std::vector<Pose2> local = local_->LocalPlan();
-    CycleRecord record{
-        pose, drift_ ? drift_->believed() : pose, robot_.v(), robot_.w(), c.v, c.w, &local, under_};
+    Cycle record;
+    record.t = t;
+    record.pose = pose;
+    record.v = c.v;
+    record.w = c.w;
+    record.under_object = under_;
+    record.clearance = clearance_;
+    record.odom = drift_ ? drift_->believed() : pose;
+    record.robot_v = robot_.v();
+    record.robot_w = robot_.w();
     for (int st = 0; st < StageProfile::kStep; ++st)
-      record.stage_ms[st] = profile_.ms[st] - before[st];
+      record.stage_ms[static_cast<size_t>(st)] = profile_.ms[st] - before[st];
+    record.local_plan = local_->LocalPlan();
     Notify([&](EpisodeObserver& o) { o.OnCycle(t, record); });
   }
   compute_ms_.push_back(Millis(t0));
@@ -285,7 +287,7 @@ bool Episode::End(EndReason reason, double duration) {
 }
 
 void Episode::Sample(double t, double v, double w) {
-  res_.trajectory.push_back({t, robot_.pose(), v, w, under_, clearance_});
+  res_.trajectory.push_back(Cycle::Sample(t, robot_.pose(), v, w, under_, clearance_));
 }
 
 bool Episode::ReachedGoal(double t) {

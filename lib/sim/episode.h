@@ -69,19 +69,6 @@ Pose2 JitteredStart(const world::Map& map, const world::MapPath& path,
 double ShortestPathLength(const world::Map& map, const Point2& start,
                           const std::vector<Point2>& goals, const EpisodeOptions& options);
 
-// One control cycle as an observer sees it.
-struct CycleRecord {
-  Pose2 pose;                       // the true pose at the start of the cycle
-  Pose2 odom;                       // the pose the robot believes (odometry; equal without drift)
-  double v = 0.0, w = 0.0;          // the robot's velocities [m/s, rad/s]
-  double cmd_v = 0.0, cmd_w = 0.0;  // the command of this cycle
-  const std::vector<Pose2>* local_plan = nullptr;  // the local planner's motion (may be empty)
-  bool under_object = false;                       // the robot's footprint overlaps an object's top
-  // Wall-clock time of this cycle's stages before the robot moves (StageProfile's order, the
-  // step excluded) [ms].
-  double stage_ms[7] = {};
-};
-
 // What happened to the robot besides driving, as an observer's timeline sees it.
 enum class EpisodeEvent {
   kGoal,      // a goal reached (detail: its number, from 1)
@@ -111,7 +98,7 @@ class EpisodeObserver {
   virtual void OnImagination(double /*t*/, const imagination::ImaginationWindow& /*window*/) {}
   // Each global plan that found a path (`fallback`: imagined cells were costly, not lethal).
   virtual void OnGlobalPlan(double /*t*/, const std::vector<Point2>& /*path*/, bool /*fallback*/) {}
-  virtual void OnCycle(double /*t*/, const CycleRecord& /*cycle*/) {}
+  virtual void OnCycle(double /*t*/, const Cycle& /*cycle*/) {}
   virtual void OnEvent(double /*t*/, EpisodeEvent /*event*/, const std::string& /*detail*/) {}
   // Once, when the episode ends, with its reason and where the robot is.
   virtual void OnEnd(double /*t*/, EndReason /*reason*/, const Pose2& /*pose*/) {}

@@ -45,8 +45,8 @@ int AgentMarker(const std::string& agent) {
   return kMarkers[k >= 0 ? k : 7 + static_cast<int>(NameHash(agent) % 6)];
 }
 
-void DrawTrajectory(cv::Mat& img, const world::View& view,
-                    const std::vector<TrajectorySample>& trajectory, const cv::Scalar& color) {
+void DrawTrajectory(cv::Mat& img, const world::View& view, const std::vector<Cycle>& trajectory,
+                    const cv::Scalar& color) {
   for (size_t i = 1; i < trajectory.size(); ++i) {
     const bool under = trajectory[i - 1].under_object || trajectory[i].under_object;
     cv::line(img, view.ToPixel(trajectory[i - 1].pose.position()),
@@ -97,7 +97,7 @@ cv::Mat EpisodeFigure(const world::Map& map, const world::MapPath& path, const E
   // Only what is drawn: the imagination and the under-object stretches may be empty.
   std::vector<world::LegendRow> legend = {{"trajectory", trajectory, world::LegendMark::kLine}};
   if (std::any_of(r.trajectory.begin(), r.trajectory.end(),
-                  [](const TrajectorySample& t) { return t.under_object; }))
+                  [](const Cycle& t) { return t.under_object; }))
     legend.push_back({"under an object", cv::Scalar(0, 0, 230), world::LegendMark::kLine});
   if (std::any_of(r.imagination.data().begin(), r.imagination.data().end(),
                   [](unsigned char c) { return c != 0; }))
@@ -133,7 +133,7 @@ cv::Mat EpisodeFigure(const world::Map& map, const world::MapPath& path, const E
 }
 
 cv::Mat EpisodeCrop(const world::Map& map, const world::MapPath& path,
-                    const std::vector<TrajectorySample>& trajectory, const std::string& caption,
+                    const std::vector<Cycle>& trajectory, const std::string& caption,
                     double margin) {
   const world::View view{map.extent(), 40.0};
   cv::Mat img = world::RenderMap(map, view, false);

@@ -18,8 +18,8 @@ cv::Scalar AgentColor(const std::string& agent);
 int AgentMarker(const std::string& agent);
 
 // Draws a trajectory in `color`; stretches under an object are drawn thicker in red.
-void DrawTrajectory(cv::Mat& img, const world::View& view,
-                    const std::vector<TrajectorySample>& trajectory, const cv::Scalar& color);
+void DrawTrajectory(cv::Mat& img, const world::View& view, const std::vector<Cycle>& trajectory,
+                    const cv::Scalar& color);
 
 // Blends occupied cells of `cells` (0/1, any lattice) into the image in `color`.
 void DrawCells(cv::Mat& img, const world::View& view, const Grid8& cells, const cv::Scalar& color,
@@ -41,7 +41,7 @@ cv::Mat EpisodeFigure(const world::Map& map, const world::MapPath& path, const E
 // the goals, cropped to them with a margin of `margin` metres, below a one-line `caption`. The
 // report's gallery shows each failed or under-object episode so.
 cv::Mat EpisodeCrop(const world::Map& map, const world::MapPath& path,
-                    const std::vector<TrajectorySample>& trajectory, const std::string& caption,
+                    const std::vector<Cycle>& trajectory, const std::string& caption,
                     double margin = 1.0);
 
 }  // namespace imaginav::sim

@@ -246,14 +246,14 @@ double Spl(bool success, double shortest, double driven) {
   return shortest / std::max(driven, shortest);
 }
 
-double SafetyShare(const std::vector<TrajectorySample>& t, double distance) {
+double SafetyShare(const std::vector<Cycle>& t, double distance) {
   if (t.empty()) return 0.0;
   size_t close = 0;
   for (const auto& s : t) close += s.clearance < distance ? 1 : 0;
   return static_cast<double>(close) / static_cast<double>(t.size());
 }
 
-double JerkRms(const std::vector<TrajectorySample>& t) {
+double JerkRms(const std::vector<Cycle>& t) {
   double sum = 0.0;
   size_t n = 0;
   for (size_t i = 1; i + 1 < t.size(); ++i) {
@@ -267,7 +267,7 @@ double JerkRms(const std::vector<TrajectorySample>& t) {
   return n ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
 }
 
-double CurvatureMean(const std::vector<TrajectorySample>& t) {
+double CurvatureMean(const std::vector<Cycle>& t) {
   std::vector<Point2> p;
   for (const auto& s : t)
     if (p.empty() || (s.pose.position() - p.back()).norm() >= 0.02) p.push_back(s.pose.position());
@@ -305,7 +305,7 @@ void AddEpisodeCells(CsvWriter& csv, const std::string& map, const std::string& 
 }
 
 const std::vector<TrajectoryColumn>& TrajectoryColumns() {
-  using S = TrajectorySample;
+  using S = Cycle;
   static const std::vector<TrajectoryColumn> columns = {
       {"t", "s", [](const S& s) { return s.t; }, [](S& s, double v) { s.t = v; }},
       {"x", "m", [](const S& s) { return s.pose.x; }, [](S& s, double v) { s.pose.x = v; }},
@@ -322,7 +322,7 @@ const std::vector<TrajectoryColumn>& TrajectoryColumns() {
   return columns;
 }
 
-std::string TrajectoryCsv(const std::vector<TrajectorySample>& trajectory) {
+std::string TrajectoryCsv(const std::vector<Cycle>& trajectory) {
   std::vector<std::string> header;
   for (const auto& c : TrajectoryColumns()) header.push_back(c.name);
   CsvWriter csv(header);
@@ -338,8 +338,7 @@ std::string TrajectoryCsv(const std::vector<TrajectorySample>& trajectory) {
   return csv.str();
 }
 
-std::vector<TrajectorySample> ReadTrajectoryCsv(const std::string& text,
-                                                const std::string& source) {
+std::vector<Cycle> ReadTrajectoryCsv(const std::string& text, const std::string& source) {
   const CsvTable t = ParseCsv(text, source);
   std::vector<int> index;
   for (const auto& c : TrajectoryColumns()) {
@@ -347,10 +346,10 @@ std::vector<TrajectorySample> ReadTrajectoryCsv(const std::string& text,
     if (i < 0) throw ParseError(source, c.name, "", "trajectory column missing");
     index.push_back(i);
   }
-  std::vector<TrajectorySample> out;
+  std::vector<Cycle> out;
   out.reserve(t.rows.size());
   for (const auto& row : t.rows) {
-    TrajectorySample s;
+    Cycle s;
     for (size_t k = 0; k < index.size(); ++k) {
       const std::string& cell = row[static_cast<size_t>(index[k])];
       TrajectoryColumns()[k].set(s, cell.empty() ? NAN : std::stod(cell));

@@ -5,6 +5,7 @@
 // metric is one row here. The trajectory table does the same for trajectory.csv.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -20,12 +21,33 @@ enum class EndReason { kGoalReached, kCollision, kTimeout, kNoPath, kStuck };
 // goal_reached, collision, timeout, no_path, stuck.
 const char* EndReasonName(EndReason r);
 
-struct TrajectorySample {
-  double t = 0.0;  // simulated [s]
-  Pose2 pose;
-  double v = 0.0, w = 0.0;  // commanded velocities of the cycle
-  bool under_object = false;
-  double clearance = 0.0;  // robot disk to legs and walls [m]
+// One control cycle, the one struct of it: the episode's trajectory keeps one per cycle (its
+// local plan left empty), an observer is told each as it happens, and a record reads them back.
+struct Cycle {
+  double t = 0.0;             // simulated [s]
+  Pose2 pose;                 // the true pose at the start of the cycle
+  double v = 0.0, w = 0.0;    // the command of the cycle [m/s, rad/s]
+  bool under_object = false;  // the robot's footprint overlaps an object's top
+  double clearance = 0.0;     // robot disk to legs and walls [m]
+  Pose2 odom;  // the pose the robot believes (odometry; equal to `pose` without drift)
+  double robot_v = 0.0, robot_w = 0.0;  // the robot's velocities at the start [m/s, rad/s]
+  // Wall-clock time of this cycle's stages before the robot moves (StageProfile's order, the
+  // step excluded) [ms].
+  std::array<double, 7> stage_ms{};
+  std::vector<Pose2> local_plan;  // the local planner's motion (for observers and records)
+
+  // A trajectory's sample: what the trajectory keeps of a cycle.
+  static Cycle Sample(double t, const Pose2& pose, double v, double w, bool under_object,
+                      double clearance) {
+    Cycle c;
+    c.t = t;
+    c.pose = pose;
+    c.v = v;
+    c.w = w;
+    c.under_object = under_object;
+    c.clearance = clearance;
+    return c;
+  }
 };
 
 struct EpisodeResult {
@@ -48,10 +70,10 @@ struct EpisodeResult {
   Pose2 start;                       // where the robot started (the path's start, jittered)
   double shortest_path = 0.0;        // [m], ShortestPathLength from `start`; 0 when none
   double spl = 0.0, safety_share = 0.0, jerk_rms = 0.0, curvature_mean = 0.0;  // see below
-  std::vector<TrajectorySample> trajectory;  // one sample per control cycle
-  Grid8 global_costmap;                      // the last global costmap (ROS cost values)
-  Grid8 imagination;                         // the imagination slice at the end (0/1)
-  std::vector<Point2> global_path;           // the last global plan
+  std::vector<Cycle> trajectory;    // one sample per control cycle
+  Grid8 global_costmap;             // the last global costmap (ROS cost values)
+  Grid8 imagination;                // the imagination slice at the end (0/1)
+  std::vector<Point2> global_path;  // the last global plan
 };
 
 // How table_navigation.csv summarises a metric over an agent's episodes. The vs-none forms are
@@ -95,12 +117,12 @@ std::vector<std::string> BoxPlotMetrics();
 double Spl(bool success, double shortest, double driven);
 // MRPB's safety: the share of samples (of time) with clearance below `distance` [m].
 constexpr double kSafetyDistance = 0.1;
-double SafetyShare(const std::vector<TrajectorySample>& t, double distance);
+double SafetyShare(const std::vector<Cycle>& t, double distance);
 // Root mean square of the commanded linear velocity's second time derivative [m/s^3].
-double JerkRms(const std::vector<TrajectorySample>& t);
+double JerkRms(const std::vector<Cycle>& t);
 // Mean Menger curvature [1/m] of consecutive positions at least 2 cm apart (the circle through
 // three points; 0 on a straight line).
-double CurvatureMean(const std::vector<TrajectorySample>& t);
+double CurvatureMean(const std::vector<Cycle>& t);
 
 // episode.csv: map, path, agent, seed, then one column per metric.
 const std::vector<std::string>& EpisodeColumns();
@@ -111,13 +133,13 @@ void AddEpisodeCells(CsvWriter& csv, const std::string& map, const std::string& 
 // trajectory.csv: one row per control cycle, the columns of TrajectoryColumns().
 struct TrajectoryColumn {
   std::string name, unit;
-  std::function<double(const TrajectorySample&)> get;
-  std::function<void(TrajectorySample&, double)> set;
+  std::function<double(const Cycle&)> get;
+  std::function<void(Cycle&, double)> set;
   bool integer = false;
 };
 const std::vector<TrajectoryColumn>& TrajectoryColumns();
-std::string TrajectoryCsv(const std::vector<TrajectorySample>& trajectory);
+std::string TrajectoryCsv(const std::vector<Cycle>& trajectory);
 // Reads trajectory.csv by column name; throws ParseError naming `source` for a missing column.
-std::vector<TrajectorySample> ReadTrajectoryCsv(const std::string& text, const std::string& source);
+std::vector<Cycle> ReadTrajectoryCsv(const std::string& text, const std::string& source);
 
 }  // namespace imaginav::sim

@@ -119,17 +119,16 @@ void EpisodeRecorder::OnGlobalPlan(double t, const std::vector<Point2>& path, bo
   ++n_plans_;
 }
 
-void EpisodeRecorder::OnCycle(double t, const CycleRecord& c) {
+void EpisodeRecorder::OnCycle(double t, const Cycle& c) {
   Row(cycles_, "%ld,%.3f,%.4f,%.4f,%.5f,%.4f,%.4f,%.5f,%.4f,%.4f,%.4f,%.4f,%d", n_cycles_, t,
-      c.pose.x, c.pose.y, c.pose.theta, c.odom.x, c.odom.y, c.odom.theta, c.v, c.w, c.cmd_v,
-      c.cmd_w, c.under_object ? 1 : 0);
+      c.pose.x, c.pose.y, c.pose.theta, c.odom.x, c.odom.y, c.odom.theta, c.robot_v, c.robot_w, c.v,
+      c.w, c.under_object ? 1 : 0);
   for (double ms : c.stage_ms) Row(cycles_, ",%.4f", ms);
   cycles_ += "\n";
-  if (c.local_plan)
-    for (size_t i = 0; i < c.local_plan->size(); ++i) {
-      const Pose2& p = (*c.local_plan)[i];
-      Row(band_, "%ld,%.3f,%zu,%.4f,%.4f,%.5f\n", n_cycles_, t, i, p.x, p.y, p.theta);
-    }
+  for (size_t i = 0; i < c.local_plan.size(); ++i) {
+    const Pose2& p = c.local_plan[i];
+    Row(band_, "%ld,%.3f,%zu,%.4f,%.4f,%.5f\n", n_cycles_, t, i, p.x, p.y, p.theta);
+  }
   ++n_cycles_;
 }
 
@@ -351,12 +350,12 @@ EpisodeRecord EpisodeRecord::Load(const std::string& dir) {
       Cycle c;
       c.t = cycles.Num(i, t);
       c.pose = {cycles.Num(i, x), cycles.Num(i, y), cycles.Num(i, th)};
-      c.v = cycles.Num(i, v);
-      c.w = cycles.Num(i, wc);
-      c.cmd_v = cycles.Num(i, cv);
-      c.cmd_w = cycles.Num(i, cw);
+      c.robot_v = cycles.Num(i, v);
+      c.robot_w = cycles.Num(i, wc);
+      c.v = cycles.Num(i, cv);
+      c.w = cycles.Num(i, cw);
       c.under_object = cycles.Num(i, u) != 0;
-      for (int k : ms) c.ms += cycles.Num(i, k);
+      for (size_t k = 0; k < ms.size(); ++k) c.stage_ms[k] = cycles.Num(i, ms[k]);
       if (!r.cycles.empty() && !(c.t > r.cycles.back().t))
         throw ParseError(cycles.file(), "t (line " + std::to_string(i + 2) + ")", cycles.Text(i, t),
                          "cycles are in time order (this one is not after the one before)");
@@ -371,7 +370,7 @@ EpisodeRecord EpisodeRecord::Load(const std::string& dir) {
       if (k >= static_cast<long>(r.cycles.size()))
         throw ParseError(band.file(), "cycle (line " + std::to_string(i + 2) + ")", band.Text(i, n),
                          "no such cycle in cycles.csv");
-      r.cycles[static_cast<size_t>(k)].band.push_back(
+      r.cycles[static_cast<size_t>(k)].local_plan.push_back(
           {band.Num(i, x), band.Num(i, y), band.Num(i, th)});
     }
   }

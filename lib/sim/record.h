@@ -62,7 +62,7 @@ class EpisodeRecorder : public EpisodeObserver {
   void OnFused(double t, const mapping::FusedMap& fused) override;
   void OnImagination(double t, const imagination::ImaginationWindow& window) override;
   void OnGlobalPlan(double t, const std::vector<Point2>& path, bool fallback) override;
-  void OnCycle(double t, const CycleRecord& cycle) override;
+  void OnCycle(double t, const Cycle& cycle) override;
   void OnEvent(double t, EpisodeEvent event, const std::string& detail) override;
   void OnEnd(double t, EndReason reason, const Pose2& pose) override;
 
@@ -85,14 +85,6 @@ class EpisodeRecorder : public EpisodeObserver {
 // A record read back (imaginav-replay). Throws ParseError / ValidationError naming the file, the
 // field and the value when a file is missing, malformed or of another format version.
 struct EpisodeRecord {
-  struct Cycle {
-    double t = 0.0;
-    Pose2 pose;
-    double v = 0.0, w = 0.0, cmd_v = 0.0, cmd_w = 0.0;
-    bool under_object = false;
-    double ms = 0.0;  // the stages' sum [ms]
-    std::vector<Pose2> band;
-  };
   struct Plan {
     double t = 0.0;
     bool fallback = false;

@@ -208,11 +208,11 @@ cv::Mat Replayer::Frame(double t) const {
                plan->fallback ? kFallbackPlan : world::kPathColor, plan->fallback ? 2 : 1,
                cv::LINE_AA);
   // The trajectory so far, the robot, its local motion and the latest scan's returns.
-  std::vector<TrajectorySample> so_far;
-  const EpisodeRecord::Cycle* now = nullptr;
+  std::vector<Cycle> so_far;
+  const Cycle* now = nullptr;
   for (const auto& c : r.cycles) {
     if (c.t > t + 1e-9) break;
-    so_far.push_back({c.t, c.pose, c.cmd_v, c.cmd_w, c.under_object, 0.0});
+    so_far.push_back(Cycle::Sample(c.t, c.pose, c.v, c.w, c.under_object, 0.0));
     now = &c;
   }
   if (!r.cycles.empty()) world::DrawStart(panel, view_, r.cycles.front().pose.position());
@@ -229,9 +229,9 @@ cv::Mat Replayer::Frame(double t) const {
   Pose2 pose = now ? now->pose : r.end_pose;
   if (t >= r.end_t - 1e-9) pose = r.end_pose;
   if (now)
-    for (size_t i = 1; i < now->band.size(); ++i)
-      cv::line(panel, view_.ToPixel(now->band[i - 1].position()),
-               view_.ToPixel(now->band[i].position()), kBand, 2, cv::LINE_AA);
+    for (size_t i = 1; i < now->local_plan.size(); ++i)
+      cv::line(panel, view_.ToPixel(now->local_plan[i - 1].position()),
+               view_.ToPixel(now->local_plan[i].position()), kBand, 2, cv::LINE_AA);
   world::DrawRobot(panel, view_, pose, r.robot_radius);
   world::DrawScaleBar(panel, view_);
 
@@ -245,8 +245,8 @@ cv::Mat Replayer::Frame(double t) const {
   std::replace(reason.begin(), reason.end(), '_', ' ');
   const std::string title = r.map_name + " " + r.path + ", " + r.agent + " (seed " +
                             std::to_string(r.seed) + "): t " + Fmt("%.1f", t) + " of " +
-                            Fmt("%.1f s", r.end_t) + ", v " + Fmt("%.2f m/s", now ? now->v : 0.0) +
-                            "; ends: " + reason;
+                            Fmt("%.1f s", r.end_t) + ", v " +
+                            Fmt("%.2f m/s", now ? now->robot_v : 0.0) + "; ends: " + reason;
   Text(frame, title, {8, 20}, 0.5);
   // Legend: one line of what the colours mean.
   int x = 8, ly = kTitleHeight + panel.rows + 14;

@@ -151,6 +151,16 @@ def test_bad_params(tmp):
             topics = m.run(["rostopic", "list"]).stdout
             check("/bad%d/imagination" % i not in topics, "%s: the topic was advertised" % params)
             print("bad_params: %s -> %s" % (params[0], lines[0].split("imaginav-ros-imagination: ")[-1]))
+        # The simulation's parameters come from the same declarations: a choice, a range, a type.
+        for i, param in enumerate(["_drive:=fly", "_speed:=0", "_seed:=-1", "_path:=3"]):
+            r = m.run([os.path.join(BIN, "imaginav-ros-sim"), MAP, "__ns:=/badsim%d" % i, param],
+                      timeout=60)
+            lines = [l for l in (r.stdout + r.stderr).splitlines() if l.strip()]
+            name = "~" + param[1:].split(":=")[0]
+            check(r.returncode == 2, "%s: exit status %d" % (param, r.returncode))
+            check(len(lines) == 1 and "FATAL" in lines[0] and name in lines[0],
+                  "%s: expected one FATAL line naming %s, got %s" % (param, name, lines))
+            print("bad_params: %s -> %s" % (param, lines[0].split("imaginav-ros-sim: ")[-1]))
 
 
 def yaw(q):

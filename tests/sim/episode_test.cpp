@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "sensing/egocentric.h"
+#include "sim/costmap_layers.h"
 #include "sim/table_room.h"
 #include "test_util.h"
 
@@ -107,11 +108,11 @@ struct CountingObserver : EpisodeObserver {
     Time(t);
     EXPECT_FALSE(path.empty());
   }
-  void OnCycle(double t, const CycleRecord& c) override {
+  void OnCycle(double t, const Cycle& c) override {
     ++cycles;
     Time(t);
     under += c.under_object;
-    local_poses += c.local_plan ? static_cast<int>(c.local_plan->size()) : 0;
+    local_poses += static_cast<int>(c.local_plan.size());
   }
   void OnEnd(double, EndReason, const Pose2&) override { ++ends; }
   void Time(double t) {
@@ -119,6 +120,30 @@ struct CountingObserver : EpisodeObserver {
     last_t = t;
   }
 };
+
+// The registry stacks the episode's layers bottom to top, each built from the episode's options:
+// the imagination is a lethal slice of the fused map, or the graded layer with the model's margin.
+TEST(CostmapLayers, TheRegistryBuildsTheEpisodesLayersInOrder) {
+  std::vector<std::string> names;
+  for (const CostmapLayerEntry& e : CostmapLayerRegistry()) names.push_back(e.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"walls", "laser", "imagination", "keep_out"}));
+  EXPECT_EQ(CostmapLayerRegistry().back().mode, mapping::LayerMode::kOff);
+  const Grid8 walls(10, 10, 0.05, Point2(0, 0), 0);
+  const mapping::FusedMap fused;
+  EpisodeOptions o;
+  const LayerContext lethal{walls, fused, o, 0.25};
+  for (const CostmapLayerEntry& e : CostmapLayerRegistry()) {
+    const auto layer = e.make(lethal);
+    EXPECT_EQ(layer->name(), e.name);
+    if (layer->name() == std::string("imagination")) {
+      EXPECT_NE(dynamic_cast<const mapping::FusedLayer*>(layer.get()), nullptr);
+    }
+  }
+  o.imagination_cost = ImaginationCost::kGraded;
+  const LayerContext graded{walls, fused, o, 0.25};
+  const auto layer = CostmapLayerRegistry()[2].make(graded);
+  EXPECT_NE(dynamic_cast<const mapping::ImaginationCostLayer*>(layer.get()), nullptr);
+}
 
 // An observer sees every scan, imagination, plan and cycle, and changes nothing.
 TEST(Episode, AnObserverSeesEveryStepAndChangesNothing) {

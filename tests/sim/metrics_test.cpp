@@ -64,16 +64,16 @@ TEST(MetricTable, EveryEndReasonHasAName) {
 }
 
 TEST(TrajectoryTable, RoundTripsAndReadsByName) {
-  std::vector<TrajectorySample> traj = {{0.0, {1, 2, 0.5}, 0.1, -0.2, false, 0.3},
-                                        {0.1, {1.01, 2, 0.5}, 0.2, 0.0, true, 0.25}};
-  const std::vector<TrajectorySample> back = ReadTrajectoryCsv(TrajectoryCsv(traj), "t.csv");
+  std::vector<Cycle> traj = {Cycle::Sample(0.0, {1, 2, 0.5}, 0.1, -0.2, false, 0.3),
+                             Cycle::Sample(0.1, {1.01, 2, 0.5}, 0.2, 0.0, true, 0.25)};
+  const std::vector<Cycle> back = ReadTrajectoryCsv(TrajectoryCsv(traj), "t.csv");
   ASSERT_EQ(back.size(), 2u);
   EXPECT_EQ(back[1].pose.x, 1.01);
   EXPECT_EQ(back[1].under_object, true);
   EXPECT_EQ(back[0].w, -0.2);
   EXPECT_EQ(back[1].clearance, 0.25);
   // Columns are found by name, not position.
-  const std::vector<TrajectorySample> swapped = ReadTrajectoryCsv(
+  const std::vector<Cycle> swapped = ReadTrajectoryCsv(
       "clearance,omega,v,under_object,theta,y,x,t\n0.5,0.1,0.2,1,0.3,4,3,7\n", "s.csv");
   EXPECT_EQ(swapped[0].pose.x, 3.0);
   EXPECT_EQ(swapped[0].t, 7.0);
@@ -88,16 +88,13 @@ namespace imaginav::sim {
 namespace {
 
 // Samples at 10 Hz driving from (0, 0) along `direction` at a constant speed.
-std::vector<TrajectorySample> Line(double v, double direction, int n) {
-  std::vector<TrajectorySample> t;
+std::vector<Cycle> Line(double v, double direction, int n) {
+  std::vector<Cycle> t;
   for (int i = 0; i < n; ++i) {
     const double s = v * 0.1 * i;
-    t.push_back({0.1 * i,
-                 {s * std::cos(direction), s * std::sin(direction), direction},
-                 v,
-                 0.0,
-                 false,
-                 1.0});
+    t.push_back(Cycle::Sample(0.1 * i,
+                              {s * std::cos(direction), s * std::sin(direction), direction}, v, 0.0,
+                              false, 1.0));
   }
   return t;
 }
@@ -109,11 +106,11 @@ TEST(StandardMetrics, AStraightLineHasZeroCurvatureAndJerk) {
     EXPECT_NEAR(JerkRms(t), 0.0, 1e-9) << dir;
   }
   // A circle of radius 2 m has curvature 1/2; a speed step has jerk.
-  std::vector<TrajectorySample> circle;
+  std::vector<Cycle> circle;
   for (int i = 0; i < 300; ++i) {
     const double a = 0.01 * i;
-    circle.push_back(
-        {0.1 * i, {2 * std::cos(a), 2 * std::sin(a), a + M_PI / 2}, 0.2, 0.1, false, 1.0});
+    circle.push_back(Cycle::Sample(0.1 * i, {2 * std::cos(a), 2 * std::sin(a), a + M_PI / 2}, 0.2,
+                                   0.1, false, 1.0));
   }
   EXPECT_NEAR(CurvatureMean(circle), 0.5, 1e-3);
   auto step = Line(0.3, 0.0, 50);
@@ -167,7 +164,7 @@ TEST(EpisodeFigure, TheTitleNamesTheOutcomeAndTheFinalPose) {
   EXPECT_EQ(EpisodeTitle("scenario8", "p1", "oracle", r),
             "scenario8 p1, oracle: timeout after 8.0 s; final pose (1.00, 2.00, 0 deg)");
   r.reason = EndReason::kGoalReached;
-  r.trajectory.push_back({51.1, {3.25, -1.5, M_PI / 2}, 0.0, 0.0, false, 0.2});
+  r.trajectory.push_back(Cycle::Sample(51.1, {3.25, -1.5, M_PI / 2}, 0.0, 0.0, false, 0.2));
   r.duration = 51.1;
   EXPECT_EQ(EpisodeTitle("room", "p2", "", r),
             "room p2: goal reached after 51.1 s; final pose (3.25, -1.50, 90 deg)");

@@ -62,7 +62,7 @@ TEST(Record, HoldsEveryStepAndChangesNothing) {
   for (size_t i = 0; i < cycles; ++i)
     EXPECT_NEAR(rec.cycles[i].pose.x, r.recorded.trajectory[i].pose.x, 1e-4);
   size_t with_band = 0;
-  for (const auto& c : rec.cycles) with_band += c.band.empty() ? 0 : 1;
+  for (const auto& c : rec.cycles) with_band += c.local_plan.empty() ? 0 : 1;
   EXPECT_GT(with_band, cycles / 2);
   // dilate imagines around the legs it sees: some window cells are occupied.
   size_t imagined = 0;
