@@ -129,11 +129,14 @@ void Run(Args& a, const CLI::App& app) {
                PrecisionName(ParsePrecision(a.precision, "--precision")));
   std::vector<const world::Map*> map_ptrs;
   std::vector<std::pair<std::string, std::string>> set;
+  map_ptrs.reserve(maps.size());
+  set.reserve(maps.size());
   for (const auto& m : maps) {
     map_ptrs.push_back(&m);
     set.emplace_back(m.name(), m.role());
   }
   std::vector<const Imaginer*> model_ptrs;
+  model_ptrs.reserve(imaginers.size());
   for (const auto& m : imaginers) model_ptrs.push_back(&m);
   // The paper's Table II beside ours only on its three test maps together (its counts are
   // sums over the three).

@@ -74,7 +74,7 @@ tools::NamedModel ResolveOptions(Args& a, const CLI::App& app) {
       {"postprocess", "--postprocess"},          {"precision", "--precision"}};
   imagination::AgentOptions ao;
   ao.imaginer = a.io;
-  const tools::NamedModel named = tools::ResolveModel(
+  tools::NamedModel named = tools::ResolveModel(
       a.model, tools::ModelsDir(a.models), ao, a.postprocess, a.precision,
       [&](const std::string& field) {
         const auto it = kFlagOf.find(field);
@@ -164,10 +164,10 @@ Bytes Figure(const Observed& o, const Imagination& im, const Grid8& gt, const Mo
 std::string RunYaml(const CLI::App& app, const Imaginer& imaginer, const Args& a,
                     const tools::NamedModel& named) {
   const bool masked = imaginer.mask_kernel() != 0;
-  return RunMetadataYaml(app, {}, true) + "used:\n  postprocess: " +
-         PostProcessingName(imaginer.postprocess()) +
-         "\n  threshold: " + FormatValue(imaginer.threshold()) + "\n  mask_sigma: " +
-         (masked ? FormatValue(imaginer.mask_sigma()) : std::string("none")) +
+  return RunMetadataYaml(app, {}, true) +
+         "used:\n  postprocess: " + PostProcessingName(imaginer.postprocess()) +
+         "\n  threshold: " + FormatValue(imaginer.threshold()) +
+         "\n  mask_sigma: " + (masked ? FormatValue(imaginer.mask_sigma()) : std::string("none")) +
          "\n  mask_kernel: " +
          (masked ? std::to_string(imaginer.mask_kernel()) : std::string("none")) +
          "\n  erode: " + std::to_string(a.io.erode) + "\n  agent: " + named.label +

@@ -123,7 +123,7 @@ std::string Restamped(const std::string& out, const ModelInfo& info) {
   if (t.has_observation || (t.size != 0 && recorded.observation == legacy.observation &&
                             recorded.output == legacy.output))
     return "";
-  const std::string tmp_model = TempName(out, true);
+  std::string tmp_model = TempName(out, true);
   net.Save(tmp_model, true, recorded);
   WriteFileAtomic(ModelInfo::PathFor(tmp_model), info.ToYaml());
   return tmp_model;

@@ -87,7 +87,7 @@ struct ElasticBand::Field {
 };
 
 ElasticBand::ElasticBand(ElasticBandOptions options)
-    : options_(std::move(options)), context_(ceres::Context::Create()) {
+    : options_(options), context_(ceres::Context::Create()) {
   options_.Validate();
 }
 ElasticBand::~ElasticBand() = default;
