@@ -91,6 +91,41 @@ TEST(RobotResolution, TheRadiusReachesPlanningTheBandAndTheCollisionTest) {
 namespace imaginav::sim {
 namespace {
 
+// A typed enum's names in the option table are the ones its name function gives, value by value,
+// and a name read in sets the value it names.
+TEST(EpisodeFields, TypedEnumsNameTheirValuesAsTheirNameFunctions) {
+  EpisodeOptions o;
+  int typed = 0;
+  for (const auto& f : EpisodeFields(o)) {
+    if (!f.choice_index) continue;
+    ++typed;
+    for (size_t i = 0; i < f.choices.size(); ++i) {
+      ASSERT_TRUE(f.SetName(f.choices[i])) << f.name;
+      EXPECT_EQ(f.choice_index(), i) << f.name;
+      EXPECT_EQ(f.Value(), f.choices[i]) << f.name;
+    }
+    EXPECT_FALSE(f.SetName("nonsense")) << f.name;
+  }
+  EXPECT_EQ(typed,
+            5);  // precision, postprocess, recovery_behaviours, imagination_cost, line search
+  for (const auto p : {imagination::PostProcessing::kCalibrated,
+                       imagination::PostProcessing::kPaper, imagination::PostProcessing::kNone}) {
+    o.postprocess = p;
+    for (const auto& f : EpisodeFields(o))
+      if (f.name == "postprocess") {
+        EXPECT_EQ(f.Value(), imagination::PostProcessingName(p));
+      }
+  }
+  for (const auto p : {imagination::Precision::kFp32, imagination::Precision::kBf16,
+                       imagination::Precision::kAuto}) {
+    o.precision = p;
+    for (const auto& f : EpisodeFields(o))
+      if (f.name == "precision") {
+        EXPECT_EQ(f.Value(), imagination::PrecisionName(p));
+      }
+  }
+}
+
 TEST(Precision, AutoResolvesToTheMachinesChoiceAndIsHashedResolved) {
   EpisodeOptions o;
   EXPECT_EQ(o.precision, imagination::Precision::kAuto);
