@@ -78,8 +78,8 @@ struct Recorders {
   std::unique_ptr<sim::BagRecorder> bag;
   std::unique_ptr<sim::EpisodeRecorder> record;
 };
-sim::EpisodeResult Drive(const Args& a, const world::MapPath& path,
-                         const imagination::Agent& agent, sim::Episode& run, Recorders& rec) {
+sim::EpisodeResult Drive(const Args& a, const world::MapPath& path, const imagination::Agent& agent,
+                         sim::Episode& run, Recorders& rec) {
   std::unique_ptr<sim::BagRecorder>& recorder = rec.bag;
   std::unique_ptr<sim::EpisodeRecorder>& recording = rec.record;
   if (!a.bag.empty()) {
@@ -100,8 +100,8 @@ sim::EpisodeResult Drive(const Args& a, const world::MapPath& path,
 
 void Run(Args& a, const CLI::App& app) {
   const std::string models_dir = tools::ModelsDir(a.models);
-  sim::ApplyAgentPreset(a.agent_name, models_dir, a.o, tools::GivenEpisodeFlag(app),
-                        "command line", "--agent");
+  sim::ApplyAgentPreset(a.agent_name, models_dir, a.o, tools::GivenEpisodeFlag(app), "command line",
+                        "--agent");
   a.o.Validate();
   a.record_options.Validate();
   CheckOutputDir(a.out_dir);

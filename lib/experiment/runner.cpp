@@ -20,8 +20,8 @@ namespace imaginav::experiment {
 namespace {
 
 // The imagination table of the experiment's maps, for every model agent: with the episodes'
-// post-processing (column NAME, or NAME+postprocess_paper / NAME+postprocess_none), and beside it the other of
-// calibrated and paper, so that Table II always shows both.
+// post-processing (column NAME, or NAME+postprocess_paper / NAME+postprocess_none), and beside it
+// the other of calibrated and paper, so that Table II always shows both.
 imagination::Evaluation EvaluateModels(const ExperimentConfig& config) {
   using imagination::PostProcessing;
   std::vector<std::unique_ptr<imagination::Agent>> agents;
