@@ -129,14 +129,13 @@ inline std::string CatalogPath(const std::string& given) {
 
 // A model as a tool that runs the network alone (imagine, eval) names it: a model file
 // path/NAME.pt, a model NAME of `models_dir`, or an agent preset that runs a model (its
-// imagination options applied over `options`, `postprocess` and `precision` except where
-// `given(field)` says the user set them). `label` is the name its results carry.
+// imagination options applied over `options` except where `given(field)` says the user set them).
+// `label` is the name its results carry.
 struct NamedModel {
   std::string file, label;
 };
 inline NamedModel ResolveModel(const std::string& name, const std::string& models_dir,
-                               imagination::AgentOptions& options, std::string& postprocess,
-                               std::string& precision,
+                               imagination::AgentOptions& options,
                                const std::function<bool(const std::string&)>& given,
                                const std::string& field) {
   if (std::filesystem::path(name).extension() == ".pt") {
@@ -145,8 +144,8 @@ inline NamedModel ResolveModel(const std::string& name, const std::string& model
       throw ValidationError("command line", field, name, "no such model file");
     return {name, std::filesystem::path(name).stem().string()};
   }
-  const auto preset = sim::ApplyAgentPresetToImagination(name, models_dir, options, postprocess,
-                                                         precision, given, "command line", field);
+  const auto preset =
+      sim::ApplyAgentPresetToImagination(name, models_dir, options, given, "command line", field);
   const std::string runs = preset ? preset->agent : name;
   if (imagination::IsBuiltinAgent(runs))
     throw ValidationError(

@@ -70,9 +70,8 @@ std::vector<std::pair<tools::NamedModel, ImaginerOptions>> NamedModels(const Arg
   for (const auto& m : a.models) {
     imagination::AgentOptions ao;
     ao.imaginer = io;
-    std::string pp = "calibrated", prec = a.precision;
     const tools::NamedModel model = tools::ResolveModel(
-        m, tools::ModelsDir(""), ao, pp, prec,
+        m, tools::ModelsDir(""), ao,
         [&](const std::string& field) {
           return (field == "imaginer.mask_sigma" && app.count("--mask-sigma")) ||
                  (field == "imaginer.mask_kernel" && app.count("--mask-kernel")) ||

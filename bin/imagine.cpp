@@ -72,18 +72,18 @@ tools::NamedModel ResolveOptions(Args& a, const CLI::App& app) {
       {"imaginer.threshold", "--threshold"},     {"imaginer.mask_sigma", "--mask-sigma"},
       {"imaginer.mask_kernel", "--mask-kernel"}, {"imaginer.threads", "--threads"},
       {"postprocess", "--postprocess"},          {"precision", "--precision"}};
+  a.io.precision = imagination::ParsePrecision(a.precision, "--precision");
+  a.io.postprocess = imagination::ParsePostProcessing(a.postprocess, "--postprocess");
   imagination::AgentOptions ao;
   ao.imaginer = a.io;
   tools::NamedModel named = tools::ResolveModel(
-      a.model, tools::ModelsDir(a.models), ao, a.postprocess, a.precision,
+      a.model, tools::ModelsDir(a.models), ao,
       [&](const std::string& field) {
         const auto it = kFlagOf.find(field);
         return it != kFlagOf.end() && app.count(it->second) > 0;
       },
       "--model");
   a.io = ao.imaginer;
-  a.io.precision = imagination::ParsePrecision(a.precision, "--precision");
-  a.io.postprocess = imagination::ParsePostProcessing(a.postprocess, "--postprocess");
   a.laser.Validate();
   a.io.Validate();
   return named;

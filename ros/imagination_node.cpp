@@ -34,9 +34,8 @@ namespace {
 struct NodeOptions {
   std::string model = "unet60ext";
   std::string models_dir = std::string(IMAGINAV_SOURCE_DIR) + "/models";
-  std::string postprocess = "calibrated", precision = "fp32";
-  imagination::AgentOptions agent;
-  double rate = 0.0;  // imagination steps per second of scan time; 0: every scan
+  imagination::AgentOptions agent;  // its post-processing and precision: ~postprocess, ~precision
+  double rate = 0.0;                // imagination steps per second of scan time; 0: every scan
   std::string map_frame = "map", base_frame = "base_link";
   double tf_timeout = 0.2;  // [s]
   bool publish_mask = false, publish_fused = false;
@@ -47,8 +46,10 @@ struct NodeOptions {
   void Declare(OptionTable& t) {
     t.Enum("model", model, {}, "agent: a model NAME of ~models_dir, dilate, oracle or a preset")
         .Enum("models_dir", models_dir, {}, "the models' folder")
-        .Enum("postprocess", postprocess, {"calibrated", "paper", "none"}, "post-processing")
-        .Enum("precision", precision, {"fp32", "bf16", "auto"}, "network arithmetic")
+        .Enum("postprocess", agent.imaginer.postprocess, imagination::PostProcessingNames(),
+              "post-processing")
+        .Enum("precision", agent.imaginer.precision, imagination::PrecisionNames(),
+              "network arithmetic")
         .Number("rate", rate, "Hz", Range::Closed(0.0, 100.0),
                 "imagination steps per second of scan time (0: every scan)")
         .Enum("map_frame", map_frame, {}, "the fixed frame")
@@ -102,18 +103,12 @@ NodeOptions ReadOptions(const ros::NodeHandle& p) {
   param_of["postprocess"] = "postprocess";
   param_of["precision"] = "precision";
   sim::ApplyAgentPresetToImagination(
-      o.model, o.models_dir, o.agent, o.postprocess, o.precision,
+      o.model, o.models_dir, o.agent,
       [&](const std::string& field) {
         const auto it = param_of.find(field);
         return it != param_of.end() && p.hasParam(it->second);
       },
       "parameter", "~model");
-  try {
-    o.agent.imaginer.postprocess = imagination::ParsePostProcessing(o.postprocess, "~postprocess");
-    o.agent.imaginer.precision = imagination::ParsePrecision(o.precision, "~precision");
-  } catch (const InputError& e) {
-    throw ValidationError("parameter", e.field(), e.value(), e.reason());
-  }
   try {
     o.agent.Validate();
   } catch (const InputError& e) {

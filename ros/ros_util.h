@@ -103,8 +103,7 @@ inline void ParamField(const ros::NodeHandle& nh, const OptionField& f, std::str
   if (f.Named()) {
     std::string name = f.Value();
     Param(nh, param, name);
-    if (!f.SetName(name) || (f.text && !f.choices.empty()))
-      RequireOneOf("parameter", "~" + param, name, f.choices);
+    if (!f.SetName(name)) RequireOneOf("parameter", "~" + param, name, f.choices);
   }
   try {
     f.Check("parameter");

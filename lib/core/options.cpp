@@ -42,9 +42,15 @@ std::string ExpectedOneOf(const std::string& value, const std::vector<std::strin
 
 void RequireOneOf(const std::string& owner, const std::string& field, const std::string& value,
                   const std::vector<std::string>& choices) {
-  for (const auto& c : choices)
-    if (value == c) return;
-  throw ValidationError(owner, field, value, ExpectedOneOf(value, choices));
+  ChoiceIndex(owner, field, value, choices);
+}
+
+size_t ChoiceIndex(const std::string& owner, const std::string& field, const std::string& value,
+                   const std::vector<std::string>& choices) {
+  const auto it = std::find(choices.begin(), choices.end(), value);
+  if (it == choices.end())
+    throw ValidationError(owner, field, value, ExpectedOneOf(value, choices));
+  return static_cast<size_t>(it - choices.begin());
 }
 
 void RequireIntRange(const std::string& owner, const std::string& field, long long v, long long lo,

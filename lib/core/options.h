@@ -24,6 +24,10 @@ std::string ExpectedOneOf(const std::string& value, const std::vector<std::strin
 // Throws ValidationError "expected a, b or c" unless `value` is one of `choices`.
 void RequireOneOf(const std::string& owner, const std::string& field, const std::string& value,
                   const std::vector<std::string>& choices);
+// The index of `value` in `choices` (an enum's names in the enum's order, so that the index is
+// the value); throws as RequireOneOf does when it is none of them.
+size_t ChoiceIndex(const std::string& owner, const std::string& field, const std::string& value,
+                   const std::vector<std::string>& choices);
 void RequireIntRange(const std::string& owner, const std::string& field, long long v, long long lo,
                      long long hi);
 

@@ -207,18 +207,23 @@ void CompareTables(const std::string& name, const CsvTable& ta, const CsvTable& 
   r.differences += diffs;
 }
 
-// A table as CompareTables reads it: the imagination table's columns under today's names, so
-// that a run compares with a reference written before them.
-CsvTable ReadTable(const std::string& name, const std::string& text) {
-  CsvTable t = ParseCsv(text, name);
-  if (fs::path(name).filename().string().rfind("table_imagination.csv", 0) == 0)
+bool IsImaginationTable(const std::string& file) {
+  return fs::path(file).filename() == "table_imagination.csv";
+}
+
+// A table of `file` as CompareTables reads it (`side`: " (A)" or " (B)"): the imagination
+// table's columns under today's names, so that a run compares with a reference written before
+// them.
+CsvTable ReadTable(const std::string& file, const std::string& text, const char* side) {
+  CsvTable t = ParseCsv(text, file + side);
+  if (IsImaginationTable(file))
     for (std::string& h : t.header) h = imagination::CurrentImaginationColumn(h);
   return t;
 }
 
 void CompareCsv(const std::string& name, const std::string& a, const std::string& b,
                 const CompareOptions& o, CompareReport& r) {
-  CompareTables(name, ReadTable(name + " (A)", a), ReadTable(name + " (B)", b), o, r);
+  CompareTables(name, ReadTable(name, a, " (A)"), ReadTable(name, b, " (B)"), o, r);
 }
 
 // Two runs whose networks ran in different arithmetic (bf16 against fp32): the agents without a
@@ -613,11 +618,10 @@ CompareReport CompareFolders(const std::string& a, const std::string& b, const C
     } else if (!cross) {
       CompareCsv(f, ReadFile(pa), ReadFile(pb), o, r);
     } else {
-      const CsvTable ta = ReadTable(f + " (A)", ReadFile(pa));
-      const CsvTable tb = ReadTable(f + " (B)", ReadFile(pb));
-      const bool imagination = fs::path(f).filename() == "table_imagination.csv";
+      const CsvTable ta = ReadTable(f, ReadFile(pa), " (A)");
+      const CsvTable tb = ReadTable(f, ReadFile(pb), " (B)");
       CompareTables(f, cross->WithoutNetworks(f, ta), cross->WithoutNetworks(f, tb),
-                    imagination ? loose : o, r);
+                    IsImaginationTable(f) ? loose : o, r);
       if (fs::path(f).filename() == "stats.csv") cross->CompareIntervals(ta, tb, r);
     }
   }

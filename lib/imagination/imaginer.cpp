@@ -30,22 +30,17 @@ void ImaginerOptions::Validate() const {
     throw ValidationError(o, "mask_kernel", std::to_string(mask_kernel), "must be odd");
 }
 
+const std::vector<std::string>& PostProcessingNames() {
+  static const std::vector<std::string> names = {"calibrated", "paper", "none"};
+  return names;
+}
+
 const char* PostProcessingName(PostProcessing p) {
-  switch (p) {
-    case PostProcessing::kPaper:
-      return "paper";
-    case PostProcessing::kNone:
-      return "none";
-    case PostProcessing::kCalibrated:
-      break;
-  }
-  return "calibrated";
+  return PostProcessingNames()[static_cast<size_t>(p)].c_str();
 }
 
 PostProcessing ParsePostProcessing(const std::string& text, const std::string& field) {
-  for (const auto p : {PostProcessing::kCalibrated, PostProcessing::kPaper, PostProcessing::kNone})
-    if (text == PostProcessingName(p)) return p;
-  throw ValidationError("options", field, text, "expected calibrated, paper or none");
+  return static_cast<PostProcessing>(ChoiceIndex("options", field, text, PostProcessingNames()));
 }
 
 namespace {

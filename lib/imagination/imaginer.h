@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "core/grid2d.h"
 #include "core/options.h"
@@ -25,6 +26,8 @@ namespace imaginav::imagination {
 //   none        no mask (1 everywhere), threshold 0.5
 // A threshold, mask sigma or mask kernel given in ImaginerOptions overrides the choice's.
 enum class PostProcessing { kCalibrated, kPaper, kNone };
+// calibrated, paper, none: the names in the enum's order (the option tables take them).
+const std::vector<std::string>& PostProcessingNames();
 const char* PostProcessingName(PostProcessing p);
 // Parses calibrated | paper | none; throws ValidationError naming `field`.
 PostProcessing ParsePostProcessing(const std::string& text, const std::string& field);

@@ -60,9 +60,12 @@ std::unique_lock<std::mutex> BlasLock() {
 
 Network::Impl::Impl(int in, int base) : in_channels(in), base(base), net(in, base) { SetUpBlas(); }
 
-const char* PrecisionName(Precision p) {
-  return p == Precision::kBf16 ? "bf16" : p == Precision::kAuto ? "auto" : "fp32";
+const std::vector<std::string>& PrecisionNames() {
+  static const std::vector<std::string> names = {"fp32", "bf16", "auto"};
+  return names;
 }
+
+const char* PrecisionName(Precision p) { return PrecisionNames()[static_cast<size_t>(p)].c_str(); }
 
 Precision Resolved(Precision p) {
   if (p != Precision::kAuto) return p;
@@ -79,10 +82,7 @@ bool CpuHasFastBf16() {
 }
 
 Precision ParsePrecision(const std::string& text, const std::string& field) {
-  if (text == "fp32") return Precision::kFp32;
-  if (text == "bf16") return Precision::kBf16;
-  if (text == "auto") return Resolved(Precision::kAuto);
-  throw ValidationError("options", field, text, ExpectedOneOf(text, {"fp32", "bf16", "auto"}));
+  return Resolved(static_cast<Precision>(ChoiceIndex("options", field, text, PrecisionNames())));
 }
 
 Network::Network(int in_channels, int base, unsigned long long seed) {

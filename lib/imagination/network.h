@@ -21,8 +21,10 @@ namespace imaginav::imagination {
 // AVX512-BF16 tile kernels where the CPU has them) and returns fp32 probabilities. kAuto is the
 // option "auto": bf16 where CpuHasFastBf16(), else fp32 (Resolved()); what runs is never kAuto.
 enum class Precision { kFp32, kBf16, kAuto };
-const char* PrecisionName(Precision p);  // "fp32", "bf16" or "auto"
-Precision Resolved(Precision p);         // kAuto as this machine resolves it; the others as given
+// fp32, bf16, auto: the names in the enum's order (the option tables take them).
+const std::vector<std::string>& PrecisionNames();
+const char* PrecisionName(Precision p);
+Precision Resolved(Precision p);  // kAuto as this machine resolves it; the others as given
 // Parses fp32 | bf16 | auto, resolved (auto: bf16 where CpuHasFastBf16(), else fp32); throws
 // ValidationError naming `field`.
 Precision ParsePrecision(const std::string& text, const std::string& field);

@@ -21,7 +21,7 @@ namespace imaginav::imagination {
 
 void TrainOptions::Declare(OptionTable& t) {
   t.Integer("size", size, Range::Closed(60, 100), "the window it imagines (output): 60 or 100")
-      .Enum("observation", observation.kind, {"scan", "memory"},
+      .Enum("observation", observation.kind, sensing::ObservationKindNames(),
             "what it sees: scan (the current scan) or memory (the semantic memory of the last "
             "memory_s seconds; needs a dataset with history)")
       .Integer("observation_size", observation.size, Range::Closed(60, 100),
@@ -40,7 +40,7 @@ void TrainOptions::Declare(OptionTable& t) {
       .Integer("max_val_samples", max_val_samples, Range::Closed(0, 100000000),
                "validate and calibrate on at most this many samples (0: all)")
       .Integer("threads", threads, Range::Closed(1, 64), "intra-op threads")
-      .Enum("precision", precision, {"fp32", "bf16", "auto"},
+      .Enum("precision", precision, PrecisionNames(),
             "training arithmetic: fp32, bf16 (mixed precision: bf16 convolutions, fp32 weights) "
             "or auto (bf16 where the CPU has bf16 units)");
 }

@@ -4,20 +4,24 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "core/options.h"
 #include "sensing/egocentric.h"
 #include "sensing/traversal.h"
 
 namespace imaginav::sensing {
 
+const std::vector<std::string>& ObservationKindNames() {
+  static const std::vector<std::string> names = {"scan", "memory"};
+  return names;
+}
+
 const char* ObservationKindName(ObservationKind k) {
-  return k == ObservationKind::kMemory ? "memory" : "scan";
+  return ObservationKindNames()[static_cast<size_t>(k)].c_str();
 }
 
 ObservationKind ParseObservationKind(const std::string& text, const std::string& source,
                                      const std::string& field) {
-  if (text == "scan") return ObservationKind::kScan;
-  if (text == "memory") return ObservationKind::kMemory;
-  throw ValidationError(source, field, text, "expected scan or memory");
+  return static_cast<ObservationKind>(ChoiceIndex(source, field, text, ObservationKindNames()));
 }
 
 std::string ObservationSpec::Describe() const {

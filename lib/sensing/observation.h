@@ -3,10 +3,13 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace imaginav::sensing {
 
 enum class ObservationKind { kScan, kMemory };
+// scan, memory: the names in the enum's order (the option tables take them).
+const std::vector<std::string>& ObservationKindNames();
 const char* ObservationKindName(ObservationKind k);
 // scan | memory; throws ValidationError naming `source` and `field`.
 ObservationKind ParseObservationKind(const std::string& text, const std::string& source,

@@ -5,7 +5,6 @@
 // (costmap_layers.cpp).
 #pragma once
 
-#include <functional>
 #include <memory>
 #include <vector>
 
@@ -29,7 +28,7 @@ struct CostmapLayerEntry {
   const char* name;
   const char* what;
   mapping::LayerMode mode;  // the mode the episode starts it in
-  std::function<std::unique_ptr<mapping::CostmapLayer>(const LayerContext&)> make;
+  std::unique_ptr<mapping::CostmapLayer> (*make)(const LayerContext& context);
 };
 
 // walls, laser, imagination, keep_out, bottom to top.

@@ -29,9 +29,6 @@ Pose2 LookAhead(const std::vector<Point2>& path, const Point2& p, double ahead) 
   return {b.x(), b.y(), th};
 }
 
-constexpr const char* kImagination = kImaginationLayer;
-constexpr const char* kKeepOut = kKeepOutLayer;
-
 // The walls, known in advance like a static map, on the fused map's lattice.
 Grid8 WallGrid(const world::Map& map, double resolution) {
   Grid8 walls = world::MapGrid(map, resolution);
@@ -253,13 +250,7 @@ bool Episode::Step() {
   if (soft_imagination_ && plan_.status == planning::PlanStatus::kOk) res_.fallback_time += dt_;
   Sample(t, c.v, c.w);
   if (!observers_.empty()) {
-    Cycle record;
-    record.t = t;
-    record.pose = pose;
-    record.v = c.v;
-    record.w = c.w;
-    record.under_object = under_;
-    record.clearance = clearance_;
+    Cycle record = Cycle::Sample(t, pose, c.v, c.w, under_, clearance_);
     record.odom = drift_ ? drift_->believed() : pose;
     record.robot_v = robot_.v();
     record.robot_w = robot_.w();
@@ -375,8 +366,8 @@ bool Episode::PlanGlobal(double t, const Pose2& pose) {
   // Plans on the global costmap of the layers' modes. The robot's own cell is never blocked for
   // planning (it may sit near an obstacle).
   auto plan_with = [&](LayerMode imagination, LayerMode keep_out) {
-    costmap_->SetMode(kImagination, imagination);
-    costmap_->SetMode(kKeepOut, keep_out);
+    costmap_->SetMode(kImaginationLayer, imagination);
+    costmap_->SetMode(kKeepOutLayer, keep_out);
     Grid8 costs = costmap_->Global();
     if (costs.InBounds(rc.x(), rc.y())) costs.at(rc.x(), rc.y()) = 0;
     return std::make_pair(global_planner_->MakePlan(costs, pose.position(), goal),
@@ -408,7 +399,7 @@ bool Episode::PlanGlobal(double t, const Pose2& pose) {
       soft_imagination_ = true;
       ++res_.fallback_plans;
     } else {
-      costmap_->SetMode(kImagination, LayerMode::kLethal);
+      costmap_->SetMode(kImaginationLayer, LayerMode::kLethal);
     }
   }
   last_plan_ = t;
@@ -482,7 +473,7 @@ EpisodeResult Episode::Finish() {
   EpisodeResult r = std::move(res_);
   r.global_costmap = global_;
   r.global_path = plan_.path;
-  r.imagination = costmap_->Cells(kImagination);
+  r.imagination = costmap_->Cells(kImaginationLayer);
   r.recoveries = supervisor_.recoveries();
   r.keepouts = supervisor_.progress().keepouts();
   r.safety_stops = supervisor_.safety_stops();

@@ -61,8 +61,10 @@ void Apply(const YamlReader& node, const std::string& prefix, std::vector<Episod
           v.Fail("the option " + f.name + " is given twice: as " + spelled + " and as " +
                  at->second);
         if (f.real) *f.real = v.AsDouble();
-        if (f.Named() && !f.SetName(v.AsString()))
-          v.FailValue(v.AsString(), ExpectedOneOf(v.AsString(), f.choices));
+        if (f.Named()) {
+          const std::string name = v.AsString();
+          if (!f.SetName(name)) v.FailValue(name, ExpectedOneOf(name, f.choices));
+        }
         if (f.boolean) *f.boolean = v.AsBool();
         if (f.integer) {
           const long long x = v.AsInt();
@@ -112,17 +114,16 @@ std::optional<imagination::AgentPreset> ApplyAgentPreset(
 
 std::optional<imagination::AgentPreset> ApplyAgentPresetToImagination(
     const std::string& agent, const std::string& models_dir, imagination::AgentOptions& options,
-    std::string& postprocess, std::string& precision,
     const std::function<bool(const std::string& field)>& user_set, const std::string& source,
     const std::string& field) {
   EpisodeOptions eo;
   eo.agent = options;
-  eo.postprocess = imagination::ParsePostProcessing(postprocess, "postprocess");
-  eo.precision = imagination::ParsePrecision(precision, "precision");
+  eo.postprocess = options.imaginer.postprocess;
+  eo.precision = options.imaginer.precision;
   auto preset = ApplyAgentPreset(agent, models_dir, eo, user_set, source, field);
   options = eo.agent;
-  postprocess = imagination::PostProcessingName(eo.postprocess);
-  precision = imagination::PrecisionName(eo.precision);
+  options.imaginer.postprocess = eo.postprocess;
+  options.imaginer.precision = eo.precision;
   return preset;
 }
 

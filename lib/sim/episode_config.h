@@ -48,11 +48,10 @@ std::optional<imagination::AgentPreset> ApplyAgentPreset(
     const std::string& source = "agent", const std::string& field = "name");
 
 // The same for a tool that builds only the imagination (imagine, eval, the ROS imagination node):
-// the preset's agent options (dilate_radius, imaginer.*, postprocess, precision) over `agent`,
-// `postprocess` and `precision`; its other episode options do not concern such a tool.
+// the preset's agent options (dilate_radius, imaginer.*, and postprocess and precision into
+// options.imaginer) over `options`; its other episode options do not concern such a tool.
 std::optional<imagination::AgentPreset> ApplyAgentPresetToImagination(
     const std::string& agent, const std::string& models_dir, imagination::AgentOptions& options,
-    std::string& postprocess, std::string& precision,
     const std::function<bool(const std::string& field)>& user_set = nullptr,
     const std::string& source = "agent", const std::string& field = "name");
 

@@ -33,9 +33,9 @@ void EpisodeOptions::Declare(OptionTable& t) {
       .Number("observation.pose_noise", pose_noise, "", Range::Closed(0.0, 1.0),
               "memory agents: odometry drift of the poses the semantic memory is kept at, in "
               "metres and radians per metre driven (docs/agents.md); 0: exact odometry")
-      .Enum("precision", precision, {"fp32", "bf16", "auto"},
+      .Enum("precision", precision, imagination::PrecisionNames(),
             "network arithmetic: fp32, bf16 or auto (bf16 where the CPU has bf16 units)")
-      .Enum("postprocess", postprocess, {"calibrated", "paper", "none"},
+      .Enum("postprocess", postprocess, imagination::PostProcessingNames(),
             "model agents' post-processing: calibrated (the model's), paper (the original "
             "code's: the object returns dilated 6 x 6, a 31 x 31 Gaussian of sigma 5 px, "
             "threshold 0.2; docs/training.md) or none (no mask, threshold 0.5)")
